@@ -1,0 +1,7 @@
+# The image runs the README's commands: install the project, serve it.
+FROM python:3.11-slim
+WORKDIR /app
+COPY . /app
+RUN python3 -m venv .venv && .venv/bin/pip install --no-cache-dir -e .
+EXPOSE 8000
+CMD [".venv/bin/orbeq", "serve", "--host", "0.0.0.0", "--port", "8000"]

@@ -1,0 +1,1 @@
+"""Polynomial systems over Q in, certified real solutions out. Knows no mechanics."""

@@ -1,0 +1,1 @@
+"""The service: FastAPI application, command-line interface, jobs."""
