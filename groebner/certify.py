@@ -1,0 +1,116 @@
+"""Certified solutions: the Krawczyk test in ball arithmetic (Moore, Kearfott; Rump's formulation).
+
+For a square system F, a box X with midpoint m and a real matrix Y close to
+J(m)^-1, K(X) = m - Y F(m) + (I - Y J(X)) (X - m). If K(X) lies in the interior
+of X, then X contains exactly one solution of F = 0, and J is nonsingular on X
+(R. Krawczyk 1969; R. E. Moore, SIAM J. Numer. Anal. 14 (1977)). Real boxes
+give real solutions; a complex box that excludes the real axis in some
+coordinate holds a non-real solution.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import flint
+import numpy as np
+
+from groebner.evaluate import CompiledSystem
+
+SHRINK = 0.999
+"""K(X) must lie in the box of radii SHRINK * r: strictly inside X."""
+
+
+@dataclass(frozen=True)
+class CertifiedPoint:
+    """A box proven to hold exactly one solution: midpoints and radii per coordinate."""
+
+    midpoint: tuple[complex, ...]
+    radius: tuple[float, ...]
+    real: bool
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        return tuple(float(v.real) for v in self.midpoint)
+
+    def is_real_excluded(self) -> bool:
+        """True if some coordinate's box does not meet the real axis (the solution is not real)."""
+        return any(abs(v.imag) > r for v, r in zip(self.midpoint, self.radius))
+
+
+def _ball(mid: float, rad: float) -> flint.arb:
+    return flint.arb(mid, rad)
+
+
+def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> CertifiedPoint | None:
+    """Try to certify the solution near x in the box of the given radius (real or complex by the type of x)."""
+    n = compiled.system.nvars
+    if len(compiled.system.equations) != n:
+        raise ValueError("Krawczyk needs a square system")
+    is_real = not np.iscomplexobj(x) or np.all(np.asarray(x).imag == 0)
+    x = np.asarray(x, dtype=float if is_real else complex)
+    if is_real:
+        x = x.real.astype(float) if np.iscomplexobj(x) else x
+    J = compiled.jacobian_value(x)
+    try:
+        Yf = np.linalg.inv(J)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(Yf)):
+        return None
+    if is_real:
+        zero = flint.arb(0)
+        mid = [flint.arb(float(v)) for v in x]
+        box = [_ball(float(v), radius) for v in x]
+        inner = [_ball(float(v), radius * SHRINK) for v in x]
+        Y = flint.arb_mat([[float(v) for v in row] for row in Yf])
+        mat, ident = flint.arb_mat, flint.arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    else:
+        zero = flint.acb(0)
+        mid = [flint.acb(complex(v).real, complex(v).imag) for v in x]
+        box = [flint.acb(_ball(complex(v).real, radius), _ball(complex(v).imag, radius)) for v in x]
+        inner = [
+            flint.acb(_ball(complex(v).real, radius * SHRINK), _ball(complex(v).imag, radius * SHRINK)) for v in x
+        ]
+        Y = flint.acb_mat([[complex(v) for v in row] for row in Yf])
+        mat, ident = flint.acb_mat, flint.acb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    F = mat([[v] for v in compiled.value_ball(mid, zero)])
+    JX = mat(compiled.jacobian_ball(box, zero))
+    dX = mat([[b - m] for b, m in zip(box, mid)])
+    K = mat([[m] for m in mid]) - Y * F + (ident - Y * JX) * dX
+    for i in range(n):
+        if not inner[i].contains(K[i, 0]):
+            return None
+    return CertifiedPoint(
+        midpoint=tuple(complex(v) for v in x),
+        radius=tuple(radius for _ in range(n)),
+        real=is_real,
+    )
+
+
+def certify(compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1e-4)) -> CertifiedPoint | None:
+    """Certify with the smallest radius that works."""
+    scale = 1.0 + float(np.max(np.abs(x)))
+    for r in radii:
+        cp = krawczyk(compiled, x, r * scale)
+        if cp is not None:
+            return cp
+    return None
+
+
+def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:
+    """True when no two certified boxes meet, so they hold distinct solutions."""
+    if len(points) < 2:
+        return True
+    mids = np.array([p.midpoint for p in points])
+    rads = np.array([p.radius for p in points])
+    order = np.argsort(mids[:, 0].real)
+    mids, rads = mids[order], rads[order]
+    margin = 1e-12
+    for i in range(len(points)):
+        d_re = np.abs(mids[i + 1:].real - mids[i].real)
+        d_im = np.abs(mids[i + 1:].imag - mids[i].imag)
+        reach = rads[i + 1:] + rads[i] + margin
+        separated = np.any((d_re > reach) | (d_im > reach), axis=1)
+        if not np.all(separated):
+            return False
+    return True

@@ -1,0 +1,113 @@
+"""Polynomial systems over Q: named variables and equations with rational coefficients."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from collections.abc import Iterable, Mapping, Sequence
+
+import flint
+
+Monomial = tuple[int, ...]
+Terms = Mapping[Monomial, Fraction]
+
+
+@dataclass(frozen=True)
+class Polynomial:
+    """A polynomial as a map from exponent vectors to nonzero rational coefficients."""
+
+    terms: tuple[tuple[Monomial, Fraction], ...]
+
+    @staticmethod
+    def from_terms(terms: Terms) -> "Polynomial":
+        return Polynomial(tuple(sorted((tuple(m), Fraction(c)) for m, c in terms.items() if c != 0)))
+
+    @property
+    def is_zero(self) -> bool:
+        return not self.terms
+
+    def degree(self) -> int:
+        return max((sum(m) for m, _ in self.terms), default=-1)
+
+
+@dataclass(frozen=True)
+class System:
+    """Equations f_1 = ... = f_k = 0 in the named variables, coefficients exact rationals."""
+
+    variables: tuple[str, ...]
+    equations: tuple[Polynomial, ...]
+
+    @property
+    def nvars(self) -> int:
+        return len(self.variables)
+
+    @staticmethod
+    def from_sympy(equations: Iterable, variables: Sequence) -> "System":
+        """Build from sympy expressions with rational coefficients in the given symbols."""
+        import sympy
+
+        gens = [sympy.Symbol(v) if isinstance(v, str) else v for v in variables]
+        polys = []
+        for e in equations:
+            p = sympy.Poly(sympy.expand(e), *gens, domain="QQ")
+            terms = {m: Fraction(int(c.p), int(c.q)) for m, c in p.terms()}
+            polys.append(Polynomial.from_terms(terms))
+        return System(tuple(str(g) for g in gens), tuple(q for q in polys if not q.is_zero))
+
+    def substitute_zero(self, zero: Iterable[int]) -> "System":
+        """The system with the variables of index in `zero` set to 0 (they stay as variables)."""
+        zero = set(zero)
+        eqs = []
+        for f in self.equations:
+            terms = {m: c for m, c in f.terms if not any(m[i] for i in zero)}
+            if terms:
+                eqs.append(Polynomial.from_terms(terms))
+        eqs += [Polynomial.from_terms({tuple(int(j == i) for j in range(self.nvars)): Fraction(1)}) for i in sorted(zero)]
+        return System(self.variables, tuple(eqs))
+
+    def with_variable(self, name: str) -> "System":
+        """The same equations in one more (last) variable."""
+        eqs = tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in self.equations)
+        return System(self.variables + (name,), eqs)
+
+    def add(self, *equations: Polynomial) -> "System":
+        return System(self.variables, self.equations + tuple(equations))
+
+    def to_text(self) -> list[str]:
+        """Equations as readable strings (for answers and for the msolve oracle)."""
+        return [format_polynomial(f, self.variables) for f in self.equations]
+
+
+def format_polynomial(f: Polynomial, variables: Sequence[str]) -> str:
+    """A polynomial written as text, e.g. '3/10*a21*b21 - a31^2'."""
+    if f.is_zero:
+        return "0"
+    parts = []
+    for m, c in sorted(f.terms, key=lambda t: (-sum(t[0]), t[0]), reverse=False):
+        mono = "*".join(v if e == 1 else f"{v}^{e}" for v, e in zip(variables, m) if e)
+        if not mono:
+            parts.append(str(c))
+        elif c == 1:
+            parts.append(mono)
+        elif c == -1:
+            parts.append("-" + mono)
+        else:
+            parts.append(f"{c}*{mono}")
+    return " + ".join(parts).replace("+ -", "- ")
+
+
+def integer_primitive(f: Polynomial) -> dict[Monomial, int]:
+    """The integer polynomial c f with c > 0 clearing denominators and content (same zero set)."""
+    from math import gcd, lcm
+
+    den = 1
+    for _, c in f.terms:
+        den = lcm(den, c.denominator)
+    ints = {m: int(c * den) for m, c in f.terms}
+    g = 0
+    for v in ints.values():
+        g = gcd(g, v)
+    return {m: v // g for m, v in ints.items()}
+
+
+def flint_context(variables: Sequence[str], order: str = "degrevlex") -> flint.fmpz_mpoly_ctx:
+    return flint.fmpz_mpoly_ctx.get(tuple(variables), order)
