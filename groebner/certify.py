@@ -27,6 +27,8 @@ class CertifiedPoint:
     midpoint: tuple[complex, ...]
     radius: tuple[float, ...]
     real: bool
+    zeros: tuple[int, ...] = ()
+    """Coordinates proven exactly zero: the box is invariant under a sign symmetry negating them."""
 
     @property
     def values(self) -> tuple[float, ...]:

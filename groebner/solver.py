@@ -22,6 +22,7 @@ import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
 from groebner.certify import CertifiedPoint, certify, pairwise_disjoint
+from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.symmetry import SignGroup, Signs
 from groebner.system import Polynomial, System, format_polynomial
@@ -100,37 +101,57 @@ def _approximate(gb: GroebnerBasis, std: list, rng: random.Random) -> np.ndarray
     return np.array(coords).T
 
 
+def _stabilizer_zeros(x: np.ndarray, group: SignGroup, tol: float = 1e-9) -> tuple[int, ...]:
+    """Coordinates negated by a group element that fixes x (to tol): candidates for exact zeros."""
+    scale = 1 + float(np.max(np.abs(x)))
+    zeros = set()
+    for s in group.elements:
+        s = np.asarray(s)
+        if np.max(np.abs(s * x - x)) <= tol * scale:
+            zeros.update(int(i) for i in np.nonzero(s < 0)[0])
+    return tuple(sorted(zeros))
+
+
+def _certify_one(compiled: CompiledSystem, x: np.ndarray, group: SignGroup) -> CertifiedPoint | None:
+    """Polish and certify one approximate solution; zeros forced by its stabilizer are proven exactly.
+
+    With the coordinates negated by a stabilizing g set to 0 in the midpoint, the box is g-invariant;
+    the unique solution xi in it then satisfies g(xi) = xi, so those coordinates of xi are exactly 0.
+    """
+    real_like = np.max(np.abs(x.imag)) < 1e-7 * (1 + np.max(np.abs(x)))
+    candidates = [x.real, x] if real_like else [x]
+    for start in candidates:
+        y = newton(compiled, start)
+        zeros = _stabilizer_zeros(y, group)
+        y = np.array(y)
+        y[list(zeros)] = 0
+        cp = certify(compiled, y)
+        if cp is not None:
+            return CertifiedPoint(cp.midpoint, cp.radius, cp.real, zeros)
+    return None
+
+
 def _certify_all(
     compiled: CompiledSystem, approx: np.ndarray, group: SignGroup, progress: Callable[[float], None]
 ) -> list[CertifiedPoint]:
     """Certify every approximate solution, one orbit of the sign group at a time."""
     pool = list(range(len(approx)))
     done: list[CertifiedPoint] = []
-    seen_boxes = set()
+    seen = set()
     total = max(1, len(approx))
     while pool:
         i = pool.pop(0)
-        x = approx[i]
-        if np.max(np.abs(x.imag)) < 1e-7 * (1 + np.max(np.abs(x))):
-            x = newton(compiled, x.real)
-            cp = certify(compiled, x.real)
-            if cp is None:
-                xc = newton(compiled, approx[i])
-                cp = certify(compiled, xc)
-        else:
-            x = newton(compiled, x)
-            cp = certify(compiled, x)
+        cp = _certify_one(compiled, approx[i], group)
         if cp is None:
             continue
         mid = np.array(cp.midpoint)
         for s in group.elements:
             img = np.asarray(s) * mid
-            key = tuple(np.round(np.concatenate([img.real, img.imag]), 9))
-            if key in seen_boxes:
+            key = tuple(np.round(np.concatenate([img.real, img.imag]), 9) + 0.0)
+            if key in seen:
                 continue
-            seen_boxes.add(key)
-            done.append(CertifiedPoint(tuple(complex(v) for v in img), cp.radius, cp.real))
-            # drop the approximation this image stands for
+            seen.add(key)
+            done.append(CertifiedPoint(tuple(complex(v) for v in img), cp.radius, cp.real, cp.zeros))
             if pool:
                 d = np.max(np.abs(approx[pool] - img), axis=1)
                 j = int(np.argmin(d))
@@ -140,57 +161,101 @@ def _certify_all(
     return done
 
 
+def _solve_finite(
+    gb: GroebnerBasis, compiled: CompiledSystem | None, group: SignGroup, rng: random.Random, progress
+) -> tuple[list[CertifiedPoint], int, bool]:
+    """Certified solutions of a zero-dimensional basis (its first variables are the system's); count and proof."""
+    std = gb.standard_monomials(limit=MAX_DENSE_DEGREE)
+    degree = len(std)
+    if degree == 0:
+        return [], 0, True
+    if compiled is None:
+        return [], degree, False
+    n = compiled.system.nvars
+    points: list[CertifiedPoint] = []
+    for _ in range(3):
+        approx = _approximate(gb, std, rng)[:, :n]
+        points = _certify_all(compiled, approx, group, progress)
+        if len(points) == degree and pairwise_disjoint(points):
+            return points, degree, True
+    return points, degree, False
+
+
 def solve(
     system: System,
     symmetries: list[Signs] = (),
     progress: Callable[[float], None] | None = None,
     seed: int = 20261213,
+    split_budget: int = 2048,
 ) -> Solutions:
-    """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds."""
+    """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds.
+
+    Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the finite
+    branches are solved and certified, the others are returned as components.
+    """
     progress = progress or (lambda f: None)
     group = SignGroup.generated_by(system, list(symmetries))
+    square = len(system.equations) == system.nvars
+    compiled = CompiledSystem.of(system) if square else None
+    rng = random.Random(seed)
     gb = groebner_basis(system)
     progress(0.3)
     if gb.is_unit:
         return Solutions(system.variables, (), 0, True, notes=("the equations are inconsistent: no solution",))
     dim = gb.dimension()
-    if dim > 0:
-        return Solutions(
-            system.variables,
-            (),
-            None,
-            False,
-            components=(Component(dim, tuple(format_polynomial(p, system.variables) for p in gb.polynomials())),),
-            notes=(f"the solution set has dimension {dim}",),
+    if dim == 0:
+        try:
+            points, degree, proven = _solve_finite(gb, compiled, group, rng, lambda f: progress(0.3 + 0.7 * f))
+        except QuotientTooLarge:
+            return Solutions(system.variables, (), None, False, notes=("quotient too large for the dense solver",))
+        notes = () if proven else (
+            f"{len(points)} of {degree} solutions (counted with multiplicity) certified: "
+            "multiple or clustered solutions are not resolved",
         )
-    try:
-        std = gb.standard_monomials(limit=MAX_DENSE_DEGREE)
-    except QuotientTooLarge:
-        return Solutions(system.variables, (), None, False, notes=("quotient too large for the dense solver",))
-    degree = len(std)
-    rng = random.Random(seed)
-    compiled = CompiledSystem.of(_square(system, gb))
+        if compiled is None:
+            notes = ("the system is not square: solutions are not certified",)
+        return Solutions(system.variables, tuple(_ordered(points)), degree, proven, notes=notes)
+    return _solve_by_branches(system, compiled, group, rng, progress, split_budget)
+
+
+def _solve_by_branches(system, compiled, group, rng, progress, budget) -> Solutions:
+    """Split by zero pattern; solve the finite branches, report the others."""
+    branches, finished = split(system, budget=budget)
     points: list[CertifiedPoint] = []
-    for attempt in range(3):
-        approx = _approximate(gb, std, rng)
-        progress(0.5)
-        points = _certify_all(compiled, approx, group, lambda f: progress(0.5 + 0.5 * f))
-        if len(points) == degree and pairwise_disjoint(points):
-            break
-    complete = len(points) == degree and pairwise_disjoint(points)
-    notes = ()
-    if not complete:
-        notes = (
-            f"{len(points)} of {degree} solutions (with multiplicity) certified: "
-            "multiple or clustered solutions are not yet resolved",
+    components = []
+    degree = 0
+    proven = finished
+    for k, br in enumerate(branches):
+        if br.dimension == 0:
+            pts, d, ok = _solve_finite(br.basis, compiled, SignGroup(((1,) * system.nvars,)), rng, lambda f: None)
+            points += pts
+            degree += d
+            proven = proven and ok
+        else:
+            components.append(
+                Component(
+                    br.dimension,
+                    describe(system, br),
+                    tuple(system.variables[i] for i in br.zero),
+                )
+            )
+        progress(0.3 + 0.7 * (k + 1) / max(1, len(branches)))
+    notes = [f"the solution set has positive-dimensional components ({len(components)} branches by zero pattern)"]
+    if not finished:
+        notes.append("the split by zero pattern ran out of its budget: some branches are not explored")
+    if components:
+        notes.append(
+            "isolated solutions that share their zero pattern with a component are not separated from it"
         )
-    points.sort(key=lambda p: (not p.real, tuple(round(v.real, 12) for v in p.midpoint)))
-    progress(1.0)
-    return Solutions(system.variables, tuple(points), degree, complete, notes=notes)
+    return Solutions(
+        system.variables,
+        tuple(_ordered(points)),
+        degree,
+        False,
+        components=tuple(components),
+        notes=tuple(notes),
+    )
 
 
-def _square(system: System, gb: GroebnerBasis) -> System:
-    """A square subsystem for Krawczyk: the given equations if square; otherwise the basis itself is not used."""
-    if len(system.equations) == system.nvars:
-        return system
-    raise ValueError("the certifier needs a square system (as many equations as unknowns)")
+def _ordered(points: list[CertifiedPoint]) -> list[CertifiedPoint]:
+    return sorted(points, key=lambda p: (not p.real, tuple(round(v.real, 12) + 0.0 for v in p.midpoint)))

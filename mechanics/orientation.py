@@ -1,0 +1,62 @@
+"""Direction-cosine matrices and the pitch, yaw, roll angles of seed 001 (1.1)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def complete_rotation(row2: np.ndarray, row3: np.ndarray) -> np.ndarray:
+    """The 3x3 matrix with rows (row2 x row3, row2, row3): rows X, Y, Z of the orbital frame, det +1."""
+    row2, row3 = np.asarray(row2, float), np.asarray(row3, float)
+    return np.vstack([np.cross(row2, row3), row2, row3])
+
+
+def cross_radius(row2: np.ndarray, row3: np.ndarray, r2: np.ndarray, r3: np.ndarray) -> np.ndarray:
+    """A bound on the error of row 1 = row2 x row3 given coordinate radii r2, r3 (first order plus product term)."""
+    a, b = np.abs(row2), np.abs(row3)
+    out = np.empty(3)
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
+        out[k] = a[i] * r3[j] + b[j] * r2[i] + a[j] * r3[i] + b[i] * r2[j] + 2 * (r2[i] * r3[j] + r2[j] * r3[i])
+    return out
+
+
+@dataclass(frozen=True)
+class Angles:
+    """Pitch alpha, yaw beta, roll gamma (radians) with R = (1.1)."""
+
+    pitch: float
+    yaw: float
+    roll: float
+
+
+def angles(R: np.ndarray) -> Angles:
+    """Invert (1.1): a21 = sin beta, a11 = cos alpha cos beta, a31 = -sin alpha cos beta, a22 = cos beta cos gamma, a23 = -cos beta sin gamma.
+
+    At cos beta = 0 (gimbal lock) only alpha - gamma or alpha + gamma is fixed; we then take gamma = 0.
+    """
+    a11, a21, a31 = R[0, 0], R[1, 0], R[2, 0]
+    beta = math.asin(max(-1.0, min(1.0, a21)))
+    if math.hypot(a11, a31) > 1e-12:
+        alpha = math.atan2(-a31, a11)
+        gamma = math.atan2(-R[1, 2], R[1, 1])
+    else:
+        gamma = 0.0
+        # with cos beta = 0: a32 = cos alpha * 0 + sin alpha sin beta => alpha from row 3, column 2 and 3
+        alpha = math.atan2(R[2, 1] * a21, R[2, 2])
+    return Angles(alpha, beta, gamma)
+
+
+def rotation_from_angles(a: Angles) -> np.ndarray:
+    """The matrix (1.1) of pitch alpha, yaw beta, roll gamma."""
+    ca, sa = math.cos(a.pitch), math.sin(a.pitch)
+    cb, sb = math.cos(a.yaw), math.sin(a.yaw)
+    cg, sg = math.cos(a.roll), math.sin(a.roll)
+    return np.array(
+        [
+            [ca * cb, sa * sg - ca * sb * cg, sa * cg + ca * sb * sg],
+            [sb, cb * cg, -cb * sg],
+            [-sa * cb, ca * sg + sa * sb * cg, ca * cg - sa * sb * sg],
+        ]
+    )

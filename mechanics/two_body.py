@@ -1,0 +1,150 @@
+"""Two bodies joined by a spherical hinge on their x-axes (seed 001): the equilibrium system (2.1)-(2.2) and its solutions."""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+import sympy
+
+from groebner import CertifiedPoint, Component, System, solve
+from mechanics.alignment import Alignment, classify
+from mechanics.orientation import Angles, angles, complete_rotation, cross_radius
+from mechanics.parameters import (
+    HingedBody,
+    TwoBodyCoefficients,
+    dimensionless_coefficients,
+    two_body_coefficients,
+)
+
+VARIABLES = ("a21", "a22", "a23", "a31", "a32", "a33", "b21", "b22", "b23", "b31", "b32", "b33")
+"""Rows 2 and 3 of both direction-cosine matrices: the unknowns of (2.1)-(2.2)."""
+
+
+def _signs(negated: set[str]) -> tuple[int, ...]:
+    return tuple(-1 if v in negated else 1 for v in VARIABLES)
+
+
+SIGN_GENERATORS = (
+    _signs({"a21", "a22", "a23", "b21", "b22", "b23"}),  # rows 2 of both bodies
+    _signs({"a31", "a32", "a33", "b31", "b32", "b33"}),  # rows 3 of both bodies
+    _signs({"a22", "a23", "a32", "a33"}),  # columns y, z of body 1
+    _signs({"b22", "b23", "b32", "b33"}),  # columns y, z of body 2
+    _signs({"a21", "a31", "a23", "a33", "b21", "b31", "b23", "b33"}),  # columns x, z of both bodies
+)
+"""Generators of the order-32 sign group that maps the solution set onto itself (SPEC.md); checked exactly by the solver."""
+
+
+def body_equations(x: list, y21, y31, D1, D2, D3, K) -> list:
+    """(2.1) multiplied out for one body, x = (x21..x33), partner (y21, y31); then (2.2)."""
+    x21, x22, x23, x31, x32, x33 = x
+    return [
+        D3 * (x22 * x23 - 3 * x32 * x33),
+        D1 * (x21 * x23 - 3 * x31 * x33) + K * (y21 * x23 - 3 * y31 * x33),
+        D2 * (x21 * x22 - 3 * x31 * x32) - K * (y21 * x22 - 3 * y31 * x32),
+        x21**2 + x22**2 + x23**2 - 1,
+        x31**2 + x32**2 + x33**2 - 1,
+        x21 * x31 + x22 * x32 + x23 * x33,
+    ]
+
+
+def two_body_system(c: TwoBodyCoefficients) -> System:
+    """The 12 quadrics (2.1)-(2.2) in a21..a33, b21..b33, with D and K as exact rationals."""
+    s = sympy.symbols(VARIABLES)
+    q = lambda v: sympy.Rational(v.numerator, v.denominator)
+    a, b = list(s[:6]), list(s[6:])
+    eqs = body_equations(a, b[0], b[3], q(c.D1[0]), q(c.D2[0]), q(c.D3[0]), q(c.K))
+    eqs += body_equations(b, a[0], a[3], q(c.D1[1]), q(c.D2[1]), q(c.D3[1]), q(c.K))
+    return System.from_sympy(eqs, s)
+
+
+@dataclass(frozen=True)
+class TwoBodyEquilibrium:
+    """One certified equilibrium: both direction-cosine matrices with radii, angles, alignment."""
+
+    R1: np.ndarray
+    R2: np.ndarray
+    radius1: np.ndarray
+    radius2: np.ndarray
+    angles1: Angles
+    angles2: Angles
+    alignment: Alignment
+    point: CertifiedPoint = field(repr=False)
+
+    @property
+    def max_radius(self) -> float:
+        return float(max(self.radius1.max(), self.radius2.max()))
+
+
+@dataclass(frozen=True)
+class TwoBodyEquilibria:
+    """All real isolated equilibria, the complex count, the proof flag, and the families."""
+
+    coefficients: TwoBodyCoefficients
+    equilibria: tuple[TwoBodyEquilibrium, ...]
+    complete: bool
+    complex_count: int
+    degree: int | None
+    families: tuple[Component, ...]
+    notes: tuple[str, ...]
+
+
+def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
+    """Rows 2, 3 -> full matrices (row 1 = row 2 x row 3), their radii, angles (1.1), alignment."""
+    v = np.array(p.values)
+    r = np.array(p.radius)
+    zero_entries = [set(), set()]
+    for i in p.zeros:
+        body, k = divmod(i, 6)
+        zero_entries[body].add((1 + k // 3, k % 3))
+    mats, rads = [], []
+    for body in (0, 1):
+        row2, row3 = v[6 * body: 6 * body + 3], v[6 * body + 3: 6 * body + 6]
+        r2, r3 = r[6 * body: 6 * body + 3], r[6 * body + 3: 6 * body + 6]
+        mats.append(complete_rotation(row2, row3))
+        rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
+    return TwoBodyEquilibrium(
+        R1=mats[0],
+        R2=mats[1],
+        radius1=rads[0],
+        radius2=rads[1],
+        angles1=angles(mats[0]),
+        angles2=angles(mats[1]),
+        alignment=classify(zero_entries),
+        point=p,
+    )
+
+
+def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | None = None) -> TwoBodyEquilibria:
+    """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds."""
+    system = two_body_system(c)
+    symmetries = SIGN_GENERATORS if len(system.equations) == system.nvars else ()
+    result = solve(system, symmetries=list(symmetries), progress=progress)
+    notes = list(result.notes)
+    for i in (0, 1):
+        if c.D3[i] == 0:
+            notes.append(
+                f"body {i + 1} has B = C (D3 = 0): it rotates freely about its x-axis, "
+                "so every equilibrium belongs to a one-parameter family"
+            )
+    return TwoBodyEquilibria(
+        coefficients=c,
+        equilibria=tuple(_equilibrium(p) for p in result.real),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=result.components,
+        notes=tuple(notes),
+    )
+
+
+def solve_physical(body1: HingedBody, body2: HingedBody, progress=None) -> TwoBodyEquilibria:
+    """Equilibria for masses, moments and hinge offsets."""
+    return solve_two_body(two_body_coefficients(body1, body2), progress)
+
+
+def solve_dimensionless(m1, m2, n1, n2, coupling_sign: int = 1, progress=None) -> TwoBodyEquilibria:
+    """Equilibria for the paper's four parameters m1, m2, n1, n2 (K = coupling_sign)."""
+    f = [Fraction(v) for v in (m1, m2, n1, n2)]
+    return solve_two_body(dimensionless_coefficients(*f, coupling_sign=coupling_sign), progress)

@@ -1,0 +1,43 @@
+"""Jobs at the edge: a submission and the state of a job."""
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+JobState = Literal["queued", "running", "done", "failed"]
+
+
+class JobSubmission(BaseModel):
+    """POST /v1/jobs: run `request` on `path` in the background."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [{"path": "/v1/cylindrical-precession/stability", "request": {"alpha": "1", "eccentricity": "0.1"}}]
+        },
+    )
+
+    path: str = Field(
+        pattern=r"^/v1/[A-Za-z0-9/_\-]{1,200}$",
+        max_length=204,
+        description="A POST path of this API, e.g. /v1/two-body/equilibria.",
+    )
+    request: dict[str, Any] = Field(description="The body that path takes.")
+
+
+class JobStatus(BaseModel):
+    """GET /v1/jobs/{id}: where the job is; when done, `result` is the body the path would have answered."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    id: str
+    path: str
+    state: JobState
+    progress: float = Field(ge=0, le=100, description="Percent done, 0 to 100.")
+    result: Any | None = Field(default=None, description="When done: the path's answer.")
+    error: Any | None = Field(default=None, description="When failed: why (the path's error answer, or the runner's).")
+    status_code: int | None = Field(default=None, description="HTTP status the path answered.")
+    attempts: int = Field(description="Runs started so far (a run cut short by a restart is run again).")
+    created: float = Field(description="Unix time of submission.")
+    updated: float = Field(description="Unix time of the last change.")

@@ -1,0 +1,167 @@
+"""Request and response models of /v1/cylindrical-precession (seed 002)."""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from schemas.exact import Exact
+
+MAX_ECCENTRICITY = Fraction(99, 100)
+"""Largest e accepted for one point: beyond it the system is stiff near apogee and 1e-10 symplecticity is lost."""
+
+MAX_CHART_ECCENTRICITY = Fraction(95, 100)
+"""Largest e of a chart: the fixed-step grid integrator keeps ~1e-4 accuracy up to here with 256 steps."""
+
+
+def _check_alpha(value: Fraction) -> Fraction:
+    if not (0 < value <= 2):
+        raise ValueError("alpha = C/A must satisfy 0 < alpha <= 2 (a rigid body has C <= A + B = 2A)")
+    return value
+
+
+def _check_beta(value: Fraction) -> Fraction:
+    if abs(value) > 100:
+        raise ValueError("beta must satisfy |beta| <= 100")
+    return value
+
+
+class StabilityRequest(BaseModel):
+    """One point (alpha, e) of the parameter plane, with beta = r0/omega0 (the paper's case is -1)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    alpha: Exact = Field(description="alpha = C/A, 0 < alpha <= 2")
+    eccentricity: Exact = Field(description="orbit eccentricity, 0 <= e <= 0.99")
+    beta: Exact = Field(default=Fraction(-1), description="beta = r0/omega0; the paper's case is -1")
+
+    _alpha = field_validator("alpha")(_check_alpha)
+    _beta = field_validator("beta")(_check_beta)
+
+    @field_validator("eccentricity")
+    @classmethod
+    def _eccentricity(cls, value: Fraction) -> Fraction:
+        if not (0 <= value < 1):
+            raise ValueError("eccentricity must satisfy 0 <= e < 1")
+        if value > MAX_ECCENTRICITY:
+            raise ValueError(
+                f"eccentricity above {float(MAX_ECCENTRICITY)} is refused: the linear system becomes stiff "
+                "near apogee and the monodromy matrix cannot be certified symplectic to 1e-10"
+            )
+        return value
+
+
+class FirstApproximationOut(BaseModel):
+    """Section 2.3: stable iff -2 < a2 < 6 and 4(a2 - 2) < a1^2 < (a2 + 2)^2/4."""
+
+    stable: bool
+    a1: float
+    a2: float
+    margin: float = Field(description="smallest slack of the four strict inequalities")
+    on_boundary: bool = Field(description="margin within the integration error: not decidable, reported not stable")
+
+
+class Multiplier(BaseModel):
+    """A Floquet multiplier, an eigenvalue of X(2 pi)."""
+
+    re: float
+    im: float
+    modulus: float
+
+
+class IntegrationOut(BaseModel):
+    """How X(2 pi) was computed and how good it is."""
+
+    method: str
+    rtol: float
+    error_estimate: float = Field(description="max |X(rtol) - X(1000 rtol)|")
+    symplectic_defect: float = Field(description="max |X^T J X - J|")
+
+
+class LambdasOut(BaseModel):
+    """Table 2: lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2, and the region."""
+
+    lambda1: float
+    lambda2: float
+    z1: float
+    z2: float
+    region: str | None = Field(description="I..X as on Figure 1; null when no row of Table 2 fits")
+    region_note: str | None = None
+
+
+class ResonanceOut(BaseModel):
+    """A resonance n1 lambda_1 + n2 lambda_2 = N near the point."""
+
+    n1: int
+    n2: int
+    N: int
+    order: int
+    detuning: float = Field(description="n1 lambda_1 + n2 lambda_2 - N")
+
+
+class NonlinearOut(BaseModel):
+    """Section 3: the normal form of H2 + H4 and the verdict it supports."""
+
+    verdict: Literal[
+        "formally_stable",
+        "stable_for_most_initial_conditions",
+        "unstable_fourth_order_resonance",
+        "stable_fourth_order_resonance",
+        "undetermined",
+    ]
+    c20: float
+    c11: float
+    c02: float
+    D: float = Field(description="D = c11^2 - 4 c20 c02 (9)")
+    G_sign_definite: bool
+    resonance: ResonanceOut | None = None
+    resonance_G: float | None = Field(default=None, description="|G(n1, n2)| of (8)")
+    resonance_bound: float | None = Field(default=None, description="n1^(n1/2) n2^(n2/2) sqrt(beta^2 + gamma^2)")
+    explanation: str
+
+
+class StabilityResponse(BaseModel):
+    """Everything seed 002 says about one point (alpha, e)."""
+
+    alpha: Exact
+    eccentricity: Exact
+    beta: Exact
+    monodromy: list[list[float]] = Field(description="X(2 pi), rows and columns q1, q2, p1, p2")
+    first_approximation: FirstApproximationOut
+    multipliers: list[Multiplier]
+    integration: IntegrationOut
+    lambdas: LambdasOut | None = None
+    resonances: list[ResonanceOut] = Field(default_factory=list)
+    nonlinear: NonlinearOut | None = None
+
+
+class ChartRequest(BaseModel):
+    """A stability chart over a rectangle of the (e, alpha) plane, like Figures 1-3."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    e_min: Exact = Field(default=Fraction(0))
+    e_max: Exact = Field(default=Fraction(9, 10))
+    alpha_min: Exact = Field(default=Fraction(4, 5))
+    alpha_max: Exact = Field(default=Fraction(2))
+    beta: Exact = Field(default=Fraction(-1))
+    e_points: int = Field(default=200, ge=2, le=400)
+    alpha_points: int = Field(default=200, ge=2, le=400)
+    steps: int = Field(default=256, ge=32, le=1024, description="RK4 steps per orbit")
+    format: Literal["json", "png", "svg"] = "json"
+    resonance_curves: bool = Field(default=True, description="draw the 4th-order resonance curves of Table 3")
+
+    _beta = field_validator("beta")(_check_beta)
+
+    @field_validator("alpha_min", "alpha_max")
+    @classmethod
+    def _alpha(cls, value: Fraction) -> Fraction:
+        return _check_alpha(value)
+
+    @field_validator("e_min", "e_max")
+    @classmethod
+    def _e(cls, value: Fraction) -> Fraction:
+        if not (0 <= value <= MAX_CHART_ECCENTRICITY):
+            raise ValueError(f"eccentricity of a chart must satisfy 0 <= e <= {float(MAX_CHART_ECCENTRICITY)}")
+        return value

@@ -1,0 +1,60 @@
+"""Library results -> response models (the one place that knows both)."""
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from groebner import Component
+from mechanics.alignment import Alignment
+from mechanics.orientation import Angles
+from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability
+
+CERTIFICATE_METHOD = (
+    "exact reduced Groebner basis over Q (degrevlex, FLINT) -> deg I = dim Q[x]/I; "
+    "eigenvectors of a multiplication matrix -> Newton -> Krawczyk test in ball arithmetic (arb/acb)"
+)
+
+
+def matrix(m: np.ndarray) -> list[list[float]]:
+    return [[float(v) + 0.0 for v in row] for row in m]
+
+
+def angles_out(a: Angles) -> AnglesOut:
+    return AnglesOut(pitch=a.pitch, yaw=a.yaw, roll=a.roll)
+
+
+def alignment_out(a: Alignment) -> AlignmentOut:
+    return AlignmentOut(
+        case=a.case,
+        description=a.describe(),
+        axes={f"body{i}": [f"{o}||{b}" for o, b in pairs] for i, pairs in enumerate(a.axes, 1)},
+    )
+
+
+def family_out(c: Component) -> FamilyOut:
+    return FamilyOut(dimension=c.dimension, equations=list(c.equations), zero_coordinates=list(c.zero_variables))
+
+
+def certificate(complete: bool, count: int, complex_count: int, degree: int | None) -> Certificate:
+    if complete:
+        statement = (
+            f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution, and the ideal has "
+            f"degree {degree}: no solution is missing, all are simple; {count} boxes are real"
+        )
+    elif degree is None:
+        statement = "the solution set is not finite: the isolated equilibria listed are certified, completeness is not proven"
+    else:
+        statement = (
+            f"{complex_count} certified solutions of {degree} (with multiplicity): "
+            "each listed equilibrium is certified, completeness is not proven"
+        )
+    return Certificate(method=CERTIFICATE_METHOD, statement=statement)
+
+
+def exact_text(v: Fraction | None) -> str | None:
+    return None if v is None else str(v)
+
+
+def pending_stability() -> Stability:
+    return Stability(verdict="undetermined", rule="not evaluated", evidence={})

@@ -1,0 +1,80 @@
+"""POST /v1/two-body/equilibria: every equilibrium of two hinged bodies (seed 001)."""
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+
+from fastapi import APIRouter
+
+from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
+from schemas.two_body import (
+    DirectionCosines,
+    ParametersOut,
+    TwoBodyEquilibriumOut,
+    TwoBodyRequest,
+    TwoBodyResponse,
+)
+from service import presenters as P
+from service.progress import current_progress
+
+router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
+
+
+def _body(b) -> HingedBody:
+    return HingedBody(mass=b.mass, inertia=Inertia(b.inertia.A, b.inertia.B, b.inertia.C), hinge=b.hinge)
+
+
+def coefficients_of(req: TwoBodyRequest):
+    if req.dimensionless is not None:
+        d = req.dimensionless
+        return dimensionless_coefficients(d.m1, d.m2, d.n1, d.n2, d.coupling_sign)
+    return two_body_coefficients(_body(req.body1), _body(req.body2))
+
+
+def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
+    return None if D == 0 else K / D
+
+
+def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) -> TwoBodyResponse:
+    c = result.coefficients
+    params = ParametersOut(
+        D1=[str(v) for v in c.D1],
+        D2=[str(v) for v in c.D2],
+        D3=[str(v) for v in c.D3],
+        K=str(c.K),
+        m=[P.exact_text(_ratio(c.K, d)) for d in c.D1],
+        n=[P.exact_text(_ratio(c.K, d)) for d in c.D2],
+        input=req.model_dump(mode="json", exclude_none=True),
+    )
+    items = [
+        TwoBodyEquilibriumOut(
+            direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
+            radius=DirectionCosines(body1=P.matrix(e.radius1), body2=P.matrix(e.radius2)),
+            exact_zeros=[VARIABLES[i] for i in e.point.zeros],
+            angles={"body1": P.angles_out(e.angles1), "body2": P.angles_out(e.angles2)},
+            alignment=P.alignment_out(e.alignment),
+            stability=P.pending_stability(),
+        )
+        for e in result.equilibria
+    ]
+    return TwoBodyResponse(
+        parameters=params,
+        count=len(items),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        certificate=P.certificate(result.complete, len(items), result.complex_count, result.degree),
+        equilibria=items,
+        families=[P.family_out(f) for f in result.families],
+        notes=list(result.notes),
+        seconds=round(seconds, 3),
+    )
+
+
+@router.post("/equilibria", response_model=TwoBodyResponse)
+def equilibria(req: TwoBodyRequest) -> TwoBodyResponse:
+    """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds."""
+    start = time.perf_counter()
+    result = solve_two_body(coefficients_of(req), progress=current_progress())
+    return response_of(req, result, time.perf_counter() - start)
