@@ -165,3 +165,37 @@ class ChartRequest(BaseModel):
         if not (0 <= value <= MAX_CHART_ECCENTRICITY):
             raise ValueError(f"eccentricity of a chart must satisfy 0 <= e <= {float(MAX_CHART_ECCENTRICITY)}")
         return value
+
+
+def stability_response(request: StabilityRequest, analysis) -> StabilityResponse:
+    """The response model of a `mechanics.precession.StabilityAnalysis`."""
+    linear = analysis.linear
+    fa = linear.first_approximation
+    lambdas = analysis.lambdas
+    nonlinear = analysis.nonlinear
+    return StabilityResponse(
+        alpha=request.alpha,
+        eccentricity=request.eccentricity,
+        beta=request.beta,
+        monodromy=linear.monodromy.tolist(),
+        first_approximation=FirstApproximationOut(
+            stable=fa.stable, a1=fa.a1, a2=fa.a2, margin=fa.margin, on_boundary=fa.on_boundary
+        ),
+        multipliers=[Multiplier(re=m.real, im=m.imag, modulus=abs(m)) for m in linear.multipliers],
+        integration=IntegrationOut(
+            method="DOP853 in the eccentric anomaly",
+            rtol=linear.solution.rtol,
+            error_estimate=linear.error_estimate,
+            symplectic_defect=linear.symplectic_defect,
+        ),
+        lambdas=None if lambdas is None else LambdasOut(**_fields(lambdas)),
+        resonances=[ResonanceOut(**_fields(r)) for r in analysis.resonances],
+        nonlinear=None if nonlinear is None else NonlinearOut(**_fields(nonlinear)),
+    )
+
+
+def _fields(obj) -> dict:
+    """The dataclass fields of `obj` as a dict, nested dataclasses included."""
+    from dataclasses import asdict
+
+    return asdict(obj)

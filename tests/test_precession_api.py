@@ -1,0 +1,66 @@
+"""The /v1/cylindrical-precession routes and `orbeq call` over them."""
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+from fastapi.testclient import TestClient
+
+from service.app import create_app
+from service.cli import call
+
+
+@pytest.fixture(scope="module")
+def client():
+    with TestClient(create_app(), raise_server_exceptions=False) as c:
+        yield c
+
+
+def test_stability_exact_strings(client):
+    r = client.post("/v1/cylindrical-precession/stability", json={"alpha": "6/5", "eccentricity": "0.1"})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["alpha"] == "6/5" and body["eccentricity"] == "1/10" and body["beta"] == "-1"
+    fa = body["first_approximation"]
+    assert fa["stable"] is True
+    assert len(body["monodromy"]) == 4 and len(body["multipliers"]) == 4
+    assert all(abs(m["modulus"] - 1) < 1e-8 for m in body["multipliers"])
+    assert body["integration"]["symplectic_defect"] < 1e-10
+
+
+def test_stability_unstable_below_interval(client):
+    r = client.post("/v1/cylindrical-precession/stability", json={"alpha": 0.5, "eccentricity": 0})
+    assert r.status_code == 200
+    assert r.json()["first_approximation"]["stable"] is False
+
+
+@pytest.mark.parametrize(
+    "body, field",
+    [
+        ({"alpha": 0, "eccentricity": 0}, "alpha"),
+        ({"alpha": "5/2", "eccentricity": 0}, "alpha"),
+        ({"alpha": 1, "eccentricity": 1}, "eccentricity"),
+        ({"alpha": 1, "eccentricity": "-1/10"}, "eccentricity"),
+        ({"alpha": 1, "eccentricity": "0.995"}, "eccentricity"),
+        ({"alpha": "x", "eccentricity": 0}, "alpha"),
+        ({"alpha": 1, "eccentricity": 0, "gamma": 1}, "gamma"),
+        ({"eccentricity": 0}, "alpha"),
+    ],
+)
+def test_stability_validation_422(client, body, field):
+    r = client.post("/v1/cylindrical-precession/stability", json=body)
+    assert r.status_code == 422
+    locs = [d["loc"] for d in r.json()["detail"]]
+    assert any(field in loc for loc in locs), locs
+
+
+def test_orbeq_call(tmp_path):
+    f = tmp_path / "req.json"
+    f.write_text(json.dumps({"alpha": "1.5", "eccentricity": "0.2"}))
+    out = io.StringIO()
+    assert call("/v1/cylindrical-precession/stability", str(f), out=out) == 0
+    assert "first_approximation" in json.loads(out.getvalue())
+    f.write_text(json.dumps({"alpha": "3", "eccentricity": "0.2"}))
+    out = io.StringIO()
+    assert call("/v1/cylindrical-precession/stability", str(f), out=out) == 1
