@@ -1,9 +1,24 @@
-"""The `orbeq` command line: `call` a path of the application in process, `serve` it over HTTP."""
+"""The `orbeq` command line.
+
+    orbeq call PATH FILE            POST the JSON in FILE (- for stdin) to PATH of the application, in process
+    orbeq serve --host H --port P   start the HTTP server (settings from ORBEQ_* variables, see service.settings)
+    orbeq job submit PATH FILE      submit a job to a running server, print its id (--wait: wait and print the result)
+    orbeq job status ID             print the job's state, progress and result
+    orbeq job wait ID               wait for the job with a progress bar, print the result
+
+`job` commands talk to the server at --url (default $ORBEQ_URL or http://127.0.0.1:8000).
+Exit status: 0 on success (2xx, job done), 1 otherwise.
+"""
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import time
+from typing import Any, TextIO
+
+DEFAULT_URL = "http://127.0.0.1:8000"
 
 
 def _read_body(source: str) -> object:
@@ -11,39 +26,137 @@ def _read_body(source: str) -> object:
     return json.loads(text)
 
 
-def call(path: str, source: str, out=sys.stdout) -> int:
-    """POST the JSON in `source` to `path` of the same application the server runs; 0 on 2xx."""
+def _print_json(payload: Any, out: TextIO) -> None:
+    json.dump(payload, out, indent=2)
+    out.write("\n")
+
+
+def _payload(response) -> Any:
+    try:
+        return response.json()
+    except ValueError:
+        return {"detail": response.text}
+
+
+def call(path: str, source: str, out: TextIO = sys.stdout) -> int:
+    """POST the JSON in `source` to `path` of the same application the server runs; 0 on 2xx.
+
+    Jobs submitted this way are stored (ORBEQ_DB) and left to a running server to execute.
+    """
     from fastapi.testclient import TestClient
 
     from service.app import create_app
+    from service.settings import Settings
 
     try:
         body = _read_body(source)
-    except (OSError, json.JSONDecodeError) as exc:
-        json.dump({"detail": f"cannot read request body: {exc}"}, out)
-        out.write("\n")
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        _print_json({"detail": f"cannot read request body: {exc}"}, out)
         return 1
-    with TestClient(create_app(), raise_server_exceptions=False) as client:
+    app = create_app(Settings.from_env().with_(run_jobs=False))
+    with TestClient(app, raise_server_exceptions=False) as client:
         response = client.post(path, json=body)
-    try:
-        payload = response.json()
-    except ValueError:
-        payload = {"detail": response.text}
-    json.dump(payload, out, indent=2)
-    out.write("\n")
+    _print_json(_payload(response), out)
     return 0 if 200 <= response.status_code < 300 else 1
 
 
 def serve(host: str, port: int) -> int:
-    """Run the HTTP server."""
+    """Run the HTTP server on the application named by ORBEQ_APP (default service.app:app)."""
     import uvicorn
 
-    uvicorn.run("service.app:app", host=host, port=port, log_level="info")
+    from service.jobs import load_app
+    from service.settings import Settings
+
+    uvicorn.run(load_app(Settings.from_env().app_ref), host=host, port=port, log_level="info")
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="orbeq", description=__doc__)
+# --- jobs over HTTP -------------------------------------------------------------------------
+
+
+def _client(url: str):
+    import httpx
+
+    return httpx.Client(base_url=url, timeout=httpx.Timeout(30.0, connect=5.0))
+
+
+def job_submit(url: str, path: str, source: str, wait: bool, timeout: float, out: TextIO, err: TextIO) -> int:
+    import httpx
+
+    try:
+        body = _read_body(source)
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        _print_json({"detail": f"cannot read request body: {exc}"}, out)
+        return 1
+    try:
+        with _client(url) as client:
+            response = client.post("/v1/jobs", json={"path": path, "request": body})
+    except httpx.HTTPError as exc:
+        _print_json({"detail": f"cannot reach {url}: {exc}"}, out)
+        return 1
+    payload = _payload(response)
+    if response.status_code != 202:
+        _print_json(payload, out)
+        return 1
+    if wait:
+        return job_wait(url, payload["id"], timeout, out, err)
+    _print_json(payload, out)
+    return 0
+
+
+def job_status(url: str, job_id: str, out: TextIO) -> int:
+    import httpx
+
+    try:
+        with _client(url) as client:
+            response = client.get(f"/v1/jobs/{job_id}")
+    except httpx.HTTPError as exc:
+        _print_json({"detail": f"cannot reach {url}: {exc}"}, out)
+        return 1
+    payload = _payload(response)
+    _print_json(payload, out)
+    return 0 if response.status_code == 200 and isinstance(payload, dict) and payload.get("state") != "failed" else 1
+
+
+def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, poll: float = 0.25) -> int:
+    """Poll the job until it is done or failed, or `timeout` seconds pass; a tqdm bar on `err`."""
+    import httpx
+    from tqdm import tqdm
+
+    deadline = time.monotonic() + timeout
+    payload: Any = {"detail": "no answer"}
+    with _client(url) as client, tqdm(total=100, desc=f"job {job_id[:8]}", unit="%", file=err,
+                                      bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}") as bar:
+        while True:
+            try:
+                response = client.get(f"/v1/jobs/{job_id}")
+                payload = _payload(response)
+            except httpx.HTTPError as exc:  # the server may be restarting: keep waiting
+                payload = {"detail": f"cannot reach {url}: {exc}"}
+                response = None
+            if response is not None and response.status_code == 404:
+                _print_json(payload, out)
+                return 1
+            if response is not None and response.status_code == 200:
+                bar.n = float(payload.get("progress", 0))
+                bar.set_postfix_str(payload.get("state", ""))
+                bar.refresh()
+                if payload.get("state") in ("done", "failed"):
+                    break
+            if time.monotonic() >= deadline:
+                bar.close()
+                _print_json({"detail": f"job {job_id} not finished after {timeout:g} s", "last": payload}, out)
+                return 1
+            time.sleep(poll)
+    if payload.get("state") == "done":
+        _print_json(payload.get("result"), out)
+        return 0
+    _print_json(payload, out)
+    return 1
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="orbeq", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     p_call = sub.add_parser("call", help="POST a JSON file to a path of the application, print the answer")
     p_call.add_argument("path")
@@ -51,13 +164,33 @@ def main(argv: list[str] | None = None) -> int:
     p_serve = sub.add_parser("serve", help="start the HTTP server")
     p_serve.add_argument("--host", default="127.0.0.1")
     p_serve.add_argument("--port", type=int, default=8000)
-    args = parser.parse_args(argv)
+    p_job = sub.add_parser("job", help="submit and follow jobs on a running server")
+    p_job.add_argument("--url", default=os.environ.get("ORBEQ_URL", DEFAULT_URL), help="server (default %(default)s)")
+    job_sub = p_job.add_subparsers(dest="job_command", required=True)
+    p_submit = job_sub.add_parser("submit", help="submit PATH with the JSON in FILE, print the job")
+    p_submit.add_argument("path")
+    p_submit.add_argument("file", help="JSON request body, '-' for standard input")
+    p_submit.add_argument("--wait", action="store_true", help="wait with a progress bar and print the result")
+    p_submit.add_argument("--timeout", type=float, default=3600.0, help="seconds to wait at most")
+    p_status = job_sub.add_parser("status", help="print a job's state, progress and result")
+    p_status.add_argument("id")
+    p_wait = job_sub.add_parser("wait", help="wait for a job with a progress bar, print its result")
+    p_wait.add_argument("id")
+    p_wait.add_argument("--timeout", type=float, default=3600.0, help="seconds to wait at most")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     if args.command == "call":
         return call(args.path, args.file)
     if args.command == "serve":
         return serve(args.host, args.port)
-    parser.error("unknown command")
-    return 2
+    if args.job_command == "submit":
+        return job_submit(args.url, args.path, args.file, args.wait, args.timeout, sys.stdout, sys.stderr)
+    if args.job_command == "status":
+        return job_status(args.url, args.id, sys.stdout)
+    return job_wait(args.url, args.id, args.timeout, sys.stdout, sys.stderr)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,120 @@
+"""Errors at the edge: every failure gets a clear JSON answer, never a bare 500.
+
+| answer | when | body |
+|---|---|---|
+| 422 | the body does not validate (wrong type, missing or unknown field, bad JSON) | `{"detail": [{"loc", "msg", "type"}], "message"}` |
+| 413 | the request is valid but would run longer than the synchronous budget (`ORBEQ_SYNC_BUDGET`) | `{"detail", "use": "/v1/jobs", "job": {"path"}, "estimated_seconds", "budget_seconds"}` |
+| 500 | a bug; the body says so without a traceback | `{"detail"}` |
+
+A model route that can foresee long work takes the budget as a dependency and raises
+`UseAJob` through it; inside a job the budget is unlimited, so the same route then runs:
+
+    @router.post("/v1/atlas")
+    def atlas(body: AtlasRequest, budget: Budget = Depends(sync_budget)) -> AtlasAnswer:
+        budget.require(estimate_seconds(body), "an atlas of this size")
+        ...
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.encoders import jsonable_encoder
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+
+from service.jobs import JOBS_PATH, running_job
+
+log = logging.getLogger("orbeq.errors")
+
+
+class UseAJob(Exception):
+    """This request is too long for a synchronous answer: submit it to /v1/jobs."""
+
+    status_code = 413
+
+    def __init__(self, reason: str, estimated_seconds: float | None = None, budget_seconds: float | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.estimated_seconds = estimated_seconds
+        self.budget_seconds = budget_seconds
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Seconds a request may take before it must go through a job; unlimited inside a job."""
+
+    seconds: float
+
+    @property
+    def unlimited(self) -> bool:
+        return math.isinf(self.seconds)
+
+    def allows(self, estimated_seconds: float) -> bool:
+        return estimated_seconds <= self.seconds
+
+    def require(self, estimated_seconds: float, what: str = "this request") -> None:
+        """Raise `UseAJob` when `estimated_seconds` exceeds the budget."""
+        if not self.allows(estimated_seconds):
+            raise UseAJob(
+                f"{what} would take about {estimated_seconds:.3g} s, more than the synchronous budget of "
+                f"{self.seconds:.3g} s",
+                estimated_seconds,
+                self.seconds,
+            )
+
+
+def sync_budget(request: Request) -> Budget:
+    """FastAPI dependency: the budget of this request."""
+    if running_job() is not None:
+        return Budget(math.inf)
+    settings = getattr(request.app.state, "settings", None)
+    return Budget(float(getattr(settings, "sync_budget_seconds", 10.0)))
+
+
+def _location(loc: Any) -> str:
+    return ".".join(str(part) for part in loc) or "body"
+
+
+def validation_body(errors: list[dict]) -> dict:
+    """The 422 body: one item per field, and a one-line summary."""
+    items = [
+        {"loc": list(e.get("loc", ())), "msg": str(e.get("msg", "")), "type": str(e.get("type", ""))}
+        for e in errors
+    ]
+    summary = "; ".join(f"{_location(item['loc'])}: {item['msg']}" for item in items[:10])
+    return {"detail": items, "message": f"invalid request: {summary}" if summary else "invalid request"}
+
+
+def install_error_handlers(app: FastAPI) -> None:
+    @app.exception_handler(RequestValidationError)
+    async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
+        return JSONResponse(status_code=422, content=jsonable_encoder(validation_body(list(exc.errors()))))
+
+    @app.exception_handler(UseAJob)
+    async def _use_a_job(request: Request, exc: UseAJob) -> JSONResponse:
+        job: dict[str, Any] = {"path": request.url.path}
+        return JSONResponse(
+            status_code=exc.status_code,
+            content=jsonable_encoder(
+                {
+                    "detail": f"{exc.reason}. Submit it as a job: POST {JOBS_PATH} with "
+                    f'{{"path": "{request.url.path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
+                    "use": JOBS_PATH,
+                    "job": job,
+                    "estimated_seconds": exc.estimated_seconds,
+                    "budget_seconds": exc.budget_seconds,
+                }
+            ),
+        )
+
+    @app.exception_handler(Exception)
+    async def _bug(request: Request, exc: Exception) -> JSONResponse:
+        log.exception("unhandled error on %s %s", request.method, request.url.path)
+        return JSONResponse(
+            status_code=500,
+            content={"detail": f"internal error ({type(exc).__name__}); this is a bug of the service"},
+        )

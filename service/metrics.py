@@ -1,0 +1,96 @@
+"""Prometheus metrics: requests (count, latency by route template), jobs (by state), the Dask runner.
+
+Each application has its own registry, so several apps in one process (tests) never clash.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, Histogram, generate_latest
+from prometheus_client.core import GaugeMetricFamily
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+LATENCY_BUCKETS = (0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30, 60)
+
+
+class Metrics:
+    """The registry of one application and the instruments in it."""
+
+    def __init__(self) -> None:
+        self.registry = CollectorRegistry(auto_describe=True)
+        self.requests = Counter(
+            "orbeq_http_requests",
+            "HTTP requests answered, by method, route template and status code.",
+            ("method", "route", "status"),
+            registry=self.registry,
+        )
+        self.latency = Histogram(
+            "orbeq_http_request_duration_seconds",
+            "Time to answer an HTTP request, by method and route template.",
+            ("method", "route"),
+            buckets=LATENCY_BUCKETS,
+            registry=self.registry,
+        )
+        self.in_flight = 0
+
+    def watch_jobs(self, counts: Callable[[], dict[str, int]], running: Callable[[], int]) -> None:
+        """Report the job queue at every scrape, read from the store."""
+        self.registry.register(_JobCollector(counts, running))
+
+    def render(self) -> tuple[bytes, str]:
+        return generate_latest(self.registry), CONTENT_TYPE_LATEST
+
+
+class _JobCollector:
+    def __init__(self, counts: Callable[[], dict[str, int]], running: Callable[[], int]):
+        self._counts, self._running = counts, running
+
+    def describe(self):
+        return []
+
+    def collect(self):
+        jobs = GaugeMetricFamily("orbeq_jobs", "Jobs in the store, by state.", labels=["state"])
+        try:
+            for state, n in self._counts().items():
+                jobs.add_metric([state], n)
+        except Exception:
+            pass
+        yield jobs
+        yield GaugeMetricFamily(
+            "orbeq_jobs_dispatched", "Jobs this server has handed to Dask and not yet seen end.", value=self._running()
+        )
+
+
+def route_template(scope: Scope) -> str:
+    """The matched route's path template (bounded label values), or "unmatched"."""
+    route = scope.get("route")
+    path = getattr(route, "path", None)
+    return path if isinstance(path, str) else "unmatched"
+
+
+class MetricsMiddleware:
+    """Pure ASGI middleware: counts and times every HTTP request."""
+
+    def __init__(self, app: ASGIApp, metrics: Metrics):
+        self.app, self.metrics = app, metrics
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        start = time.perf_counter()
+        status = {"code": 500}
+
+        async def send_and_watch(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                status["code"] = message["status"]
+            await send(message)
+
+        try:
+            await self.app(scope, receive, send_and_watch)
+        finally:
+            route = route_template(scope)
+            method = scope.get("method", "GET")
+            self.metrics.requests.labels(method, route, str(status["code"])).inc()
+            self.metrics.latency.labels(method, route).observe(time.perf_counter() - start)

@@ -1,0 +1,188 @@
+"""Runs stored jobs on Dask distributed: an in-process LocalCluster, or the scheduler at ORBEQ_DASK_SCHEDULER.
+
+The store is the truth; this dispatcher only moves jobs from it to Dask. A background thread,
+woken on every submission and otherwise every `poll_seconds`:
+
+1. connects to Dask if not connected (retrying, so a scheduler that is down delays jobs but
+   loses none: they wait, `queued`, in SQLite);
+2. claims the unfinished jobs nobody holds (see `Store.claim`), renewing its own leases;
+3. submits to Dask each held job that has no future yet.
+
+A task records its own answer in the store (`service.jobs.execute_job`); when a task ends
+without one (its worker died, the connection broke) the job is queued again, up to
+`max_attempts` runs. On a clean shutdown claims are released; on a crash they lapse, or are
+taken over at once by the next server on this machine that sees the owning process gone.
+"""
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from dataclasses import dataclass
+
+from service.jobs import execute_job
+from service.settings import Settings
+from service.store import Store, owner_id
+
+log = logging.getLogger("orbeq.runner")
+
+
+@dataclass(frozen=True)
+class RunnerStatus:
+    state: str  # "disabled", "idle" (not connected yet), "connected", "unreachable", "stopped"
+    scheduler: str | None
+    running: int
+    error: str | None = None
+
+
+class JobRunner:
+    """The dispatcher thread between the SQLite store and a Dask cluster."""
+
+    def __init__(self, store: Store, settings: Settings):
+        self.store, self.settings = store, settings
+        self.owner = owner_id()
+        self._futures: dict[str, object] = {}
+        self._lock = threading.Lock()
+        self._wake = threading.Event()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._client = None
+        self._cluster = None
+        self._error: str | None = None
+        self._started = False
+
+    # --- lifecycle ------------------------------------------------------------------------
+
+    def start(self) -> None:
+        if not self.settings.run_jobs or self._thread is not None:
+            return
+        self._thread = threading.Thread(target=self._loop, name="orbeq-job-dispatcher", daemon=True)
+        self._thread.start()
+
+    def wake(self) -> None:
+        """A job was submitted: dispatch now rather than at the next poll."""
+        if self.settings.run_jobs and self._thread is None:
+            self.start()
+        self._wake.set()
+
+    def close(self, timeout: float = 10.0) -> None:
+        """Stop dispatching, give back the claims, disconnect from Dask."""
+        self._stop.set()
+        self._wake.set()
+        if self._thread is not None:
+            self._thread.join(timeout)
+        try:
+            self.store.release(self.owner)
+        except Exception:
+            log.exception("could not release job claims")
+        self._disconnect()
+
+    def status(self) -> RunnerStatus:
+        if not self.settings.run_jobs:
+            state = "disabled"
+        elif self._stop.is_set():
+            state = "stopped"
+        elif self._client is not None:
+            state = "connected"
+        elif self._error is not None:
+            state = "unreachable"
+        else:
+            state = "idle"
+        with self._lock:
+            running = len(self._futures)
+        return RunnerStatus(state, self.settings.dask_scheduler or "in-process LocalCluster", running, self._error)
+
+    # --- the loop -------------------------------------------------------------------------
+
+    def _loop(self) -> None:
+        backoff = self.settings.poll_seconds
+        while not self._stop.is_set():
+            try:
+                self._dispatch()
+                backoff = self.settings.poll_seconds
+            except Exception as exc:
+                self._error = f"{type(exc).__name__}: {exc}"
+                log.warning("job dispatch failed (%s); retrying in %.1f s", self._error, backoff)
+                if self._client is not None and getattr(self._client, "status", "running") != "running":
+                    self._disconnect()
+                backoff = min(10.0, backoff * 2)
+            self._wake.wait(backoff)
+            self._wake.clear()
+
+    def _dispatch(self) -> None:
+        held = self.store.claim(self.owner, self.settings.lease_seconds)
+        with self._lock:
+            todo = [job for job in held if job.id not in self._futures]
+        if not todo:
+            return
+        client = self._connect()
+        for job in todo:
+            if self._stop.is_set():
+                return
+            future = client.submit(
+                execute_job,
+                job.id,
+                str(self.store.path.resolve()),
+                self.settings.app_ref,
+                self.settings.max_attempts,
+                key=f"orbeq-job-{job.id}-{time.time_ns()}",
+                pure=False,
+            )
+            with self._lock:
+                self._futures[job.id] = future
+            future.add_done_callback(lambda f, job_id=job.id: self._done(job_id, f))
+
+    def _done(self, job_id: str, future) -> None:
+        with self._lock:
+            if self._futures.get(job_id) is future:
+                del self._futures[job_id]
+        if self._stop.is_set():
+            return
+        try:
+            if future.status == "finished":
+                return  # the task recorded its answer itself
+            if future.status == "cancelled":
+                reason = "the Dask task was cancelled"
+            else:
+                reason = repr(future.exception(timeout=5))
+        except Exception as exc:
+            reason = f"{type(exc).__name__}: {exc}"
+        log.warning("job %s ended without an answer: %s", job_id, reason)
+        try:
+            self.store.interrupted(job_id, reason, self.settings.max_attempts)
+        except Exception:
+            log.exception("could not record the interruption of job %s", job_id)
+        self._wake.set()
+
+    # --- Dask -----------------------------------------------------------------------------
+
+    def _connect(self):
+        if self._client is not None:
+            return self._client
+        from distributed import Client, LocalCluster
+
+        if self.settings.dask_scheduler:
+            client = Client(self.settings.dask_scheduler, timeout="10s", set_as_default=False)
+        else:
+            self._cluster = LocalCluster(
+                n_workers=1,
+                threads_per_worker=max(1, self.settings.dask_threads),
+                processes=False,
+                dashboard_address=None,
+                memory_limit=0,
+            )
+            client = Client(self._cluster, set_as_default=False)
+        self._client, self._error = client, None
+        return client
+
+    def _disconnect(self) -> None:
+        client, cluster = self._client, self._cluster
+        self._client = self._cluster = None
+        with self._lock:
+            self._futures.clear()
+        for closable in (client, cluster):
+            if closable is not None:
+                try:
+                    closable.close(timeout=5) if closable is client else closable.close()
+                except Exception:
+                    pass
