@@ -245,3 +245,34 @@ def potential_verdict(
     """Verdict at R_1..R_k from the coefficients of V and, when known, the linearisation pencil."""
     H = hessian(coeffs, [_exactify(R) for R in Rs])
     return judge(H, pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else ())
+
+
+def rigid_body_verdict(inertia: Any, R: Any) -> StabilityVerdict:
+    """Verdict for one rigid body (moments A, B, C; mechanics.parameters.Inertia) at equilibrium R (SPEC.md)."""
+    from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain
+
+    chain = rigid_body_chain(inertia)
+    return potential_verdict(potential_coefficients(chain), [R], linearize(chain, [R]))
+
+
+def two_body_verdict(source: Any, R1: Any, R2: Any) -> StabilityVerdict:
+    """Verdict for the two-body model of seed 001 at (R1, R2).
+
+    `source` is either a pair (body1, body2) of mechanics.parameters.HingedBody (physical input: energy test and
+    linearisation) or a mechanics.parameters.TwoBodyCoefficients (dimensionless input, e.g. from
+    dimensionless_coefficients(m1, m2, n1, n2, coupling_sign): energy test only, the rest is reported out of reach).
+    """
+    from mechanics.linearization import linearize, potential_coefficients, two_body_chain
+    from mechanics.potential import two_body_potential_coefficients
+
+    if isinstance(source, tuple):
+        chain = two_body_chain(*source)
+        return potential_verdict(potential_coefficients(chain), [R1, R2], linearize(chain, [R1, R2]))
+    return potential_verdict(two_body_potential_coefficients(source), [R1, R2], None, dimensionless=True)
+
+
+def chain_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
+    """Verdict for any chain of hinged bodies (mechanics.linearization.Chain), e.g. the three-body chain of seed 000."""
+    from mechanics.linearization import linearize, potential_coefficients
+
+    return potential_verdict(potential_coefficients(chain), list(Rs), linearize(chain, list(Rs)))
