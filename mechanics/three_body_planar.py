@@ -556,9 +556,13 @@ def planar_equilibria(
     )
 
 
-def direction_cosines(alpha: float) -> list[list[float]]:
-    """Pitch-only direction-cosine matrix (seed 001 (1.1) with beta = gamma = 0): rows X, Y, Z; columns x, y, z."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
+def direction_cosines(alpha: float, sin: float | None = None, cos: float | None = None) -> list[list[float]]:
+    """Pitch-only direction-cosine matrix (seed 001 (1.1) with beta = gamma = 0): rows X, Y, Z; columns x, y, z.
+
+    Exact sine and cosine may be given (then 0 stays 0 instead of cos(pi/2) = 6e-17).
+    """
+    sa = math.sin(alpha) if sin is None else float(sin)
+    ca = math.cos(alpha) if cos is None else float(cos)
     return [[ca, 0.0, sa], [0.0, 1.0, 0.0], [-sa, 0.0, ca]]
 
 
@@ -575,3 +579,20 @@ def positions(chain: Chain, alpha: Sequence[float]) -> dict[str, list[tuple[floa
         a = float(body.hinge)
         hinges.append((centres[i][0] + a * e1[i][0], centres[i][1] + a * e1[i][1]))
     return {"centres": centres, "hinges": hinges}
+
+
+def chain_panel(chain: Chain, alpha: Sequence[float], title: str, caption: Sequence[str] = (), family: bool = False):
+    """A figure panel (mechanics.figures) of the chain at pitch angles alpha, with its arms to the hinges."""
+    from mechanics.figures import BodyShape, Panel, box_half_axes
+
+    where = positions(chain, alpha)
+    shapes = []
+    for i, (body, centre, a) in enumerate(zip(chain.bodies, where["centres"], alpha)):
+        I = body.inertia
+        hx, hz = box_half_axes(float(body.mass), float(I.A), float(I.B), float(I.C))
+        kind = f"{body.mass}|{I.A}|{I.B}|{I.C}"
+        shapes.append(BodyShape(tuple(centre), float(a), hx, hz, str(i + 1), kind))
+    P1, P2 = where["hinges"]
+    panel = Panel(title, tuple(shapes), (tuple(P1), tuple(P2)), tuple(caption), family)
+    arms = ((0, tuple(P1)), (1, tuple(P2)), (2, tuple(P1)), (2, tuple(P2)))
+    return panel, arms
