@@ -4,7 +4,8 @@ The characteristic equation of the monodromy matrix X(2 pi) is rho^4 - a1 rho^3 
 (the paper prints "rho_4 - alpha_1 rho_3 + alpha_2 rho_2" for rho^4 - a1 rho^3 + a2 rho^2: a typesetting slip),
 a1 the trace of X(2 pi) and a2 the sum of its principal 2x2 minors.  It is stable in the first approximation
 iff -2 < a2 < 6 and 4 (a2 - 2) < a1^2 < (a2 + 2)^2 / 4 [Lyapunov].  Since the inequalities are strict, a
-point whose margin is within the integration error is reported as on a boundary and never called stable.
+point whose slacks are within what the integration error can move them is reported as on a boundary
+and never called stable.
 """
 from __future__ import annotations
 
@@ -47,7 +48,7 @@ class FirstApproximation:
     a2: float
     margin: float
     on_boundary: bool
-    """True when |margin| is within the integration error: the strict test cannot be decided numerically."""
+    """True when a slack is within its integration-error bound: the strict test cannot be decided numerically."""
 
 
 @dataclass(frozen=True)
@@ -68,18 +69,33 @@ class LinearAnalysis:
         return self.solution.monodromy
 
 
-def margin_tolerance(error_estimate: float, X: np.ndarray) -> float:
-    """How far the margin can move under a matrix error `error_estimate` (first order in the error, with a floor)."""
-    scale = max(1.0, float(np.max(np.abs(X)))) ** 3
-    return max(1e-9, 100.0 * error_estimate * scale)
+def slacks(a1: float, a2: float) -> tuple[float, float, float, float]:
+    """The four slacks of section 2.3: a2 + 2, 6 - a2, a1^2 - 4 (a2 - 2), (a2 + 2)^2 / 4 - a1^2."""
+    return a2 + 2.0, 6.0 - a2, a1**2 - 4.0 * (a2 - 2.0), (a2 + 2.0) ** 2 / 4.0 - a1**2
 
 
-def first_approximation(X: np.ndarray, tolerance: float) -> FirstApproximation:
-    """Section 2.3 test on X(2 pi), undecided (not stable) when the margin is within `tolerance`."""
+def slack_tolerances(a1: float, a2: float, error: float, X: np.ndarray) -> tuple[float, float, float, float]:
+    """How far each slack can move when every entry of X(2 pi) is off by at most `error` (gradient bound + square)."""
+    scale = max(1.0, float(np.max(np.abs(X))))
+    e1 = 4.0 * error  # a1 is a sum of 4 entries
+    e2 = 12.0 * error * scale + 6.0 * error**2  # a2 is a sum of 6 minors of 2 products
+    return (
+        e2,
+        e2,
+        2 * abs(a1) * e1 + e1**2 + 4 * e2,
+        abs(a2 + 2.0) / 2 * e2 + e2**2 / 4 + 2 * abs(a1) * e1 + e1**2,
+    )
+
+
+def first_approximation(X: np.ndarray, error: float) -> FirstApproximation:
+    """Section 2.3 test on X(2 pi); a slack within what an entry error `error` can move it is undecided (not stable)."""
     a1, a2 = (float(v) for v in characteristic_coefficients(X))
-    margin = float(stability_margin(a1, a2))
-    on_boundary = abs(margin) <= tolerance
-    return FirstApproximation(stable=margin > tolerance, a1=a1, a2=a2, margin=margin, on_boundary=on_boundary)
+    values = slacks(a1, a2)
+    tols = slack_tolerances(a1, a2, error, X)
+    margin = float(min(values))
+    on_boundary = any(abs(v) <= t for v, t in zip(values, tols))
+    stable = all(v > t for v, t in zip(values, tols))
+    return FirstApproximation(stable=stable, a1=a1, a2=a2, margin=margin, on_boundary=on_boundary)
 
 
 def analyse_linear(params: PrecessionParameters, rtol: float = 1e-12, samples: int = 512) -> LinearAnalysis:
@@ -88,7 +104,7 @@ def analyse_linear(params: PrecessionParameters, rtol: float = 1e-12, samples: i
     loose = fundamental_solution(params, rtol=rtol * 1e3, samples=8)
     error = float(np.max(np.abs(tight.monodromy - loose.monodromy)))
     X = tight.monodromy
-    verdict = first_approximation(X, margin_tolerance(error, X))
+    verdict = first_approximation(X, max(error, 1e-13))
     return LinearAnalysis(
         params=params,
         solution=tight,
@@ -109,6 +125,32 @@ class StabilityAnalysis:
     nonlinear: object | None = None
 
 
-def analyse_stability(params: PrecessionParameters) -> StabilityAnalysis:
-    """The full analysis of one point (alpha, e, beta) (sections 2.3 and 3)."""
-    return StabilityAnalysis(linear=analyse_linear(params))
+def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> StabilityAnalysis:
+    """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3."""
+    from mechanics.precession_lambdas import Lambdas, floquet_modes, table2_region
+    from mechanics.precession_normal_form import nonlinear_verdict
+    from mechanics.precession_resonance import nearby_resonances
+
+    linear = analyse_linear(params)
+    if not linear.first_approximation.stable:
+        return StabilityAnalysis(linear=linear)
+    modes = floquet_modes(linear.solution, params)
+    if modes is None:
+        return StabilityAnalysis(linear=linear)
+    fa = linear.first_approximation
+    z1, z2 = (float(z) for z in z_values(fa.a1, fa.a2))
+    l1, l2 = modes.lambdas
+    region = table2_region(l1, l2, z1, z2) if params.beta == -1.0 else None
+    note = None
+    if region == "VII":
+        note = "Table 2 gives regions VII and X the same formulas; X is the part not connected to the alpha axis"
+    elif region is None:
+        note = "no row of Table 2 reproduces the lambdas continued from e = 0"
+    lambdas = Lambdas(lambda1=l1, lambda2=l2, z1=z1, z2=z2, region=region, region_note=note)
+    resonances = nearby_resonances(l1, l2, window)
+    return StabilityAnalysis(
+        linear=linear,
+        lambdas=lambdas,
+        resonances=tuple(resonances),
+        nonlinear=nonlinear_verdict(params, linear.solution, modes, resonances),
+    )

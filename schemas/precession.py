@@ -59,7 +59,7 @@ class FirstApproximationOut(BaseModel):
     a1: float
     a2: float
     margin: float = Field(description="smallest slack of the four strict inequalities")
-    on_boundary: bool = Field(description="margin within the integration error: not decidable, reported not stable")
+    on_boundary: bool = Field(description="a slack within its integration-error bound: undecidable, reported not stable")
 
 
 class Multiplier(BaseModel):

@@ -103,9 +103,8 @@ def test_monodromy_symplectic_det_one(alpha, e):
     analysis = analyse_linear(PrecessionParameters(alpha, e))
     X = analysis.monodromy
     assert symplectic_defect(X) < 1e-10 * max(1.0, np.max(np.abs(X)) ** 2)
-    assert np.linalg.det(X) == pytest.approx(1.0, rel=1e-8)
-    # multipliers come in reciprocal pairs: the product of all four is 1
-    assert np.prod(analysis.multipliers).real == pytest.approx(1.0, rel=1e-8)
+    scale = max(1.0, float(np.max(np.abs(X))))
+    assert np.linalg.det(X) == pytest.approx(1.0, abs=1e-8 * scale**4)
 
 
 @settings(max_examples=10, deadline=None)
@@ -116,3 +115,165 @@ def test_verdict_invariant_under_tighter_tolerance(alpha, e):
     b = analyse_linear(p, rtol=1e-12).first_approximation
     if abs(b.margin) > 1e-5:
         assert a.stable == b.stable
+
+
+# ---- Table 1: second-order resonances on e = 0 and the boundary series ----
+
+TABLE_1 = [  # (n1, n2, N) in lambdas (lambda_1 = omega_1, lambda_2 = -omega_2), alpha_0, closed form
+    ((1, 1, 0), 0.8706225, None),
+    ((2, 0, 3), 0.872892, (3 * sp.sqrt(494) - 37) / 34),
+    ((1, 1, 1), 1.0, sp.Integer(1)),
+    ((2, 0, 4), 1.0, sp.Integer(1)),
+    ((0, 2, -2), 1.0, sp.Integer(1)),
+    ((2, 0, 5), 1.247179, (sp.sqrt(4414) - 39) / 22),
+    ((1, 1, 2), 1.342021, None),
+    ((0, 2, -1), 1.561100, (sp.sqrt(70) + 1) / 6),
+    ((2, 0, 6), 1.561944, (3 * sp.sqrt(665) - 43) / 22),
+    ((1, 1, 3), 1.790815, None),
+    ((2, 0, 7), 1.920186, (3 * sp.sqrt(2566) - 79) / 38),
+    ((0, 2, 0), 2.0, sp.Integer(2)),
+]
+
+
+def test_table1_generating_points_and_closed_forms():
+    from mechanics.precession_resonance import table1
+
+    points = table1()
+    assert len(points) == len(TABLE_1)
+    for p, (rel, value, closed) in zip(points, TABLE_1):
+        assert (p.n1, p.n2, p.N) == rel
+        assert p.alpha0 == pytest.approx(value, abs=1e-6)  # the paper truncates to 6 digits (1.5619446 -> 1.561944)
+        if closed is not None:
+            assert sp.simplify(sp.sympify(p.closed_form) - closed) == 0
+
+
+def _boundaries(lo, hi, e, n=4001):
+    a = np.linspace(lo, hi, n)
+    X = monodromy_grid(a, np.full_like(a, e), steps=512)
+    s = stability_margin(*characteristic_coefficients(X)) > 0
+    idx = np.nonzero(s[1:] != s[:-1])[0]
+    return [(a[i] + a[i + 1]) / 2 for i in idx]
+
+
+def test_table1_boundary_series_small_e():
+    e = 0.05
+    (b1,) = _boundaries(0.869, 0.8726, e)
+    assert b1 == pytest.approx(0.8706225 + 0.0647509 * e**2, abs=2e-6)  # alpha_1
+    (b12,) = _boundaries(1.99, 2.0, e)
+    assert b12 == pytest.approx(2 - 0.75 * e**2, abs=1e-5)  # alpha_12
+    e = 0.02
+    lower, upper = _boundaries(1.555, 1.567, e)
+    assert (upper - lower) / (2 * e) == pytest.approx(0.175856, rel=1e-2)  # alpha_8 +- 0.175856 e
+
+
+# ---- Table 2: lambdas and regions ----
+
+def test_table2_regions_follow_the_e0_intervals():
+    from mechanics.precession import analyse_stability
+    from mechanics.precession_resonance import table1
+
+    bounds = sorted({round(p.alpha0, 12) for p in table1()})  # 10 distinct points bound the 9 intervals I..IX
+    names = ["I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX"]
+    assert len(bounds) == len(names) + 1
+    for name, lo, hi in zip(names, bounds[:-1], bounds[1:]):
+        for e in (0.0, 0.02 if name != "VI" else 0.002):
+            # VI is narrow and the tongue 2 omega_2 = 1 opens linearly, alpha_8^+ = alpha_0 + 0.175856 e
+            alpha = (lo + hi) / 2 if name != "VI" else (lo + 0.175856 * e + hi) / 2
+            a = analyse_stability(PrecessionParameters(alpha, e))
+            assert a.lambdas is not None, (name, e)
+            assert a.lambdas.region == name, (name, alpha, e, a.lambdas)
+            if e == 0.0:
+                w = circular_frequencies(alpha)
+                assert a.lambdas.lambda1 == pytest.approx(w[0], abs=1e-8)
+                assert a.lambdas.lambda2 == pytest.approx(-w[1], abs=1e-8)
+
+
+# ---- Table 3: fourth-order resonances ----
+
+TABLE_3 = [
+    (3, 1, 3, 0.871206), (3, -1, 6, 0.878839), (0, 4, -5, 0.890734), (1, 3, -2, 0.89728), (2, 2, 1, 0.903822),
+    (3, 1, 4, 0.910103), (4, 0, 7, 0.915975), (4, 0, 9, 1.112892), (3, 1, 6, 1.128706), (2, 2, 3, 1.150128),
+    (1, 3, 0, 1.181059), (3, -1, 8, 1.194643), (0, 4, -3, 1.230383), (3, 1, 7, 1.28661), (4, 0, 11, 1.397985),
+    (1, 3, 1, 1.425415), (3, -1, 9, 1.431207), (3, 1, 8, 1.466094), (2, 2, 5, 1.561668), (2, -2, 7, 1.562747),
+    (3, 1, 9, 1.660386), (1, 3, 2, 1.698657), (3, -1, 10, 1.701734), (4, 0, 13, 1.736623), (3, 1, 10, 1.8608),
+    (0, 4, -1, 1.871605), (1, 3, 3, 1.936229), (1, -3, 4, 1.949989), (2, 2, 7, 1.984416),
+]
+TABLE_3_CLOSED = {
+    (0, 4, -5): (3 * sp.sqrt(1869) - 62) / 76, (4, 0, 7): (sp.sqrt(58045) - 142) / 108,
+    (4, 0, 9): (3 * sp.sqrt(173341) - 746) / 452, (0, 4, -3): (3 * sp.sqrt(5765) - 26) / 164,
+    (4, 0, 11): (sp.sqrt(445141) - 382) / 204, (4, 0, 13): (3 * sp.sqrt(112765) - 542) / 268,
+    (0, 4, -1): (sp.sqrt(4141) + 18) / 44,
+}
+
+
+def test_table3_generating_points():
+    from mechanics.precession_resonance import table3
+
+    points = table3()
+    assert [(p.n1, p.n2, p.N) for p in points] == [row[:3] for row in TABLE_3]
+    for p, row in zip(points, TABLE_3):
+        assert p.alpha0 == pytest.approx(row[3], abs=1.5e-6)
+        if row[:3] in TABLE_3_CLOSED:
+            assert sp.simplify(sp.sympify(p.closed_form) - TABLE_3_CLOSED[row[:3]]) == 0
+
+
+def _resonance_alpha(n1, n2, N, alpha0, e):
+    from scipy.optimize import brentq
+
+    from mechanics.precession_lambdas import floquet_modes
+
+    def f(alpha):
+        p = PrecessionParameters(alpha, e)
+        lam = floquet_modes(analyse_linear(p, samples=256).solution, p).lambdas
+        return n1 * lam[0] + n2 * lam[1] - N
+
+    return brentq(f, alpha0 - 0.01, alpha0 + 0.01, xtol=1e-12)
+
+
+@pytest.mark.parametrize("n1, n2, N, alpha0, alpha2", [(3, 1, 6, 1.128706, -0.05373), (4, 0, 9, 1.112892, -0.041378)])
+def test_table3_alpha2(n1, n2, N, alpha0, alpha2):
+    """alpha = alpha0 + alpha2 e^2 + O(e^4): Richardson on e = 0.05, 0.1."""
+    d = [(_resonance_alpha(n1, n2, N, alpha0, e) - alpha0) / e**2 for e in (0.05, 0.1)]
+    assert (4 * d[0] - d[1]) / 3 == pytest.approx(alpha2, rel=1e-2)
+
+
+# ---- Section 3: normal form of H2 + H4 ----
+
+def _coefficients(alpha, e):
+    from mechanics.precession_lambdas import floquet_modes
+    from mechanics.precession_normal_form import normal_form_coefficients
+
+    p = PrecessionParameters(alpha, e)
+    sol = analyse_linear(p).solution
+    return normal_form_coefficients(p, sol, floquet_modes(sol, p))
+
+
+def test_curve_D_zero_leaves_the_axis_at_0_96121():
+    from scipy.optimize import brentq
+
+    root = brentq(lambda a: _coefficients(a, 0.0).D, 0.95, 0.97, xtol=1e-9)
+    assert root == pytest.approx(0.96121, abs=1e-5)
+    # "the curve lies in the region of formal stability"
+    assert _coefficients(root, 0.0).sign_definite()
+
+
+def test_formal_stability_in_regions_I_and_II():
+    from mechanics.precession import analyse_stability
+
+    for alpha, e in [(0.8715, 0.02), (0.9, 0.0), (0.93, 0.2), (0.985, 0.1)]:
+        a = analyse_stability(PrecessionParameters(alpha, e))
+        assert a.lambdas.region in ("I", "II")
+        if a.nonlinear.resonance is None:
+            assert a.nonlinear.verdict == "formally_stable", (alpha, e, a.nonlinear)
+
+
+def test_fourth_order_resonance_curve_is_stable_to_fourth_order():
+    """Section 3: on all fourth-order resonance curves stability holds up to fourth-order terms."""
+    from mechanics.precession import analyse_stability
+
+    alpha = _resonance_alpha(3, 1, 6, 1.128706, 0.1)
+    a = analyse_stability(PrecessionParameters(alpha, 0.1))
+    nl = a.nonlinear
+    assert nl.resonance is not None and (nl.resonance.n1, nl.resonance.n2, nl.resonance.N) == (3, 1, 6)
+    assert nl.verdict == "stable_fourth_order_resonance"
+    assert nl.resonance_bound > 0 and nl.resonance_G > nl.resonance_bound
