@@ -38,7 +38,7 @@ def _payload(response) -> Any:
         return {"detail": response.text}
 
 
-def call(path: str, source: str, out: TextIO = sys.stdout) -> int:
+def call(path: str, source: str, out: TextIO | None = None) -> int:
     """POST the JSON in `source` to `path` of the same application the server runs; 0 on 2xx.
 
     Jobs submitted this way are stored (ORBEQ_DB) and left to a running server to execute.
@@ -48,6 +48,7 @@ def call(path: str, source: str, out: TextIO = sys.stdout) -> int:
     from service.app import create_app
     from service.settings import Settings
 
+    out = out or sys.stdout
     try:
         body = _read_body(source)
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:

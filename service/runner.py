@@ -162,7 +162,7 @@ class JobRunner:
         from distributed import Client, LocalCluster
 
         if self.settings.dask_scheduler:
-            client = Client(self.settings.dask_scheduler, timeout="10s", set_as_default=False)
+            client = Client(self.settings.dask_scheduler, timeout="5s", set_as_default=False)
         else:
             self._cluster = LocalCluster(
                 n_workers=1,

@@ -17,3 +17,63 @@ def test_call_rejects_unreadable_json(tmp_path):
     f.write_text("{not json")
     out = io.StringIO()
     assert call("/v1/two-body/equilibria", str(f), out=out) == 1
+
+
+# --- `orbeq call` and `orbeq job` against the same code and a real server ------------------
+
+import pytest  # noqa: E402
+
+from service.cli import main  # noqa: E402
+
+
+def test_call_answers_jobs_with_the_same_validation(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("ORBEQ_DB", str(tmp_path / "call.sqlite3"))
+    f = tmp_path / "job.json"
+    f.write_text(json.dumps({"path": "/v1/jobs", "request": {}}))
+    assert main(["call", "/v1/jobs", str(f)]) == 1
+    assert json.loads(capsys.readouterr().out)["detail"][0]["loc"] == ["body", "path"]
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    from test_restart import running_server, server_env
+
+    folder = tmp_path_factory.mktemp("cli")
+    with running_server(server_env(folder / "jobs.sqlite3"), folder / "server.log") as (_, url):
+        yield url
+
+
+def test_job_submit_wait_and_status(server, tmp_path, capsys):
+    f = tmp_path / "nap.json"
+    f.write_text(json.dumps({"seconds": 0.6, "steps": 6}))
+    assert main(["job", "--url", server, "submit", "/v1/test/nap", str(f)]) == 0
+    job = json.loads(capsys.readouterr().out)
+    assert job["state"] in ("queued", "running", "done")
+    assert main(["job", "--url", server, "wait", job["id"], "--timeout", "30"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out) == {"slept": 0.6, "steps": 6}
+    assert "100%" in captured.err  # the tqdm bar
+    assert main(["job", "--url", server, "status", job["id"]]) == 0
+    assert json.loads(capsys.readouterr().out)["state"] == "done"
+
+
+def test_job_submit_wait_prints_the_result_and_bad_input_exits_one(server, tmp_path, capsys):
+    f = tmp_path / "nap.json"
+    f.write_text(json.dumps({"seconds": 0.1, "steps": 1}))
+    assert main(["job", "--url", server, "submit", "/v1/test/nap", str(f), "--wait", "--timeout", "30"]) == 0
+    assert json.loads(capsys.readouterr().out)["slept"] == 0.1
+    f.write_text(json.dumps({"seconds": "soon"}))
+    assert main(["job", "--url", server, "submit", "/v1/test/nap", str(f)]) == 1
+    assert "seconds" in capsys.readouterr().out
+    assert main(["job", "--url", server, "status", "0000"]) == 1
+    assert main(["job", "--url", server, "wait", "0000", "--timeout", "5"]) == 1
+
+
+def test_job_commands_report_an_unreachable_server(tmp_path, capsys):
+    from test_restart import free_port
+
+    url = f"http://127.0.0.1:{free_port()}"
+    assert main(["job", "--url", url, "status", "abc"]) == 1
+    assert "cannot reach" in capsys.readouterr().out
+    assert main(["job", "--url", url, "wait", "abc", "--timeout", "0.5"]) == 1
+    assert "not finished" in capsys.readouterr().out
