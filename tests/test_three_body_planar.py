@@ -311,3 +311,75 @@ def test_degenerate_integer_coefficients_never_fail(xs):
         a = f.sample()
         b = brackets(c, [math.sin(x) for x in a])
         assert all(abs(math.cos(a[i]) * float(b[i])) < 1e-9 for i in range(3))
+
+
+# ------------------------------------------------------------------ the spatial potential -(T0 + U) on SO(3)^3
+
+import sympy as sp  # noqa: E402
+
+from mechanics import three_body_spatial as spatial  # noqa: E402
+
+
+def cayley(v) -> sp.Matrix:
+    """An exact rational rotation (I - S)^-1 (I + S), S = v^."""
+    x, y, z = (sp.Rational(a) for a in v)
+    S = sp.Matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return (sp.eye(3) - S).inv() * (sp.eye(3) + S)
+
+
+def test_derived_potential_is_the_papers_final_expression_up_to_a_constant():
+    p = spatial.parameter_symbols()
+    diff = sp.expand(spatial.potential(p) - spatial.paper_final(p))
+    values = []
+    for vs in [((1, 2, 3), (0, 1, -1), (2, -1, 1)), ((F(1, 2), 0, 1), (3, 1, 1), (0, 0, 0)), ((-1, 1, 2), (1, 1, 1), (F(1, 3), 2, -1))]:
+        R = [cayley(v) for v in vs]
+        for M in R:
+            assert M * M.T == sp.eye(3) and M.det() == 1
+        values.append(sp.expand(diff.xreplace(spatial.substitution(R))))
+    assert values[0] == values[1] == values[2]
+    # and it is not trivially so: the potential itself changes with the rotations
+    W = spatial.potential(p)
+    assert sp.expand(W.xreplace(spatial.substitution([cayley(v) for v in ((1, 2, 3), (0, 1, -1), (2, -1, 1))])) - W.xreplace(spatial.substitution([cayley(v) for v in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]))) != 0
+
+
+def rational_angle(t) -> tuple[sp.Rational, sp.Rational]:
+    t = sp.Rational(t)
+    return 2 * t / (1 + t * t), (1 - t * t) / (1 + t * t)
+
+
+def test_in_plane_gradient_is_system_10_and_out_of_plane_vanishes_on_the_plane():
+    ch = three_rods(F(3), F(1))
+    c = chain_coefficients(ch)
+    grad = spatial.gradient(spatial.potential(spatial.parameters_of(ch, c)))
+    for ts in [(F(1, 3), F(2), F(-1, 5)), (F(3, 7), F(-2, 3), F(5))]:
+        sc = [rational_angle(t) for t in ts]
+        sub = spatial.substitution([spatial.pitch_matrix(s, co) for s, co in sc])
+        g = [sp.expand(x.xreplace(sub)) for x in grad]
+        s = [x[0] for x in sc]
+        b = brackets(c, [sp.Rational(x) for x in s])
+        for v in range(3):
+            assert g[3 * v + 0] == 0 and g[3 * v + 2] == 0  # about body x and z: out of the plane
+            assert g[3 * v + 1] == 3 * sc[v][1] * b[v] != 0  # about body y: 3 cos(alpha) times the bracket of (10)
+
+
+def test_every_planar_equilibrium_is_a_spatial_equilibrium_three_rods():
+    ch = three_rods()
+    c = chain_coefficients(ch)
+    grad = spatial.gradient(spatial.potential(spatial.parameters_of(ch, c)))
+    sol = planar_equilibria(c)
+    assert sol.count == 56
+    for e in sol.equilibria:
+        sub = spatial.substitution(
+            [spatial.pitch_matrix(sp.Rational(s.numerator, s.denominator), co) for s, co in zip(e.sin, e.exact_cos())]
+        )
+        assert all(sp.radsimp(sp.expand(x.xreplace(sub))) == 0 for x in grad)
+
+
+@settings(max_examples=3, deadline=None)
+@given(chains())
+def test_every_planar_equilibrium_is_a_spatial_equilibrium_random(ch):
+    c = chain_coefficients(ch)
+    sol = planar_equilibria(c)
+    for e in sol.equilibria[::3]:
+        g = spatial.planar_gradient(ch, c, [sp.Rational(s.numerator, s.denominator) for s in e.sin], e.exact_cos())
+        assert all(x == 0 for x in g)
