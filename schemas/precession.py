@@ -199,3 +199,16 @@ def _fields(obj) -> dict:
     from dataclasses import asdict
 
     return asdict(obj)
+
+
+class ChartResponse(BaseModel):
+    """The grid data of the chart and the figure (SVG text or base64 PNG)."""
+
+    e: list[float]
+    alpha: list[float]
+    stable: list[list[bool]] = Field(description="stable[i][j] at alpha[i], e[j] (section 2.3 test)")
+    a1: list[list[float]]
+    a2: list[list[float]]
+    figure_format: Literal["png", "svg"]
+    figure: str = Field(description="SVG source, or PNG bytes in base64")
+    seconds: float

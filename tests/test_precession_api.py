@@ -64,3 +64,23 @@ def test_orbeq_call(tmp_path):
     f.write_text(json.dumps({"alpha": "3", "eccentricity": "0.2"}))
     out = io.StringIO()
     assert call("/v1/cylindrical-precession/stability", str(f), out=out) == 1
+
+
+def test_chart_json_and_png(client):
+    body = {"e_max": "0.5", "alpha_min": "0.8", "alpha_max": 2, "e_points": 12, "alpha_points": 30, "steps": 128}
+    r = client.post("/v1/cylindrical-precession/chart", json=body)
+    assert r.status_code == 200, r.text
+    data = r.json()
+    assert len(data["stable"]) == 30 and len(data["stable"][0]) == 12
+    assert data["figure"].lstrip().startswith("<?xml")
+    # alpha = 0.8 is unstable and alpha in the middle of region III stable at e = 0
+    assert data["stable"][0][0] is False
+    r = client.post("/v1/cylindrical-precession/chart", json={**body, "format": "png"})
+    assert r.status_code == 200 and r.content[:4] == b"\x89PNG"
+
+
+def test_chart_validation(client):
+    r = client.post("/v1/cylindrical-precession/chart", json={"e_points": 401})
+    assert r.status_code == 422
+    r = client.post("/v1/cylindrical-precession/chart", json={"e_max": "0.99"})
+    assert r.status_code == 422

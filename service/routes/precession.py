@@ -5,7 +5,7 @@ from fastapi import APIRouter
 
 from mechanics.precession import analyse_stability
 from mechanics.precession_hamiltonian import PrecessionParameters
-from schemas.precession import StabilityRequest, StabilityResponse, stability_response
+from schemas.precession import ChartRequest, ChartResponse, StabilityRequest, StabilityResponse, stability_response
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 
@@ -15,3 +15,38 @@ def stability(request: StabilityRequest) -> StabilityResponse:
     """Monodromy, first-approximation verdict, multipliers, Table 2 lambdas, resonances, section-3 verdict."""
     params = PrecessionParameters(float(request.alpha), float(request.eccentricity), float(request.beta))
     return stability_response(request, analyse_stability(params))
+
+
+@router.post("/chart", response_model=None)
+def chart(request: ChartRequest):
+    """The (e, alpha) stability chart (Figures 1-3): JSON grid + figure, or the bare PNG/SVG with "format"."""
+    import time
+
+    from fastapi.responses import Response
+
+    from mechanics.precession_chart import chart_grid, render, render_text
+    from service.progress import current_progress
+
+    start = time.perf_counter()
+    beta = float(request.beta)
+    grid = chart_grid(
+        (float(request.e_min), float(request.e_max)),
+        (float(request.alpha_min), float(request.alpha_max)),
+        request.e_points,
+        request.alpha_points,
+        beta=beta,
+        steps=request.steps,
+        progress=lambda f: current_progress()(0.9 * f),
+        lambdas=request.resonance_curves,
+    )
+    if request.format in ("png", "svg"):
+        data = render(grid, request.format, request.resonance_curves, beta)
+        current_progress()(1.0)
+        return Response(content=data, media_type="image/png" if request.format == "png" else "image/svg+xml")
+    figure = render_text(grid, "svg", request.resonance_curves, beta)
+    current_progress()(1.0)
+    return ChartResponse(
+        e=grid.e.tolist(), alpha=grid.alpha.tolist(), stable=grid.stable.tolist(),
+        a1=grid.a1.tolist(), a2=grid.a2.tolist(), figure_format="svg", figure=figure,
+        seconds=time.perf_counter() - start,
+    )
