@@ -158,7 +158,8 @@ def group_system(c: ChainCoefficients, label: str) -> tuple[list[sp.Expr], tuple
         if i in Z:
             eqs.append(C[i])
         else:
-            eqs.append(sum(_rat(K[i][j]) * S[j] for j in range(3)))
+            scale = max((abs(x) for x in K[i]), default=Fraction(1)) or Fraction(1)  # exact; helps the certifier
+            eqs.append(sum(_rat(K[i][j] / scale) * S[j] for j in range(3)))
             eqs.append(U[i] * C[i] - 1)
             variables.append(U[i])
     eqs += [S[i] ** 2 + C[i] ** 2 - 1 for i in range(3)]
@@ -363,6 +364,29 @@ def _isolated(c: ChainCoefficients, label: str, points) -> list[PlanarEquilibriu
     return out
 
 
+def _exact_group(c: ChainCoefficients, label: str) -> list[PlanarEquilibrium]:
+    """The real solutions of a nonsingular group by exact linear algebra: sines M_Z^-1 rhs, cosines of both signs."""
+    Z = GROUPS[label]
+    free, M = _block(c, Z)
+    Minv = M.inv() if free else None
+    out = []
+    for signs in product((1, -1), repeat=len(Z)):
+        sigma = dict(zip(sorted(Z), signs))
+        s = [Fraction(sigma.get(j, 0)) for j in range(3)]
+        if free:
+            sol = Minv * _rhs(c, Z, free, sigma)
+            for k, j in enumerate(free):
+                s[j] = Fraction(int(sol[k].p), int(sol[k].q))
+        if any(abs(s[j]) >= 1 for j in free):
+            continue
+        for cs in product((1, -1), repeat=len(free)):
+            sign = [0, 0, 0]
+            for j, sg in zip(free, cs):
+                sign[j] = sg
+            out.append(PlanarEquilibrium(label, tuple(s), tuple(sign), 0.0))
+    return out
+
+
 def _real_interval(family_base, direction, free_varying) -> tuple[Fraction, Fraction] | None:
     """Interval of t with |base_j + t d_j| <= 1 for the varying j, or None if it has empty interior."""
     lo, hi = None, None
@@ -513,9 +537,21 @@ def planar_equilibria(
         group_notes: list[str] = list(result.notes)
         if det != 0:
             found = _isolated(c, label, result.real)
+            proven = result.complete
+            if not proven:
+                exact = _exact_group(c, label)
+                key = lambda e: (e.sin, e.cos_sign)
+                if {key(e) for e in found} <= {key(e) for e in exact}:
+                    group_notes.append(
+                        f"the engine certified {len(found)} real solutions; the group's solutions were completed by "
+                        "exact linear algebra (rational sines, cosines +-sqrt(1 - sin^2)), radius 0"
+                    )
+                    certified = {key(e) for e in found}
+                    found = found + [e for e in exact if key(e) not in certified]
+                    proven = True
             equilibria += found
-            complete &= result.complete
-            reports.append(GroupReport(label, det, result.degree, result.complete, 0, len(found), 0, tuple(group_notes)))
+            complete &= proven
+            reports.append(GroupReport(label, det, result.degree, proven, 0, len(found), 0, tuple(group_notes)))
         else:
             fams, complex_families = _families(c, label)
             families += fams

@@ -383,3 +383,23 @@ def test_every_planar_equilibrium_is_a_spatial_equilibrium_random(ch):
     for e in sol.equilibria[::3]:
         g = spatial.planar_gradient(ch, c, [sp.Rational(s.numerator, s.denominator) for s in e.sin], e.exact_cos())
         assert all(x == 0 for x in g)
+
+
+def test_engine_and_exact_linear_algebra_agree_and_bad_scaling_stays_complete():
+    from mechanics.three_body_planar import _exact_group
+
+    c = chain_coefficients(three_rods())
+    sol = planar_equilibria(c)
+    assert all(not g.notes for g in sol.groups)  # all 56 certified by the engine itself
+    key = lambda e: (e.group, e.sin, e.cos_sign)
+    assert {key(e) for e in sol.equilibria} == {key(e) for g in GROUPS for e in _exact_group(c, g)}
+    big = F("12345678901234567890123456789/98765432109876543210987654321")
+    ch = Chain(
+        EndBody(big, Inertia(F(1, 7), big, big), F(-1234567890123456789, 7)),
+        EndBody(F(1, 9999999999999999999), Inertia(F(1), F(2), F(2)), big),
+        MiddleBody(F(5), Inertia(F(1), F(1), F(1)), (big, F(-3, 99999999999999999999999))),
+    )
+    c = chain_coefficients(ch)
+    sol = planar_equilibria(c)
+    assert sol.complete
+    assert {key(e) for e in sol.equilibria} == {key(e) for g in GROUPS for e in _exact_group(c, g)}
