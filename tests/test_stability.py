@@ -2,13 +2,16 @@
 from __future__ import annotations
 
 import itertools
+import math
 from fractions import Fraction as F
 
 import numpy as np
 import pytest
 from flint import arb
 
+from mechanics.linearization import potential_coefficients, three_body_chain
 from mechanics.parameters import Inertia, TwoBodyCoefficients
+from mechanics.potential import gradient, hessian
 from mechanics.potential import rigid_body_coefficients, two_body_potential_coefficients
 from mechanics.stability import (
     OUT_OF_REACH_DIMENSIONLESS,
@@ -143,3 +146,142 @@ def test_rules_of_spec():
     assert (v.verdict, v.rule) == ("undetermined", RULE_ZERO)
     d = v.to_dict()
     assert d["verdict"] == "undetermined" and d["negative_count"] == 0 and len(d["hessian"]["eigenvalues"]) == 2
+
+
+# ---- three-body chain (seed 000): the 9x9 matrix S and the sufficient conditions (24)
+
+
+def planar(alpha: float) -> np.ndarray:
+    """Seed 000 planar direction cosines: pitch alpha about Y, beta = gamma = 0."""
+    c, s = math.cos(alpha), math.sin(alpha)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def planar_equilibria(chain) -> list[tuple[float, float, float]]:
+    """All isolated solutions of (10): for each set Z with cos = 0, sines +-1 on Z and the linear brackets elsewhere."""
+    P = [a - c - l for a, c, l in zip(chain.A, chain.C, chain.L)]
+    N = dict(chain.N)
+    N1, N2, N3 = float(N[(1, 2)]), float(N[(0, 2)]), float(N[(0, 1)])
+    Kmat = np.array([[P[0], -N3, -N2], [-N3, P[1], -N1], [-N2, -N1, P[2]]], dtype=float)
+    out = []
+    for Z in itertools.chain.from_iterable(itertools.combinations(range(3), r) for r in range(4)):
+        free = [j for j in range(3) if j not in Z]
+        for signs in itertools.product((1.0, -1.0), repeat=len(Z)):
+            s = np.zeros(3)
+            s[list(Z)] = signs
+            if free:
+                A = Kmat[np.ix_(free, free)]
+                if abs(np.linalg.det(A)) < 1e-12:
+                    continue
+                s[free] = np.linalg.solve(A, -Kmat[np.ix_(free, list(Z))] @ np.array(signs)) if Z else 0.0
+            if any(abs(s[j]) >= 1 - 1e-12 for j in free):
+                continue
+            choices = [[math.copysign(math.pi / 2, s[i])] if i in Z else
+                       [math.asin(s[i]), math.pi - math.asin(s[i])] for i in range(3)]
+            out.extend(itertools.product(*choices))
+    return out
+
+
+def paper_S(chain, al, yaw_coupling: float = 1.0) -> np.ndarray:
+    """The 9x9 matrix S of seed 000 (section "Достаточные условия устойчивости"), general formulas.
+
+    yaw_coupling = 1 is the paper as printed; S44, S55, S66 need 3 (see the test below)."""
+    A, B, C, L = ([float(x) for x in v] for v in (chain.A, chain.B, chain.C, chain.L))
+    N = dict(chain.N)
+    N1, N2, N3 = float(N[(1, 2)]), float(N[(0, 2)]), float(N[(0, 1)])
+    s = [math.sin(a) for a in al]
+    c = [math.cos(a) for a in al]
+    P = [A[i] - C[i] - L[i] for i in range(3)]
+    Q = [B[i] - A[i] + L[i] for i in range(3)]
+    cross = [(N3 * s[1] + N2 * s[2]) * s[0], (N1 * s[2] + N3 * s[0]) * s[1], (N2 * s[0] + N1 * s[1]) * s[2]]
+    S = np.zeros((9, 9))
+    for i in range(3):
+        S[i, i] = 3 * (P[i] * math.cos(2 * al[i]) + cross[i])
+        S[3 + i, 3 + i] = Q[i] * (3 * s[i] ** 2 + 1) + yaw_coupling * cross[i]
+        S[3 + i, 6 + i] = S[6 + i, 3 + i] = 3 * (B[i] - C[i]) * s[i] * c[i]
+        S[6 + i, 6 + i] = (B[i] - C[i]) * (3 * c[i] ** 2 + 1)
+    for (i, j), n in (((0, 1), N3), ((1, 2), N1), ((0, 2), N2)):
+        S[i, j] = S[j, i] = -3 * n * c[i] * c[j]
+        S[3 + i, 3 + j] = S[3 + j, 3 + i] = n
+    return S
+
+
+def conditions_24(S: np.ndarray) -> bool:
+    """The paper's sufficient conditions (24), written out as in the paper (D1..D3, Delta_1..Delta_6 > 0)."""
+    s = lambda i, j: S[i - 1, j - 1]  # noqa: E731
+    N3, N2, N1 = s(4, 5), s(4, 6), s(5, 6)
+    D1 = s(1, 1)
+    D2 = s(1, 1) * s(2, 2) - s(1, 2) ** 2
+    D3 = (s(1, 1) * s(2, 2) * s(3, 3) + 2 * s(1, 2) * s(2, 3) * s(3, 1) - s(1, 1) * s(2, 3) ** 2
+          - s(2, 2) * s(3, 1) ** 2 - s(3, 3) * s(1, 2) ** 2)
+    d1 = s(4, 4)
+    d2 = s(4, 4) * s(5, 5) - N3 ** 2
+    d3 = s(4, 4) * s(5, 5) * s(6, 6) + 2 * N1 * N2 * N3 - s(4, 4) * N1 ** 2 - s(5, 5) * N2 ** 2 - s(6, 6) * N3 ** 2
+    d4 = s(7, 7) * d3 - s(4, 7) ** 2 * (s(5, 5) * s(6, 6) - N1 ** 2)
+    d5 = s(8, 8) * d4 - s(5, 8) ** 2 * (s(7, 7) * (s(4, 4) * s(6, 6) - N2 ** 2) - s(6, 6) * s(4, 7) ** 2)
+    d6 = s(9, 9) * d5 - s(6, 9) ** 2 * (s(7, 7) * s(8, 8) * (s(4, 4) * s(5, 5) - N3 ** 2)
+                                        - s(5, 5) * s(8, 8) * s(4, 7) ** 2 - s(5, 8) ** 2 * (s(4, 4) * s(7, 7) - s(4, 7) ** 2))
+    return min(D1, D2, D3, d1, d2, d3, d4, d5, d6) > 0
+
+
+# paper order x = (alpha_1..3, beta_1..3, gamma_1..3); at beta = gamma = 0, (1.5) gives body-frame
+# rotation theta = (gamma, alpha, beta) for each body: x-axis <- gamma, y-axis <- alpha, z-axis <- beta
+PERM = np.zeros((9, 9))
+for body in range(3):
+    PERM[3 * body + 0, 6 + body] = 1
+    PERM[3 * body + 1, body] = 1
+    PERM[3 * body + 2, 3 + body] = 1
+
+
+def random_chain(rng):
+    """Random physical three-body chain (triangle inequalities hold for every body)."""
+    inertias = []
+    for _ in range(3):
+        A, B = rng.uniform(1, 10, size=2)
+        C = abs(A - B) + rng.uniform(0.05, 0.95) * (A + B - abs(A - B))
+        inertias.append(Inertia(*(F(float(x)).limit_denominator(1000) for x in (A, B, C))))
+    masses = [F(int(x)) for x in rng.integers(1, 20, size=3)]
+    a1, a2, s1, s2 = (F(float(x)).limit_denominator(100) for x in rng.uniform(-2, 2, size=4))
+    return three_body_chain(masses, inertias, a1, a2, s1, s2)
+
+
+def test_hessian_equals_paper_S_and_verdict_matches_conditions_24():
+    """On random parameters, at every planar equilibrium: grad V = 0, Hessian = S after the change of coordinates,
+    and the energy verdict is 'stable' exactly when (24) holds.
+
+    Paper erratum found here: S44, S55, S66 must read (B_i - A_i + L_i)(3 sin^2 a_i0 + 1) + 3 (N.. sin + N.. sin) sin a_i0
+    (factor 3 on the coupling term; the paper prints 1).  Direct: turning body i about its z axis by psi moves
+    x31 = -sin a cos psi, whose second derivative sin a enters -3 N_ij x31^(i) x31^(j).  All other entries agree."""
+    rng = np.random.default_rng(7)
+    n_eq = n_stable = 0
+    for _ in range(25):
+        chain = random_chain(rng)
+        coeffs = potential_coefficients(chain)
+        for al in planar_equilibria(chain):
+            Rs = [planar(a) for a in al]
+            assert np.abs(gradient(coeffs, Rs)).max() < 1e-9
+            H = np.array(hessian(coeffs, Rs), dtype=float)
+            S = paper_S(chain, al, yaw_coupling=3.0)
+            assert np.allclose(PERM.T @ H @ PERM, S, atol=1e-8), al
+            printed = paper_S(chain, al)
+            off = np.abs(PERM.T @ H @ PERM - printed) > 1e-8
+            assert not off[:3].any() and not off[6:].any() and not off[:, :3].any() and not off[:, 6:].any()
+            v = potential_verdict(coeffs, Rs)
+            assert (v.verdict == "stable") == conditions_24(S)
+            n_eq += 1
+            n_stable += v.verdict == "stable"
+    assert n_eq > 25 * 24 and n_stable > 0
+
+
+def test_three_rods_have_no_energy_stable_equilibrium():
+    """Seed 000 example: three thin rods, m_i = m/3, a1 = -a2 = -s1 = s2 = a; 56 planar equilibria, none stable."""
+    m, a = F(3), F(1)
+    rod = Inertia(F(0), m * a * a / 9, m * a * a / 9)
+    chain = three_body_chain([m / 3] * 3, [rod] * 3, a, -a, -a, a)
+    assert chain.L == (F(2, 9) * m, F(2, 9) * m, F(2, 3) * m)
+    N = dict(chain.N)
+    assert (N[(1, 2)], N[(0, 2)], N[(0, 1)]) == (m / 3, m / 3, m / 9)
+    eqs = planar_equilibria(chain)
+    assert len(eqs) == 56
+    coeffs = potential_coefficients(chain)
+    assert all(potential_verdict(coeffs, [planar(x) for x in al]).verdict != "stable" for al in eqs)
