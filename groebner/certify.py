@@ -49,9 +49,8 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
     if len(compiled.system.equations) != n:
         raise ValueError("Krawczyk needs a square system")
     is_real = not np.iscomplexobj(x) or np.all(np.asarray(x).imag == 0)
-    x = np.asarray(x, dtype=float if is_real else complex)
-    if is_real:
-        x = x.real.astype(float) if np.iscomplexobj(x) else x
+    x = np.asarray(x)
+    x = np.real(x).astype(float) if is_real else x.astype(complex)
     J = compiled.jacobian_value(x)
     try:
         Yf = np.linalg.inv(J)

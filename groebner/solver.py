@@ -173,7 +173,7 @@ def _solve_finite(
         return [], degree, False
     n = compiled.system.nvars
     points: list[CertifiedPoint] = []
-    for _ in range(3):
+    for _ in range(2):
         approx = _approximate(gb, std, rng)[:, :n]
         points = _certify_all(compiled, approx, group, progress)
         if len(points) == degree and pairwise_disjoint(points):
