@@ -29,6 +29,8 @@ class CertifiedPoint:
     real: bool
     zeros: tuple[int, ...] = ()
     """Coordinates proven exactly zero: the box is invariant under a sign symmetry negating them."""
+    orbit: int = -1
+    """Points with the same orbit number are images of one another under the verified sign symmetries."""
 
     @property
     def values(self) -> tuple[float, ...]:

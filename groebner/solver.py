@@ -145,13 +145,14 @@ def _certify_all(
         if cp is None:
             continue
         mid = np.array(cp.midpoint)
+        orbit = len({q.orbit for q in done})
         for s in group.elements:
             img = np.asarray(s) * mid
             key = tuple(np.round(np.concatenate([img.real, img.imag]), 9) + 0.0)
             if key in seen:
                 continue
             seen.add(key)
-            done.append(CertifiedPoint(tuple(complex(v) for v in img), cp.radius, cp.real, cp.zeros))
+            done.append(CertifiedPoint(tuple(complex(v) for v in img), cp.radius, cp.real, cp.zeros, orbit))
             if pool:
                 d = np.max(np.abs(approx[pool] - img), axis=1)
                 j = int(np.argmin(d))

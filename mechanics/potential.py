@@ -21,6 +21,7 @@ from functools import lru_cache
 from typing import Any, Callable, Sequence
 
 import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
 from flint import arb, fmpq
 
 from mechanics.parameters import Inertia, TwoBodyCoefficients
@@ -104,6 +105,20 @@ class _Compiled:
     value: Callable
 
 
+class _ProductPrinter(PythonCodePrinter):
+    """Prints x**n as x*x*...*x: ball arithmetic squares a ball around 0 correctly only as a product."""
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp.is_Integer and 1 < expr.exp <= 8:
+            base = self.parenthesize(expr.base, 100)
+            return "(" + "*".join([base] * int(expr.exp)) + ")"
+        return super()._print_Pow(expr, rational=rational)
+
+
+def _lambdify(args, expr):
+    return sp.lambdify(args, expr, modules="math", printer=_ProductPrinter({"fully_qualified_modules": False}))
+
+
 @lru_cache(maxsize=None)
 def _compiled(k: int) -> _Compiled:
     """Derive 2V, grad(2V) and 4 Hess(V) with sympy once per k; lambdify to integer-coefficient polynomials."""
@@ -122,9 +137,9 @@ def _compiled(k: int) -> _Compiled:
     args = [x for R in Rs for x in R] + D1 + D3 + N
     return _Compiled(
         k=k,
-        gradient=sp.lambdify(args, grad2, modules="math"),
-        hessian=sp.lambdify(args, hess4, modules="math"),
-        value=sp.lambdify(args, V2, modules="math"),
+        gradient=_lambdify(args, grad2),
+        hessian=_lambdify(args, hess4),
+        value=_lambdify(args, V2),
     )
 
 

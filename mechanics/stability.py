@@ -175,7 +175,7 @@ def hessian_evidence(H: Sequence[Sequence[Any]]) -> HessianEvidence:
     if all(_is_exact(x) for row in H for x in row):
         neg, zero, pos = exact_inertia(H)
         return HessianEvidence(encl, neg, zero, pos, "exact: Descartes' rule on the characteristic polynomial")
-    if any(e.contains_zero() for e in encl):
+    if any(e.contains_zero() or not (e.lo <= e.hi) for e in encl):
         neg = sum(1 for e in encl if e.hi < 0)
         pos = sum(1 for e in encl if e.lo > 0)
         return HessianEvidence(encl, None, None, None, f"ball arithmetic: {neg} < 0, {pos} > 0, rest unresolved")

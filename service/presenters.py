@@ -56,5 +56,32 @@ def exact_text(v: Fraction | None) -> str | None:
     return None if v is None else str(v)
 
 
-def pending_stability() -> Stability:
-    return Stability(verdict="undetermined", rule="not evaluated", evidence={})
+def ball_matrix(R: np.ndarray, radius: np.ndarray) -> list[list]:
+    """A certified matrix as arb balls: each true entry lies in its ball."""
+    import flint
+
+    return [[flint.arb(float(v), float(r)) for v, r in zip(row, rrow)] for row, rrow in zip(R, radius)]
+
+
+def stability_out(v) -> Stability:
+    d = v.to_dict()
+    rule = d.pop("rule")
+    verdict = d.pop("verdict")
+    return Stability(verdict=verdict, rule=rule, evidence=d)
+
+
+def verdicts_by_orbit(orbits: list[int], judge) -> list[Stability]:
+    """One verdict per orbit of the sign symmetries (they preserve V and the linearisation's spectrum up to sign).
+
+    `judge(k)` judges the k-th equilibrium; points without an orbit are judged one by one.
+    """
+    cache: dict[int, Stability] = {}
+    out = []
+    for k, orbit in enumerate(orbits):
+        if orbit < 0:
+            out.append(stability_out(judge(k)))
+            continue
+        if orbit not in cache:
+            cache[orbit] = stability_out(judge(k))
+        out.append(cache[orbit])
+    return out

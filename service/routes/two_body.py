@@ -7,6 +7,7 @@ from fractions import Fraction
 from fastapi import APIRouter
 
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.stability import two_body_verdict
 from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
 from schemas.two_body import (
     DirectionCosines,
@@ -47,6 +48,14 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         n=[P.exact_text(_ratio(c.K, d)) for d in c.D2],
         input=req.model_dump(mode="json", exclude_none=True),
     )
+    source = (_body(req.body1), _body(req.body2)) if req.dimensionless is None else c
+    eqs = result.equilibria
+    verdicts = P.verdicts_by_orbit(
+        [e.point.orbit for e in eqs],
+        lambda k: two_body_verdict(
+            source, P.ball_matrix(eqs[k].R1, eqs[k].radius1), P.ball_matrix(eqs[k].R2, eqs[k].radius2)
+        ),
+    )
     items = [
         TwoBodyEquilibriumOut(
             direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
@@ -54,9 +63,9 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
             exact_zeros=[VARIABLES[i] for i in e.point.zeros],
             angles={"body1": P.angles_out(e.angles1), "body2": P.angles_out(e.angles2)},
             alignment=P.alignment_out(e.alignment),
-            stability=P.pending_stability(),
+            stability=v,
         )
-        for e in result.equilibria
+        for e, v in zip(eqs, verdicts)
     ]
     return TwoBodyResponse(
         parameters=params,

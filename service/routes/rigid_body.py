@@ -1,0 +1,50 @@
+"""POST /v1/rigid-body/equilibria: the classical baseline, one body."""
+from __future__ import annotations
+
+import time
+
+from fastapi import APIRouter
+
+from mechanics.parameters import Inertia
+from mechanics.rigid_body import VARIABLES, solve_rigid_body
+from mechanics.stability import rigid_body_verdict
+from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
+from service import presenters as P
+from service.progress import current_progress
+
+router = APIRouter(prefix="/v1/rigid-body", tags=["rigid body"])
+
+
+@router.post("/equilibria", response_model=RigidBodyResponse)
+def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
+    """Every equilibrium of one rigid body (24 for distinct moments), certified, with verdicts."""
+    start = time.perf_counter()
+    inertia = Inertia(req.inertia.A, req.inertia.B, req.inertia.C)
+    result = solve_rigid_body(inertia, progress=current_progress())
+    verdicts = P.verdicts_by_orbit(
+        [e.point.orbit for e in result.equilibria],
+        lambda k: rigid_body_verdict(inertia, P.ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)),
+    )
+    items = [
+        RigidBodyEquilibriumOut(
+            direction_cosines=BodyMatrix(body1=P.matrix(e.R)),
+            radius=BodyMatrix(body1=P.matrix(e.radius)),
+            exact_zeros=[VARIABLES[i] for i in e.point.zeros],
+            angles={"body1": P.angles_out(e.angles)},
+            alignment=P.alignment_out(e.alignment),
+            stability=v,
+        )
+        for e, v in zip(result.equilibria, verdicts)
+    ]
+    return RigidBodyResponse(
+        parameters={"A": str(inertia.A), "B": str(inertia.B), "C": str(inertia.C)},
+        count=len(items),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        certificate=P.certificate(result.complete, len(items), result.complex_count, result.degree),
+        equilibria=items,
+        families=[P.family_out(f) for f in result.families],
+        notes=list(result.notes),
+        seconds=round(time.perf_counter() - start, 3),
+    )

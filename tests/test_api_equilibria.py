@@ -1,0 +1,70 @@
+"""The equilibria endpoints through the same application the server runs."""
+import collections
+import io
+import json
+
+import pytest
+from fastapi.testclient import TestClient
+
+from service.app import create_app
+from service.cli import call
+
+
+@pytest.fixture(scope="module")
+def client():
+    with TestClient(create_app(), raise_server_exceptions=False) as c:
+        yield c
+
+
+def test_rigid_body_24_with_4_energy_stable(client):
+    r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 30, "B": 40, "C": "50"}})
+    assert r.status_code == 200
+    d = r.json()
+    assert d["count"] == 24 and d["complete"] and d["complex_count"] == 24
+    verdicts = collections.Counter(e["stability"]["verdict"] for e in d["equilibria"])
+    assert verdicts["stable"] == 4
+    for e in d["equilibria"]:
+        R = e["direction_cosines"]["body1"]
+        assert sorted(abs(round(v)) for row in R for v in row) == [0] * 6 + [1] * 3
+
+
+def test_rigid_body_equal_moments_reports_families(client):
+    r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 30, "B": 40, "C": 40}})
+    assert r.status_code == 200
+    d = r.json()
+    assert not d["complete"] and d["families"]
+
+
+def test_two_body_spec_point_verdicts_via_cli(tmp_path):
+    f = tmp_path / "req.json"
+    f.write_text(json.dumps({"dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": 0.5, "n2": "17/10", "coupling_sign": 1}}))
+    out = io.StringIO()
+    assert call("/v1/two-body/equilibria", str(f), out=out) == 0
+    d = json.loads(out.getvalue())
+    assert d["count"] == 480 and d["complete"] and d["complex_count"] == 960
+    assert d["parameters"]["m"] == ["3/10", "-7/10"] and d["parameters"]["n"] == ["1/2", "17/10"]
+    verdicts = collections.Counter(e["stability"]["verdict"] for e in d["equilibria"])
+    assert verdicts["stable"] == 16 and verdicts["unstable"] == 240
+    for e in d["equilibria"]:
+        for body in ("body1", "body2"):
+            assert len(e["direction_cosines"][body]) == 3
+            assert all(r < 1e-6 for row in e["radius"][body] for r in row)
+
+
+@pytest.mark.parametrize(
+    "body",
+    [
+        {"dimensionless": {"m1": 0, "m2": 1, "n1": 1, "n2": 2}},
+        {"dimensionless": {"m1": "1/0", "m2": 1, "n1": 1, "n2": 2}},
+        {"dimensionless": {"m1": "abc", "m2": 1, "n1": 1, "n2": 2}},
+        {"body1": {"mass": -1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}, "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
+        {"body1": {"mass": 1, "inertia": {"A": 10, "B": 1, "C": 1}, "hinge": 1}, "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
+        {"body1": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
+        {"dimensionless": {"m1": 1, "m2": 1, "n1": 1, "n2": 2}, "extra": 1},
+        {"dimensionless": {"m1": "1" * 80, "m2": 1, "n1": 1, "n2": 2}},
+    ],
+)
+def test_two_body_bad_input_is_422(client, body):
+    r = client.post("/v1/two-body/equilibria", json=body)
+    assert r.status_code == 422
+    assert r.json()["detail"]
