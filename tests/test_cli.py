@@ -25,6 +25,11 @@ import pytest  # noqa: E402
 
 from service.cli import main  # noqa: E402
 
+if __package__:
+    from .test_restart import free_port, running_server, server_env
+else:
+    from test_restart import free_port, running_server, server_env
+
 
 def test_call_answers_jobs_with_the_same_validation(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ORBEQ_DB", str(tmp_path / "call.sqlite3"))
@@ -36,8 +41,6 @@ def test_call_answers_jobs_with_the_same_validation(tmp_path, monkeypatch, capsy
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    from test_restart import running_server, server_env
-
     folder = tmp_path_factory.mktemp("cli")
     with running_server(server_env(folder / "jobs.sqlite3"), folder / "server.log") as (_, url):
         yield url
@@ -70,8 +73,6 @@ def test_job_submit_wait_prints_the_result_and_bad_input_exits_one(server, tmp_p
 
 
 def test_job_commands_report_an_unreachable_server(tmp_path, capsys):
-    from test_restart import free_port
-
     url = f"http://127.0.0.1:{free_port()}"
     assert main(["job", "--url", url, "status", "abc"]) == 1
     assert "cannot reach" in capsys.readouterr().out

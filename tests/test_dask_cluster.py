@@ -12,8 +12,14 @@ import pytest
 from fastapi.testclient import TestClient
 
 from service.settings import Settings
-from test_jobs import APP_REF, build_app, wait_for
-from test_restart import free_port, server_env
+if __package__:
+    from .test_jobs import APP_REF, build_app, wait_for
+else:
+    from test_jobs import APP_REF, build_app, wait_for
+if __package__:
+    from .test_restart import free_port, server_env
+else:
+    from test_restart import free_port, server_env
 
 
 def dask_command() -> list[str]:

@@ -18,8 +18,14 @@ from fastapi.testclient import TestClient
 
 from service.docs import STATIC_URL, swagger_ui_dir
 from service.settings import Settings
-from test_jobs import build_app
-from test_restart import running_server, server_env
+if __package__:
+    from .test_jobs import build_app
+else:
+    from test_jobs import build_app
+if __package__:
+    from .test_restart import running_server, server_env
+else:
+    from test_restart import running_server, server_env
 
 CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = [

@@ -1,7 +1,7 @@
 """Jobs: submit, progress, result from the store, validation, budget, store semantics.
 
 `build_app` (the application plus a small test-only router) is also what the restart and Dask
-tests run in their subprocesses, through ORBEQ_APP=test_jobs:build_app and PYTHONPATH=tests.
+tests run in their subprocesses, through ORBEQ_APP=<this module>:build_app and PYTHONPATH=tests:<repo>.
 """
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from service.progress import current_progress
 from service.settings import Settings
 from service.store import Store
 
-APP_REF = "test_jobs:build_app"
+APP_REF = f"{__name__}:build_app"  # test_jobs, or tests.test_jobs when tests/ is a package
 TESTS_DIR = os.path.dirname(os.path.abspath(__file__))
 
 

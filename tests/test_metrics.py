@@ -5,7 +5,10 @@ from fastapi.testclient import TestClient
 from prometheus_client.parser import text_string_to_metric_families
 
 from service.settings import Settings
-from test_jobs import APP_REF, build_app, wait_for
+if __package__:
+    from .test_jobs import APP_REF, build_app, wait_for
+else:
+    from test_jobs import APP_REF, build_app, wait_for
 
 
 def samples(text: str) -> dict[tuple[str, tuple], float]:

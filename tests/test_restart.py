@@ -13,7 +13,10 @@ from pathlib import Path
 import httpx
 import pytest
 
-from test_jobs import APP_REF, TESTS_DIR
+if __package__:
+    from .test_jobs import APP_REF, TESTS_DIR
+else:
+    from test_jobs import APP_REF, TESTS_DIR
 
 
 def free_port() -> int:
@@ -32,9 +35,9 @@ def server_env(db: Path, **extra: str) -> dict[str, str]:
     env.update(
         ORBEQ_DB=str(db),
         ORBEQ_APP=APP_REF,
-        PYTHONPATH=os.pathsep.join([TESTS_DIR, env.get("PYTHONPATH", "")]).rstrip(os.pathsep),
-        **extra,
+        PYTHONPATH=os.pathsep.join([TESTS_DIR, os.path.dirname(TESTS_DIR), env.get("PYTHONPATH", "")]).rstrip(os.pathsep),
     )
+    env.update(extra)
     return env
 
 
