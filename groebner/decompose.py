@@ -39,11 +39,16 @@ def branch_system(system: System, zero: tuple[int, ...], nonzero: tuple[int, ...
     return base.add(saturation)
 
 
-def split(system: System, order: tuple[int, ...] | None = None, budget: int = 4096) -> tuple[list[Branch], bool]:
+def split(
+    system: System, order: tuple[int, ...] | None = None, budget: int = 4096, seconds: float = 60.0
+) -> tuple[list[Branch], bool]:
     """The nonempty branches that are finite, or positive-dimensional with every coordinate decided.
 
-    Returns the branches and whether the split finished within `budget` Groebner bases.
+    Returns the branches and whether the split finished within `budget` Groebner bases and `seconds`.
     """
+    import time
+
+    deadline = time.monotonic() + seconds
     order = tuple(range(system.nvars)) if order is None else order
     out: list[Branch] = []
     stack: list[tuple[tuple[int, ...], tuple[int, ...]]] = [((), ())]
@@ -51,7 +56,7 @@ def split(system: System, order: tuple[int, ...] | None = None, budget: int = 40
     while stack:
         zero, nonzero = stack.pop()
         spent += 1
-        if spent > budget:
+        if spent > budget or time.monotonic() > deadline:
             return out, False
         gb = groebner_basis(branch_system(system, zero, nonzero))
         if gb.is_unit:

@@ -188,6 +188,7 @@ def solve(
     progress: Callable[[float], None] | None = None,
     seed: int = 20261213,
     split_budget: int = 2048,
+    split_seconds: float = 60.0,
 ) -> Solutions:
     """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds.
 
@@ -216,12 +217,12 @@ def solve(
         if compiled is None:
             notes = ("the system is not square: solutions are not certified",)
         return Solutions(system.variables, tuple(_ordered(points)), degree, proven, notes=notes)
-    return _solve_by_branches(system, compiled, group, rng, progress, split_budget)
+    return _solve_by_branches(system, compiled, group, rng, progress, split_budget, split_seconds)
 
 
-def _solve_by_branches(system, compiled, group, rng, progress, budget) -> Solutions:
+def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) -> Solutions:
     """Split by zero pattern; solve the finite branches, report the others."""
-    branches, finished = split(system, budget=budget)
+    branches, finished = split(system, budget=budget, seconds=seconds)
     points: list[CertifiedPoint] = []
     components = []
     degree = 0

@@ -49,14 +49,24 @@ def body_equations(x: list, y21, y31, D1, D2, D3, K) -> list:
     ]
 
 
-def two_body_system(c: TwoBodyCoefficients) -> System:
-    """The 12 quadrics (2.1)-(2.2) in a21..a33, b21..b33, with D and K as exact rationals."""
+def two_body_system(c: TwoBodyCoefficients, gauge: bool = False) -> System:
+    """The 12 quadrics (2.1)-(2.2) in a21..a33, b21..b33, with D and K as exact rationals.
+
+    With gauge=True, a body with D3 = 0 (B = C) has its vanishing first equation replaced by x23 = 0: V is then
+    invariant under rotation of that body about its x-axis, each family of equilibria is such a circle, and every
+    circle meets x23 = 0 (twice, related by the turn by pi, or lies in it when x22 = x23 = 0).
+    """
     s = sympy.symbols(VARIABLES)
     q = lambda v: sympy.Rational(v.numerator, v.denominator)
     a, b = list(s[:6]), list(s[6:])
-    eqs = body_equations(a, b[0], b[3], q(c.D1[0]), q(c.D2[0]), q(c.D3[0]), q(c.K))
-    eqs += body_equations(b, a[0], a[3], q(c.D1[1]), q(c.D2[1]), q(c.D3[1]), q(c.K))
-    return System.from_sympy(eqs, s)
+    eqs1 = body_equations(a, b[0], b[3], q(c.D1[0]), q(c.D2[0]), q(c.D3[0]), q(c.K))
+    eqs2 = body_equations(b, a[0], a[3], q(c.D1[1]), q(c.D2[1]), q(c.D3[1]), q(c.K))
+    if gauge:
+        if c.D3[0] == 0:
+            eqs1[0] = a[2]
+        if c.D3[1] == 0:
+            eqs2[0] = b[2]
+    return System.from_sympy(eqs1 + eqs2, s)
 
 
 @dataclass(frozen=True)
@@ -118,16 +128,11 @@ def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
 
 def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | None = None) -> TwoBodyEquilibria:
     """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds."""
+    if 0 in c.D3:
+        return _solve_axisymmetric(c, progress)
     system = two_body_system(c)
-    symmetries = SIGN_GENERATORS if len(system.equations) == system.nvars else ()
-    result = solve(system, symmetries=list(symmetries), progress=progress)
+    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0)
     notes = list(result.notes)
-    for i in (0, 1):
-        if c.D3[i] == 0:
-            notes.append(
-                f"body {i + 1} has B = C (D3 = 0): it rotates freely about its x-axis, "
-                "so every equilibrium belongs to a one-parameter family"
-            )
     return TwoBodyEquilibria(
         coefficients=c,
         equilibria=tuple(_equilibrium(p) for p in result.real),
@@ -135,6 +140,41 @@ def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | N
         complex_count=result.complex_count,
         degree=result.degree,
         families=result.components,
+        notes=tuple(notes),
+    )
+
+
+def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
+    """Bodies with D3 = 0 turn freely about x: solve the gauge slice x23 = 0; each solution is a member of a family."""
+    free = [i for i in (0, 1) if c.D3[i] == 0]
+    system = two_body_system(c, gauge=True)
+    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0)
+    dim = len(free)
+    names = " and ".join(f"body {i + 1}" for i in free)
+    families = []
+    for p in result.real:
+        e = _equilibrium(p)
+        families.append(
+            Component(
+                dimension=dim,
+                equations=(f"rotations of {names} about their x-axes through the member given",),
+                zero_variables=tuple(VARIABLES[i] for i in p.zeros),
+                real_sample=tuple(float(v) for v in np.concatenate([e.R1.ravel(), e.R2.ravel()])),
+            )
+        )
+    notes = [
+        f"{names} has B = C (D3 = 0): it turns freely about its x-axis, so every equilibrium lies on a "
+        f"{dim}-parameter family; each family is listed once per meeting with the slice x23 = 0 (twice, "
+        "the members differing by a turn by pi)",
+        *result.notes,
+    ]
+    return TwoBodyEquilibria(
+        coefficients=c,
+        equilibria=(),
+        complete=False,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=tuple(families) + result.components,
         notes=tuple(notes),
     )
 

@@ -82,6 +82,7 @@ class FamilyOut(BaseModel):
     dimension: int
     equations: list[str] = Field(description="defining equations and conditions of the branch")
     zero_coordinates: list[str]
+    member: list[float] | None = Field(None, description="one member's direction cosines, flattened row by row")
 
 
 class Certificate(BaseModel):

@@ -1,6 +1,7 @@
 """Exact numbers at the edge: JSON numbers and strings such as "3/10" or "0.3"."""
 from __future__ import annotations
 
+import re
 from fractions import Fraction
 from typing import Annotated, Any
 
@@ -26,6 +27,9 @@ def parse_exact(value: Any) -> Fraction:
         text = value.strip()
         if not text or len(text) > 2 * MAX_DIGITS + 8:
             raise ValueError("expected a rational such as '3/10' or a decimal such as '0.3'")
+        exponent = re.search(r"[eE]\s*([-+]?\d+)", text)
+        if exponent and abs(int(exponent.group(1))) > MAX_DIGITS:
+            raise ValueError(f"exponent too large: at most {MAX_DIGITS}")
         try:
             result = Fraction(text)
         except (ValueError, ZeroDivisionError) as exc:

@@ -33,7 +33,12 @@ def alignment_out(a: Alignment) -> AlignmentOut:
 
 
 def family_out(c: Component) -> FamilyOut:
-    return FamilyOut(dimension=c.dimension, equations=list(c.equations), zero_coordinates=list(c.zero_variables))
+    return FamilyOut(
+        dimension=c.dimension,
+        equations=list(c.equations),
+        zero_coordinates=list(c.zero_variables),
+        member=list(c.real_sample) if c.real_sample is not None else None,
+    )
 
 
 def certificate(complete: bool, count: int, complex_count: int, degree: int | None) -> Certificate:

@@ -160,3 +160,27 @@ def test_family_at_m1_m2_equal_one_is_reported():
     assert not r.complete
     assert any(f.dimension == 1 and set(f.zero_variables) == {"a21", "a23", "a32", "b21", "b23", "b32"} for f in r.families)
     assert r.notes
+
+
+def test_axisymmetric_body_gives_families_not_a_hang():
+    """B = C for body 1 (D3 = 0): it turns freely about x; every equilibrium lies on a circle of them."""
+    from mechanics.parameters import HingedBody, Inertia
+    from mechanics.two_body import solve_physical
+
+    b1 = HingedBody(F(100), Inertia(F(30), F(40), F(40)), F(1))
+    b2 = HingedBody(F(20), Inertia(F(3), F(4), F(6)), F(-1, 2))
+    r = solve_physical(b1, b2)
+    assert not r.complete and not r.equilibria
+    members = [f for f in r.families if f.real_sample is not None]
+    assert members and all(f.dimension == 1 for f in members)
+    system = two_body_system(r.coefficients)
+    for f in members[:20]:
+        R1 = np.array(f.real_sample[:9]).reshape(3, 3)
+        R2 = np.array(f.real_sample[9:]).reshape(3, 3)
+        # turning body 1 about its x-axis keeps it an equilibrium
+        c, s = np.cos(0.7), np.sin(0.7)
+        R1t = R1 @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+        x = np.concatenate([R1t[1:].ravel(), R2[1:].ravel()])
+        from groebner.evaluate import CompiledSystem
+
+        assert np.max(np.abs(CompiledSystem.of(system).value(x))) < 1e-8
