@@ -97,8 +97,6 @@ def huge_exponent(value) -> bool:
     return False
 
 
-@pytest.mark.xfail(reason="schemas/exact.py parse_exact builds 10**exponent before its size check: "
-                          "'1e300000000' holds a worker (and the GIL) for minutes", strict=False)
 def test_a_huge_exponent_is_refused_at_once():
     code = "from schemas.exact import parse_exact\ntry:\n    parse_exact('1e300000000')\nexcept ValueError:\n    pass"
     try:
