@@ -27,6 +27,9 @@ from urllib.parse import urlparse
 
 import httpx
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from processes import stop  # noqa: E402
+
 PRECESSION = "/v1/cylindrical-precession/stability"
 
 
@@ -107,13 +110,7 @@ def start_server(db: Path, log: Path) -> tuple[subprocess.Popen, str]:
 
 
 def stop_server(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(10)
+    stop(proc)
 
 
 def request_mix(paths: set[str], job_id: str | None, job_submission: dict | None) -> list[Kind]:

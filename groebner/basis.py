@@ -14,7 +14,7 @@ from itertools import combinations
 import flint
 import numpy as np
 
-from groebner.system import Monomial, Polynomial, System, flint_context, integer_primitive
+from groebner.system import Monomial, System, flint_context, integer_primitive
 
 class QuotientTooLarge(ValueError):
     """The quotient ring has more standard monomials than the solver will handle densely."""
@@ -97,12 +97,6 @@ class GroebnerBasis:
             raise ArithmeticError("normal form lost its marker")
         return {m: Fraction(c, scale) for m, c in out.items()}
 
-    def polynomials(self) -> list[Polynomial]:
-        n = len(self.variables)
-        return [
-            Polynomial.from_terms({tuple(m[:n]): Fraction(int(c)) for m, c in p.to_dict().items()})
-            for p in self.polys
-        ]
 
 
 def groebner_basis(system: System) -> GroebnerBasis:

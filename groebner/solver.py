@@ -15,7 +15,7 @@ Algebraic Geometry, ch. 2):
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from collections.abc import Callable
 
 import numpy as np
@@ -25,7 +25,7 @@ from groebner.certify import CertifiedPoint, certify, pairwise_disjoint
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.symmetry import SignGroup, Signs
-from groebner.system import Polynomial, System, format_polynomial
+from groebner.system import System
 
 MAX_DENSE_DEGREE = 6000
 """Largest quotient dimension solved by dense eigenvectors."""

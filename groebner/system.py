@@ -72,9 +72,6 @@ class System:
     def add(self, *equations: Polynomial) -> "System":
         return System(self.variables, self.equations + tuple(equations))
 
-    def to_text(self) -> list[str]:
-        """Equations as readable strings (for answers and for the msolve oracle)."""
-        return [format_polynomial(f, self.variables) for f in self.equations]
 
 
 def format_polynomial(f: Polynomial, variables: Sequence[str]) -> str:

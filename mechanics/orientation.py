@@ -46,17 +46,3 @@ def angles(R: np.ndarray) -> Angles:
         # with cos beta = 0: a32 = cos alpha * 0 + sin alpha sin beta => alpha from row 3, column 2 and 3
         alpha = math.atan2(R[2, 1] * a21, R[2, 2])
     return Angles(alpha, beta, gamma)
-
-
-def rotation_from_angles(a: Angles) -> np.ndarray:
-    """The matrix (1.1) of pitch alpha, yaw beta, roll gamma."""
-    ca, sa = math.cos(a.pitch), math.sin(a.pitch)
-    cb, sb = math.cos(a.yaw), math.sin(a.yaw)
-    cg, sg = math.cos(a.roll), math.sin(a.roll)
-    return np.array(
-        [
-            [ca * cb, sa * sg - ca * sb * cg, sa * cg + ca * sb * sg],
-            [sb, cb * cg, -cb * sg],
-            [-sa * cb, ca * sg + sa * sb * cg, ca * cg - sa * sb * sg],
-        ]
-    )

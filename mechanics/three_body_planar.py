@@ -36,7 +36,7 @@ from collections.abc import Callable, Sequence
 import sympy as sp
 
 from groebner import System, solve
-from mechanics.parameters import Inertia
+from mechanics.parameters import HingedBody, Inertia
 
 GROUPS: dict[str, frozenset[int]] = {
     "11": frozenset({0, 1, 2}),
@@ -56,13 +56,8 @@ U = sp.symbols("u1 u2 u3")
 VARIABLES = (S[0], C[0], S[1], C[1], S[2], C[2])
 
 
-@dataclass(frozen=True)
-class EndBody:
-    """An end body of the chain: mass m_i, moments A_i, B_i, C_i, hinge P_i at a_i e1 (seed 000, Fig. 1)."""
-
-    mass: Fraction
-    inertia: Inertia
-    hinge: Fraction
+EndBody = HingedBody
+"""An end body of the chain: mass m_i, moments A_i, B_i, C_i, hinge P_i at a_i e1 (seed 000, Fig. 1)."""
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from schemas.exact import Exact
 
@@ -12,6 +12,13 @@ class Strict(BaseModel):
     """Unknown fields are refused."""
 
     model_config = ConfigDict(extra="forbid")
+
+
+def positive_mass(v):
+    """A mass must be positive (a field validator)."""
+    if v <= 0:
+        raise ValueError("mass must be positive")
+    return v
 
 
 class InertiaIn(Strict):
@@ -40,11 +47,7 @@ class HingedBodyIn(Strict):
     inertia: InertiaIn
     hinge: Exact = Field(description="x-coordinate a_i of the hinge in the body's principal frame")
 
-    @model_validator(mode="after")
-    def _positive_mass(self):
-        if self.mass <= 0:
-            raise ValueError("mass must be positive")
-        return self
+    _mass = field_validator("mass")(positive_mass)
 
 
 Matrix3 = list[list[float]]

@@ -3,24 +3,12 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field, field_validator
 
-from schemas.common import InertiaIn, Matrix3, Stability, Strict
+from schemas.common import HingedBodyIn, InertiaIn, Matrix3, Stability, Strict, positive_mass
 from schemas.exact import Exact
 
 
-def _positive(v):
-    if v <= 0:
-        raise ValueError("mass must be positive")
-    return v
-
-
-class EndBodyIn(Strict):
-    """Body 1 or 2: hinge P_i at a_i on its principal x-axis (O_i P_i = a_i e1)."""
-
-    mass: Exact = Field(description="mass m_i, positive")
-    inertia: InertiaIn
-    hinge: Exact = Field(description="a_i: the hinge at (a_i, 0, 0) of the body's principal frame")
-
-    _mass = field_validator("mass")(_positive)
+EndBodyIn = HingedBodyIn
+"""Body 1 or 2: hinge P_i at a_i on its principal x-axis (O_i P_i = a_i e1)."""
 
 
 class MiddleBodyIn(Strict):
@@ -30,7 +18,7 @@ class MiddleBodyIn(Strict):
     inertia: InertiaIn
     hinges: tuple[Exact, Exact] = Field(description="[s1, s2]: where bodies 1 and 2 hang on body 3's x-axis")
 
-    _mass = field_validator("mass")(_positive)
+    _mass = field_validator("mass")(positive_mass)
 
 
 class ChainRequest(Strict):

@@ -57,6 +57,19 @@ def certificate(complete: bool, count: int, complex_count: int, degree: int | No
     return Certificate(method=CERTIFICATE_METHOD, statement=statement)
 
 
+def solution_fields(result, count: int) -> dict:
+    """The fields every equilibria answer shares: counts, the proof, families and notes."""
+    return dict(
+        count=count,
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        certificate=certificate(result.complete, count, result.complex_count, result.degree),
+        families=[family_out(f) for f in result.families],
+        notes=list(result.notes),
+    )
+
+
 def exact_text(v: Fraction | None) -> str | None:
     return None if v is None else str(v)
 

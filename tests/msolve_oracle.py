@@ -3,15 +3,13 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-import sys
 import sysconfig
 import tempfile
 import time
-from fractions import Fraction
-from math import lcm
 from pathlib import Path
 
 from groebner import System
+from groebner.system import integer_primitive
 
 
 def msolve_binary() -> str | None:
@@ -27,13 +25,9 @@ def msolve_input(system: System) -> str:
     lines = [",".join(system.variables), "0"]
     polys = []
     for f in system.equations:
-        den = 1
-        for _, c in f.terms:
-            den = lcm(den, c.denominator)
         terms = []
-        for m, c in f.terms:
+        for m, coeff in integer_primitive(f).items():
             mono = "*".join(f"{v}^{e}" if e > 1 else v for v, e in zip(system.variables, m) if e)
-            coeff = int(c * den)
             terms.append(f"{coeff}*{mono}" if mono else f"{coeff}")
         polys.append("+".join(terms).replace("+-", "-"))
     return "\n".join(lines + [",\n".join(polys)]) + "\n"
@@ -63,6 +57,3 @@ def real_solutions(system: System, threads: int = 1, timeout: float = 3600) -> t
     boxes = [[(float(lo), float(hi)) for lo, hi in sol] for sol in sols]
     return boxes, seconds
 
-
-if __name__ == "__main__":
-    sys.exit(0)

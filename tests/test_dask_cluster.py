@@ -13,8 +13,10 @@ from fastapi.testclient import TestClient
 
 from service.settings import Settings
 if __package__:
+    from .processes import stop
     from .test_jobs import APP_REF, build_app, wait_for
 else:
+    from processes import stop
     from test_jobs import APP_REF, build_app, wait_for
 if __package__:
     from .test_restart import free_port, server_env
@@ -34,13 +36,7 @@ def process(args: list[str], env: dict, log: Path):
     try:
         yield proc
     finally:
-        if proc.poll() is None:
-            proc.terminate()
-            try:
-                proc.wait(15)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(10)
+        stop(proc)
 
 
 def wait_for_worker(address: str, timeout: float = 60.0) -> None:

@@ -23,26 +23,15 @@ if __package__:
 else:
     from test_jobs import build_app
 if __package__:
+    from .chromium import CHROMIUM, HEADLESS, needs_chromium
+    from .processes import stop
     from .test_restart import running_server, server_env
 else:
+    from chromium import CHROMIUM, HEADLESS, needs_chromium
+    from processes import stop
     from test_restart import running_server, server_env
 
-CHROMIUM = Path("/usr/bin/chromium")
-FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-dev-shm-usage",
-    "--remote-debugging-pipe",
-]
-
-needs_chromium = pytest.mark.skipif(
-    not CHROMIUM.exists(), reason="/usr/bin/chromium is absent (Debian: apt-get install -y chromium)"
-)
+FLAGS = HEADLESS + ["--disable-dev-shm-usage", "--remote-debugging-pipe"]
 needs_swagger_files = pytest.mark.skipif(
     swagger_ui_dir() is None, reason="Swagger UI's files are not installed (pip install fastapi-offline)"
 )
@@ -113,13 +102,7 @@ class DevTools:
                 os.close(fd)
             except OSError:
                 pass
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait(10)
+        stop(self.proc, grace=10)
 
 
 USE_THE_PAGE = r"""

@@ -6,12 +6,15 @@ import subprocess
 import tempfile
 
 import numpy as np
-import pytest
 from fastapi.testclient import TestClient
 
 from service.app import create_app
 
-CHROMIUM = "/usr/bin/chromium"
+if __package__:
+    from .chromium import CHROMIUM, HEADLESS, needs_chromium
+else:
+    from chromium import CHROMIUM, HEADLESS, needs_chromium
+
 
 ROD = {"A": 0, "B": "1/3", "C": "1/3"}
 RODS = {
@@ -32,14 +35,8 @@ def screenshot(svg: str, width: int, height: int, tmp: str) -> np.ndarray:
     profile = tempfile.mkdtemp(dir=tmp)
     subprocess.run(
         [
-            CHROMIUM,
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
+            str(CHROMIUM),
+            *HEADLESS,
             f"--user-data-dir={profile}",
             f"--screenshot={png}",
             f"--window-size={width},{height}",
@@ -54,7 +51,7 @@ def screenshot(svg: str, width: int, height: int, tmp: str) -> np.ndarray:
     return matplotlib.image.imread(png)
 
 
-@pytest.mark.skipif(not os.path.exists(CHROMIUM), reason=f"{CHROMIUM} is absent (Debian package 'chromium')")
+@needs_chromium
 def test_three_rod_figure_renders_in_chromium(tmp_path):
     r = TestClient(create_app()).post("/v1/three-body-planar/figure", json={**RODS, "columns": 4})
     assert r.status_code == 200

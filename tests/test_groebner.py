@@ -1,5 +1,4 @@
 """The generic solver on systems whose solutions we know independently."""
-from fractions import Fraction
 from itertools import product
 
 import numpy as np

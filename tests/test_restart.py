@@ -14,8 +14,10 @@ import httpx
 import pytest
 
 if __package__:
+    from .processes import stop
     from .test_jobs import APP_REF, TESTS_DIR
 else:
+    from processes import stop
     from test_jobs import APP_REF, TESTS_DIR
 
 
@@ -66,13 +68,7 @@ def running_server(env: dict[str, str], log: Path, timeout: float = 60.0):
             time.sleep(0.2)
         yield proc, url
     finally:
-        if proc.poll() is None:
-            proc.terminate()
-            try:
-                proc.wait(10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(10)
+        stop(proc, grace=10)
 
 
 def poll_job(url: str, job_id: str, until, timeout: float) -> dict:

@@ -27,17 +27,7 @@ from mechanics.stability import (
     judge,
     potential_verdict,
 )
-
-
-def signed_permutation_rotations() -> list[list[list[int]]]:
-    """The 24 signed permutation matrices with det +1."""
-    out = []
-    for p in itertools.permutations(range(3)):
-        for s in itertools.product((1, -1), repeat=3):
-            R = [[s[m] if n == p[m] else 0 for n in range(3)] for m in range(3)]
-            if round(np.linalg.det(np.array(R, dtype=float))) == 1:
-                out.append(R)
-    return out
+from test_potential import signed_permutation_rotations
 
 
 def moment_along(inertia: Inertia, R, axis: int):

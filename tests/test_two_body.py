@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings, strategies as st
 
 from mechanics.parameters import TwoBodyCoefficients
-from mechanics.two_body import SIGN_GENERATORS, VARIABLES, solve_dimensionless, solve_two_body, two_body_system
+from mechanics.two_body import SIGN_GENERATORS, solve_dimensionless, solve_two_body, two_body_system
 from interval_check import residual_contains_zero
 
 SPEC_POINT = (F(3, 10), F(-7, 10), F(1, 2), F(17, 10))

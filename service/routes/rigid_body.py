@@ -38,13 +38,7 @@ def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
     ]
     return RigidBodyResponse(
         parameters={"A": str(inertia.A), "B": str(inertia.B), "C": str(inertia.C)},
-        count=len(items),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        certificate=P.certificate(result.complete, len(items), result.complex_count, result.degree),
         equilibria=items,
-        families=[P.family_out(f) for f in result.families],
-        notes=list(result.notes),
+        **P.solution_fields(result, len(items)),
         seconds=round(time.perf_counter() - start, 3),
     )

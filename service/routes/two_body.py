@@ -69,14 +69,8 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     ]
     return TwoBodyResponse(
         parameters=params,
-        count=len(items),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        certificate=P.certificate(result.complete, len(items), result.complex_count, result.degree),
         equilibria=items,
-        families=[P.family_out(f) for f in result.families],
-        notes=list(result.notes),
+        **P.solution_fields(result, len(items)),
         seconds=round(seconds, 3),
     )
 
