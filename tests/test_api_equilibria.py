@@ -68,3 +68,23 @@ def test_two_body_bad_input_is_422(client, body):
     r = client.post("/v1/two-body/equilibria", json=body)
     assert r.status_code == 422
     assert r.json()["detail"]
+
+
+def test_three_rods_have_verdicts_and_none_is_energy_stable(client):
+    """Seed 000's three-rod example: 56 planar equilibria, none energy-stable (the paper's conclusion)."""
+    rod = {"A": 0, "B": "1/3", "C": "1/3"}
+    body = {
+        "body1": {"mass": 1, "inertia": rod, "hinge": 1},
+        "body2": {"mass": 1, "inertia": rod, "hinge": -1},
+        "body3": {"mass": 1, "inertia": rod, "hinges": [-1, 1]},
+    }
+    r = client.post("/v1/three-body-planar/equilibria", json=body)
+    assert r.status_code == 200
+    d = r.json()
+    assert d["count"] == 56
+    verdicts = collections.Counter(e["stability"]["verdict"] for e in d["equilibria"])
+    assert verdicts["stable"] == 0
+    assert verdicts["unstable"] > 0
+    for e in d["equilibria"]:
+        assert e["stability"]["rule"]
+        assert len(e["stability"]["evidence"]["hessian"]["eigenvalues"]) == 9

@@ -33,7 +33,7 @@ def test_three_rods_answer(client):
     for e in d["equilibria"]:
         assert e["group"] in {"11", "12", "13", "14", "15", "16", "17", "18"}
         assert all(-math.pi <= a <= math.pi for a in e["alpha"])
-        assert e["stability"]["verdict"] == "undetermined"
+        assert e["stability"]["verdict"] in {"unstable", "undetermined"}  # rods: none energy-stable (seed 000)
         for i, a in enumerate(e["alpha"]):
             R = e["direction_cosines"][f"body{i + 1}"]
             assert R[1] == [0.0, 1.0, 0.0]

@@ -3,11 +3,16 @@ from __future__ import annotations
 
 import math
 import time
+from fractions import Fraction
+
+from flint import arb, fmpq
 
 from fastapi import APIRouter
 from fastapi.responses import Response
 
 from mechanics.figures import render_svg
+from mechanics.linearization import three_body_chain
+from mechanics.stability import chain_verdict
 from mechanics.parameters import Inertia
 from mechanics.three_body_planar import (
     Chain,
@@ -30,15 +35,28 @@ from schemas.three_body import (
     FigureRequest,
     GroupOut,
 )
+from service import presenters as P
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/three-body-planar", tags=["three-body chain"])
 
-PENDING = Stability(
-    verdict="undetermined",
-    rule="not evaluated",
-    evidence={"reason": "the stability verdicts of the three-body chain are not wired yet"},
-)
+def pitch_matrix(s: Fraction, c) -> list[list]:
+    """(1.1) with beta = gamma = 0, as exact balls: rows X, Y, Z; cos alpha a ball around +-sqrt(1 - s^2)."""
+    s = arb(fmpq(s.numerator, s.denominator))
+    return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+
+
+def verdict_of(chain: Chain, e) -> Stability:
+    """The verdict of seed 000's chain (body 3 in the middle) at a planar equilibrium."""
+    cos = [sg * arb(fmpq(q.numerator, q.denominator)).sqrt() for sg, q in zip(e.cos_sign, e.cos2)]
+    mech = three_body_chain(
+        (chain.body1.mass, chain.body2.mass, chain.body3.mass),
+        (chain.body1.inertia, chain.body2.inertia, chain.body3.inertia),
+        chain.body1.hinge,
+        chain.body2.hinge,
+        *chain.body3.hinges,
+    )
+    return P.stability_out(chain_verdict(mech, [pitch_matrix(s, c) for s, c in zip(e.sin, cos)]))
 
 
 def chain_of(req: ChainRequest) -> Chain:
@@ -60,7 +78,7 @@ def _dcm(alpha, sin=None, cos=None) -> DirectionCosines3:
     )
 
 
-def response_of(sol: PlanarSolution, seconds: float) -> ChainResponse:
+def response_of(sol: PlanarSolution, chain: Chain, seconds: float) -> ChainResponse:
     c = sol.coefficients
     equilibria = [
         ChainEquilibriumOut(
@@ -71,7 +89,7 @@ def response_of(sol: PlanarSolution, seconds: float) -> ChainResponse:
             cos_alpha=[str(x) for x in e.exact_cos()],
             direction_cosines=_dcm(e.alpha, e.sin, e.cos),
             certified_radius=e.radius,
-            stability=PENDING,
+            stability=verdict_of(chain, e),
         )
         for e in sol.equilibria
     ]
@@ -132,8 +150,9 @@ def response_of(sol: PlanarSolution, seconds: float) -> ChainResponse:
 def equilibria(req: ChainRequest) -> ChainResponse:
     """Every equilibrium in the orbital plane: groups (11)-(18) of system (10), each labelled; families apart."""
     start = time.perf_counter()
-    sol = planar_equilibria(chain_coefficients(chain_of(req)), progress=current_progress())
-    return response_of(sol, time.perf_counter() - start)
+    chain = chain_of(req)
+    sol = planar_equilibria(chain_coefficients(chain), progress=current_progress())
+    return response_of(sol, chain, time.perf_counter() - start)
 
 
 def figure_svg(req: FigureRequest) -> str:
