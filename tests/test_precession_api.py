@@ -84,3 +84,29 @@ def test_chart_validation(client):
     assert r.status_code == 422
     r = client.post("/v1/cylindrical-precession/chart", json={"e_max": "0.99"})
     assert r.status_code == 422
+
+
+def test_a_chart_over_the_synchronous_budget_points_to_jobs_and_runs_there(tmp_path):
+    """A chart expected to take longer than the budget gets 413 naming /v1/jobs; as a job it runs and is stored."""
+    import time as _time
+
+    from service.app import create_app
+    from service.settings import Settings
+
+    body = {"e_max": "0.3", "e_points": 8, "alpha_points": 8, "steps": 64, "resonance_curves": False}
+    settings = Settings(db_path=tmp_path / "jobs.sqlite3", sync_budget_seconds=1e-4, dask_threads=1)
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
+        r = c.post("/v1/cylindrical-precession/chart", json=body)
+        assert r.status_code == 413
+        assert r.json()["use"] == "/v1/jobs"
+        j = c.post("/v1/jobs", json={"path": "/v1/cylindrical-precession/chart", "request": body})
+        assert j.status_code == 202
+        job_id = j.json()["id"]
+        deadline = _time.monotonic() + 120
+        while _time.monotonic() < deadline:
+            s = c.get(f"/v1/jobs/{job_id}").json()
+            if s["state"] in ("done", "failed"):
+                break
+            _time.sleep(0.3)
+        assert s["state"] == "done", s
+        assert len(s["result"]["stable"]) == 8

@@ -1,11 +1,12 @@
 """Routes of the cylindrical-precession model (seed 002): one point's stability, and the (e, alpha) chart."""
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Depends
 
 from mechanics.precession import analyse_stability
 from mechanics.precession_hamiltonian import PrecessionParameters
 from schemas.precession import ChartRequest, ChartResponse, StabilityRequest, StabilityResponse, stability_response
+from service.errors import Budget, sync_budget
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 
@@ -17,9 +18,22 @@ def stability(request: StabilityRequest) -> StabilityResponse:
     return stability_response(request, analyse_stability(params))
 
 
+SECONDS_PER_POINT_STEP = 5e-7
+"""Measured: a 400 x 400 chart at 256 RK4 steps takes about 20 s on this 2-core machine (bench/precession_chart.py)."""
+
+
+def chart_seconds(request: ChartRequest) -> float:
+    """The expected wall time of a chart: the vectorised integration dominates, linear in points x steps."""
+    return request.e_points * request.alpha_points * request.steps * SECONDS_PER_POINT_STEP
+
+
 @router.post("/chart", response_model=None)
-def chart(request: ChartRequest):
-    """The (e, alpha) stability chart (Figures 1-3): JSON grid + figure, or the bare PNG/SVG with "format"."""
+def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
+    """The (e, alpha) stability chart (Figures 1-3): JSON grid + figure, or the bare PNG/SVG with "format".
+
+    A chart expected to take longer than the synchronous budget is answered 413: run it through /v1/jobs.
+    """
+    budget.require(chart_seconds(request), f"a {request.e_points} x {request.alpha_points} chart")
     import time
 
     from fastapi.responses import Response
