@@ -13,6 +13,13 @@ def complete_rotation(row2: np.ndarray, row3: np.ndarray) -> np.ndarray:
     return np.vstack([np.cross(row2, row3), row2, row3])
 
 
+def ball_matrix(R: np.ndarray, radius: np.ndarray) -> list[list]:
+    """A certified matrix as arb balls: each true entry lies in its ball."""
+    import flint
+
+    return [[flint.arb(float(v), float(r)) for v, r in zip(row, rrow)] for row, rrow in zip(R, radius)]
+
+
 def cross_radius(row2: np.ndarray, row3: np.ndarray, r2: np.ndarray, r3: np.ndarray) -> np.ndarray:
     """A bound on the error of row 1 = row2 x row3 given coordinate radii r2, r3 (first order plus product term)."""
     a, b = np.abs(row2), np.abs(row3)

@@ -8,6 +8,7 @@ import numpy as np
 from groebner import Component
 from mechanics.alignment import Alignment
 from mechanics.orientation import Angles
+from mechanics.orientation import ball_matrix as ball_matrix  # re-exported for the routes
 from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability
 
 CERTIFICATE_METHOD = (
@@ -72,13 +73,6 @@ def solution_fields(result, count: int) -> dict:
 
 def exact_text(v: Fraction | None) -> str | None:
     return None if v is None else str(v)
-
-
-def ball_matrix(R: np.ndarray, radius: np.ndarray) -> list[list]:
-    """A certified matrix as arb balls: each true entry lies in its ball."""
-    import flint
-
-    return [[flint.arb(float(v), float(r)) for v, r in zip(row, rrow)] for row, rrow in zip(R, radius)]
 
 
 def stability_out(v) -> Stability:

@@ -1,0 +1,141 @@
+"""Parameter atlas: request (model, fixed parameters, one or two sweeps) and response (SPEC.md, POST /v1/atlas)."""
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from schemas.exact import Exact
+
+MAX_POINTS = 10_000
+"""Largest grid (a 100 x 100 atlas); larger ones are refused with a message."""
+
+MODEL_PARAMETERS = {
+    "two-body": ("m1", "m2", "n1", "n2"),
+    "rigid-body": ("A", "B", "C"),
+}
+"""The parameters each model's atlas sweeps or fixes (two-body: seed 001's m_i = K/D1_i, n_i = K/D2_i)."""
+
+
+class SweepIn(BaseModel):
+    """One swept parameter: `steps` equally spaced values from `from` to `to`, both included."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+    name: str = Field(description="a parameter of the model, e.g. m1", examples=["m1"])
+    start: Exact = Field(alias="from")
+    stop: Exact = Field(alias="to")
+    steps: int = Field(ge=1, le=500)
+
+    @model_validator(mode="after")
+    def _range(self):
+        if self.steps > 1 and self.start == self.stop:
+            raise ValueError("from and to must differ when steps > 1")
+        return self
+
+
+class AtlasRequest(BaseModel):
+    """A model, its fixed parameters, one or two sweeps; `refine` bisections of each boundary."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [
+                {
+                    "model": "two-body",
+                    "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+                    "sweep": [{"name": "m1", "from": "17/10", "to": "23/10", "steps": 2}],
+                    "refine": 3,
+                }
+            ]
+        },
+    )
+
+    model: Literal["two-body", "rigid-body"]
+    fixed: dict[str, Exact] = Field(default_factory=dict)
+    sweep: list[SweepIn] = Field(min_length=1, max_length=2)
+    coupling_sign: int = Field(1, description="two-body: the sign of K = M a1 a2 (verdicts depend on it)")
+    refine: int = Field(3, ge=0, le=12, description="bisections of each edge where the count changes")
+
+    @model_validator(mode="after")
+    def _parameters(self):
+        names = MODEL_PARAMETERS[self.model]
+        swept = [s.name for s in self.sweep]
+        for n in list(self.fixed) + swept:
+            if n not in names:
+                raise ValueError(f"{n!r} is not a parameter of {self.model} (its parameters: {', '.join(names)})")
+        if len(set(swept)) != len(swept):
+            raise ValueError("a parameter is swept twice")
+        both = set(swept) & set(self.fixed)
+        if both:
+            raise ValueError(f"{sorted(both)[0]!r} is both fixed and swept")
+        missing = [n for n in names if n not in self.fixed and n not in swept]
+        if missing:
+            raise ValueError(f"give a value (fixed) or a sweep for {', '.join(missing)}")
+        if self.coupling_sign not in (1, -1):
+            raise ValueError("coupling_sign must be 1 or -1")
+        if self.model != "two-body" and self.coupling_sign != 1:
+            raise ValueError("coupling_sign belongs to the two-body model")
+        size = 1
+        for s in self.sweep:
+            size *= s.steps
+        if size > MAX_POINTS:
+            raise ValueError(f"{size} grid points: at most {MAX_POINTS}")
+        return self
+
+
+class AtlasFigureRequest(AtlasRequest):
+    """The atlas as a picture: a heat map of one count (one sweep: a step plot), bifurcation curves drawn."""
+
+    format: Literal["svg", "png"] = "svg"
+    show: Literal["count", "stable", "linearly_stable", "unstable", "undetermined"] = "count"
+
+
+class CrossingOut(BaseModel):
+    name: str
+    source: str
+    value: str = Field(description="the exact root of the condition on the boundary's segment")
+    approx: float
+
+
+class BoundaryOut(BaseModel):
+    axis: str = Field(description="the swept parameter the interval runs along")
+    at: dict[str, str] = Field(description="the other swept parameter, fixed along this edge")
+    interval: list[str] = Field(description="exact ends of an interval holding a change of count")
+    interval_approx: list[float]
+    counts: list[int] = Field(description="the counts at the two ends")
+    crossings: list[CrossingOut] = Field(description="known conditions vanishing in the interval")
+    solves: int
+
+
+class BifurcationOut(BaseModel):
+    """A known condition met by at least one boundary, with every root found."""
+
+    name: str
+    source: str
+    values: list[str]
+    approx: list[float]
+
+
+class SweepOut(BaseModel):
+    name: str
+    values: list[str]
+
+
+class AtlasResponse(BaseModel):
+    model: str
+    fixed: dict[str, str]
+    sweep: list[SweepOut]
+    shape: list[int]
+    points: list[dict] = Field(
+        description="one per grid point: the swept values under their names (numbers), `exact` (strings), `count`, "
+        "`complete`, `complex_count`, `degree`, `families`, `by_verdict`, `by_alignment`, `excluded`"
+    )
+    boundaries: list[BoundaryOut]
+    bifurcations: list[BifurcationOut]
+    unexplained_boundaries: int = Field(description="boundaries no known condition explains")
+    complete: bool = Field(description="every point's solve was proven complete")
+    computed: int = Field(description="solves run for this answer")
+    cached: int = Field(description="points read from the store")
+    notes: list[str]
+    seconds: float

@@ -1,0 +1,89 @@
+"""Counting atlas points: from the point store first, the rest inline or on the Dask cluster, each stored at once.
+
+`PointCounter` is the `count_many` of `mechanics.atlas.compute_atlas`. With a Dask client every missing point is
+one task (`mechanics.atlas.count_point`, exact parameters as strings), collected as they finish; without one they
+are counted in this thread. After each point the progress callback runs: inside a job it raises
+`service.progress.Cancelled` when the job was cancelled, and then the outstanding tasks are cancelled too.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from contextlib import contextmanager
+from fractions import Fraction
+from typing import Iterator
+
+from mechanics.atlas import MODELS, PointCount, count_point
+from service.atlas_store import PointStore
+
+
+class PointCounter:
+    """count_many over a store (may be None) and a Dask client (None: inline)."""
+
+    def __init__(self, model: str, store: PointStore | None = None, client=None):
+        self.model, self.store, self.client = model, store, client
+        self.computed = 0
+        self.cached = 0
+
+    def __call__(self, batch: Sequence[Mapping[str, Fraction]], on_done: Callable[[int, int], None]) -> list[PointCount]:
+        out: list[PointCount | None] = self.store.get_many(self.model, batch) if self.store else [None] * len(batch)
+        todo = [i for i, r in enumerate(out) if r is None]
+        self.cached += len(batch) - len(todo)
+        done = len(batch) - len(todo)
+        on_done(done, len(batch))
+
+        def record(i: int, result: PointCount) -> None:
+            nonlocal done
+            out[i] = result
+            self.computed += 1
+            if self.store:
+                self.store.put(self.model, batch[i], result)
+            done += 1
+            on_done(done, len(batch))
+
+        if self.client is None or len(todo) <= 1:
+            for i in todo:
+                record(i, MODELS[self.model].count(batch[i]))
+        else:
+            self._on_dask(batch, todo, record)
+        return out  # type: ignore[return-value]
+
+    def _on_dask(self, batch, todo: list[int], record: Callable[[int, PointCount], None]) -> None:
+        from distributed import as_completed
+
+        texts = [{k: str(v) for k, v in batch[i].items()} for i in todo]
+        futures = self.client.map(count_point, [self.model] * len(todo), texts, pure=False)
+        position = {f.key: i for f, i in zip(futures, todo)}
+        try:
+            for future in as_completed(futures):
+                record(position[future.key], PointCount.from_dict(future.result()))
+        except BaseException:
+            self.client.cancel(futures)
+            raise
+
+
+def worker_scheduler() -> str | None:
+    """The scheduler address of the Dask worker this process hosts, if any (a job runs on one)."""
+    try:
+        from distributed import Worker
+    except ImportError:
+        return None
+    for worker in list(Worker._instances):
+        address = getattr(getattr(worker, "scheduler", None), "address", None)
+        if address and getattr(worker, "status", None) is not None and str(worker.status) != "Status.closed":
+            return address
+    return None
+
+
+@contextmanager
+def cluster_client(address: str | None) -> Iterator[object]:
+    """A client of the scheduler at `address` for the duration of an atlas; None when there is no cluster."""
+    if address is None:
+        yield None
+        return
+    from distributed import Client
+
+    client = Client(address, set_as_default=False, timeout="10s")
+    try:
+        yield client
+    finally:
+        client.close()

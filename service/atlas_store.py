@@ -1,0 +1,95 @@
+"""Counted atlas points kept in the service's SQLite file, so no point is counted twice.
+
+A point is identified by its model, its exact parameters and the application version: whatever atlas (or
+refinement) asks for it again, and after any restart, reads it from here. Each point is written as soon as it is
+counted, so an atlas job cut short (cancel, `kill -9`) keeps every finished point.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import sqlite3
+import time
+from collections.abc import Iterable, Mapping
+from fractions import Fraction
+from pathlib import Path
+
+from mechanics.atlas import PointCount
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS atlas_points (
+    key     TEXT PRIMARY KEY,
+    model   TEXT NOT NULL,
+    params  TEXT NOT NULL,
+    result  TEXT NOT NULL,
+    created REAL NOT NULL
+);
+"""
+
+
+def point_key(model: str, params: Mapping[str, Fraction], version: str) -> str:
+    """Model, exact parameters (as reduced fractions, any order) and version, hashed."""
+    text = json.dumps(
+        {"v": version, "model": model, "params": {k: str(Fraction(v)) for k, v in sorted(params.items())}},
+        separators=(",", ":"),
+    )
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+class PointStore:
+    """The `atlas_points` table of one SQLite file."""
+
+    def __init__(self, path: Path | str, version: str):
+        self.path, self.version = Path(path), version
+        self._ready = False
+
+    def _connect(self) -> sqlite3.Connection:
+        if not self._ready:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        conn = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+        conn.execute("PRAGMA busy_timeout = 30000")
+        if not self._ready:
+            conn.execute("PRAGMA journal_mode = WAL")
+            conn.executescript(_SCHEMA)
+            self._ready = True
+        return conn
+
+    def get_many(self, model: str, points: Iterable[Mapping[str, Fraction]]) -> list[PointCount | None]:
+        keys = [point_key(model, p, self.version) for p in points]
+        if not keys:
+            return []
+        found: dict[str, PointCount] = {}
+        conn = self._connect()
+        try:
+            for i in range(0, len(keys), 500):
+                chunk = keys[i: i + 500]
+                rows = conn.execute(
+                    f"SELECT key, result FROM atlas_points WHERE key IN ({','.join('?' * len(chunk))})", chunk
+                ).fetchall()
+                found.update({k: PointCount.from_dict(json.loads(r)) for k, r in rows})
+        finally:
+            conn.close()
+        return [found.get(k) for k in keys]
+
+    def put(self, model: str, params: Mapping[str, Fraction], result: PointCount) -> None:
+        conn = self._connect()
+        try:
+            conn.execute(
+                "INSERT OR REPLACE INTO atlas_points (key, model, params, result, created) VALUES (?, ?, ?, ?, ?)",
+                (
+                    point_key(model, params, self.version),
+                    model,
+                    json.dumps({k: str(v) for k, v in params.items()}),
+                    json.dumps(result.to_dict()),
+                    time.time(),
+                ),
+            )
+        finally:
+            conn.close()
+
+    def count(self) -> int:
+        conn = self._connect()
+        try:
+            return int(conn.execute("SELECT COUNT(*) FROM atlas_points").fetchone()[0])
+        finally:
+            conn.close()

@@ -1,0 +1,189 @@
+"""POST /v1/atlas: counts of equilibria over a grid of parameters, boundaries refined, bifurcations named.
+
+Also `/v1/atlas/csv` (one row per grid point) and `/v1/atlas/figure` (heat map, SVG or PNG). Every point counted is
+kept in the store, so the CSV and the figure of an atlas computed before (say, as a job) come straight from it.
+A request whose missing points would take longer than the synchronous budget is answered 413: run it as a job,
+where it is spread over the Dask cluster.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import time
+from fractions import Fraction
+
+from fastapi import APIRouter, Depends, Request
+from fastapi.responses import Response
+
+from mechanics.atlas import MODELS, VERDICTS, Atlas, AtlasSpec, PointCount, Sweep, compute_atlas
+from schemas.atlas import (
+    AtlasFigureRequest,
+    AtlasRequest,
+    AtlasResponse,
+    BifurcationOut,
+    BoundaryOut,
+    CrossingOut,
+    SweepOut,
+)
+from service.atlas_runner import PointCounter, cluster_client, worker_scheduler
+from service.atlas_store import PointStore
+from service.errors import Budget, sync_budget
+from service.jobs import running_job
+from service.progress import current_progress
+
+router = APIRouter(prefix="/v1/atlas", tags=["atlas"])
+
+
+def spec_of(req: AtlasRequest) -> AtlasSpec:
+    fixed = dict(req.fixed)
+    if req.model == "two-body":
+        fixed["coupling_sign"] = Fraction(req.coupling_sign)
+    return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
+
+
+def point_store(request: Request) -> PointStore:
+    return PointStore(request.app.state.settings.db_path, request.app.version)
+
+
+class _Uncached(Exception):
+    def __init__(self, missing: int):
+        self.missing = missing
+
+
+def estimated_seconds(spec: AtlasSpec, refine: int, store: PointStore) -> float:
+    """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
+    per_point = MODELS[spec.model].seconds_per_point
+    missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
+    if missing:
+        return (missing + refine) * per_point
+
+    def cached_only(batch, on_done) -> list[PointCount]:
+        found = store.get_many(spec.model, batch)
+        absent = sum(r is None for r in found)
+        if absent:
+            raise _Uncached(absent)
+        return found  # type: ignore[return-value]
+
+    try:
+        compute_atlas(spec, cached_only, refine)
+    except _Uncached as exc:
+        return exc.missing * refine * per_point
+    return 0.0
+
+
+def run(req: AtlasRequest, request: Request, budget: Budget) -> tuple[Atlas, PointCounter]:
+    """The atlas of a request: budget checked, points from the store, the rest inline or (in a job) on Dask."""
+    spec = spec_of(req)
+    store = point_store(request)
+    budget.require(estimated_seconds(spec, req.refine, store), f"an atlas of {spec.size} points")
+    address = worker_scheduler() if running_job() is not None else None
+    with cluster_client(address) as client:
+        counter = PointCounter(spec.model, store, client)
+        atlas = compute_atlas(spec, counter, req.refine, progress=current_progress())
+    return atlas, counter
+
+
+def _point_out(spec: AtlasSpec, values, result: PointCount) -> dict:
+    d = {name: float(values[name]) for name in (s.name for s in spec.sweeps)}
+    d["exact"] = {name: str(values[name]) for name in (s.name for s in spec.sweeps)}
+    d.update(result.to_dict())
+    d.pop("seconds")
+    return d
+
+
+def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> AtlasResponse:
+    spec = atlas.spec
+    boundaries, bifurcations = [], {}
+    for b in atlas.boundaries:
+        boundaries.append(
+            BoundaryOut(
+                axis=b.axis,
+                at={k: str(v) for k, v in b.at.items()},
+                interval=[str(b.interval[0]), str(b.interval[1])],
+                interval_approx=[float(b.interval[0]), float(b.interval[1])],
+                counts=[b.counts[0].count, b.counts[1].count],
+                crossings=[CrossingOut(name=c.name, source=c.source, value=c.value, approx=c.approx) for c in b.crossings],
+                solves=b.solves,
+            )
+        )
+        for c in b.crossings:
+            entry = bifurcations.setdefault(c.name, BifurcationOut(name=c.name, source=c.source, values=[], approx=[]))
+            if c.value not in entry.values:
+                entry.values.append(c.value)
+                entry.approx.append(c.approx)
+    incomplete = sum(not p.result.complete for p in atlas.points)
+    notes = []
+    if incomplete:
+        notes.append(f"{incomplete} grid points are not proven complete (families or colliding solutions there)")
+    unexplained = sum(not b.crossings for b in boundaries)
+    if unexplained:
+        notes.append(
+            f"{unexplained} boundaries match none of the closed-form conditions of the papers: bifurcations of the "
+            "general (non-aligned) equilibria, located to the interval given"
+        )
+    if req.refine == 0 and boundaries:
+        notes.append("refine = 0: boundaries are the grid edges themselves")
+    return AtlasResponse(
+        model=spec.model,
+        fixed={k: str(v) for k, v in spec.fixed.items()},
+        sweep=[SweepOut(name=s.name, values=[str(v) for v in s.values()]) for s in spec.sweeps],
+        shape=list(spec.shape),
+        points=[_point_out(spec, p.values, p.result) for p in atlas.points],
+        boundaries=boundaries,
+        bifurcations=list(bifurcations.values()),
+        unexplained_boundaries=unexplained,
+        complete=incomplete == 0,
+        computed=counter.computed,
+        cached=counter.cached,
+        notes=notes,
+        seconds=round(atlas.seconds, 3),
+    )
+
+
+@router.post("", response_model=AtlasResponse, summary="Counts of equilibria over a parameter grid")
+def atlas(req: AtlasRequest, request: Request, budget: Budget = Depends(sync_budget)) -> AtlasResponse:
+    """Every grid point counted (real equilibria, per verdict, per alignment case); boundaries bisected and named."""
+    return response_of(req, *run(req, request, budget))
+
+
+def csv_text(atlas: Atlas) -> str:
+    """One row per grid point: swept values (decimal and exact), the counts, verdicts, families, exclusion."""
+    names = [s.name for s in atlas.spec.sweeps]
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(names + [f"{n}_exact" for n in names] + ["count", "complete", "families", *VERDICTS, "excluded"])
+    for p in atlas.points:
+        r = p.result
+        w.writerow(
+            [float(p.values[n]) for n in names]
+            + [str(p.values[n]) for n in names]
+            + [r.count, str(r.complete).lower(), r.families, *(r.by_verdict.get(v, 0) for v in VERDICTS), r.excluded or ""]
+        )
+    return out.getvalue()
+
+
+@router.post(
+    "/csv",
+    response_class=Response,
+    summary="The atlas as CSV",
+    responses={200: {"content": {"text/csv": {}}, "description": "one row per grid point"}},
+)
+def atlas_csv(req: AtlasRequest, request: Request, budget: Budget = Depends(sync_budget)) -> Response:
+    atlas_, _ = run(req, request, budget)
+    return Response(content=csv_text(atlas_), media_type="text/csv")
+
+
+@router.post(
+    "/figure",
+    response_class=Response,
+    summary="The atlas as a heat map with the bifurcation curves (SVG or PNG)",
+    responses={200: {"content": {"image/svg+xml": {}, "image/png": {}}, "description": "the picture"}},
+)
+def atlas_figure(req: AtlasFigureRequest, request: Request, budget: Budget = Depends(sync_budget)) -> Response:
+    from mechanics.atlas_figure import render
+
+    start = time.perf_counter()
+    atlas_, _ = run(req, request, budget)
+    data = render(atlas_, req.show, req.format)
+    media = "image/png" if req.format == "png" else "image/svg+xml"
+    return Response(content=data, media_type=media, headers={"X-Orbeq-Seconds": f"{time.perf_counter() - start:.3f}"})
