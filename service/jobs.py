@@ -159,6 +159,16 @@ def post_in_process(app: FastAPI, path: str, request: Any) -> tuple[int, Any]:
     return asyncio.run(_post(app, path, request))
 
 
+def _leave_thread_pool() -> None:
+    """A job may fan out tasks of its own (an atlas does) and wait for them: free its worker slot for them."""
+    try:
+        from distributed import secede
+
+        secede()
+    except Exception:  # not on a Dask worker thread (a direct call): nothing to free
+        pass
+
+
 def execute_job(job_id: str, db_path: str, app_ref: str, max_attempts: int) -> str:
     """The Dask task: run the job and record its answer in the store. Returns the final state."""
     store = Store(db_path)
@@ -166,6 +176,7 @@ def execute_job(job_id: str, db_path: str, app_ref: str, max_attempts: int) -> s
     if job is None:
         current = store.get(job_id)
         return current.state if current else "missing"
+    _leave_thread_pool()
     try:
         app = load_app(app_ref)
         with reporting_to(ProgressWriter(store, job_id)), inside_job(job_id):
