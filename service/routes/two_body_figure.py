@@ -1,0 +1,139 @@
+"""POST /v1/two-body/figure: the equilibria of /v1/two-body/equilibria drawn as two hinged boxes (SVG)."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+from fastapi import APIRouter
+from fastapi.responses import Response
+
+from mechanics.figures_spatial import (
+    VERDICT_TEXT,
+    SpatialPanel,
+    Vector,
+    angles_text,
+    box_half_sizes,
+    chosen,
+    render_spatial_svg,
+    sample_matrices,
+    two_body_panel,
+)
+from mechanics.two_body import solve_two_body
+from schemas.figures import TwoBodyFigureRequest, equilibria_request
+from schemas.two_body import TwoBodyRequest, TwoBodyResponse
+from service.progress import current_progress
+from service.routes.two_body import coefficients_of, response_of
+
+router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
+
+DIMENSIONLESS_NOTE = (
+    "dimensionless input has no geometry: both bodies are drawn as equal unit cubes with their hinges at "
+    "distance 1 on their x-axes (a1 = 1, a2 = sign K); the orientations are exact"
+)
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """What the drawing needs beyond the orientations: box half sizes, hinge offsets a_i, masses."""
+
+    halves: tuple[Vector, Vector]
+    hinges: tuple[float, float]
+    masses: tuple[float, float]
+    notes: tuple[str, ...] = ()
+
+
+def geometry_of(req: TwoBodyRequest) -> Geometry:
+    """Physical input: each body's equivalent box and its hinge; dimensionless input: unit cubes, hinges at 1."""
+    if req.dimensionless is not None:
+        cube = (0.5, 0.5, 0.5)
+        return Geometry((cube, cube), (1.0, float(req.dimensionless.coupling_sign)), (1.0, 1.0), (DIMENSIONLESS_NOTE,))
+    bodies = (req.body1, req.body2)
+    halves = tuple(box_half_sizes(float(b.mass), float(b.inertia.A), float(b.inertia.B), float(b.inertia.C)) for b in bodies)
+    return Geometry(halves, tuple(float(b.hinge) for b in bodies), tuple(float(b.mass) for b in bodies))
+
+
+@lru_cache(maxsize=4)
+def answer_of(request_json: str) -> TwoBodyResponse:
+    """The JSON answer of /v1/two-body/equilibria (same solve, same presenter), kept for a few requests so that
+    redrawing with other options does not solve again."""
+    req = TwoBodyRequest.model_validate_json(request_json)
+    start = time.perf_counter()
+    result = solve_two_body(coefficients_of(req), progress=current_progress())
+    return response_of(req, result, time.perf_counter() - start)
+
+
+def angle_lines(e) -> tuple[str, str]:
+    return tuple(f"{i}: {angles_text(e.angles[f'body{i}'].model_dump())}" for i in (1, 2))  # type: ignore[return-value]
+
+
+def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list[SpatialPanel]:
+    """One panel per chosen equilibrium of the JSON answer, the most stable first; the verdict keys the merge."""
+    verdicts = [e.stability.verdict for e in answer.equilibria]
+    panels = []
+    for k in chosen(verdicts, which):
+        e = answer.equilibria[k]
+        v = e.stability.verdict
+        case = e.alignment.case
+        label = f"case {case}" if case[0].isdigit() else case
+        panels.append(
+            two_body_panel(
+                e.direction_cosines.body1, e.direction_cosines.body2, g.halves, g.hinges, g.masses,
+                f"{VERDICT_TEXT[v]} \u00b7 {label}", angle_lines(e), refs=(f"equilibria/{k}",), key=(v,),
+            )
+        )
+    return panels
+
+
+def family_panels(answer: TwoBodyResponse, g: Geometry) -> tuple[list[SpatialPanel], int]:
+    """A panel for each family whose answer gives a member; and how many families have none."""
+    panels, missing = [], 0
+    for k, f in enumerate(answer.families):
+        mats = sample_matrices(f.member, 2) if f.member is not None else None
+        if mats is None:
+            missing += 1
+            continue
+        panels.append(
+            two_body_panel(
+                mats[0], mats[1], g.halves, g.hinges, g.masses, f"family ({f.dimension}-parameter)",
+                ("one member; its equations are in the JSON answer",), refs=(f"families/{k}",), key=("family",),
+                family=True,
+            )
+        )
+    return panels, missing
+
+
+def figure_of(answer: TwoBodyResponse, g: Geometry, opts: TwoBodyFigureRequest) -> str:
+    """The SVG page of a two-body answer: the chosen equilibria (and family members), at most max_panels panels."""
+    panels = equilibrium_panels(answer, g, opts.which)
+    notes = list(g.notes)
+    if opts.families and answer.families:
+        drawn, missing = family_panels(answer, g)
+        panels += drawn
+        if missing:
+            notes.append(f"{missing} families are not drawn (the answer gives no member); see 'families'")
+    if not answer.complete:
+        notes.append("completeness is not proven for this input: see the JSON answer's notes")
+    n_stable = sum(e.stability.verdict == "stable" for e in answer.equilibria)
+    shown = sum(not p.family for p in panels)
+    title = (
+        f"Two hinged bodies: {answer.count} equilibria, {n_stable} stable; drawn ({opts.which}): {shown}"
+    )
+    return render_spatial_svg(panels, opts.columns, title=title, notes=notes, merge=opts.merge, max_panels=opts.max_panels)
+
+
+def figure_svg(req: TwoBodyFigureRequest) -> str:
+    """The SVG page of the two bodies' equilibria, exactly those of the JSON answer to the same request."""
+    base = equilibria_request(req, TwoBodyRequest)
+    return figure_of(answer_of(base.model_dump_json(exclude_none=True)), geometry_of(base), req)
+
+
+@router.post(
+    "/figure",
+    response_class=Response,
+    summary="The equilibria drawn as two hinged boxes projected on the orbital plane (SVG)",
+    responses={200: {"content": {"image/svg+xml": {}}, "description": "an SVG document"}},
+)
+def figure(req: TwoBodyFigureRequest) -> Response:
+    """Each body's equivalent box, hinge points joined, X (velocity) right and Z (radius vector) up, verdicts in the titles."""
+    return Response(content=figure_svg(req), media_type="image/svg+xml")
