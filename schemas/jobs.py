@@ -5,7 +5,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-JobState = Literal["queued", "running", "done", "failed"]
+JobState = Literal["queued", "running", "done", "failed", "cancelled"]
+"""`done`, `failed` and `cancelled` are final; submitting the same request after `failed` or `cancelled` runs it anew."""
 
 
 class JobSubmission(BaseModel):
@@ -36,8 +37,12 @@ class JobStatus(BaseModel):
     state: JobState
     progress: float = Field(ge=0, le=100, description="Percent done, 0 to 100.")
     result: Any | None = Field(default=None, description="When done: the path's answer.")
-    error: Any | None = Field(default=None, description="When failed: why (the path's error answer, or the runner's).")
-    status_code: int | None = Field(default=None, description="HTTP status the path answered.")
+    error: Any | None = Field(
+        default=None,
+        description="When failed: why (the path's error answer, or the runner's, e.g. the time limit). "
+        "When cancelled: by what.",
+    )
+    status_code: int | None = Field(default=None, description="HTTP status the path answered (none when it did not).")
     attempts: int = Field(description="Runs started so far (a run cut short by a restart is run again).")
     created: float = Field(description="Unix time of submission.")
     updated: float = Field(description="Unix time of the last change.")

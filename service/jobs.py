@@ -6,18 +6,29 @@ transport, and records the answer in the SQLite store: the result is exactly the
 path would have answered. While it runs, `service.progress.current_progress()` reports go
 straight to the job's row in the SQLite file (the file's path travels with the task), so
 progress works the same for in-process and for separate worker processes on this machine.
+
+The same callback stops the run cooperatively: at a report (checking the store at most every
+half second) it raises `service.progress.Cancelled` once the job is cancelled, or its run
+superseded, and `TimeLimitExceeded` once the run is older than `ORBEQ_JOB_SECONDS`.
+
+Answers are stored: a job whose request already has a stored answer finishes from it without
+running, and a job's 200 answer is stored for the synchronous requests that follow.
 """
 from __future__ import annotations
 
 import asyncio
+import base64
 import contextvars
 import hashlib
 import importlib
 import json
+import math
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import httpx
@@ -26,8 +37,8 @@ from fastapi.routing import APIRoute
 from pydantic import BaseModel, ValidationError
 from starlette.routing import compile_path
 
-from service.progress import reporting_to
-from service.store import Store
+from service.progress import Cancelled, TimeLimitExceeded, reporting_to
+from service.store import JSON_MEDIA_TYPE, Store
 
 JOBS_PATH = "/v1/jobs"
 
@@ -52,6 +63,37 @@ def request_key(path: str, request: Any, version: str) -> str:
     """The identity of a request: same path, same JSON (keys in any order), same version."""
     text = json.dumps({"v": version, "path": path, "request": request}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+CODE_PACKAGES = ("groebner", "mechanics", "schemas", "service")
+"""The packages whose source decides an answer: a stored answer is served only to the same code."""
+
+
+@lru_cache(maxsize=4)
+def code_fingerprint(root: Path | None = None, packages: tuple[str, ...] = CODE_PACKAGES) -> str:
+    """A short hash of every .py file of `packages` under `root` (default: this checkout), names and contents."""
+    root = root or Path(__file__).resolve().parent.parent
+    digest = hashlib.sha256()
+    for package in packages:
+        for file in sorted((root / package).rglob("*.py")):
+            digest.update(file.relative_to(root).as_posix().encode("utf-8") + b"\0")
+            digest.update(file.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def answer_version(app: FastAPI) -> str:
+    """The version that keys stored answers: the app's, plus the fingerprint of its code when create_app set one."""
+    return getattr(app.state, "answer_version", None) or app.version
+
+
+def answer_key(app: FastAPI, path: str, request: Any) -> str:
+    """The `results` key of `request` on `path` of `app`."""
+    return request_key(path, request, answer_version(app))
+
+
+def is_model_path(path: str) -> bool:
+    """A path whose answers are stored: under /v1/, jobs excepted."""
+    return path.startswith("/v1/") and not (path == JOBS_PATH or path.startswith(JOBS_PATH + "/"))
 
 
 def _post_routes(routes, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
@@ -119,44 +161,129 @@ def _load_app(app_ref: str) -> FastAPI:
 
 
 class ProgressWriter:
-    """A progress callback that writes percentages to the job's row, at most a few times a second."""
+    """A job run's progress callback: writes percentages to its row a few times a second, and stops the run.
 
-    def __init__(self, store: Store, job_id: str, min_interval: float = 0.2, min_step: float = 0.5):
-        self.store, self.job_id = store, job_id
-        self.min_interval, self.min_step = min_interval, min_step
+    `check()` (called by every report, and by `service.progress.check_cancelled`) raises
+    `TimeLimitExceeded` once the run is older than `seconds`, and `Cancelled` once the store
+    says the job was cancelled or is no longer this run's (the store is read at most every
+    `check_interval` seconds). Once stopped, every later call raises again, so work that
+    swallowed one exception still stops at its next report.
+    """
+
+    def __init__(
+        self,
+        store: Store,
+        job_id: str,
+        run: str | None = None,
+        seconds: float = math.inf,
+        min_interval: float = 0.2,
+        min_step: float = 0.5,
+        check_interval: float = 0.5,
+        clock: Callable[[], float] = time.monotonic,
+    ):
+        self.store, self.job_id, self.run = store, job_id, run
+        self.seconds = seconds
+        self.min_interval, self.min_step, self.check_interval = min_interval, min_step, check_interval
+        self._clock = clock
+        self.started = clock()
+        self.stopped: Cancelled | None = None
         self._last_percent = 0.0
-        self._last_time = 0.0
+        self._last_time = -math.inf
+        self._last_check = -math.inf
+
+    def check(self) -> None:
+        """Raise when this run must stop; otherwise return at once."""
+        if self.stopped is None:
+            self.stopped = self._reason_to_stop()
+        if self.stopped is not None:
+            raise type(self.stopped)(*self.stopped.args)
+
+    def _reason_to_stop(self) -> Cancelled | None:
+        now = self._clock()
+        if now - self.started > self.seconds:
+            return TimeLimitExceeded(time_limit_message(self.seconds))
+        if now - self._last_check < self.check_interval:
+            return None
+        self._last_check = now
+        try:
+            found = self.store.run_state(self.job_id)
+        except Exception:  # an unreadable store is no reason to throw the work away
+            return None
+        if found is None:
+            return Cancelled(f"job {self.job_id} is gone from the store")
+        state, run = found
+        if state == "cancelled":
+            return Cancelled(f"job {self.job_id} was cancelled")
+        if self.run is not None and (state != "running" or run != self.run):
+            return Cancelled(f"this run of job {self.job_id} was superseded (the job is {state})")
+        return None
 
     def __call__(self, fraction: float) -> None:
+        self.check()
         try:
             percent = 100.0 * min(1.0, max(0.0, float(fraction)))
         except (TypeError, ValueError):
             return
-        now = time.monotonic()
+        now = self._clock()
         if percent - self._last_percent < self.min_step:
             return
         if now - self._last_time < self.min_interval and percent < 100.0:
             return
         self._last_percent, self._last_time = percent, now
         try:
-            self.store.report(self.job_id, min(percent, 99.0))
+            self.store.report(self.job_id, min(percent, 99.0), self.run)
         except Exception:  # progress is advice: never let it break the computation
             pass
 
 
-async def _post(app: FastAPI, path: str, request: Any) -> tuple[int, Any]:
+def time_limit_message(seconds: float) -> str:
+    return (
+        f"the job ran longer than its time limit of {seconds:g} s and was stopped; set ORBEQ_JOB_SECONDS "
+        "to more seconds in the server's environment to allow longer jobs"
+    )
+
+
+@dataclass(frozen=True)
+class Answer:
+    """What a path answered: status, media type, bytes."""
+
+    status_code: int
+    media_type: str
+    content: bytes
+
+    @property
+    def is_json(self) -> bool:
+        return self.media_type.split(";")[0].strip().lower() == JSON_MEDIA_TYPE
+
+    def body(self) -> Any:
+        """The JSON body; a non-JSON answer as {"media_type", "text"} (text, SVG) or {"media_type", "base64"}."""
+        if self.is_json:
+            try:
+                return json.loads(self.content)
+            except ValueError:
+                return {"detail": self.content.decode("utf-8", "replace")}
+        kind = self.media_type.split(";")[0].strip().lower()
+        if kind.startswith("text/") or kind.endswith("+xml"):
+            return {"media_type": self.media_type, "text": self.content.decode("utf-8", "replace")}
+        return {"media_type": self.media_type, "base64": base64.b64encode(self.content).decode("ascii")}
+
+
+async def _post(app: FastAPI, path: str, request: Any) -> Answer:
     transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
     async with httpx.AsyncClient(transport=transport, base_url="http://orbeq.job", timeout=None) as client:
         response = await client.post(path, json=request)
-    try:
-        return response.status_code, response.json()
-    except ValueError:
-        return response.status_code, {"detail": response.text}
+    return Answer(response.status_code, response.headers.get("content-type", JSON_MEDIA_TYPE), response.content)
+
+
+def answer_in_process(app: FastAPI, path: str, request: Any) -> Answer:
+    """POST `request` to `path` of `app` without a network; runs in the calling thread's context."""
+    return asyncio.run(_post(app, path, request))
 
 
 def post_in_process(app: FastAPI, path: str, request: Any) -> tuple[int, Any]:
-    """POST `request` to `path` of `app` without a network; runs in the calling thread's context."""
-    return asyncio.run(_post(app, path, request))
+    """(status, JSON body) of POST `request` to `path` of `app`, in process."""
+    answer = answer_in_process(app, path, request)
+    return answer.status_code, answer.body()
 
 
 def _leave_thread_pool() -> None:
@@ -169,19 +296,42 @@ def _leave_thread_pool() -> None:
         pass
 
 
-def execute_job(job_id: str, db_path: str, app_ref: str, max_attempts: int) -> str:
-    """The Dask task: run the job and record its answer in the store. Returns the final state."""
+def execute_job(
+    job_id: str, db_path: str, app_ref: str, max_attempts: int, job_seconds: float = math.inf
+) -> str:
+    """The Dask task: run the job and record its answer in the store. Returns the final state.
+
+    A stored answer to the same request (same code) finishes the job at once; a 200 answer
+    computed here is stored. A cancelled or superseded run records nothing; a run stopped by
+    its time limit fails the job with a message that names ORBEQ_JOB_SECONDS.
+    """
     store = Store(db_path)
     job = store.begin(job_id, max_attempts)
     if job is None:
         current = store.get(job_id)
         return current.state if current else "missing"
     _leave_thread_pool()
+    writer = ProgressWriter(store, job_id, run=job.run, seconds=job_seconds)
     try:
         app = load_app(app_ref)
-        with reporting_to(ProgressWriter(store, job_id)), inside_job(job_id):
-            status_code, body = post_in_process(app, job.path, job.request)
+        key = answer_key(app, job.path, job.request)
+        stored = store.answer(key)
+        if stored is not None and stored.is_json:
+            status_code, body = 200, stored.json()
+        else:
+            with reporting_to(writer), inside_job(job_id):
+                answer = answer_in_process(app, job.path, job.request)
+            status_code, body = answer.status_code, answer.body()
+            if answer.status_code == 200 and writer.stopped is None:
+                store.save_answer(key, job.path, answer.media_type, answer.content)
+    except Cancelled as exc:  # raised outside the path (the path's own are answered by the app)
+        writer.stopped = writer.stopped or exc
     except Exception as exc:  # the job fails, with the reason, rather than the worker
         status_code, body = 500, {"detail": f"job could not run: {type(exc).__name__}: {exc}"}
-    final = store.finish(job_id, status_code, body)
+    if isinstance(writer.stopped, TimeLimitExceeded):
+        final = store.finish(job_id, None, {"detail": str(writer.stopped)}, run=job.run)
+    elif writer.stopped is not None:
+        final = store.get(job_id)  # cancelled or superseded: the store already says what the job is
+    else:
+        final = store.finish(job_id, status_code, body, run=job.run)
     return final.state if final else "missing"

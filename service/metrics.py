@@ -1,4 +1,4 @@
-"""Prometheus metrics: requests (count, latency by route template), jobs (by state), the Dask runner.
+"""Prometheus metrics: requests (count, latency by route template), answers from the store, jobs (by state), the Dask runner.
 
 Each application has its own registry, so several apps in one process (tests) never clash.
 """
@@ -32,19 +32,30 @@ class Metrics:
             buckets=LATENCY_BUCKETS,
             registry=self.registry,
         )
+        self.stored = Counter(
+            "orbeq_stored_answers_served",
+            "Synchronous requests answered from the store (asked before), by route template.",
+            ("route",),
+            registry=self.registry,
+        )
         self.in_flight = 0
 
-    def watch_jobs(self, counts: Callable[[], dict[str, int]], running: Callable[[], int]) -> None:
-        """Report the job queue at every scrape, read from the store."""
-        self.registry.register(_JobCollector(counts, running))
+    def watch_jobs(
+        self,
+        counts: Callable[[], dict[str, int]],
+        running: Callable[[], int],
+        answers: Callable[[], int] | None = None,
+    ) -> None:
+        """Report the job queue (and the number of stored answers) at every scrape, read from the store."""
+        self.registry.register(_JobCollector(counts, running, answers))
 
     def render(self) -> tuple[bytes, str]:
         return generate_latest(self.registry), CONTENT_TYPE_LATEST
 
 
 class _JobCollector:
-    def __init__(self, counts: Callable[[], dict[str, int]], running: Callable[[], int]):
-        self._counts, self._running = counts, running
+    def __init__(self, counts: Callable[[], dict[str, int]], running: Callable[[], int], answers=None):
+        self._counts, self._running, self._answers = counts, running, answers
 
     def describe(self):
         return []
@@ -60,6 +71,11 @@ class _JobCollector:
         yield GaugeMetricFamily(
             "orbeq_jobs_dispatched", "Jobs this server has handed to Dask and not yet seen end.", value=self._running()
         )
+        if self._answers is not None:
+            try:
+                yield GaugeMetricFamily("orbeq_stored_answers", "Answers kept in the store.", value=self._answers())
+            except Exception:
+                pass
 
 
 def route_template(scope: Scope) -> str:

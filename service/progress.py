@@ -1,4 +1,11 @@
-"""Progress of the work under way: library code takes a callback, the job runner supplies it."""
+"""Progress of the work under way: library code takes a callback, the job runner supplies it.
+
+Inside a job the callback is also where the job is stopped: it raises `Cancelled` when the job
+was cancelled (`POST /v1/jobs/{id}/cancel`) and `TimeLimitExceeded` when it has run longer than
+`ORBEQ_JOB_SECONDS`. Stopping is cooperative: the work stops at its next progress report (or
+`check_cancelled()` call); a step that reports nothing, such as one Groebner basis computation
+in FLINT, cannot be interrupted in the middle and runs to its end first.
+"""
 from __future__ import annotations
 
 import contextvars
@@ -6,9 +13,17 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 Progress = Callable[[float], None]
-"""Called with the fraction done, 0.0 to 1.0."""
+"""Called with the fraction done, 0.0 to 1.0; inside a job it may raise `Cancelled`."""
 
 _current: contextvars.ContextVar[Progress | None] = contextvars.ContextVar("orbeq_progress", default=None)
+
+
+class Cancelled(Exception):
+    """The job this work runs in was cancelled, or its run superseded: stop; no answer is recorded."""
+
+
+class TimeLimitExceeded(Cancelled):
+    """The job ran longer than its time limit (ORBEQ_JOB_SECONDS): stop; the job fails with this message."""
 
 
 def _ignore(fraction: float) -> None:
@@ -20,9 +35,19 @@ def current_progress() -> Progress:
     return _current.get() or _ignore
 
 
+def check_cancelled() -> None:
+    """Raise `Cancelled` (or `TimeLimitExceeded`) when the job running in this context must stop; a no-op outside a job.
+
+    For long loops that have no fraction to report between steps.
+    """
+    check = getattr(_current.get(), "check", None)
+    if check is not None:
+        check()
+
+
 @contextmanager
 def reporting_to(callback: Progress) -> Iterator[None]:
-    """Route the progress reports made in this context to `callback`."""
+    """Route the progress reports made in this context to `callback` (and `check_cancelled` to its `check`)."""
     token = _current.set(callback)
     try:
         yield

@@ -125,6 +125,7 @@ class JobRunner:
                 str(self.store.path.resolve()),
                 self.settings.app_ref,
                 self.settings.max_attempts,
+                self.settings.job_seconds,
                 key=f"orbeq-job-{job.id}-{time.time_ns()}",
                 pure=False,
             )

@@ -10,6 +10,12 @@
 | `ORBEQ_APP` | `service.app:app` | the application a job runs its path on, `module:attribute` (an app or a factory) |
 | `ORBEQ_MAX_ATTEMPTS` | `3` | a job whose runs were cut short (crash, kill) this many times is failed |
 | `ORBEQ_LEASE` | `15` | seconds a server's claim on a job lasts without renewal |
+| `ORBEQ_JOB_SECONDS` | `3600` | a run of a job older than this is stopped (at its next progress report) and the job fails |
+| `ORBEQ_STORE_RESULTS` | `1` | `0`: do not keep synchronous answers in the store nor answer repeated requests from it |
+
+The time limit is cooperative, like cancelling: a computation step that reports no progress
+(one Groebner basis, one linear solve) cannot be interrupted in the middle; the job stops at
+the first report after the limit.
 """
 from __future__ import annotations
 
@@ -40,6 +46,12 @@ class Settings:
     max_attempts: int = 3
     lease_seconds: float = 15.0
     poll_seconds: float = 0.5
+    job_seconds: float = 3600.0
+    store_results: bool = True
+
+    def __post_init__(self) -> None:
+        if not self.job_seconds > 0:
+            raise ValueError(f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}")
 
     @classmethod
     def from_env(cls, env: Mapping[str, str] = os.environ) -> Settings:
@@ -53,6 +65,8 @@ class Settings:
             app_ref=env.get("ORBEQ_APP") or "service.app:app",
             max_attempts=int(env.get("ORBEQ_MAX_ATTEMPTS", "3")),
             lease_seconds=float(env.get("ORBEQ_LEASE", "15")),
+            job_seconds=float(env.get("ORBEQ_JOB_SECONDS", "3600")),
+            store_results=_flag(env.get("ORBEQ_STORE_RESULTS", "1")),
         )
 
     def with_(self, **changes) -> Settings:

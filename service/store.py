@@ -7,6 +7,13 @@ and results straight into the file).
 A job is claimed by one server at a time (`owner`, renewed `lease_until`); a claim whose
 lease ran out, or whose owning process is gone, is taken over: this is how unfinished jobs
 run again after a restart, even after `kill -9`.
+
+Each run of a job gets a fresh token (`run`): progress and the answer of a run are recorded
+only while it is still the job's current run, so a run that was cancelled, or superseded by
+a newer one, can neither overwrite nor resurrect the job.
+
+The `results` table holds the answers of synchronous requests (and of finished jobs), keyed
+by `service.jobs.request_key`, so that the same request again is answered from the file.
 """
 from __future__ import annotations
 
@@ -21,8 +28,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-STATES = ("queued", "running", "done", "failed")
+STATES = ("queued", "running", "done", "failed", "cancelled")
 UNFINISHED = ("queued", "running")
+FINISHED = ("done", "failed", "cancelled")
+ANEW = ("failed", "cancelled")
+"""A job in one of these states is queued afresh when the same request is submitted again."""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -41,10 +51,20 @@ CREATE TABLE IF NOT EXISTS jobs (
     created     REAL NOT NULL,
     updated     REAL NOT NULL,
     started     REAL,
-    finished    REAL
+    finished    REAL,
+    run         TEXT
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state);
+CREATE TABLE IF NOT EXISTS results (
+    key         TEXT PRIMARY KEY,
+    path        TEXT NOT NULL,
+    media_type  TEXT NOT NULL,
+    body        BLOB NOT NULL,
+    created     REAL NOT NULL
+);
 """
+
+JSON_MEDIA_TYPE = "application/json"
 
 
 @dataclass(frozen=True)
@@ -65,10 +85,29 @@ class Job:
     updated: float
     started: float | None
     finished: float | None
+    run: str | None = None
 
     @property
     def finished_ok(self) -> bool:
         return self.state == "done"
+
+
+@dataclass(frozen=True)
+class StoredAnswer:
+    """A 200 answer kept in the `results` table: its media type and its bytes."""
+
+    key: str
+    path: str
+    media_type: str
+    body: bytes
+    created: float
+
+    @property
+    def is_json(self) -> bool:
+        return self.media_type.split(";")[0].strip().lower() == JSON_MEDIA_TYPE
+
+    def json(self) -> Any:
+        return json.loads(self.body)
 
 
 def _loads(text: str | None) -> Any:
@@ -97,6 +136,7 @@ def _job(row: sqlite3.Row) -> Job:
         updated=row["updated"],
         started=row["started"],
         finished=row["finished"],
+        run=row["run"],
     )
 
 
@@ -133,8 +173,19 @@ def _is_zombie(pid: int) -> bool:
         return False
 
 
+def _add_missing_columns(conn: sqlite3.Connection) -> None:
+    """Files written by an older version lack `jobs.run`: add it (another process may race us to it)."""
+    columns = {row[1] for row in conn.execute("PRAGMA table_info(jobs)")}
+    if "run" not in columns:
+        try:
+            conn.execute("ALTER TABLE jobs ADD COLUMN run TEXT")
+        except sqlite3.OperationalError as exc:
+            if "duplicate column" not in str(exc).lower():
+                raise
+
+
 class Store:
-    """Jobs in one SQLite file."""
+    """Jobs and stored answers in one SQLite file."""
 
     def __init__(self, path: Path | str, clock: Callable[[], float] = time.time):
         self.path = Path(path)
@@ -159,6 +210,7 @@ class Store:
         try:
             conn.execute("PRAGMA journal_mode = WAL")
             conn.executescript(_SCHEMA)
+            _add_missing_columns(conn)
         finally:
             conn.close()
         self._ready = True
@@ -170,32 +222,42 @@ class Store:
 
     # --- the API side -------------------------------------------------------------------
 
-    def submit(self, key: str, path: str, request: Any) -> tuple[Job, bool]:
-        """The job for `key`, created if new or if the last one failed; True when (re)queued."""
+    def submit(self, key: str, path: str, request: Any, answer_key: str | None = None) -> tuple[Job, bool]:
+        """The job for `key`, created if new or anew if the last one failed or was cancelled; True when (re)queued.
+
+        When `answer_key` names a stored JSON answer, a new job is done at once with it (nothing is queued).
+        """
         now = self._clock()
         with self._db() as db:
             db.execute("BEGIN IMMEDIATE")
             try:
                 row = db.execute("SELECT * FROM jobs WHERE key = ?", (key,)).fetchone()
-                if row is None:
-                    job_id = os.urandom(12).hex()
-                    db.execute(
-                        "INSERT INTO jobs (id, key, path, request, state, created, updated)"
-                        " VALUES (?, ?, ?, ?, 'queued', ?, ?)",
-                        (job_id, key, path, _dumps(request), now, now),
-                    )
-                    fresh = True
-                elif row["state"] == "failed":
-                    job_id = row["id"]
-                    db.execute(
-                        "UPDATE jobs SET state = 'queued', progress = 0, status_code = NULL, result = NULL,"
-                        " error = NULL, attempts = 0, owner = NULL, lease_until = NULL, started = NULL,"
-                        " finished = NULL, updated = ? WHERE id = ?",
-                        (now, job_id),
-                    )
-                    fresh = True
-                else:
+                if row is not None and row["state"] not in ANEW:
                     job_id, fresh = row["id"], False
+                else:
+                    stored = _answer(db, answer_key) if answer_key else None
+                    result = _dumps(stored.json()) if stored is not None and stored.is_json else None
+                    state = "queued" if result is None else "done"
+                    finished = None if result is None else now
+                    status_code = None if result is None else 200
+                    progress = 0 if result is None else 100
+                    if row is None:
+                        job_id = os.urandom(12).hex()
+                        db.execute(
+                            "INSERT INTO jobs (id, key, path, request, state, progress, status_code, result,"
+                            " created, updated, finished) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                            (job_id, key, path, _dumps(request), state, progress, status_code, result, now, now,
+                             finished),
+                        )
+                    else:
+                        job_id = row["id"]
+                        db.execute(
+                            "UPDATE jobs SET state = ?, progress = ?, status_code = ?, result = ?, error = NULL,"
+                            " attempts = 0, owner = NULL, lease_until = NULL, started = NULL, finished = ?,"
+                            " run = NULL, updated = ? WHERE id = ?",
+                            (state, progress, status_code, result, finished, now, job_id),
+                        )
+                    fresh = result is None
                 db.execute("COMMIT")
             except BaseException:
                 db.execute("ROLLBACK")
@@ -206,6 +268,23 @@ class Store:
         with self._db() as db:
             row = db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return None if row is None else _job(row)
+
+    def run_state(self, job_id: str) -> tuple[str, str | None] | None:
+        """(state, current run token) of a job, None when there is no such job: what a running task checks."""
+        with self._db() as db:
+            row = db.execute("SELECT state, run FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        return None if row is None else (row["state"], row["run"])
+
+    def cancel(self, job_id: str, reason: str = "cancelled on request") -> tuple[Job | None, bool]:
+        """Cancel an unfinished job (True); a finished one is left exactly as it is (False)."""
+        now = self._clock()
+        with self._db() as db:
+            changed = db.execute(
+                "UPDATE jobs SET state = 'cancelled', error = ?, finished = ?, updated = ?, owner = NULL,"
+                " lease_until = NULL WHERE id = ? AND state IN ('queued', 'running')",
+                (_dumps({"detail": reason}), now, now, job_id),
+            ).rowcount
+        return self.get(job_id), changed == 1
 
     def counts(self) -> dict[str, int]:
         """Number of jobs in each state."""
@@ -286,7 +365,7 @@ class Store:
     # --- the worker side ----------------------------------------------------------------
 
     def begin(self, job_id: str, max_attempts: int) -> Job | None:
-        """Mark a run as started; None when there is nothing to run (finished, or too many attempts)."""
+        """Mark a run as started, with a fresh `run` token; None when there is nothing to run (finished, or too many attempts)."""
         now = self._clock()
         with self._db() as db:
             db.execute("BEGIN IMMEDIATE")
@@ -309,8 +388,8 @@ class Store:
                     return None
                 db.execute(
                     "UPDATE jobs SET state = 'running', attempts = attempts + 1, progress = 0,"
-                    " started = ?, updated = ? WHERE id = ?",
-                    (now, now, job_id),
+                    " started = ?, updated = ?, run = ? WHERE id = ?",
+                    (now, now, os.urandom(8).hex(), job_id),
                 )
                 db.execute("COMMIT")
             except BaseException:
@@ -318,24 +397,29 @@ class Store:
                 raise
             return _job(db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone())
 
-    def report(self, job_id: str, percent: float) -> None:
-        """Progress of a running job; never goes backwards."""
+    def report(self, job_id: str, percent: float, run: str | None = None) -> None:
+        """Progress of a running job (of its run `run`, when given); never goes backwards."""
         percent = max(0.0, min(100.0, float(percent)))
         with self._db() as db:
             db.execute(
-                "UPDATE jobs SET progress = ?, updated = ? WHERE id = ? AND state = 'running' AND progress < ?",
-                (percent, self._clock(), job_id, percent),
+                "UPDATE jobs SET progress = ?, updated = ? WHERE id = ? AND state = 'running' AND progress < ?"
+                " AND (? IS NULL OR run = ?)",
+                (percent, self._clock(), job_id, percent, run, run),
             )
 
-    def finish(self, job_id: str, status_code: int, body: Any) -> Job | None:
-        """Record the answer of the path: done on 2xx (the body is the result), failed otherwise."""
+    def finish(self, job_id: str, status_code: int | None, body: Any, run: str | None = None) -> Job | None:
+        """Record the answer of the path: done on 2xx (the body is the result), failed otherwise.
+
+        `status_code` None: the run ended without an answer of the path (e.g. its time limit); `body` is the error.
+        With `run`, only that run may finish the job; a finished job stays as it is.
+        """
         now = self._clock()
-        ok = 200 <= status_code < 300
+        ok = status_code is not None and 200 <= status_code < 300
         with self._db() as db:
             db.execute(
                 "UPDATE jobs SET state = ?, progress = CASE WHEN ? THEN 100 ELSE progress END,"
                 " status_code = ?, result = ?, error = ?, finished = ?, updated = ?, owner = NULL,"
-                " lease_until = NULL WHERE id = ? AND state IN ('queued', 'running')",
+                " lease_until = NULL WHERE id = ? AND state IN ('queued', 'running') AND (? IS NULL OR run = ?)",
                 (
                     "done" if ok else "failed",
                     ok,
@@ -345,6 +429,34 @@ class Store:
                     now,
                     now,
                     job_id,
+                    run,
+                    run,
                 ),
             )
         return self.get(job_id)
+
+    # --- stored answers -----------------------------------------------------------------
+
+    def save_answer(self, key: str, path: str, media_type: str, body: bytes) -> None:
+        """Keep a 200 answer for `key` (the first one stays: answers to one key are the same)."""
+        with self._db() as db:
+            db.execute(
+                "INSERT OR IGNORE INTO results (key, path, media_type, body, created) VALUES (?, ?, ?, ?, ?)",
+                (key, path, media_type, sqlite3.Binary(body), self._clock()),
+            )
+
+    def answer(self, key: str) -> StoredAnswer | None:
+        """The stored answer for `key`, if any."""
+        with self._db() as db:
+            return _answer(db, key)
+
+    def answers_count(self) -> int:
+        with self._db() as db:
+            return db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+
+
+def _answer(db: sqlite3.Connection, key: str) -> StoredAnswer | None:
+    row = db.execute("SELECT * FROM results WHERE key = ?", (key,)).fetchone()
+    if row is None:
+        return None
+    return StoredAnswer(row["key"], row["path"], row["media_type"], bytes(row["body"]), row["created"])

@@ -54,7 +54,7 @@ def build_app(settings: Settings | None = None):
 
 
 def wait_for(client, job_id: str, timeout: float = 30.0) -> tuple[dict, list[float]]:
-    """Poll until done or failed; the final answer and the progress values seen."""
+    """Poll until done, failed or cancelled; the final answer and the progress values seen."""
     deadline = time.monotonic() + timeout
     seen = []
     while time.monotonic() < deadline:
@@ -62,7 +62,7 @@ def wait_for(client, job_id: str, timeout: float = 30.0) -> tuple[dict, list[flo
         assert answer.status_code == 200, answer.text
         body = answer.json()
         seen.append(body["progress"])
-        if body["state"] in ("done", "failed"):
+        if body["state"] in ("done", "failed", "cancelled"):
             return body, seen
         time.sleep(0.1)
     raise AssertionError(f"job {job_id} not finished in {timeout} s: {body}")
@@ -214,4 +214,4 @@ def test_progress_never_goes_back_and_finish_is_final(tmp_path):
     assert store.finish(job.id, 200, {"ok": True}).state == "done"
     assert store.finish(job.id, 500, {"detail": "late duplicate"}).result == {"ok": True}
     assert store.begin(job.id, max_attempts=3) is None
-    assert store.counts() == {"queued": 0, "running": 0, "done": 1, "failed": 0}
+    assert store.counts() == {"queued": 0, "running": 0, "done": 1, "failed": 0, "cancelled": 0}

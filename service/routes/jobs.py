@@ -1,11 +1,11 @@
-"""Jobs for long work: POST /v1/jobs stores and queues, GET /v1/jobs/{id} reads the store."""
+"""Jobs for long work: POST /v1/jobs stores and queues, GET /v1/jobs/{id} reads the store, POST .../cancel stops."""
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 
 from schemas.jobs import JobStatus, JobSubmission
-from service.jobs import JOBS_PATH, find_post_route, request_key, validation_errors
+from service.jobs import JOBS_PATH, answer_key, find_post_route, request_key, validation_errors
 from service.runner import JobRunner
 from service.store import Job, Store
 
@@ -27,7 +27,7 @@ def job_status(job: Job) -> JobStatus:
         state=job.state,
         progress=round(job.progress, 2),
         result=job.result if job.state == "done" else None,
-        error=job.error if job.state == "failed" else None,
+        error=job.error if job.state in ("failed", "cancelled") else None,
         status_code=job.status_code,
         attempts=job.attempts,
         created=job.created,
@@ -63,9 +63,17 @@ def submit_job(
     store: Store = Depends(get_store),
     runner: JobRunner = Depends(get_runner),
 ) -> JobStatus:
-    """Answers 202 with the job's `id`. The same request again gives the same job (and, once done, its stored result)."""
+    """Answers 202 with the job's `id`. The same request again gives the same job (and, once done, its stored result).
+
+    After `failed` or `cancelled` the same request runs anew. A request whose answer is already stored
+    (asked synchronously before) gives a job that is `done` at once.
+    """
     key = request_key(submission.path, submission.request, request.app.version)
-    job, fresh = store.submit(key, submission.path, submission.request)
+    stored = answer_key(request.app, submission.path, submission.request)
+    settings = getattr(request.app.state, "settings", None)
+    if settings is not None and not settings.store_results:
+        stored = None
+    job, fresh = store.submit(key, submission.path, submission.request, answer_key=stored)
     if fresh:
         runner.wake()
     return job_status(job)
@@ -78,7 +86,45 @@ def submit_job(
     responses={404: {"description": "No such job"}},
 )
 def get_job(job_id: str, store: Store = Depends(get_store)) -> JobStatus:
+    return job_status(_existing(store, job_id))
+
+
+def _existing(store: Store, job_id: str) -> Job:
     job = store.get(job_id) if len(job_id) <= 64 else None
     if job is None:
+        raise HTTPException(status_code=404, detail=f"no job {job_id[:64]!r}")
+    return job
+
+
+def already_finished(job: Job) -> str:
+    """The 409 message for cancelling a finished job: what it is and what to do instead."""
+    then = (
+        f"its result is at GET {JOBS_PATH}/{job.id}"
+        if job.state == "done"
+        else f"POST {JOBS_PATH} with the same request runs it anew"
+    )
+    return f"job {job.id} has already finished ({job.state}); cancelling it changes nothing: {then}"
+
+
+@router.post(
+    JOBS_PATH + "/{job_id}/cancel",
+    response_model=JobStatus,
+    summary="Cancel a job",
+    responses={404: {"description": "No such job"}, 409: {"description": "The job has already finished"}},
+)
+def cancel_job(job_id: str, store: Store = Depends(get_store)) -> JobStatus:
+    """A queued job never runs; a running one stops at its next progress report. Answers the job, `cancelled`.
+
+    Stopping is cooperative: a computation step that reports no progress (one Groebner basis,
+    say) cannot be interrupted in the middle, so the worker may stay busy until that step ends;
+    the job is `cancelled` at once all the same, and nothing it computes afterwards is recorded.
+    A job that has already finished (`done`, `failed`, `cancelled`) is answered 409 and left as it is.
+    Submitting the same request again runs it anew.
+    """
+    _existing(store, job_id)
+    job, changed = store.cancel(job_id, reason=f"cancelled by POST {JOBS_PATH}/{job_id}/cancel")
+    if job is None:
         raise HTTPException(status_code=404, detail=f"no job {job_id!r}")
+    if not changed:
+        raise HTTPException(status_code=409, detail=already_finished(job))
     return job_status(job)

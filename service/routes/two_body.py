@@ -4,11 +4,12 @@ from __future__ import annotations
 import time
 from fractions import Fraction
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Depends
 
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.stability import two_body_verdict
 from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
+from mechanics.two_body_cost import two_body_cost
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,
@@ -17,6 +18,7 @@ from schemas.two_body import (
     TwoBodyResponse,
 )
 from service import presenters as P
+from service.errors import Budget, sync_budget
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
@@ -75,9 +77,20 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     )
 
 
-@router.post("/equilibria", response_model=TwoBodyResponse)
-def equilibria(req: TwoBodyRequest) -> TwoBodyResponse:
-    """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds."""
+@router.post(
+    "/equilibria",
+    response_model=TwoBodyResponse,
+    responses={413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"}},
+)
+def equilibria(req: TwoBodyRequest, budget: Budget = Depends(sync_budget)) -> TwoBodyResponse:
+    """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds.
+
+    Parameters with families of equilibria (m1 m2 = 1, n1 n2 = 1, a body with D1 = 0 or D2 = 0)
+    take about 20 s: over the synchronous budget they are answered 413; run them through /v1/jobs.
+    """
+    coefficients = coefficients_of(req)
+    cost = two_body_cost(coefficients)
+    budget.require(cost.seconds, f"a two-body solve at {cost.case}")
     start = time.perf_counter()
-    result = solve_two_body(coefficients_of(req), progress=current_progress())
+    result = solve_two_body(coefficients, progress=current_progress())
     return response_of(req, result, time.perf_counter() - start)

@@ -1,0 +1,83 @@
+"""How long a two-body solve of (2.1)-(2.2) takes, told from which case the coefficients are (seed 001, section 2).
+
+The expensive cases are those where the ideal has positive-dimensional components that the
+solver must split by zero pattern (groebner/decompose.py, bounded at 30 s): m1 m2 = 1 or
+n1 n2 = 1 (families, seed 001 (3.1)), i.e. D1_1 D1_2 = K^2 or D2_1 D2_2 = K^2 with K != 0,
+and a body with D1_i = 0 or D2_i = 0 (two equal effective moments). An axisymmetric body
+(D3_i = 0) is solved on the gauge slice x23 = 0, a square system again, and is cheap.
+
+Figures: wall time of POST /v1/two-body/equilibria (solve, certification and verdicts),
+measured one request at a time on the 2-core build machine under the other engineers' load
+(load average 1-2.6):
+
+| case | measured |
+|---|---|
+| generic (4 points, 400-480 real equilibria) | 4.0-8.2 s |
+| K = 0 (576 equilibria) | 9.2 s |
+| D3_i = 0 (8 points: one or both bodies, with m1 m2 = 1 or n1 n2 = 1 too, D1 = D3 = 0) | 2.0-6.0 s |
+| m1 m2 = 1 or n1 n2 = 1 (4 points) | 14.3-20.5 s |
+| D1_i = 0 or D2_i = 0 (2 points) | 13.6-18.9 s |
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mechanics.parameters import TwoBodyCoefficients
+
+
+@dataclass(frozen=True)
+class SolveCost:
+    """The expected wall time of one solve, and the case of the parameters that decides it."""
+
+    seconds: float
+    case: str
+
+
+GENERIC_SECONDS = 8.0
+UNCOUPLED_SECONDS = 9.5
+AXISYMMETRIC_SECONDS = 6.0
+FAMILY_SECONDS = 20.0
+
+
+def equal_effective_moments(c: TwoBodyCoefficients) -> tuple[int, ...]:
+    """Bodies (1, 2) with D1_i = 0 or D2_i = 0 but D3_i != 0: a family the gauge slice does not remove."""
+    return tuple(i + 1 for i in (0, 1) if c.D3[i] != 0 and (c.D1[i] == 0 or c.D2[i] == 0))
+
+
+def axisymmetric(c: TwoBodyCoefficients) -> tuple[int, ...]:
+    """Bodies (1, 2) with D3_i = C_i - B_i = 0: free to turn about their x-axes."""
+    return tuple(i + 1 for i in (0, 1) if c.D3[i] == 0)
+
+
+def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
+    """Which of m1 m2 = 1 (D1_1 D1_2 = K^2) and n1 n2 = 1 (D2_1 D2_2 = K^2) hold, K != 0 (seed 001, (3.1))."""
+    if c.K == 0:
+        return ()
+    found = []
+    if c.D1[0] * c.D1[1] == c.K**2:
+        found.append("m1 m2 = 1")
+    if c.D2[0] * c.D2[1] == c.K**2:
+        found.append("n1 n2 = 1")
+    return tuple(found)
+
+
+def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
+    """The expected wall time of solving (2.1)-(2.2) at `c`: the first case that applies decides it.
+
+    A body with D1 = 0 or D2 = 0 keeps a family even on the gauge slice; otherwise an axisymmetric
+    body sends the solve to the slice (cheap even at m1 m2 = 1); then the family conditions; then K = 0.
+    """
+    stiff = equal_effective_moments(c)
+    if stiff:
+        bodies = " and ".join(f"body {i}" for i in stiff)
+        return SolveCost(FAMILY_SECONDS, f"{bodies} with D1 = 0 or D2 = 0 (families of equilibria)")
+    free = axisymmetric(c)
+    if free:
+        bodies = " and ".join(f"body {i}" for i in free)
+        return SolveCost(AXISYMMETRIC_SECONDS, f"{bodies} axisymmetric (D3 = 0, solved on a gauge slice)")
+    families = family_conditions(c)
+    if families:
+        return SolveCost(FAMILY_SECONDS, f"{' and '.join(families)} (families of equilibria)")
+    if c.K == 0:
+        return SolveCost(UNCOUPLED_SECONDS, "K = 0 (uncoupled bodies, 576 equilibria)")
+    return SolveCost(GENERIC_SECONDS, "generic parameters")
