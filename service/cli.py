@@ -5,9 +5,10 @@
     orbeq job submit PATH FILE      submit a job to a running server, print its id (--wait: wait and print the result)
     orbeq job status ID             print the job's state, progress and result
     orbeq job wait ID               wait for the job with a progress bar, print the result
+    orbeq job cancel ID             cancel the job (a running one stops at its next progress report)
 
 `job` commands talk to the server at --url (default $ORBEQ_URL or http://127.0.0.1:8000).
-Exit status: 0 on success (2xx, job done), 1 otherwise.
+Exit status: 0 on success (2xx, job done, job cancelled by `cancel`), 1 otherwise.
 """
 from __future__ import annotations
 
@@ -116,7 +117,22 @@ def job_status(url: str, job_id: str, out: TextIO) -> int:
         return 1
     payload = _payload(response)
     _print_json(payload, out)
-    return 0 if response.status_code == 200 and isinstance(payload, dict) and payload.get("state") != "failed" else 1
+    ok = isinstance(payload, dict) and payload.get("state") not in ("failed", "cancelled")
+    return 0 if response.status_code == 200 and ok else 1
+
+
+def job_cancel(url: str, job_id: str, out: TextIO) -> int:
+    """Cancel the job; prints its state (0), or why not: unknown (404), already finished (409) (1)."""
+    import httpx
+
+    try:
+        with _client(url) as client:
+            response = client.post(f"/v1/jobs/{job_id}/cancel")
+    except httpx.HTTPError as exc:
+        _print_json({"detail": f"cannot reach {url}: {exc}"}, out)
+        return 1
+    _print_json(_payload(response), out)
+    return 0 if response.status_code == 200 else 1
 
 
 def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, poll: float = 0.25) -> int:
@@ -142,7 +158,7 @@ def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, po
                 bar.n = float(payload.get("progress", 0))
                 bar.set_postfix_str(payload.get("state", ""))
                 bar.refresh()
-                if payload.get("state") in ("done", "failed"):
+                if payload.get("state") in ("done", "failed", "cancelled"):
                     break
             if time.monotonic() >= deadline:
                 bar.close()
@@ -178,6 +194,8 @@ def _parser() -> argparse.ArgumentParser:
     p_wait = job_sub.add_parser("wait", help="wait for a job with a progress bar, print its result")
     p_wait.add_argument("id")
     p_wait.add_argument("--timeout", type=float, default=3600.0, help="seconds to wait at most")
+    p_cancel = job_sub.add_parser("cancel", help="cancel a job: a queued one never runs, a running one stops")
+    p_cancel.add_argument("id")
     return parser
 
 
@@ -191,6 +209,8 @@ def main(argv: list[str] | None = None) -> int:
         return job_submit(args.url, args.path, args.file, args.wait, args.timeout, sys.stdout, sys.stderr)
     if args.job_command == "status":
         return job_status(args.url, args.id, sys.stdout)
+    if args.job_command == "cancel":
+        return job_cancel(args.url, args.id, sys.stdout)
     return job_wait(args.url, args.id, args.timeout, sys.stdout, sys.stderr)
 
 
