@@ -78,3 +78,20 @@ def test_job_commands_report_an_unreachable_server(tmp_path, capsys):
     assert "cannot reach" in capsys.readouterr().out
     assert main(["job", "--url", url, "wait", "abc", "--timeout", "0.5"]) == 1
     assert "not finished" in capsys.readouterr().out
+
+
+def test_job_cancel_stops_a_job_and_refuses_a_finished_one(server, tmp_path, capsys):
+    f = tmp_path / "long.json"
+    f.write_text(json.dumps({"seconds": 30, "steps": 300}))
+    assert main(["job", "--url", server, "submit", "/v1/test/nap", str(f)]) == 0
+    job_id = json.loads(capsys.readouterr().out)["id"]
+    assert main(["job", "--url", server, "cancel", job_id]) == 0
+    assert json.loads(capsys.readouterr().out)["state"] == "cancelled"
+    assert main(["job", "--url", server, "cancel", job_id]) == 1  # 409: already finished
+    assert "already finished (cancelled)" in json.loads(capsys.readouterr().out)["detail"]
+    assert main(["job", "--url", server, "wait", job_id, "--timeout", "10"]) == 1  # ends at once: not done
+    assert json.loads(capsys.readouterr().out)["state"] == "cancelled"
+    assert main(["job", "--url", server, "status", job_id]) == 1
+    capsys.readouterr()
+    assert main(["job", "--url", server, "cancel", "0000"]) == 1  # 404
+    assert "no job" in json.loads(capsys.readouterr().out)["detail"]
