@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
@@ -12,7 +13,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.docs import install_docs
 from service.errors import install_error_handlers
-from service.jobs import answer_key, code_fingerprint, find_post_route, is_model_path, running_job
+from service.jobs import answer_key, code_fingerprint, engine_versions, find_post_route, is_model_path, running_job
 from service.metrics import Metrics, MetricsMiddleware
 from service.progress import Cancelled, TimeLimitExceeded
 from service.routes import discover
@@ -39,6 +40,8 @@ A synchronous request that would run longer than the budget is answered **413** 
 naming `/v1/jobs`; bad input is answered **422** with one message per field.
 """
 
+log = logging.getLogger("orbeq.app")
+
 MAX_STORED_BYTES = 32 * 1024 * 1024
 """Answers larger than this are served but not stored."""
 
@@ -48,11 +51,12 @@ STORED_HEADER = "x-orbeq-stored"
 class StoredAnswers:
     """Pure ASGI middleware: a synchronous POST to a model path is answered from the store when asked before.
 
-    Key: `service.jobs.request_key(path, JSON body, app version + code fingerprint)`, so key order
-    does not matter and a changed solver never serves the old one's answers. Any 200 answer is
-    kept (JSON, SVG or PNG: its media type with its bytes, up to MAX_STORED_BYTES); other status
-    codes never are. Inside a job this does nothing: the job itself reads and writes the answers
-    of its own store (`service.jobs.execute_job`).
+    Key: `service.jobs.request_key(path, JSON body, version)`, the version being the app's plus a
+    fingerprint of the code and the FLINT and numpy versions: key order does not matter, and a
+    changed solver never serves the old one's answers. Any 200 answer is kept (JSON, SVG or PNG:
+    its media type with its bytes, up to MAX_STORED_BYTES); other status codes never are. Inside
+    a job this does nothing: the job reads and writes the answers of its own store
+    (`service.jobs.execute_job`).
     """
 
     def __init__(self, app: ASGIApp, api: FastAPI, store: Store, metrics: Metrics):
@@ -86,7 +90,7 @@ class StoredAnswers:
         body, receive = await _read_body(receive)
         try:
             key = answer_key(self.api, path, json.loads(body))
-        except ValueError:  # not JSON: the route answers 422, nothing to store
+        except (ValueError, RecursionError):  # not JSON (or absurdly nested): the route answers 422
             await self.app(scope, receive, send)
             return
         stored = await run_in_threadpool(self.store.answer, key)
@@ -115,9 +119,19 @@ class StoredAnswers:
                     kept["chunks"], kept["size"] = [], None
                 else:
                     kept["chunks"].append(chunk)
-                if not message.get("more_body", False) and kept["size"] is not None:
-                    await run_in_threadpool(self.store.save_answer, key, path, kept["media_type"], b"".join(kept["chunks"]))
             await send(message)
+            if (
+                message["type"] == "http.response.body"
+                and kept["status"] == 200
+                and kept["size"] is not None
+                and not message.get("more_body", False)
+            ):
+                try:
+                    await run_in_threadpool(
+                        self.store.save_answer, key, path, kept["media_type"], b"".join(kept["chunks"])
+                    )
+                except Exception:  # the answer is sent; failing to keep it only costs a recomputation
+                    log.exception("could not store the answer to POST %s", path)
 
         return send_and_keep
 
@@ -189,7 +203,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     runner = JobRunner(store, settings)
     metrics.watch_jobs(store.counts, lambda: runner.status().running, store.answers_count)
     app.state.settings, app.state.store, app.state.runner, app.state.metrics = settings, store, runner, metrics
-    app.state.answer_version = f"{VERSION}+{code_fingerprint()}"
+    app.state.answer_version = f"{VERSION}+{code_fingerprint()}+{engine_versions()}"
     if settings.store_results:
         app.add_middleware(StoredAnswers, api=app, store=store, metrics=metrics)
     app.add_middleware(MetricsMiddleware, metrics=metrics)

@@ -81,6 +81,19 @@ def code_fingerprint(root: Path | None = None, packages: tuple[str, ...] = CODE_
     return digest.hexdigest()[:16]
 
 
+def engine_versions(distributions: tuple[str, ...] = ("python-flint", "numpy")) -> str:
+    """The installed versions of the libraries the answers are computed with ("python-flint=0.6.0,numpy=...")."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    found = []
+    for name in distributions:
+        try:
+            found.append(f"{name}={version(name)}")
+        except PackageNotFoundError:
+            found.append(f"{name}=none")
+    return ",".join(found)
+
+
 def answer_version(app: FastAPI) -> str:
     """The version that keys stored answers: the app's, plus the fingerprint of its code when create_app set one."""
     return getattr(app.state, "answer_version", None) or app.version

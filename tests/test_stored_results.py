@@ -209,3 +209,11 @@ def test_the_code_fingerprint_sees_every_source_file(tmp_path):
     two = code_fingerprint.__wrapped__(tmp_path, ("engine",))
     (tmp_path / "engine" / "notes.txt").write_text("not code")
     assert one != two == code_fingerprint.__wrapped__(tmp_path, ("engine",))
+
+
+def test_answers_over_the_size_limit_are_served_but_not_stored(client, monkeypatch):
+    monkeypatch.setattr("service.app.MAX_STORED_BYTES", 100)
+    before = calls()
+    answers = [post(client, {"x": 12, "format": "png"}) for _ in range(2)]  # 270 bytes each
+    assert [a.status_code for a in answers] == [200, 200] and answers[0].content == answers[1].content
+    assert not any(stored(a) for a in answers) and calls() == before + 2
