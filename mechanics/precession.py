@@ -127,8 +127,9 @@ class StabilityAnalysis:
 
 def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> StabilityAnalysis:
     """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3."""
-    from mechanics.precession_lambdas import Lambdas, floquet_modes, table2_region
+    from mechanics.precession_lambdas import Lambdas, floquet_modes
     from mechanics.precession_normal_form import nonlinear_verdict
+    from mechanics.precession_regions import figure1_region
     from mechanics.precession_resonance import nearby_resonances
 
     linear = analyse_linear(params)
@@ -140,13 +141,15 @@ def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> Sta
     fa = linear.first_approximation
     z1, z2 = (float(z) for z in z_values(fa.a1, fa.a2))
     l1, l2 = modes.lambdas
-    region = table2_region(l1, l2, z1, z2) if params.beta == -1.0 else None
-    note = None
-    if region == "VII":
-        note = "Table 2 gives regions VII and X the same formulas; X is the part not connected to the alpha axis"
-    elif region is None:
-        note = "no row of Table 2 reproduces the lambdas continued from e = 0"
-    lambdas = Lambdas(lambda1=l1, lambda2=l2, z1=z1, z2=z2, region=region, region_note=note)
+    if params.beta == -1.0:
+        region = figure1_region(l1, l2, params.e)
+        if region is None:
+            name, note = None, "no row of Table 2 fits the lambdas continued from e = 0"
+        else:
+            name, note = region.name, region.note
+    else:
+        name, note = None, "Table 2 and Figure 1 are for beta = -1"
+    lambdas = Lambdas(lambda1=l1, lambda2=l2, z1=z1, z2=z2, region=name, region_note=note)
     resonances = nearby_resonances(l1, l2, window)
     return StabilityAnalysis(
         linear=linear,

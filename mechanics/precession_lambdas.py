@@ -1,11 +1,11 @@
-"""lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2 and the region of Figure 1 (Table 2).
+"""lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2 (section 2.3, before Table 2).
 
 The monodromy matrix fixes lambda_k only modulo 1.  The paper fixes the integers by continuity in e from
 lambda_1 = omega_1, lambda_2 = -omega_2 at e = 0 (5).  We compute that continuation directly: the Floquet
-solution x(nu) = X(nu) u of each multiplier, written in the e = 0 normal coordinates of (4)-(5), has a
-rotating component q' - i p' whose winding over the orbit is 2 pi lambda (exactly lambda = omega at e = 0).
-Table 2 is then used as the paper uses it: its row whose formulas reproduce these lambdas is the region.
-Regions VII and X have the same formulas (the paper says so); they are told apart only by connectivity.
+solution x(nu) = X(nu) u of each Krein-positive multiplier, written in the e = 0 normal coordinates of (4)-(5),
+has rotating components q' - i p'; the one that stays farthest from zero winds 2 pi lambda times over the orbit
+(exactly lambda = omega at e = 0).  lambda_1 is the larger of the two (see `precession_regions`: they never meet).
+Table 2 and the regions of Figure 1 are in `precession_regions`.
 """
 from __future__ import annotations
 
@@ -15,39 +15,6 @@ import numpy as np
 
 from mechanics.precession_hamiltonian import J4, PrecessionParameters, h2_matrix
 from mechanics.precession_monodromy import FundamentalSolution
-
-
-@dataclass(frozen=True)
-class Table2Row:
-    """lambda_1 = n1 + s1 arccos(z_i1) / 2 pi, lambda_2 = n2 + s2 arccos(z_i2) / 2 pi in one region (Table 2)."""
-
-    region: str
-    n1: int
-    s1: int
-    i1: int
-    n2: int
-    s2: int
-    i2: int
-
-    def lambdas(self, z1: float, z2: float) -> tuple[float, float]:
-        """The row's formulas at z1, z2."""
-        z = {1: z1, 2: z2}
-        acos = lambda v: float(np.arccos(np.clip(v, -1.0, 1.0))) / (2 * np.pi)  # noqa: E731
-        return self.n1 + self.s1 * acos(z[self.i1]), self.n2 + self.s2 * acos(z[self.i2])
-
-
-TABLE_2 = (
-    Table2Row("I", 1, +1, 2, -1, -1, 1),
-    Table2Row("II", 2, -1, 2, -1, -1, 1),
-    Table2Row("III", 2, +1, 2, -1, +1, 1),
-    Table2Row("IV", 3, -1, 2, -1, +1, 1),
-    Table2Row("V", 3, -1, 1, -1, +1, 2),
-    Table2Row("VI", 3, -1, 1, 0, -1, 2),
-    Table2Row("VII", 3, +1, 1, 0, -1, 2),
-    Table2Row("VIII", 3, +1, 2, 0, -1, 1),
-    Table2Row("IX", 4, -1, 2, 0, -1, 1),
-)
-"""Table 2 of seed 002, transcribed (region X uses the formulas of VII)."""
 
 
 @dataclass(frozen=True)
@@ -91,7 +58,7 @@ def circular_modes(params: PrecessionParameters) -> NormalModes | None:
 
 @dataclass(frozen=True)
 class Lambdas:
-    """lambda_1, lambda_2 (continued from e = 0), z1, z2, and the region of Table 2."""
+    """lambda_1, lambda_2 (continued from e = 0), z1, z2, and the region I..X of Figure 1 (Table 2)."""
 
     lambda1: float
     lambda2: float
@@ -118,35 +85,16 @@ def floquet_modes(solution: FundamentalSolution, params: PrecessionParameters) -
     values, vectors = np.linalg.eig(M)
     if np.max(np.abs(np.abs(values) - 1.0)) > 1e-6 or np.min(np.abs(values.imag)) < 1e-9:
         return None
-    pairs = _symplectic_pairs(vectors, values)
     Ninv = np.linalg.inv(base.N)
-    windings: dict[int, float] = {}
-    columns: dict[int, np.ndarray] = {}
-    for value, u in pairs:
+    found = []
+    for value, u in _symplectic_pairs(vectors, values):
         y = np.einsum("ij,tjk,k->ti", Ninv, solution.X, u)  # modal coordinates along the orbit
-        best = None
-        for m in range(2):
-            z = y[:, m] - 1j * y[:, 2 + m]
-            strength = float(np.min(np.abs(z)))
-            if best is None or strength > best[0]:
-                steps = np.angle(z[1:] / z[:-1])
-                best = (strength, m, float(np.sum(steps)) / (2 * np.pi))
-        _, m, winding = best
+        z = max((y[:, m] - 1j * y[:, 2 + m] for m in range(2)), key=lambda c: float(np.min(np.abs(c))))
+        winding = float(np.sum(np.angle(z[1:] / z[:-1]))) / (2 * np.pi)
         fraction = float(np.angle(value)) / (2 * np.pi)
-        windings[m] = fraction + round(winding - fraction)
-        columns[m] = u
-    if len(windings) != 2:
-        return None
+        found.append((fraction + round(winding - fraction), u))
+    found.sort(key=lambda item: -item[0])
     N = np.empty((4, 4))
-    for m in range(2):
-        N[:, m], N[:, 2 + m] = columns[m].real, columns[m].imag
-    return FloquetModes(N=N, lambdas=(windings[0], windings[1]))
-
-
-def table2_region(lambda1: float, lambda2: float, z1: float, z2: float, tol: float = 1e-6) -> str | None:
-    """The row of Table 2 whose formulas give (lambda1, lambda2), None if none does."""
-    for row in TABLE_2:
-        l1, l2 = row.lambdas(z1, z2)
-        if abs(l1 - lambda1) < tol and abs(l2 - lambda2) < tol:
-            return row.region
-    return None
+    for m, (_, u) in enumerate(found):
+        N[:, m], N[:, 2 + m] = u.real, u.imag
+    return FloquetModes(N=N, lambdas=(found[0][0], found[1][0]))

@@ -91,7 +91,16 @@ CHUNK = 16384
 
 def _rk4_monodromy(a, ee, b, steps, progress):
     """X(2 pi) by RK4 in E for 1-d arrays of parameters; the answer has shape (N, 4, 4)."""
-    X = np.broadcast_to(np.eye(4)[:, :, None], (4, 4, a.size)).copy()
+    X0 = np.broadcast_to(np.eye(4)[:, :, None], (4, 4, a.size))
+    return np.moveaxis(rk4_flow(a, ee, b, steps, X0, progress=progress), 2, 0)
+
+
+def rk4_flow(a, ee, b, steps, X0, observer=None, progress=None):
+    """X(2 pi) X0 by classical RK4 in E, for states X0 of shape (4, 4, N) and 1-d parameter arrays of size N.
+
+    observer(n, X), if given, sees the state after step n (at E = 2 pi (n + 1) / steps); the answer is (4, 4, N).
+    """
+    X = np.array(X0, dtype=float, copy=True)
     k1, k2, k3, k4, Y = (np.empty_like(X) for _ in range(5))
     h = TWO_PI / steps
     start = _scaled_coefficients(a, ee, b, 0.0)
@@ -116,9 +125,11 @@ def _rk4_monodromy(a, ee, b, steps, progress):
         k1 *= h / 6.0
         X += k1
         start = end
+        if observer is not None:
+            observer(n, X)
         if progress is not None and (n % 32 == 31 or n == steps - 1):
             progress((n + 1) / steps)
-    return np.moveaxis(X, 2, 0)
+    return X
 
 
 @dataclass(frozen=True)
