@@ -114,26 +114,36 @@ def _cross(o: Point, a: Point, b: Point) -> float:
 
 
 def convex_hull(points: Sequence[Point], eps: float = 1e-12) -> tuple[Point, ...]:
-    """The convex hull, counter-clockwise, without collinear or repeated points (Andrew's monotone chain)."""
+    """The convex hull, counter-clockwise, without (nearly) collinear or repeated points (Andrew's monotone chain).
+
+    The chain pops on the exact sign of the cross product; only then are vertices closer than eps (relative to
+    the size) to the line through their neighbours dropped, so rounding noise cannot break the chain.
+    """
     pts = sorted(set((float(x) + 0.0, float(y) + 0.0) for x, y in points))
+    scale = max([1e-300] + [abs(v) for p in pts for v in p])
     if len(pts) <= 2:
-        if len(pts) == 2 and math.dist(*pts) <= eps:
-            return (pts[0],)
-        return tuple(pts)
-    scale = max(1.0, max(abs(v) for p in pts for v in p))
+        return tuple(pts[:1]) if len(pts) == 2 and math.dist(*pts) <= eps * scale else tuple(pts)
 
     def chain(seq):
         out: list[Point] = []
         for p in seq:
-            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= eps * scale * scale:
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
                 out.pop()
             out.append(p)
         return out
 
-    lower, upper = chain(pts), chain(reversed(pts))
-    hull = lower[:-1] + upper[:-1]
+    hull = chain(pts)[:-1] + chain(reversed(pts))[:-1]
+    changed = True
+    while changed and len(hull) > 2:
+        changed = False
+        for k in range(len(hull)):
+            a, b, c = hull[k - 1], hull[k], hull[(k + 1) % len(hull)]
+            if abs(_cross(a, b, c)) <= eps * scale * max(math.dist(a, c), eps * scale):  # b within eps of line ac
+                del hull[k]
+                changed = True
+                break
     if len(hull) == 2 and math.dist(*hull) <= eps * scale:
-        return (hull[0],)
+        hull = hull[:1]
     return tuple(hull)
 
 
@@ -413,7 +423,7 @@ def render_spatial_svg(
     columns = max(1, min(columns, max(1, len(items))))
     rows = max(1, math.ceil(len(items) / columns))
     head = 54 + 14 * len(notes) + 6
-    width = max(columns * size + 12, 760)
+    width = max(columns * size + 12, 840)  # room for the legend
     height = head + rows * (size + 40) + 8
     scale = 0.40 * size / extent([p for p, _ in items]) if items else 1.0
     out = [
@@ -456,7 +466,7 @@ def chosen(verdicts: Sequence[str], which: str) -> list[int]:
 
 def angles_text(a: dict) -> str:
     """Pitch, yaw, roll of (1.1) in degrees, one decimal."""
-    return ", ".join(f"{name} {math.degrees(a[name]):.1f}\u00b0" for name in ("pitch", "yaw", "roll"))
+    return ", ".join(f"{name} {round(math.degrees(a[name]), 1) + 0.0:.1f}\u00b0" for name in ("pitch", "yaw", "roll"))
 
 
 VERDICT_TEXT = {

@@ -92,7 +92,7 @@ def figure_svg(req: RigidBodyFigureRequest) -> str:
     shown = sum(p.family is False for p in panels)
     title = (
         f"Rigid body A = {i.A}, B = {i.B}, C = {i.C}: {answer.count} equilibria, {n_stable} stable; "
-        f"drawn ({req.which}): {shown}"
+        f"{shown} drawn (which: {req.which})"
     )
     return render_spatial_svg(panels, req.columns, title=title, notes=notes, merge=req.merge, max_panels=req.max_panels)
 

@@ -1,11 +1,12 @@
 """POST /v1/two-body/figure: the equilibria of /v1/two-body/equilibria drawn as two hinged boxes (SVG)."""
 from __future__ import annotations
 
+import threading
 import time
+from collections import OrderedDict
 from dataclasses import dataclass
-from functools import lru_cache
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from mechanics.figures_spatial import (
@@ -20,8 +21,10 @@ from mechanics.figures_spatial import (
     two_body_panel,
 )
 from mechanics.two_body import solve_two_body
+from mechanics.two_body_cost import two_body_cost
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
+from service.errors import Budget, sync_budget
 from service.progress import current_progress
 from service.routes.two_body import coefficients_of, response_of
 
@@ -53,14 +56,42 @@ def geometry_of(req: TwoBodyRequest) -> Geometry:
     return Geometry(halves, tuple(float(b.hinge) for b in bodies), tuple(float(b.mass) for b in bodies))
 
 
-@lru_cache(maxsize=4)
-def answer_of(request_json: str) -> TwoBodyResponse:
-    """The JSON answer of /v1/two-body/equilibria (same solve, same presenter), kept for a few requests so that
-    redrawing with other options does not solve again."""
-    req = TwoBodyRequest.model_validate_json(request_json)
-    start = time.perf_counter()
-    result = solve_two_body(coefficients_of(req), progress=current_progress())
-    return response_of(req, result, time.perf_counter() - start)
+class RecentAnswers:
+    """The last few JSON answers by equilibria request, so that redrawing with other options does not solve again."""
+
+    def __init__(self, size: int = 4):
+        self.size, self._items, self._lock = size, OrderedDict(), threading.Lock()
+
+    def get(self, key: str) -> TwoBodyResponse | None:
+        with self._lock:
+            if key in self._items:
+                self._items.move_to_end(key)
+            return self._items.get(key)
+
+    def put(self, key: str, answer: TwoBodyResponse) -> None:
+        with self._lock:
+            self._items[key] = answer
+            self._items.move_to_end(key)
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
+
+RECENT = RecentAnswers()
+
+
+def answer_of(req: TwoBodyRequest, budget: Budget) -> TwoBodyResponse:
+    """The JSON answer of /v1/two-body/equilibria to `req`: the same budget check, solve and presenter."""
+    key = req.model_dump_json(exclude_none=True)
+    answer = RECENT.get(key)
+    if answer is None:
+        coefficients = coefficients_of(req)
+        cost = two_body_cost(coefficients)
+        budget.require(cost.seconds, f"a two-body solve at {cost.case}")
+        start = time.perf_counter()
+        result = solve_two_body(coefficients, progress=current_progress())
+        answer = response_of(req, result, time.perf_counter() - start)
+        RECENT.put(key, answer)
+    return answer
 
 
 def angle_lines(e) -> tuple[str, str]:
@@ -117,23 +148,30 @@ def figure_of(answer: TwoBodyResponse, g: Geometry, opts: TwoBodyFigureRequest) 
     n_stable = sum(e.stability.verdict == "stable" for e in answer.equilibria)
     shown = sum(not p.family for p in panels)
     title = (
-        f"Two hinged bodies: {answer.count} equilibria, {n_stable} stable; drawn ({opts.which}): {shown}"
+        f"Two hinged bodies: {answer.count} equilibria, {n_stable} stable; {shown} drawn (which: {opts.which})"
     )
     return render_spatial_svg(panels, opts.columns, title=title, notes=notes, merge=opts.merge, max_panels=opts.max_panels)
 
 
-def figure_svg(req: TwoBodyFigureRequest) -> str:
+def figure_svg(req: TwoBodyFigureRequest, budget: Budget) -> str:
     """The SVG page of the two bodies' equilibria, exactly those of the JSON answer to the same request."""
     base = equilibria_request(req, TwoBodyRequest)
-    return figure_of(answer_of(base.model_dump_json(exclude_none=True)), geometry_of(base), req)
+    return figure_of(answer_of(base, budget), geometry_of(base), req)
 
 
 @router.post(
     "/figure",
     response_class=Response,
     summary="The equilibria drawn as two hinged boxes projected on the orbital plane (SVG)",
-    responses={200: {"content": {"image/svg+xml": {}}, "description": "an SVG document"}},
+    responses={
+        200: {"content": {"image/svg+xml": {}}, "description": "an SVG document"},
+        413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"},
+    },
 )
-def figure(req: TwoBodyFigureRequest) -> Response:
-    """Each body's equivalent box, hinge points joined, X (velocity) right and Z (radius vector) up, verdicts in the titles."""
-    return Response(content=figure_svg(req), media_type="image/svg+xml")
+def figure(req: TwoBodyFigureRequest, budget: Budget = Depends(sync_budget)) -> Response:
+    """Each body's equivalent box, hinge points joined, X (velocity) right and Z (radius vector) up, verdicts in the titles.
+
+    The same budget as /v1/two-body/equilibria: a solve expected to take longer is answered 413 (use /v1/jobs);
+    the last few answers are kept, so drawing the same bodies with other options does not solve again.
+    """
+    return Response(content=figure_svg(req, budget), media_type="image/svg+xml")
