@@ -217,3 +217,19 @@ def test_answers_over_the_size_limit_are_served_but_not_stored(client, monkeypat
     answers = [post(client, {"x": 12, "format": "png"}) for _ in range(2)]  # 270 bytes each
     assert [a.status_code for a in answers] == [200, 200] and answers[0].content == answers[1].content
     assert not any(stored(a) for a in answers) and calls() == before + 2
+
+
+def test_concurrent_identical_requests_all_get_an_answer_and_one_is_kept(client, db):
+    import sqlite3
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(8) as pool:
+        answers = list(pool.map(lambda _: post(client, {"x": 13, "tag": "race"}), range(16)))
+    assert {a.status_code for a in answers} == {200} and {a.json()["x"] for a in answers} == {13}
+    first = next(a for a in answers if not stored(a))
+    again = post(client, {"x": 13, "tag": "race"})
+    assert stored(again)
+    with sqlite3.connect(db) as conn:
+        rows = conn.execute("SELECT body FROM results WHERE path = '/v1/test/count'").fetchall()
+    assert sum(b'"tag":"race"' in bytes(r[0]) for r in rows) == 1  # the first answer stored stays
+    assert again.json() in [a.json() for a in answers if not stored(a)] and first.json()["x"] == 13
