@@ -12,6 +12,10 @@ A task records its own answer in the store (`service.jobs.execute_job`); when a 
 without one (its worker died, the connection broke) the job is queued again, up to
 `max_attempts` runs. On a clean shutdown claims are released; on a crash they lapse, or are
 taken over at once by the next server on this machine that sees the owning process gone.
+
+Cancelling and the time limit go through the store, not through Dask: a task whose job was
+cancelled before it began does nothing, a running one stops at its next progress report
+(`service.jobs.ProgressWriter`), and each run gets `ORBEQ_JOB_SECONDS` from this server.
 """
 from __future__ import annotations
 
