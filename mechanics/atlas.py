@@ -83,9 +83,9 @@ class PointCount:
     seconds: float = 0.0
 
     @property
-    def signature(self) -> tuple[int, int, bool]:
-        """What must agree between neighbours for no bifurcation to lie between them."""
-        return (self.count, self.families, self.excluded is None)
+    def signature(self) -> tuple[int, int, int, bool]:
+        """What must agree between neighbours for no bifurcation to lie between them (real and complex counts)."""
+        return (self.count, self.complex_count, self.families, self.excluded is None)
 
     def to_dict(self) -> dict:
         return {
@@ -258,18 +258,21 @@ def compute_atlas(
     count_many: CountMany,
     refine: int = 3,
     progress: Callable[[float], None] = lambda f: None,
+    probe: bool = True,
 ) -> Atlas:
-    """Count every grid point, then bisect `refine` times each edge between neighbours whose counts differ."""
-    from mechanics.bifurcation import refine_boundaries
+    """Count every grid point; bisect `refine` times each edge between neighbours whose counts differ; with `probe`,
+    solve at the rational roots of the known conditions between neighbours (`mechanics.bifurcation`)."""
+    from mechanics.bifurcation import probe_conditions, refine_boundaries
 
     start = time.perf_counter()
     indices = spec.indices()
-    grid_share = 0.8 if refine else 1.0
+    grid_share = 0.8 if (refine or probe) else 1.0
     results = count_many([spec.params(i) for i in indices], lambda done, total: progress(grid_share * done / total))
     points = tuple(AtlasPoint(i, {s.name: s.value(k) for s, k in zip(spec.sweeps, i)}, r)
                    for i, r in zip(indices, results))
-    boundaries = refine_boundaries(
-        spec, points, count_many, refine, lambda f: progress(grid_share + (1 - grid_share) * f)
-    )
+    rest = 1 - grid_share
+    boundaries = refine_boundaries(spec, points, count_many, refine, lambda f: progress(grid_share + rest / 2 * f))
+    if probe:
+        boundaries += probe_conditions(spec, points, count_many, lambda f: progress(grid_share + rest / 2 * (1 + f)))
     progress(1.0)
     return Atlas(spec, points, tuple(boundaries), time.perf_counter() - start)

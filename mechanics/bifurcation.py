@@ -102,6 +102,9 @@ class Boundary:
     counts: tuple[PointCount, PointCount]
     crossings: tuple[Crossing, ...]
     solves: int
+    kind: str = "change"
+    """"change": the counts at the interval's ends differ; "point": the interval is one exact value whose counts
+    differ from both grid neighbours' (found by `probe_conditions`)."""
 
 
 def edges(spec: AtlasSpec, points: Sequence[AtlasPoint]) -> list[tuple[int, AtlasPoint, AtlasPoint]]:
@@ -138,6 +141,73 @@ def crossings(model: str, params: dict[str, Fraction], axis: str, lo: Fraction, 
         for r in _roots_in(restricted, t, lo, hi):
             found.append(Crossing(c.name, c.source, str(r), float(r)))
     return found
+
+
+def probe_conditions(
+    spec: AtlasSpec,
+    points: Sequence[AtlasPoint],
+    count_many: CountMany,
+    progress: Callable[[float], None] = lambda f: None,
+) -> list[Boundary]:
+    """One solve at each rational root of a known condition strictly between grid neighbours.
+
+    Some bifurcations change the count only at the value itself: at m1 m2 = 4 solutions of (3.8) pass through
+    infinity (the degree drops there, the real count around it need not change), at m1 m2 = 1 families appear.
+    Bisection cannot see them; solving exactly at the condition's root does. Roots that are not rational are
+    left to bisection (their points cannot be given exactly to the solver as rationals).
+    """
+    by_index = {p.index: p for p in points}
+    probes = []  # (axis, p, q, root, condition)
+    for axis, sweep in enumerate(spec.sweeps):
+        if sweep.steps < 2:
+            continue
+        t = sympy.Symbol(sweep.name)
+        lo, hi = min(sweep.start, sweep.stop), max(sweep.start, sweep.stop)
+        lines = {tuple(0 if k == axis else j for k, j in enumerate(p.index)) for p in points}
+        for line in sorted(lines):
+            params = spec.params(line)
+            subs = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items() if k != sweep.name}
+            for c in CONDITIONS.get(spec.model, ()):
+                for r in _roots_in(c.polynomial.subs(subs), t, lo, hi):
+                    if not r.is_Rational:
+                        continue
+                    root = Fraction(int(r.p), int(r.q))
+                    k = next((k for k in range(sweep.steps - 1)
+                              if min(sweep.value(k), sweep.value(k + 1)) < root < max(sweep.value(k), sweep.value(k + 1))),
+                             None)
+                    if k is None:
+                        continue
+                    i = list(line)
+                    i[axis] = k
+                    j = list(i)
+                    j[axis] = k + 1
+                    probes.append((axis, by_index[tuple(i)], by_index[tuple(j)], root, c))
+    if not probes:
+        return []
+    batch = []
+    for axis, p, _, root, _ in probes:
+        params = spec.params(p.index)
+        params[spec.sweeps[axis].name] = root
+        batch.append(params)
+    results = count_many(batch, lambda done, total: progress(done / total))
+    out = []
+    for (axis, p, q, root, c), r in zip(probes, results):
+        if r.signature == p.result.signature and r.signature == q.result.signature:
+            continue
+        name = spec.sweeps[axis].name
+        out.append(
+            Boundary(
+                axis=name,
+                between=(p.index, q.index),
+                at={s.name: p.values[s.name] for s in spec.sweeps if s.name != name},
+                interval=(root, root),
+                counts=(r, r),
+                crossings=(Crossing(c.name, c.source, str(root), float(root)),),
+                solves=1,
+                kind="point",
+            )
+        )
+    return out
 
 
 def _mid(a: Fraction, b: Fraction) -> Fraction:

@@ -56,6 +56,11 @@ class AtlasRequest(BaseModel):
     sweep: list[SweepIn] = Field(min_length=1, max_length=2)
     coupling_sign: int = Field(1, description="two-body: the sign of K = M a1 a2 (verdicts depend on it)")
     refine: int = Field(3, ge=0, le=12, description="bisections of each edge where the count changes")
+    probe: bool = Field(
+        True,
+        description="also solve at each rational root of a known bifurcation condition between grid neighbours "
+        "(finds values where the count changes only at the value itself, such as m1 m2 = 4)",
+    )
 
     @model_validator(mode="after")
     def _parameters(self):
@@ -99,11 +104,17 @@ class CrossingOut(BaseModel):
 
 
 class BoundaryOut(BaseModel):
+    kind: Literal["change", "point"] = Field(
+        description="change: the counts at the interval's ends differ; point: one exact value whose counts differ "
+        "from both grid neighbours'"
+    )
     axis: str = Field(description="the swept parameter the interval runs along")
     at: dict[str, str] = Field(description="the other swept parameter, fixed along this edge")
     interval: list[str] = Field(description="exact ends of an interval holding a change of count")
     interval_approx: list[float]
-    counts: list[int] = Field(description="the counts at the two ends")
+    counts: list[int] = Field(description="the real counts at the two ends")
+    complex_counts: list[int] = Field(description="the complex counts (certified solutions) at the two ends")
+    families: list[int] = Field(description="the numbers of positive-dimensional families at the two ends")
     crossings: list[CrossingOut] = Field(description="known conditions vanishing in the interval")
     solves: int
 

@@ -54,7 +54,7 @@ class PointCounter:
         futures = self.client.map(count_point, [self.model] * len(todo), texts, pure=False)
         position = {f.key: i for f, i in zip(futures, todo)}
         try:
-            for future in as_completed(futures):
+            for future in as_completed(futures, loop=self.client.loop):
                 record(position[future.key], PointCount.from_dict(future.result()))
         except BaseException:
             self.client.cancel(futures)

@@ -1,7 +1,8 @@
 """Counted atlas points kept in the service's SQLite file, so no point is counted twice.
 
-A point is identified by its model, its exact parameters and the application version: whatever atlas (or
-refinement) asks for it again, and after any restart, reads it from here. Each point is written as soon as it is
+A point is identified by its model, its exact parameters, the application version and a fingerprint of the
+engine's source (`groebner/`, `mechanics/`: a changed solver never serves counts of the old one): whatever atlas
+(or refinement) asks for it again, and after any restart, reads it from here. Each point is written as soon as it is
 counted, so an atlas job cut short (cancel, `kill -9`) keeps every finished point.
 """
 from __future__ import annotations
@@ -12,6 +13,7 @@ import sqlite3
 import time
 from collections.abc import Iterable, Mapping
 from fractions import Fraction
+from functools import lru_cache
 from pathlib import Path
 
 from mechanics.atlas import PointCount
@@ -27,10 +29,21 @@ CREATE TABLE IF NOT EXISTS atlas_points (
 """
 
 
+@lru_cache(maxsize=1)
+def engine_fingerprint() -> str:
+    """A hash of the solver's and the models' source files."""
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for package in ("groebner", "mechanics"):
+        for f in sorted((root / package).glob("*.py")):
+            h.update(f.name.encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def point_key(model: str, params: Mapping[str, Fraction], version: str) -> str:
-    """Model, exact parameters (as reduced fractions, any order) and version, hashed."""
+    """Model, exact parameters (as reduced fractions, any order), version and engine, hashed."""
     text = json.dumps(
-        {"v": version, "model": model, "params": {k: str(Fraction(v)) for k, v in sorted(params.items())}},
+        {"v": version, "engine": engine_fingerprint(), "model": model, "params": {k: str(Fraction(v)) for k, v in sorted(params.items())}},
         separators=(",", ":"),
     )
     return hashlib.sha256(text.encode("utf-8")).hexdigest()

@@ -50,7 +50,7 @@ class _Uncached(Exception):
         self.missing = missing
 
 
-def estimated_seconds(spec: AtlasSpec, refine: int, store: PointStore) -> float:
+def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointStore) -> float:
     """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
     per_point = MODELS[spec.model].seconds_per_point
     missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
@@ -65,7 +65,7 @@ def estimated_seconds(spec: AtlasSpec, refine: int, store: PointStore) -> float:
         return found  # type: ignore[return-value]
 
     try:
-        compute_atlas(spec, cached_only, refine)
+        compute_atlas(spec, cached_only, refine, probe=probe)
     except _Uncached as exc:
         return exc.missing * refine * per_point
     return 0.0
@@ -75,11 +75,11 @@ def run(req: AtlasRequest, request: Request, budget: Budget) -> tuple[Atlas, Poi
     """The atlas of a request: budget checked, points from the store, the rest inline or (in a job) on Dask."""
     spec = spec_of(req)
     store = point_store(request)
-    budget.require(estimated_seconds(spec, req.refine, store), f"an atlas of {spec.size} points")
+    budget.require(estimated_seconds(spec, req.refine, req.probe, store), f"an atlas of {spec.size} points")
     address = worker_scheduler() if running_job() is not None else None
     with cluster_client(address) as client:
         counter = PointCounter(spec.model, store, client)
-        atlas = compute_atlas(spec, counter, req.refine, progress=current_progress())
+        atlas = compute_atlas(spec, counter, req.refine, progress=current_progress(), probe=req.probe)
     return atlas, counter
 
 
@@ -97,11 +97,14 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
     for b in atlas.boundaries:
         boundaries.append(
             BoundaryOut(
+                kind=b.kind,
                 axis=b.axis,
                 at={k: str(v) for k, v in b.at.items()},
                 interval=[str(b.interval[0]), str(b.interval[1])],
                 interval_approx=[float(b.interval[0]), float(b.interval[1])],
                 counts=[b.counts[0].count, b.counts[1].count],
+                complex_counts=[b.counts[0].complex_count, b.counts[1].complex_count],
+                families=[b.counts[0].families, b.counts[1].families],
                 crossings=[CrossingOut(name=c.name, source=c.source, value=c.value, approx=c.approx) for c in b.crossings],
                 solves=b.solves,
             )

@@ -1,0 +1,93 @@
+"""Benchmark: a two-body atlas on a local Dask cluster, with 1 and then 2 worker processes, in one run.
+
+    python bench/atlas.py [--steps 50] [--workers 1,2] [--runs 1] [--msolve-points 1]
+
+The atlas sweeps (m1, n1) over [-3, 3] x [-3, 3] (an even step count keeps the grid off 0, where the model is not
+defined) with m2 = -7/10, n2 = 17/10, coupling_sign 1, without refinement or probing (grid points only), through
+the same `compute_atlas` / `PointCounter` the service runs in a job. Each worker warms up first (imports, sympy
+derivation of the verdict's Hessian) on a point outside the grid. Prints, per worker count: the wall time (median
+over runs), points per second, the median seconds per point, and the speed-up over the first worker count; then
+msolve on the first grid point(s) (same system, single-threaded) against our median per point.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from mechanics.atlas import AtlasSpec, Sweep, compute_atlas, count_point  # noqa: E402
+from service.atlas_runner import PointCounter  # noqa: E402
+
+FIXED = {"m2": Fraction(-7, 10), "n2": Fraction(17, 10), "coupling_sign": Fraction(1)}
+WARM_UP = {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": "1"}
+
+
+def spec(steps: int) -> AtlasSpec:
+    return AtlasSpec(
+        "two-body", FIXED, (Sweep("m1", Fraction(-3), Fraction(3), steps), Sweep("n1", Fraction(-3), Fraction(3), steps))
+    )
+
+
+def run_atlas(workers: int, steps: int) -> tuple[float, list[float], int]:
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      memory_limit=0) as cluster, Client(cluster) as client:
+        warm = [client.submit(count_point, "two-body", WARM_UP, pure=False, workers=[w])
+                for w in client.scheduler_info()["workers"]]
+        client.gather(warm)
+        counter = PointCounter("two-body", store=None, client=client)
+        t = time.perf_counter()
+        atlas = compute_atlas(spec(steps), counter, refine=0, probe=False)
+        wall = time.perf_counter() - t
+    return wall, [p.result.seconds for p in atlas.points], sum(p.result.count for p in atlas.points)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--steps", type=int, default=50)
+    ap.add_argument("--workers", default="1,2")
+    ap.add_argument("--runs", type=int, default=1)
+    ap.add_argument("--msolve-points", type=int, default=1)
+    args = ap.parse_args()
+    s = spec(args.steps)
+    print(f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-3, 3]^2, m2 = -7/10, n2 = 17/10")
+    print("workers | wall s (median) | points/s | median s/point | speed-up")
+    first = None
+    per_point: list[float] = []
+    total_real = None
+    for w in [int(x) for x in args.workers.split(",")]:
+        walls = []
+        for _ in range(args.runs):
+            wall, seconds, total = run_atlas(w, args.steps)
+            walls.append(wall)
+            per_point += seconds
+            if total_real is not None and total != total_real:
+                print("  COUNTS DIFFER BETWEEN RUNS", flush=True)
+            total_real = total
+        wall = statistics.median(walls)
+        first = first or wall
+        print(f"{w} | {wall:.1f} | {s.size / wall:.2f} | {statistics.median(seconds):.2f} | {first / wall:.2f}x", flush=True)
+    if args.msolve_points:
+        from mechanics.parameters import dimensionless_coefficients
+        from mechanics.two_body import two_body_system
+        from msolve_oracle import real_solutions
+
+        ours = statistics.median(per_point)
+        for index in s.indices()[: args.msolve_points]:
+            p = s.params(index)
+            c = dimensionless_coefficients(p["m1"], p["m2"], p["n1"], p["n2"], 1)
+            boxes, theirs = real_solutions(two_body_system(c), threads=1)
+            print(f"msolve at m1 = {p['m1']}, n1 = {p['n1']}: {theirs:.1f} s, {len(boxes)} real; "
+                  f"ours (median per point in the atlas) {ours:.2f} s: ratio {theirs / ours:.0f}x", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
