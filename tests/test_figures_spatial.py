@@ -99,10 +99,13 @@ def test_hull_area_is_the_projected_area_of_the_box(q, h):
     hull = convex_hull([project(p) for p in corners(body)])
     area = 4 * (h[1] * h[2] * abs(R[1, 0]) + h[0] * h[2] * abs(R[1, 1]) + h[0] * h[1] * abs(R[1, 2]))
     assert math.isclose(polygon_area(hull), area, rel_tol=1e-9, abs_tol=1e-9)
-    # a box seen with three faces showing is a hexagon, and shows 9 of its 12 edges
+    # a box seen with three faces showing is a hexagon and shows 9 of its 12 edges; the 3 hidden ones meet at the
+    # corner furthest from the viewer (largest Y)
     if min(abs(R[1, k]) for k in range(3)) > 1e-6:
         assert len(hull) == 6
-        assert sum(v for _, _, v in box_edges(body)) == 9
+        hidden = [(p, q) for p, q, v in box_edges(body) if not v]
+        far = project(max(corners(body), key=lambda c: c[1]))
+        assert len(hidden) == 3 and all(min(math.dist(p, far), math.dist(q, far)) < 1e-9 for p, q in hidden)
 
 
 def test_box_with_one_axis_in_the_plane_projects_to_four_corners():
