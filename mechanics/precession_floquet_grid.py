@@ -33,7 +33,8 @@ def krein_positive_vectors(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     Returns (values (N, 2), vectors (N, 4, 2), elliptic (N,)): a value whose vector has Re u^T J Im u < 0 is
     replaced by its conjugate (and the vector by its conjugate), as in `precession_lambdas._symplectic_pairs`.
     """
-    values, vectors = np.linalg.eig(X)
+    finite = np.isfinite(X).all(axis=(1, 2))
+    values, vectors = np.linalg.eig(np.where(finite[:, None, None], X, np.eye(4)))
     order = np.argsort(-values.imag, axis=1)[:, :2]
     v = np.take_along_axis(values, order, axis=1)
     u = np.take_along_axis(vectors, order[:, None, :], axis=2)
@@ -41,7 +42,7 @@ def krein_positive_vectors(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     flip = kappa < 0
     v = np.where(flip, v.conj(), v)
     u = np.where(flip[:, None, :], u.conj(), u)
-    elliptic = (np.max(np.abs(np.abs(values) - 1.0), axis=1) < 1e-6) & (np.min(np.abs(values.imag), axis=1) > 1e-9)
+    elliptic = finite & (np.max(np.abs(np.abs(values) - 1.0), axis=1) < 1e-6) & (np.min(np.abs(values.imag), axis=1) > 1e-9)
     with np.errstate(invalid="ignore", divide="ignore"):
         u = u / np.sqrt(np.abs(kappa))[:, None, :]
     return v, u, elliptic
@@ -53,6 +54,8 @@ def circular_inverse_modes(alpha: np.ndarray, beta: float) -> tuple[np.ndarray, 
     ok = np.zeros(alpha.size, bool)
     cache: dict[float, np.ndarray | None] = {}
     for i, a in enumerate(alpha):
+        if not np.isfinite(a):
+            continue
         if a not in cache:
             base = circular_modes(PrecessionParameters(float(a), 0.0, beta))
             cache[a] = None if base is None else np.linalg.inv(base.N)
@@ -103,3 +106,12 @@ def lambda_grid(alpha, e, X: np.ndarray, beta: float = -1.0, steps: int = 256) -
     lam[1, idx] = whole.min(axis=1)
     clearance[idx] = best.min(axis=1)
     return LambdaGrid(lam[0], lam[1], clearance)
+
+
+def lambdas_at(alpha, e, beta: float = -1.0, steps: int = 512) -> LambdaGrid:
+    """lambda_1, lambda_2 continued from e = 0 at the points (alpha, e) (1-d arrays), all integrated at once."""
+    from mechanics.precession_monodromy import monodromy_grid
+
+    alpha, e = np.broadcast_arrays(np.asarray(alpha, float).ravel(), np.asarray(e, float).ravel())
+    X = monodromy_grid(alpha, e, beta, steps=steps)
+    return lambda_grid(alpha, e, X, beta=beta, steps=steps)

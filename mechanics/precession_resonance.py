@@ -115,6 +115,9 @@ def table3(beta: float = -1.0) -> list[GeneratingPoint]:
 
     Left out, as in the paper: relations with n1, n2, N all even (twice a second-order relation of Table 1),
     and the points alpha = 1 (multiple second-order resonance) and alpha = 2 (omega_2 = 0, the boundary).
+    The curves leave these points as alpha = alpha^(0) + alpha^(2) e^2 + ... (`resonance_curve`); all 29
+    alpha^(2) of Table 3 come out to its 6 digits except row 11 (lambda_1 + 3 lambda_2 = 0), printed 0.010792,
+    which is -0.107920: the sign and one decimal place are lost (tests/test_precession_table3.py).
     """
     points = [
         p
@@ -136,3 +139,23 @@ def nearby_resonances(lambda1: float, lambda2: float, window: float = 0.05) -> l
         if abs(value - N) < window:
             found.append(Resonance(n1, n2, N, abs(n1) + abs(n2), float(value - N)))
     return sorted(found, key=lambda r: abs(r.detuning))
+
+
+def resonance_curve(n1, n2, N, alpha0, e, steps: int = 2048, iterations: int = 4, beta: float = -1.0) -> np.ndarray:
+    """alpha on the resonance curve n1 lambda_1 + n2 lambda_2 = N at eccentricity e, by Newton's method from alpha0.
+
+    All arguments broadcast: many curves and eccentricities are integrated together (vectorised RK4 with `steps`
+    steps, lambdas continued from e = 0); NaN where the curve leaves the stable region before Newton settles.
+    """
+    from mechanics.precession_floquet_grid import lambdas_at
+
+    n1, n2, N, alpha, e = (np.array(v, dtype=float) for v in np.broadcast_arrays(n1, n2, N, alpha0, e))
+    shape = alpha.shape
+    n1, n2, N, alpha, e = (np.tile(v.ravel(), 2) for v in (n1, n2, N, alpha, e))  # each point and a shifted copy
+    h = np.repeat([0.0, 1e-6], int(np.prod(shape)))
+    for _ in range(iterations):
+        lam = lambdas_at(alpha + h, e, beta, steps)
+        d = (n1 * lam.lambda1 + n2 * lam.lambda2 - N).reshape(2, -1)
+        step = d[0] / ((d[1] - d[0]) / 1e-6)
+        alpha = alpha - np.tile(step, 2)
+    return alpha[: alpha.size // 2].reshape(shape)

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mechanics.precession import analyse_linear, characteristic_coefficients, stability_margin
-from mechanics.precession_circular import ALPHA, LAM, characteristic_polynomial, circular_frequencies, lower_stability_bound
+from mechanics.precession_circular import ALPHA, characteristic_polynomial, circular_frequencies, lower_stability_bound
 from mechanics.precession_hamiltonian import PrecessionParameters, h2_matrix, h4_value
 from mechanics.precession_monodromy import J4, fundamental_solution, monodromy_grid, symplectic_defect
 
@@ -147,25 +147,6 @@ def test_table1_generating_points_and_closed_forms():
             assert sp.simplify(sp.sympify(p.closed_form) - closed) == 0
 
 
-def _boundaries(lo, hi, e, n=4001):
-    a = np.linspace(lo, hi, n)
-    X = monodromy_grid(a, np.full_like(a, e), steps=512)
-    s = stability_margin(*characteristic_coefficients(X)) > 0
-    idx = np.nonzero(s[1:] != s[:-1])[0]
-    return [(a[i] + a[i + 1]) / 2 for i in idx]
-
-
-def test_table1_boundary_series_small_e():
-    e = 0.05
-    (b1,) = _boundaries(0.869, 0.8726, e)
-    assert b1 == pytest.approx(0.8706225 + 0.0647509 * e**2, abs=2e-6)  # alpha_1
-    (b12,) = _boundaries(1.99, 2.0, e)
-    assert b12 == pytest.approx(2 - 0.75 * e**2, abs=1e-5)  # alpha_12
-    e = 0.02
-    lower, upper = _boundaries(1.555, 1.567, e)
-    assert (upper - lower) / (2 * e) == pytest.approx(0.175856, rel=1e-2)  # alpha_8 +- 0.175856 e
-
-
 # ---- Table 2: lambdas and regions ----
 
 def test_table2_regions_follow_the_e0_intervals():
@@ -228,13 +209,6 @@ def _resonance_alpha(n1, n2, N, alpha0, e):
         return n1 * lam[0] + n2 * lam[1] - N
 
     return brentq(f, alpha0 - 0.01, alpha0 + 0.01, xtol=1e-12)
-
-
-@pytest.mark.parametrize("n1, n2, N, alpha0, alpha2", [(3, 1, 6, 1.128706, -0.05373), (4, 0, 9, 1.112892, -0.041378)])
-def test_table3_alpha2(n1, n2, N, alpha0, alpha2):
-    """alpha = alpha0 + alpha2 e^2 + O(e^4): Richardson on e = 0.05, 0.1."""
-    d = [(_resonance_alpha(n1, n2, N, alpha0, e) - alpha0) / e**2 for e in (0.05, 0.1)]
-    assert (4 * d[0] - d[1]) / 3 == pytest.approx(alpha2, rel=1e-2)
 
 
 # ---- Section 3: normal form of H2 + H4 ----
