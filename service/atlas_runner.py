@@ -2,11 +2,13 @@
 
 `PointCounter` is the `count_many` of `mechanics.atlas.compute_atlas`. With a Dask client every missing point is
 one task (`mechanics.atlas.count_point`, exact parameters as strings), collected as they finish; without one they
-are counted in this thread. After each point the progress callback runs: inside a job it raises
-`service.progress.Cancelled` when the job was cancelled, and then the outstanding tasks are cancelled too.
+are counted in this thread. After each point the progress callback runs, and while points run `check_cancelled` every 0.1 s:
+inside a job they raise `service.progress.Cancelled` when the job was cancelled (or ran out of time), and then
+the outstanding tasks are cancelled too. A point is stored before that check, so every finished point is kept.
 """
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
@@ -14,6 +16,7 @@ from typing import Iterator
 
 from mechanics.atlas import MODELS, PointCount, count_point
 from service.atlas_store import PointStore
+from service.progress import check_cancelled
 
 
 class PointCounter:
@@ -53,9 +56,15 @@ class PointCounter:
         texts = [{k: str(v) for k, v in batch[i].items()} for i in todo]
         futures = self.client.map(count_point, [self.model] * len(todo), texts, pure=False)
         position = {f.key: i for f, i in zip(futures, todo)}
+        finished = as_completed(futures, loop=self.client.loop)
         try:
-            for future in as_completed(futures, loop=self.client.loop):
-                record(position[future.key], PointCount.from_dict(future.result()))
+            while not finished.is_empty():
+                if not finished.has_ready():
+                    check_cancelled()  # a cancel is seen while the points run, not only when one finishes
+                    time.sleep(0.1)
+                    continue
+                for future in finished.next_batch(block=False):
+                    record(position[future.key], PointCount.from_dict(future.result()))
         except BaseException:
             self.client.cancel(futures)
             raise
