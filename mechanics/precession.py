@@ -125,19 +125,16 @@ class StabilityAnalysis:
     nonlinear: object | None = None
 
 
-def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> StabilityAnalysis:
-    """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3."""
+def lambdas_and_region(params: PrecessionParameters, linear: LinearAnalysis):
+    """(Lambdas with the region I..X of Figure 1, FloquetModes) at a point stable in the first approximation, else None."""
     from mechanics.precession_lambdas import Lambdas, floquet_modes
-    from mechanics.precession_normal_form import nonlinear_verdict
     from mechanics.precession_regions import figure1_region
-    from mechanics.precession_resonance import nearby_resonances
 
-    linear = analyse_linear(params)
     if not linear.first_approximation.stable:
-        return StabilityAnalysis(linear=linear)
+        return None
     modes = floquet_modes(linear.solution, params)
     if modes is None:
-        return StabilityAnalysis(linear=linear)
+        return None
     fa = linear.first_approximation
     z1, z2 = (float(z) for z in z_values(fa.a1, fa.a2))
     l1, l2 = modes.lambdas
@@ -149,8 +146,20 @@ def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> Sta
             name, note = region.name, region.note
     else:
         name, note = None, "Table 2 and Figure 1 are for beta = -1"
-    lambdas = Lambdas(lambda1=l1, lambda2=l2, z1=z1, z2=z2, region=name, region_note=note)
-    resonances = nearby_resonances(l1, l2, window)
+    return Lambdas(lambda1=l1, lambda2=l2, z1=z1, z2=z2, region=name, region_note=note), modes
+
+
+def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> StabilityAnalysis:
+    """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3."""
+    from mechanics.precession_normal_form import nonlinear_verdict
+    from mechanics.precession_resonance import nearby_resonances
+
+    linear = analyse_linear(params)
+    found = lambdas_and_region(params, linear)
+    if found is None:
+        return StabilityAnalysis(linear=linear)
+    lambdas, modes = found
+    resonances = nearby_resonances(lambdas.lambda1, lambdas.lambda2, window)
     return StabilityAnalysis(
         linear=linear,
         lambdas=lambdas,

@@ -12,13 +12,13 @@ lambda_1 - lambda_2 = omega_1 + omega_2 stays in (2, 3) for I, II and in (3, 4) 
 Where region X lies (derived here; the figure itself is not in the seed's text).  The text says X has no point on
 the alpha axis and touches VII.  The map of the rows over the plane (tests/test_precession_regions.py) shows
 exactly one such piece: the strip between tongue 9 (2 lambda_1 = 6, above it) and tongue 8 (2 lambda_2 = -1, the
-wide tongue below it), from the cusp near (e, alpha) = (0.66, 1.505), where tongue 9 leaves tongue 8, to its tip
-near (0.967, 1.43).  Tongue 9 is very thin there (z1 - 1 ~ 1e-5 inside) and closes at one coexistence point,
+wide tongue below it), from the cusp near (e, alpha) = (0.657, 1.505), where tongue 9 leaves tongue 8, to its
+tip near (0.967, 1.43).  Tongue 9 is very thin there (z1 - 1 ~ 1e-5 inside) and closes at one coexistence point,
 TOUCH_POINT = (0.889496, 1.479109), where X(2 pi) - I has a two-dimensional kernel: there X touches VII.
 X is bounded by the same two curves as VI, and so has the data of VI's row; VI itself is the small triangle on
-the axis between alpha_8 = 1.561100 and alpha_9 = 1.561944, closed at e ~ 0.005 where alpha_8^+ = alpha_9.  For
-e between 0.005 and 0.66 tongue 9 lies inside tongue 8 and no stable point has VI's row, so the row of VI at
-e > VI_X_SPLIT_E is region X.
+the axis between alpha_8 = 1.561100 and alpha_9 = 1.561944, closed at e ~ 0.0047 where alpha_8^+ = alpha_9
+(the series of Table 1 put it at 0.0048).  For 0.0047 < e < 0.657 tongue 9 lies inside tongue 8 and no stable
+point has VI's row, so the row of VI at e > VI_X_SPLIT_E is region X.
 
 Correction to the text around Table 2: it says X has the formulas of VII, lambda_1 = 3 + arccos(z1) / 2 pi.
 At the touching point arccos(z1) = 0, so both 3 + arccos(z1) / 2 pi and 3 - arccos(z1) / 2 pi continue VII's
@@ -73,7 +73,7 @@ TABLE_2 = (
 """Table 2 of seed 002, transcribed; region X has the data of VI (see the module docstring)."""
 
 VI_X_SPLIT_E = 0.3
-"""Any e between VI's corner (~0.005) and X's cusp (~0.66) separates the two pieces with VI's row."""
+"""Any e between VI's corner (~0.0047) and X's cusp (~0.657) separates the two pieces with VI's row."""
 
 TOUCH_POINT = (0.889496, 1.479109)
 """(e, alpha) where tongue 9 closes and X touches VII: X(2 pi) has the eigenvalue 1 twice, semisimple."""
@@ -102,7 +102,7 @@ class Region:
 
 
 X_NOTE = (
-    "region X: the strip between the tongues 2 lambda_1 = 6 and 2 lambda_2 = -1 for e > 0.66, touching VII at "
+    "region X: the strip between the tongues 2 lambda_1 = 6 and 2 lambda_2 = -1 for e > 0.657, touching VII at "
     "(e, alpha) = (0.889496, 1.479109); the text gives it VII's formulas, but the Krein sign of the multipliers "
     "gives lambda_1 = 3 - arccos(z1)/2pi there (VI's formulas), and the lambdas here follow that"
 )
