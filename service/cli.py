@@ -58,8 +58,20 @@ def call(path: str, source: str, out: TextIO | None = None) -> int:
     app = create_app(Settings.from_env().with_(run_jobs=False))
     with TestClient(app, raise_server_exceptions=False) as client:
         response = client.post(path, json=body)
-    _print_json(_payload(response), out)
+    _print_answer(response, out)
     return 0 if 200 <= response.status_code < 300 else 1
+
+
+def _print_answer(response, out: TextIO) -> None:
+    """JSON answers as JSON; SVG, CSV and other text as it is; PNG and other bytes raw (redirect to a file)."""
+    media = response.headers.get("content-type", "")
+    if "json" in media or not media:
+        _print_json(_payload(response), out)
+    elif media.startswith("text/") or "svg" in media or "xml" in media:
+        out.write(response.text)
+    else:
+        out.flush()
+        getattr(out, "buffer", sys.stdout.buffer).write(response.content)
 
 
 def serve(host: str, port: int) -> int:

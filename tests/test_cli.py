@@ -12,6 +12,19 @@ def test_call_unknown_path_exits_one(tmp_path):
     assert "detail" in json.loads(out.getvalue())
 
 
+def test_call_prints_csv_and_svg_answers_as_they_are(tmp_path):
+    f = tmp_path / "atlas.json"
+    f.write_text(json.dumps({"model": "rigid-body", "fixed": {"B": "3/2", "C": 2},
+                             "sweep": [{"name": "A", "from": 1, "to": 2, "steps": 3}], "refine": 0}))
+    out = io.StringIO()
+    assert call("/v1/atlas/csv", str(f), out=out) == 0
+    rows = out.getvalue().splitlines()
+    assert rows[0].startswith("A,A_exact,count") and len(rows) == 4 and rows[1].split(",")[2] == "24"
+    out = io.StringIO()
+    assert call("/v1/atlas/figure", str(f), out=out) == 0
+    assert "<svg" in out.getvalue() and not out.getvalue().lstrip().startswith("{")
+
+
 def test_call_rejects_unreadable_json(tmp_path):
     f = tmp_path / "body.json"
     f.write_text("{not json")
