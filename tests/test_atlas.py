@@ -167,6 +167,17 @@ def test_large_two_body_atlas_asks_for_a_job(client):
     assert answer.json()["use"] == "/v1/jobs" and answer.json()["job"]["path"] == "/v1/atlas"
 
 
+def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_its_points(db):
+    """The estimate (grid points) cannot foresee the refinement: the atlas stops at the budget, points kept."""
+    settings = Settings(db_path=db.with_name("outgrown.sqlite3"), run_jobs=False, sync_budget_seconds=4)
+    req = rigid(2, [{"name": "A", "from": "1/3", "to": "5/3", "steps": 6}, {"name": "B", "from": "1/3", "to": "5/3",
+                                                                         "steps": 2}], refine=12)
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
+        answer = c.post("/v1/atlas", json=req)
+        assert answer.status_code == 413 and "kept" in answer.json()["detail"], answer.text
+        assert PointStore(settings.db_path, "any").count() >= 12  # the grid, and the refinement done so far
+
+
 @pytest.mark.parametrize(
     "change, message",
     [

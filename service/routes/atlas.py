@@ -27,7 +27,7 @@ from schemas.atlas import (
 )
 from service.atlas_runner import PointCounter, cluster_client, worker_scheduler
 from service.atlas_store import PointStore
-from service.errors import Budget, sync_budget
+from service.errors import Budget, UseAJob, sync_budget
 from service.jobs import running_job
 from service.progress import current_progress
 
@@ -79,8 +79,31 @@ def run(req: AtlasRequest, request: Request, budget: Budget) -> tuple[Atlas, Poi
     address = worker_scheduler() if running_job() is not None else None
     with cluster_client(address) as client:
         counter = PointCounter(spec.model, store, client)
-        atlas = compute_atlas(spec, counter, req.refine, progress=current_progress(), probe=req.probe)
+        atlas = compute_atlas(spec, counter, req.refine, progress=within(budget, spec), probe=req.probe)
     return atlas, counter
+
+
+def within(budget: Budget, spec: AtlasSpec):
+    """The progress callback of a synchronous atlas that outgrows its budget (the estimate cannot foresee the
+    refinement): it stops with 413 at the next point. Every point counted so far is stored, so the job it is
+    told to submit starts from them."""
+    report = current_progress()
+    if budget.unlimited:
+        return report
+    start = time.monotonic()
+
+    def progress(fraction: float) -> None:
+        report(fraction)
+        elapsed = time.monotonic() - start
+        if elapsed > budget.seconds and fraction < 1.0:
+            raise UseAJob(
+                f"an atlas of {spec.size} points ran past the synchronous budget of {budget.seconds:.3g} s "
+                f"({100 * fraction:.0f}% done; the points counted are kept and a job starts from them)",
+                elapsed / max(fraction, 1e-3),
+                budget.seconds,
+            )
+
+    return progress
 
 
 def _point_out(spec: AtlasSpec, values, result: PointCount) -> dict:
