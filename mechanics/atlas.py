@@ -137,6 +137,21 @@ def _tally(equilibria: Sequence, judge: Callable[[object], str]) -> tuple[Counte
     return by_verdict, by_alignment
 
 
+def _point_count(result, judge: Callable[[object], str], start: float) -> PointCount:
+    """A solve's answer (rigid or two-body equilibria) reduced to counts."""
+    by_verdict, by_alignment = _tally(result.equilibria, judge)
+    return PointCount(
+        count=len(result.equilibria),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=len(result.families),
+        by_verdict=dict(by_verdict),
+        by_alignment=dict(by_alignment),
+        seconds=time.perf_counter() - start,
+    )
+
+
 # --- the models ---------------------------------------------------------------------------------------------------
 
 
@@ -153,19 +168,8 @@ def count_two_body(p: Params) -> PointCount:
         return excluded(f"{zero[0]} = 0 means an infinite D (K = 0 with finite D is the uncoupled limit)")
     c = dimensionless_coefficients(p["m1"], p["m2"], p["n1"], p["n2"], int(p.get("coupling_sign", 1)))
     result = solve_two_body(c)
-    by_verdict, by_alignment = _tally(
-        result.equilibria,
-        lambda e: two_body_verdict(c, ball_matrix(e.R1, e.radius1), ball_matrix(e.R2, e.radius2)).verdict,
-    )
-    return PointCount(
-        count=len(result.equilibria),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        families=len(result.families),
-        by_verdict=dict(by_verdict),
-        by_alignment=dict(by_alignment),
-        seconds=time.perf_counter() - start,
+    return _point_count(
+        result, lambda e: two_body_verdict(c, ball_matrix(e.R1, e.radius1), ball_matrix(e.R2, e.radius2)).verdict, start
     )
 
 
@@ -184,19 +188,7 @@ def count_rigid_body(p: Params) -> PointCount:
         return excluded("A = B = C: every orientation is an equilibrium")
     inertia = Inertia(A, B, C)
     result = solve_rigid_body(inertia)
-    by_verdict, by_alignment = _tally(
-        result.equilibria, lambda e: rigid_body_verdict(inertia, ball_matrix(e.R, e.radius)).verdict
-    )
-    return PointCount(
-        count=len(result.equilibria),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        families=len(result.families),
-        by_verdict=dict(by_verdict),
-        by_alignment=dict(by_alignment),
-        seconds=time.perf_counter() - start,
-    )
+    return _point_count(result, lambda e: rigid_body_verdict(inertia, ball_matrix(e.R, e.radius)).verdict, start)
 
 
 @dataclass(frozen=True)
