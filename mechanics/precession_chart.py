@@ -11,6 +11,7 @@ from mechanics.precession import characteristic_coefficients, stability_margin
 from mechanics.precession_hamiltonian import J4, PrecessionParameters
 from mechanics.precession_lambdas import circular_modes
 from mechanics.precession_monodromy import monodromy_grid
+from mechanics.precession_regions import regions_from_fractions
 from mechanics.precession_resonance import table1, table3
 
 
@@ -25,6 +26,8 @@ class ChartGrid:
     stable: np.ndarray
     frac_lambda: np.ndarray
     """shape (2, n_alpha, n_e): lambda_k mod 1 in (-1/2, 1/2], NaN where unstable or unassigned"""
+    region: np.ndarray
+    """shape (n_alpha, n_e): the region I..X of Figure 1 (object array), None where unstable or unassigned"""
 
 
 def _fractional_lambdas(X: np.ndarray, alpha: np.ndarray, beta: float, stable: np.ndarray) -> np.ndarray:
@@ -61,13 +64,24 @@ def chart_grid(
     a1, a2 = characteristic_coefficients(X)
     stable = stability_margin(a1, a2) > 0
     frac = _fractional_lambdas(X, alpha, beta, stable) if lambdas else np.full((2,) + stable.shape, np.nan)
-    return ChartGrid(e=e, alpha=alpha, a1=a1, a2=a2, stable=stable, frac_lambda=frac)
+    region = regions_from_fractions(frac[0], frac[1], A, E) if beta == -1.0 else np.full(stable.shape, None, dtype=object)
+    return ChartGrid(e=e, alpha=alpha, a1=a1, a2=a2, stable=stable, frac_lambda=frac, region=region)
 
 
 def _wrapped(x: np.ndarray) -> np.ndarray:
     """x mod 1 in (-1/2, 1/2], NaN near the jump so that contouring at 0 draws only true zeros."""
     d = (x + 0.5) % 1.0 - 0.5
     return np.where(np.abs(d) < 0.25, d, np.nan)
+
+
+def _label_regions(ax, grid: ChartGrid, least: int = 12) -> None:
+    """Write I..X at the point of each region nearest its centroid (in grid units), as on Figure 1."""
+    for name in ("I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"):
+        i, j = np.nonzero(grid.region == name)
+        if i.size < least:
+            continue
+        k = int(np.argmin((i - i.mean()) ** 2 + (j - j.mean()) ** 2))
+        ax.annotate(name, (grid.e[j[k]], grid.alpha[i[k]]), fontsize=8, ha="center", va="center", color="tab:green")
 
 
 def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, beta: float = -1.0) -> bytes:
@@ -89,10 +103,15 @@ def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, bet
                 continue
             seen.add(key)
             ax.contour(grid.e, grid.alpha, _wrapped(p.n1 * l1 + p.n2 * l2), levels=[0.0], colors="tab:blue", linewidths=0.5)
-    points = [p for p in table1(beta) if grid.alpha[0] <= p.alpha0 <= grid.alpha[-1]]
-    ax.plot([grid.e[0]] * len(points), [p.alpha0 for p in points], "o", color="tab:red", ms=4)
-    for k, p in enumerate(sorted({round(p.alpha0, 9) for p in points})):
-        ax.annotate(f"A{k + 1}", (grid.e[0], p), textcoords="offset points", xytext=(4, 2), fontsize=7, color="tab:red")
+    _label_regions(ax, grid)
+    rows: dict[float, list[int]] = {}  # A_i carries the row numbers i of Table 1 (A3,4,5 at alpha = 1)
+    for number, p in enumerate(table1(beta), start=1):
+        if grid.alpha[0] <= p.alpha0 <= grid.alpha[-1]:
+            rows.setdefault(round(p.alpha0, 9), []).append(number)
+    ax.plot([grid.e[0]] * len(rows), list(rows), "o", color="tab:red", ms=4)
+    for alpha0, numbers in rows.items():
+        label = "A" + ",".join(map(str, numbers))
+        ax.annotate(label, (grid.e[0], alpha0), textcoords="offset points", xytext=(4, 2), fontsize=7, color="tab:red")
     ax.set_xlabel("e")
     ax.set_ylabel("alpha = C/A")
     ax.set_title("Cylindrical precession, beta = %g: unstable in the first approximation shaded" % beta, fontsize=9)

@@ -116,3 +116,23 @@ def figure1_region(lambda1: float, lambda2: float, e: float) -> Region | None:
     if row.region == "VI" and e > VI_X_SPLIT_E:
         return Region("X", row, X_NOTE)
     return Region(row.region, row, None)
+
+
+def regions_from_fractions(f1: np.ndarray, f2: np.ndarray, alpha: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """The region names (object array, None where no row fits) from lambda_k mod 1 in (-1/2, 1/2] alone.
+
+    Table 2's rows differ already in (s1, s2, i1) on each side of alpha = 1, and alpha = 1 is a boundary for every
+    e (X(2 pi) = I there, tests/test_precession_table1.py): I, II lie below it, III..X above.  So the chart needs no
+    integer parts: the signs of the fractions and which is nearer 0 name the row; e > VI_X_SPLIT_E turns VI into X.
+    """
+    f1, f2, alpha, e = np.broadcast_arrays(*(np.asarray(v, float) for v in (f1, f2, alpha, e)))
+    out = np.full(f1.shape, None, dtype=object)
+    ok = np.isfinite(f1) & np.isfinite(f2) & (f1 != 0) & (f2 != 0)
+    i1 = np.where(np.abs(f1) < np.abs(f2), 1, 2)
+    below = alpha < 1.0
+    for row in TABLE_2:
+        side = below if row.region in ("I", "II") else ~below
+        hit = ok & side & (np.sign(f1) == row.s1) & (np.sign(f2) == row.s2) & (i1 == row.i1)
+        out[hit] = row.region
+    out[(out == "VI") & (e > VI_X_SPLIT_E)] = "X"
+    return out

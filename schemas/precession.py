@@ -207,6 +207,9 @@ class ChartResponse(BaseModel):
     e: list[float]
     alpha: list[float]
     stable: list[list[bool]] = Field(description="stable[i][j] at alpha[i], e[j] (section 2.3 test)")
+    region: list[list[str | None]] = Field(
+        description="region[i][j]: I..X of Figure 1 (Table 2); null where unstable, and everywhere without resonance_curves"
+    )
     a1: list[list[float]]
     a2: list[list[float]]
     figure_format: Literal["png", "svg"]

@@ -29,6 +29,17 @@ def test_stability_exact_strings(client):
     assert body["integration"]["symplectic_defect"] < 1e-10
 
 
+def test_stability_names_region_x_and_says_which_formulas_hold(client):
+    """A point of the strip X (tests/test_precession_regions.py) is answered X, with lambda_1 < 3 and a note."""
+    r = client.post("/v1/cylindrical-precession/stability", json={"alpha": "1.47", "eccentricity": "0.85"})
+    assert r.status_code == 200, r.text
+    lam = r.json()["lambdas"]
+    assert lam["region"] == "X" and lam["lambda1"] < 3
+    assert "VI's formulas" in lam["region_note"]
+    r = client.post("/v1/cylindrical-precession/stability", json={"alpha": "1.55", "eccentricity": "0.8"})
+    assert r.json()["lambdas"]["region"] == "VII" and r.json()["lambdas"]["region_note"] is None
+
+
 def test_stability_unstable_below_interval(client):
     r = client.post("/v1/cylindrical-precession/stability", json={"alpha": 0.5, "eccentricity": 0})
     assert r.status_code == 200
@@ -75,6 +86,9 @@ def test_chart_json_and_png(client):
     assert data["figure"].lstrip().startswith("<?xml")
     # alpha = 0.8 is unstable and alpha in the middle of region III stable at e = 0
     assert data["stable"][0][0] is False
+    assert data["region"][0][0] is None
+    names = {name for row in data["region"] for name in row if name}
+    assert {"II", "III", "VII", "VIII"} <= names
     r = client.post("/v1/cylindrical-precession/chart", json={**body, "format": "png"})
     assert r.status_code == 200 and r.content[:4] == b"\x89PNG"
 

@@ -179,3 +179,19 @@ def test_region_is_constant_along_moves_that_cross_no_boundary(alpha, e, da, de)
     start, end = _lambdas(alpha, e), _lambdas(alpha + da, e1)
     assert start is not None and end is not None
     assert start.region is not None and start.region == end.region, (alpha, e, da, de, start, end)
+
+
+def test_chart_regions_agree_with_one_point_regions():
+    """The chart names regions from lambda mod 1 alone (signs and order of the fractions, side of alpha = 1)."""
+    from mechanics.precession_chart import chart_grid
+
+    grid = chart_grid((0.0, 0.9), (0.87, 2.0), 12, 40, steps=512)
+    i, j = np.nonzero(grid.stable)
+    named = np.array([grid.region[a, b] is not None for a, b in zip(i, j)])
+    assert named.mean() > 0.97
+    assert {"II", "III", "IV", "V", "VII", "VIII", "IX"} <= set(grid.region[grid.stable].tolist())  # I, VI are thin
+    pick = np.random.default_rng(3).choice(np.nonzero(named)[0], 30, replace=False)
+    for k in pick:
+        a, b = i[k], j[k]
+        lam = _lambdas(grid.alpha[a], grid.e[b])
+        assert lam is not None and lam.region == grid.region[a, b], (grid.alpha[a], grid.e[b], lam)

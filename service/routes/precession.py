@@ -60,7 +60,7 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
     figure = render_text(grid, "svg", request.resonance_curves, beta)
     current_progress()(1.0)
     return ChartResponse(
-        e=grid.e.tolist(), alpha=grid.alpha.tolist(), stable=grid.stable.tolist(),
+        e=grid.e.tolist(), alpha=grid.alpha.tolist(), stable=grid.stable.tolist(), region=grid.region.tolist(),
         a1=grid.a1.tolist(), a2=grid.a2.tolist(), figure_format="svg", figure=figure,
         seconds=time.perf_counter() - start,
     )
