@@ -77,10 +77,7 @@ def monodromy_grid(
     chunks = range(0, a.size, CHUNK)
     for i, lo in enumerate(chunks):
         hi = min(lo + CHUNK, a.size)
-        report = None
-        if progress is not None:
-            def report(f, i=i):
-                progress((i + f) / len(chunks))
+        report = None if progress is None else (lambda f, i=i: progress((i + f) / len(chunks)))
         out[lo:hi] = _rk4_monodromy(a[lo:hi], ee[lo:hi], b[lo:hi], steps, report)
     return out.reshape(shape + (4, 4))
 

@@ -198,19 +198,6 @@ def test_table3_generating_points():
             assert sp.simplify(sp.sympify(p.closed_form) - TABLE_3_CLOSED[row[:3]]) == 0
 
 
-def _resonance_alpha(n1, n2, N, alpha0, e):
-    from scipy.optimize import brentq
-
-    from mechanics.precession_lambdas import floquet_modes
-
-    def f(alpha):
-        p = PrecessionParameters(alpha, e)
-        lam = floquet_modes(analyse_linear(p, samples=256).solution, p).lambdas
-        return n1 * lam[0] + n2 * lam[1] - N
-
-    return brentq(f, alpha0 - 0.01, alpha0 + 0.01, xtol=1e-12)
-
-
 # ---- Section 3: normal form of H2 + H4 ----
 
 def _coefficients(alpha, e):
@@ -239,15 +226,3 @@ def test_formal_stability_in_regions_I_and_II():
         assert a.lambdas.region in ("I", "II")
         if a.nonlinear.resonance is None:
             assert a.nonlinear.verdict == "formally_stable", (alpha, e, a.nonlinear)
-
-
-def test_fourth_order_resonance_curve_is_stable_to_fourth_order():
-    """Section 3: on all fourth-order resonance curves stability holds up to fourth-order terms."""
-    from mechanics.precession import analyse_stability
-
-    alpha = _resonance_alpha(3, 1, 6, 1.128706, 0.1)
-    a = analyse_stability(PrecessionParameters(alpha, 0.1))
-    nl = a.nonlinear
-    assert nl.resonance is not None and (nl.resonance.n1, nl.resonance.n2, nl.resonance.N) == (3, 1, 6)
-    assert nl.verdict == "stable_fourth_order_resonance"
-    assert nl.resonance_bound > 0 and nl.resonance_G > nl.resonance_bound

@@ -39,3 +39,36 @@ def test_table3_alpha2_of_every_curve():
         rel = 1e-3 if row in STEEP else 2e-4
         assert value == pytest.approx(expected, rel=rel), (row, rows[row - 1], value, printed)
     assert alpha2[10] == pytest.approx(-10 * ALPHA_2[10], rel=1e-4)  # the digits of the misprint are ours, shifted
+
+
+SAME_SIGN_ROWS = [3, 5, 9, 11, 13, 16, 22, 26, 29]
+"""Curves with n1 n2 >= 0 (where formal stability is not automatic), from regions II, III, V, VII, VIII, IX."""
+
+
+@pytest.fixture(scope="module")
+def points_on_curves():
+    """(row, relation, alpha) on each curve at e = 0.1, located on the continued lambdas."""
+    rows = table3()
+    chosen = [rows[k - 1] for k in SAME_SIGN_ROWS]
+    alpha = resonance_curve(
+        [p.n1 for p in chosen], [p.n2 for p in chosen], [p.N for p in chosen], [p.alpha0 for p in chosen], 0.1, steps=2048
+    )
+    return {k: ((p.n1, p.n2, p.N), float(a)) for k, p, a in zip(SAME_SIGN_ROWS, chosen, alpha)}
+
+
+@pytest.mark.parametrize("row", SAME_SIGN_ROWS)
+def test_fourth_order_resonance_curves_are_stable_to_fourth_order(row, points_on_curves):
+    """Section 3: 'on all fourth-order resonance curves there is stability with terms up to fourth order'.
+
+    The one-point analysis (DOP853, winding lambdas) must find the same resonance within 1e-6 at the point the
+    vectorised continuation put on the curve, and Markeev's inequality must come out the stable way.
+    """
+    from mechanics.precession import analyse_stability
+    from mechanics.precession_hamiltonian import PrecessionParameters
+
+    relation, alpha = points_on_curves[row]
+    nl = analyse_stability(PrecessionParameters(alpha, 0.1)).nonlinear
+    assert nl.resonance is not None and (nl.resonance.n1, nl.resonance.n2, nl.resonance.N) == relation
+    assert abs(nl.resonance.detuning) < 1e-8
+    assert nl.verdict == "stable_fourth_order_resonance", nl.explanation
+    assert nl.resonance_G > nl.resonance_bound
