@@ -2,8 +2,9 @@
 
     python bench/atlas.py [--steps 50] [--workers 1,2] [--runs 1] [--msolve-points 1]
 
-The atlas sweeps (m1, n1) over [-3, 3] x [-3, 3] (an even step count keeps the grid off 0, where the model is not
-defined) with m2 = -7/10, n2 = 17/10, coupling_sign 1, without refinement or probing (grid points only), through
+The atlas sweeps (m1, n1) over [-49/20, 49/20]^2 (50 steps: values -2.45, -2.35, ..., 2.45, a step of 1/10, off 0
+where the model is not defined, and small denominators: exact Groebner bases slow down as coefficients grow) with
+m2 = -7/10, n2 = 17/10, coupling_sign 1, without refinement or probing (grid points only), through
 the same `compute_atlas` / `PointCounter` the service runs in a job. Each worker warms up first (imports, sympy
 derivation of the verdict's Hessian) on a point outside the grid. Prints, per worker count: the wall time (median
 over runs), points per second, the median seconds per point, and the speed-up over the first worker count; then
@@ -24,17 +25,18 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from mechanics.atlas import AtlasSpec, Sweep, compute_atlas, count_point  # noqa: E402
 from service.atlas_runner import PointCounter  # noqa: E402
 
+HALF_WIDTH = Fraction(49, 20)
 FIXED = {"m2": Fraction(-7, 10), "n2": Fraction(17, 10), "coupling_sign": Fraction(1)}
 WARM_UP = {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": "1"}
 
 
 def spec(steps: int) -> AtlasSpec:
     return AtlasSpec(
-        "two-body", FIXED, (Sweep("m1", Fraction(-3), Fraction(3), steps), Sweep("n1", Fraction(-3), Fraction(3), steps))
+        "two-body", FIXED, (Sweep("m1", -HALF_WIDTH, HALF_WIDTH, steps), Sweep("n1", -HALF_WIDTH, HALF_WIDTH, steps))
     )
 
 
-def run_atlas(workers: int, steps: int) -> tuple[float, list[float], int]:
+def run_atlas(workers: int, steps: int):
     from distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -44,9 +46,16 @@ def run_atlas(workers: int, steps: int) -> tuple[float, list[float], int]:
         client.gather(warm)
         counter = PointCounter("two-body", store=None, client=client)
         t = time.perf_counter()
-        atlas = compute_atlas(spec(steps), counter, refine=0, probe=False)
+        shown = [0.0]
+
+        def progress(fraction: float) -> None:
+            if fraction - shown[0] >= 0.05:
+                shown[0] = fraction
+                print(f"  {workers} workers: {100 * fraction:.0f}% after {time.perf_counter() - t:.0f} s", flush=True)
+
+        atlas = compute_atlas(spec(steps), counter, refine=0, probe=False, progress=progress)
         wall = time.perf_counter() - t
-    return wall, [p.result.seconds for p in atlas.points], sum(p.result.count for p in atlas.points)
+    return wall, [p.result.seconds for p in atlas.points], sum(p.result.count for p in atlas.points), atlas
 
 
 def main() -> int:
@@ -55,9 +64,10 @@ def main() -> int:
     ap.add_argument("--workers", default="1,2")
     ap.add_argument("--runs", type=int, default=1)
     ap.add_argument("--msolve-points", type=int, default=1)
+    ap.add_argument("--figure", help="write the last atlas's heat map (count) here, .png or .svg")
     args = ap.parse_args()
     s = spec(args.steps)
-    print(f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-3, 3]^2, m2 = -7/10, n2 = 17/10")
+    print(f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-49/20, 49/20]^2, m2 = -7/10, n2 = 17/10")
     print("workers | wall s (median) | points/s | median s/point | speed-up")
     first = None
     per_point: list[float] = []
@@ -65,7 +75,7 @@ def main() -> int:
     for w in [int(x) for x in args.workers.split(",")]:
         walls = []
         for _ in range(args.runs):
-            wall, seconds, total = run_atlas(w, args.steps)
+            wall, seconds, total, atlas = run_atlas(w, args.steps)
             walls.append(wall)
             per_point += seconds
             if total_real is not None and total != total_real:
@@ -74,6 +84,13 @@ def main() -> int:
         wall = statistics.median(walls)
         first = first or wall
         print(f"{w} | {wall:.1f} | {s.size / wall:.2f} | {statistics.median(seconds):.2f} | {first / wall:.2f}x", flush=True)
+    if args.figure:
+        from mechanics.atlas_figure import render
+
+        Path(args.figure).write_bytes(render(atlas, "count", Path(args.figure).suffix.lstrip(".") or "png"))
+        counts = sorted({p.result.count for p in atlas.points})
+        print(f"figure: {args.figure}; counts seen: {counts}; boundaries (grid edges): {len(atlas.boundaries)}; "
+              f"named: {sorted({c.name for b in atlas.boundaries for c in b.crossings})}")
     if args.msolve_points:
         from mechanics.parameters import dimensionless_coefficients
         from mechanics.two_body import two_body_system
