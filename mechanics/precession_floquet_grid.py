@@ -1,10 +1,10 @@
 """lambda_1, lambda_2 continued from e = 0 (Table 2) for many (alpha, e) at once, by the winding of Floquet solutions.
 
-The same rule as `precession_lambdas.floquet_modes`, vectorised over points: each Krein-positive eigenvector u of
+The rule of `precession_lambdas.floquet_modes`, vectorised over points: each Krein-positive eigenvector u of
 X(2 pi) gives the Floquet solution x(nu) = X(nu) u; in the e = 0 normal coordinates y = N0^-1 x of (4)-(5) its
-component z_m = y_m - i y_(2+m) that stays farthest from zero winds 2 pi lambda times over the orbit, and that
-m is the mode (lambda_1 for m = 0, lambda_2 for m = 1).  One more RK4 pass integrates X(nu) U for the matrix U
-of the eigenvectors' real and imaginary parts and accumulates the windings step by step.
+component z_m = y_m - i y_(2+m) that stays farthest from zero winds 2 pi lambda times over the orbit, and the
+larger of the two lambdas is lambda_1.  One more RK4 pass integrates X(nu) U for the matrix U of the
+eigenvectors' real and imaginary parts and accumulates the windings step by step.
 """
 from __future__ import annotations
 
@@ -14,17 +14,15 @@ import numpy as np
 
 from mechanics.precession_hamiltonian import J4, PrecessionParameters
 from mechanics.precession_lambdas import circular_modes
-from mechanics.precession_monodromy import rk4_flow
+from mechanics.precession_monodromy import monodromy_grid, rk4_flow
 
 
 @dataclass(frozen=True)
 class LambdaGrid:
-    """lambda_1, lambda_2 at each point (NaN where not elliptic or not assigned), and the winding's clearance."""
+    """lambda_1 > lambda_2 at each point, NaN where the monodromy is not elliptic."""
 
     lambda1: np.ndarray
     lambda2: np.ndarray
-    clearance: np.ndarray
-    """min over the two modes of min_nu |z_m| / |z_m(0)|: small means the winding (the integer part) is fragile"""
 
 
 def krein_positive_vectors(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -69,12 +67,11 @@ def lambda_grid(alpha, e, X: np.ndarray, beta: float = -1.0, steps: int = 256) -
     alpha, e = np.asarray(alpha, float).ravel(), np.asarray(e, float).ravel()
     n = alpha.size
     lam = np.full((2, n), np.nan)
-    clearance = np.full(n, np.nan)
     values, vectors, elliptic = krein_positive_vectors(X)
     Ninv, has_base = circular_inverse_modes(alpha, beta)
     idx = np.nonzero(elliptic & has_base)[0]
     if idx.size == 0:
-        return LambdaGrid(lam[0], lam[1], clearance)
+        return LambdaGrid(lam[0], lam[1])
     u = vectors[idx]  # (M, 4, 2)
     Ni = Ninv[idx]
     U = np.concatenate([u.real, u.imag], axis=2)  # columns Re u_1, Re u_2, Im u_1, Im u_2
@@ -101,17 +98,13 @@ def lambda_grid(alpha, e, X: np.ndarray, beta: float = -1.0, steps: int = 256) -
     fraction = np.angle(values[idx]) / (2 * np.pi)  # (M, 2)
     winding = np.take_along_axis(state["turn"], mode[:, None, :], axis=1)[:, 0, :] / (2 * np.pi)
     whole = fraction + np.round(winding - fraction)
-    best = np.take_along_axis(strength, mode[:, None, :], axis=1)[:, 0, :]
     lam[0, idx] = whole.max(axis=1)
     lam[1, idx] = whole.min(axis=1)
-    clearance[idx] = best.min(axis=1)
-    return LambdaGrid(lam[0], lam[1], clearance)
+    return LambdaGrid(lam[0], lam[1])
 
 
 def lambdas_at(alpha, e, beta: float = -1.0, steps: int = 512) -> LambdaGrid:
     """lambda_1, lambda_2 continued from e = 0 at the points (alpha, e) (1-d arrays), all integrated at once."""
-    from mechanics.precession_monodromy import monodromy_grid
-
     alpha, e = np.broadcast_arrays(np.asarray(alpha, float).ravel(), np.asarray(e, float).ravel())
     X = monodromy_grid(alpha, e, beta, steps=steps)
     return lambda_grid(alpha, e, X, beta=beta, steps=steps)

@@ -10,9 +10,10 @@ their multipliers have the same Krein sign and cannot meet inside a region (a co
 lambda_1 - lambda_2 = omega_1 + omega_2 stays in (2, 3) for I, II and in (3, 4) for III..X.
 
 Where region X lies (derived here; the figure itself is not in the seed's text).  The text says X has no point on
-the alpha axis and touches VII.  The map of the rows over the plane (tests/test_precession_regions.py) shows
-exactly one such piece: the strip between tongue 9 (2 lambda_1 = 6, above it) and tongue 8 (2 lambda_2 = -1, the
-wide tongue below it), from the cusp near (e, alpha) = (0.657, 1.505), where tongue 9 leaves tongue 8, to its
+the alpha axis and touches VII.  A map of the rows over the plane (a 500 x 300 grid, the lambdas continued
+from the axis from neighbour to neighbour, never across a second-order resonance value) shows one such piece:
+the strip between tongue 9 (2 lambda_1 = 6, above it) and tongue 8 (2 lambda_2 = -1, the wide tongue below
+it), from the cusp near (e, alpha) = (0.657, 1.505), where tongue 9 leaves tongue 8, to its
 tip near (0.967, 1.43).  Tongue 9 is very thin there (z1 - 1 ~ 1e-5 inside) and closes at one coexistence point,
 TOUCH_POINT = (0.889496, 1.479109), where X(2 pi) - I has a two-dimensional kernel: there X touches VII.
 X is bounded by the same two curves as VI, and so has the data of VI's row; VI itself is the small triangle on
