@@ -167,9 +167,15 @@ def test_large_two_body_atlas_asks_for_a_job(client):
     assert answer.json()["use"] == "/v1/jobs" and answer.json()["job"]["path"] == "/v1/atlas"
 
 
-def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_its_points(db):
+def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_its_points(db, monkeypatch):
     """The estimate (grid points) cannot foresee the refinement: the atlas stops at the budget, points kept."""
-    settings = Settings(db_path=db.with_name("outgrown.sqlite3"), run_jobs=False, sync_budget_seconds=4)
+    import dataclasses
+
+    from mechanics import atlas as atlas_module
+
+    fast = dataclasses.replace(atlas_module.MODELS["rigid-body"], seconds_per_point=1e-3)  # the estimate lets it start
+    monkeypatch.setitem(atlas_module.MODELS, "rigid-body", fast)
+    settings = Settings(db_path=db.with_name("outgrown.sqlite3"), run_jobs=False, sync_budget_seconds=0.2)
     req = rigid(2, [{"name": "A", "from": "1/3", "to": "5/3", "steps": 6}, {"name": "B", "from": "1/3", "to": "5/3",
                                                                          "steps": 2}], refine=12)
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
