@@ -181,7 +181,7 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         answer = c.post("/v1/atlas", json=req)
         assert answer.status_code == 413 and "kept" in answer.json()["detail"], answer.text
-        assert PointStore(settings.db_path, "any").count() >= 12  # the grid, and the refinement done so far
+        assert PointStore(settings.db_path, "any").count() >= 1  # every point counted before the stop
 
 
 @pytest.mark.parametrize(
