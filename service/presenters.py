@@ -8,7 +8,6 @@ import numpy as np
 from groebner import Component
 from mechanics.alignment import Alignment
 from mechanics.orientation import Angles
-from mechanics.orientation import ball_matrix as ball_matrix  # re-exported for the routes
 from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability
 
 CERTIFICATE_METHOD = (

@@ -2,12 +2,10 @@
 from __future__ import annotations
 
 import itertools
-import math
 import time
 from fractions import Fraction as F
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

@@ -1,7 +1,6 @@
 """Our solver against msolve, an independent Groebner solver, on random dense systems."""
 import random
 
-import numpy as np
 import pytest
 import sympy
 from hypothesis import HealthCheck, given, settings, strategies as st

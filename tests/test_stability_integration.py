@@ -1,7 +1,6 @@
 """Linear verdicts against direct integration of the full nonlinear equations (Hamel form of the same Lagrangian)."""
 from __future__ import annotations
 
-import itertools
 from fractions import Fraction as F
 
 import numpy as np
@@ -10,12 +9,10 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from mechanics.linearization import equations_of_motion, rigid_body_chain, two_body_chain
-from mechanics.parameters import HingedBody, Inertia
-from mechanics.potential import gradient
+from mechanics.parameters import Inertia
 from mechanics.linearization import linearize
 from mechanics.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
 from test_linearization import BODY1, BODY2, _inertia_from_k, coupled_equilibria
-from test_potential import signed_permutation_rotations
 from mechanics.linearization import potential_coefficients
 
 EPS = 1e-5

@@ -9,6 +9,7 @@ from mechanics.parameters import Inertia
 from mechanics.rigid_body import VARIABLES, solve_rigid_body
 from mechanics.stability import rigid_body_verdict
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
+from mechanics.orientation import ball_matrix
 from service import presenters as P
 from service.progress import current_progress
 
@@ -23,7 +24,7 @@ def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
     result = solve_rigid_body(inertia, progress=current_progress())
     verdicts = P.verdicts_by_orbit(
         [e.point.orbit for e in result.equilibria],
-        lambda k: rigid_body_verdict(inertia, P.ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)),
+        lambda k: rigid_body_verdict(inertia, ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)),
     )
     items = [
         RigidBodyEquilibriumOut(

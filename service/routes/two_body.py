@@ -17,6 +17,7 @@ from schemas.two_body import (
     TwoBodyRequest,
     TwoBodyResponse,
 )
+from mechanics.orientation import ball_matrix
 from service import presenters as P
 from service.errors import Budget, sync_budget
 from service.progress import current_progress
@@ -55,7 +56,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     verdicts = P.verdicts_by_orbit(
         [e.point.orbit for e in eqs],
         lambda k: two_body_verdict(
-            source, P.ball_matrix(eqs[k].R1, eqs[k].radius1), P.ball_matrix(eqs[k].R2, eqs[k].radius2)
+            source, ball_matrix(eqs[k].R1, eqs[k].radius1), ball_matrix(eqs[k].R2, eqs[k].radius2)
         ),
     )
     items = [
