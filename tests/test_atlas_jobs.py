@@ -12,9 +12,24 @@ import pytest
 from service.atlas_store import PointStore
 
 if __package__:
-    from .test_restart import poll_job, running_server, server_env
+    from .test_restart import running_server, server_env
 else:
-    from test_restart import poll_job, running_server, server_env
+    from test_restart import running_server, server_env
+
+
+def poll_job(url: str, job_id: str, until, timeout: float) -> dict:
+    """Poll the job; the server computes on its in-process cluster meanwhile, so a slow answer is retried."""
+    deadline = time.monotonic() + timeout
+    body: dict = {}
+    while time.monotonic() < deadline:
+        try:
+            body = httpx.get(f"{url}/v1/jobs/{job_id}", timeout=30).json()
+        except httpx.TimeoutException:
+            continue
+        if until(body):
+            return body
+        time.sleep(0.2)
+    raise AssertionError(f"job {job_id} never reached the expected state: {body}")
 
 
 def atlas_job(m1_from: str, m1_to: str, steps: int) -> dict:
@@ -50,16 +65,16 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
     killed = atlas_job("-2/5", "-1/5", 4)
 
     with running_server(env, log) as (proc, url):
-        job = httpx.post(url + "/v1/jobs", json=cancelled, timeout=10).json()
+        job = httpx.post(url + "/v1/jobs", json=cancelled, timeout=30).json()
         wait_points(store, 1, 120)
-        answer = httpx.post(f"{url}/v1/jobs/{job['id']}/cancel", timeout=10)
+        answer = httpx.post(f"{url}/v1/jobs/{job['id']}/cancel", timeout=30)
         assert answer.status_code == 200 and answer.json()["state"] == "cancelled"
         time.sleep(3)  # the atlas sees the cancel within a second and cancels its points in flight
         kept = store.count()
         time.sleep(10)
         assert store.count() == kept < 5
 
-        job = httpx.post(url + "/v1/jobs", json=killed, timeout=10).json()
+        job = httpx.post(url + "/v1/jobs", json=killed, timeout=30).json()
         wait_points(store, kept + 1, 120)
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait(10)
@@ -73,7 +88,7 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
         assert before_restart >= 1, before_restart
         assert result["cached"] >= before_restart and result["computed"] + result["cached"] == 4, (result["cached"], result["computed"], final["attempts"])
 
-        again = httpx.post(url + "/v1/jobs", json=cancelled, timeout=10).json()  # runs anew after a cancel
+        again = httpx.post(url + "/v1/jobs", json=cancelled, timeout=30).json()  # runs anew after a cancel
         final = poll_job(url, again["id"], lambda j: j["state"] in ("done", "failed", "cancelled"), 240)
         assert final["state"] == "done", final
         assert final["result"]["cached"] >= kept and final["result"]["computed"] == 5 - final["result"]["cached"]
