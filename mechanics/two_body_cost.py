@@ -50,7 +50,9 @@ def axisymmetric(c: TwoBodyCoefficients) -> tuple[int, ...]:
 
 
 def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
-    """Which of m1 m2 = 1 (D1_1 D1_2 = K^2) and n1 n2 = 1 (D2_1 D2_2 = K^2) hold, K != 0 (seed 001, (3.1))."""
+    """Which of m1 m2 = 1 (D1_1 D1_2 = K^2), n1 n2 = 1 (D2_1 D2_2 = K^2) (seed 001, (3.1)) and the mixed
+    n1 m2 = -1, m1 n2 = -1 (D2_1 D1_2 = -K^2, D1_1 D2_2 = -K^2: families found by the general solver, not in the
+    paper: one body turned about its z-axis, the other about its y-axis, in the orbital plane) hold, K != 0."""
     if c.K == 0:
         return ()
     found = []
@@ -58,6 +60,10 @@ def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
         found.append("m1 m2 = 1")
     if c.D2[0] * c.D2[1] == c.K**2:
         found.append("n1 n2 = 1")
+    if c.D2[0] * c.D1[1] == -c.K**2:
+        found.append("n1 m2 = -1")
+    if c.D1[0] * c.D2[1] == -c.K**2:
+        found.append("m1 n2 = -1")
     return tuple(found)
 
 

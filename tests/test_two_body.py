@@ -127,8 +127,8 @@ params = st.fractions(min_value=F(-3), max_value=F(3), max_denominator=12).filte
 def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
     """On random rational parameters: cases 1, 2 equal (3.2), (3.4); case 5's a23 solve (3.6)-(3.7) and match (3.8)."""
     # known bifurcation values, where solutions collide (seed 001: |m_i| = 1, |n_i| = 1 in (3.2), (3.4); (3.8))
-    if {abs(m1), abs(m2), abs(n1), abs(n2)} & {1} or {m1 * m2, n1 * n2} & {1, 4}:
-        return
+    if {abs(m1), abs(m2), abs(n1), abs(n2)} & {1} or {m1 * m2, n1 * n2} & {1, 4} or {n1 * m2, m1 * n2} & {-1}:
+        return  # families at n1 m2 = -1, m1 n2 = -1: test_mixed_families_at_n1_m2_equal_minus_1
     r = solve_dimensionless(m1, m2, n1, n2)
     if not r.complete:
         # a bifurcation value we do not know in closed form (e.g. m = (-23/10, -5, -9/7, -1/3): 12 double roots);
@@ -184,3 +184,14 @@ def test_axisymmetric_body_gives_families_not_a_hang():
         from groebner.evaluate import CompiledSystem
 
         assert np.max(np.abs(CompiledSystem.of(system).value(x))) < 1e-8
+
+
+def test_mixed_families_at_n1_m2_equal_minus_1():
+    """Not in seed 001, found by hypothesis on the general solver: at n1 m2 = -1 (D2_1 D1_2 = -K^2) the system has
+    families (body 1's z-axis along the orbit normal, body 2's y-axis), like m1 m2 = 1; beside it, none."""
+    r = solve_dimensionless(F(1, 2), F(-4, 11), F(11, 4), F(7, 5))
+    assert not r.complete and len(r.families) == 2 and r.notes
+    assert any("a23^2 - 1" in f.equations for f in r.families)
+    assert any("a22^2 + a21^2 - 1" in f.equations for f in r.families)
+    beside = solve_dimensionless(F(1, 2), F(-4, 11), F(5, 2), F(7, 5))
+    assert beside.complete and not beside.families
