@@ -477,6 +477,20 @@ VERDICT_TEXT = {
 }
 
 
+def member_panels(families: Sequence, bodies: int, draw) -> tuple[list, int]:
+    """A panel for each family (with `.member` and `.dimension`) whose member is given, drawn by
+    `draw(matrices, title, caption, refs)`; and how many families have no member."""
+    panels, missing = [], 0
+    for k, f in enumerate(families):
+        mats = sample_matrices(f.member, bodies) if f.member is not None else None
+        if mats is None:
+            missing += 1
+            continue
+        caption = ("one member; its equations are in the JSON answer",)
+        panels.append(draw(mats, f"family ({f.dimension}-parameter)", caption, (f"families/{k}",)))
+    return panels, missing
+
+
 def sample_matrices(sample: Sequence[float], bodies: int) -> list[np.ndarray] | None:
     """Direction-cosine matrices of a family member given flattened: full matrices (9 per body) or rows 2, 3 (6)."""
     v = np.asarray(sample, float)

@@ -11,9 +11,9 @@ from mechanics.figures_spatial import (
     angles_text,
     box_half_sizes,
     chosen,
+    member_panels,
     render_spatial_svg,
     rigid_body_panel,
-    sample_matrices,
 )
 from schemas.figures import RigidBodyFigureRequest, equilibria_request
 from schemas.rigid_body import RigidBodyRequest, RigidBodyResponse
@@ -59,19 +59,11 @@ def equilibrium_panels(answer: RigidBodyResponse, half: Vector, which: str) -> l
 
 def family_panels(answer: RigidBodyResponse, half: Vector) -> tuple[list[SpatialPanel], int]:
     """A panel for each family whose answer gives a member; and how many families have none."""
-    panels, missing = [], 0
-    for k, f in enumerate(answer.families):
-        mats = sample_matrices(f.member, 1) if f.member is not None else None
-        if mats is None:
-            missing += 1
-            continue
-        panels.append(
-            rigid_body_panel(
-                mats[0], half, f"family ({f.dimension}-parameter)", ("one member; its equations are in the JSON answer",),
-                refs=(f"families/{k}",), key=("family",), family=True,
-            )
-        )
-    return panels, missing
+    return member_panels(
+        answer.families, 1,
+        lambda mats, title, caption, refs: rigid_body_panel(
+            mats[0], half, title, caption, refs=refs, key=("family",), family=True),
+    )
 
 
 def figure_svg(req: RigidBodyFigureRequest) -> str:

@@ -16,8 +16,8 @@ from mechanics.figures_spatial import (
     angles_text,
     box_half_sizes,
     chosen,
+    member_panels,
     render_spatial_svg,
-    sample_matrices,
     two_body_panel,
 )
 from mechanics.two_body import solve_two_body
@@ -118,20 +118,11 @@ def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list
 
 def family_panels(answer: TwoBodyResponse, g: Geometry) -> tuple[list[SpatialPanel], int]:
     """A panel for each family whose answer gives a member; and how many families have none."""
-    panels, missing = [], 0
-    for k, f in enumerate(answer.families):
-        mats = sample_matrices(f.member, 2) if f.member is not None else None
-        if mats is None:
-            missing += 1
-            continue
-        panels.append(
-            two_body_panel(
-                mats[0], mats[1], g.halves, g.hinges, g.masses, f"family ({f.dimension}-parameter)",
-                ("one member; its equations are in the JSON answer",), refs=(f"families/{k}",), key=("family",),
-                family=True,
-            )
-        )
-    return panels, missing
+    return member_panels(
+        answer.families, 2,
+        lambda mats, title, caption, refs: two_body_panel(
+            mats[0], mats[1], g.halves, g.hinges, g.masses, title, caption, refs=refs, key=("family",), family=True),
+    )
 
 
 def figure_of(answer: TwoBodyResponse, g: Geometry, opts: TwoBodyFigureRequest) -> str:
