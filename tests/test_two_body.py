@@ -129,7 +129,13 @@ def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
     # known bifurcation values, where solutions collide (seed 001: |m_i| = 1, |n_i| = 1 in (3.2), (3.4); (3.8))
     if {abs(m1), abs(m2), abs(n1), abs(n2)} & {1} or {m1 * m2, n1 * n2} & {1, 4} or {n1 * m2, m1 * n2} & {-1}:
         return  # families at n1 m2 = -1, m1 n2 = -1: test_mixed_families_at_n1_m2_equal_minus_1
+    if m1 == -n1 or m2 == -n2:
+        return  # D3_i = 0, an axisymmetric body: families on a gauge slice (test_axisymmetric_* below)
     r = solve_dimensionless(m1, m2, n1, n2)
+    if r.families:
+        # a family condition not listed above (this test found n1 m2 = -1 so): it must be reported as one
+        assert not r.complete and r.notes
+        return
     if not r.complete:
         # a bifurcation value we do not know in closed form (e.g. m = (-23/10, -5, -9/7, -1/3): 12 double roots);
         # the answer must then say so, and everything it lists must still be certified
