@@ -72,7 +72,12 @@ def _multiplication_matrix(gb: GroebnerBasis, std: list, weights: list[int]) -> 
     index = {m: i for i, m in enumerate(std)}
     M = np.zeros((len(std), len(std)))
     for j, b in enumerate(std):
-        lb = ctx.from_dict({b[:i] + (b[i] + 1,) + b[i + 1:] + (0,): w for i, w in enumerate(weights) if w})
+        shifted = {b[:i] + (b[i] + 1,) + b[i + 1:]: w for i, w in enumerate(weights) if w}
+        if all(m in index for m in shifted):  # l b is already a combination of standard monomials
+            for m, w in shifted.items():
+                M[index[m], j] = w
+            continue
+        lb = ctx.from_dict({m + (0,): w for m, w in shifted.items()})
         r = (lb + marker).reduction_primitive_part(vec).to_dict()
         scale = next(int(c) for m, c in r.items() if m[n])
         for m, c in r.items():
