@@ -69,9 +69,18 @@ def test_an_axisymmetric_body_is_solved_on_the_slice_within_the_budget(m1, m2, n
 @settings(max_examples=300, deadline=None)
 @given(m1=nonzero, m2=nonzero, n1=nonzero, n2=nonzero, sign=signs)
 def test_generic_parameters_are_within_the_budget(m1, m2, n1, n2, sign):
-    assume(m1 * m2 != 1 and n1 * n2 != 1 and n1 != -m1 and n2 != -m2)
+    assume(m1 * m2 != 1 and n1 * n2 != 1 and n1 != -m1 and n2 != -m2 and n1 * m2 != -1 and m1 * n2 != -1)
     cost = two_body_cost(dimensionless_coefficients(m1, m2, n1, n2, sign))
     assert cost.case == "generic parameters" and cost.seconds <= BUDGET
+
+
+@settings(max_examples=100, deadline=None)
+@given(m1=nonzero, m2=nonzero, n2=nonzero, sign=signs)
+def test_mixed_families_n1_m2_equal_minus_1_ask_for_a_job(m1, m2, n2, sign):
+    """The families found by the general solver at n1 m2 = -1 (tests/test_two_body.py) cost like m1 m2 = 1."""
+    assume(m2 != 1 and m1 * m2 != 1 and -1 / m2 != -m1 and n2 != -m2)  # no axisymmetric body, not also m1 m2 = 1
+    cost = two_body_cost(dimensionless_coefficients(m1, m2, -1 / m2, n2, sign))
+    assert "n1 m2 = -1" in cost.case and cost.seconds > BUDGET
 
 
 def test_physical_cases():
