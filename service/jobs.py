@@ -38,7 +38,7 @@ from pydantic import BaseModel, ValidationError
 from starlette.routing import compile_path
 
 from service.progress import Cancelled, TimeLimitExceeded, reporting_to
-from service.store import JSON_MEDIA_TYPE, Store
+from service.store import JSON_MEDIA_TYPE, Store, is_json_media
 
 JOBS_PATH = "/v1/jobs"
 
@@ -266,7 +266,7 @@ class Answer:
 
     @property
     def is_json(self) -> bool:
-        return self.media_type.split(";")[0].strip().lower() == JSON_MEDIA_TYPE
+        return is_json_media(self.media_type)
 
     def body(self) -> Any:
         """The JSON body; a non-JSON answer as {"media_type", "text"} (text, SVG) or {"media_type", "base64"}."""

@@ -67,6 +67,11 @@ CREATE TABLE IF NOT EXISTS results (
 JSON_MEDIA_TYPE = "application/json"
 
 
+def is_json_media(media_type: str) -> bool:
+    """True for `application/json`, with or without parameters such as a charset."""
+    return media_type.split(";")[0].strip().lower() == JSON_MEDIA_TYPE
+
+
 @dataclass(frozen=True)
 class Job:
     id: str
@@ -104,7 +109,7 @@ class StoredAnswer:
 
     @property
     def is_json(self) -> bool:
-        return self.media_type.split(";")[0].strip().lower() == JSON_MEDIA_TYPE
+        return is_json_media(self.media_type)
 
     def json(self) -> Any:
         return json.loads(self.body)
