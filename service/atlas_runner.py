@@ -71,16 +71,13 @@ class PointCounter:
 
 
 def worker_scheduler() -> str | None:
-    """The scheduler address of the Dask worker this process hosts, if any (a job runs on one)."""
+    """The scheduler address of the Dask worker running this task, if any (a job runs on one)."""
     try:
-        from distributed import Worker
-    except ImportError:
+        from distributed import get_worker
+
+        return get_worker().scheduler.address
+    except (ImportError, ValueError):  # no Dask, or not inside a task
         return None
-    for worker in list(Worker._instances):
-        address = getattr(getattr(worker, "scheduler", None), "address", None)
-        if address and getattr(worker, "status", None) is not None and str(worker.status) != "Status.closed":
-            return address
-    return None
 
 
 @contextmanager

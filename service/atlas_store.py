@@ -11,12 +11,14 @@ import hashlib
 import json
 import sqlite3
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
 from mechanics.atlas import PointCount
+from service import sqlite_file
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS atlas_points (
@@ -56,38 +58,31 @@ class PointStore:
         self.path, self.version = Path(path), version
         self._ready = False
 
-    def _connect(self) -> sqlite3.Connection:
+    @contextmanager
+    def _db(self) -> Iterator[sqlite3.Connection]:
         if not self._ready:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-        conn = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-        conn.execute("PRAGMA busy_timeout = 30000")
-        if not self._ready:
-            conn.execute("PRAGMA journal_mode = WAL")
-            conn.executescript(_SCHEMA)
+            sqlite_file.create(self.path, _SCHEMA)
             self._ready = True
-        return conn
+        with sqlite_file.connection(self.path) as conn:
+            yield conn
 
     def get_many(self, model: str, points: Iterable[Mapping[str, Fraction]]) -> list[PointCount | None]:
         keys = [point_key(model, p, self.version) for p in points]
         if not keys:
             return []
         found: dict[str, PointCount] = {}
-        conn = self._connect()
-        try:
+        with self._db() as db:
             for i in range(0, len(keys), 500):
                 chunk = keys[i: i + 500]
-                rows = conn.execute(
+                rows = db.execute(
                     f"SELECT key, result FROM atlas_points WHERE key IN ({','.join('?' * len(chunk))})", chunk
                 ).fetchall()
                 found.update({k: PointCount.from_dict(json.loads(r)) for k, r in rows})
-        finally:
-            conn.close()
         return [found.get(k) for k in keys]
 
     def put(self, model: str, params: Mapping[str, Fraction], result: PointCount) -> None:
-        conn = self._connect()
-        try:
-            conn.execute(
+        with self._db() as db:
+            db.execute(
                 "INSERT OR REPLACE INTO atlas_points (key, model, params, result, created) VALUES (?, ?, ?, ?, ?)",
                 (
                     point_key(model, params, self.version),
@@ -97,12 +92,7 @@ class PointStore:
                     time.time(),
                 ),
             )
-        finally:
-            conn.close()
 
     def count(self) -> int:
-        conn = self._connect()
-        try:
-            return int(conn.execute("SELECT COUNT(*) FROM atlas_points").fetchone()[0])
-        finally:
-            conn.close()
+        with self._db() as db:
+            return int(db.execute("SELECT COUNT(*) FROM atlas_points").fetchone()[0])

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from service import sqlite_file
+
 STATES = ("queued", "running", "done", "failed", "cancelled")
 UNFINISHED = ("queued", "running")
 FINISHED = ("done", "failed", "cancelled")
@@ -200,25 +202,10 @@ class Store:
     @contextmanager
     def _db(self) -> Iterator[sqlite3.Connection]:
         if not self._ready:
-            self._create()
-        conn = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-        try:
-            conn.row_factory = sqlite3.Row
-            conn.execute("PRAGMA busy_timeout = 30000")
+            sqlite_file.create(self.path, _SCHEMA, _add_missing_columns)
+            self._ready = True
+        with sqlite_file.connection(self.path, rows=sqlite3.Row) as conn:
             yield conn
-        finally:
-            conn.close()
-
-    def _create(self) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        conn = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-        try:
-            conn.execute("PRAGMA journal_mode = WAL")
-            conn.executescript(_SCHEMA)
-            _add_missing_columns(conn)
-        finally:
-            conn.close()
-        self._ready = True
 
     def check(self) -> None:
         """Raise if the file cannot be read."""

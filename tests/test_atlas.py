@@ -246,3 +246,26 @@ def test_an_atlas_job_runs_its_points_on_the_in_process_cluster(tmp_path):
         assert result["computed"] >= 20 and len(result["points"]) == 20
         sync = c.post("/v1/atlas", json={**req, "probe": False, "refine": 1}).json()
     assert sync["computed"] == 0 and sync["points"] == result["points"]  # refine 1's midpoints are refine 2's first
+
+
+def _route_sees_scheduler() -> str | None:
+    """A job task's view: POST in process to a sync route that asks which scheduler its worker has."""
+    from fastapi import FastAPI
+
+    from service.atlas_runner import worker_scheduler
+    from service.jobs import post_in_process
+
+    app = FastAPI()
+    app.post("/where")(lambda: {"scheduler": worker_scheduler()})
+    return post_in_process(app, "/where", {})[1]["scheduler"]
+
+
+def test_a_route_inside_a_dask_task_finds_the_worker_scheduler_and_outside_none():
+    from distributed import Client, LocalCluster
+
+    from service.atlas_runner import worker_scheduler
+
+    assert worker_scheduler() is None
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        assert client.submit(_route_sees_scheduler, pure=False).result(timeout=60) == cluster.scheduler_address
