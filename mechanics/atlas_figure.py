@@ -7,6 +7,7 @@ import io
 
 import numpy as np
 import sympy
+from matplotlib import patheffects
 
 from mechanics.atlas import Atlas, PointCount
 from mechanics.bifurcation import CONDITIONS
@@ -24,6 +25,17 @@ def _edges(values: np.ndarray) -> np.ndarray:
         return np.array([values[0] - 0.5, values[0] + 0.5])
     mid = (values[1:] + values[:-1]) / 2
     return np.concatenate([[2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]])
+
+
+_FAMILY_MARK = {"color": "white", "path_effects": [patheffects.withStroke(linewidth=2.5, foreground="black")]}
+
+
+def _curve_colours(n: int) -> list:
+    """n distinct colours for the condition curves (tab10, Dark2, Set1: none white, none repeated below 27)."""
+    import matplotlib
+
+    cycle = [c for name in ("tab10", "Dark2", "Set1") for c in matplotlib.colormaps[name].colors]
+    return [cycle[k % len(cycle)] for k in range(n)]
 
 
 def _met_conditions(atlas: Atlas):
@@ -53,6 +65,9 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         y = np.array([_value(p.result, show) for p in atlas.points])
         ax.step(x, y, where="mid", color="#1f77b4", label=show)
         ax.plot(x, y, "o", color="#1f77b4", ms=3)
+        fam = [p.result.excluded is None and p.result.families > 0 for p in atlas.points]
+        if any(fam):
+            ax.plot(x[fam], y[fam], "x", ms=7, mew=1.2, label="families there (isolated counted)", **_FAMILY_MARK)
         if show == "count":
             ys = np.array([_value(p.result, "stable") for p in atlas.points])
             ax.step(x, ys, where="mid", color="#2ca02c", label="stable")
@@ -74,14 +89,21 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         fig.colorbar(mesh, ax=ax, label=show)
         X, Y = np.meshgrid(np.linspace(x.min(), x.max(), 400), np.linspace(y.min(), y.max(), 400))
         fixed = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in spec.fixed.items()}
-        colours = ["#d62728", "#ff7f0e", "#e377c2", "#ffffff", "#17becf", "#bcbd22", "#8c564b"]
+        colours = _curve_colours(len(met))
         handles = []
+        on_families = [(float(p.values[sx.name]), float(p.values[sy.name])) for p in atlas.points
+                       if p.result.excluded is None and p.result.families]
+        if on_families:
+            fx, fy = zip(*on_families)
+            ax.plot(fx, fy, "x", ms=5, mew=1.2, **_FAMILY_MARK)
+            handles.append(plt.Line2D([], [], marker="x", ls="", mew=1.2, label="families there (isolated equilibria counted)",
+                                      **_FAMILY_MARK))
         for k, c in enumerate(met):
             f = sympy.lambdify((sympy.Symbol(sx.name), sympy.Symbol(sy.name)), c.polynomial.subs(fixed), "numpy")
             F = np.broadcast_to(np.asarray(f(X, Y), dtype=float), X.shape)
             if np.nanmin(F) < 0 < np.nanmax(F):
-                ax.contour(X, Y, F, levels=[0], colors=colours[k % len(colours)], linewidths=1.2)
-                handles.append(plt.Line2D([], [], color=colours[k % len(colours)], label=c.name))
+                ax.contour(X, Y, F, levels=[0], colors=colours[k], linewidths=1.2)
+                handles.append(plt.Line2D([], [], color=colours[k], label=c.name))
         mids = [
             ((float(b.interval[0]) + float(b.interval[1])) / 2, float(b.at[sy.name])) if b.axis == sx.name
             else (float(b.at[sx.name]), (float(b.interval[0]) + float(b.interval[1])) / 2)
@@ -92,7 +114,8 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
             ax.plot(px, py, "k.", ms=2)
             handles.append(plt.Line2D([], [], color="k", marker=".", ls="", label="refined boundary"))
         if handles:
-            ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.8)
+            ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=7,
+                      frameon=False)
         ax.set_xlabel(sx.name)
         ax.set_ylabel(sy.name)
     ax.set_title(_title(atlas, show), fontsize=10)

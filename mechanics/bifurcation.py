@@ -63,6 +63,8 @@ TWO_BODY_CONDITIONS: tuple[Condition, ...] = (
     *_case5(n1, n2, "n", "case 6 (axes z || Y)"),
     Condition("n1 m2 = -1", n1 * m2 + 1, "families found by the general solver (not in seed 001): body 1 z || Y, body 2 y || Y"),
     Condition("m1 n2 = -1", m1 * n2 + 1, "families found by the general solver (not in seed 001): body 1 y || Y, body 2 z || Y"),
+    Condition("m1 + n1 = 0", m1 + n1, "D3_1 = -K (m1 + n1) / (m1 n1) = 0: body 1 axisymmetric, on families"),
+    Condition("m2 + n2 = 0", m2 + n2, "D3_2 = 0: body 2 axisymmetric, on families"),
     Condition("m1^2 = 1", m1**2 - 1, "(3.2): solutions 1.3 exist for |m1| < 1"),
     Condition("m2^2 = 1", m2**2 - 1, "(3.2): solutions 1.2 exist for |m2| < 1"),
     Condition("n1^2 = 1", n1**2 - 1, "(3.4): solutions 2.3 exist for |n1| < 1"),

@@ -150,6 +150,19 @@ def test_m1_m2_equal_4_is_found_by_solving_at_the_value(client):
         b for b in atlas["bifurcations"] if b["name"] == "m1 m2 = 4").items()
 
 
+def test_an_axisymmetric_body_is_a_point_boundary_with_families_and_drawn_as_such(client):
+    """D3_1 = C_1 - B_1 = 0 exactly at m1 + n1 = 0: every equilibrium of body 1 lies on a family there."""
+    req = {"model": "two-body", "fixed": {"m1": "3/10", "m2": "-7/10", "n2": "17/10"},
+           "sweep": [{"name": "n1", "from": "-1/2", "to": "-1/10", "steps": 2}], "refine": 0}
+    atlas = client.post("/v1/atlas", json=req).json()
+    point = next(b for b in atlas["boundaries"] if b["kind"] == "point" and b["interval"] == ["-3/10", "-3/10"])
+    assert "m1 + n1 = 0" in [c["name"] for c in point["crossings"]]
+    assert point["families"][0] > 0 and point["counts"][0] == 0
+    assert all(p["families"] == 0 and p["complete"] for p in atlas["points"])
+    svg = client.post("/v1/atlas/figure", json={**req, "format": "svg"})
+    assert svg.status_code == 200 and "m1 + n1 = 0" in svg.text
+
+
 def test_crossings_find_the_exact_roots_of_the_conditions():
     params = {"m1": Fraction(0), "m2": Fraction(1, 2), "n1": Fraction(1, 3), "n2": Fraction(5, 7)}
     found = {c.name: c for c in crossings("two-body", params, "m1", Fraction(1), Fraction(9))}
