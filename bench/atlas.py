@@ -1,6 +1,6 @@
 """Benchmark: a two-body atlas on a local Dask cluster, with 1 and then 2 worker processes, in one run.
 
-    python bench/atlas.py [--steps 50] [--workers 1,2] [--runs 1] [--msolve-points 1]
+    python bench/atlas.py [--steps 50] [--workers 1,2] [--runs 1] [--msolve-points 1] [--figure F] [--store DB]
 
 The atlas sweeps (m1, n1) over [-49/20, 49/20]^2 (50 steps: values -2.45, -2.35, ..., 2.45, a step of 1/10, off 0
 where the model is not defined, and small denominators: exact Groebner bases slow down as coefficients grow) with
@@ -9,6 +9,11 @@ the same `compute_atlas` / `PointCounter` the service runs in a job. Each worker
 derivation of the verdict's Hessian) on a point outside the grid. Prints, per worker count: the wall time (median
 over runs), points per second, the median seconds per point, and the speed-up over the first worker count; then
 msolve on the first grid point(s) (same system, single-threaded) against our median per point.
+
+With `--store DB` the last run writes its points to that SQLite file, as a server with ORBEQ_DB=DB would, so the
+service answers `/v1/atlas` (and draws `/v1/atlas/figure`) over the same grid with refine 0, probe false from the
+file, counting nothing again. The file must not hold any of the grid's points yet: a point read from it would not
+be a measurement.
 """
 from __future__ import annotations
 
@@ -36,7 +41,7 @@ def spec(steps: int) -> AtlasSpec:
     )
 
 
-def run_atlas(workers: int, steps: int):
+def run_atlas(workers: int, steps: int, store=None):
     from distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -44,7 +49,7 @@ def run_atlas(workers: int, steps: int):
         warm = [client.submit(count_point, "two-body", WARM_UP, pure=False, workers=[w])
                 for w in client.scheduler_info()["workers"]]
         client.gather(warm)
-        counter = PointCounter("two-body", store=None, client=client)
+        counter = PointCounter("two-body", store=store, client=client)
         t = time.perf_counter()
         shown = [0.0]
 
@@ -65,17 +70,30 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=1)
     ap.add_argument("--msolve-points", type=int, default=1)
     ap.add_argument("--figure", help="write the last atlas's heat map (count) here, .png or .svg")
+    ap.add_argument("--store", help="keep the last run's points in this SQLite file (the service's ORBEQ_DB)")
     args = ap.parse_args()
     s = spec(args.steps)
+    store = None
+    if args.store:
+        from service.app import VERSION
+        from service.atlas_store import PointStore
+
+        store = PointStore(args.store, VERSION)
+        held = sum(r is not None for r in store.get_many("two-body", [s.params(i) for i in s.indices()]))
+        if held:
+            print(f"{args.store} already holds {held} of the grid's points: use a new file", file=sys.stderr)
+            return 2
     print(f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-49/20, 49/20]^2, m2 = -7/10, n2 = 17/10")
     print("workers | wall s (median) | points/s | median s/point | speed-up")
     first = None
     per_point: list[float] = []
     total_real = None
-    for w in [int(x) for x in args.workers.split(",")]:
+    counts = [int(x) for x in args.workers.split(",")]
+    for w in counts:
         walls = []
-        for _ in range(args.runs):
-            wall, seconds, total, atlas = run_atlas(w, args.steps)
+        for run in range(args.runs):
+            last = w == counts[-1] and run == args.runs - 1
+            wall, seconds, total, atlas = run_atlas(w, args.steps, store if last else None)
             walls.append(wall)
             per_point += seconds
             if total_real is not None and total != total_real:
@@ -88,8 +106,8 @@ def main() -> int:
         from mechanics.atlas_figure import render
 
         Path(args.figure).write_bytes(render(atlas, "count", Path(args.figure).suffix.lstrip(".") or "png"))
-        counts = sorted({p.result.count for p in atlas.points})
-        print(f"figure: {args.figure}; counts seen: {counts}; boundaries (grid edges): {len(atlas.boundaries)}; "
+        seen = sorted({p.result.count for p in atlas.points})
+        print(f"figure: {args.figure}; counts seen: {seen}; boundaries (grid edges): {len(atlas.boundaries)}; "
               f"named: {sorted({c.name for b in atlas.boundaries for c in b.crossings})}")
     if args.msolve_points:
         from mechanics.parameters import dimensionless_coefficients
