@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 
+import matplotlib
 import numpy as np
 import sympy
 from matplotlib import patheffects
@@ -27,13 +28,16 @@ def _edges(values: np.ndarray) -> np.ndarray:
     return np.concatenate([[2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]])
 
 
-_FAMILY_MARK = {"color": "white", "path_effects": [patheffects.withStroke(linewidth=2.5, foreground="black")]}
+_FAMILY_MARK = {"marker": "x", "ls": "", "mew": 1.2, "color": "white", "label": "families there (isolated equilibria counted)",
+                "path_effects": [patheffects.withStroke(linewidth=2.5, foreground="black")]}
+
+
+def _on_families(r: PointCount) -> bool:
+    return r.excluded is None and r.families > 0
 
 
 def _curve_colours(n: int) -> list:
     """n distinct colours for the condition curves (tab10, Dark2, Set1: none white, none repeated below 27)."""
-    import matplotlib
-
     cycle = [c for name in ("tab10", "Dark2", "Set1") for c in matplotlib.colormaps[name].colors]
     return [cycle[k % len(cycle)] for k in range(n)]
 
@@ -51,8 +55,6 @@ def _title(atlas: Atlas, show: str) -> str:
 
 def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
     """PNG or SVG bytes of the atlas."""
-    import matplotlib
-
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -65,9 +67,9 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         y = np.array([_value(p.result, show) for p in atlas.points])
         ax.step(x, y, where="mid", color="#1f77b4", label=show)
         ax.plot(x, y, "o", color="#1f77b4", ms=3)
-        fam = [p.result.excluded is None and p.result.families > 0 for p in atlas.points]
+        fam = [_on_families(p.result) for p in atlas.points]
         if any(fam):
-            ax.plot(x[fam], y[fam], "x", ms=7, mew=1.2, label="families there (isolated counted)", **_FAMILY_MARK)
+            ax.plot(x[fam], y[fam], ms=7, **_FAMILY_MARK)
         if show == "count":
             ys = np.array([_value(p.result, "stable") for p in atlas.points])
             ax.step(x, ys, where="mid", color="#2ca02c", label="stable")
@@ -91,13 +93,10 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         fixed = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in spec.fixed.items()}
         colours = _curve_colours(len(met))
         handles = []
-        on_families = [(float(p.values[sx.name]), float(p.values[sy.name])) for p in atlas.points
-                       if p.result.excluded is None and p.result.families]
+        on_families = [(float(p.values[sx.name]), float(p.values[sy.name])) for p in atlas.points if _on_families(p.result)]
         if on_families:
             fx, fy = zip(*on_families)
-            ax.plot(fx, fy, "x", ms=5, mew=1.2, **_FAMILY_MARK)
-            handles.append(plt.Line2D([], [], marker="x", ls="", mew=1.2, label="families there (isolated equilibria counted)",
-                                      **_FAMILY_MARK))
+            handles.append(ax.plot(fx, fy, ms=5, **_FAMILY_MARK)[0])
         for k, c in enumerate(met):
             f = sympy.lambdify((sympy.Symbol(sx.name), sympy.Symbol(sy.name)), c.polynomial.subs(fixed), "numpy")
             F = np.broadcast_to(np.asarray(f(X, Y), dtype=float), X.shape)

@@ -11,14 +11,14 @@ import hashlib
 import json
 import sqlite3
 import time
-from collections.abc import Iterable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Iterable, Mapping
+from contextlib import AbstractContextManager
 from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
 from mechanics.atlas import PointCount
-from service import sqlite_file
+from service.sqlite_file import SqliteFile
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS atlas_points (
@@ -56,15 +56,10 @@ class PointStore:
 
     def __init__(self, path: Path | str, version: str):
         self.path, self.version = Path(path), version
-        self._ready = False
+        self._file = SqliteFile(self.path, _SCHEMA)
 
-    @contextmanager
-    def _db(self) -> Iterator[sqlite3.Connection]:
-        if not self._ready:
-            sqlite_file.create(self.path, _SCHEMA)
-            self._ready = True
-        with sqlite_file.connection(self.path) as conn:
-            yield conn
+    def _db(self) -> AbstractContextManager[sqlite3.Connection]:
+        return self._file.connect()
 
     def get_many(self, model: str, points: Iterable[Mapping[str, Fraction]]) -> list[PointCount | None]:
         keys = [point_key(model, p, self.version) for p in points]

@@ -1,6 +1,6 @@
 """SQLite store of jobs and their results: the single source of truth, shared by server and workers.
 
-One short connection per operation (WAL journal, busy timeout), so the store is safe to use
+One short connection per operation (`service.sqlite_file`), so the store is safe to use
 from any thread and from other processes on the same machine (Dask workers write progress
 and results straight into the file).
 
@@ -22,13 +22,13 @@ import os
 import socket
 import sqlite3
 import time
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from service import sqlite_file
+from service.sqlite_file import SqliteFile
 
 STATES = ("queued", "running", "done", "failed", "cancelled")
 UNFINISHED = ("queued", "running")
@@ -197,15 +197,10 @@ class Store:
     def __init__(self, path: Path | str, clock: Callable[[], float] = time.time):
         self.path = Path(path)
         self._clock = clock
-        self._ready = False
+        self._file = SqliteFile(self.path, _SCHEMA, _add_missing_columns)
 
-    @contextmanager
-    def _db(self) -> Iterator[sqlite3.Connection]:
-        if not self._ready:
-            sqlite_file.create(self.path, _SCHEMA, _add_missing_columns)
-            self._ready = True
-        with sqlite_file.connection(self.path, rows=sqlite3.Row) as conn:
-            yield conn
+    def _db(self) -> AbstractContextManager[sqlite3.Connection]:
+        return self._file.connect(rows=sqlite3.Row)
 
     def check(self) -> None:
         """Raise if the file cannot be read."""

@@ -5,11 +5,11 @@ import time
 
 from fastapi import APIRouter
 
+from mechanics.orientation import ball_matrix
 from mechanics.parameters import Inertia
 from mechanics.rigid_body import VARIABLES, solve_rigid_body
 from mechanics.stability import rigid_body_verdict
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
-from mechanics.orientation import ball_matrix
 from service import presenters as P
 from service.progress import current_progress
 

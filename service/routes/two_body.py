@@ -6,6 +6,7 @@ from fractions import Fraction
 
 from fastapi import APIRouter, Depends
 
+from mechanics.orientation import ball_matrix
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.stability import two_body_verdict
 from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
@@ -17,7 +18,6 @@ from schemas.two_body import (
     TwoBodyRequest,
     TwoBodyResponse,
 )
-from mechanics.orientation import ball_matrix
 from service import presenters as P
 from service.errors import Budget, sync_budget
 from service.progress import current_progress
