@@ -31,6 +31,8 @@ class CertifiedPoint:
     """Coordinates proven exactly zero: the box is invariant under a sign symmetry negating them."""
     orbit: int = -1
     """Points with the same orbit number are images of one another under the verified sign symmetries."""
+    multiplicity: int | None = 1
+    """Multiplicity in the ideal: 1 when the Jacobian is proven nonsingular; None when not determined."""
 
     @property
     def values(self) -> tuple[float, ...]:
@@ -100,20 +102,42 @@ def certify(compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1
     return None
 
 
+def from_ball(values, zeros: tuple[int, ...] = (), real: bool = False, multiplicity: int | None = 1) -> CertifiedPoint:
+    """A certified point from acb enclosures: double midpoints, radii covering the ball and the rounding."""
+    mids, rads = [], []
+    for v in values:
+        re, im = float(v.real.mid()), float(v.imag.mid()) if not real else 0.0
+        err_re = abs(v.real.mid() - re) + v.real.rad()
+        err_im = abs(v.imag.mid() - im) + v.imag.rad()
+        r = float((err_re if real else err_re + err_im).upper())
+        mids.append(complex(re, im))
+        rads.append(max(r, 0.0) * (1 + 2**-50) + (5e-324 if r else 0.0))
+    return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
+
+
 def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:
-    """True when no two certified boxes meet, so they hold distinct solutions."""
+    """True when no two certified boxes meet, so they hold distinct solutions.
+
+    Boxes are sorted by a projection p(x) = w . x; two boxes can meet only if their projections are
+    within the sum of their reaches |w| . r, so each box is compared with a short window only.
+    """
     if len(points) < 2:
         return True
     mids = np.array([p.midpoint for p in points])
-    rads = np.array([p.radius for p in points])
-    order = np.argsort(mids[:, 0].real)
-    mids, rads = mids[order], rads[order]
-    margin = 1e-12
+    rads = np.array([p.radius for p in points]) + 1e-300
+    flat = np.concatenate([mids.real, mids.imag], axis=1)
+    w = np.random.default_rng(7).uniform(0.5, 1.5, flat.shape[1])
+    proj = flat @ w
+    reach = np.concatenate([rads, rads], axis=1) @ w
+    order = np.argsort(proj)
+    proj, reach, mids, rads = proj[order], reach[order], mids[order], rads[order]
+    top = float(reach.max())
     for i in range(len(points)):
-        d_re = np.abs(mids[i + 1:].real - mids[i].real)
-        d_im = np.abs(mids[i + 1:].imag - mids[i].imag)
-        reach = rads[i + 1:] + rads[i] + margin
-        separated = np.any((d_re > reach) | (d_im > reach), axis=1)
-        if not np.all(separated):
-            return False
+        j = i + 1
+        while j < len(points) and proj[j] - proj[i] <= reach[i] + top:
+            d_re = np.abs(mids[j].real - mids[i].real)
+            d_im = np.abs(mids[j].imag - mids[i].imag)
+            if not np.any((d_re > rads[i] + rads[j]) | (d_im > rads[i] + rads[j])):
+                return False
+            j += 1
     return True

@@ -1,7 +1,15 @@
-"""solve: a system in, every solution certified out (System -> Groebner basis -> quotient -> certified points).
+"""solve: a system in, every solution certified out.
 
-Pipeline for a zero-dimensional ideal I (Stetter; Cox, Little, O'Shea, Using
-Algebraic Geometry, ch. 2):
+Two independent methods. The first (`pairs` given, the default of the models) is exact throughout:
+the solutions are split by zero pattern (groebner.strata), each stratum is written in invariant
+coordinates of its sign group (groebner.quotient) and solved by a rational univariate representation
+(groebner.exact); every coordinate is then a ball that provably holds it, complete by construction.
+A point is proven simple in I when the Jacobian's determinant excludes 0 in ball arithmetic; then
+the multiplicities are 1 and deg I is the number of points. Every answer is checked against its own
+invariants (groebner.invariants) before it is returned.
+
+The second, kept as a cross-check and for positive-dimensional sets, works on the whole ideal
+(Stetter; Cox, Little, O'Shea, Using Algebraic Geometry, ch. 2):
 1. the reduced Groebner basis of I over Q, exactly; its standard monomials give
    deg I = dim_Q Q[x]/I, the number of complex solutions counted with multiplicity;
 2. the matrix of multiplication by a random linear form on Q[x]/I: its left
@@ -16,12 +24,14 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
-from groebner.certify import CertifiedPoint, certify, pairwise_disjoint
+from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint
+from groebner.exact import precision
+from groebner.invariants import InvariantViolated, check
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.symmetry import SignGroup, Signs
@@ -194,17 +204,24 @@ def solve(
     seed: int = 20261213,
     split_budget: int = 2048,
     split_seconds: float = 60.0,
+    pairs: Sequence[tuple[int, int]] | None = None,
 ) -> Solutions:
     """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds.
 
-    Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the finite
-    branches are solved and certified, the others are returned as components.
+    With `pairs` (coordinates that the symmetries negate together, see groebner.quotient) the exact
+    stratified method is used; where a stratum is not finite, or without pairs, the whole-ideal
+    method. Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the
+    finite branches are solved and certified, the others are returned as components.
     """
     progress = progress or (lambda f: None)
     group = SignGroup.generated_by(system, list(symmetries))
     square = len(system.equations) == system.nvars
     compiled = CompiledSystem.of(system) if square else None
     rng = random.Random(seed)
+    if pairs is not None and compiled is not None:
+        exact = solve_exactly(system, compiled, group, pairs, rng, progress)
+        if exact is not None:
+            return exact
     gb = groebner_basis(system)
     progress(0.3)
     if gb.is_unit:
@@ -221,7 +238,9 @@ def solve(
         )
         if compiled is None:
             notes = ("the system is not square: solutions are not certified",)
-        return Solutions(system.variables, tuple(_ordered(points)), degree, proven, notes=notes)
+        result = Solutions(system.variables, tuple(_ordered(points)), degree, proven, notes=notes)
+        check(result, group, tight=False)
+        return result
     return _solve_by_branches(system, compiled, group, rng, progress, split_budget, split_seconds)
 
 
@@ -254,7 +273,7 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
         notes.append(
             "isolated solutions that share their zero pattern with a component are not separated from it"
         )
-    return Solutions(
+    result = Solutions(
         system.variables,
         tuple(_ordered(points)),
         degree,
@@ -262,7 +281,125 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
         components=tuple(components),
         notes=tuple(notes),
     )
+    check(result, None, tight=False)
+    return result
 
 
 def _ordered(points: list[CertifiedPoint]) -> list[CertifiedPoint]:
     return sorted(points, key=lambda p: (not p.real, tuple(round(v.real, 12) + 0.0 for v in p.midpoint)))
+
+
+def _jacobian_simple(compiled: CompiledSystem, values) -> bool:
+    """True when det J excludes 0 at the ball: the solution is simple (multiplicity 1) in I."""
+    import flint
+
+    with precision(256):
+        J = compiled.jacobian_ball(list(values), flint.acb(0))
+        det = flint.acb_mat(J).det()
+    return not det.contains(0)
+
+
+def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
+    """Orbit number of each point: its images under the group matched to listed points whose boxes they meet."""
+    mids = np.array([p.midpoint for p in points])
+    rads = np.array([p.radius for p in points])
+    scale = 1e8
+    keys = {np.round(m * scale).tobytes(): i for i, m in enumerate(mids)}
+
+    def find(img: np.ndarray, r: np.ndarray) -> int:
+        i = keys.get(np.round(img * scale).tobytes())
+        if i is not None and np.all(np.abs(mids[i] - img) <= rads[i] + r):
+            return i
+        hits = np.nonzero(np.all(np.abs(mids - img) <= rads + r, axis=1))[0]
+        if len(hits) != 1:
+            raise InvariantViolated(f"the image of a solution under a symmetry meets {len(hits)} listed boxes")
+        return int(hits[0])
+
+    label = [-1] * len(points)
+    k = 0
+    for i in range(len(points)):
+        if label[i] >= 0:
+            continue
+        for s in group.elements:
+            label[find(np.asarray(s) * mids[i], rads[i])] = k
+        k += 1
+    return label
+
+
+def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions | None:
+    """The exact stratified method; None when a stratum is not finite (the caller then describes families)."""
+    from groebner.strata import solve_by_strata
+
+    strata = solve_by_strata(system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f))
+    if any(st.points is None for st in strata):
+        return None
+    points: list[CertifiedPoint] = []
+    exact = []
+    for st in strata:
+        for p in st.points:
+            points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
+            exact.append(p)
+    orbit = _orbits(points, group) if points else []
+    simple: dict[int, bool] = {}
+    for i, p in enumerate(points):
+        if orbit[i] not in simple:
+            simple[orbit[i]] = exact[i].multiplicity == 1 and _jacobian_simple(compiled, exact[i].values)
+    unresolved = sorted({o for o in orbit if not simple[o]})
+    points = [
+        CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, orbit[i], 1 if simple[orbit[i]] else None)
+        for i, p in enumerate(points)
+    ]
+    notes: list[str] = [f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"]
+    degree: int | None = len(points)
+    complete = True
+    if unresolved:
+        in_stratum = {orbit[i]: e.multiplicity for i, e in enumerate(exact)}
+        points, degree, complete, more = _multiplicities(system, points, unresolved, in_stratum)
+        notes += more
+    progress(1.0)
+    result = Solutions(system.variables, tuple(_ordered(points)), degree, complete, notes=tuple(notes))
+    check(result, group)
+    return result
+
+
+def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[CertifiedPoint], int | None, bool, list[str]]:
+    """deg I from the whole ideal's basis; the orbits not proven simple share what the simple ones leave.
+
+    An orbit's points have one multiplicity (the symmetries are automorphisms); it is at least 2 when
+    the Jacobian is singular, and at least the multiplicity in the stratum's ideal (a quotient of the
+    local ring of I). One such orbit takes all that is left; several are determined when their lower
+    bounds already add up to deg I.
+    """
+    try:
+        degree = len(groebner_basis(system).standard_monomials(limit=MAX_DENSE_DEGREE))
+    except QuotientTooLarge:
+        degree = None
+    n_simple = sum(1 for p in points if p.multiplicity == 1)
+    members = {o: sum(1 for p in points if p.orbit == o) for o in unresolved}
+    notes = [
+        f"{sum(members.values())} solutions in {len(unresolved)} orbit(s) are not proven simple by the Jacobian"
+    ]
+    lower = {o: max(2, in_stratum[o]) for o in unresolved}
+    if degree is not None:
+        extra = degree - n_simple
+        share = None
+        if degree == len(points):
+            share = {o: 1 for o in unresolved}  # as many distinct solutions as deg I: every one is simple
+        elif len(unresolved) == 1:
+            (o, size), = members.items()
+            share = {o: extra // size} if extra % size == 0 and extra // size >= 2 else None
+        elif sum(members[o] * lower[o] for o in unresolved) == extra:
+            share = dict(lower)  # each at least its lower bound, and the bounds already add up to deg I
+        if share is not None:
+            notes.append(f"deg I = {degree}: multiplicities " + ", ".join(
+                f"{share[o]} (orbit of {members[o]})" for o in unresolved))
+            points = [
+                CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, p.orbit, share.get(p.orbit, p.multiplicity))
+                for p in points
+            ]
+            return points, degree, True, notes
+    notes.append(
+        f"every distinct solution is listed (exact), but the multiplicities of these orbits are not determined"
+        + (f" (deg I = {degree}, {n_simple} simple)" if degree is not None else "")
+    )
+    return points, degree, False, notes

@@ -28,6 +28,10 @@ SIGN_GENERATORS = (
 """A body turned by pi about a principal axis, or the orbital frame reflected, keeps V: order 16."""
 
 
+COLUMN_PAIRS = ((0, 3), (1, 4), (2, 5))
+"""(a2n, a3n): a turn by pi about a body axis negates both entries of the other two columns (groebner.quotient)."""
+
+
 def rigid_body_system(inertia: Inertia) -> System:
     """(C-B)(a22 a23 - 3 a32 a33) = (A-C)(a23 a21 - 3 a33 a31) = (B-A)(a21 a22 - 3 a31 a32) = 0, rows 2, 3 orthonormal."""
     a21, a22, a23, a31, a32, a33 = sympy.symbols(VARIABLES)
@@ -76,7 +80,9 @@ def solve_rigid_body(inertia: Inertia, progress: Callable[[float], None] | None 
     """All real equilibria of one body, certified; families (equal moments) reported as components."""
     system = rigid_body_system(inertia)
     square = len(system.equations) == system.nvars
-    result = solve(system, symmetries=list(SIGN_GENERATORS) if square else [], progress=progress)
+    result = solve(
+        system, symmetries=list(SIGN_GENERATORS) if square else [], progress=progress, pairs=COLUMN_PAIRS if square else None
+    )
     notes = list(result.notes)
     if not square:
         notes.append("two principal moments are equal: the body turns freely about its symmetry axis (families)")

@@ -36,6 +36,10 @@ SIGN_GENERATORS = (
 """Generators of the order-32 sign group that maps the solution set onto itself (SPEC.md); checked exactly by the solver."""
 
 
+COLUMN_PAIRS = ((0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11))
+"""(x2n, x3n) for each body and axis: the symmetries negate a column's two entries together (groebner.quotient)."""
+
+
 def body_equations(x: list, y21, y31, D1, D2, D3, K) -> list:
     """(2.1) multiplied out for one body, x = (x21..x33), partner (y21, y31); then (2.2)."""
     x21, x22, x23, x31, x32, x33 = x
@@ -131,7 +135,7 @@ def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | N
     if 0 in c.D3:
         return _solve_axisymmetric(c, progress)
     system = two_body_system(c)
-    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0)
+    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS)
     notes = list(result.notes)
     return TwoBodyEquilibria(
         coefficients=c,
@@ -148,7 +152,7 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
     """Bodies with D3 = 0 turn freely about x: solve the gauge slice x23 = 0; each solution is a member of a family."""
     free = [i for i in (0, 1) if c.D3[i] == 0]
     system = two_body_system(c, gauge=True)
-    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0)
+    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS)
     dim = len(free)
     names = " and ".join(f"body {i + 1}" for i in free)
     families = []

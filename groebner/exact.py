@@ -1,0 +1,264 @@
+"""Exact solutions of a zero-dimensional ideal: a rational univariate representation, roots isolated by FLINT.
+
+For a zero-dimensional ideal J with reduced Groebner basis G and standard monomials B
+(d = |B| = dim_Q Q[x]/J, Cox, Little, O'Shea, Using Algebraic Geometry, ch. 2):
+
+1. M_l, the matrix of multiplication by a linear form l on Q[x]/J, is exact (normal forms over Z).
+   Its characteristic polynomial is prod (T - l(xi))^mult(xi) over the solutions xi (Stickelberger).
+2. If chi = charpoly(M_l) is square-free, l separates the solutions and each is simple in J. Otherwise
+   the radical is formed (Seidenberg: sqrt J = J + <sqfree(minpoly(x_i))(x_i)>), where a new l is
+   square-free; the multiplicity of each solution in J is its multiplicity as a root of chi_J.
+3. With l separating and J radical, 1, l, ..., l^(d-1) is a basis of Q[x]/J, so x_i = r_i(l) for
+   rational polynomials r_i (the rational univariate representation, Rouillier 1999).
+4. The roots theta of chi are isolated by FLINT (arb_fmpz_poly_complex_roots: real roots are returned
+   with exactly zero imaginary part, the others with an imaginary part that excludes zero), and
+   x_i = r_i(theta) is evaluated in ball arithmetic. Every ball is a proof: it holds the solution.
+"""
+from __future__ import annotations
+
+import random
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import flint
+
+from groebner.basis import GroebnerBasis, groebner_basis
+from groebner.system import Monomial, Polynomial, System
+
+
+@dataclass(frozen=True)
+class ExactPoint:
+    """One solution: an acb ball per coordinate that provably holds it, its multiplicity in J, realness."""
+
+    values: tuple[flint.acb, ...]
+    multiplicity: int
+    real: bool
+
+
+@dataclass(frozen=True)
+class ExactSolutions:
+    """All distinct solutions of a zero-dimensional ideal, and dim_Q Q[x]/J (their multiplicities' sum)."""
+
+    points: tuple[ExactPoint, ...]
+    degree: int
+
+
+class NotZeroDimensional(ValueError):
+    """The ideal has positive-dimensional components: finitely many points do not describe it."""
+
+
+@contextmanager
+def precision(bits: int):
+    """FLINT's working precision, restored afterwards."""
+    old = flint.ctx.prec
+    flint.ctx.prec = bits
+    try:
+        yield
+    finally:
+        flint.ctx.prec = old
+
+
+def _normal_form(gb: GroebnerBasis, poly: flint.fmpz_mpoly) -> tuple[dict[Monomial, int], int]:
+    """NF(poly) = (integer coefficients, common denominator), exactly (the marker keeps the scale)."""
+    n = len(gb.variables)
+    marker = gb.ctx.gens()[n]
+    r = (poly + marker).reduction_primitive_part(flint.fmpz_mpoly_vec(list(gb.polys), gb.ctx))
+    scale, out = None, {}
+    for m, c in r.to_dict().items():
+        if m[n]:
+            scale = int(c)
+        else:
+            out[tuple(m[:n])] = int(c)
+    if scale is None:
+        raise ArithmeticError("normal form lost its marker")
+    return out, scale
+
+
+def _vector(gb: GroebnerBasis, poly: flint.fmpz_mpoly, index: dict[Monomial, int]) -> list[flint.fmpq]:
+    """The coordinates of NF(poly) on the standard monomials."""
+    nf, scale = _normal_form(gb, poly)
+    v = [flint.fmpq(0)] * len(index)
+    for m, c in nf.items():
+        v[index[m]] = flint.fmpq(c, scale)
+    return v
+
+
+def _lift(gb: GroebnerBasis, terms: dict[Monomial, int]) -> flint.fmpz_mpoly:
+    return gb.ctx.from_dict({m + (0,): c for m, c in terms.items()})
+
+
+def multiplication_matrix(gb: GroebnerBasis, std: list[Monomial], factor: dict[Monomial, int]) -> flint.fmpq_mat:
+    """M_f on the standard monomials, exactly: column j is NF(f b_j) (CLO, Using Algebraic Geometry, 2.4)."""
+    index = {m: i for i, m in enumerate(std)}
+    d = len(std)
+    cols = []
+    for b in std:
+        prod = {tuple(x + y for x, y in zip(m, b)): c for m, c in factor.items()}
+        if all(m in index for m in prod):
+            col = [flint.fmpq(0)] * d
+            for m, c in prod.items():
+                col[index[m]] += c
+        else:
+            col = _vector(gb, _lift(gb, prod), index)
+        cols.append(col)
+    return flint.fmpq_mat(d, d, [cols[j][i] for i in range(d) for j in range(d)])
+
+
+def _unit(n: int, i: int) -> Monomial:
+    return tuple(int(j == i) for j in range(n))
+
+
+def _square_free(p: flint.fmpq_poly) -> bool:
+    return p.gcd(p.derivative()).degree() == 0
+
+
+def _square_free_part(p: flint.fmpq_poly) -> flint.fmpq_poly:
+    q = 1
+    for f, _ in p.factor_squarefree()[1]:
+        q = q * f
+    return flint.fmpq_poly(q)
+
+
+def _radical(system: System, gb: GroebnerBasis, std: list[Monomial], n: int) -> GroebnerBasis:
+    """sqrt J = J + <sqfree(minpoly(M_xi))(x_i)> (Seidenberg's lemma; Kreuzer and Robbiano 3.7.15)."""
+    extra = []
+    nv = len(gb.variables)
+    for i in range(nv):
+        mp = multiplication_matrix(gb, std, {_unit(nv, i): 1}).minpoly()
+        q = _square_free_part(mp)
+        if q.degree() < mp.degree():
+            coeffs = q.coeffs()
+            from fractions import Fraction
+
+            extra.append(
+                Polynomial.from_terms(
+                    {tuple(k if j == i else 0 for j in range(nv)): Fraction(int(c.p), int(c.q)) for k, c in enumerate(coeffs)}
+                )
+            )
+    return groebner_basis(system.add(*extra)) if extra else gb
+
+
+def _horner(coeffs: list[flint.fmpq], theta: flint.acb) -> flint.acb:
+    acc = flint.acb(0)
+    for c in reversed(coeffs):
+        acc = acc * theta + flint.acb(c)
+    return acc
+
+
+def _integer_poly(p: flint.fmpq_poly) -> flint.fmpz_poly:
+    return p.numer()
+
+
+def _relative_width(values: list[flint.acb]) -> float:
+    worst = 0.0
+    for v in values:
+        rad = float(v.real.rad()) + float(v.imag.rad())
+        mag = abs(complex(v.real.mid(), v.imag.mid()))
+        worst = max(worst, rad / (1.0 + mag))
+    return worst
+
+
+def solve_zero_dimensional(
+    system: System,
+    nvars: int | None = None,
+    rng: random.Random | None = None,
+    bits: int = 128,
+    target: float = 1e-30,
+) -> ExactSolutions:
+    """Every solution of a zero-dimensional system, exactly represented and enclosed in balls of relative radius <= target.
+
+    `nvars` (default all): only the first nvars coordinates are returned (later ones, e.g. a
+    Rabinowitsch variable, are functions of them). Raises NotZeroDimensional otherwise.
+    """
+    rng = rng or random.Random(20261214)
+    gb = groebner_basis(system)
+    if gb.is_unit:
+        return ExactSolutions((), 0)
+    if gb.dimension() != 0:
+        raise NotZeroDimensional("the ideal is not zero-dimensional")
+    std = gb.standard_monomials()
+    degree = len(std)
+    nv = len(gb.variables)
+    nvars = nv if nvars is None else nvars
+
+    def linear_form() -> dict[Monomial, int]:
+        return {_unit(nv, i): rng.randint(1, 1 << 12) for i in range(nvars)}
+
+    chi_J = None
+    ell: dict[Monomial, int] = {}
+    for _ in range(3):
+        ell = linear_form()
+        chi_J = multiplication_matrix(gb, std, ell).charpoly()
+        if _square_free(chi_J):
+            break
+    assert chi_J is not None
+    radical, rstd = gb, std
+    if not _square_free(chi_J):
+        radical = _radical(system, gb, std, nvars)
+        rstd = radical.standard_monomials()
+        for _ in range(8):
+            M = multiplication_matrix(radical, rstd, ell)
+            chi = M.charpoly()
+            if _square_free(chi):
+                break
+            ell = linear_form()
+        else:
+            raise ArithmeticError("no separating linear form found on the radical")
+        chi_J = multiplication_matrix(gb, std, ell).charpoly()
+    else:
+        M = multiplication_matrix(gb, std, ell)
+        chi = chi_J
+    d = len(rstd)
+    index = {m: i for i, m in enumerate(rstd)}
+    one = index[(0,) * nv]
+    # basis 1, l, ..., l^(d-1) of the radical quotient, as columns on the standard monomials
+    col = flint.fmpq_mat(d, 1, [int(j == one) for j in range(d)])
+    powers = [col]
+    for _ in range(d - 1):
+        col = M * col
+        powers.append(col)
+    P = flint.fmpq_mat(d, d, [powers[j][i, 0] for i in range(d) for j in range(d)])
+    targets = [_vector(radical, _lift(radical, {_unit(nv, i): 1}), index) for i in range(nvars)]
+    R = P.solve(flint.fmpq_mat(d, nvars, [targets[k][i] for i in range(d) for k in range(nvars)]))
+    rur = [[R[j, k] for j in range(d)] for k in range(nvars)]
+    factors = [(f, m) for f, m in chi_J.factor_squarefree()[1]]
+    points = []
+    chi_int = _integer_poly(chi)
+    while True:
+        with precision(bits):
+            roots = chi_int.complex_roots()
+            points = []
+            ok = True
+            for theta, _ in roots:
+                real = theta.imag == 0
+                if not real and theta.imag.contains(0):
+                    ok = False
+                    break
+                vals = [_horner(r, theta) for r in rur]
+                if real:
+                    vals = [flint.acb(v.real) for v in vals]
+                if _relative_width(vals) > target:
+                    ok = False
+                    break
+                try:
+                    mult = _multiplicity(factors, theta)
+                except ArithmeticError:
+                    ok = False
+                    break
+                points.append(ExactPoint(tuple(vals), mult, bool(real)))
+        if ok:
+            break
+        bits *= 2
+        if bits > 1 << 16:
+            raise ArithmeticError("precision needed exceeds 65536 bits")
+    return ExactSolutions(tuple(points), degree)
+
+
+def _multiplicity(factors: list[tuple[flint.fmpq_poly, int]], theta: flint.acb) -> int:
+    """The exponent of the square-free factor of chi_J that vanishes at theta (exactly one does)."""
+    if len(factors) == 1:
+        return int(factors[0][1])
+    hits = [m for f, m in factors if _horner(list(flint.fmpq_poly(f).coeffs()), theta).contains(0)]
+    if len(hits) != 1:
+        raise ArithmeticError("multiplicity of a root not separated at this precision")
+    return int(hits[0])

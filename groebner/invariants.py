@@ -1,0 +1,64 @@
+"""What every answer must satisfy before it leaves the engine; a violation is a bug, never an answer.
+
+- certified boxes are pairwise disjoint (so no solution is listed twice);
+- the listed solutions, counted with multiplicity, never exceed deg I (when it is known);
+- every orbit of the sign group has the size its stabilizer gives: |G| / |{g : g negates only zeros}|;
+- proven zeros have midpoint 0 (and radius 0 in an exact answer); real points have real midpoints;
+- with `tight`, every radius is at most TIGHT relative to its coordinate.
+"""
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from groebner.certify import pairwise_disjoint
+
+TIGHT = 1e-13
+"""Largest radius relative to 1 + |coordinate| of an exact answer."""
+
+log = logging.getLogger("orbeq.groebner")
+
+
+class InvariantViolated(AssertionError):
+    """An answer contradicts itself: the engine has a bug at these inputs."""
+
+
+def _fail(message: str):
+    log.error("engine invariant violated: %s", message)
+    raise InvariantViolated(message)
+
+
+def check(result, group, tight: bool = True) -> None:
+    """Raise InvariantViolated unless the Solutions `result` satisfies every invariant above (orbits: unless group is None)."""
+    points = list(result.points)
+    if not pairwise_disjoint(points):
+        _fail("two certified boxes meet: a solution would be listed twice")
+    known = sum(p.multiplicity or 1 for p in points)
+    if result.degree is not None and known > result.degree:
+        _fail(f"{known} solutions counted with multiplicity exceed deg I = {result.degree}")
+    for p in points:
+        if any(p.midpoint[i] != 0 or (tight and p.radius[i] != 0) for i in p.zeros):
+            _fail("a coordinate proven zero is not exactly zero")
+        if p.real and any(v.imag != 0 for v in p.midpoint):
+            _fail("a real solution has a non-real midpoint")
+        if tight:
+            worst = max((r / (1 + abs(v)) for v, r in zip(p.midpoint, p.radius)), default=0.0)
+            if worst > TIGHT:
+                _fail(f"a radius of {worst:.1e} (relative) exceeds {TIGHT:.0e}")
+    if group is None:
+        return
+    sizes: dict[int, int] = {}
+    for p in points:
+        if p.orbit >= 0:
+            sizes[p.orbit] = sizes.get(p.orbit, 0) + 1
+    seen = set()
+    for p in points:
+        if p.orbit < 0 or p.orbit in seen:
+            continue
+        seen.add(p.orbit)
+        zero = set(p.zeros)
+        stabilizer = sum(1 for s in group.elements if all(i in zero for i in np.nonzero(np.asarray(s) < 0)[0]))
+        expected = group.order // stabilizer
+        if sizes[p.orbit] != expected:
+            _fail(f"an orbit has {sizes[p.orbit]} members where its stabilizer gives {expected}")

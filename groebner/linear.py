@@ -1,0 +1,229 @@
+"""Variables that occur affinely, eliminated by Cramer's rule, with the singular case kept as its own system.
+
+Let z_1..z_k occur in the equations E_Z only affinely (no term has degree 2 in them jointly) and in no
+other equation: E_Z reads A(w) z = b(w), A an m x k matrix (m >= k) of polynomials in the other
+variables w. Choose k rows A_0 with Delta = det A_0 not the zero polynomial. Where Delta(w) != 0,
+Cramer gives z_i = N_i(w) / Delta(w) (N_i = det A_0 with column i replaced by b_0), and the other rows
+hold iff A_1 N = b_1 Delta: a system in w alone, which is what the Groebner basis is asked for (its
+solutions with Delta = 0, or with some z_i = 0 where the stratum needs z != 0, are discarded). Where
+Delta(w) = 0 the original system is solved with phi = 0 added, one irreducible factor phi of Delta at a
+time (and the earlier factors saturated away, so the cases are disjoint). Nothing is lost: every
+solution has Delta != 0 or makes exactly one first factor vanish. Determinants are fraction-free
+(Bareiss 1968) on FLINT's fmpq_mpoly.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from fractions import Fraction
+
+import flint
+
+from groebner.system import Polynomial, System
+
+
+@dataclass(frozen=True)
+class Elimination:
+    """The system in w (saturated by t prod w only), and z = N / Delta to lift its solutions.
+
+    Delta and N are not saturated away (their high degree would cost the basis far more than it saves):
+    the solutions where Delta = 0 or some N_i = 0 are dropped afterwards (`admissible`)."""
+
+    system: System
+    keep: tuple[int, ...]
+    """Indices (in the original variables) of w, in the order of the new system's variables."""
+    eliminated: tuple[int, ...]
+    numerators: tuple[flint.fmpq_mpoly, ...]
+    delta: flint.fmpq_mpoly
+    ctx: flint.fmpq_mpoly_ctx
+    factors: tuple[flint.fmpq_mpoly, ...]
+    """The irreducible factors of Delta that are not monomials: the singular cases, solved separately."""
+
+
+def affine_variables(equations: tuple[Polynomial, ...], candidates: tuple[int, ...]) -> tuple[int, ...]:
+    """The candidates that occur, jointly, with degree at most 1 in every term of every equation."""
+    chosen = list(candidates)
+    changed = True
+    while changed:
+        changed = False
+        for f in equations:
+            for m, _ in f.terms:
+                if sum(m[i] for i in chosen) > 1:
+                    worst = max(chosen, key=lambda i: m[i])
+                    chosen.remove(worst)
+                    changed = True
+                    break
+            if changed:
+                break
+    return tuple(i for i in chosen if any(m[i] for f in equations for m, _ in f.terms))
+
+
+def _to_mpoly(f: Polynomial, ctx: flint.fmpq_mpoly_ctx, keep: tuple[int, ...]) -> flint.fmpq_mpoly:
+    return ctx.from_dict({tuple(m[i] for i in keep): flint.fmpq(c.numerator, c.denominator) for m, c in f.terms})
+
+
+def _from_mpoly(p: flint.fmpq_mpoly, extra: int = 0) -> Polynomial:
+    return Polynomial.from_terms(
+        {tuple(m) + (0,) * extra: Fraction(int(c.p), int(c.q)) for m, c in p.to_dict().items()}
+    )
+
+
+def bareiss_det(M: list[list[flint.fmpq_mpoly]]) -> flint.fmpq_mpoly:
+    """det M by fraction-free elimination (every division exact), rows swapped past zero pivots."""
+    M = [row[:] for row in M]
+    n = len(M)
+    if n == 0:
+        raise ValueError("empty matrix")
+    ctx = M[0][0].context()
+    sign, prev = 1, ctx.from_dict({(0,) * ctx.nvars(): 1})
+    for k in range(n - 1):
+        piv = next((i for i in range(k, n) if not M[i][k].is_zero()), None)
+        if piv is None:
+            return ctx.from_dict({})
+        if piv != k:
+            M[k], M[piv] = M[piv], M[k]
+            sign = -sign
+        for i in range(k + 1, n):
+            for j in range(k + 1, n):
+                M[i][j] = (M[i][j] * M[k][k] - M[i][k] * M[k][j]) / prev
+        prev = M[k][k]
+    return M[n - 1][n - 1] * sign
+
+
+def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimination | None:
+    """Cramer elimination of the affine variables z (None when they do not form a full-rank affine block)."""
+    n = system.nvars
+    if not z:
+        return None
+    EZ = [f for f in system.equations if any(m[i] for m, _ in f.terms for i in z)]
+    E0 = [f for f in system.equations if f not in EZ]
+    k, m = len(z), len(EZ)
+    if m < k:
+        return None
+    keep = tuple(i for i in range(n) if i not in z)
+    if not keep:
+        return None
+    ctx = flint.fmpq_mpoly_ctx.get(tuple(system.variables[i] for i in keep), "degrevlex")
+    zero = ctx.from_dict({})
+    A = [[zero] * k for _ in range(m)]
+    b = [zero] * m
+    for r, f in enumerate(EZ):
+        parts: dict[int, dict] = {}
+        for mono, c in f.terms:
+            col = next((j for j, i in enumerate(z) if mono[i]), -1)
+            parts.setdefault(col, {})[tuple(mono[i] for i in keep)] = flint.fmpq(c.numerator, c.denominator)
+        for col, terms in parts.items():
+            p = ctx.from_dict(terms)
+            if col < 0:
+                b[r] = -p
+            else:
+                A[r][col] = p
+    rows = _independent_rows(A, k, rng)
+    if rows is None:
+        return None
+    A0 = [A[r] for r in rows]
+    b0 = [b[r] for r in rows]
+    delta = bareiss_det(A0)
+    numerators = []
+    for i in range(k):
+        Mi = [row[:i] + [b0[j]] + row[i + 1:] for j, row in enumerate(A0)]
+        numerators.append(bareiss_det(Mi))
+    others = [r for r in range(m) if r not in rows]
+    eqs = [_to_mpoly(f, ctx, keep) for f in E0]
+    for r in others:
+        eqs.append(_coprime_to(sum((A[r][i] * numerators[i] for i in range(k)), zero) - b[r] * delta, delta))
+    eqs = [e for e in eqs if not e.is_zero()]
+    sat = ctx.from_dict({(0,) * ctx.nvars(): 1})
+    for g in ctx.gens():
+        sat = sat * g
+    nw = len(keep)
+    new = [_from_mpoly(e, 1) for e in eqs]
+    t_sat = {tuple(mono) + (1,): Fraction(int(c.p), int(c.q)) for mono, c in sat.to_dict().items()}
+    t_sat[(0,) * (nw + 1)] = t_sat.get((0,) * (nw + 1), Fraction(0)) - 1
+    new.append(Polynomial.from_terms(t_sat))
+    factors = tuple(f for f, _ in delta.factor()[1] if len(f.to_dict()) > 1)
+    return Elimination(
+        system=System(tuple(system.variables[i] for i in keep) + ("_t",), tuple(new)),
+        keep=keep,
+        eliminated=z,
+        numerators=tuple(numerators),
+        delta=delta,
+        ctx=ctx,
+        factors=factors,
+    )
+
+
+def _coprime_to(f: flint.fmpq_mpoly, delta: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    """f with every factor it shares with Delta removed: where Delta != 0 it vanishes exactly where f does."""
+    if f.is_zero():
+        return f
+    g = f.gcd(delta)
+    while not g.is_constant():
+        f = f / g
+        g = f.gcd(delta)
+    return f
+
+
+def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
+    """k rows of A independent at a random rational point (so their determinant is not the zero polynomial)."""
+    ctx = A[0][0].context()
+    point = [flint.fmpq(rng.randint(-10**6, 10**6), rng.randint(1, 10**6)) for _ in range(ctx.nvars())]
+    rows: list[int] = []
+    basis: list[tuple[list[flint.fmpq], int]] = []
+    for r, row in enumerate(A):
+        vec = [e(*point) if not e.is_zero() else flint.fmpq(0) for e in row]
+        for bvec, piv in basis:
+            if vec[piv] != 0:
+                f = vec[piv] / bvec[piv]
+                vec = [a - f * c for a, c in zip(vec, bvec)]
+        piv = next((j for j, a in enumerate(vec) if a != 0), None)
+        if piv is not None:
+            basis.append((vec, piv))
+            rows.append(r)
+            if len(rows) == k:
+                return rows
+    return None
+
+
+def substitute_back(E: Elimination, w_values: list[flint.acb], n: int) -> list[flint.acb]:
+    """The full coordinates (w, z = N(w) / Delta(w)) from the values of w, in ball arithmetic."""
+    out = [flint.acb(0)] * n
+    for i, v in zip(E.keep, w_values):
+        out[i] = v
+    delta = _evaluate(E.delta, w_values)
+    for i, N in zip(E.eliminated, E.numerators):
+        out[i] = _evaluate(N, w_values) / delta
+    return out
+
+
+def _evaluate(p: flint.fmpq_mpoly, values: list[flint.acb]) -> flint.acb:
+    total = flint.acb(0)
+    for mono, c in p.to_dict().items():
+        t = flint.acb(c)
+        for v, e in zip(values, mono):
+            if e:
+                t = t * v**e
+        total += t
+    return total
+
+
+def from_mpoly_in(p: flint.fmpq_mpoly, keep: tuple[int, ...], n: int) -> Polynomial:
+    """A polynomial in w (the kept variables) as a Polynomial in all n original variables."""
+    terms = {}
+    for mono, c in p.to_dict().items():
+        full = [0] * n
+        for i, e in zip(keep, mono):
+            full[i] = e
+        terms[tuple(full)] = Fraction(int(c.p), int(c.q))
+    return Polynomial.from_terms(terms)
+
+
+def admissible(E: Elimination, w_values: list[flint.acb]) -> bool | None:
+    """True when Delta and every N_i are proven nonzero at w, False when one is proven zero... or None if not decided.
+
+    A ball that excludes 0 decides; a ball that contains 0 does not (the caller then solves without elimination).
+    """
+    for g in (E.delta,) + E.numerators:
+        if _evaluate(g, w_values).contains(0):
+            return None
+    return True

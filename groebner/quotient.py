@@ -1,0 +1,226 @@
+"""A stratum divided by a sign group: invariant coordinates in which it has |H| times fewer solutions.
+
+Let S be a zero pattern and N its nonzero coordinates. The caller names pairs (p, q) of coordinates
+that a symmetry only ever negates together; on the stratum each pair with both members nonzero is
+written x_q = r x_p with a ratio r, and x_p is a pivot (a pair with one nonzero member, or an unpaired
+coordinate, is a pivot alone). Let H be the group of sign symmetries of the system that negate both
+members of every pair, restricted to the pivots. Every equation is semi-invariant, so after the
+substitution each of its terms is (pivot monomial) x (polynomial in r), and the quotient of two
+terms' pivot monomials lies in the lattice L of H-invariant exponents. With a basis of L, the
+monomials y = x^L are coordinates on the torus (C*)^N / H (H acts freely there: Hubert and Labahn,
+Math. Comp. 85 (2016), for the general theory of such rational invariants): each equation divided by
+one of its terms is a Laurent polynomial in (y, r), and the stratum's solutions are exactly the H-orbits
+over the solutions of that system with y, r nonzero. The basis chosen below is read off the reduced
+row echelon form over F2 of the invariant exponents modulo 2 (its rows, with -1 in the columns without
+a pivot, so that they are ratios x_b / prod x_i, and 2 e_i for those columns), so the lift back to x
+takes square roots of the squares x_i^2 only: |H| points per solution.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from itertools import product
+
+import flint
+
+from groebner.exact import ExactPoint
+from groebner.system import Polynomial, System
+
+F2Vector = tuple[int, ...]
+
+
+def f2_rref(rows: Sequence[Sequence[int]], width: int) -> tuple[list[list[int]], list[int]]:
+    """Reduced row echelon form over F2 and its pivot columns."""
+    rows = [[v & 1 for v in r] for r in rows]
+    pivots: list[int] = []
+    rank = 0
+    for col in range(width):
+        hit = next((i for i in range(rank, len(rows)) if rows[i][col]), None)
+        if hit is None:
+            continue
+        rows[rank], rows[hit] = rows[hit], rows[rank]
+        for i in range(len(rows)):
+            if i != rank and rows[i][col]:
+                rows[i] = [a ^ b for a, b in zip(rows[i], rows[rank])]
+        pivots.append(col)
+        rank += 1
+    return rows[:rank], pivots
+
+
+def f2_kernel(rows: Sequence[Sequence[int]], width: int) -> list[list[int]]:
+    """A basis of {v in F2^width : r . v = 0 for every row r}."""
+    R, pivots = f2_rref(rows, width)
+    basis = []
+    for free in (j for j in range(width) if j not in pivots):
+        v = [0] * width
+        v[free] = 1
+        for i, p in enumerate(pivots):
+            if R[i][free]:
+                v[p] = 1
+        basis.append(v)
+    return basis
+
+
+def sign_symmetries(system: System, pairs: Sequence[tuple[int, int]] = ()) -> list[F2Vector]:
+    """Generators (1 = negate) of every x -> s x mapping each equation to +-itself, negating each pair together.
+
+    s is a symmetry iff all terms of each equation have the same parity s . m (mod 2): a linear
+    condition over F2, so the group is the kernel of one F2 matrix.
+    """
+    n = system.nvars
+    rows = []
+    for f in system.equations:
+        first = f.terms[0][0]
+        for m, _ in f.terms[1:]:
+            rows.append([(a - b) & 1 for a, b in zip(m, first)])
+    for p, q in pairs:
+        rows.append([int(i in (p, q)) for i in range(n)])
+    return [tuple(v) for v in f2_kernel(rows, n)]
+
+
+@dataclass(frozen=True)
+class Quotient:
+    """A stratum in invariant coordinates (y, r) plus t, and what is needed to lift its solutions back."""
+
+    system: System
+    """The quotient equations and the saturation t prod(y, z, r) = 1 (variables y, z, r, then t)."""
+    base: System
+    """The quotient equations alone, in y, z, r."""
+    nonzero: tuple[int, ...]
+    pivots: tuple[int, ...]
+    partners: tuple[tuple[int, int], ...]
+    """(q, index of its ratio among the ratios, pivot p): x_q = r x_p."""
+    basis_rows: tuple[tuple[int, ...], ...]
+    bound: tuple[int, ...]
+    free: tuple[int, ...]
+    nvars: int
+
+    @property
+    def squares(self) -> tuple[int, ...]:
+        """Indices of the squares z among the quotient's variables."""
+        nb = len(self.bound)
+        return tuple(range(nb, nb + len(self.free)))
+
+    @property
+    def order(self) -> int:
+        """|H| on the stratum: the number of solutions over each solution of the quotient system."""
+        return 1 << len(self.free)
+
+
+def quotient(system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, int]], group: Sequence[F2Vector]) -> Quotient:
+    """The stratum `zero` of the system in invariant coordinates of the pair-respecting sign group."""
+    n = system.nvars
+    zs = set(zero)
+    nonzero = tuple(i for i in range(n) if i not in zs)
+    pivot_of: dict[int, int] = {}
+    ratio_of: dict[int, int] = {}
+    partners = []
+    for p, q in pairs:
+        if p in zs and q in zs:
+            continue
+        if p not in zs and q not in zs:
+            ratio_of[q] = len(partners)
+            pivot_of[q] = p
+            partners.append((q, len(partners), p))
+    pivots = tuple(i for i in nonzero if i not in pivot_of)
+    col = {p: j for j, p in enumerate(pivots)}
+    k, nr = len(pivots), len(partners)
+    H = [[g[p] for p in pivots] for g in group]
+    W01, bound = f2_rref(f2_kernel(H, k), k)
+    free = tuple(j for j in range(k) if j not in bound)
+    # rows x_b / prod x_i rather than x_b prod x_i: the same classes mod 2, and ratios keep the degrees low
+    W = [[-v if j in free else v for j, v in enumerate(row)] for row in W01]
+    nb = len(bound)
+
+    def coords(d: list[int]) -> list[int]:
+        c = [d[b] for b in bound]
+        rest = []
+        for i in free:
+            v = d[i] - sum(cj * W[j][i] for j, cj in enumerate(c))
+            if v % 2:
+                raise ValueError("an equation is not semi-invariant under the sign group")
+            rest.append(v // 2)
+        return c + rest
+
+    eqs = []
+    for f in system.equations:
+        terms = [(m, c) for m, c in f.terms if not any(m[i] for i in zs)]
+        if not terms:
+            continue
+        split = []
+        for m, c in terms:
+            e, g = [0] * k, [0] * nr
+            for i in nonzero:
+                if m[i]:
+                    if i in pivot_of:
+                        e[col[pivot_of[i]]] += m[i]
+                        g[ratio_of[i]] += m[i]
+                    else:
+                        e[col[i]] += m[i]
+            split.append((e, g, c))
+        base = split[0][0]
+        rewritten = [(coords([a - b for a, b in zip(e, base)]) + g, c) for e, g, c in split]
+        low = [min(v[j] for v, _ in rewritten) for j in range(nb + len(free) + nr)]
+        out: dict[tuple[int, ...], Fraction] = {}
+        for v, c in rewritten:
+            key = tuple(a - b for a, b in zip(v, low)) + (0,)
+            out[key] = out.get(key, Fraction(0)) + c
+        poly = Polynomial.from_terms(out)
+        if not poly.is_zero:
+            eqs.append(poly)
+    width = nb + len(free) + nr
+    names = tuple(f"_y{j}" for j in range(nb)) + tuple(f"_z{j}" for j in range(len(free))) + tuple(
+        f"_r{j}" for j in range(nr)
+    )
+    base = System(names, tuple(Polynomial(tuple((m[:-1], c) for m, c in f.terms)) for f in eqs))
+    eqs.append(Polynomial.from_terms({(1,) * (width + 1): Fraction(1), (0,) * (width + 1): Fraction(-1)}))
+    return Quotient(
+        system=System(names + ("_t",), tuple(eqs)),
+        base=base,
+        nonzero=nonzero,
+        pivots=pivots,
+        partners=tuple(partners),
+        basis_rows=tuple(tuple(r) for r in W),
+        bound=tuple(bound),
+        free=free,
+        nvars=n,
+    )
+
+
+def _sqrt(v: flint.acb) -> flint.acb:
+    """A square root that stays tight near acb's branch cut (the negative real axis): sqrt(v) = i sqrt(-v) there."""
+    if v.imag == 0 and v.real < 0:
+        return flint.acb(0, (-v.real).sqrt())
+    if v.real < 0:
+        return (-v).sqrt() * flint.acb(0, 1)
+    return v.sqrt()
+
+
+def lift(Q: Quotient, point: ExactPoint) -> list[ExactPoint]:
+    """The |H| solutions of the stratum over one solution (y, z, r) of the quotient system."""
+    nb, nf = len(Q.bound), len(Q.free)
+    y, z, r = point.values[:nb], point.values[nb: nb + nf], point.values[nb + nf: nb + nf + len(Q.partners)]
+    roots = [_sqrt(v) for v in z]
+    real = point.real and all(v.imag == 0 and v.real > 0 for v in z)
+    out = []
+    for signs in product((1, -1), repeat=nf):
+        piv = [flint.acb(0)] * len(Q.pivots)
+        for i, s, root in zip(Q.free, signs, roots):
+            piv[i] = s * root
+        for j, b in enumerate(Q.bound):
+            value = y[j]
+            for i in Q.free:
+                e = Q.basis_rows[j][i]
+                if e:
+                    value = value * piv[i] ** (-e)
+            piv[b] = value
+        x = [flint.acb(0)] * Q.nvars
+        for p, v in zip(Q.pivots, piv):
+            x[p] = v
+        for q, ri, p in Q.partners:
+            x[q] = r[ri] * x[p]
+        if real:
+            x = [flint.acb(v.real) for v in x]
+        out.append(ExactPoint(tuple(x), point.multiplicity, real))
+    return out
