@@ -46,6 +46,10 @@ class ExactSolutions:
 class NotZeroDimensional(ValueError):
     """The ideal has positive-dimensional components: finitely many points do not describe it."""
 
+    def __init__(self, message: str, dimension: int = 1):
+        super().__init__(message)
+        self.dimension = dimension
+
 
 @contextmanager
 def precision(bits: int):
@@ -174,8 +178,9 @@ def solve_zero_dimensional(
     gb = groebner_basis(system)
     if gb.is_unit:
         return ExactSolutions((), 0)
-    if gb.dimension() != 0:
-        raise NotZeroDimensional("the ideal is not zero-dimensional")
+    dim = gb.dimension()
+    if dim != 0:
+        raise NotZeroDimensional("the ideal is not zero-dimensional", dim)
     std = gb.standard_monomials()
     degree = len(std)
     nv = len(gb.variables)

@@ -24,16 +24,17 @@ from groebner.system import Polynomial, System
 
 @dataclass(frozen=True)
 class Elimination:
-    """The system in w (saturated by t prod w only), and z = N / Delta to lift its solutions.
+    """The system in w (saturated by t prod w prod phi, phi the irreducible factors of Delta), and z = N / Delta.
 
-    Delta and N are not saturated away (their high degree would cost the basis far more than it saves):
-    the solutions where Delta = 0 or some N_i = 0 are dropped afterwards (`admissible`)."""
+    z_i != 0 is not saturated away (the numerators' high degree would cost the basis far more than it
+    saves): solutions where some z_i = 0 (outside the stratum) are dropped after the lift."""
 
     system: System
     keep: tuple[int, ...]
     """Indices (in the original variables) of w, in the order of the new system's variables."""
     eliminated: tuple[int, ...]
-    numerators: tuple[flint.fmpq_mpoly, ...]
+    A0: tuple[tuple[flint.fmpq_mpoly, ...], ...]
+    b0: tuple[flint.fmpq_mpoly, ...]
     delta: flint.fmpq_mpoly
     ctx: flint.fmpq_mpoly_ctx
     factors: tuple[flint.fmpq_mpoly, ...]
@@ -124,29 +125,30 @@ def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimina
     A0 = [A[r] for r in rows]
     b0 = [b[r] for r in rows]
     delta = bareiss_det(A0)
-    numerators = []
-    for i in range(k):
-        Mi = [row[:i] + [b0[j]] + row[i + 1:] for j, row in enumerate(A0)]
-        numerators.append(bareiss_det(Mi))
     others = [r for r in range(m) if r not in rows]
     eqs = [_to_mpoly(f, ctx, keep) for f in E0]
     for r in others:
-        eqs.append(_coprime_to(sum((A[r][i] * numerators[i] for i in range(k)), zero) - b[r] * delta, delta))
+        # sum_i A_ri N_i - b_r Delta, by Laplace along the last row: the bordered determinant
+        bordered = [row + [b0[j]] for j, row in enumerate(A0)] + [A[r] + [b[r]]]
+        eqs.append(_coprime_to(bareiss_det(bordered), delta))
     eqs = [e for e in eqs if not e.is_zero()]
+    factors = tuple(f for f, _ in delta.factor()[1] if len(f.to_dict()) > 1)
     sat = ctx.from_dict({(0,) * ctx.nvars(): 1})
     for g in ctx.gens():
         sat = sat * g
+    for f in factors:
+        sat = sat * f
     nw = len(keep)
     new = [_from_mpoly(e, 1) for e in eqs]
     t_sat = {tuple(mono) + (1,): Fraction(int(c.p), int(c.q)) for mono, c in sat.to_dict().items()}
     t_sat[(0,) * (nw + 1)] = t_sat.get((0,) * (nw + 1), Fraction(0)) - 1
     new.append(Polynomial.from_terms(t_sat))
-    factors = tuple(f for f, _ in delta.factor()[1] if len(f.to_dict()) > 1)
     return Elimination(
         system=System(tuple(system.variables[i] for i in keep) + ("_t",), tuple(new)),
         keep=keep,
         eliminated=z,
-        numerators=tuple(numerators),
+        A0=tuple(tuple(row) for row in A0),
+        b0=tuple(b0),
         delta=delta,
         ctx=ctx,
         factors=factors,
@@ -185,14 +187,20 @@ def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
     return None
 
 
-def substitute_back(E: Elimination, w_values: list[flint.acb], n: int) -> list[flint.acb]:
-    """The full coordinates (w, z = N(w) / Delta(w)) from the values of w, in ball arithmetic."""
+def substitute_back(E: Elimination, w_values: list[flint.acb], n: int) -> list[flint.acb] | None:
+    """The full coordinates (w, z) with A_0(w) z = b_0(w) solved in ball arithmetic; None if A_0(w) is not proven invertible."""
     out = [flint.acb(0)] * n
     for i, v in zip(E.keep, w_values):
         out[i] = v
-    delta = _evaluate(E.delta, w_values)
-    for i, N in zip(E.eliminated, E.numerators):
-        out[i] = _evaluate(N, w_values) / delta
+    k = len(E.eliminated)
+    A = flint.acb_mat(k, k, [_evaluate(e, w_values) for row in E.A0 for e in row])
+    b = flint.acb_mat(k, 1, [_evaluate(e, w_values) for e in E.b0])
+    try:
+        z = A.solve(b)
+    except ZeroDivisionError:
+        return None
+    for j, i in enumerate(E.eliminated):
+        out[i] = z[j, 0]
     return out
 
 
@@ -218,12 +226,3 @@ def from_mpoly_in(p: flint.fmpq_mpoly, keep: tuple[int, ...], n: int) -> Polynom
     return Polynomial.from_terms(terms)
 
 
-def admissible(E: Elimination, w_values: list[flint.acb]) -> bool | None:
-    """True when Delta and every N_i are proven nonzero at w, False when one is proven zero... or None if not decided.
-
-    A ball that excludes 0 decides; a ball that contains 0 does not (the caller then solves without elimination).
-    """
-    for g in (E.delta,) + E.numerators:
-        if _evaluate(g, w_values).contains(0):
-            return None
-    return True

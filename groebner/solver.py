@@ -61,6 +61,8 @@ class Solutions:
     complete: bool
     components: tuple[Component, ...] = ()
     notes: tuple[str, ...] = ()
+    method: str = "basis"
+    """'strata' (exact, by zero pattern and rational univariate representation) or 'basis' (whole ideal, Krawczyk)."""
 
     @property
     def real(self) -> tuple[CertifiedPoint, ...]:
@@ -219,9 +221,7 @@ def solve(
     compiled = CompiledSystem.of(system) if square else None
     rng = random.Random(seed)
     if pairs is not None and compiled is not None:
-        exact = solve_exactly(system, compiled, group, pairs, rng, progress)
-        if exact is not None:
-            return exact
+        return solve_exactly(system, compiled, group, pairs, rng, progress)
     gb = groebner_basis(system)
     progress(0.3)
     if gb.is_unit:
@@ -300,43 +300,55 @@ def _jacobian_simple(compiled: CompiledSystem, values) -> bool:
 
 
 def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
-    """Orbit number of each point: its images under the group matched to listed points whose boxes they meet."""
+    """Orbit number of each point: its images under the group matched to the listed points whose boxes they meet.
+
+    Images are looked up by their midpoints rounded to 1e-8 (a sign change commutes with the rounding);
+    every match is verified box against box, and a miss is searched among all points.
+    """
     mids = np.array([p.midpoint for p in points])
     rads = np.array([p.radius for p in points])
-    scale = 1e8
-    keys = {np.round(m * scale).tobytes(): i for i, m in enumerate(mids)}
-
-    def find(img: np.ndarray, r: np.ndarray) -> int:
-        i = keys.get(np.round(img * scale).tobytes())
-        if i is not None and np.all(np.abs(mids[i] - img) <= rads[i] + r):
-            return i
-        hits = np.nonzero(np.all(np.abs(mids - img) <= rads + r, axis=1))[0]
-        if len(hits) != 1:
-            raise InvariantViolated(f"the image of a solution under a symmetry meets {len(hits)} listed boxes")
-        return int(hits[0])
-
-    label = [-1] * len(points)
+    keys = np.round(np.concatenate([mids.real, mids.imag], axis=1) * 1e8).astype(np.int64)
+    index = {row.tobytes(): i for i, row in enumerate(keys)}
+    label = np.full(len(points), -1)
     k = 0
     for i in range(len(points)):
         if label[i] >= 0:
             continue
         for s in group.elements:
-            label[find(np.asarray(s) * mids[i], rads[i])] = k
+            sign = np.asarray(s)
+            img = sign * mids[i]
+            j = index.get((np.concatenate([sign, sign]) * keys[i]).tobytes())
+            if j is None or not np.all(np.abs(mids[j] - img) <= rads[j] + rads[i]):
+                hits = np.nonzero(np.all(np.abs(mids - img) <= rads + rads[i], axis=1))[0]
+                if len(hits) != 1:
+                    raise InvariantViolated(f"the image of a solution under a symmetry meets {len(hits)} listed boxes")
+                j = int(hits[0])
+            label[j] = k
         k += 1
-    return label
+    return [int(v) for v in label]
 
 
-def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions | None:
-    """The exact stratified method; None when a stratum is not finite (the caller then describes families)."""
+def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
+    """The exact stratified method; strata that are not finite are families, described by their equations."""
+    from groebner.decompose import Branch, describe
     from groebner.strata import solve_by_strata
 
     strata = solve_by_strata(system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f))
-    if any(st.points is None for st in strata):
-        return None
+    families = []
+    for st in strata:
+        if st.points is None:
+            nonzero = tuple(i for i in range(system.nvars) if i not in st.zero)
+            families.append(
+                Component(
+                    st.dimension,
+                    describe(system, Branch(st.zero, nonzero, None)),  # type: ignore[arg-type]
+                    tuple(system.variables[i] for i in st.zero),
+                )
+            )
     points: list[CertifiedPoint] = []
     exact = []
     for st in strata:
-        for p in st.points:
+        for p in st.points or ():
             points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
             exact.append(p)
     orbit = _orbits(points, group) if points else []
@@ -352,12 +364,21 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions | 
     notes: list[str] = [f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"]
     degree: int | None = len(points)
     complete = True
-    if unresolved:
+    if families:
+        notes += [
+            f"the solution set has positive-dimensional components ({len(families)} strata by zero pattern are families)",
+            "every isolated solution of the finite strata is listed exactly; isolated solutions inside a family's "
+            "stratum are not separated from it",
+        ]
+        degree, complete = None, False
+    elif unresolved:
         in_stratum = {orbit[i]: e.multiplicity for i, e in enumerate(exact)}
         points, degree, complete, more = _multiplicities(system, points, unresolved, in_stratum)
         notes += more
     progress(1.0)
-    result = Solutions(system.variables, tuple(_ordered(points)), degree, complete, notes=tuple(notes))
+    result = Solutions(
+        system.variables, tuple(_ordered(points)), degree, complete, tuple(families), tuple(notes), method="strata"
+    )
     check(result, group)
     return result
 
@@ -398,8 +419,11 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
                 for p in points
             ]
             return points, degree, True, notes
+    names = system.variables
+    patterns = sorted({tuple(names[i] for i in p.zeros) for p in points if p.orbit in members})
     notes.append(
-        f"every distinct solution is listed (exact), but the multiplicities of these orbits are not determined"
+        "every distinct solution is listed (exact), but the multiplicities of these orbits are not determined"
         + (f" (deg I = {degree}, {n_simple} simple)" if degree is not None else "")
+        + "; their zero patterns: " + "; ".join(", ".join(z) + " = 0" if z else "none zero" for z in patterns)
     )
     return points, degree, False, notes

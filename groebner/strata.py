@@ -12,12 +12,18 @@ assumption is involved.
 from __future__ import annotations
 
 import random
+from functools import lru_cache
+
+import flint
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
-from groebner.exact import ExactPoint, NotZeroDimensional, solve_zero_dimensional
-from groebner.linear import admissible, affine_variables, eliminate, from_mpoly_in, substitute_back
+from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
+
+WORKING_BITS = 256
+"""Precision of the ball arithmetic that lifts exact solutions (square roots, the eliminated squares)."""
+from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System
 
@@ -28,15 +34,41 @@ def _survivors(f: Polynomial, zero_mask: int) -> int:
 
 def zero_patterns(system: System) -> Iterator[tuple[int, ...]]:
     """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum)."""
-    n = system.nvars
-    supports = [[sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms] for f in system.equations]
-    masks = []
-    for mask in range(1 << n):
-        if all(sum(1 for s in sup if not s & mask) != 1 for sup in supports):
-            masks.append(mask)
-    masks.sort(key=lambda m: (-bin(m).count("1"), m))
-    for mask in masks:
-        yield tuple(i for i in range(n) if (mask >> i) & 1)
+    supports = tuple(tuple(sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms) for f in system.equations)
+    yield from _patterns(system.nvars, supports)
+
+
+@lru_cache(maxsize=64)
+def _patterns(n: int, supports: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], ...]:
+    """The candidate zero sets of a system with these term supports (bit masks of the variables in each term).
+
+    Variables are decided one at a time (zero or not); a branch is cut as soon as some equation has
+    exactly one term that can still survive and all its variables are decided nonzero.
+    """
+    out = []
+
+    def alive(zero: int, decided: int) -> bool:
+        for sup in supports:
+            surviving = [s for s in sup if not s & zero]
+            if len(surviving) == 1 and surviving[0] & ~decided == 0:
+                return False
+            if not surviving:
+                continue
+        return True
+
+    def walk(i: int, zero: int) -> None:
+        decided = (1 << i) - 1
+        if not alive(zero, decided):
+            return
+        if i == n:
+            out.append(zero)
+            return
+        walk(i + 1, zero)
+        walk(i + 1, zero | (1 << i))
+
+    walk(0, 0)
+    out.sort(key=lambda m: (-bin(m).count("1"), m))
+    return tuple(tuple(i for i in range(n) if (m >> i) & 1) for m in out)
 
 
 def stratum_system(system: System, zero: tuple[int, ...]) -> System:
@@ -59,6 +91,8 @@ class Stratum:
     zero: tuple[int, ...]
     points: tuple[ExactPoint, ...] | None
     degree: int | None
+    dimension: int = 0
+    """The stratum's dimension: 0 when finite (points given), else that of the family it is."""
 
 
 def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
@@ -81,22 +115,29 @@ def _multiply(f: Polynomial, g: Polynomial) -> Polynomial:
     return Polynomial.from_terms(out)
 
 
-def _quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | None:
-    """The solutions of the quotient system (in y, z, r) and its degree; squares z eliminated where they occur affinely."""
+def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
+    """The solutions of the quotient system (in y, z, r) and its degree (its dimension if not finite); squares z
+    eliminated where they occur affinely."""
     base = Q.base
     E = eliminate(base, affine_variables(base.equations, Q.squares), rng)
     if E is None:
         return _plain(Q, rng)
     try:
         main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng)
-        decided = [admissible(E, list(p.values)) for p in main.points]
-        if any(d is None for d in decided):
-            return _plain(Q, rng)
-        points = [
-            ExactPoint(tuple(substitute_back(E, list(p.values), base.nvars)), p.multiplicity, p.real)
-            for p, ok in zip(main.points, decided)
-            if ok
-        ]
+        points = []
+        for p in main.points:
+            with precision(WORKING_BITS):
+                values = substitute_back(E, list(p.values), base.nvars)
+            if values is None:
+                return _plain(Q, rng)
+            z = [values[i] for i in E.eliminated]
+            if any(v.contains(0) for v in z):
+                if all(v.real == 0 and v.imag == 0 for v in z if v.contains(0)):
+                    continue  # exactly outside the stratum (cannot happen with balls; kept for clarity)
+                return _plain(Q, rng)  # z_i = 0 not decided: solve without elimination
+            if p.real:
+                values = [flint.acb(v.real) for v in values]
+            points.append(ExactPoint(tuple(values), p.multiplicity, p.real))
         degree = sum(p.multiplicity for p in points)
         earlier: list[Polynomial] = []
         for phi in E.factors:
@@ -110,12 +151,12 @@ def _quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint],
     return points, degree
 
 
-def _plain(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | None:
-    """The quotient system saturated by all its variables, without elimination."""
+def _plain(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
+    """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
     try:
         sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng)
-    except NotZeroDimensional:
-        return None
+    except NotZeroDimensional as exc:
+        return exc.dimension
     return list(sol.points), sol.degree
 
 
@@ -128,11 +169,12 @@ def solve_stratum(
 ) -> Stratum:
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
-    found = _quotient_points(Q, rng)
-    if found is None:
-        return Stratum(zero, None, None)
+    found = quotient_points(Q, rng)
+    if isinstance(found, int):
+        return Stratum(zero, None, None, found)
     qpoints, degree = found
-    points = tuple(p for pt in qpoints for p in lift(Q, pt))
+    with precision(WORKING_BITS):
+        points = tuple(p for pt in qpoints for p in lift(Q, pt))
     return Stratum(zero, points, degree * Q.order)
 
 

@@ -15,9 +15,12 @@ is the Riemannian Hessian (independent of the choice of coordinates up to congru
 """
 from __future__ import annotations
 
+import hashlib
+import os
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
+from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import sympy as sp
@@ -115,13 +118,55 @@ class _ProductPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
-def _lambdify(args, expr):
-    return sp.lambdify(args, expr, modules="math", printer=_ProductPrinter({"fully_qualified_modules": False}))
+def _code(name: str, args, expr) -> str:
+    """Python source of def name(*args): return expr (nested lists kept), powers written as products."""
+    printer = _ProductPrinter({"fully_qualified_modules": False})
+
+    def show(e):
+        if isinstance(e, list):
+            return "[" + ", ".join(show(x) for x in e) + "]"
+        return printer.doprint(e)
+
+    return f"def {name}({', '.join(str(a) for a in args)}):\n    return {show(expr)}\n"
+
+
+def _cache_dir() -> Path:
+    """Where derived code is kept across restarts: ORBEQ_CACHE, else $XDG_CACHE_HOME/orbeq, else ~/.cache/orbeq."""
+    root = os.environ.get("ORBEQ_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "orbeq"
+    )
+    return Path(root)
+
+
+def _source(k: int) -> str:
+    """The generated module for k bodies, from the disk cache (keyed by this file's text) or derived anew."""
+    key = hashlib.sha256(Path(__file__).read_bytes() + sp.__version__.encode()).hexdigest()[:16]
+    path = _cache_dir() / f"potential_k{k}_{key}.py"
+    try:
+        return path.read_text()
+    except OSError:
+        pass
+    text = _derive(k)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)  # atomic: a concurrent reader sees the whole file or none
+    except OSError:
+        pass  # a read-only home: derive again next time, never fail the answer
+    return text
 
 
 @lru_cache(maxsize=None)
 def _compiled(k: int) -> _Compiled:
-    """Derive 2V, grad(2V) and 4 Hess(V) with sympy once per k; lambdify to integer-coefficient polynomials."""
+    """2V, grad(2V) and 4 Hess(V) as integer-coefficient polynomial code, derived once per k and kept on disk."""
+    namespace: dict = {}
+    exec(compile(_source(k), f"<orbeq potential k={k}>", "exec"), namespace)
+    return _Compiled(k=k, gradient=namespace["gradient"], hessian=namespace["hessian"], value=namespace["value"])
+
+
+def _derive(k: int) -> str:
+    """Derive 2V, grad(2V) and 4 Hess(V) with sympy (tangent coordinates theta, second order) and print them as code."""
     Rs = rotation_symbols(k)
     D1, D3, N = coefficient_symbols(k)
     theta = [sp.symbols(f"theta{i + 1}_1:4") for i in range(k)]
@@ -135,12 +180,7 @@ def _compiled(k: int) -> _Compiled:
     for e in [V2, *grad2, *(h for row in hess4 for h in row)]:
         assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()) if e != 0 else True
     args = [x for R in Rs for x in R] + D1 + D3 + N
-    return _Compiled(
-        k=k,
-        gradient=_lambdify(args, grad2),
-        hessian=_lambdify(args, hess4),
-        value=_lambdify(args, V2),
-    )
+    return _code("gradient", args, grad2) + _code("hessian", args, hess4) + _code("value", args, V2)
 
 
 def _args(coeffs: PotentialCoefficients, Rs: Sequence) -> list:

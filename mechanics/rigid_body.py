@@ -66,6 +66,8 @@ class RigidBodyEquilibria:
     degree: int | None
     families: tuple[Component, ...]
     notes: tuple[str, ...]
+    method: str = "basis"
+    """How the solutions were found and proven: see groebner.solver."""
 
 
 def _equilibrium(p: CertifiedPoint) -> RigidBodyEquilibrium:
@@ -94,4 +96,5 @@ def solve_rigid_body(inertia: Inertia, progress: Callable[[float], None] | None 
         result.degree,
         result.components,
         tuple(notes),
+        result.method,
     )

@@ -102,6 +102,8 @@ class TwoBodyEquilibria:
     degree: int | None
     families: tuple[Component, ...]
     notes: tuple[str, ...]
+    method: str = "basis"
+    """How the solutions were found and proven: see groebner.solver."""
 
 
 def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
@@ -145,6 +147,7 @@ def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | N
         degree=result.degree,
         families=result.components,
         notes=tuple(notes),
+        method=result.method,
     )
 
 
@@ -180,6 +183,7 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
         degree=result.degree,
         families=tuple(families) + result.components,
         notes=tuple(notes),
+        method=result.method,
     )
 
 

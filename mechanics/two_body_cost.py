@@ -1,22 +1,22 @@
 """How long a two-body solve of (2.1)-(2.2) takes, told from which case the coefficients are (seed 001, section 2).
 
-The expensive cases are those where the ideal has positive-dimensional components that the
-solver must split by zero pattern (groebner/decompose.py, bounded at 30 s): m1 m2 = 1 or
-n1 n2 = 1 (families, seed 001 (3.1)), i.e. D1_1 D1_2 = K^2 or D2_1 D2_2 = K^2 with K != 0,
-and a body with D1_i = 0 or D2_i = 0 (two equal effective moments). An axisymmetric body
-(D3_i = 0) is solved on the gauge slice x23 = 0, a square system again, and is cheap.
+Since the exact stratified engine (groebner.strata) every case is solved stratum by stratum;
+families are the strata that are not finite, so they no longer cost a split by zero pattern.
+Figures: CPU time of one solve (groebner + lifting + invariants; the route adds the verdicts,
+about 0.1-0.4 s warm, and a fresh process derives its verdict code once, about 4 s),
+measured on the 2-core build machine, which was loaded (load average 5-8: wall times were
+5-6 times the CPU times; on a quiet machine wall is close to CPU):
 
-Figures: wall time of POST /v1/two-body/equilibria (solve, certification and verdicts),
-measured one request at a time on the 2-core build machine under the other engineers' load
-(load average 1-2.6):
-
-| case | measured |
+| case | CPU time of the solve |
 |---|---|
-| generic (4 points, 400-480 real equilibria) | 4.0-8.2 s |
-| K = 0 (576 equilibria) | 9.2 s |
-| D3_i = 0 (8 points: one or both bodies, with m1 m2 = 1 or n1 n2 = 1 too, D1 = D3 = 0) | 2.0-6.0 s |
-| m1 m2 = 1 or n1 n2 = 1 (4 points) | 14.3-20.5 s |
-| D1_i = 0 or D2_i = 0 (2 points) | 13.6-18.9 s |
+| generic (SPEC point, a slender boom, random points; 400-480 real) | 0.37-0.43 s |
+| generic, 8-digit and 16-digit rationals | 0.67 s, 1.13 s |
+| K = 0 (576 equilibria) | 0.41 s |
+| D3_i = 0 (axisymmetric, gauge slice) | 0.21 s |
+| m1 m2 = 1 (two family strata, 464 isolated real) | 0.41 s |
+| D1_i = 0 (deg I computed for the multiplicities) | 2.1 s |
+
+The estimates below keep a margin of about 4x for a loaded server.
 """
 from __future__ import annotations
 
@@ -33,10 +33,10 @@ class SolveCost:
     case: str
 
 
-GENERIC_SECONDS = 8.0
-UNCOUPLED_SECONDS = 9.5
-AXISYMMETRIC_SECONDS = 6.0
-FAMILY_SECONDS = 20.0
+GENERIC_SECONDS = 2.0
+UNCOUPLED_SECONDS = 2.0
+AXISYMMETRIC_SECONDS = 1.5
+FAMILY_SECONDS = 8.0
 
 
 def equal_effective_moments(c: TwoBodyCoefficients) -> tuple[int, ...]:

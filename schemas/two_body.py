@@ -63,6 +63,9 @@ class TwoBodyEquilibriumOut(BaseModel):
     direction_cosines: DirectionCosines = Field(description="rows X, Y, Z (orbital); columns x, y, z (body)")
     radius: DirectionCosines = Field(description="each true direction cosine lies within this distance of the given one")
     exact_zeros: list[str] = Field(description="direction cosines proven to be exactly zero")
+    multiplicity: int | None = Field(
+        1, description="multiplicity of this solution of (2.1)-(2.2): 1 = simple (det J proven nonzero); null = not determined"
+    )
     angles: dict[str, AnglesOut]
     alignment: AlignmentOut
     stability: Stability

@@ -14,6 +14,11 @@ CERTIFICATE_METHOD = (
     "exact reduced Groebner basis over Q (degrevlex, FLINT) -> deg I = dim Q[x]/I; "
     "eigenvectors of a multiplication matrix -> Newton -> Krawczyk test in ball arithmetic (arb/acb)"
 )
+EXACT_METHOD = (
+    "solutions split by zero pattern (every solution in exactly one stratum); each stratum in invariant "
+    "coordinates of its sign group, reduced Groebner basis over Q (FLINT), rational univariate representation, "
+    "roots isolated by FLINT; coordinates as arb/acb balls; simplicity by det J in ball arithmetic"
+)
 
 
 def matrix(m: np.ndarray) -> list[list[float]]:
@@ -41,7 +46,25 @@ def family_out(c: Component) -> FamilyOut:
     )
 
 
-def certificate(complete: bool, count: int, complex_count: int, degree: int | None) -> Certificate:
+def certificate(complete: bool, count: int, complex_count: int, degree: int | None, method: str = "basis") -> Certificate:
+    if method == "strata" and complete:
+        statement = (
+            f"every stratum solved exactly: {complex_count} distinct solutions, each in a ball that provably holds it, "
+            f"their multiplicities adding up to deg I = {degree}: no solution is missing; {count} are real"
+        )
+        return Certificate(method=EXACT_METHOD, statement=statement)
+    if method == "strata" and degree is None:
+        statement = (
+            "the solution set is not finite: every stratum by zero pattern is solved exactly; the finite ones give the "
+            f"{complex_count} isolated solutions listed ({count} real), the others are the families listed"
+        )
+        return Certificate(method=EXACT_METHOD, statement=statement)
+    if method == "strata":
+        statement = (
+            f"every stratum solved exactly: all {complex_count} distinct solutions are listed, but the multiplicities "
+            "of some are not determined (see notes)"
+        )
+        return Certificate(method=EXACT_METHOD, statement=statement)
     if complete:
         statement = (
             f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution, and the ideal has "
@@ -64,7 +87,9 @@ def solution_fields(result, count: int) -> dict:
         complete=result.complete,
         complex_count=result.complex_count,
         degree=result.degree,
-        certificate=certificate(result.complete, count, result.complex_count, result.degree),
+        certificate=certificate(
+            result.complete, count, result.complex_count, result.degree, getattr(result, "method", "basis")
+        ),
         families=[family_out(f) for f in result.families],
         notes=list(result.notes),
     )

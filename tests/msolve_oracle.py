@@ -51,6 +51,8 @@ def real_solutions(system: System, threads: int = 1, timeout: float = 3600) -> t
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         seconds = time.perf_counter() - start
         data = _parse(out.read_text())
+    if data[0] == -1:
+        return [], seconds  # msolve's answer for an inconsistent system: no solution at all
     if data[0] != 0:
         raise ValueError("msolve reports a positive-dimensional system")
     sols = data[1][1] if len(data[1]) > 1 else []

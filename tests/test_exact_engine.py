@@ -17,9 +17,10 @@ from groebner.evaluate import CompiledSystem
 from groebner.exact import solve_zero_dimensional
 from groebner.invariants import TIGHT, InvariantViolated, check
 from groebner.quotient import f2_kernel, f2_rref, quotient, sign_symmetries
-from groebner.strata import solve_by_strata, stratum_system, zero_patterns
+from groebner.strata import quotient_points, solve_by_strata, stratum_system, zero_patterns
 from groebner.symmetry import SignGroup
 from interval_check import residual_contains_zero
+from msolve_oracle import msolve_binary, real_solutions
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.two_body import COLUMN_PAIRS, SIGN_GENERATORS, solve_two_body, two_body_system
 
@@ -221,6 +222,33 @@ def test_exact_engine_agrees_with_the_whole_ideal_method():
     new = solve(system, symmetries=list(SIGN_GENERATORS), pairs=COLUMN_PAIRS)
     old = solve(system, symmetries=list(SIGN_GENERATORS))
     assert new.complete and old.complete and new.degree == old.degree == 960
-    a = np.array(sorted(p.values for p in new.real))
-    b = np.array(sorted(p.values for p in old.real))
-    assert a.shape == b.shape and np.abs(a - b).max() < 1e-8
+    a = np.array([p.values for p in new.real])
+    b = np.array([p.values for p in old.real])
+    assert a.shape == b.shape
+    for v in a:  # each exact point has exactly one partner among the whole-ideal method's boxes
+        assert np.sum(np.abs(b - v).max(axis=1) < 1e-8) == 1
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(msolve_binary() is None, reason="msolve oracle not installed (scripts/test installs it)")
+@pytest.mark.parametrize("boom_C", [F(61), F(601, 10)])
+def test_every_stratum_agrees_with_msolve(boom_C):
+    """msolve on each stratum's quotient system of a slender-boom design: its real roots matched one to one."""
+    b1 = HingedBody(F(500), Inertia(F(300), F(350), F(420)), F(6, 5))
+    b2 = HingedBody(F(40), Inertia(F(2), F(60), boom_C), F(-3))
+    S = two_body_system(two_body_coefficients(b1, b2))
+    G = sign_symmetries(S, COLUMN_PAIRS)
+    rng = random.Random(3)
+    matched = 0
+    for zero in zero_patterns(S):
+        Q = quotient(S, zero, COLUMN_PAIRS, G)
+        found = quotient_points(Q, rng)
+        assert found is not None
+        ours = [np.array([float(v.real.mid()) for v in p.values]) for p in found[0] if p.real]
+        boxes, _ = real_solutions(Q.system, timeout=120)
+        theirs = [np.array([(lo + hi) / 2 for lo, hi in b[: Q.base.nvars]]) for b in boxes]
+        assert len(ours) == len(theirs), zero
+        for v in ours:
+            assert sum(1 for w in theirs if np.abs(v - w).max() < 1e-6 * (1 + np.abs(v).max())) == 1
+        matched += len(ours)
+    assert matched > 0

@@ -64,6 +64,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
             direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
             radius=DirectionCosines(body1=P.matrix(e.radius1), body2=P.matrix(e.radius2)),
             exact_zeros=[VARIABLES[i] for i in e.point.zeros],
+            multiplicity=e.point.multiplicity,
             angles={"body1": P.angles_out(e.angles1), "body2": P.angles_out(e.angles2)},
             alignment=P.alignment_out(e.alignment),
             stability=v,
