@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import logging
+import sqlite3
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
@@ -13,13 +14,24 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.docs import install_docs
 from service.errors import install_error_handlers
-from service.jobs import answer_key, code_fingerprint, engine_versions, find_post_route, is_model_path, running_job
+from service.gate import BodyLimit, Isolated
+from service.isolation import in_child
+from service.jobs import (
+    answer_version,
+    canonical_request,
+    code_fingerprint,
+    engine_versions,
+    find_post_route,
+    is_model_path,
+    request_key,
+    running_job,
+)
 from service.metrics import Metrics, MetricsMiddleware
 from service.progress import Cancelled, TimeLimitExceeded
 from service.routes import discover
 from service.runner import JobRunner
 from service.settings import Settings
-from service.store import Store
+from service.store import Store, store_fault
 
 VERSION = "0.1.0"
 
@@ -46,6 +58,7 @@ MAX_STORED_BYTES = 32 * 1024 * 1024
 """Answers larger than this are served but not stored."""
 
 STORED_HEADER = "x-orbeq-stored"
+STORE_STATE_HEADER = "x-orbeq-store"
 
 
 class StoredAnswers:
@@ -80,6 +93,7 @@ class StoredAnswers:
             or not is_model_path(path)
             or scope.get("query_string")
             or running_job() is not None
+            or in_child()
         ):
             await self.app(scope, receive, send)
             return
@@ -88,52 +102,72 @@ class StoredAnswers:
             await self.app(scope, receive, send)
             return
         body, receive = await _read_body(receive)
-        try:
-            key = answer_key(self.api, path, json.loads(body))
-        except (ValueError, RecursionError):  # not JSON (or absurdly nested): the route answers 422
+        key = await run_in_threadpool(_key_of, self.api, path, route, body)
+        if key is None:  # not JSON, or refused by the route's model: the route answers (422), nothing is stored
             await self.app(scope, receive, send)
             return
-        stored = await run_in_threadpool(self.store.answer, key)
+        fault = None
+        try:
+            stored = await run_in_threadpool(self.store.answer, key)
+        except Exception as exc:  # noqa: BLE001 - a store that cannot be read only costs a computation
+            stored, fault = None, store_fault(exc)
         if stored is not None:
             scope["route"] = route  # so the metrics count it under its route template
             self.metrics.stored.labels(route.path_format).inc()
             await _send_stored(send, stored.media_type, stored.body)
             return
-        await self.app(scope, receive, self._keeping(send, key, path))
+        await self.app(scope, receive, self._keeping(send, key, path, fault))
 
-    def _keeping(self, send: Send, key: str, path: str) -> Send:
-        """`send`, also keeping a 200 answer's bytes and storing them once complete."""
-        kept: dict = {"status": None, "media_type": "application/json", "chunks": [], "size": 0}
+    def _keeping(self, send: Send, key: str, path: str, fault: str | None) -> Send:
+        """`send`, holding a 200 answer until it is complete, storing it, then sending it with what became of it.
+
+        Headers: `X-Orbeq-Stored: false`; `X-Orbeq-Store: <state>` when the store could not be read or written
+        (the answer is sent all the same).
+        """
+        kept: dict = {"start": None, "chunks": [], "size": 0}
 
         async def send_and_keep(message: Message) -> None:
             if message["type"] == "http.response.start":
-                kept["status"] = message["status"]
-                headers = {k.lower(): v for k, v in message.get("headers", [])}
-                kept["media_type"] = headers.get(b"content-type", b"application/json").decode("latin-1")
-                if kept["status"] == 200:
-                    message = {**message, "headers": [*message.get("headers", []), (STORED_HEADER.encode(), b"false")]}
-            elif message["type"] == "http.response.body" and kept["status"] == 200 and kept["size"] is not None:
-                chunk = message.get("body", b"")
-                kept["size"] += len(chunk)
-                if kept["size"] > MAX_STORED_BYTES:
-                    kept["chunks"], kept["size"] = [], None
-                else:
-                    kept["chunks"].append(chunk)
-            await send(message)
-            if (
-                message["type"] == "http.response.body"
-                and kept["status"] == 200
-                and kept["size"] is not None
-                and not message.get("more_body", False)
-            ):
+                if message["status"] != 200:
+                    await send(message)
+                    return
+                kept["start"] = message
+                return
+            if kept["start"] is None or message["type"] != "http.response.body":
+                await send(message)
+                return
+            kept["chunks"].append(message.get("body", b""))
+            kept["size"] += len(kept["chunks"][-1])
+            if message.get("more_body", False):
+                return
+            start = kept["start"]
+            content = b"".join(kept["chunks"])
+            headers = {k.lower(): v for k, v in start.get("headers", [])}
+            media_type = headers.get(b"content-type", b"application/json").decode("latin-1")
+            problem = fault
+            if problem is None and len(content) <= MAX_STORED_BYTES:
                 try:
-                    await run_in_threadpool(
-                        self.store.save_answer, key, path, kept["media_type"], b"".join(kept["chunks"])
-                    )
-                except Exception:  # the answer is sent; failing to keep it only costs a recomputation
-                    log.exception("could not store the answer to POST %s", path)
+                    await run_in_threadpool(self.store.save_answer, key, path, media_type, content)
+                except Exception as exc:  # noqa: BLE001 - the answer is sent; not keeping it costs a recomputation
+                    problem = store_fault(exc)
+                    log.warning("could not store the answer to POST %s: %s", path, problem)
+            extra = [(STORED_HEADER.encode(), b"false")]
+            if problem is not None:
+                extra.append((STORE_STATE_HEADER.encode(), f"unavailable: {problem}"[:200].encode("latin-1", "replace")))
+            await send({**start, "headers": [*start.get("headers", []), *extra]})
+            await send({"type": "http.response.body", "body": content, "more_body": False})
 
         return send_and_keep
+
+
+def _key_of(app: FastAPI, path: str, route, body: bytes) -> str | None:
+    """The store key of a body: None when it is not JSON or its route's model refuses it."""
+    try:
+        request = json.loads(body)
+    except (ValueError, RecursionError):
+        return None
+    canonical = canonical_request(route, request)
+    return None if canonical is None else request_key(path, canonical, answer_version(app))
 
 
 async def _read_body(receive: Receive) -> tuple[bytes, Receive]:
@@ -169,6 +203,23 @@ async def _send_stored(send: Send, media_type: str, body: bytes) -> None:
     await send({"type": "http.response.body", "body": body, "more_body": False})
 
 
+STORE_RETRY_SECONDS = 2
+
+
+def _install_store_handlers(app: FastAPI) -> None:
+    """A store that is locked, read-only or full answers 503 with Retry-After at once, never a slow 500."""
+
+    @app.exception_handler(sqlite3.Error)
+    async def _store_fault(request: Request, exc: sqlite3.Error) -> JSONResponse:
+        fault = store_fault(exc)
+        log.warning("store fault on %s %s: %s", request.method, request.url.path, fault)
+        return JSONResponse(
+            status_code=503,
+            content={"detail": f"the job store is unavailable ({fault}); try again shortly", "store": fault},
+            headers={"Retry-After": str(STORE_RETRY_SECONDS)},
+        )
+
+
 def _install_stop_handlers(app: FastAPI) -> None:
     """A job's work stopped by cancel or time limit answers 409 / 504 (the job runner records the state, not this)."""
 
@@ -198,27 +249,28 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         redoc_url=None,
         lifespan=_lifespan,
     )
-    store = Store(settings.db_path)
+    store = Store(
+        settings.db_path, busy_seconds=settings.db_busy_seconds, max_answer_bytes=int(settings.store_mb * 2**20)
+    )
     metrics = Metrics()
     runner = JobRunner(store, settings)
     metrics.watch_jobs(store.counts, lambda: runner.status().running, store.answers_count)
     app.state.settings, app.state.store, app.state.runner, app.state.metrics = settings, store, runner, metrics
     app.state.answer_version = f"{VERSION}+{code_fingerprint()}+{engine_versions()}"
+    app.add_middleware(Isolated, api=app, settings=settings)
     if settings.store_results:
         app.add_middleware(StoredAnswers, api=app, store=store, metrics=metrics)
+    app.add_middleware(BodyLimit, settings=settings)
     app.add_middleware(MetricsMiddleware, metrics=metrics)
     install_error_handlers(app)
+    _install_store_handlers(app)
     _install_stop_handlers(app)
     install_docs(app)
 
     @app.get("/healthz", tags=["service"], summary="Liveness and the state of the store and the job runner")
     def healthz(request: Request) -> JSONResponse:
         runner_status = request.app.state.runner.status()
-        try:
-            request.app.state.store.check()
-            db = "ok"
-        except Exception as exc:
-            db = f"error: {type(exc).__name__}: {exc}"
+        db = request.app.state.store.state()  # reads and writes one row: "ok", "locked", "read-only", "full", ...
         ok = db == "ok"
         return JSONResponse(
             status_code=200 if ok else 503,

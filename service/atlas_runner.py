@@ -8,6 +8,7 @@ the outstanding tasks are cancelled too. A point is stored before that check, so
 """
 from __future__ import annotations
 
+import contextvars
 import time
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import contextmanager
@@ -68,6 +69,24 @@ class PointCounter:
         except BaseException:
             self.client.cancel(futures)
             raise
+
+
+_job_scheduler: contextvars.ContextVar[str | None] = contextvars.ContextVar("orbeq_job_scheduler", default=None)
+
+
+@contextmanager
+def job_scheduler_is(address: str | None) -> Iterator[None]:
+    """Inside a job's child process: the scheduler its atlas may spread points over (None: count them here)."""
+    token = _job_scheduler.set(address)
+    try:
+        yield
+    finally:
+        _job_scheduler.reset(token)
+
+
+def job_scheduler() -> str | None:
+    """The scheduler the job running in this context may spread its points over (`job_scheduler_is`), or None."""
+    return _job_scheduler.get()
 
 
 def worker_scheduler() -> str | None:

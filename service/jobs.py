@@ -37,6 +37,7 @@ from fastapi.routing import APIRoute
 from pydantic import BaseModel, ValidationError
 from starlette.routing import compile_path
 
+from service.isolation import OverMemory, OverTime, StoppedOnRequest, run_isolated
 from service.progress import Cancelled, TimeLimitExceeded, reporting_to
 from service.store import JSON_MEDIA_TYPE, Store, is_json_media
 
@@ -99,9 +100,22 @@ def answer_version(app: FastAPI) -> str:
     return getattr(app.state, "answer_version", None) or app.version
 
 
-def answer_key(app: FastAPI, path: str, request: Any) -> str:
-    """The `results` key of `request` on `path` of `app`."""
-    return request_key(path, request, answer_version(app))
+def canonical_request(route: APIRoute | None, request: Any) -> Any | None:
+    """The request as its route's model reads it, dumped back (exact numbers as reduced fractions, defaults filled):
+    the same request in any spelling ("1/2", 0.5, "0.50") is one key. None when the model refuses it."""
+    model = body_model(route) if route is not None else None
+    if model is None:
+        return request
+    try:
+        return model.model_validate(request).model_dump(mode="json", by_alias=True)
+    except (ValidationError, ValueError, TypeError):
+        return None
+
+
+def answer_key(app: FastAPI, path: str, request: Any) -> str | None:
+    """The `results` key of `request` on `path` of `app`; None when the route refuses the request."""
+    canonical = canonical_request(find_post_route(app, path), request)
+    return None if canonical is None else request_key(path, canonical, answer_version(app))
 
 
 def is_model_path(path: str) -> bool:
@@ -309,42 +323,129 @@ def _leave_thread_pool() -> None:
         pass
 
 
-def execute_job(
-    job_id: str, db_path: str, app_ref: str, max_attempts: int, job_seconds: float = math.inf
-) -> str:
-    """The Dask task: run the job and record its answer in the store. Returns the final state.
+class _Supervisor:
+    """`stop` of a job's child: the reason to kill it (cancelled, superseded, gone), and a heartbeat meanwhile."""
 
-    A stored answer to the same request (same code) finishes the job at once; a 200 answer
-    computed here is stored. A cancelled or superseded run records nothing; a run stopped by
-    its time limit fails the job with a message that names ORBEQ_JOB_SECONDS.
+    def __init__(self, store: Store, job_id: str, run: str | None, check_every: float = 0.5, beat_every: float = 2.0):
+        self.store, self.job_id, self.run = store, job_id, run
+        self.check_every, self.beat_every = check_every, beat_every
+        self._checked = self._beat = time.monotonic()
+
+    def __call__(self) -> str | None:
+        now = time.monotonic()
+        try:
+            if self.run is not None and now - self._beat >= self.beat_every:
+                self._beat = now
+                self.store.heartbeat(self.job_id, self.run)
+            if now - self._checked < self.check_every:
+                return None
+            self._checked = now
+            found = self.store.run_state(self.job_id)
+        except Exception:  # noqa: BLE001 - an unreadable store is no reason to throw the work away
+            return None
+        if found is None:
+            return f"job {self.job_id} is gone from the store"
+        state, run = found
+        if state == "cancelled":
+            return f"job {self.job_id} was cancelled"
+        if self.run is not None and (state != "running" or run != self.run):
+            return f"this run of job {self.job_id} was superseded (the job is {state})"
+        return None
+
+
+def _job_child(app: FastAPI, db_path: str, job_id: str, run: str | None, seconds: float, path: str, request: Any,
+               scheduler: str | None) -> tuple[str, Any]:
+    """In the job's child process: POST the request in process, progress to the store; ("answer", Answer) or
+    ("stopped", (time limit?, message)) when the path stopped cooperatively."""
+    from service.atlas_runner import job_scheduler_is
+
+    writer = ProgressWriter(Store(db_path), job_id, run=run, seconds=seconds)
+    with reporting_to(writer), inside_job(job_id), job_scheduler_is(scheduler):
+        answer = answer_in_process(app, path, request)
+    if writer.stopped is not None:
+        return "stopped", (isinstance(writer.stopped, TimeLimitExceeded), str(writer.stopped))
+    return "answer", answer
+
+
+def execute_job(
+    job_id: str,
+    db_path: str,
+    app_ref: str,
+    max_attempts: int,
+    job_seconds: float = math.inf,
+    memory_bytes: int | None = None,
+    fan_out: bool = True,
+) -> str:
+    """The Dask task: run the job in a child process and record its answer in the store. Returns the final state.
+
+    A stored answer to the same request (same code) finishes the job at once; a 200 answer computed here is stored.
+    The child is killed when the job is cancelled or superseded (nothing is recorded: the store already says what
+    the job is), and when the job's runs pass `job_seconds` or its memory `memory_bytes`: the job fails, saying so.
+    With `fan_out`, an atlas inside the job spreads its points over this worker's Dask scheduler; without (the
+    in-process cluster, whose workers are threads of the server), it counts them in its own process.
     """
     store = Store(db_path)
-    job = store.begin(job_id, max_attempts)
+    job = store.begin(job_id, max_attempts, job_seconds)
     if job is None:
         current = store.get(job_id)
         return current.state if current else "missing"
     _leave_thread_pool()
-    writer = ProgressWriter(store, job_id, run=job.run, seconds=job_seconds)
+    seconds = job_seconds - job.spent
+    stopped: Cancelled | None = None
+    status_code: int | None
     try:
+        from service.atlas_runner import worker_scheduler
+
+        scheduler = worker_scheduler() if fan_out else None
         app = load_app(app_ref)
         key = answer_key(app, job.path, job.request)
-        stored = store.answer(key)
-        if stored is not None and stored.is_json:
+        stored = _stored_answer(store, key)
+        if stored is not None:
             status_code, body = 200, stored.json()
         else:
-            with reporting_to(writer), inside_job(job_id):
-                answer = answer_in_process(app, job.path, job.request)
-            status_code, body = answer.status_code, answer.body()
-            if answer.status_code == 200 and writer.stopped is None:
-                store.save_answer(key, job.path, answer.media_type, answer.content)
-    except Cancelled as exc:  # raised outside the path (the path's own are answered by the app)
-        writer.stopped = writer.stopped or exc
+            kind, value = run_isolated(
+                _job_child,
+                (app, db_path, job_id, job.run, seconds, job.path, job.request, scheduler),
+                seconds=seconds,
+                memory_bytes=memory_bytes,
+                stop=_Supervisor(store, job_id, job.run),
+            )
+            if kind == "stopped":
+                over_time, message = value
+                stopped = TimeLimitExceeded(message) if over_time else Cancelled(message)
+                status_code, body = None, None
+            else:
+                status_code, body = value.status_code, value.body()
+                if value.status_code == 200 and key is not None:
+                    try:
+                        store.save_answer(key, job.path, value.media_type, value.content)
+                    except Exception:  # noqa: BLE001 - the job's result is in its row all the same
+                        pass
+    except OverTime:
+        stopped = TimeLimitExceeded(time_limit_message(job_seconds))
+    except StoppedOnRequest as exc:
+        stopped = Cancelled(str(exc))
+    except OverMemory as exc:
+        status_code, body = None, {"detail": f"the job {exc}; set ORBEQ_MEMORY_MB to allow more"}
+    except Cancelled as exc:
+        stopped = exc
     except Exception as exc:  # the job fails, with the reason, rather than the worker
-        status_code, body = 500, {"detail": f"job could not run: {type(exc).__name__}: {exc}"}
-    if isinstance(writer.stopped, TimeLimitExceeded):
-        final = store.finish(job_id, None, {"detail": str(writer.stopped)}, run=job.run)
-    elif writer.stopped is not None:
+        status_code, body = 500, {"detail": f"job could not run: {type(exc).__name__}: {str(exc)[:500]}"}
+    if isinstance(stopped, TimeLimitExceeded):
+        final = store.finish(job_id, None, {"detail": str(stopped)}, run=job.run)
+    elif stopped is not None:
         final = store.get(job_id)  # cancelled or superseded: the store already says what the job is
     else:
         final = store.finish(job_id, status_code, body, run=job.run)
     return final.state if final else "missing"
+
+
+def _stored_answer(store: Store, key: str | None):
+    """The stored JSON answer to `key`, None when there is none or the store cannot be read."""
+    if key is None:
+        return None
+    try:
+        stored = store.answer(key)
+    except Exception:  # noqa: BLE001
+        return None
+    return stored if stored is not None and stored.is_json else None

@@ -14,8 +14,10 @@ without one (its worker died, the connection broke) the job is queued again, up 
 taken over at once by the next server on this machine that sees the owning process gone.
 
 Cancelling and the time limit go through the store, not through Dask: a task whose job was
-cancelled before it began does nothing, a running one stops at its next progress report
-(`service.jobs.ProgressWriter`), and each run gets `ORBEQ_JOB_SECONDS` from this server.
+cancelled before it began does nothing; a running one computes in a child process
+(`service.isolation`) that is killed within a second of the cancel, or when the job's runs pass
+`ORBEQ_JOB_SECONDS`. At most `ORBEQ_MAX_RUNNING` jobs are handed to Dask at once; the rest wait,
+`queued`. The in-process cluster listens on 127.0.0.1 only and serves no HTTP routes.
 """
 from __future__ import annotations
 
@@ -29,6 +31,10 @@ from service.settings import Settings
 from service.store import Store, owner_id
 
 log = logging.getLogger("orbeq.runner")
+
+
+PRIVATE_DASK = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
+"""The in-process cluster serves no HTTP routes (no dashboard, no call stacks, no logs), on 127.0.0.1 only."""
 
 
 @dataclass(frozen=True)
@@ -116,7 +122,8 @@ class JobRunner:
     def _dispatch(self) -> None:
         held = self.store.claim(self.owner, self.settings.lease_seconds)
         with self._lock:
-            todo = [job for job in held if job.id not in self._futures]
+            room = max(0, self.settings.max_running - len(self._futures))
+            todo = [job for job in held if job.id not in self._futures][:room]
         if not todo:
             return
         client = self._connect()
@@ -130,6 +137,8 @@ class JobRunner:
                 self.settings.app_ref,
                 self.settings.max_attempts,
                 self.settings.job_seconds,
+                self.settings.memory_bytes,
+                bool(self.settings.dask_scheduler),
                 key=f"orbeq-job-{job.id}-{time.time_ns()}",
                 pure=False,
             )
@@ -164,18 +173,21 @@ class JobRunner:
     def _connect(self):
         if self._client is not None:
             return self._client
+        import dask
         from distributed import Client, LocalCluster
 
         if self.settings.dask_scheduler:
             client = Client(self.settings.dask_scheduler, timeout="5s", set_as_default=False)
         else:
-            self._cluster = LocalCluster(
-                n_workers=1,
-                threads_per_worker=max(1, self.settings.dask_threads),
-                processes=False,
-                dashboard_address=None,
-                memory_limit=0,
-            )
+            with dask.config.set(PRIVATE_DASK):
+                self._cluster = LocalCluster(
+                    n_workers=1,
+                    threads_per_worker=max(self.settings.max_running, self.settings.dask_threads, 1),
+                    processes=False,
+                    dashboard_address="127.0.0.1:0",
+                    worker_dashboard_address="127.0.0.1:0",
+                    memory_limit=0,
+                )
             client = Client(self._cluster, set_as_default=False)
         self._client, self._error = client, None
         return client

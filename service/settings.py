@@ -12,16 +12,24 @@
 | `ORBEQ_LEASE` | `15` | seconds a server's claim on a job lasts without renewal |
 | `ORBEQ_JOB_SECONDS` | `3600` | a run of a job older than this is stopped (at its next progress report) and the job fails |
 | `ORBEQ_STORE_RESULTS` | `1` | `0`: do not keep synchronous answers in the store nor answer repeated requests from it |
+| `ORBEQ_SYNC_LIMIT` | `30` | wall-clock seconds after which a synchronous request's process is killed (413) |
+| `ORBEQ_MEMORY_MB` | `2048` | memory a synchronous request or a job may map beyond the server's own (RLIMIT_AS) |
+| `ORBEQ_SYNC_WORKERS` | number of cores | synchronous requests computed at once; the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 |
+| `ORBEQ_SYNC_WAIT` | `10` | seconds a synchronous request waits for a free slot before 429 |
+| `ORBEQ_MAX_RUNNING` | number of cores | jobs this server runs at once |
+| `ORBEQ_MAX_QUEUED` | `100` | waiting jobs beyond which a new one is refused (429 with Retry-After) |
+| `ORBEQ_MAX_BODY` | `1048576` | bytes of a request body; longer bodies are refused (413) before they are read |
+| `ORBEQ_STORE_MB` | `512` | megabytes of stored answers; the least recently stored are evicted beyond it |
+| `ORBEQ_DB_BUSY` | `2` | seconds to wait for a locked SQLite file before answering 503 |
 
-The time limit is cooperative, like cancelling: a computation step that reports no progress
-(one Groebner basis, one linear solve) cannot be interrupted in the middle; the job stops at
-the first report after the limit.
+Every model request, synchronous or a job, is computed in a forked child process
+(`service.isolation`), killed at its wall-clock limit, on cancel and when its client disconnects.
 """
 from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 
@@ -29,6 +37,14 @@ def default_db_path(env: Mapping[str, str] = os.environ) -> Path:
     """The per-user state file: `$XDG_STATE_HOME/orbeq/orbeq.sqlite3`."""
     state_home = env.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
     return Path(state_home) / "orbeq" / "orbeq.sqlite3"
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
 
 
 def _flag(text: str) -> bool:
@@ -48,10 +64,29 @@ class Settings:
     poll_seconds: float = 0.5
     job_seconds: float = 3600.0
     store_results: bool = True
+    sync_limit_seconds: float = 30.0
+    memory_mb: float = 2048.0
+    sync_workers: int = field(default_factory=cores)
+    sync_wait_seconds: float = 10.0
+    max_running: int = field(default_factory=cores)
+    max_queued: int = 100
+    max_body_bytes: int = 1 << 20
+    store_mb: float = 512.0
+    db_busy_seconds: float = 2.0
 
     def __post_init__(self) -> None:
         if not self.job_seconds > 0:
             raise ValueError(f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}")
+        for name in ("sync_limit_seconds", "memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, not {getattr(self, name)!r}")
+        for name in ("sync_workers", "max_running", "max_queued", "max_body_bytes"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be at least 1, not {getattr(self, name)!r}")
+
+    @property
+    def memory_bytes(self) -> int:
+        return int(self.memory_mb * 2**20)
 
     @classmethod
     def from_env(cls, env: Mapping[str, str] = os.environ) -> Settings:
@@ -67,6 +102,15 @@ class Settings:
             lease_seconds=float(env.get("ORBEQ_LEASE", "15")),
             job_seconds=float(env.get("ORBEQ_JOB_SECONDS", "3600")),
             store_results=_flag(env.get("ORBEQ_STORE_RESULTS", "1")),
+            sync_limit_seconds=float(env.get("ORBEQ_SYNC_LIMIT", "30")),
+            memory_mb=float(env.get("ORBEQ_MEMORY_MB", "2048")),
+            sync_workers=int(env.get("ORBEQ_SYNC_WORKERS") or cores()),
+            sync_wait_seconds=float(env.get("ORBEQ_SYNC_WAIT", "10")),
+            max_running=int(env.get("ORBEQ_MAX_RUNNING") or cores()),
+            max_queued=int(env.get("ORBEQ_MAX_QUEUED", "100")),
+            max_body_bytes=int(env.get("ORBEQ_MAX_BODY", str(1 << 20))),
+            store_mb=float(env.get("ORBEQ_STORE_MB", "512")),
+            db_busy_seconds=float(env.get("ORBEQ_DB_BUSY", "2")),
         )
 
     def with_(self, **changes) -> Settings:

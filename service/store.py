@@ -18,6 +18,7 @@ by `service.jobs.request_key`, so that the same request again is answered from t
 from __future__ import annotations
 
 import json
+import math
 import os
 import socket
 import sqlite3
@@ -28,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from service.sqlite_file import SqliteFile
+from service.sqlite_file import SqliteFile, is_busy
 
 STATES = ("queued", "running", "done", "failed", "cancelled")
 UNFINISHED = ("queued", "running")
@@ -54,7 +55,8 @@ CREATE TABLE IF NOT EXISTS jobs (
     updated     REAL NOT NULL,
     started     REAL,
     finished    REAL,
-    run         TEXT
+    run         TEXT,
+    spent       REAL NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state);
 CREATE TABLE IF NOT EXISTS results (
@@ -63,6 +65,10 @@ CREATE TABLE IF NOT EXISTS results (
     media_type  TEXT NOT NULL,
     body        BLOB NOT NULL,
     created     REAL NOT NULL
+);
+CREATE TABLE IF NOT EXISTS health (
+    id          INTEGER PRIMARY KEY,
+    checked     REAL NOT NULL
 );
 """
 
@@ -93,6 +99,7 @@ class Job:
     started: float | None
     finished: float | None
     run: str | None = None
+    spent: float = 0.0
 
     @property
     def finished_ok(self) -> bool:
@@ -144,6 +151,7 @@ def _job(row: sqlite3.Row) -> Job:
         started=row["started"],
         finished=row["finished"],
         run=row["run"],
+        spent=row["spent"] if "spent" in row.keys() else 0.0,
     )
 
 
@@ -183,9 +191,11 @@ def _is_zombie(pid: int) -> bool:
 def _add_missing_columns(conn: sqlite3.Connection) -> None:
     """Files written by an older version lack `jobs.run`: add it (another process may race us to it)."""
     columns = {row[1] for row in conn.execute("PRAGMA table_info(jobs)")}
-    if "run" not in columns:
+    for name, declaration in (("run", "TEXT"), ("spent", "REAL NOT NULL DEFAULT 0")):
+        if name in columns:
+            continue
         try:
-            conn.execute("ALTER TABLE jobs ADD COLUMN run TEXT")
+            conn.execute(f"ALTER TABLE jobs ADD COLUMN {name} {declaration}")
         except sqlite3.OperationalError as exc:
             if "duplicate column" not in str(exc).lower():
                 raise
@@ -194,18 +204,34 @@ def _add_missing_columns(conn: sqlite3.Connection) -> None:
 class Store:
     """Jobs and stored answers in one SQLite file."""
 
-    def __init__(self, path: Path | str, clock: Callable[[], float] = time.time):
+    def __init__(
+        self,
+        path: Path | str,
+        clock: Callable[[], float] = time.time,
+        busy_seconds: float | None = None,
+        max_answer_bytes: int | None = None,
+    ):
         self.path = Path(path)
         self._clock = clock
-        self._file = SqliteFile(self.path, _SCHEMA, _add_missing_columns)
+        self.max_answer_bytes = max_answer_bytes
+        self._file = SqliteFile(self.path, _SCHEMA, _add_missing_columns, busy_seconds=busy_seconds)
 
     def _db(self) -> AbstractContextManager[sqlite3.Connection]:
         return self._file.connect(rows=sqlite3.Row)
 
     def check(self) -> None:
-        """Raise if the file cannot be read."""
+        """Raise unless the file can be read and written (one row of the `health` table is rewritten)."""
         with self._db() as db:
             db.execute("SELECT 1 FROM jobs LIMIT 1").fetchall()
+            db.execute("INSERT OR REPLACE INTO health (id, checked) VALUES (1, ?)", (self._clock(),))
+
+    def state(self) -> str:
+        """What `check` finds: "ok", "locked", "read-only", "full", "missing directory" or "error: ..."."""
+        try:
+            self.check()
+        except Exception as exc:  # noqa: BLE001 - every fault is a state to report
+            return store_fault(exc)
+        return "ok"
 
     # --- the API side -------------------------------------------------------------------
 
@@ -241,7 +267,7 @@ class Store:
                         db.execute(
                             "UPDATE jobs SET state = ?, progress = ?, status_code = ?, result = ?, error = NULL,"
                             " attempts = 0, owner = NULL, lease_until = NULL, started = NULL, finished = ?,"
-                            " run = NULL, updated = ? WHERE id = ?",
+                            " run = NULL, spent = 0, updated = ? WHERE id = ?",
                             (state, progress, status_code, result, finished, now, job_id),
                         )
                     fresh = result is None
@@ -272,6 +298,17 @@ class Store:
                 (_dumps({"detail": reason}), now, now, job_id),
             ).rowcount
         return self.get(job_id), changed == 1
+
+    def has_job(self, key: str) -> bool:
+        """A job for `key` is queued, running or done: submitting it again adds nothing to the queue."""
+        with self._db() as db:
+            row = db.execute("SELECT state FROM jobs WHERE key = ?", (key,)).fetchone()
+        return row is not None and row["state"] not in ANEW
+
+    def queued(self) -> int:
+        """Jobs waiting to run."""
+        with self._db() as db:
+            return db.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()[0]
 
     def counts(self) -> dict[str, int]:
         """Number of jobs in each state."""
@@ -335,7 +372,9 @@ class Store:
             db.execute(
                 "UPDATE jobs SET state = CASE WHEN attempts >= ? THEN 'failed' ELSE 'queued' END,"
                 " error = CASE WHEN attempts >= ? THEN ? ELSE error END,"
-                " finished = CASE WHEN attempts >= ? THEN ? ELSE finished END, updated = ?"
+                " finished = CASE WHEN attempts >= ? THEN ? ELSE finished END,"
+                " spent = spent + CASE WHEN state = 'running' AND started IS NOT NULL"
+                " THEN MAX(0, updated - started) ELSE 0 END, started = NULL, updated = ?"
                 " WHERE id = ? AND state IN ('queued', 'running')",
                 (
                     max_attempts,
@@ -351,8 +390,13 @@ class Store:
 
     # --- the worker side ----------------------------------------------------------------
 
-    def begin(self, job_id: str, max_attempts: int) -> Job | None:
-        """Mark a run as started, with a fresh `run` token; None when there is nothing to run (finished, or too many attempts)."""
+    def begin(self, job_id: str, max_attempts: int, job_seconds: float = math.inf) -> Job | None:
+        """Mark a run as started, with a fresh `run` token; None when there is nothing to run.
+
+        Nothing runs when the job is finished, when `max_attempts` runs were cut short, or when its runs so far
+        (a run cut short by a crash or `kill -9` counts until its last heartbeat) took `job_seconds`: such a job
+        is failed, saying so, not run again.
+        """
         now = self._clock()
         with self._db() as db:
             db.execute("BEGIN IMMEDIATE")
@@ -361,28 +405,41 @@ class Store:
                 if row is None or row["state"] not in UNFINISHED:
                     db.execute("COMMIT")
                     return None
-                if row["attempts"] >= max_attempts:
+                spent = float(row["spent"] or 0) + _run_seconds(row)
+                reason = None
+                if spent >= job_seconds:
+                    reason = (
+                        f"gave up: the runs of this job took {spent:.0f} s, over its time limit of {job_seconds:g} s "
+                        "(set ORBEQ_JOB_SECONDS to allow longer jobs); it is not run again"
+                    )
+                elif row["attempts"] >= max_attempts:
+                    reason = f"gave up: {row['attempts']} runs of this job were cut short"
+                if reason is not None:
                     db.execute(
-                        "UPDATE jobs SET state = 'failed', error = ?, finished = ?, updated = ? WHERE id = ?",
-                        (
-                            _dumps({"detail": f"gave up: {row['attempts']} runs of this job were cut short"}),
-                            now,
-                            now,
-                            job_id,
-                        ),
+                        "UPDATE jobs SET state = 'failed', error = ?, finished = ?, updated = ?, spent = ?,"
+                        " started = NULL WHERE id = ?",
+                        (_dumps({"detail": reason}), now, now, spent, job_id),
                     )
                     db.execute("COMMIT")
                     return None
                 db.execute(
                     "UPDATE jobs SET state = 'running', attempts = attempts + 1, progress = 0,"
-                    " started = ?, updated = ?, run = ? WHERE id = ?",
-                    (now, now, os.urandom(8).hex(), job_id),
+                    " started = ?, updated = ?, run = ?, spent = ? WHERE id = ?",
+                    (now, now, os.urandom(8).hex(), spent, job_id),
                 )
                 db.execute("COMMIT")
             except BaseException:
                 db.execute("ROLLBACK")
                 raise
             return _job(db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone())
+
+    def heartbeat(self, job_id: str, run: str) -> None:
+        """The run `run` is alive: its time so far counts against the job's limit even if it is cut short."""
+        with self._db() as db:
+            db.execute(
+                "UPDATE jobs SET updated = ? WHERE id = ? AND state = 'running' AND run = ?",
+                (self._clock(), job_id, run),
+            )
 
     def report(self, job_id: str, percent: float, run: str | None = None) -> None:
         """Progress of a running job (of its run `run`, when given); never goes backwards."""
@@ -426,11 +483,21 @@ class Store:
 
     def save_answer(self, key: str, path: str, media_type: str, body: bytes) -> None:
         """Keep a 200 answer for `key` (the first one stays: answers to one key are the same)."""
+        cap = self.max_answer_bytes
+        if cap is not None and len(body) > cap:
+            return
         with self._db() as db:
             db.execute(
                 "INSERT OR IGNORE INTO results (key, path, media_type, body, created) VALUES (?, ?, ?, ?, ?)",
                 (key, path, media_type, sqlite3.Binary(body), self._clock()),
             )
+            if cap is not None:
+                _evict(db, cap)
+
+    def answers_bytes(self) -> int:
+        """Bytes of the stored answers' bodies."""
+        with self._db() as db:
+            return db.execute("SELECT COALESCE(SUM(length(body)), 0) FROM results").fetchone()[0]
 
     def answer(self, key: str) -> StoredAnswer | None:
         """The stored answer for `key`, if any."""
@@ -440,6 +507,43 @@ class Store:
     def answers_count(self) -> int:
         with self._db() as db:
             return db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+
+
+def _evict(db: sqlite3.Connection, cap: int) -> None:
+    """Delete the oldest stored answers until their bodies take at most `cap` bytes."""
+    total = db.execute("SELECT COALESCE(SUM(length(body)), 0) FROM results").fetchone()[0]
+    if total <= cap:
+        return
+    doomed = []
+    for row in db.execute("SELECT key, length(body) AS size FROM results ORDER BY created, key"):
+        if total <= cap:
+            break
+        doomed.append(row[0])
+        total -= row[1]
+    for i in range(0, len(doomed), 500):
+        chunk = doomed[i: i + 500]
+        db.execute(f"DELETE FROM results WHERE key IN ({','.join('?' * len(chunk))})", chunk)
+
+
+def _run_seconds(row: sqlite3.Row) -> float:
+    """Seconds of the job's current run cut short (state running, started): until its last sign of life."""
+    if row["state"] != "running" or row["started"] is None:
+        return 0.0
+    return max(0.0, float(row["updated"]) - float(row["started"]))
+
+
+def store_fault(exc: BaseException) -> str:
+    """A short name of what is wrong with the file."""
+    text = str(exc).lower()
+    if is_busy(exc):
+        return "locked"
+    if "readonly" in text or "read-only" in text or isinstance(exc, PermissionError):
+        return "read-only"
+    if "full" in text or getattr(exc, "errno", None) == 28:
+        return "full"
+    if "unable to open" in text:
+        return "cannot open the file"
+    return f"error: {type(exc).__name__}: {str(exc)[:200]}"
 
 
 def _answer(db: sqlite3.Connection, key: str) -> StoredAnswer | None:

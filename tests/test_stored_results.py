@@ -4,6 +4,9 @@ The independent fact is a call counter in the route: an answer from the store ne
 """
 from __future__ import annotations
 
+import fcntl
+import os
+import tempfile
 import threading
 
 import pytest
@@ -25,12 +28,23 @@ else:
 
 APP_REF = f"{__name__}:build_app"
 
-_lock = threading.Lock()
-_calls = {"n": 0}
+_CALLS = os.path.join(tempfile.mkdtemp(prefix="orbeq-calls-"), "calls")
+"""One byte per call of the route: the route computes in a child process, so the count lives in a file."""
 
 
 def calls() -> int:
-    return _calls["n"]
+    try:
+        return os.path.getsize(_CALLS)
+    except FileNotFoundError:
+        return 0
+
+
+def _count_call() -> int:
+    with open(_CALLS, "ab") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        f.write(b".")
+        f.flush()
+        return os.path.getsize(_CALLS)
 
 
 class Count(BaseModel):
@@ -49,9 +63,7 @@ count_router = APIRouter(tags=["test only"])
 def count(body: Count, budget: Budget = Depends(sync_budget)):
     """Counts its calls; PNG-like bytes with "format": "png"; 500 with "fail"; over the budget with "cost"."""
     budget.require(body.cost, "this count")
-    with _lock:
-        _calls["n"] += 1
-        n = _calls["n"]
+    n = _count_call()
     if body.fail:
         raise HTTPException(status_code=500, detail="asked to fail")
     if body.format == "png":

@@ -25,8 +25,9 @@ from schemas.atlas import (
     CrossingOut,
     SweepOut,
 )
-from service.atlas_runner import PointCounter, cluster_client, worker_scheduler
+from service.atlas_runner import PointCounter, cluster_client, job_scheduler
 from service.atlas_store import PointStore
+from service.cost import parameters_factor
 from service.errors import Budget, UseAJob, sync_budget
 from service.jobs import running_job
 from service.progress import current_progress
@@ -53,6 +54,9 @@ class _Uncached(Exception):
 def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointStore) -> float:
     """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
     per_point = MODELS[spec.model].seconds_per_point
+    if spec.model == "two-body":
+        ends = [v for s in spec.sweeps for v in (s.start, s.stop)]
+        per_point *= parameters_factor([*spec.fixed.values(), *ends])
     missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
     if missing:
         return (missing + refine) * per_point
@@ -76,7 +80,7 @@ def run(req: AtlasRequest, request: Request, budget: Budget) -> tuple[Atlas, Poi
     spec = spec_of(req)
     store = point_store(request)
     budget.require(estimated_seconds(spec, req.refine, req.probe, store), f"an atlas of {spec.size} points")
-    address = worker_scheduler() if running_job() is not None else None
+    address = job_scheduler() if running_job() is not None else None
     with cluster_client(address) as client:
         counter = PointCounter(spec.model, store, client)
         atlas = compute_atlas(spec, counter, req.refine, progress=within(budget, spec), probe=req.probe)

@@ -5,7 +5,16 @@ from fastapi import APIRouter, Depends, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 
 from schemas.jobs import JobStatus, JobSubmission
-from service.jobs import JOBS_PATH, answer_key, find_post_route, request_key, validation_errors
+from service.cost import request_estimate
+from service.jobs import (
+    JOBS_PATH,
+    answer_key,
+    answer_version,
+    canonical_request,
+    find_post_route,
+    request_key,
+    validation_errors,
+)
 from service.runner import JobRunner
 from service.store import Job, Store
 
@@ -68,15 +77,40 @@ def submit_job(
     After `failed` or `cancelled` the same request runs anew. A request whose answer is already stored
     (asked synchronously before) gives a job that is `done` at once.
     """
-    key = request_key(submission.path, submission.request, request.app.version)
+    route = find_post_route(request.app, submission.path)
+    canonical = canonical_request(route, submission.request)
+    canonical = submission.request if canonical is None else canonical
+    key = request_key(submission.path, canonical, answer_version(request.app))
     stored = answer_key(request.app, submission.path, submission.request)
     settings = getattr(request.app.state, "settings", None)
     if settings is not None and not settings.store_results:
         stored = None
+    if settings is not None:
+        _check_quota(store, settings, submission, key)
     job, fresh = store.submit(key, submission.path, submission.request, answer_key=stored)
     if fresh:
         runner.wake()
     return job_status(job)
+
+
+def _check_quota(store: Store, settings, submission: JobSubmission, key: str) -> None:
+    """413 when the estimate passes the job time limit; 429 (Retry-After) when the queue is full."""
+    estimate = request_estimate(submission.path, submission.request)
+    if estimate is not None and estimate.seconds > settings.job_seconds:
+        raise HTTPException(
+            status_code=413,
+            detail=f"{estimate.what} would take about {estimate.seconds:.3g} s, more than the job time limit of "
+            f"{settings.job_seconds:g} s (ORBEQ_JOB_SECONDS): split it into smaller requests",
+        )
+    if store.queued() >= settings.max_queued and not store.has_job(key):
+        raise HTTPException(
+            status_code=429,
+            detail=f"{settings.max_queued} jobs are already waiting (ORBEQ_MAX_QUEUED); submit again later",
+            headers={"Retry-After": str(RETRY_AFTER_SECONDS)},
+        )
+
+
+RETRY_AFTER_SECONDS = 30
 
 
 @router.get(

@@ -10,7 +10,7 @@ from mechanics.orientation import ball_matrix
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.stability import two_body_verdict
 from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
-from mechanics.two_body_cost import two_body_cost
+from service.cost import two_body_estimate
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,
@@ -90,7 +90,7 @@ def equilibria(req: TwoBodyRequest, budget: Budget = Depends(sync_budget)) -> Tw
     take about 20 s: over the synchronous budget they are answered 413; run them through /v1/jobs.
     """
     coefficients = coefficients_of(req)
-    cost = two_body_cost(coefficients)
+    cost = two_body_estimate(coefficients)
     budget.require(cost.seconds, f"a two-body solve at {cost.case}")
     start = time.perf_counter()
     result = solve_two_body(coefficients, progress=current_progress())

@@ -21,7 +21,7 @@ from mechanics.figures_spatial import (
     two_body_panel,
 )
 from mechanics.two_body import solve_two_body
-from mechanics.two_body_cost import two_body_cost
+from service.cost import two_body_estimate
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
 from service.errors import Budget, sync_budget
@@ -85,7 +85,7 @@ def answer_of(req: TwoBodyRequest, budget: Budget) -> TwoBodyResponse:
     answer = RECENT.get(key)
     if answer is None:
         coefficients = coefficients_of(req)
-        cost = two_body_cost(coefficients)
+        cost = two_body_estimate(coefficients)
         budget.require(cost.seconds, f"a two-body solve at {cost.case}")
         start = time.perf_counter()
         result = solve_two_body(coefficients, progress=current_progress())

@@ -1,0 +1,243 @@
+"""The door of the service: bodies bounded before they are read, long numbers kept exact, model work in a child.
+
+`RequestGate` is a pure ASGI middleware in front of the application:
+
+1. A body longer than `ORBEQ_MAX_BODY` bytes (default 1 MiB) is answered 413, from its Content-Length before a
+   byte is read, or as soon as the bytes read pass the limit.
+2. A JSON body under /v1/ whose numbers have more significant digits than a float keeps (over 15) is rewritten
+   with those numbers as strings of their exact decimal text, so that no JSON number is rounded through a float
+   (`schemas.exact` reads strings exactly). Parsing happens in a worker thread, never on the event loop.
+3. A POST to a model path is computed in a forked child process (`service.isolation`): at most
+   `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After), killed
+   after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
+   server (413), or when the client disconnects. The event loop only moves bytes.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import threading
+from decimal import Decimal
+from typing import Any
+
+from fastapi import FastAPI
+from starlette.concurrency import run_in_threadpool
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
+from service.jobs import JOBS_PATH, find_post_route, is_model_path
+from service.settings import Settings
+
+log = logging.getLogger("orbeq.gate")
+
+FLOAT_DIGITS = 15
+"""Significant digits a JSON number may have and still be read as a float without loss (IEEE double)."""
+
+BODY_METHODS = {"POST", "PUT", "PATCH"}
+
+
+class BodyTooLarge(Exception):
+    pass
+
+
+async def read_body(receive: Receive, limit: int) -> bytes:
+    """The whole request body; `BodyTooLarge` as soon as it passes `limit` bytes."""
+    chunks, size = [], 0
+    while True:
+        message = await receive()
+        if message["type"] != "http.request":
+            break
+        chunk = message.get("body", b"")
+        size += len(chunk)
+        if size > limit:
+            raise BodyTooLarge()
+        chunks.append(chunk)
+        if not message.get("more_body", False):
+            break
+    return b"".join(chunks)
+
+
+def _long(number: Decimal) -> bool:
+    return not number.is_finite() or len(number.as_tuple().digits) > FLOAT_DIGITS
+
+
+def exact_numbers(body: bytes) -> bytes:
+    """`body` with every JSON number that a float would round (or overflow) turned into a string of its text.
+
+    Bodies that are not JSON, or hold no such number, come back unchanged (the route judges them).
+    """
+    found = []
+
+    def keep(text: str) -> Any:
+        number = Decimal(text)
+        if _long(number):
+            found.append(text)
+            return _Exact(text)
+        return float(text)
+
+    try:
+        value = json.loads(body, parse_float=keep)
+    except (ValueError, RecursionError, UnicodeDecodeError):
+        return body
+    if not found:
+        return body
+    try:
+        return json.dumps(value, default=str, separators=(",", ":")).encode("utf-8")
+    except (ValueError, RecursionError):
+        return body
+
+
+class _Exact(str):
+    """A number's text carried through `json.dumps` as a string."""
+
+
+def json_response(status: int, content: Any, headers: dict[str, str] | None = None) -> tuple[int, list, bytes]:
+    body = json.dumps(content, separators=(",", ":")).encode("utf-8")
+    out = [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]
+    out += [(k.encode("latin-1"), v.encode("latin-1")) for k, v in (headers or {}).items()]
+    return status, out, body
+
+
+async def send_answer(send: Send, status: int, headers: list, body: bytes) -> None:
+    await send({"type": "http.response.start", "status": status, "headers": headers})
+    await send({"type": "http.response.body", "body": body, "more_body": False})
+
+
+def _replaying(body: bytes, receive: Receive) -> Receive:
+    sent = False
+
+    async def replay() -> Message:
+        nonlocal sent
+        if not sent:
+            sent = True
+            return {"type": "http.request", "body": body, "more_body": False}
+        return await receive()
+
+    return replay
+
+
+def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> tuple[int, list, bytes]:
+    """Run in the child: POST `body` to `path` of `app` in process; (status, headers, bytes)."""
+    import httpx
+
+    async def post() -> tuple[int, list, bytes]:
+        transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
+        async with httpx.AsyncClient(transport=transport, base_url="http://orbeq.child", timeout=None) as client:
+            response = await client.post(path, content=body, headers={"content-type": content_type})
+        headers = [(k.encode("latin-1"), v.encode("latin-1")) for k, v in response.headers.multi_items()
+                   if k.lower() not in ("transfer-encoding",)]
+        return response.status_code, headers, response.content
+
+    return asyncio.run(post())
+
+
+class BodyLimit:
+    """Pure ASGI middleware: bodies bounded before they are read, long JSON numbers kept exact."""
+
+    def __init__(self, app: ASGIApp, settings: Settings):
+        self.app, self.settings = app, settings
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http" or scope.get("method") not in BODY_METHODS or in_child():
+            await self.app(scope, receive, send)
+            return
+        limit = self.settings.max_body_bytes
+        headers = {k.lower(): v for k, v in scope.get("headers", [])}
+        try:
+            declared = int(headers.get(b"content-length", b"0") or 0)
+        except ValueError:
+            declared = 0
+        try:
+            if declared > limit:
+                raise BodyTooLarge()
+            body = await read_body(receive, limit)
+        except BodyTooLarge:
+            await send_answer(send, *json_response(
+                413, {"detail": f"the request body is larger than the limit of {limit} bytes (ORBEQ_MAX_BODY)"},
+                {"connection": "close"}))
+            return
+        if scope.get("path", "").startswith("/v1/") and body:
+            body = await run_in_threadpool(exact_numbers, body)
+        await self.app(scope, _replaying(body, receive), send)
+
+
+class Isolated:
+    """Pure ASGI middleware: a POST to a model path is computed in a killable child process."""
+
+    def __init__(self, app: ASGIApp, api: FastAPI, settings: Settings):
+        self.app, self.api, self.settings = app, api, settings
+        self._routes: dict[str, Any] = {}
+        self._slots = threading.BoundedSemaphore(settings.sync_workers)
+
+    def _route(self, path: str):
+        if path not in self._routes:
+            route = find_post_route(self.api, path)
+            if route is None or len(self._routes) >= 1024:
+                return route
+            self._routes[path] = route
+        return self._routes[path]
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        path = scope.get("path", "")
+        if scope["type"] != "http" or scope.get("method") != "POST" or not is_model_path(path) or in_child():
+            await self.app(scope, receive, send)
+            return
+        route = self._route(path)
+        if route is None:
+            await self.app(scope, receive, send)
+            return
+        body = await read_body(receive, max(self.settings.max_body_bytes, 1) * 4)
+        scope["route"] = route  # the metrics label this request by its route template
+        headers = {k.lower(): v for k, v in scope.get("headers", [])}
+        content_type = headers.get(b"content-type", b"application/json").decode("latin-1")
+        query = scope.get("query_string", b"").decode("latin-1")
+        target = f"{path}?{query}" if query else path
+        await send_answer(send, *await self._isolated(target, body, content_type, receive))
+
+    async def _isolated(self, path: str, body: bytes, content_type: str, receive: Receive) -> tuple[int, list, bytes]:
+        wait = self.settings.sync_wait_seconds
+        if not await run_in_threadpool(self._slots.acquire, True, wait):
+            return json_response(
+                429,
+                {"detail": f"all {self.settings.sync_workers} computing slots stayed busy for {wait:g} s; "
+                 f"try again later or submit the request as a job (POST {JOBS_PATH})"},
+                {"retry-after": str(max(1, round(wait)))},
+            )
+        gone = threading.Event()
+
+        async def watch() -> None:
+            while True:
+                message = await receive()
+                if message["type"] == "http.disconnect":
+                    gone.set()
+                    return
+
+        watcher = asyncio.ensure_future(watch())
+        limit = self.settings.sync_limit_seconds
+        try:
+            return await run_in_threadpool(
+                run_isolated,
+                answer_in_child,
+                (self.api, path, body, content_type),
+                seconds=limit,
+                memory_bytes=self.settings.memory_bytes,
+                stop=lambda: "the client disconnected" if gone.is_set() else None,
+            )
+        except OverTime:
+            return json_response(413, {
+                "detail": f"this request ran longer than the synchronous limit of {limit:g} s (ORBEQ_SYNC_LIMIT) and "
+                f"was stopped. Submit it as a job: POST {JOBS_PATH} with "
+                f'{{"path": "{path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
+                "use": JOBS_PATH, "job": {"path": path}, "limit_seconds": limit,
+            })
+        except OverMemory as exc:
+            return json_response(413, {"detail": f"this request {exc} (ORBEQ_MEMORY_MB)", "use": JOBS_PATH})
+        except StoppedOnRequest as exc:
+            return json_response(499, {"detail": f"stopped: {exc}"})
+        except Stopped as exc:
+            log.error("the child computing POST %s failed: %s", path, exc)
+            return json_response(500, {"detail": f"internal error in the computing process ({str(exc)[:200]})"})
+        finally:
+            watcher.cancel()
+            self._slots.release()
