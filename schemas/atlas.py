@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
 from schemas.exact import Exact
 
@@ -54,7 +54,7 @@ class AtlasRequest(BaseModel):
     model: Literal["two-body", "rigid-body"]
     fixed: dict[str, Exact] = Field(default_factory=dict)
     sweep: list[SweepIn] = Field(min_length=1, max_length=2)
-    coupling_sign: int = Field(1, description="two-body: the sign of K = M a1 a2 (verdicts depend on it)")
+    coupling_sign: StrictInt = Field(1, description="two-body: the sign of K = M a1 a2, 1 or -1 (verdicts depend on it)")
     refine: int = Field(3, ge=0, le=12, description="bisections of each edge where the count changes")
     probe: bool = Field(
         True,

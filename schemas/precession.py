@@ -4,7 +4,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from schemas.exact import Exact
 
@@ -165,6 +165,15 @@ class ChartRequest(BaseModel):
         if not (0 <= value <= MAX_CHART_ECCENTRICITY):
             raise ValueError(f"eccentricity of a chart must satisfy 0 <= e <= {float(MAX_CHART_ECCENTRICITY)}")
         return value
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        """A chart's ranges run from min to max: e_min <= e_max and alpha_min <= alpha_max."""
+        if self.e_min > self.e_max:
+            raise ValueError("e_min must not exceed e_max")
+        if self.alpha_min > self.alpha_max:
+            raise ValueError("alpha_min must not exceed alpha_max")
+        return self
 
 
 def stability_response(request: StabilityRequest, analysis) -> StabilityResponse:

@@ -1,7 +1,7 @@
 """Two-body model: request (physical or dimensionless) and response."""
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, model_validator
+from pydantic import BaseModel, Field, StrictInt, model_validator
 
 from schemas.common import (
     AlignmentOut,
@@ -23,7 +23,7 @@ class DimensionlessIn(Strict):
     m2: Exact
     n1: Exact
     n2: Exact
-    coupling_sign: int = Field(1, description="sign of K = M a1 a2; needed only for verdicts")
+    coupling_sign: StrictInt = Field(1, description="sign of K = M a1 a2 (1 or -1, a JSON integer); needed only for verdicts")
 
     @model_validator(mode="after")
     def _check(self):

@@ -75,15 +75,31 @@ def sync_budget(request: Request) -> Budget:
     return Budget(float(getattr(settings, "sync_budget_seconds", 10.0)))
 
 
+QUOTE_CHARS = 64
+"""At most this much of any input is quoted back in an error (a field name, a path)."""
+
+MAX_ITEMS = 20
+
+
+def shorten(text: Any, limit: int = QUOTE_CHARS) -> str:
+    """`text` cut to `limit` characters, saying how much was left out."""
+    text = str(text)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
 def _location(loc: Any) -> str:
     return ".".join(str(part) for part in loc) or "body"
 
 
 def validation_body(errors: list[dict]) -> dict:
-    """The 422 body: one item per field, and a one-line summary."""
+    """The 422 body: one item per field (at most 20), and a one-line summary; no input quoted at length."""
     items = [
-        {"loc": list(e.get("loc", ())), "msg": str(e.get("msg", "")), "type": str(e.get("type", ""))}
-        for e in errors
+        {
+            "loc": [part if isinstance(part, int) else shorten(part) for part in list(e.get("loc", ()))[:12]],
+            "msg": shorten(e.get("msg", ""), 300),
+            "type": shorten(e.get("type", "")),
+        }
+        for e in errors[:MAX_ITEMS]
     ]
     summary = "; ".join(f"{_location(item['loc'])}: {item['msg']}" for item in items[:10])
     return {"detail": items, "message": f"invalid request: {summary}" if summary else "invalid request"}
@@ -113,6 +129,12 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(Exception)
     async def _bug(request: Request, exc: Exception) -> JSONResponse:
+        if isinstance(exc, MemoryError):  # the process's memory limit (ORBEQ_MEMORY_MB), not a bug
+            return JSONResponse(
+                status_code=413,
+                content={"detail": "this request needed more memory than the limit of its process (ORBEQ_MEMORY_MB)",
+                         "use": JOBS_PATH},
+            )
         log.exception("unhandled error on %s %s", request.method, request.url.path)
         return JSONResponse(
             status_code=500,

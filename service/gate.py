@@ -214,7 +214,7 @@ class Isolated:
                     return
 
         watcher = asyncio.ensure_future(watch())
-        limit = self.settings.sync_limit_seconds
+        limit = self.settings.sync_limit
         try:
             return await run_in_threadpool(
                 run_isolated,

@@ -85,6 +85,14 @@ def route_template(scope: Scope) -> str:
     return path if isinstance(path, str) else "unmatched"
 
 
+METHODS = frozenset({"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"})
+"""Method labels; any other method is counted as "other" (a made-up method must not add a series)."""
+
+
+def method_label(method: str) -> str:
+    return method if method in METHODS else "other"
+
+
 class MetricsMiddleware:
     """Pure ASGI middleware: counts and times every HTTP request."""
 
@@ -107,6 +115,6 @@ class MetricsMiddleware:
             await self.app(scope, receive, send_and_watch)
         finally:
             route = route_template(scope)
-            method = scope.get("method", "GET")
+            method = method_label(scope.get("method", "GET"))
             self.metrics.requests.labels(method, route, str(status["code"])).inc()
             self.metrics.latency.labels(method, route).observe(time.perf_counter() - start)

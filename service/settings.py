@@ -12,7 +12,7 @@
 | `ORBEQ_LEASE` | `15` | seconds a server's claim on a job lasts without renewal |
 | `ORBEQ_JOB_SECONDS` | `3600` | a run of a job older than this is stopped (at its next progress report) and the job fails |
 | `ORBEQ_STORE_RESULTS` | `1` | `0`: do not keep synchronous answers in the store nor answer repeated requests from it |
-| `ORBEQ_SYNC_LIMIT` | `30` | wall-clock seconds after which a synchronous request's process is killed (413) |
+| `ORBEQ_SYNC_LIMIT` | 3 x `ORBEQ_SYNC_BUDGET` (30) | wall-clock seconds after which a synchronous request's process is killed (413) |
 | `ORBEQ_MEMORY_MB` | `2048` | memory a synchronous request or a job may map beyond the server's own (RLIMIT_AS) |
 | `ORBEQ_SYNC_WORKERS` | number of cores | synchronous requests computed at once; the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 |
 | `ORBEQ_SYNC_WAIT` | `10` | seconds a synchronous request waits for a free slot before 429 |
@@ -64,7 +64,7 @@ class Settings:
     poll_seconds: float = 0.5
     job_seconds: float = 3600.0
     store_results: bool = True
-    sync_limit_seconds: float = 30.0
+    sync_limit_seconds: float | None = None
     memory_mb: float = 2048.0
     sync_workers: int = field(default_factory=cores)
     sync_wait_seconds: float = 10.0
@@ -77,12 +77,19 @@ class Settings:
     def __post_init__(self) -> None:
         if not self.job_seconds > 0:
             raise ValueError(f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}")
-        for name in ("sync_limit_seconds", "memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
+        if self.sync_limit_seconds is not None and not self.sync_limit_seconds > 0:
+            raise ValueError(f"ORBEQ_SYNC_LIMIT must be positive, not {self.sync_limit_seconds!r}")
+        for name in ("memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, not {getattr(self, name)!r}")
         for name in ("sync_workers", "max_running", "max_queued", "max_body_bytes"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be at least 1, not {getattr(self, name)!r}")
+
+    @property
+    def sync_limit(self) -> float:
+        """Seconds after which a synchronous request is killed: ORBEQ_SYNC_LIMIT, by default 3 x the budget."""
+        return self.sync_limit_seconds if self.sync_limit_seconds is not None else 3 * self.sync_budget_seconds
 
     @property
     def memory_bytes(self) -> int:
@@ -102,7 +109,7 @@ class Settings:
             lease_seconds=float(env.get("ORBEQ_LEASE", "15")),
             job_seconds=float(env.get("ORBEQ_JOB_SECONDS", "3600")),
             store_results=_flag(env.get("ORBEQ_STORE_RESULTS", "1")),
-            sync_limit_seconds=float(env.get("ORBEQ_SYNC_LIMIT", "30")),
+            sync_limit_seconds=float(env["ORBEQ_SYNC_LIMIT"]) if env.get("ORBEQ_SYNC_LIMIT") else None,
             memory_mb=float(env.get("ORBEQ_MEMORY_MB", "2048")),
             sync_workers=int(env.get("ORBEQ_SYNC_WORKERS") or cores()),
             sync_wait_seconds=float(env.get("ORBEQ_SYNC_WAIT", "10")),

@@ -6,6 +6,7 @@ from fastapi.exceptions import RequestValidationError
 
 from schemas.jobs import JobStatus, JobSubmission
 from service.cost import request_estimate
+from service.errors import shorten
 from service.jobs import (
     JOBS_PATH,
     answer_key,
@@ -52,7 +53,7 @@ def checked_submission(submission: JobSubmission, request: Request) -> JobSubmis
             [
                 {
                     "loc": ("body", "path"),
-                    "msg": f"no POST route {submission.path!r} to run as a job (see /openapi.json)",
+                    "msg": f"no POST route {shorten(submission.path)!r} to run as a job (see /openapi.json)",
                     "type": "value_error.path",
                 }
             ]
