@@ -3,11 +3,14 @@
     python bench/load.py                      # starts its own `orbeq serve` on a free 127.0.0.1 port
     python bench/load.py --clients 50 --duration 60
     python bench/load.py --url http://127.0.0.1:8000 --pid 1234   # an already running server
+    python bench/load.py --clients 20 --duration 60 --hostile 4     # 4 more clients sending hostile requests
 
 Prints requests per second, p50/p99 latency (overall and per kind of request), the error
 count (an unexpected status or a failed request; must be 0) and the server's resident memory
-before and after. Every loop is bounded by the duration; the script stops by itself and exits
-1 when there was any error.
+before and after. With `--hostile N`, N further clients send a hostile mix (a two-body solve with
+60-digit rationals, the same as a job, generic two-body solves that do run, a 2 MiB body, deep
+nesting, made-up methods); the cheap requests' p99 with and without them is the figure to watch.
+Every loop is bounded by the duration; the script stops by itself and exits 1 when there was any error.
 """
 from __future__ import annotations
 
@@ -129,6 +132,47 @@ def request_mix(paths: set[str], job_id: str | None, job_submission: dict | None
     return kinds
 
 
+BIG = "12345678901234567890123456789012345678901234567890123456789"
+SIXTY_DIGITS = {"dimensionless": {"m1": f"{BIG}7/{BIG}1", "m2": f"{BIG}3/{BIG}9",
+                                  "n1": f"{BIG}1/{BIG}3", "n2": f"{BIG}9/{BIG}7"}}
+TWO_BODY = "/v1/two-body/equilibria"
+
+
+def hostile_mix(rng: random.Random) -> list[Kind]:
+    """Requests an attacker or a careless client sends; each kind lists the answers a sound server may give."""
+    generic = {"dimensionless": {"m1": f"17/{rng.randint(10, 99)}", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
+    return [
+        Kind("hostile: 60-digit two-body", 3, "POST", TWO_BODY, SIXTY_DIGITS, (413, 429)),
+        Kind("hostile: 60-digit two-body job", 2, "POST", "/v1/jobs", {"path": TWO_BODY, "request": SIXTY_DIGITS},
+             (202, 413, 429)),
+        Kind("hostile: generic two-body", 2, "POST", TWO_BODY, generic, (200, 413, 429)),
+        Kind("hostile: 2 MiB body", 2, "POST", TWO_BODY, {"pad": "x" * (2 << 20)}, (413,)),
+        Kind("hostile: deep nesting", 2, "POST", TWO_BODY, None, (400, 413, 422)),
+        Kind("hostile: made-up method", 2, "BREW", "/healthz", None, (405,)),
+    ]
+
+
+DEEP = b"[" * 100_000 + b"]" * 100_000
+
+
+async def hostile_loop(client: httpx.AsyncClient, stop_at: float, tally: Tally, rng: random.Random) -> None:
+    while time.monotonic() < stop_at:
+        kinds = hostile_mix(rng)
+        kind = rng.choices(kinds, [k.weight for k in kinds])[0]
+        start = time.perf_counter()
+        error = None
+        try:
+            if kind.name.endswith("deep nesting"):
+                response = await client.post(kind.path, content=DEEP, headers={"content-type": "application/json"})
+            else:
+                response = await client.request(kind.method, kind.path, json=kind.body)
+            if response.status_code not in kind.expected:
+                error = f"status {response.status_code}: {response.text[:200]}"
+        except httpx.HTTPError as exc:
+            error = f"{type(exc).__name__}: {exc}"
+        tally.record(kind.name, time.perf_counter() - start, error)
+
+
 async def client_loop(client: httpx.AsyncClient, kinds: list[Kind], weights: list[int], stop_at: float,
                       tally: Tally, rng: random.Random) -> None:
     while time.monotonic() < stop_at:
@@ -149,8 +193,8 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, int(q * len(ordered)))] if ordered else float("nan")
 
 
-async def run(url: str, clients: int, duration: float, seed: int) -> tuple[Tally, float, list[Kind]]:
-    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
+async def run(url: str, clients: int, duration: float, seed: int, hostile: int = 0) -> tuple[Tally, float, list[Kind]]:
+    limits = httpx.Limits(max_connections=clients + hostile, max_keepalive_connections=clients + hostile)
     async with httpx.AsyncClient(base_url=url, timeout=httpx.Timeout(30.0), limits=limits) as client:
         paths = set((await client.get("/openapi.json")).json().get("paths", {}))
         job_id = submission = None
@@ -171,18 +215,22 @@ async def run(url: str, clients: int, duration: float, seed: int) -> tuple[Tally
         rng = random.Random(seed)
         started = time.monotonic()
         stop_at = started + duration
-        await asyncio.gather(*(client_loop(client, kinds, weights, stop_at, tally, random.Random(rng.random()))
-                               for _ in range(clients)))
+        loops = [client_loop(client, kinds, weights, stop_at, tally, random.Random(rng.random())) for _ in range(clients)]
+        loops += [hostile_loop(client, stop_at, tally, random.Random(rng.random())) for _ in range(hostile)]
+        await asyncio.gather(*loops)
         return tally, time.monotonic() - started, kinds
 
 
 def report(tally: Tally, elapsed: float, clients: int, before: int | None, after: int | None) -> int:
     everything = [s for values in tally.latencies.values() for s in values]
+    cheap = [s for name, values in tally.latencies.items() if not name.startswith("hostile") for s in values]
     errors = sum(tally.errors.values())
     mib = lambda b: "n/a" if b is None else f"{b / 2**20:.1f} MiB"  # noqa: E731
     print(f"clients: {clients}, duration: {elapsed:.1f} s, requests: {len(everything)}")
     print(f"requests per second: {len(everything) / elapsed:.1f}")
     print(f"latency p50: {1000 * percentile(everything, 0.50):.1f} ms, p99: {1000 * percentile(everything, 0.99):.1f} ms")
+    print(f"cheap requests (all but the hostile): n={len(cheap)}, p50: {1000 * percentile(cheap, 0.50):.1f} ms, "
+          f"p99: {1000 * percentile(cheap, 0.99):.1f} ms")
     for name, values in sorted(tally.latencies.items()):
         print(f"  {name:32s} n={len(values):6d}  p50={1000 * percentile(values, 0.5):7.1f} ms  "
               f"p99={1000 * percentile(values, 0.99):7.1f} ms  errors={tally.errors.get(name, 0)}")
@@ -200,9 +248,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--clients", type=int, default=50)
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--hostile", type=int, default=0, help="further clients sending the hostile mix")
     args = parser.parse_args(argv)
-    if not (1 <= args.clients <= 500 and 0 < args.duration <= 600):
-        parser.error("--clients must be 1..500 and --duration 0..600 s")
+    if not (1 <= args.clients <= 500 and 0 < args.duration <= 600 and 0 <= args.hostile <= 50):
+        parser.error("--clients must be 1..500, --hostile 0..50 and --duration 0..600 s")
     proc = None
     folder = tempfile.TemporaryDirectory(prefix="orbeq-load-")
     try:
@@ -213,7 +262,7 @@ def main(argv: list[str] | None = None) -> int:
             proc, url = start_server(Path(folder.name) / "jobs.sqlite3", Path(folder.name) / "server.log")
             pid = proc.pid
         before = rss_bytes(pid)
-        tally, elapsed, _ = asyncio.run(run(url, args.clients, args.duration, args.seed))
+        tally, elapsed, _ = asyncio.run(run(url, args.clients, args.duration, args.seed, args.hostile))
         after = rss_bytes(pid)
         return report(tally, elapsed, args.clients, before, after)
     finally:

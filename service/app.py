@@ -42,14 +42,16 @@ Equilibrium orientations of multi-body satellites on a circular orbit, computed 
 **Long work runs as a job.** `POST /v1/jobs` with `{"path": "/v1/...", "request": {...}}`
 answers 202 with an `id`; `GET /v1/jobs/{id}` gives `state` (queued, running, done, failed,
 cancelled), `progress` (0-100) and, when done, `result`: the body the path would have answered.
-`POST /v1/jobs/{id}/cancel` stops a job; a job running longer than the server's time limit
-(`ORBEQ_JOB_SECONDS`, default 3600 s) fails. Both act at the job's next progress report: a
-step that reports none (one Groebner basis) is not interrupted in the middle.
+`POST /v1/jobs/{id}/cancel` stops a job; a job whose runs take longer than the server's time limit
+(`ORBEQ_JOB_SECONDS`, default 3600 s) fails. Every computation runs in a child process that is
+killed for either, so both act within a second, even in the middle of one Groebner basis.
 
 Jobs and answers are kept in SQLite, so a restart loses nothing, and the same request again
 (same path, same JSON, same code) is answered from the store, marked `X-Orbeq-Stored: true`.
 A synchronous request that would run longer than the budget is answered **413** with a message
-naming `/v1/jobs`; bad input is answered **422** with one message per field.
+naming `/v1/jobs`, and so is one whose process outran the synchronous limit or its memory; bad
+input is answered **422** with one message per field; a body over 1 MiB **413**; a full queue
+**429** and a locked store **503**, both with `Retry-After`.
 """
 
 log = logging.getLogger("orbeq.app")

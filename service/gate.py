@@ -18,6 +18,7 @@ import asyncio
 import json
 import logging
 import threading
+import time
 from decimal import Decimal
 from typing import Any
 
@@ -132,6 +133,24 @@ def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> 
     return asyncio.run(post())
 
 
+def refused(route, body: bytes) -> bool:
+    """True when the route's body model refuses `body` (not JSON, or invalid): it answers 422 without computing.
+
+    Validation is what FastAPI does before the route runs, so a refused body never reaches a solve in the server."""
+    from pydantic import ValidationError
+
+    from service.jobs import body_model
+
+    model = body_model(route)
+    if model is None:
+        return False
+    try:
+        model.model_validate(json.loads(body))  # as FastAPI reads it: json.loads, then the model
+    except (ValidationError, ValueError, TypeError, RecursionError):
+        return True
+    return False
+
+
 class BodyLimit:
     """Pure ASGI middleware: bodies bounded before they are read, long JSON numbers kept exact."""
 
@@ -188,6 +207,9 @@ class Isolated:
             await self.app(scope, receive, send)
             return
         body = await read_body(receive, max(self.settings.max_body_bytes, 1) * 4)
+        if await run_in_threadpool(refused, route, body):  # the route answers 422 at once: no solve, no child
+            await self.app(scope, _replaying(body, receive), send)
+            return
         scope["route"] = route  # the metrics label this request by its route template
         headers = {k.lower(): v for k, v in scope.get("headers", [])}
         content_type = headers.get(b"content-type", b"application/json").decode("latin-1")
@@ -195,9 +217,18 @@ class Isolated:
         target = f"{path}?{query}" if query else path
         await send_answer(send, *await self._isolated(target, body, content_type, receive))
 
+    async def _take_slot(self, wait: float) -> bool:
+        """A computing slot within `wait` seconds; waiting holds no thread (threads answer /healthz)."""
+        deadline = time.monotonic() + wait
+        while not self._slots.acquire(blocking=False):
+            if time.monotonic() >= deadline:
+                return False
+            await asyncio.sleep(0.05)
+        return True
+
     async def _isolated(self, path: str, body: bytes, content_type: str, receive: Receive) -> tuple[int, list, bytes]:
         wait = self.settings.sync_wait_seconds
-        if not await run_in_threadpool(self._slots.acquire, True, wait):
+        if not await self._take_slot(wait):
             return json_response(
                 429,
                 {"detail": f"all {self.settings.sync_workers} computing slots stayed busy for {wait:g} s; "

@@ -25,6 +25,8 @@ from service.sqlite_file import no_open_connections
 
 _IN_CHILD = False
 
+CHILD_NICENESS = 5
+
 
 def in_child() -> bool:
     """True inside a child of `run_isolated` (whose requests must not fork again)."""
@@ -86,6 +88,10 @@ def _child(write_fd: int, parent: int, fn: Callable[..., Any], args: tuple, memo
         _die_with_parent()
         if os.getppid() != parent:  # the parent ended before the request above took effect
             os._exit(1)
+        try:
+            os.nice(CHILD_NICENESS)  # the server's event loop goes first when the cores are busy
+        except OSError:
+            pass
         if memory_bytes:
             limit = _mapped_bytes() + memory_bytes
             resource.setrlimit(resource.RLIMIT_AS, (limit, limit))

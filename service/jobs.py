@@ -1,15 +1,16 @@
-"""What a job is and how one runs: the same application, in process, on the path it names.
+"""What a job is and how one runs: the same application, in a child process, on the path it names.
 
 A Dask task (`execute_job`) loads the application named by `ORBEQ_APP` (by default
-`service.app:app`), POSTs the job's request to the job's path through an in-process ASGI
-transport, and records the answer in the SQLite store: the result is exactly the body the
+`service.app:app`), forks a child (`service.isolation`) that POSTs the job's request to the job's
+path through an in-process ASGI transport, and records the answer in the SQLite store: the result is exactly the body the
 path would have answered. While it runs, `service.progress.current_progress()` reports go
 straight to the job's row in the SQLite file (the file's path travels with the task), so
 progress works the same for in-process and for separate worker processes on this machine.
 
 The same callback stops the run cooperatively: at a report (checking the store at most every
 half second) it raises `service.progress.Cancelled` once the job is cancelled, or its run
-superseded, and `TimeLimitExceeded` once the run is older than `ORBEQ_JOB_SECONDS`.
+superseded, and `TimeLimitExceeded` once the run is older than `ORBEQ_JOB_SECONDS`. The task
+watching the child kills it for the same reasons without waiting for a report.
 
 Answers are stored: a job whose request already has a stored answer finishes from it without
 running, and a job's 200 answer is stored for the synchronous requests that follow.

@@ -2,9 +2,9 @@
 
 Inside a job the callback is also where the job is stopped: it raises `Cancelled` when the job
 was cancelled (`POST /v1/jobs/{id}/cancel`) and `TimeLimitExceeded` when it has run longer than
-`ORBEQ_JOB_SECONDS`. Stopping is cooperative: the work stops at its next progress report (or
-`check_cancelled()` call); a step that reports nothing, such as one Groebner basis computation
-in FLINT, cannot be interrupted in the middle and runs to its end first.
+`ORBEQ_JOB_SECONDS`, at its next progress report (or `check_cancelled()` call). That is the polite
+way; the job's child process is also killed from outside (`service.jobs.execute_job`), so a step that
+reports nothing, such as one Groebner basis computation in FLINT, is stopped all the same.
 """
 from __future__ import annotations
 

@@ -87,6 +87,7 @@ class SqliteFile:
     def _open(self) -> sqlite3.Connection:
         conn = sqlite3.connect(self.path, timeout=self.busy_seconds, isolation_level=None)
         conn.execute(f"PRAGMA busy_timeout = {int(self.busy_seconds * 1000)}")
+        conn.execute("PRAGMA synchronous = NORMAL")  # WAL: no fsync per commit; a killed process loses nothing
         return conn
 
     def _create(self) -> None:

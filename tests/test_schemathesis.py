@@ -57,7 +57,8 @@ def policy_of(method: str, path: str) -> Policy:
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     folder = tmp_path_factory.mktemp("schemathesis")
-    env = server_env(folder / "jobs.sqlite3", ORBEQ_APP="service.app:app", ORBEQ_RUN_JOBS="0", ORBEQ_SYNC_BUDGET="2")
+    env = server_env(folder / "jobs.sqlite3", ORBEQ_APP="service.app:app", ORBEQ_RUN_JOBS="0", ORBEQ_SYNC_BUDGET="2",
+                     ORBEQ_MAX_QUEUED="100000")
     with running_server(env, folder / "server.log") as (_, url):
         yield url
 
@@ -77,7 +78,7 @@ def accepted_as_job(base_url: str, path: str, body) -> bool:
         slow.append(f"POST /v1/jobs screening {path}: {body!r:.200}")
         return True
     assert answer.status_code < 500, answer.text
-    return answer.status_code == 202
+    return answer.status_code in (202, 413, 429)  # 413: valid, but over the job time limit; 429: valid, queue full
 
 
 skipped: list[str] = []

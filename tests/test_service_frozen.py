@@ -3,7 +3,8 @@
 Such a solve holds the GIL inside FLINT for minutes. Computed in a child process, it leaves the server free:
 `/healthz` answers within 1 s all along; the synchronous request is killed at its limit (413); as a job it
 survives `kill -9` of the server only as a job row (its child dies with the server), runs again after the
-restart without freezing the new server, and is killed at once when cancelled.
+restart without freezing the new server, and is killed at once when cancelled. A client that disconnects
+takes its solve with it.
 """
 from __future__ import annotations
 
@@ -86,6 +87,10 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
         assert answer["status"] == 413 and "synchronous limit of 6 s" in answer["body"]["detail"], answer
         assert answer["seconds"] < 10
         wait_until(lambda: not children(proc.pid), 5, "the killed child reaped")
+
+        with pytest.raises(httpx.ReadTimeout):  # a client that gives up: its solve is killed, not left running
+            httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=1.5)
+        wait_until(lambda: not children(proc.pid), 3, "the child of a disconnected client killed")
 
         job = httpx.post(url + "/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": HOSTILE},
                          timeout=10).json()

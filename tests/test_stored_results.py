@@ -7,7 +7,6 @@ from __future__ import annotations
 import fcntl
 import os
 import tempfile
-import threading
 
 import pytest
 from fastapi import APIRouter, Depends, HTTPException

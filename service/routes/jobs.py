@@ -148,11 +148,8 @@ def already_finished(job: Job) -> str:
     responses={404: {"description": "No such job"}, 409: {"description": "The job has already finished"}},
 )
 def cancel_job(job_id: str, store: Store = Depends(get_store)) -> JobStatus:
-    """A queued job never runs; a running one stops at its next progress report. Answers the job, `cancelled`.
+    """A queued job never runs; a running one's process is killed within a second. Answers the job, `cancelled`.
 
-    Stopping is cooperative: a computation step that reports no progress (one Groebner basis,
-    say) cannot be interrupted in the middle, so the worker may stay busy until that step ends;
-    the job is `cancelled` at once all the same, and nothing it computes afterwards is recorded.
     A job that has already finished (`done`, `failed`, `cancelled`) is answered 409 and left as it is.
     Submitting the same request again runs it anew.
     """
