@@ -71,7 +71,9 @@ def request_estimate(path: str, request: Any) -> Estimate | None:
     if path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
         from service.routes.two_body import coefficients_of
 
-        cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(request)))
+        fields = TwoBodyRequest.model_fields
+        physics = {k: v for k, v in request.items() if k in fields}  # a figure request adds drawing options
+        cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))
         return Estimate(cost.seconds, f"a two-body solve at {cost.case}")
     if path in ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure"):
         from mechanics.atlas import MODELS

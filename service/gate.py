@@ -151,6 +151,26 @@ def refused(route, body: bytes) -> bool:
     return False
 
 
+PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure")
+"""Paths whose routes check the budget with exactly `service.cost.request_estimate`, before any solve."""
+
+
+def answered_at_once(route, path: str, body: bytes, budget_seconds: float) -> bool:
+    """True when the route answers without computing: its model refuses the body (422), or (on the paths that
+    estimate it the same way) the estimate is over the budget (413). Those need neither a slot nor a child."""
+    if refused(route, body):
+        return True
+    if path not in PRECHECKED:
+        return False
+    from service.cost import request_estimate
+
+    try:
+        estimate = request_estimate(path, json.loads(body))
+    except Exception:  # noqa: BLE001 - no estimate: the child computes and the route decides
+        return False
+    return estimate is not None and estimate.seconds > budget_seconds
+
+
 class BodyLimit:
     """Pure ASGI middleware: bodies bounded before they are read, long JSON numbers kept exact."""
 
@@ -207,8 +227,8 @@ class Isolated:
             await self.app(scope, receive, send)
             return
         body = await read_body(receive, max(self.settings.max_body_bytes, 1) * 4)
-        if await run_in_threadpool(refused, route, body):  # the route answers 422 at once: no solve, no child
-            await self.app(scope, _replaying(body, receive), send)
+        if await run_in_threadpool(answered_at_once, route, path, body, self.settings.sync_budget_seconds):
+            await self.app(scope, _replaying(body, receive), send)  # 422 or 413 at once: no solve, no child
             return
         scope["route"] = route  # the metrics label this request by its route template
         headers = {k.lower(): v for k, v in scope.get("headers", [])}

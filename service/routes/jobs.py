@@ -96,7 +96,10 @@ def submit_job(
 
 def _check_quota(store: Store, settings, submission: JobSubmission, key: str) -> None:
     """413 when the estimate passes the job time limit; 429 (Retry-After) when the queue is full."""
-    estimate = request_estimate(submission.path, submission.request)
+    try:
+        estimate = request_estimate(submission.path, submission.request)
+    except Exception:  # noqa: BLE001 - no estimate (the request validated already): the job's limit still holds
+        estimate = None
     if estimate is not None and estimate.seconds > settings.job_seconds:
         raise HTTPException(
             status_code=413,
