@@ -1,13 +1,14 @@
 """The door of the service: bodies bounded before they are read, long numbers kept exact, model work in a child.
 
-`RequestGate` is a pure ASGI middleware in front of the application:
+Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isolated` just before the routes (3).
 
 1. A body longer than `ORBEQ_MAX_BODY` bytes (default 1 MiB) is answered 413, from its Content-Length before a
    byte is read, or as soon as the bytes read pass the limit.
 2. A JSON body under /v1/ whose numbers have more significant digits than a float keeps (over 15) is rewritten
    with those numbers as strings of their exact decimal text, so that no JSON number is rounded through a float
    (`schemas.exact` reads strings exactly). Parsing happens in a worker thread, never on the event loop.
-3. A POST to a model path is computed in a forked child process (`service.isolation`): at most
+3. A POST to a model path is computed in a forked child process (`service.isolation`), unless the route answers
+   it at once (its model refuses the body: 422; a two-body estimate over the budget: 413). At most
    `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After), killed
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
    server (413), or when the client disconnects. The event loop only moves bytes.
@@ -59,8 +60,14 @@ async def read_body(receive: Receive, limit: int) -> bytes:
     return b"".join(chunks)
 
 
-def _long(number: Decimal) -> bool:
-    return not number.is_finite() or len(number.as_tuple().digits) > FLOAT_DIGITS
+def _rounded(text: str) -> bool:
+    """True when the float of a JSON number's text is not the number itself read back (rounded, overflowed to
+    infinity or underflowed to zero). A number of at most 15 significant digits in the float range reads back."""
+    number = Decimal(text)
+    if not number.is_finite() or len(number.as_tuple().digits) > FLOAT_DIGITS:
+        return True
+    value = float(text)
+    return value != value or value in (float("inf"), float("-inf")) or Decimal(repr(value)) != number
 
 
 def exact_numbers(body: bytes) -> bytes:
@@ -71,8 +78,7 @@ def exact_numbers(body: bytes) -> bytes:
     found = []
 
     def keep(text: str) -> Any:
-        number = Decimal(text)
-        if _long(number):
+        if _rounded(text):
             found.append(text)
             return _Exact(text)
         return float(text)

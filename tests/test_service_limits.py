@@ -246,6 +246,11 @@ def test_long_json_numbers_are_read_exactly(mantissa, scale):
     assert read == Fraction(mantissa, 10**scale)
 
 
+@pytest.mark.parametrize("text", ["1e-400", "1e400", "-2.5e-330", "123456789.123456789"])
+def test_numbers_a_float_would_overflow_underflow_or_round_are_kept_as_text(text):
+    assert json.loads(exact_numbers(f'{{"q": {text}}}'.encode()))["q"] == text
+
+
 def test_the_same_rational_in_any_spelling_is_one_stored_answer_and_invalid_bodies_none(db):
     settings = settings_for(db, run_jobs=False)
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
