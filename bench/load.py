@@ -164,7 +164,7 @@ async def hostile_loop(client: httpx.AsyncClient, stop_at: float, tally: Tally, 
         try:
             if kind.name.endswith("deep nesting"):
                 response = await client.post(kind.path, content=DEEP, headers={"content-type": "application/json"})
-            else:  # a solve that runs may take the synchronous limit (35 s) and more under load
+            else:  # a solve that runs may take the synchronous limit (60 s) and a wait for a slot
                 response = await client.request(kind.method, kind.path, json=kind.body, timeout=90)
             if response.status_code not in kind.expected:
                 error = f"status {response.status_code}: {response.text[:200]}"

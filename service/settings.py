@@ -12,7 +12,7 @@
 | `ORBEQ_LEASE` | `15` | seconds a server's claim on a job lasts without renewal |
 | `ORBEQ_JOB_SECONDS` | `3600` | a run of a job older than this is stopped (at its next progress report) and the job fails |
 | `ORBEQ_STORE_RESULTS` | `1` | `0`: do not keep synchronous answers in the store nor answer repeated requests from it |
-| `ORBEQ_SYNC_LIMIT` | 3 x `ORBEQ_SYNC_BUDGET` + 5 (35) | wall-clock seconds after which a synchronous request's process is killed (413) |
+| `ORBEQ_SYNC_LIMIT` | 6 x `ORBEQ_SYNC_BUDGET`, at least the budget + 10 (60) | wall-clock seconds after which a synchronous request's process is killed (413) |
 | `ORBEQ_MEMORY_MB` | `2048` | memory a synchronous request or a job may map beyond the server's own (RLIMIT_AS) |
 | `ORBEQ_SYNC_WORKERS` | number of cores | synchronous requests computed at once; the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 |
 | `ORBEQ_SYNC_WAIT` | `10` | seconds a synchronous request waits for a free slot before 429 |
@@ -88,9 +88,11 @@ class Settings:
 
     @property
     def sync_limit(self) -> float:
-        """Seconds after which a synchronous request is killed: ORBEQ_SYNC_LIMIT, by default 3 x the budget + 5 s
-        (room for a route that stops itself at the budget, keeping its work, as a synchronous atlas does)."""
-        return self.sync_limit_seconds if self.sync_limit_seconds is not None else 3 * self.sync_budget_seconds + 5
+        """Seconds after which a synchronous request is killed: ORBEQ_SYNC_LIMIT, by default 6 x the budget
+        (at least the budget + 10 s):
+        the budget is an estimate on a quiet machine, and a loaded one takes up to four times as long (issue 14);
+        a route that stops itself at the budget, keeping its work (a synchronous atlas), has room to do so."""
+        return self.sync_limit_seconds if self.sync_limit_seconds is not None else max(6 * self.sync_budget_seconds, self.sync_budget_seconds + 10)
 
     @property
     def memory_bytes(self) -> int:
