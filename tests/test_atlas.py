@@ -247,7 +247,7 @@ def job_app():
     return create_app(Settings(db_path=JOB_DB["path"], run_jobs=False))
 
 
-def test_an_atlas_job_runs_its_points_on_the_in_process_cluster(tmp_path):
+def test_an_atlas_job_counts_its_points_in_its_child_and_a_synchronous_atlas_reads_them(tmp_path):
     JOB_DB["path"] = tmp_path / "orbeq.sqlite3"
     settings = Settings(db_path=JOB_DB["path"], poll_seconds=0.2, app_ref=f"{__name__}:job_app")
     req = rigid(3, [{"name": "A", "from": "1", "to": "2", "steps": 5}, {"name": "B", "from": "1", "to": "2", "steps": 4}])
