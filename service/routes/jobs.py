@@ -5,7 +5,17 @@ from fastapi import APIRouter, Depends, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 
 from schemas.jobs import JobStatus, JobSubmission
-from service.jobs import JOBS_PATH, answer_key, find_post_route, request_key, validation_errors
+from service.cost import request_estimate
+from service.errors import shorten
+from service.jobs import (
+    JOBS_PATH,
+    answer_key,
+    answer_version,
+    canonical_request,
+    find_post_route,
+    request_key,
+    validation_errors,
+)
 from service.runner import JobRunner
 from service.store import Job, Store
 
@@ -43,7 +53,7 @@ def checked_submission(submission: JobSubmission, request: Request) -> JobSubmis
             [
                 {
                     "loc": ("body", "path"),
-                    "msg": f"no POST route {submission.path!r} to run as a job (see /openapi.json)",
+                    "msg": f"no POST route {shorten(submission.path)!r} to run as a job (see /openapi.json)",
                     "type": "value_error.path",
                 }
             ]
@@ -68,15 +78,43 @@ def submit_job(
     After `failed` or `cancelled` the same request runs anew. A request whose answer is already stored
     (asked synchronously before) gives a job that is `done` at once.
     """
-    key = request_key(submission.path, submission.request, request.app.version)
+    route = find_post_route(request.app, submission.path)
+    canonical = canonical_request(route, submission.request)
+    canonical = submission.request if canonical is None else canonical
+    key = request_key(submission.path, canonical, answer_version(request.app))
     stored = answer_key(request.app, submission.path, submission.request)
     settings = getattr(request.app.state, "settings", None)
     if settings is not None and not settings.store_results:
         stored = None
+    if settings is not None:
+        _check_quota(store, settings, submission, key)
     job, fresh = store.submit(key, submission.path, submission.request, answer_key=stored)
     if fresh:
         runner.wake()
     return job_status(job)
+
+
+def _check_quota(store: Store, settings, submission: JobSubmission, key: str) -> None:
+    """413 when the estimate passes the job time limit; 429 (Retry-After) when the queue is full."""
+    try:
+        estimate = request_estimate(submission.path, submission.request)
+    except Exception:  # noqa: BLE001 - no estimate (the request validated already): the job's limit still holds
+        estimate = None
+    if estimate is not None and estimate.seconds > settings.job_seconds:
+        raise HTTPException(
+            status_code=413,
+            detail=f"{estimate.what} would take about {estimate.seconds:.3g} s, more than the job time limit of "
+            f"{settings.job_seconds:g} s (ORBEQ_JOB_SECONDS): split it into smaller requests",
+        )
+    if store.queued() >= settings.max_queued and not store.has_job(key):
+        raise HTTPException(
+            status_code=429,
+            detail=f"{settings.max_queued} jobs are already waiting (ORBEQ_MAX_QUEUED); submit again later",
+            headers={"Retry-After": str(RETRY_AFTER_SECONDS)},
+        )
+
+
+RETRY_AFTER_SECONDS = 30
 
 
 @router.get(
@@ -113,11 +151,8 @@ def already_finished(job: Job) -> str:
     responses={404: {"description": "No such job"}, 409: {"description": "The job has already finished"}},
 )
 def cancel_job(job_id: str, store: Store = Depends(get_store)) -> JobStatus:
-    """A queued job never runs; a running one stops at its next progress report. Answers the job, `cancelled`.
+    """A queued job never runs; a running one's process is killed within a second. Answers the job, `cancelled`.
 
-    Stopping is cooperative: a computation step that reports no progress (one Groebner basis,
-    say) cannot be interrupted in the middle, so the worker may stay busy until that step ends;
-    the job is `cancelled` at once all the same, and nothing it computes afterwards is recorded.
     A job that has already finished (`done`, `failed`, `cancelled`) is answered 409 and left as it is.
     Submitting the same request again runs it anew.
     """
