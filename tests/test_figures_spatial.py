@@ -336,8 +336,10 @@ def test_dimensionless_input_draws_unit_cubes_with_hinges_at_one(two):
 
 
 def test_two_body_figure_over_the_budget_is_413_like_the_json_answer(client):
-    """m1 m2 = 1 has families (seed 001 (3.1)): a solve longer than the synchronous budget, for both paths."""
-    body = {"dimensionless": {"m1": 2, "m2": "1/2", "n1": "1/2", "n2": "17/10", "coupling_sign": 1}}
+    """58-digit rationals: a solve estimated longer than the synchronous budget, for both paths."""
+    big = "123456789012345678901234567890123456789012345678901234567"
+    body = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3",
+                              "n2": f"{big}9/{big}7", "coupling_sign": 1}}
     for path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
         r = client.post(path, json=body)
         assert r.status_code == 413 and r.json()["use"] == "/v1/jobs", path

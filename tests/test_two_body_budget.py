@@ -1,8 +1,10 @@
-"""Two-body requests whose solve would exceed the synchronous budget answer 413 and run as jobs.
+"""Two-body requests: the estimate names the case; what would exceed the synchronous budget answers 413 and runs as a job.
 
 The cases are stated in the paper's parameters (m_i = K/D1_i, n_i = K/D2_i, seed 001 section 2),
 independently of the D-form the estimate is written in: m1 m2 = 1 and n1 n2 = 1 are the
-family conditions of (3.1); D3_i = C_i - B_i = 0 is n_i = -m_i (D1 + D2 + D3 = 0).
+family conditions of (3.1); D3_i = C_i - B_i = 0 is n_i = -m_i (D1 + D2 + D3 = 0). Since the exact
+stratified engine, families are strata that are not finite and cost about as much as a generic point,
+so they are answered at once; what grows is the coefficients' size (service.cost).
 """
 from __future__ import annotations
 
@@ -43,20 +45,20 @@ def physical_json(b: HingedBody) -> dict:
 
 @settings(max_examples=200, deadline=None)
 @given(m1=nonzero, n1=nonzero, n2=nonzero, sign=signs)
-def test_m1_m2_equal_one_is_over_the_budget(m1, n1, n2, sign):
+def test_m1_m2_equal_one_is_named_and_within_the_budget(m1, n1, n2, sign):
     m2 = 1 / m1
     assume(n1 != -m1 and n2 != -m2)
     cost = two_body_cost(dimensionless_coefficients(m1, m2, n1, n2, sign))
-    assert "m1 m2 = 1" in cost.case and cost.seconds > BUDGET
+    assert "m1 m2 = 1" in cost.case and cost.seconds <= BUDGET
 
 
 @settings(max_examples=200, deadline=None)
 @given(m1=nonzero, m2=nonzero, n1=nonzero, sign=signs)
-def test_n1_n2_equal_one_is_over_the_budget(m1, m2, n1, sign):
+def test_n1_n2_equal_one_is_named_and_within_the_budget(m1, m2, n1, sign):
     n2 = 1 / n1
     assume(n1 != -m1 and n2 != -m2)
     cost = two_body_cost(dimensionless_coefficients(m1, m2, n1, n2, sign))
-    assert "n1 n2 = 1" in cost.case and cost.seconds > BUDGET
+    assert "n1 n2 = 1" in cost.case and cost.seconds <= BUDGET
 
 
 @settings(max_examples=200, deadline=None)
@@ -76,11 +78,11 @@ def test_generic_parameters_are_within_the_budget(m1, m2, n1, n2, sign):
 
 @settings(max_examples=100, deadline=None)
 @given(m1=nonzero, m2=nonzero, n2=nonzero, sign=signs)
-def test_mixed_families_n1_m2_equal_minus_1_ask_for_a_job(m1, m2, n2, sign):
+def test_mixed_families_n1_m2_equal_minus_1_are_named_like_m1_m2_equal_1(m1, m2, n2, sign):
     """The families found by the general solver at n1 m2 = -1 (tests/test_two_body.py) cost like m1 m2 = 1."""
     assume(m2 != 1 and m1 * m2 != 1 and -1 / m2 != -m1 and n2 != -m2)  # no axisymmetric body, not also m1 m2 = 1
     cost = two_body_cost(dimensionless_coefficients(m1, m2, -1 / m2, n2, sign))
-    assert "n1 m2 = -1" in cost.case and cost.seconds > BUDGET
+    assert "n1 m2 = -1" in cost.case and cost.seconds <= BUDGET
 
 
 def test_physical_cases():
@@ -89,7 +91,7 @@ def test_physical_cases():
     assert "axisymmetric" in two_body_cost(two_body_coefficients(body(100, 30, 40, 40, 1), other)).case  # B = C
     # masses 2 and 2: M = 1; A - C = M a^2 = 1 makes D1 = 0 (two equal effective moments)
     stiff = two_body_cost(two_body_coefficients(body(2, 3, "5/2", 2, 1), body(2, 3, 4, 6, "-1/2")))
-    assert "body 1 with D1 = 0" in stiff.case and stiff.seconds > BUDGET
+    assert "body 1 with D1 = 0" in stiff.case and stiff.seconds <= BUDGET
     uncoupled = two_body_cost(two_body_coefficients(body(100, 30, 40, 50, 0), other))  # hinge at the centre: K = 0
     assert uncoupled.case.startswith("K = 0") and uncoupled.seconds <= BUDGET
 
@@ -106,23 +108,37 @@ def client(tmp_path_factory):
         yield c
 
 
-@pytest.mark.parametrize(
-    "request_body, case",
-    [
-        (FAMILY, "m1 m2 = 1"),
-        (dimensionless(F(1, 3), F(5, 7), F(-3), F(-1, 3), -1), "n1 n2 = 1"),
-        ({"body1": physical_json(body(2, 3, "5/2", 2, 1)), "body2": physical_json(body(2, 3, 4, 6, "-1/2"))}, "D1 = 0"),
-    ],
-)
-def test_requests_over_the_budget_are_413_naming_jobs_before_any_solving(client, request_body, case):
+BIG = "123456789012345678901234567890123456789012345678901234567"
+LARGE = dimensionless(F(f"{BIG}7/{BIG}1"), F(f"{BIG}3/{BIG}9"), F(f"{BIG}1/{BIG}3"), F(f"{BIG}9/{BIG}7"))
+"""58-digit rationals: the Groebner basis grows with the coefficients' size, and so does the estimate."""
+
+
+def test_a_request_over_the_budget_is_413_naming_jobs_before_any_solving(client):
     start = time.perf_counter()
-    answer = client.post("/v1/two-body/equilibria", json=request_body)
-    assert time.perf_counter() - start < 5  # each of these solves takes 13-21 s
+    answer = client.post("/v1/two-body/equilibria", json=LARGE)
+    assert time.perf_counter() - start < 5
     assert answer.status_code == 413, answer.text
     body = answer.json()
     assert body["use"] == "/v1/jobs" and body["job"] == {"path": "/v1/two-body/equilibria"}
-    assert case in body["detail"] and "POST /v1/jobs" in body["detail"]
+    assert "bit coefficients" in body["detail"] and "POST /v1/jobs" in body["detail"]
     assert body["estimated_seconds"] > body["budget_seconds"] == BUDGET
+
+
+@pytest.mark.parametrize(
+    "request_body, line",
+    [
+        (FAMILY, {"a21", "a23", "a32", "b21", "b23", "b32"}),  # seed 001 (3.1): case 1 degenerates to a31 = -m1 b31
+        ({"body1": physical_json(body(2, 3, "5/2", 2, 1)), "body2": physical_json(body(2, 3, 4, 6, "-1/2"))}, None),
+    ],
+)
+def test_family_and_stiff_requests_are_answered_synchronously(client, request_body, line):
+    answer = client.post("/v1/two-body/equilibria", json=request_body)
+    assert answer.status_code == 200, answer.text
+    result = answer.json()
+    assert result["equilibria"]
+    if line is not None:
+        assert not result["complete"]
+        assert any(f["dimension"] == 1 and set(f["zero_coordinates"]) == line for f in result["families"])
 
 
 def test_an_axisymmetric_pair_is_answered_synchronously(client):
