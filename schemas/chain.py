@@ -1,0 +1,149 @@
+"""Any chain of hinged bodies: the model description (request) and the answer.
+
+Conventions: bodies are listed in chain order; body i's `prev` is the point it shares with body i - 1, its `next` the
+point it shares with body i + 1, both from its own centre of mass in its own axes (the first body has no `prev`,
+the last no `next`). Orbital frame X (velocity), Y (orbit normal), Z (radius vector); each answer matrix has rows
+X, Y, Z and columns x, y, z of the body. Seed 001's bodies are `next: [a1, 0, 0]` and `prev: [a2, 0, 0]`; seed
+000's chain is body 1, body 3, body 2 with body 3's `prev: [s1, 0, 0]`, `next: [s2, 0, 0]`.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from itertools import combinations
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from schemas.common import AlignmentOut, Certificate, FamilyOut, InertiaIn, Matrix3, Stability, Strict, positive_mass
+from schemas.exact import Exact
+
+MAX_BODIES = 6
+
+WORKED_EXAMPLE = {
+    "bodies": [
+        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": 2}, "next": [1, 0, 0]},
+        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": 2}, "prev": [-1, 0, 0]},
+    ],
+    "planar": True,
+}
+"""Two equal rods hinged end to end along their x axes (README, "Chains of hinged bodies", checks it by hand)."""
+
+
+def _det(M: list[list[Fraction]]) -> Fraction:
+    if len(M) == 1:
+        return M[0][0]
+    return sum(((-1) ** j * M[0][j] * _det([row[:j] + row[j + 1:] for row in M[1:]]) for j in range(len(M))), Fraction(0))
+
+
+def physical_tensor(J: list[list[Fraction]]) -> str | None:
+    """Why J is not the inertia tensor of a body, or None: symmetric, and tr(J)/2 I - J positive semidefinite.
+
+    tr(J)/2 I - J is the body's second moment of mass (sum m x x^T); it is positive semidefinite exactly when all its
+    principal minors are >= 0, which also gives J >= 0 and the triangle inequalities of the principal moments.
+    """
+    if any(J[a][b] != J[b][a] for a in range(3) for b in range(3)):
+        return "inertia_tensor must be symmetric"
+    half = (J[0][0] + J[1][1] + J[2][2]) / 2
+    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
+    for k in (1, 2, 3):
+        for idx in combinations(range(3), k):
+            if _det([[S[a][b] for b in idx] for a in idx]) < 0:
+                return "inertia_tensor is not physical: tr(J)/2 I - J (the second moment of mass) must be positive semidefinite"
+    return None
+
+
+class ChainBodyIn(Strict):
+    """One body of the chain: mass, inertia (principal moments or a full tensor in body axes), hinge points."""
+
+    mass: Exact = Field(description="mass, positive")
+    inertia: InertiaIn | None = Field(None, description="principal moments A, B, C about the body axes x, y, z")
+    inertia_tensor: list[list[Exact]] | None = Field(
+        None, description="full symmetric inertia tensor about the centre of mass, body axes (instead of inertia)"
+    )
+    prev: list[Exact] | None = Field(None, description="hinge with the previous body, from this body's centre of mass, body axes")
+    next: list[Exact] | None = Field(None, description="hinge with the next body, from this body's centre of mass, body axes")
+
+    _mass = field_validator("mass")(positive_mass)
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.inertia is None) == (self.inertia_tensor is None):
+            raise ValueError("give exactly one of inertia (principal moments) and inertia_tensor")
+        if self.inertia_tensor is not None:
+            J = self.inertia_tensor
+            if len(J) != 3 or any(len(row) != 3 for row in J):
+                raise ValueError("inertia_tensor must be a 3 x 3 matrix")
+            why = physical_tensor(J)
+            if why:
+                raise ValueError(why)
+        for name in ("prev", "next"):
+            v = getattr(self, name)
+            if v is not None and len(v) != 3:
+                raise ValueError(f"{name} must be a vector [x, y, z]")
+        return self
+
+    def tensor(self) -> tuple[tuple[Fraction, ...], ...]:
+        if self.inertia_tensor is not None:
+            return tuple(tuple(row) for row in self.inertia_tensor)
+        i = self.inertia
+        z = Fraction(0)
+        return ((i.A, z, z), (z, i.B, z), (z, z, i.C))
+
+
+class ChainRequest(Strict):
+    """A chain of 1..6 rigid bodies joined by ideal spherical hinges (or cylindrical ones normal to the orbit plane)."""
+
+    bodies: list[ChainBodyIn] = Field(description="bodies in chain order")
+    planar: bool = Field(False, description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000")
+
+    model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
+
+    @model_validator(mode="after")
+    def _chain(self):
+        n = len(self.bodies)
+        if not 1 <= n <= MAX_BODIES:
+            raise ValueError(f"a chain has 1 to {MAX_BODIES} bodies, got {n}")
+        for i, b in enumerate(self.bodies, 1):
+            if i == 1 and b.prev is not None:
+                raise ValueError("the first body has no prev hinge")
+            if i > 1 and b.prev is None:
+                raise ValueError(f"body {i} needs prev (its hinge with body {i - 1})")
+            if i == n and b.next is not None:
+                raise ValueError("the last body has no next hinge")
+            if i < n and b.next is None:
+                raise ValueError(f"body {i} needs next (its hinge with body {i + 1})")
+        return self
+
+
+class ChainEquilibriumOut(BaseModel):
+    direction_cosines: list[Matrix3] = Field(
+        description="one 3x3 matrix per body, in chain order: rows X, Y, Z (orbital); columns x, y, z (body)"
+    )
+    radius: list[Matrix3] = Field(description="each true direction cosine lies within this distance of the given one")
+    exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
+    alignment: AlignmentOut
+    pitch: list[float] | None = Field(None, description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians")
+    stability: Stability
+
+
+class SymmetriesOut(BaseModel):
+    order: int = Field(description="order of the group of sign symmetries of the system (found over GF(2), verified)")
+    generators: list[list[str]] = Field(description="each generator as the unknowns it negates")
+    orbital_rotations: list[list[str]] = Field(description="the rotations by pi about the orbital axes, always present")
+
+
+class ChainResponse(BaseModel):
+    model: str = "chain"
+    bodies: int
+    planar: bool
+    unknowns: list[str] = Field(description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar")
+    input: dict
+    count: int = Field(description="number of real isolated equilibria")
+    complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
+    complex_count: int
+    degree: int | None
+    certificate: Certificate
+    equilibria: list[ChainEquilibriumOut]
+    families: list[FamilyOut]
+    symmetries: SymmetriesOut
+    notes: list[str]
+    seconds: float

@@ -1,0 +1,94 @@
+"""POST /v1/chain/equilibria: every equilibrium of any chain of hinged bodies (SPEC.md, "Model: any chain")."""
+from __future__ import annotations
+
+import math
+import time
+
+from fastapi import APIRouter, Depends
+
+from mechanics.chain import ChainBody, ChainEquilibria, ChainModel, solve_chain
+from mechanics.chain_cost import chain_cost
+from mechanics.chain_stability import chain_verdict
+from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut
+from service import presenters as P
+from service.errors import Budget, UseAJob, sync_budget
+from service.progress import current_progress
+
+router = APIRouter(prefix="/v1/chain", tags=["chain"])
+
+
+def model_of(req: ChainRequest) -> ChainModel:
+    """The request as the library's exact description."""
+    return ChainModel(
+        tuple(
+            ChainBody(
+                mass=b.mass,
+                inertia=b.tensor(),
+                prev=tuple(b.prev) if b.prev is not None else None,
+                next=tuple(b.next) if b.next is not None else None,
+            )
+            for b in req.bodies
+        ),
+        planar=req.planar,
+    )
+
+
+def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
+    model = result.model
+    eqs = result.equilibria
+    verdicts = P.verdicts_by_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k]))
+    names = result.system.variables
+    items = [
+        ChainEquilibriumOut(
+            direction_cosines=[P.matrix(R) for R in e.matrices],
+            radius=[P.matrix(r) for r in e.radii],
+            exact_zeros=[names[i] for i in e.point.zeros],
+            alignment=P.alignment_out(e.alignment),
+            pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
+            stability=v,
+        )
+        for e, v in zip(eqs, verdicts)
+    ]
+    sym = result.symmetries
+    return ChainResponse(
+        bodies=model.n,
+        planar=model.planar,
+        unknowns=list(names),
+        input=req.model_dump(mode="json", exclude_none=True),
+        equilibria=items,
+        symmetries=SymmetriesOut(
+            order=sym.order,
+            generators=[sym.negated(g) for g in sym.generators],
+            orbital_rotations=[sym.negated(g) for g in sym.orbital],
+        ),
+        **P.solution_fields(result, len(items)),
+        seconds=round(seconds, 3),
+    )
+
+
+@router.post(
+    "/equilibria",
+    response_model=ChainResponse,
+    responses={413: {"description": "A chain whose solve does not fit the synchronous budget: use /v1/jobs"}},
+)
+def equilibria(req: ChainRequest, budget: Budget = Depends(sync_budget)) -> ChainResponse:
+    """Every real equilibrium of a chain of 1..6 hinged bodies, certified, with completeness proven when it holds.
+
+    Bodies in chain order; `prev`/`next` are the hinge points shared with the neighbours, from the body's centre of
+    mass in its own axes (the first body has no `prev`, the last no `next`). Answer matrices: rows X (velocity),
+    Y (orbit normal), Z (radius vector); columns the body's x, y, z. Example (two rods end to end, planar): the
+    README section "Chains of hinged bodies" checks its answer by hand. Planar chains of up to 5 bodies and the
+    seed-001 geometry answer at once; spatial chains of three or more bodies are out of the synchronous budget (413).
+    """
+    model = model_of(req)
+    cost = chain_cost(model)
+    if math.isinf(cost.seconds) and not budget.unlimited:
+        raise UseAJob(
+            f"{cost.case} is out of reach of a synchronous answer (no measured solve of this size has finished)",
+            None,
+            budget.seconds,
+        )
+    budget.require(cost.seconds, cost.case)
+    start = time.perf_counter()
+    result = solve_chain(model, progress=current_progress())
+    return response_of(req, result, time.perf_counter() - start)
