@@ -1,0 +1,151 @@
+"""Generic equilibrium counts of chains of hinged bodies (issue 17's new results), with the engine that reached them.
+
+    python bench/chain.py --case planar --bodies 4 --seeds 1,2 --engine ours     # our exact, certified pipeline
+    python bench/chain.py --case planar --bodies 5 --seeds 1,2 --engine msolve   # msolve over Q: real roots, degree
+    python bench/chain.py --case spatial --bodies 3 --seeds 1 --engine modp      # degree of the ideal modulo a prime
+
+Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
+`planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
+`spatial-axes` (seed 001's geometry). Descriptions are drawn from a seeded generator, printed with the figures.
+
+Engines: `ours` is the product (Groebner basis over Q on FLINT, Krawczyk certificates, proof of completeness);
+`msolve` is msolve 0.10.1 over Q (tests/msolve_oracle.py), an independent exact solver whose real roots are isolated
+exactly, used here only as a measuring instrument where our engine does not reach; `modp` is the dimension of
+F_p[x]/I from msolve's leading ideal modulo p = 1073741827: equal to the degree over Q for all but finitely many p,
+so it is evidence, NOT a proof.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from fractions import Fraction as F
+from pathlib import Path
+
+sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).resolve().parents[1] / "tests")]
+
+import numpy as np  # noqa: E402
+
+from mechanics.chain import ChainBody, ChainModel, chain_system, principal, solve_chain  # noqa: E402
+from mechanics.chain_symmetry import sign_symmetries  # noqa: E402
+
+PRIME = 1073741827
+
+
+def _tensor(r: random.Random):
+    """A physical tensor: diagonal 20..60, products of inertia up to 3/5 (second moment stays positive)."""
+    J = [[F(0)] * 3 for _ in range(3)]
+    for a in range(3):
+        J[a][a] = F(r.randint(40, 120), 2)
+    for a in range(3):
+        for b in range(a):
+            J[a][b] = J[b][a] = F(r.randint(-3, 3), r.randint(1, 5))
+    return tuple(tuple(row) for row in J)
+
+
+def _vector(r: random.Random):
+    return tuple(F(r.randint(-9, 9), r.randint(1, 5)) for _ in range(3))
+
+
+def _axis(r: random.Random):
+    return (F(r.choice([-1, 1]) * r.randint(1, 9), r.randint(1, 5)), F(0), F(0))
+
+
+def random_chain(case: str, n: int, seed: int) -> ChainModel:
+    r = random.Random(seed)
+    on_axes = case.endswith("-axes")
+    bodies = []
+    for i in range(n):
+        if on_axes:
+            J = principal(*(r.randint(10, 60) for _ in range(3)))
+            prev, nxt = (_axis(r) if i else None), (_axis(r) if i < n - 1 else None)
+        else:
+            J = _tensor(r)
+            prev, nxt = (_vector(r) if i else None), (_vector(r) if i < n - 1 else None)
+        bodies.append(ChainBody(F(r.randint(1, 20)), J, prev, nxt))
+    return ChainModel(tuple(bodies), planar=case.startswith("planar"))
+
+
+def _msolve(system, characteristic: int, flags: list[str], timeout: float) -> tuple[str, float]:
+    from msolve_oracle import msolve_binary, msolve_input
+
+    text = msolve_input(system).split("\n", 2)
+    text[1] = str(characteristic)
+    with tempfile.TemporaryDirectory() as d:
+        src, out = Path(d) / "in.ms", Path(d) / "out.ms"
+        src.write_text("\n".join(text))
+        start = time.perf_counter()
+        subprocess.run([msolve_binary(), "-t", "1", "-f", str(src), "-o", str(out), *flags], check=True,
+                       timeout=timeout, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return out.read_text(), time.perf_counter() - start
+
+
+def _standard_count(leading: list[tuple[int, ...]], n: int) -> int:
+    """dim of the quotient by a monomial ideal (zero-dimensional), by walking the staircase."""
+    lms = np.array(leading, dtype=np.int64).reshape(-1, n)
+    frontier = np.zeros((1, n), dtype=np.int64)
+    count = 0
+    while len(frontier):
+        keep = ~np.all(lms[None, :, :] <= frontier[:, None, :], axis=2).any(axis=1)
+        frontier = frontier[keep]
+        count += len(frontier)
+        if count > 10**6:
+            raise ValueError("not zero-dimensional (or too large)")
+        frontier = np.unique((frontier[:, None, :] + np.eye(n, dtype=np.int64)[None]).reshape(-1, n), axis=0)
+    return count
+
+
+def degree_mod_p(system, timeout: float) -> tuple[int, float]:
+    """dim F_p[x]/I_p from msolve's leading ideal (-g 1) modulo PRIME."""
+    import sympy as sp
+
+    text, seconds = _msolve(system, PRIME, ["-g", "1"], timeout)
+    xs = sp.symbols(system.variables)
+    body = "".join(line for line in text.splitlines() if not line.startswith("#")).strip().rstrip(":").strip()
+    if body.startswith("[") and body.endswith("]"):
+        body = body[1:-1]
+    monos = [sp.Poly(sp.sympify(t.replace("^", "**")), *xs).monoms()[0] for t in body.split(",") if t.strip()]
+    return _standard_count(monos, len(xs)), seconds
+
+
+def run(case: str, n: int, seed: int, engine: str, timeout: float) -> dict:
+    model = random_chain(case, n, seed)
+    system = chain_system(model)
+    out = {"case": case, "bodies": n, "seed": seed, "engine": engine, "unknowns": system.nvars,
+           "sign_group": sign_symmetries(system).order}
+    if engine == "ours":
+        start = time.perf_counter()
+        res = solve_chain(model)
+        out.update(real=len(res.equilibria), complex=res.complex_count, degree=res.degree, complete=res.complete,
+                   families=len(res.families), seconds=round(time.perf_counter() - start, 2))
+    elif engine == "msolve":
+        from msolve_oracle import real_solutions
+
+        boxes, seconds = real_solutions(system, timeout=timeout)
+        out.update(real=len(boxes), seconds=round(seconds, 2))
+        deg, s2 = degree_mod_p(system, timeout)
+        out.update(degree_mod_p=deg, seconds_mod_p=round(s2, 2))
+    else:
+        deg, seconds = degree_mod_p(system, timeout)
+        out.update(degree_mod_p=deg, prime=PRIME, seconds=round(seconds, 2))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--case", default="planar", choices=["planar", "planar-axes", "spatial", "spatial-axes"])
+    ap.add_argument("--bodies", type=int, default=4)
+    ap.add_argument("--seeds", default="1")
+    ap.add_argument("--engine", default="ours", choices=["ours", "msolve", "modp"])
+    ap.add_argument("--timeout", type=float, default=3600)
+    a = ap.parse_args()
+    for seed in (int(s) for s in a.seeds.split(",")):
+        print(json.dumps(run(a.case, a.bodies, seed, a.engine, a.timeout)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
