@@ -11,7 +11,7 @@ from __future__ import annotations
 from fractions import Fraction
 from itertools import combinations
 
-from pydantic import BaseModel, Field, field_validator, model_validator
+from pydantic import BaseModel, Field, StrictBool, field_validator, model_validator
 
 from schemas.common import AlignmentOut, Certificate, FamilyOut, InertiaIn, Matrix3, Stability, Strict, positive_mass
 from schemas.exact import Exact
@@ -93,7 +93,7 @@ class ChainRequest(Strict):
     """A chain of 1..6 rigid bodies joined by ideal spherical hinges (or cylindrical ones normal to the orbit plane)."""
 
     bodies: list[ChainBodyIn] = Field(description="bodies in chain order")
-    planar: bool = Field(False, description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000")
+    planar: StrictBool = Field(False, description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000")
 
     model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
 

@@ -85,3 +85,5 @@ def test_planar_verdicts_of_the_worked_example():
     assert by_pitch[(half, half)] == "stable" and by_pitch[(-half, -half)] == "stable"
     assert by_pitch[(0.0, 0.0)] == "unstable"  # the chain along the velocity
     assert list(by_pitch.values()).count("stable") == 4
+    vertical = [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]
+    assert chain_hessian(model, [vertical, vertical]) == [[6, 0], [0, 6]]  # README's hand computation
