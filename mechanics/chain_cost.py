@@ -12,7 +12,7 @@ and solve_chain on the 2-core build machine under the other engineers' load (loa
 | planar, N = 4, general position | 8 | 256 (mod p) | Buchberger not done after 300 s |
 | planar, N = 5, seed 000 geometry | 10 | 1024 (mod p) | not done after 600 s |
 | two bodies, seed 001 geometry | 12 | 960 | 5-9 s (104 s with a body's axes relabelled) |
-| two bodies, general position | 12 | 960 (mod p) | not done after 900 s |
+| two bodies, general position | 12 | 960 (mod p) | Buchberger not done after 10 min |
 | three or more spatial bodies | 18+ | see README | out of reach |
 """
 from __future__ import annotations
