@@ -81,13 +81,15 @@ class GroebnerBasis:
 
     def normal_form(self, monomial: Monomial) -> dict[Monomial, Fraction]:
         """NF(x^m) exactly: the unique combination of standard monomials congruent to x^m."""
+        out, scale = self.scaled_normal_form(self.ctx.from_dict({tuple(monomial) + (0,): 1}))
+        return {m: Fraction(c, scale) for m, c in out.items()}
+
+    def scaled_normal_form(self, poly: flint.fmpz_mpoly) -> tuple[dict[Monomial, int], int]:
+        """NF(poly) as integer coefficients over one common denominator (the marker variable keeps the scale)."""
         n = len(self.variables)
-        gens = self.ctx.gens()
-        term = self.ctx.from_dict({tuple(monomial) + (0,): 1})
-        marker = gens[n]
-        r = (term + marker).reduction_primitive_part(flint.fmpz_mpoly_vec(list(self.polys), self.ctx))
-        scale = None
-        out = {}
+        marker = self.ctx.gens()[n]
+        r = (poly + marker).reduction_primitive_part(flint.fmpz_mpoly_vec(list(self.polys), self.ctx))
+        scale, out = None, {}
         for m, c in r.to_dict().items():
             if m[n]:
                 scale = int(c)
@@ -95,7 +97,7 @@ class GroebnerBasis:
                 out[tuple(m[:n])] = int(c)
         if scale is None:
             raise ArithmeticError("normal form lost its marker")
-        return {m: Fraction(c, scale) for m, c in out.items()}
+        return out, scale
 
 
 

@@ -62,25 +62,9 @@ def precision(bits: int):
         flint.ctx.prec = old
 
 
-def _normal_form(gb: GroebnerBasis, poly: flint.fmpz_mpoly) -> tuple[dict[Monomial, int], int]:
-    """NF(poly) = (integer coefficients, common denominator), exactly (the marker keeps the scale)."""
-    n = len(gb.variables)
-    marker = gb.ctx.gens()[n]
-    r = (poly + marker).reduction_primitive_part(flint.fmpz_mpoly_vec(list(gb.polys), gb.ctx))
-    scale, out = None, {}
-    for m, c in r.to_dict().items():
-        if m[n]:
-            scale = int(c)
-        else:
-            out[tuple(m[:n])] = int(c)
-    if scale is None:
-        raise ArithmeticError("normal form lost its marker")
-    return out, scale
-
-
 def _vector(gb: GroebnerBasis, poly: flint.fmpz_mpoly, index: dict[Monomial, int]) -> list[flint.fmpq]:
     """The coordinates of NF(poly) on the standard monomials."""
-    nf, scale = _normal_form(gb, poly)
+    nf, scale = gb.scaled_normal_form(poly)
     v = [flint.fmpq(0)] * len(index)
     for m, c in nf.items():
         v[index[m]] = flint.fmpq(c, scale)

@@ -27,11 +27,6 @@ from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitu
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System
 
-def _survivors(f: Polynomial, zero_mask: int) -> int:
-    """Number of terms of f that survive setting the coordinates in zero_mask to 0."""
-    return sum(1 for m, _ in f.terms if not any(e and (zero_mask >> i) & 1 for i, e in enumerate(m)))
-
-
 def zero_patterns(system: System) -> Iterator[tuple[int, ...]]:
     """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum)."""
     supports = tuple(tuple(sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms) for f in system.equations)

@@ -11,59 +11,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from groebner import Polynomial, System
+from groebner import System
+from groebner.quotient import sign_symmetries as groebner_sign_symmetries
+from groebner.symmetry import is_symmetry
 
 MAX_GENERATORS = 10
 """At most 2^10 group elements are handed to the solver (each orbit is certified from one point)."""
 
 
-def _apply(f: Polynomial, s: tuple[int, ...]) -> Polynomial:
-    out = {}
-    for m, c in f.terms:
-        sign = 1
-        for si, e in zip(s, m):
-            if si < 0 and e % 2:
-                sign = -sign
-        out[m] = c * sign
-    return Polynomial.from_terms(out)
-
-
 def verified(system: System, s: tuple[int, ...]) -> bool:
-    """Exact check: x -> s x sends every equation to + or - itself."""
-    for f in system.equations:
-        g = _apply(f, s)
-        if g != f and g != Polynomial.from_terms({m: -c for m, c in f.terms}):
-            return False
-    return True
-
-
-def _parity(m: tuple[int, ...]) -> int:
-    return sum(1 << i for i, e in enumerate(m) if e % 2)
-
-
-def _null_space(rows: list[int], n: int) -> list[int]:
-    """A basis of {t in GF(2)^n : <r, t> = 0 for every r in rows} (bit i of an int = coordinate i)."""
-    pivots: dict[int, int] = {}  # pivot column -> reduced row
-    for r in rows:
-        for col, p in pivots.items():
-            if r >> col & 1:
-                r ^= p
-        if not r:
-            continue
-        col = r.bit_length() - 1
-        for c2 in list(pivots):
-            if pivots[c2] >> col & 1:
-                pivots[c2] ^= r
-        pivots[col] = r
-    free = [c for c in range(n) if c not in pivots]
-    basis = []
-    for f in free:
-        t = 1 << f
-        for col, p in pivots.items():
-            if p >> f & 1:
-                t |= 1 << col
-        basis.append(t)
-    return basis
+    """Exact check: x -> s x sends every equation to + or - itself (groebner.symmetry.is_symmetry)."""
+    return is_symmetry(system, s)
 
 
 def _reduce(vectors: list[int]) -> list[int]:
@@ -123,11 +81,7 @@ def orbital_rotations(variables: tuple[str, ...]) -> list[tuple[int, ...]]:
 def sign_symmetries(system: System) -> SignSymmetries:
     """All sign symmetries of `system` (GF(2) null space), each generator verified exactly; orbital ones first."""
     n = system.nvars
-    rows = []
-    for f in system.equations:
-        first = _parity(f.terms[0][0])
-        rows += [first ^ _parity(m) for m, _ in f.terms[1:]]
-    basis = _null_space(rows, n)
+    basis = [sum(1 << i for i, b in enumerate(v) if b) for v in groebner_sign_symmetries(system)]  # GF(2) null space
     to_signs = lambda t: tuple(-1 if t >> i & 1 else 1 for i in range(n))  # noqa: E731
     to_bits = lambda s: sum(1 << i for i, v in enumerate(s) if v < 0)  # noqa: E731
     orbital = [to_bits(s) for s in orbital_rotations(system.variables)]

@@ -135,6 +135,15 @@ def install_error_handlers(app: FastAPI) -> None:
                 content={"detail": "this request needed more memory than the limit of its process (ORBEQ_MEMORY_MB)",
                          "use": JOBS_PATH},
             )
+        from groebner.invariants import InvariantViolated
+
+        if isinstance(exc, InvariantViolated):  # groebner.invariants: the answer contradicts itself, never listed
+            log.error("engine invariant violated on %s %s: %s", request.method, request.url.path, exc)
+            return JSONResponse(
+                status_code=500,
+                content={"detail": f"the engine's answer failed its own checks ({exc}); it is refused rather than "
+                                   "listed. This is a bug of the engine at these parameters: please report the request"},
+            )
         log.exception("unhandled error on %s %s", request.method, request.url.path)
         return JSONResponse(
             status_code=500,

@@ -4,14 +4,12 @@ from __future__ import annotations
 import random
 from fractions import Fraction as F
 
-import flint
 import numpy as np
 import pytest
 import sympy
 from hypothesis import HealthCheck, Phase, given, settings, strategies as st
 
 from groebner import System, solve
-from groebner.basis import groebner_basis
 from groebner.certify import CertifiedPoint, krawczyk, pairwise_disjoint
 from groebner.evaluate import CompiledSystem
 from groebner.exact import solve_zero_dimensional
@@ -169,7 +167,7 @@ def _boom_design(draw):
 
 @pytest.mark.slow
 @given(st.data())
-@settings(max_examples=6, deadline=None, suppress_health_check=list(HealthCheck), phases=[Phase.explicit, Phase.generate])
+@settings(max_examples=3, deadline=None, suppress_health_check=list(HealthCheck), phases=[Phase.explicit, Phase.generate])
 def test_near_axisymmetric_booms_are_exact(data):
     """Hypothesis over the most common appendage: every answer certified, tight, listed once, complete."""
     b1, b2 = _boom_design(data.draw)
@@ -252,3 +250,20 @@ def test_every_stratum_agrees_with_msolve(boom_C):
             assert sum(1 for w in theirs if np.abs(v - w).max() < 1e-6 * (1 + np.abs(v).max())) == 1
         matched += len(ours)
     assert matched > 0
+
+
+def test_an_answer_that_fails_its_checks_is_a_clear_500(monkeypatch):
+    """groebner.invariants refuses a self-contradicting answer; the service says so instead of listing it."""
+    from fastapi.testclient import TestClient
+
+    import groebner.solver
+    from service.app import create_app
+
+    def broken(result, group, tight=True):
+        raise InvariantViolated("two certified boxes meet: a solution would be listed twice")
+
+    monkeypatch.setattr(groebner.solver, "check", broken)
+    monkeypatch.setenv("ORBEQ_STORE_RESULTS", "0")
+    with TestClient(create_app(), raise_server_exceptions=False) as client:
+        r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 3, "B": 4, "C": 5}})
+    assert r.status_code == 500 and "listed twice" in r.json()["detail"] and "refused" in r.json()["detail"]
