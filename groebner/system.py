@@ -96,14 +96,10 @@ def integer_primitive(f: Polynomial) -> dict[Monomial, int]:
     """The integer polynomial c f with c > 0 clearing denominators and content (same zero set)."""
     from math import gcd, lcm
 
-    den = 1
-    for _, c in f.terms:
-        den = lcm(den, c.denominator)
-    ints = {m: int(c * den) for m, c in f.terms}
-    g = 0
-    for v in ints.values():
-        g = gcd(g, v)
-    return {m: v // g for m, v in ints.items()}
+    den = lcm(*(c.denominator for _, c in f.terms)) if f.terms else 1
+    ints = {m: c.numerator * (den // c.denominator) for m, c in f.terms}
+    g = gcd(*ints.values()) if ints else 1
+    return {m: v // g for m, v in ints.items()} if g > 1 else ints
 
 
 def flint_context(variables: Sequence[str], order: str = "degrevlex") -> flint.fmpz_mpoly_ctx:
