@@ -228,24 +228,126 @@ def _intermediate(k: int):
 
 
 @lru_cache(maxsize=None)
-def _body_block() -> tuple[Callable, Callable, Callable]:
-    """M, F, K of one body's own terms of T + U (L_i included), lambdified in (R0 entries, A, B, C, L)."""
+def _body_symbolic() -> tuple[list, tuple]:
+    """Arguments (R0 entries, A, B, C, L) and M, F, K of one body's own terms of T + U (L_i included)."""
     Ry, Oy, ys, y_of_x, q, dq, R0 = _intermediate(1)
     p = _parameter_symbols(1)
     Lag = kinetic_energy(Ry, Oy, p) + force_function(Ry, p)
-    args = R0 + p.A + p.B + p.C + p.L
-    return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in _quadratic_part(Lag, ys, y_of_x, q, dq))
+    return R0 + p.A + p.B + p.C + p.L, _quadratic_part(Lag, ys, y_of_x, q, dq)
+
+
+@lru_cache(maxsize=None)
+def _pair_symbolic() -> tuple[list, tuple]:
+    """Arguments (R_i0, R_j0 entries, N_ij) and M, F, K (6x6) of the coupling terms N_ij of T + U for one pair."""
+    Ry, Oy, ys, y_of_x, q, dq, R0 = _intermediate(2)
+    p = _parameter_symbols(2)
+    only_pair = _Symbols([0, 0], [0, 0], [0, 0], [0, 0], p.N)
+    Lag = kinetic_energy(Ry, Oy, only_pair) + force_function(Ry, only_pair)
+    return R0 + p.N, _quadratic_part(Lag, ys, y_of_x, q, dq)
+
+
+@lru_cache(maxsize=None)
+def _body_block() -> tuple[Callable, Callable, Callable]:
+    """M, F, K of one body's own terms of T + U (L_i included), lambdified in (R0 entries, A, B, C, L)."""
+    args, blocks = _body_symbolic()
+    return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in blocks)
 
 
 @lru_cache(maxsize=None)
 def _pair_block() -> tuple[Callable, Callable, Callable]:
     """M, F, K (6x6) of the coupling terms N_ij of T + U for one pair, lambdified in (R_i0, R_j0 entries, N_ij)."""
-    Ry, Oy, ys, y_of_x, q, dq, R0 = _intermediate(2)
-    p = _parameter_symbols(2)
-    only_pair = _Symbols([0, 0], [0, 0], [0, 0], [0, 0], p.N)
-    Lag = kinetic_energy(Ry, Oy, only_pair) + force_function(Ry, only_pair)
-    args = R0 + p.N
-    return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in _quadratic_part(Lag, ys, y_of_x, q, dq))
+    args, blocks = _pair_symbolic()
+    return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in blocks)
+
+
+def _integer_lambdify(args: list, X: sp.Matrix) -> Callable:
+    """X as integer-coefficient polynomials (asserted), printed for exact and ball arithmetic (mechanics.potential)."""
+    from mechanics.potential import _lambdify
+
+    for e in X:
+        if e != 0:
+            assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()), e
+    return _lambdify(args, X.tolist())
+
+
+@lru_cache(maxsize=None)
+def _certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
+    """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments."""
+    out = []
+    for args, (M, F, _) in (_body_symbolic(), _pair_symbolic()):
+        out += [_integer_lambdify(args, sp.expand(M)), _integer_lambdify(args, sp.expand(F - F.T))]
+    return tuple(out)
+
+
+def _lift(values: list) -> list:
+    """All exact (int/Fraction) stay exact; otherwise every value becomes a ball (floats at their binary value)."""
+    from mechanics.intervals import is_exact, to_arb
+
+    if all(is_exact(v) for v in values):
+        return [Fraction(v) for v in values]
+    return [to_arb(v) for v in values]
+
+
+def linearize_certified(chain: Chain, Rs: Sequence) -> Pencil:
+    """M q'' + G q' + K q = 0 at R_1..R_k in exact rationals (int/Fraction input) or balls (any arb or float input).
+
+    Same Lagrangian as linearize(); K is the Hessian of V (mechanics.potential.hessian), equal to the pencil's
+    stiffness (tests/test_linearization.py).  Entries are nested lists of Fractions or of arb balls."""
+    from mechanics.potential import hessian
+
+    k = chain.k
+    n = 3 * k
+    flat = [[R[m][n_] if isinstance(R, (list, tuple)) else R[m, n_] for m in range(3) for n_ in range(3)] for R in Rs]
+    params = [[chain.A[i], chain.B[i], chain.C[i], chain.L[i]] for i in range(k)]
+    pairs = [(i, j, nij) for (i, j), nij in chain.N if nij != 0]
+    values = _lift([x for f in flat for x in f] + [x for p in params for x in p] + [nij for _, _, nij in pairs])
+    cut = 9 * k
+    flat = [values[9 * i : 9 * i + 9] for i in range(k)]
+    params = [values[cut + 4 * i : cut + 4 * i + 4] for i in range(k)]
+    nvals = values[cut + 4 * k :]
+    zero = values[0] * 0
+    M = [[zero for _ in range(n)] for _ in range(n)]
+    G = [[zero for _ in range(n)] for _ in range(n)]
+    bM, bG, pM, pG = _certified_blocks()
+    for i in range(k):
+        for X, f in ((M, bM), (G, bG)):
+            B = f(*(flat[i] + params[i]))
+            for a in range(3):
+                for b in range(3):
+                    X[3 * i + a][3 * i + b] += B[a][b]
+    for (i, j, _), nij in zip(pairs, nvals):
+        idx = list(range(3 * i, 3 * i + 3)) + list(range(3 * j, 3 * j + 3))
+        for X, f in ((M, pM), (G, pG)):
+            B = f(*(flat[i] + flat[j] + [nij]))
+            for a in range(6):
+                for b in range(6):
+                    X[idx[a]][idx[b]] += B[a][b]
+    Rv = [[[flat[i][3 * m + c] for c in range(3)] for m in range(3)] for i in range(k)]
+    K = hessian(potential_coefficients(chain), Rv)
+    return Pencil(M=M, G=G, K=K)
+
+
+def frozen_coordinates(chain: Chain) -> tuple[int, ...]:
+    """Tangent coordinates that are not degrees of freedom: the spin of a rod (A_i = 0, hence B_i = C_i) about its axis.
+
+    With A_i = 0 the triangle inequality forces B_i = C_i; then T and U do not depend on the rotation of body i about
+    its x axis nor on its rate (the axis e1 is fixed by it, q^2 + r^2 and x32^2 + x33^2 are invariant): coordinate
+    3i is cyclic with zero inertia and is removed before the stability tests."""
+    out = []
+    for i in range(chain.k):
+        if chain.A[i] == 0:
+            if chain.B[i] != chain.C[i]:
+                raise ValueError(f"body {i + 1}: A = 0 needs B = C (triangle inequality)")
+            out.append(3 * i)
+    return tuple(out)
+
+
+COORDINATE_AXES = ("x", "y", "z")
+
+
+def coordinate_names(k: int) -> tuple[str, ...]:
+    """Names of the tangent coordinates theta: 'body1 about x', ... (small rotations about the body's own axes)."""
+    return tuple(f"body{i + 1} about {a}" for i in range(k) for a in COORDINATE_AXES)
 
 
 def _rot_args(Rs: Sequence) -> list[float]:

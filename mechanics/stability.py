@@ -1,39 +1,52 @@
-"""Stability verdicts with evidence (SPEC.md, "What a stability verdict means").
+"""Stability verdicts with evidence and margins (SPEC.md, "What a stability verdict means").
 
-Two tests, in this order:
+Before the tests, tangent coordinates that are not degrees of freedom (a rod's spin about its own axis,
+mechanics.linearization.frozen_coordinates) are removed.  Then, in this order:
 
 * the energy test: the Hessian of V on the tangent space of SO(3)^k (mechanics.potential); positive definite means
-  Lyapunov stability by the Jacobi integral (seed 000, conditions (24); seed 001 section 3).  The eigenvalues are
-  enclosed rigorously (Weyl + Ostrowski bounds in ball arithmetic around a floating eigendecomposition) and, for
-  exact input, the inertia is counted exactly (Descartes' rule on the characteristic polynomial, exact for the
-  real-rooted characteristic polynomial of a symmetric matrix; Sylvester's law of inertia).
-* the linearisation M q'' + G q' + K q = 0 (mechanics.linearization), with K = the same Hessian: an eigenvalue of
-  the pencil lambda^2 M + lambda G + K with positive real part means instability; all on the imaginary axis means
-  stable in the first approximation (linearly_stable).
+  Lyapunov stability by the Jacobi integral (seed 000, conditions (24); seed 001 section 3).  Eigenvalues enclosed
+  rigorously, inertia counted exactly for exact input (mechanics.inertia).
+* an odd number of negative Hessian eigenvalues proves instability without kinetic data: det K < 0 while
+  det(lambda^2 M + lambda G + K) -> +inf as lambda -> +inf (M positive definite), so a real positive root exists.
+* the linearisation M q'' + G q' + K q = 0 (mechanics.linearization) with K = the same Hessian: its spectrum is
+  certified (mechanics.pencil): an eigenvalue proven off the imaginary axis means instability; all eigenvalues proven
+  on it and semisimple means stable in the first approximation (linearly_stable); a Jordan block on the axis, or an
+  enclosure not decided, leaves the verdict undetermined with the reason.
 
-An odd number of negative Hessian eigenvalues proves instability without kinetic data: det K < 0 while
-det(lambda^2 M + lambda G + K) -> +inf as lambda -> +inf (M positive definite), so a real positive root exists.
+Each verdict carries a margin (mechanics.margins).  An equilibrium given as balls is taken exactly when a simple
+rational point in its balls satisfies the equilibrium equations exactly (then it is the box's unique solution, the
+boxes of the solver being isolating), so that exact equilibria (signed permutations, ...) get exact verdicts.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from fractions import Fraction
+from numbers import Rational
 from typing import Any, Literal, Sequence
 
 import numpy as np
-from flint import arb, arb_mat, fmpq, fmpq_mat
+from flint import arb, fmpq_mat
 
-from mechanics.potential import PotentialCoefficients, hessian
+from mechanics.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia, hessian_evidence  # noqa: F401
+from mechanics.intervals import Interval, fraction_of_arb, is_exact, mid, to_fmpq  # noqa: F401
+from mechanics.margins import energy_margin, growth_margin, krein_margin, labelled
+from mechanics.pencil import Spectrum, certified_spectrum
+from mechanics.potential import PotentialCoefficients, gradient, hessian
 
 VerdictName = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
 RULE_ENERGY = "energy: Hessian of V positive definite (Lyapunov function from the Jacobi integral)"
 RULE_ODD = "odd number of negative Hessian eigenvalues: det K < 0, so the pencil has a real positive eigenvalue"
-RULE_PENCIL_UNSTABLE = "linearisation: a pencil eigenvalue has positive real part"
+RULE_PENCIL_UNSTABLE = "linearisation: a pencil eigenvalue has positive real part (certified enclosure)"
 RULE_PENCIL_CENTRE = (
-    "linearisation: even nonzero number of negative Hessian eigenvalues, all pencil eigenvalues on the imaginary axis"
+    "linearisation: even nonzero number of negative Hessian eigenvalues, all pencil eigenvalues proven on the "
+    "imaginary axis and semisimple"
 )
+RULE_JORDAN = (
+    "linearisation: all pencil eigenvalues on the imaginary axis, but a repeated one has a Jordan block: the "
+    "linearised motion grows like t (not linearly stable), no eigenvalue has Re > 0 (not unstable by linearisation)"
+)
+RULE_PENCIL_UNRESOLVED = "linearisation: the certified spectrum does not decide (see spectrum.reason)"
 RULE_ZERO = "zero Hessian eigenvalue: the quadratic tests do not decide"
 RULE_UNRESOLVED = "a Hessian eigenvalue enclosure contains 0 at this precision: the energy test does not decide"
 RULE_NO_KINETIC = "even nonzero number of negative Hessian eigenvalues and no kinetic energy: linearisation out of reach"
@@ -45,189 +58,192 @@ OUT_OF_REACH_DIMENSIONLESS = (
 
 
 @dataclass(frozen=True)
-class Interval:
-    """A closed real interval [lo, hi] (outward-rounded floats) certified to contain a value."""
-
-    lo: float
-    hi: float
-
-    def contains_zero(self) -> bool:
-        """True when 0 lies in [lo, hi]."""
-        return self.lo <= 0.0 <= self.hi
-
-
-@dataclass(frozen=True)
-class HessianEvidence:
-    """Certified facts about the tangent-space Hessian of V: eigenvalue enclosures and inertia (negative, zero, positive)."""
-
-    eigenvalues: tuple[Interval, ...]
-    negative: int | None
-    zero: int | None
-    positive: int | None
-    method: str
-
-
-@dataclass(frozen=True)
 class Pencil:
-    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric)."""
+    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
 
-    M: np.ndarray
-    G: np.ndarray
-    K: np.ndarray
+    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
+
+    M: Any
+    G: Any
+    K: Any
 
 
 @dataclass(frozen=True)
 class StabilityVerdict:
-    """One verdict of SPEC.md with its evidence: Hessian enclosures, negative count, pencil eigenvalues, deciding rule."""
+    """One verdict of SPEC.md with its evidence: Hessian enclosures, certified pencil spectrum, margin, deciding rule."""
 
     verdict: VerdictName
     rule: str
     hessian: HessianEvidence
     pencil_eigenvalues: tuple[complex, ...] | None = None
     out_of_reach: tuple[str, ...] = field(default=())
+    spectrum: Spectrum | None = None
+    margin: dict | None = None
+    zero_modes: tuple[dict, ...] = ()
+    removed: tuple[str, ...] = ()
+    coordinates: tuple[str, ...] = ()
+    exact_equilibrium: bool = False
 
     def to_dict(self) -> dict:
-        """JSON-ready form (complex numbers as [re, im])."""
-        d = asdict(self)
-        d["hessian"]["eigenvalues"] = [[e.lo, e.hi] for e in self.hessian.eigenvalues]
-        if self.pencil_eigenvalues is not None:
-            d["pencil_eigenvalues"] = [[z.real, z.imag] for z in self.pencil_eigenvalues]
-        d["out_of_reach"] = list(self.out_of_reach)
-        d["negative_count"] = self.hessian.negative
-        return d
+        """JSON-ready form (complex numbers as [re, im], intervals as [lo, hi])."""
+        return {
+            "verdict": self.verdict,
+            "rule": self.rule,
+            "hessian": {
+                "eigenvalues": [e.to_list() for e in self.hessian.eigenvalues],
+                "negative": self.hessian.negative,
+                "zero": self.hessian.zero,
+                "positive": self.hessian.positive,
+                "method": self.hessian.method,
+            },
+            "negative_count": self.hessian.negative,
+            "pencil_eigenvalues": None if self.pencil_eigenvalues is None
+            else [[z.real, z.imag] for z in self.pencil_eigenvalues],
+            "spectrum": self.spectrum.to_dict() if self.spectrum is not None else None,
+            "margin": self.margin,
+            "zero_modes": list(self.zero_modes),
+            "removed_coordinates": list(self.removed),
+            "coordinates": list(self.coordinates),
+            "exact_equilibrium": self.exact_equilibrium,
+            "out_of_reach": list(self.out_of_reach),
+        }
 
 
 # ---------------------------------------------------------------------------------------------------------------
-# Hessian: certified eigenvalue enclosures and inertia
-
-
-def _is_exact(x: Any) -> bool:
-    return isinstance(x, (int, Fraction)) and not isinstance(x, bool)
-
-
-def _to_arb(x: Any) -> arb:
-    if isinstance(x, arb):
-        return x
-    if isinstance(x, Fraction):
-        return arb(fmpq(x.numerator, x.denominator))
-    if isinstance(x, int):
-        return arb(x)
-    return arb(float(x))  # a float is taken at its exact binary value
-
-
-def _mid(x: Any) -> float:
-    return float(x.mid()) if isinstance(x, arb) else float(x)
-
-
-def _outward(x: arb) -> Interval:
-    lo, hi = float(x.lower()), float(x.upper())
-    return Interval(math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf))
-
-
-def eigenvalue_enclosures(H: Sequence[Sequence[Any]]) -> tuple[Interval, ...]:
-    """Certified enclosures of the eigenvalues of symmetric H (ascending), by Weyl's and Ostrowski's theorems.
-
-    With Q a floating approximation of the eigenvectors and Lam the floating eigenvalues, in ball arithmetic:
-    E = Q^T H Q - diag(Lam) and F = Q^T Q - I.  Weyl: the k-th eigenvalue of Q^T H Q lies in Lam_k +- ||E||_F;
-    Ostrowski: lambda_k(Q^T H Q) = t_k lambda_k(H) with t_k in [1 - ||F||_F, 1 + ||F||_F].
-    """
-    n = len(H)
-    Hf = np.array([[_mid(x) for x in row] for row in H])
-    Hf = (Hf + Hf.T) / 2
-    lam, Q = np.linalg.eigh(Hf)
-    Ha = arb_mat([[_to_arb(x) for x in row] for row in H])
-    Qa = arb_mat([[float(Q[i, j]) for j in range(n)] for i in range(n)])
-    Hp = Qa.transpose() * Ha * Qa
-    Fp = Qa.transpose() * Qa
-    e2 = arb(0)
-    f2 = arb(0)
-    for i in range(n):
-        for j in range(n):
-            d = Hp[i, j] - (arb(float(lam[i])) if i == j else 0)
-            e2 += d * d
-            g = Fp[i, j] - (1 if i == j else 0)
-            f2 += g * g
-    e, f = e2.upper().sqrt(), f2.upper().sqrt()  # sums of squares: sqrt of their upper bounds
-    if not f < 1:
-        raise ArithmeticError("eigenvector approximation not orthogonal enough")
-    t = 1 + f.union(-f)  # [1 - f, 1 + f]
-    return tuple(_outward((arb(float(lam[k])) + e.union(-e)) / t) for k in range(n))
-
-
-def exact_inertia(H: Sequence[Sequence[Any]]) -> tuple[int, int, int]:
-    """(negative, zero, positive) eigenvalue counts of a symmetric rational matrix, exactly.
-
-    The characteristic polynomial p(x) = det(x I - H) of a symmetric matrix has only real roots, so Descartes' rule
-    of signs counts its positive roots exactly; zero roots are the lowest vanishing coefficients.
-    """
-    n = len(H)
-    m = fmpq_mat([[fmpq(Fraction(x).numerator, Fraction(x).denominator) for x in row] for row in H])
-    c = [Fraction(int(q.p), int(q.q)) for q in m.charpoly().coeffs()]  # c[0] + c[1] x + ... + x^n
-    zero = next(i for i, v in enumerate(c) if v != 0)
-    signs = [v > 0 for v in c[zero:] if v != 0]
-    positive = sum(1 for a, b in zip(signs, signs[1:]) if a != b)
-    return n - positive - zero, zero, positive
-
-
-def hessian_evidence(H: Sequence[Sequence[Any]]) -> HessianEvidence:
-    """Eigenvalue enclosures and inertia of H; exact counts for int/Fraction entries, certified by enclosures otherwise."""
-    encl = eigenvalue_enclosures(H)
-    if all(_is_exact(x) for row in H for x in row):
-        neg, zero, pos = exact_inertia(H)
-        return HessianEvidence(encl, neg, zero, pos, "exact: Descartes' rule on the characteristic polynomial")
-    if any(e.contains_zero() or not (e.lo <= e.hi) for e in encl):
-        neg = sum(1 for e in encl if e.hi < 0)
-        pos = sum(1 for e in encl if e.lo > 0)
-        return HessianEvidence(encl, None, None, None, f"ball arithmetic: {neg} < 0, {pos} > 0, rest unresolved")
-    neg = sum(1 for e in encl if e.hi < 0)
-    return HessianEvidence(encl, neg, 0, len(encl) - neg, "ball arithmetic: Weyl and Ostrowski enclosures")
-
-
-# ---------------------------------------------------------------------------------------------------------------
-# Pencil
+# Pencil (floating, for plots and comparisons; the verdicts use mechanics.pencil)
 
 
 def pencil_eigenvalues(p: Pencil) -> tuple[complex, ...]:
-    """Finite eigenvalues of lambda^2 M + lambda G + K via the 2n x 2n companion pencil (scipy.linalg.eig)."""
+    """Finite eigenvalues of lambda^2 M + lambda G + K via the 2n x 2n companion pencil (scipy.linalg.eig), floats."""
     from scipy.linalg import eig
 
-    n = p.M.shape[0]
+    M, G, K = (np.array([[mid(x) for x in row] for row in X], dtype=float) for X in (p.M, p.G, p.K))
+    n = M.shape[0]
     I, Z = np.eye(n), np.zeros((n, n))
-    A = np.block([[Z, I], [-p.K, -p.G]])
-    B = np.block([[I, Z], [Z, p.M]])
+    A = np.block([[Z, I], [-K, -G]])
+    B = np.block([[I, Z], [Z, M]])
     w = eig(A, B, right=False)
     return tuple(complex(z) for z in w if np.isfinite(z))
 
 
-def _scale(p: Pencil) -> float:
-    return max(1.0, float(np.abs(p.K).max()), float(np.abs(p.G).max())) / max(1e-300, float(np.abs(p.M).max()))
+# ---------------------------------------------------------------------------------------------------------------
+# Coordinates: removal of non-degrees of freedom, names, zero modes
+
+
+def _rows(X: Any) -> list[list[Any]]:
+    return [[X[i][j] for j in range(len(X[i]))] for i in range(len(X))]
+
+
+def _exact_or_float(x: Any) -> Any:
+    """Floats (numpy too) as their exact binary value, numpy integers as int; balls unchanged."""
+    if isinstance(x, arb) or is_exact(x):
+        return x
+    if isinstance(x, Rational):
+        return Fraction(int(x.numerator), int(x.denominator))
+    return Fraction(float(x))
+
+
+def _keep(X: Any, drop: Sequence[int]) -> list[list[Any]]:
+    rows = _rows(X)
+    keep = [i for i in range(len(rows)) if i not in set(drop)]
+    return [[rows[i][j] for j in keep] for i in keep]
+
+
+def default_names(n: int) -> tuple[str, ...]:
+    """'body1 about x', ... for 3k coordinates, else q1..qn."""
+    from mechanics.linearization import coordinate_names
+
+    return coordinate_names(n // 3) if n % 3 == 0 else tuple(f"q{i + 1}" for i in range(n))
+
+
+def zero_modes(H: Sequence[Sequence[Any]], ev: HessianEvidence, names: Sequence[str]) -> tuple[dict, ...]:
+    """The Hessian's zero modes, named: an exact kernel basis for rational H, else the eigenvectors whose certified
+    eigenvalue enclosure contains 0 (approximate directions)."""
+    n = len(H)
+    if all(is_exact(x) for row in H for x in row):
+        num, _ = fmpq_mat([[to_fmpq(x) for x in row] for row in H]).numer_denom()
+        X, nullity = num.nullspace()
+        out = []
+        for c in range(nullity):
+            v = np.array([float(int(X[i, c])) for i in range(n)])
+            out.append({"exact": True, "direction": labelled(v, names)})
+        return tuple(out)
+    Hf = np.array([[mid(x) for x in row] for row in H])
+    _, Q = np.linalg.eigh((Hf + Hf.T) / 2)
+    return tuple(
+        {"exact": False, "eigenvalue": e.to_list(), "direction": labelled(Q[:, k], names)}
+        for k, e in enumerate(ev.eigenvalues)
+        if e.contains_zero()
+    )
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The rules
+
+
+def _spectrum_of(p: Pencil) -> Spectrum:
+    try:
+        return certified_spectrum(p.M, p.G, p.K)
+    except (ZeroDivisionError, ArithmeticError, ValueError) as e:
+        return Spectrum((), "failed", False, f"no certified spectrum: {e or type(e).__name__} (is M singular?)")
+
+
+def _midpoints(s: Spectrum) -> tuple[complex, ...]:
+    return tuple(z for e in s.eigenvalues for z in [e.midpoint()] * e.multiplicity)
 
 
 def judge(
-    H: Sequence[Sequence[Any]], pencil: Pencil | None = None, out_of_reach: tuple[str, ...] = ()
+    H: Sequence[Sequence[Any]],
+    pencil: Pencil | None = None,
+    out_of_reach: tuple[str, ...] = (),
+    names: Sequence[str] | None = None,
+    frozen: Sequence[int] = (),
 ) -> StabilityVerdict:
-    """The verdict rules of SPEC.md applied to the Hessian H of V and, if the kinetic energy is known, the pencil."""
-    ev = hessian_evidence(H)
-    lam = pencil_eigenvalues(pencil) if pencil is not None else None
-    tol = 1e-8 * math.sqrt(_scale(pencil)) if pencil is not None else 0.0
-    growing = lam is not None and any(z.real > tol for z in lam)
+    """The verdict rules of SPEC.md applied to the Hessian H of V and, if the kinetic energy is known, the pencil.
 
-    def verdict(v: VerdictName, rule: str, reach: tuple[str, ...] = ()) -> StabilityVerdict:
-        return StabilityVerdict(v, rule, ev, lam, reach)
+    `frozen`: indices of coordinates that are not degrees of freedom, removed from H and the pencil first."""
+    names = tuple(names) if names is not None else default_names(len(H))
+    removed = tuple(names[i] for i in frozen)
+    kept = tuple(x for i, x in enumerate(names) if i not in set(frozen))
+    H = _keep(H, frozen)
+    if pencil is not None:
+        pencil = Pencil(*(_keep([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
+                          for X in (pencil.M, pencil.G, pencil.K)))
+    ev = hessian_evidence(H)
+    cache: dict[str, Spectrum] = {}
+
+    def spectrum() -> Spectrum | None:
+        if pencil is None:
+            return None
+        if "s" not in cache:
+            cache["s"] = _spectrum_of(pencil)
+        return cache["s"]
+
+    def verdict(v: VerdictName, rule: str, reach: tuple[str, ...] = (), margin: dict | None = None,
+                modes: tuple[dict, ...] = ()) -> StabilityVerdict:
+        s = cache.get("s")
+        return StabilityVerdict(v, rule, ev, _midpoints(s) if s is not None else None, reach, s, margin, modes,
+                                removed, kept)
 
     if ev.negative == 0 and ev.zero == 0:
-        return verdict("stable", RULE_ENERGY)
+        spectrum()  # evidence only: positive definite K puts it on the imaginary axis
+        return verdict("stable", RULE_ENERGY, margin=energy_margin(H, ev, kept))
     if ev.negative is not None and ev.negative % 2 == 1 and ev.zero == 0:
-        return verdict("unstable", RULE_ODD)
-    if growing:
-        return verdict("unstable", RULE_PENCIL_UNSTABLE)
+        return verdict("unstable", RULE_ODD, margin=growth_margin(spectrum()))
+    s = spectrum()
+    if s is not None and any(e.location in ("right", "left") for e in s.eigenvalues):
+        return verdict("unstable", RULE_PENCIL_UNSTABLE, margin=growth_margin(s))
     if ev.zero is None:
-        return verdict("undetermined", RULE_UNRESOLVED, out_of_reach)
+        return verdict("undetermined", RULE_UNRESOLVED, out_of_reach, modes=zero_modes(H, ev, kept))
     if ev.zero > 0:
-        return verdict("undetermined", RULE_ZERO, out_of_reach)
-    if lam is None:
+        return verdict("undetermined", RULE_ZERO, out_of_reach, modes=zero_modes(H, ev, kept))
+    if s is None:
         return verdict("undetermined", RULE_NO_KINETIC, out_of_reach)
-    return verdict("linearly_stable", RULE_PENCIL_CENTRE)
+    if s.on_axis() and not s.jordan_blocks():
+        return verdict("linearly_stable", RULE_PENCIL_CENTRE, margin=krein_margin(pencil.M, pencil.G, pencil.K, s))
+    if s.on_axis():
+        return verdict("undetermined", RULE_JORDAN)
+    return verdict("undetermined", RULE_PENCIL_UNRESOLVED)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -239,20 +255,84 @@ def _exactify(R: Any) -> list[list[Any]]:
     return [[R[m][n] for n in range(3)] for m in range(3)]
 
 
+MAX_DENOMINATOR = 10**6
+
+
+def _simple_rational(x: Any) -> Fraction | None:
+    """The exact value of an int / Fraction / float; for a ball, the simplest nearby rational inside it (or None)."""
+    if isinstance(x, arb):
+        q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
+        return q if x.contains(arb(to_fmpq(q))) else None
+    if isinstance(x, Rational):
+        return Fraction(int(x.numerator), int(x.denominator))
+    return Fraction(float(x))
+
+
+def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[list[list[Fraction]]] | None:
+    """Rational rotations R_1..R_k in the given balls that satisfy the equilibrium equations exactly, or None.
+
+    Checked exactly: R R^T = I, det R = 1 and grad V = 0 (the multiplied-out system of SPEC.md).  A solver's
+    certified box holds exactly one solution, so a rational solution in it is that solution."""
+    out = []
+    for R in Rs:
+        E = [[_simple_rational(x) for x in row] for row in _exactify(R)]
+        if any(q is None for row in E for q in row):
+            return None
+        RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
+        det = (E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1]) - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
+               + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0]))
+        if RRt != [[int(i == j) for j in range(3)] for i in range(3)] or det != 1:
+            return None
+        out.append(E)
+    exact_coeffs = all(is_exact(x) for x in list(coeffs.D1) + list(coeffs.D3) + [n for _, n in coeffs.N])
+    if not exact_coeffs or any(g != 0 for g in gradient(coeffs, out)):
+        return None
+    return out
+
+
+def _equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> tuple[list, bool]:
+    exact = exact_equilibrium(coeffs, Rs)
+    return (exact, True) if exact is not None else ([_exactify(R) for R in Rs], False)
+
+
 def potential_verdict(
-    coeffs: PotentialCoefficients, Rs: Sequence[Any], pencil: Pencil | None = None, dimensionless: bool = False
+    coeffs: PotentialCoefficients,
+    Rs: Sequence[Any],
+    pencil: Pencil | None = None,
+    dimensionless: bool = False,
+    frozen: Sequence[int] = (),
 ) -> StabilityVerdict:
     """Verdict at R_1..R_k from the coefficients of V and, when known, the linearisation pencil."""
-    H = hessian(coeffs, [_exactify(R) for R in Rs])
-    return judge(H, pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else ())
+    Rs, exact = _equilibrium(coeffs, Rs)
+    v = judge(hessian(coeffs, Rs), pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else (), frozen=frozen)
+    return _with_exactness(v, exact)
+
+
+def _with_exactness(v: StabilityVerdict, exact: bool) -> StabilityVerdict:
+    from dataclasses import replace
+
+    return replace(v, exact_equilibrium=exact)
+
+
+def chain_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
+    """Verdict for any chain of hinged bodies (mechanics.linearization.Chain), e.g. the three-body chain of seed 000.
+
+    The pencil is formed in exact or ball arithmetic at the (exact, when possible) equilibrium; a rod's spin about its
+    own axis is removed first (mechanics.linearization.frozen_coordinates)."""
+    from mechanics.linearization import frozen_coordinates, linearize_certified, potential_coefficients
+
+    coeffs = potential_coefficients(chain)
+    Rs, exact = _equilibrium(coeffs, list(Rs))
+    pencil = linearize_certified(chain, Rs)
+    v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
+    return _with_exactness(v, exact)
 
 
 def rigid_body_verdict(inertia: Any, R: Any) -> StabilityVerdict:
     """Verdict for one rigid body (moments A, B, C; mechanics.parameters.Inertia) at equilibrium R (SPEC.md)."""
-    from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain
+    from mechanics.linearization import rigid_body_chain
 
-    chain = rigid_body_chain(inertia)
-    return potential_verdict(potential_coefficients(chain), [R], linearize(chain, [R]))
+    return chain_verdict(rigid_body_chain(inertia), [R])
 
 
 def two_body_verdict(source: Any, R1: Any, R2: Any) -> StabilityVerdict:
@@ -262,17 +342,9 @@ def two_body_verdict(source: Any, R1: Any, R2: Any) -> StabilityVerdict:
     linearisation) or a mechanics.parameters.TwoBodyCoefficients (dimensionless input, e.g. from
     dimensionless_coefficients(m1, m2, n1, n2, coupling_sign): energy test only, the rest is reported out of reach).
     """
-    from mechanics.linearization import linearize, potential_coefficients, two_body_chain
+    from mechanics.linearization import two_body_chain
     from mechanics.potential import two_body_potential_coefficients
 
     if isinstance(source, tuple):
-        chain = two_body_chain(*source)
-        return potential_verdict(potential_coefficients(chain), [R1, R2], linearize(chain, [R1, R2]))
+        return chain_verdict(two_body_chain(*source), [R1, R2])
     return potential_verdict(two_body_potential_coefficients(source), [R1, R2], None, dimensionless=True)
-
-
-def chain_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
-    """Verdict for any chain of hinged bodies (mechanics.linearization.Chain), e.g. the three-body chain of seed 000."""
-    from mechanics.linearization import linearize, potential_coefficients
-
-    return potential_verdict(potential_coefficients(chain), list(Rs), linearize(chain, list(Rs)))

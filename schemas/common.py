@@ -60,6 +60,12 @@ class Stability(BaseModel):
 
     verdict: Verdict
     rule: str = Field(description="the rule that decided the verdict")
+    margin: dict | None = Field(
+        None,
+        description="how far the verdict is from changing: stable -> smallest Hessian eigenvalue and its mode; "
+        "linearly_stable -> frequencies, Krein signatures, smallest gap between opposite signatures; "
+        "unstable -> largest growth rate (certified intervals [lo, hi])",
+    )
     evidence: dict = Field(default_factory=dict)
 
 

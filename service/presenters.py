@@ -78,7 +78,8 @@ def stability_out(v) -> Stability:
     d = v.to_dict()
     rule = d.pop("rule")
     verdict = d.pop("verdict")
-    return Stability(verdict=verdict, rule=rule, evidence=d)
+    margin = d.pop("margin", None)
+    return Stability(verdict=verdict, rule=rule, margin=margin, evidence=d)
 
 
 def verdicts_by_orbit(orbits: list[int], judge) -> list[Stability]:

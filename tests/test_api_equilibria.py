@@ -83,8 +83,11 @@ def test_three_rods_have_verdicts_and_none_is_energy_stable(client):
     d = r.json()
     assert d["count"] == 56
     verdicts = collections.Counter(e["stability"]["verdict"] for e in d["equilibria"])
-    assert verdicts["stable"] == 0
-    assert verdicts["unstable"] > 0
+    # the paper's "none" keeps the rods' spins (zero rows of S); removed as non-degrees of freedom, the four chains
+    # along the radius vector are energy-stable and every other equilibrium is decided unstable
+    assert verdicts == {"stable": 4, "unstable": 52}
     for e in d["equilibria"]:
         assert e["stability"]["rule"]
-        assert len(e["stability"]["evidence"]["hessian"]["eigenvalues"]) == 9
+        ev = e["stability"]["evidence"]
+        assert ev["removed_coordinates"] == ["body1 about x", "body2 about x", "body3 about x"]
+        assert len(ev["hessian"]["eigenvalues"]) == 9 - 3

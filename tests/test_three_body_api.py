@@ -33,7 +33,11 @@ def test_three_rods_answer(client):
     for e in d["equilibria"]:
         assert e["group"] in {"11", "12", "13", "14", "15", "16", "17", "18"}
         assert all(-math.pi <= a <= math.pi for a in e["alpha"])
-        assert e["stability"]["verdict"] in {"unstable", "undetermined"}  # rods: none energy-stable (seed 000)
+        # seed 000 finds none energy-stable with the rods' spins kept (S has zero rows); with them removed (not
+        # degrees of freedom) exactly the four chains along the radius vector (alpha = +-pi/2) are, the rest unstable
+        vertical = all(abs(abs(a) - math.pi / 2) < 1e-12 for a in e["alpha"])
+        assert e["stability"]["verdict"] in ({"stable", "unstable"} if vertical else {"unstable"})
+    assert sum(e["stability"]["verdict"] == "stable" for e in d["equilibria"]) == 4
         for i, a in enumerate(e["alpha"]):
             R = e["direction_cosines"][f"body{i + 1}"]
             assert R[1] == [0.0, 1.0, 0.0]
