@@ -37,12 +37,12 @@ def test_three_rods_answer(client):
         # degrees of freedom) exactly the four chains along the radius vector (alpha = +-pi/2) are, the rest unstable
         vertical = all(abs(abs(a) - math.pi / 2) < 1e-12 for a in e["alpha"])
         assert e["stability"]["verdict"] in ({"stable", "unstable"} if vertical else {"unstable"})
-    assert sum(e["stability"]["verdict"] == "stable" for e in d["equilibria"]) == 4
         for i, a in enumerate(e["alpha"]):
             R = e["direction_cosines"][f"body{i + 1}"]
             assert R[1] == [0.0, 1.0, 0.0]
             assert abs(R[0][0] - math.cos(a)) < 1e-12 and abs(R[2][0] + math.sin(a)) < 1e-12
             assert abs(R[0][2] - math.sin(a)) < 1e-12 and abs(R[2][2] - math.cos(a)) < 1e-12
+    assert sum(e["stability"]["verdict"] == "stable" for e in d["equilibria"]) == 4
     g15 = [e for e in d["equilibria"] if e["group"] == "15" and e["sin_alpha"][0] == "1"]
     assert {tuple(e["sin_alpha"]) for e in g15} == {("1", "1/6", "-1/2")}
     assert {e["cos_alpha"][1] for e in g15} == {"sqrt(35)/6", "-sqrt(35)/6"}
