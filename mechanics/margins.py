@@ -22,7 +22,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from mechanics.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia
-from mechanics.intervals import Interval, mid, to_arb
+from flint import arb
+
+from mechanics.intervals import Interval, fraction_of_arb, mid, to_arb
 from mechanics.pencil import Eigenvalue, Spectrum, blocks, certified_spectrum, sub
 
 
@@ -124,13 +126,14 @@ def _block_frequencies(M: Any, G: Any, K: Any, spectrum: Spectrum) -> list[Frequ
         M, G, K = ([[Fraction(x) for x in row] for row in X] for X in (M, G, K))
     else:
         M, G, K = ([[to_arb(x) for x in row] for row in X] for X in (M, G, K))
-    separated = all(a.im.hi < b.im.lo for a, b in zip(freqs, freqs[1:]))
+    box = [e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi)) for e in freqs]
+    separated = all(a.upper() < b.lower() for a, b in zip(box, box[1:]))
     if not separated:
         return [Frequency(e.im, e.multiplicity, None, None) for e in freqs]
-    points = [freqs[0].im.lo / 2]
-    points += [(a.im.hi + b.im.lo) / 2 for a, b in zip(freqs, freqs[1:])]
-    points.append(2 * freqs[-1].im.hi + 1)
-    nu = [_hermitian_negatives(M, G, K, _sample(s, exact), exact) for s in points]
+    points = [arb(box[0].lower()) / 2]
+    points += [(arb(a.upper()) + arb(b.lower())) / 2 for a, b in zip(box, box[1:])]
+    points.append(2 * arb(box[-1].upper()) + 1)
+    nu = [_hermitian_negatives(M, G, K, fraction_of_arb(s) if exact else s, exact) for s in points]
     out = []
     for j, e in enumerate(freqs):
         if nu[j] is None or nu[j + 1] is None:

@@ -21,7 +21,7 @@ Two ways to enclose it, chosen by the input:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Literal, Sequence
 
@@ -46,6 +46,7 @@ class Eigenvalue:
     multiplicity: int
     location: Location
     jordan: int | None
+    imag_ball: Any = field(default=None, compare=False, repr=False)  # the arb enclosure of Im, when finer than floats
 
     def to_dict(self) -> dict:
         """JSON-ready: re, im as [lo, hi]."""
@@ -159,10 +160,12 @@ def certified_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
     parts = []
     for idx in blocks(M, G, K):
         m, g, k = (sub(X, idx) for X in (M, G, K))
-        if all(_exact_zero(x) for row in g for x in row):
+        if all_exact(m, g, k):
+            parts.append(exact_spectrum(m, g, k))
+        elif all(_exact_zero(x) for row in g for x in row):
             parts.append(symmetric_spectrum(m, k))
         else:
-            parts.append(exact_spectrum(m, g, k) if all_exact(m, g, k) else ball_spectrum(m, g, k))
+            parts.append(ball_spectrum(m, g, k))
     if len(parts) == 1:
         return parts[0]
     reasons = "; ".join(p.reason for p in parts if p.reason)
@@ -256,7 +259,7 @@ def _factor_eigenvalues(f: fmpq_poly, mult: int, jordan: int) -> list[Eigenvalue
             if y.imag == 0 and y.real < 0:  # lambda^2 = y < 0 exactly: lambda = +-i sqrt(-y)
                 w = (-y.real).sqrt()
                 for s in (1, -1):
-                    out.append(Eigenvalue(Interval(0.0, 0.0), outward(s * w), mult, "axis", jordan))
+                    out.append(Eigenvalue(Interval(0.0, 0.0), outward(s * w), mult, "axis", jordan, s * w))
                 continue
             if y.imag == 0 and y.real > 0:  # lambda = +-sqrt(y) real
                 w = y.real.sqrt()
@@ -290,6 +293,16 @@ def _located(z: acb, mult: int, jordan: int | None) -> Eigenvalue | None:
     return Eigenvalue(outward(z.real), outward(z.imag), mult, loc, jordan)
 
 
+def _overlapping(eigs: Sequence[Eigenvalue]) -> bool:
+    """Two enclosures of distinct roots share a point of the float grid (raise the precision)."""
+    def box(e: Eigenvalue):
+        return e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi))
+    return any(
+        a.re.lo <= b.re.hi and b.re.lo <= a.re.hi and box(a).overlaps(box(b))
+        for i, a in enumerate(eigs) for b in eigs[i + 1:]
+    )
+
+
 def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
     """Exact decision over Q: factors of the characteristic polynomial, Jordan sizes from the minimal polynomial."""
     A = companion_exact(M, G, K)
@@ -306,6 +319,8 @@ def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
                     break
                 eigs.extend(got)
             else:
+                if _overlapping(eigs) and prec != PRECISIONS[-1]:
+                    continue
                 return Spectrum(tuple(eigs), "exact: factors of the characteristic polynomial of the companion "
                                 "matrix over Q, Jordan block sizes from its minimal polynomial (FLINT)", True)
     finally:
