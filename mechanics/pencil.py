@@ -194,9 +194,10 @@ def symmetric_spectrum(M: Any, K: Any) -> Spectrum:
         elif mu.hi < 0:
             w = arb(-mu.hi).union(arb(-mu.lo)).sqrt()
             out += [Eigenvalue(outward(s * w), Interval(0.0, 0.0), 1, "right" if s > 0 else "left", 1) for s in (1, -1)]
-        else:
-            z = Interval(0.0, 0.0)
-            out += [Eigenvalue(Interval(-1.0, 1.0), z, 1, "unresolved", None)] * 2  # placeholder: mu near 0
+        else:  # mu not separated from 0: |lambda| <= sqrt(max |mu|)
+            r = outward(arb(max(abs(mu.lo), abs(mu.hi))).sqrt())
+            box = Interval(-r.hi, r.hi)
+            out += [Eigenvalue(box, box, 1, "unresolved", None)] * 2
     return Spectrum(tuple(out), "symmetric: G = 0, lambda^2 = -mu with mu the certified eigenvalues of K - mu M "
                     "(Weyl + Ostrowski), semisimple", False, "", all(e.location != "unresolved" for e in out))
 
