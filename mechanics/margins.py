@@ -170,15 +170,35 @@ def opposite_signature_gap(freqs: Sequence[Frequency]) -> Interval | None:
     return Interval(min(g.lo for g in gaps), min(g.hi for g in gaps))
 
 
+def resonances(freqs: Sequence[Frequency], order: int = 4) -> list[list[int]]:
+    """Integer vectors k (1 <= |k|_1 <= order, first nonzero entry > 0) with k . omega = 0 not excluded by the
+    certified enclosures: the resonances a Birkhoff normal form to that order must handle (empty: none possible)."""
+    import itertools
+
+    from flint import arb
+
+    w = [arb(f.omega.lo).union(arb(f.omega.hi)) for f in freqs]
+    out = []
+    for k in itertools.product(range(-order, order + 1), repeat=len(w)):
+        size = sum(abs(x) for x in k)
+        if not 1 <= size <= order or next(x for x in k if x) < 0:
+            continue
+        if sum((x * wi for x, wi in zip(k, w)), arb(0)).contains(0):
+            out.append(list(k))
+    return out
+
+
 def krein_margin(M: Any, G: Any, K: Any, spectrum: Spectrum) -> dict:
-    """Frequencies, their Krein signatures and the smallest gap between opposite signatures."""
+    """Frequencies, their Krein signatures, the smallest gap between opposite signatures, possible resonances."""
     freqs = krein_frequencies(M, G, K, spectrum)
     gap = opposite_signature_gap(freqs)
     return {
         "kind": "krein",
         "frequencies": [f.to_dict() for f in freqs],
         "opposite_signature_gap": gap.to_list() if gap is not None else None,
+        "resonances_to_order_4": resonances(freqs) if len(freqs) <= 4 else None,
         "meaning": "lambda = +-i omega; krein '+' or '-' is the sign of the mode's energy omega^2 u*Mu + u*Ku; "
                    "frequencies of opposite signature that meet can leave the imaginary axis (Krein collision); "
-                   "gap null: all signatures equal (or undecided)",
+                   "gap null: all signatures equal (or undecided); resonances_to_order_4: integer k with "
+                   "k . omega = 0 not excluded by the enclosures (empty: none up to order 4)",
     }

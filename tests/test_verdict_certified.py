@@ -191,3 +191,17 @@ def test_energy_stable_rigid_body_margin_names_the_mode():
             assert 0 < lo <= hi and len(m["mode"]) >= 1 and all(k.startswith("body1 about ") for k in m["mode"])
             return
     raise AssertionError("no stable equilibrium among the 24")
+
+
+def test_resonances_up_to_order_four():
+    """Enclosures exclude k . omega = 0 unless it holds: omega = (1, 2, 3 + 1/7) has 2 w1 - w2 = 0 only."""
+    from mechanics.margins import Frequency, resonances
+    from mechanics.intervals import Interval
+
+    def f(x):
+        return Frequency(Interval(x - 1e-12, x + 1e-12), 1, 1, 0)
+
+    assert resonances([f(1.0), f(2.0), f(3 + 1 / 7)]) == [[2, -1, 0]]
+    assert resonances([f(1.0), f(2 ** 0.5)]) == []
+    v = rigid_body_verdict(inertia_from_k(F(-1, 20), F(-3, 5)), IDENTITY)  # a DeBra-Delp point
+    assert v.verdict == "linearly_stable" and isinstance(v.margin["resonances_to_order_4"], list)
