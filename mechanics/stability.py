@@ -265,7 +265,8 @@ def _simple_rational(x: Any) -> Fraction | None:
         return q if x.contains(arb(to_fmpq(q))) else None
     if isinstance(x, Rational):
         return Fraction(int(x.numerator), int(x.denominator))
-    return Fraction(float(x))
+    q = Fraction(float(x))
+    return q if q.denominator <= MAX_DENOMINATOR else None  # a float far from a simple rational: not tried
 
 
 def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[list[list[Fraction]]] | None:
@@ -275,9 +276,11 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
     certified box holds exactly one solution, so a rational solution in it is that solution."""
     out = []
     for R in Rs:
-        E = [[_simple_rational(x) for x in row] for row in _exactify(R)]
-        if any(q is None for row in E for q in row):
-            return None
+        E = []
+        for row in _exactify(R):
+            E.append([_simple_rational(x) for x in row])
+            if any(q is None for q in E[-1]):
+                return None
         RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
         det = (E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1]) - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
                + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0]))
