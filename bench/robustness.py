@@ -119,9 +119,10 @@ def main() -> int:
           f"families: {outcomes['families']}")
     for kind, cnt in sorted(by_kind.items()):
         print(f"  {kind:8s} " + ", ".join(f"{k} {v}" for k, v in sorted(cnt.items())))
-    for kind, o, s, n, _ in results:
+    for case, (kind, o, s, n, _) in zip(cases, results):
         if o not in ("complete", "families"):
-            print(f"  not complete ({kind}, {s:.1f} s): {o}")
+            what = [str(v) for v in case[1]] if kind == "generic" else case[1]
+            print(f"  not complete ({kind} {what}, {s:.1f} s): {o}")
     print(f"time per point: median {statistics.median(times):.2f} s, 90th percentile {times[int(0.9 * (len(times) - 1))]:.2f} s, "
           f"max {times[-1]:.2f} s")
     olds = [(r[4], r[2]) for r in results if r[4] is not None]

@@ -118,6 +118,11 @@ class _ProductPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
+def _lambdify(args, expr):
+    """sympy.lambdify with powers written as products (see _ProductPrinter): for callers that derive their own."""
+    return sp.lambdify(args, expr, modules="math", printer=_ProductPrinter({"fully_qualified_modules": False}))
+
+
 def _code(name: str, args, expr) -> str:
     """Python source of def name(*args): return expr (nested lists kept), powers written as products."""
     printer = _ProductPrinter({"fully_qualified_modules": False})
