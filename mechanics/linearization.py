@@ -260,23 +260,32 @@ def _pair_block() -> tuple[Callable, Callable, Callable]:
     return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in blocks)
 
 
-def _integer_lambdify(args: list, X: sp.Matrix) -> Callable:
+def _integer_code(name: str, args: list, X: sp.Matrix) -> str:
     """X as integer-coefficient polynomials (asserted), printed for exact and ball arithmetic (mechanics.potential)."""
-    from mechanics.potential import _lambdify
+    from mechanics.potential import _code
 
     for e in X:
         if e != 0:
             assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()), e
-    return _lambdify(args, X.tolist())
+    return _code(name, args, X.tolist())
+
+
+def _derive_certified_blocks() -> str:
+    """The code of M and G = F - F^T of the body terms and of the pair terms."""
+    out = []
+    for tag, (args, (M, F, _)) in (("body", _body_symbolic()), ("pair", _pair_symbolic())):
+        out += [_integer_code(f"{tag}_M", args, sp.expand(M)), _integer_code(f"{tag}_G", args, sp.expand(F - F.T))]
+    return "".join(out)
 
 
 @lru_cache(maxsize=None)
 def _certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
-    """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments."""
-    out = []
-    for args, (M, F, _) in (_body_symbolic(), _pair_symbolic()):
-        out += [_integer_lambdify(args, sp.expand(M)), _integer_lambdify(args, sp.expand(F - F.T))]
-    return tuple(out)
+    """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments;
+    derived once and kept on disk (mechanics.potential.cached_code)."""
+    from mechanics.potential import cached_code
+
+    ns = cached_code("linearization_blocks", __file__, _derive_certified_blocks)
+    return ns["body_M"], ns["body_G"], ns["pair_M"], ns["pair_G"]
 
 
 def _lift(values: list) -> list:

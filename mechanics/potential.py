@@ -118,11 +118,6 @@ class _ProductPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
-def _lambdify(args, expr):
-    """sympy.lambdify with powers written as products (see _ProductPrinter): for callers that derive their own."""
-    return sp.lambdify(args, expr, modules="math", printer=_ProductPrinter({"fully_qualified_modules": False}))
-
-
 def _code(name: str, args, expr) -> str:
     """Python source of def name(*args): return expr (nested lists kept), powers written as products."""
     printer = _ProductPrinter({"fully_qualified_modules": False})
@@ -143,30 +138,31 @@ def _cache_dir() -> Path:
     return Path(root)
 
 
-def _source(k: int) -> str:
-    """The generated module for k bodies, from the disk cache (keyed by this file's text) or derived anew."""
-    key = hashlib.sha256(Path(__file__).read_bytes() + sp.__version__.encode()).hexdigest()[:16]
-    path = _cache_dir() / f"potential_k{k}_{key}.py"
+def cached_code(tag: str, source: str, derive: Callable[[], str]) -> dict:
+    """Exec the generated module `tag`: from the disk cache (keyed by the deriving file's text, this file's and
+    sympy's version) or derived anew by `derive()` and written there atomically. A restart derives nothing."""
+    stamp = Path(source).read_bytes() + Path(__file__).read_bytes() + sp.__version__.encode()
+    path = _cache_dir() / f"{tag}_{hashlib.sha256(stamp).hexdigest()[:16]}.py"
     try:
-        return path.read_text()
+        text = path.read_text()
     except OSError:
-        pass
-    text = _derive(k)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)  # atomic: a concurrent reader sees the whole file or none
-    except OSError:
-        pass  # a read-only home: derive again next time, never fail the answer
-    return text
+        text = derive()
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(text)
+            os.replace(tmp, path)  # atomic: a concurrent reader sees the whole file or none
+        except OSError:
+            pass  # a read-only home: derive again next time, never fail the answer
+    namespace: dict = {}
+    exec(compile(text, f"<orbeq {tag}>", "exec"), namespace)
+    return namespace
 
 
 @lru_cache(maxsize=None)
 def _compiled(k: int) -> _Compiled:
     """2V, grad(2V) and 4 Hess(V) as integer-coefficient polynomial code, derived once per k and kept on disk."""
-    namespace: dict = {}
-    exec(compile(_source(k), f"<orbeq potential k={k}>", "exec"), namespace)
+    namespace = cached_code(f"potential_k{k}", __file__, lambda: _derive(k))
     return _Compiled(k=k, gradient=namespace["gradient"], hessian=namespace["hessian"], value=namespace["value"])
 
 

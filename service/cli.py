@@ -65,7 +65,10 @@ def call(path: str, source: str, out: TextIO | None = None) -> int:
 def _print_answer(response, out: TextIO) -> None:
     """JSON answers as JSON; SVG, CSV and other text as it is; PNG and other bytes raw (redirect to a file)."""
     media = response.headers.get("content-type", "")
-    if "json" in media or not media:
+    if "json" in media and not (hasattr(out, "isatty") and out.isatty()):
+        out.write(response.text)  # the body as the server sent it (indenting 480 equilibria in Python costs ~1 s)
+        out.write("\n")
+    elif "json" in media or not media:
         _print_json(_payload(response), out)
     elif media.startswith("text/") or "svg" in media or "xml" in media:
         out.write(response.text)
