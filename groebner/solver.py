@@ -23,6 +23,7 @@ The second, kept as a cross-check and for positive-dimensional sets, works on th
 from __future__ import annotations
 
 import random
+from fractions import Fraction
 from dataclasses import dataclass
 from collections.abc import Callable, Sequence
 
@@ -389,12 +390,14 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
     An orbit's points have one multiplicity (the symmetries are automorphisms); it is at least 2 when
     the Jacobian is singular, and at least the multiplicity in the stratum's ideal (a quotient of the
     local ring of I). One such orbit takes all that is left; several are determined when their lower
-    bounds already add up to deg I.
+    bounds already add up to deg I, or else by traces (_trace_multiplicities).
     """
+    gb = groebner_basis(system)
     try:
-        degree = len(groebner_basis(system).standard_monomials(limit=MAX_DENSE_DEGREE))
+        std = gb.standard_monomials(limit=MAX_DENSE_DEGREE)
+        degree: int | None = len(std)
     except QuotientTooLarge:
-        degree = None
+        std, degree = [], None
     n_simple = sum(1 for p in points if p.multiplicity == 1)
     members = {o: sum(1 for p in points if p.orbit == o) for o in unresolved}
     notes = [
@@ -411,6 +414,8 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
             share = {o: extra // size} if extra % size == 0 and extra // size >= 2 else None
         elif sum(members[o] * lower[o] for o in unresolved) == extra:
             share = dict(lower)  # each at least its lower bound, and the bounds already add up to deg I
+        else:
+            share = _trace_multiplicities(gb, std, points, unresolved, members)
         if share is not None:
             notes.append(f"deg I = {degree}: multiplicities " + ", ".join(
                 f"{share[o]} (orbit of {members[o]})" for o in unresolved))
@@ -427,3 +432,69 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
         + "; their zero patterns: " + "; ".join(", ".join(z) + " = 0" if z else "none zero" for z in patterns)
     )
     return points, degree, False, notes
+
+
+def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int] | None:
+    """Multiplicities from traces: Tr(M_{x_i^2}) = sum over all solutions of mu(xi) x_i(xi)^2 (Stickelberger).
+
+    With the simple solutions' share subtracted, sum_O mu_O |O| x_i(xi_O)^2 = T_i is linear in the unknown
+    orbit multiplicities mu_O. A square subsystem whose determinant excludes 0 is solved in ball arithmetic;
+    if every mu_O's ball holds exactly one positive integer, that integer is proven: the true mu is an
+    integer vector inside the balls. None when no such subsystem is found or a ball is too wide.
+    """
+    import flint
+
+    if not std:
+        return None
+    index = {m: i for i, m in enumerate(std)}
+    n = len(gb.variables)
+    reps = {o: next(p for p in points if p.orbit == o) for o in unresolved}
+
+    def ball(p: CertifiedPoint, i: int):
+        v, r = p.midpoint[i], p.radius[i]
+        return flint.acb(flint.arb(v.real, r), flint.arb(v.imag, r))
+
+    rows, rhs = [], []
+    with precision(256):
+        for i in range(n):
+            if all(reps[o].midpoint[i] == 0 for o in unresolved):
+                continue
+            trace = Fraction(0)
+            for b in std:
+                m = b[:i] + (b[i] + 2,) + b[i + 1:]
+                if m in index:
+                    continue  # NF(x_i^2 b) = x_i^2 b, a standard monomial other than b: no diagonal entry
+                nf, scale = gb.scaled_normal_form(gb.ctx.from_dict({m + (0,): 1}))
+                if b in nf:
+                    trace += Fraction(nf[b], scale)
+            known = sum((ball(p, i) ** 2 for p in points if p.multiplicity == 1), flint.acb(0))
+            rows.append([members[o] * ball(reps[o], i) ** 2 for o in unresolved])
+            rhs.append(flint.acb(flint.fmpq(trace.numerator, trace.denominator)) - known)
+            if len(rows) >= len(unresolved):
+                mu = _integer_solution(rows, rhs, len(unresolved))
+                if mu is not None:
+                    return dict(zip(unresolved, mu))
+    return None
+
+
+def _integer_solution(rows, rhs, k: int) -> list[int] | None:
+    """The positive integer vector proven to solve some k x k subsystem, or None."""
+    import flint
+    from itertools import combinations
+
+    for pick in combinations(range(len(rows)), k):
+        A = flint.acb_mat([rows[r] for r in pick])
+        if A.det().contains(0):
+            continue
+        x = A.solve(flint.acb_mat([[rhs[r]] for r in pick]))
+        out = []
+        for j in range(k):
+            v = x[j, 0]
+            near = round(float(v.real.mid()))
+            if v.imag.contains(0) and v.real.contains(near) and float(v.real.rad()) < 0.25 and float(v.imag.rad()) < 0.25 and near >= 1:
+                out.append(near)
+            else:
+                break
+        if len(out) == k:
+            return out
+    return None

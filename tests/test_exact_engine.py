@@ -267,3 +267,12 @@ def test_an_answer_that_fails_its_checks_is_a_clear_500(monkeypatch):
     with TestClient(create_app(), raise_server_exceptions=False) as client:
         r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 3, "B": 4, "C": 5}})
     assert r.status_code == 500 and "listed twice" in r.json()["detail"] and "refused" in r.json()["detail"]
+
+
+@pytest.mark.slow
+def test_several_clustered_orbits_get_their_multiplicities_from_traces():
+    """|n1| = 1: four orbits of 8 non-simple solutions; deg I alone cannot share 96 among them, the traces can."""
+    r = solve_two_body(dimensionless_coefficients(F(36, 7), F(5, 3), F(1), F(-14)))
+    assert r.complete and r.degree == 960 and r.complex_count == 896
+    multiple = [e.point.multiplicity for e in r.equilibria if e.point.multiplicity != 1]
+    assert multiple and set(multiple) == {3}
