@@ -41,6 +41,8 @@ class ExactSolutions:
 
     points: tuple[ExactPoint, ...]
     degree: int
+    bits: int = 128
+    """The working precision at which the enclosures met their target (later arithmetic should use at least this)."""
 
 
 class NotZeroDimensional(ValueError):
@@ -152,11 +154,14 @@ def solve_zero_dimensional(
     rng: random.Random | None = None,
     bits: int = 128,
     target: float = 1e-30,
+    nonzero: bool = False,
 ) -> ExactSolutions:
     """Every solution of a zero-dimensional system, exactly represented and enclosed in balls of relative radius <= target.
 
     `nvars` (default all): only the first nvars coordinates are returned (later ones, e.g. a
-    Rabinowitsch variable, are functions of them). Raises NotZeroDimensional otherwise.
+    Rabinowitsch variable, are functions of them). With `nonzero` (the caller knows no coordinate
+    vanishes, e.g. a saturated stratum) the precision is raised until every ball also excludes 0.
+    Raises NotZeroDimensional otherwise.
     """
     rng = rng or random.Random(20261214)
     gb = groebner_basis(system)
@@ -226,7 +231,7 @@ def solve_zero_dimensional(
                 vals = [_horner(r, theta) for r in rur]
                 if real:
                     vals = [flint.acb(v.real) for v in vals]
-                if _relative_width(vals) > target:
+                if _relative_width(vals) > target or (nonzero and any(v.contains(0) for v in vals)):
                     ok = False
                     break
                 try:
@@ -240,7 +245,7 @@ def solve_zero_dimensional(
         bits *= 2
         if bits > 1 << 16:
             raise ArithmeticError("precision needed exceeds 65536 bits")
-    return ExactSolutions(tuple(points), degree)
+    return ExactSolutions(tuple(points), degree, bits)
 
 
 def _multiplicity(factors: list[tuple[flint.fmpq_poly, int]], theta: flint.acb) -> int:

@@ -1,6 +1,6 @@
 """What every answer must satisfy before it leaves the engine; a violation is a bug, never an answer.
 
-- certified boxes are pairwise disjoint (so no solution is listed twice);
+- certified boxes are finite and pairwise disjoint (so no solution is listed twice);
 - the listed solutions, counted with multiplicity, never exceed deg I (when it is known);
 - every orbit of the sign group has the size its stabilizer gives: |G| / |{g : g negates only zeros}|;
 - proven zeros have midpoint 0 (and radius 0 in an exact answer); real points have real midpoints;
@@ -32,6 +32,9 @@ def _fail(message: str):
 def check(result, group, tight: bool = True) -> None:
     """Raise InvariantViolated unless the Solutions `result` satisfies every invariant above (orbits: unless group is None)."""
     points = list(result.points)
+    for p in points:
+        if not (all(np.isfinite(v.real) and np.isfinite(v.imag) for v in p.midpoint) and np.all(np.isfinite(p.radius))):
+            _fail("a certified box is not finite (a ball lost its precision)")
     if not pairwise_disjoint(points):
         _fail("two certified boxes meet: a solution would be listed twice")
     known = sum(p.multiplicity or 1 for p in points)

@@ -303,12 +303,16 @@ def _jacobian_simple(compiled: CompiledSystem, values) -> bool:
 def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
     """Orbit number of each point: its images under the group matched to the listed points whose boxes they meet.
 
-    Images are looked up by their midpoints rounded to 1e-8 (a sign change commutes with the rounding);
+    Images are looked up by their midpoints squashed by x / (1 + |x|) and rounded to 1e-8 (odd maps: a sign
+    change commutes with both);
     every match is verified box against box, and a miss is searched among all points.
     """
     mids = np.array([p.midpoint for p in points])
     rads = np.array([p.radius for p in points])
-    keys = np.round(np.concatenate([mids.real, mids.imag], axis=1) * 1e8).astype(np.int64)
+    if not (np.all(np.isfinite(mids)) and np.all(np.isfinite(rads))):
+        raise InvariantViolated("a certified box is not finite (a ball lost its precision)")
+    flat = np.concatenate([mids.real, mids.imag], axis=1)
+    keys = np.round(1e8 * flat / (1 + np.abs(flat))).astype(np.int64)  # odd in each entry, bounded for any size
     index = {row.tobytes(): i for i, row in enumerate(keys)}
     label = np.full(len(points), -1)
     k = 0

@@ -118,10 +118,10 @@ def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], 
     if E is None:
         return _plain(Q, rng)
     try:
-        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng)
+        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng, nonzero=True)
         points = []
         for p in main.points:
-            with precision(WORKING_BITS):
+            with precision(max(WORKING_BITS, 2 * main.bits)):
                 values = substitute_back(E, list(p.values), base.nvars)
             if values is None:
                 return _plain(Q, rng)
@@ -137,7 +137,7 @@ def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], 
         earlier: list[Polynomial] = []
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
-            sol = solve_zero_dimensional(saturated(base, [f], earlier), nvars=base.nvars, rng=rng)
+            sol = solve_zero_dimensional(saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True)
             points += list(sol.points)
             degree += sol.degree
             earlier.append(f)
@@ -149,10 +149,23 @@ def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], 
 def _plain(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
     """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
     try:
-        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng)
+        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng, nonzero=True)
     except NotZeroDimensional as exc:
         return exc.dimension
     return list(sol.points), sol.degree
+
+
+def _bits_of(p: ExactPoint) -> int:
+    """Enough precision to keep a point's balls as tight as they are: twice the bits of its tightest radius."""
+    import math
+
+    worst = 0
+    for v in p.values:
+        for part in (v.real, v.imag):
+            rad = float(part.rad())
+            if rad > 0:
+                worst = max(worst, -math.log2(rad))
+    return int(2 * worst) + 64
 
 
 def solve_stratum(
@@ -168,7 +181,7 @@ def solve_stratum(
     if isinstance(found, int):
         return Stratum(zero, None, None, found)
     qpoints, degree = found
-    with precision(WORKING_BITS):
+    with precision(max(WORKING_BITS, *(_bits_of(p) for p in qpoints)) if qpoints else WORKING_BITS):
         points = tuple(p for pt in qpoints for p in lift(Q, pt))
     return Stratum(zero, points, degree * Q.order)
 

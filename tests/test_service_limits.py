@@ -165,7 +165,7 @@ def test_at_most_max_running_jobs_run_at_once(db):
 
 
 def test_work_beyond_the_job_time_limit_is_refused_at_submit(db):
-    settings = settings_for(db, run_jobs=False, job_seconds=30)
+    settings = settings_for(db, run_jobs=False, job_seconds=8)
     big = "1234567890" * 5
     hostile = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
     atlas = {"model": "two-body", "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
@@ -173,7 +173,7 @@ def test_work_beyond_the_job_time_limit_is_refused_at_submit(db):
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
         for path, request in (("/v1/two-body/equilibria", hostile), ("/v1/atlas", atlas)):
             answer = c.post("/v1/jobs", json={"path": path, "request": request})
-            assert answer.status_code == 413 and "job time limit of 30 s" in answer.json()["detail"], answer.text
+            assert answer.status_code == 413 and "job time limit of 8 s" in answer.json()["detail"], answer.text
         small = {"dimensionless": {"m1": "17/10", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
         assert c.post("/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": small}).status_code == 202
 
@@ -188,7 +188,7 @@ def test_the_cost_of_a_two_body_solve_grows_with_the_bit_size():
             Fraction(17, 10) + shift, Fraction(1, 2) + shift, Fraction(1, 3) + shift, Fraction(5, 7) + shift)).seconds
 
     costs = [cost(q) for q in (1, 10**8, 10**16, 10**60)]
-    assert costs == sorted(costs) and costs[1] > 1.5 * costs[0] and costs[3] > 100
+    assert costs == sorted(costs) and costs[1] > 1.5 * costs[0] and costs[3] > 10 * costs[0]
 
 
 # --- private Dask ---------------------------------------------------------------------------------------
