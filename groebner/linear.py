@@ -63,12 +63,6 @@ def _to_mpoly(f: Polynomial, ctx: flint.fmpq_mpoly_ctx, keep: tuple[int, ...]) -
     return ctx.from_dict({tuple(m[i] for i in keep): flint.fmpq(c.numerator, c.denominator) for m, c in f.terms})
 
 
-def _from_mpoly(p: flint.fmpq_mpoly, extra: int = 0) -> Polynomial:
-    return Polynomial.from_terms(
-        {tuple(m) + (0,) * extra: Fraction(int(c.p), int(c.q)) for m, c in p.to_dict().items()}
-    )
-
-
 def bareiss_det(M: list[list[flint.fmpq_mpoly]]) -> flint.fmpq_mpoly:
     """det M by fraction-free elimination (every division exact), rows swapped past zero pivots."""
     M = [row[:] for row in M]
@@ -139,7 +133,7 @@ def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimina
     for f in factors:
         sat = sat * f
     nw = len(keep)
-    new = [_from_mpoly(e, 1) for e in eqs]
+    new = [from_mpoly_in(e, tuple(range(nw)), nw + 1) for e in eqs]  # t, the last variable, absent
     t_sat = {tuple(mono) + (1,): Fraction(int(c.p), int(c.q)) for mono, c in sat.to_dict().items()}
     t_sat[(0,) * (nw + 1)] = t_sat.get((0,) * (nw + 1), Fraction(0)) - 1
     new.append(Polynomial.from_terms(t_sat))

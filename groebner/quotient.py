@@ -25,7 +25,7 @@ from itertools import product
 import flint
 
 from groebner.exact import ExactPoint
-from groebner.system import Polynomial, System
+from groebner.system import Polynomial, System, saturated
 
 F2Vector = tuple[int, ...]
 
@@ -169,14 +169,12 @@ def quotient(system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, i
         poly = Polynomial.from_terms(out)
         if not poly.is_zero:
             eqs.append(poly)
-    width = nb + len(free) + nr
     names = tuple(f"_y{j}" for j in range(nb)) + tuple(f"_z{j}" for j in range(len(free))) + tuple(
         f"_r{j}" for j in range(nr)
     )
     base = System(names, tuple(Polynomial(tuple((m[:-1], c) for m, c in f.terms)) for f in eqs))
-    eqs.append(Polynomial.from_terms({(1,) * (width + 1): Fraction(1), (0,) * (width + 1): Fraction(-1)}))
     return Quotient(
-        system=System(names + ("_t",), tuple(eqs)),
+        system=saturated(base),
         base=base,
         nonzero=nonzero,
         pivots=pivots,

@@ -17,7 +17,6 @@ from functools import lru_cache
 import flint
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 
@@ -25,7 +24,7 @@ WORKING_BITS = 256
 """Precision of the ball arithmetic that lifts exact solutions (square roots, the eliminated squares)."""
 from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
-from groebner.system import Polynomial, System
+from groebner.system import Polynomial, System, saturated
 
 def zero_patterns(system: System) -> Iterator[tuple[int, ...]]:
     """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum)."""
@@ -71,12 +70,10 @@ def stratum_system(system: System, zero: tuple[int, ...]) -> System:
     keep = [i for i in range(system.nvars) if i not in zero]
     eqs = []
     for f in system.equations:
-        terms = {tuple(m[i] for i in keep) + (0,): c for m, c in f.terms if not any(m[i] for i in zero)}
+        terms = {tuple(m[i] for i in keep): c for m, c in f.terms if not any(m[i] for i in zero)}
         if terms:
             eqs.append(Polynomial.from_terms(terms))
-    k = len(keep)
-    eqs.append(Polynomial.from_terms({(1,) * (k + 1): Fraction(1), (0,) * (k + 1): Fraction(-1)}))
-    return System(tuple(system.variables[i] for i in keep) + ("_t",), tuple(eqs))
+    return saturated(System(tuple(system.variables[i] for i in keep), tuple(eqs)))
 
 
 @dataclass(frozen=True)
@@ -88,26 +85,6 @@ class Stratum:
     degree: int | None
     dimension: int = 0
     """The stratum's dimension: 0 when finite (points given), else that of the family it is."""
-
-
-def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
-    """system + extra, saturated by t (prod of all variables) (prod of `away`) = 1, t a new last variable."""
-    n = system.nvars
-    sat = Polynomial.from_terms({(1,) * n: Fraction(1)})
-    for g in away:
-        sat = _multiply(sat, g)
-    t_sat = Polynomial.from_terms({**{m + (1,): c for m, c in sat.terms}, (0,) * (n + 1): Fraction(-1)})
-    eqs = tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in tuple(system.equations) + tuple(extra))
-    return System(system.variables + ("_t",), eqs + (t_sat,))
-
-
-def _multiply(f: Polynomial, g: Polynomial) -> Polynomial:
-    out: dict[tuple[int, ...], Fraction] = {}
-    for m1, c1 in f.terms:
-        for m2, c2 in g.terms:
-            m = tuple(a + b for a, b in zip(m1, m2))
-            out[m] = out.get(m, Fraction(0)) + c1 * c2
-    return Polynomial.from_terms(out)
 
 
 def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:

@@ -74,6 +74,26 @@ class System:
 
 
 
+def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
+    """system + extra, saturated by t (prod of all variables) (prod of `away`) = 1, t a new last variable."""
+    n = system.nvars
+    sat = Polynomial.from_terms({(1,) * n: Fraction(1)})
+    for g in away:
+        sat = _multiply(sat, g)
+    t_sat = Polynomial.from_terms({**{m + (1,): c for m, c in sat.terms}, (0,) * (n + 1): Fraction(-1)})
+    eqs = tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in tuple(system.equations) + tuple(extra))
+    return System(system.variables + ("_t",), eqs + (t_sat,))
+
+
+def _multiply(f: Polynomial, g: Polynomial) -> Polynomial:
+    out: dict[tuple[int, ...], Fraction] = {}
+    for m1, c1 in f.terms:
+        for m2, c2 in g.terms:
+            m = tuple(a + b for a, b in zip(m1, m2))
+            out[m] = out.get(m, Fraction(0)) + c1 * c2
+    return Polynomial.from_terms(out)
+
+
 def format_polynomial(f: Polynomial, variables: Sequence[str]) -> str:
     """A polynomial written as text, e.g. '3/10*a21*b21 - a31^2'."""
     if f.is_zero:

@@ -22,10 +22,11 @@ Two ways to enclose it, chosen by the input:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any, Literal, Sequence
 
-from flint import acb, acb_mat, arb, arb_mat, ctx, fmpq_mat, fmpq_poly, fmpz_poly
+from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
+
+from groebner.exact import precision
 
 from mechanics.intervals import Interval, is_exact, outward, to_arb, to_fmpq
 
@@ -210,8 +211,12 @@ def companion_exact(M: Any, G: Any, K: Any) -> fmpq_mat:
     n = len(M)
     q = lambda X: fmpq_mat([[to_fmpq(x) for x in row] for row in _rows(X)])  # noqa: E731
     Mi = q(M).inv()
-    B, C = -(Mi * q(K)), -(Mi * q(G))
-    A = fmpq_mat(2 * n, 2 * n)
+    return _companion(fmpq_mat(2 * n, 2 * n), -(Mi * q(K)), -(Mi * q(G)))
+
+
+def _companion(A, B, C):
+    """Fill the 2n x 2n zero matrix A with [[0, I], [B, C]]: the first-order form of q'' = B q + C q'."""
+    n = A.nrows() // 2
     for i in range(n):
         A[i, n + i] = 1
         for j in range(n):
@@ -309,10 +314,8 @@ def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
     A = companion_exact(M, G, K)
     chi, mu = A.charpoly(), A.minpoly()
     _, factors = chi.factor()
-    old = ctx.prec
-    try:
-        for prec in PRECISIONS:
-            ctx.prec = prec
+    for prec in PRECISIONS:
+        with precision(prec):
             eigs: list[Eigenvalue] = []
             for f, e in factors:
                 got = _factor_eigenvalues(f, e, _multiplicity(f, mu))
@@ -324,8 +327,6 @@ def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
                     continue
                 return Spectrum(tuple(eigs), "exact: factors of the characteristic polynomial of the companion "
                                 "matrix over Q, Jordan block sizes from its minimal polynomial (FLINT)", True)
-    finally:
-        ctx.prec = old
     raise ArithmeticError("roots not separated from the imaginary axis at 800 bits")  # pragma: no cover
 
 
@@ -337,14 +338,7 @@ def companion_ball(M: Any, G: Any, K: Any) -> acb_mat:
     n = len(M)
     b = lambda X: arb_mat([[to_arb(x) for x in row] for row in _rows(X)])  # noqa: E731
     Mb = b(M)
-    B, C = -Mb.solve(b(K)), -Mb.solve(b(G))
-    A = acb_mat(2 * n, 2 * n)
-    for i in range(n):
-        A[i, n + i] = 1
-        for j in range(n):
-            A[n + i, j] = B[i, j]
-            A[n + i, n + j] = C[i, j]
-    return A
+    return _companion(acb_mat(2 * n, 2 * n), -Mb.solve(b(K)), -Mb.solve(b(G)))
 
 
 def _symmetric_hull(z: acb) -> acb:
@@ -399,10 +393,8 @@ def _clusters(E: Sequence[acb]) -> list[Eigenvalue]:
 def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
     """Isolating enclosures by acb_mat.eig; clusters (multiple eigenvalues) when isolation fails."""
     exact_points = all(not isinstance(x, arb) or x.rad() == 0 for X in (M, G, K) for row in _rows(X) for x in row)
-    old = ctx.prec
-    try:
-        for prec in PRECISIONS if exact_points else PRECISIONS[:2]:
-            ctx.prec = prec
+    for prec in PRECISIONS if exact_points else PRECISIONS[:2]:
+        with precision(prec):
             A = companion_ball(M, G, K)
             try:
                 E = A.eig()
@@ -413,7 +405,7 @@ def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
                 continue
             return Spectrum(tuple(eigs), f"ball arithmetic: acb_mat.eig isolated 2n simple eigenvalues ({prec} bits); "
                             "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc", False)
-        ctx.prec = PRECISIONS[0]
+    with precision(PRECISIONS[0]):
         A = companion_ball(M, G, K)
         E = A.eig(multiple=True, nonstop=True)
         if any(not z.is_finite() for z in E):
@@ -422,5 +414,3 @@ def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
         return Spectrum(tuple(_clusters(E)), "ball arithmetic: acb_mat.eig(multiple=True) clusters", False,
                         "eigenvalues not isolated (repeated or too close): the Jordan structure of a cluster is not "
                         "decided by ball arithmetic")
-    finally:
-        ctx.prec = old

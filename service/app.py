@@ -17,11 +17,11 @@ from service.errors import install_error_handlers
 from service.gate import BodyLimit, Isolated
 from service.isolation import in_child
 from service.jobs import (
+    PostRoutes,
     answer_version,
     canonical_request,
     code_fingerprint,
     engine_versions,
-    find_post_route,
     is_model_path,
     request_key,
     running_job,
@@ -76,16 +76,8 @@ class StoredAnswers:
 
     def __init__(self, app: ASGIApp, api: FastAPI, store: Store, metrics: Metrics):
         self.app, self.api, self.store, self.metrics = app, api, store, metrics
-        self._routes: dict[str, object] = {}
+        self._route = PostRoutes(api)
 
-    def _route(self, path: str):
-        """The POST route of `path` (remembered: a handful of paths)."""
-        if path not in self._routes:
-            route = find_post_route(self.api, path)
-            if route is None or len(self._routes) >= 1024:
-                return route
-            self._routes[path] = route
-        return self._routes[path]
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")

@@ -28,7 +28,7 @@ from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
-from service.jobs import JOBS_PATH, find_post_route, is_model_path
+from service.jobs import JOBS_PATH, PostRoutes, is_model_path
 from service.settings import Settings
 
 log = logging.getLogger("orbeq.gate")
@@ -212,16 +212,9 @@ class Isolated:
 
     def __init__(self, app: ASGIApp, api: FastAPI, settings: Settings):
         self.app, self.api, self.settings = app, api, settings
-        self._routes: dict[str, Any] = {}
+        self._route = PostRoutes(api)
         self._slots = threading.BoundedSemaphore(settings.sync_workers)
 
-    def _route(self, path: str):
-        if path not in self._routes:
-            route = find_post_route(self.api, path)
-            if route is None or len(self._routes) >= 1024:
-                return route
-            self._routes[path] = route
-        return self._routes[path]
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")

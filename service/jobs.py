@@ -148,6 +148,22 @@ def find_post_route(app: FastAPI, path: str) -> APIRoute | None:
     return None
 
 
+class PostRoutes:
+    """find_post_route, remembered per path (a handful of model paths; at most 1024 kept)."""
+
+    def __init__(self, app: FastAPI):
+        self.app = app
+        self._known: dict[str, APIRoute] = {}
+
+    def __call__(self, path: str) -> APIRoute | None:
+        if path not in self._known:
+            route = find_post_route(self.app, path)
+            if route is None or len(self._known) >= 1024:
+                return route
+            self._known[path] = route
+        return self._known[path]
+
+
 def body_model(route: APIRoute) -> type[BaseModel] | None:
     """The pydantic model of the route's whole body, when it has exactly one."""
     params = route.dependant.body_params
