@@ -150,14 +150,24 @@ def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
     got2 = {tuple(round(float(v), 9) + 0.0 for v in (e.R1[2, 0], e.R1[2, 1], e.R2[2, 0], e.R2[2, 1])) for e in _planar_case(r, 2)}
     assert got2 == _closed_form_case2(n1, n2)
     # case 5: a12 = b12 = 1 with a23 not in {0, +-1}
-    a23 = sorted(
-        {round(float(e.R1[1, 2]), 7) + 0.0 for e in r.equilibria
-         if abs(e.R1[0, 1] - 1) < 1e-9 and abs(e.R2[0, 1] - 1) < 1e-9 and 1e-7 < abs(e.R1[1, 2]) < 1 - 1e-7}
+    a23 = _distinct(
+        float(e.R1[1, 2]) for e in r.equilibria
+        if abs(e.R1[0, 1] - 1) < 1e-9 and abs(e.R2[0, 1] - 1) < 1e-9 and 1e-7 < abs(e.R1[1, 2]) < 1 - 1e-7
     )
-    roots = [round(v, 7) + 0.0 for v in _case5_polynomial_roots(m1, m2)]
-    assert a23 == sorted(set(roots))
-    squares = sorted({round(v * v, 6) for v in a23})
-    assert squares == [round(v, 6) for v in _case5_closed_form(m1, m2)]
+    roots = _distinct(_case5_polynomial_roots(m1, m2))
+    assert len(a23) == len(roots) and np.allclose(a23, roots, atol=1e-9)
+    squares = _distinct(v * v for v in a23)
+    closed = _distinct(_case5_closed_form(m1, m2))
+    assert len(squares) == len(closed) and np.allclose(squares, closed, atol=1e-9)
+
+
+def _distinct(values, tol: float = 1e-9) -> list[float]:
+    """Sorted values with those closer than tol merged (comparing rounded values fails at rounding edges)."""
+    out: list[float] = []
+    for v in sorted(values):
+        if not out or v - out[-1] > tol:
+            out.append(v)
+    return out
 
 
 def test_family_at_m1_m2_equal_one_is_reported():
