@@ -113,8 +113,11 @@ def test_verdict_invariant_under_tighter_tolerance(alpha, e):
     p = PrecessionParameters(alpha, e)
     a = analyse_linear(p, rtol=1e-10).first_approximation
     b = analyse_linear(p, rtol=1e-12).first_approximation
-    if abs(b.margin) > 1e-5:
+    if not a.on_boundary and not b.on_boundary:  # both decided: the same verdict
         assert a.stable == b.stable
+    if a.stable:  # proven with the looser integration's larger error bound: the tighter one agrees
+        assert b.stable
+    # (a margin of 1e-5 can still be within the looser integration's error bound: then `a` is undecided, not wrong)
 
 
 # ---- Table 1: second-order resonances on e = 0 and the boundary series ----
