@@ -109,7 +109,10 @@ def test_gyroscopic_boundary_on_both_sides_and_on_it(t, digits):
     assert {s.verdict for s in sides.values()} == {"linearly_stable", "unstable"}
     inside = next(s for s in sides.values() if s.verdict == "linearly_stable")
     gap = inside.margin["opposite_signature_gap"]
-    assert 0 <= gap[0] <= gap[1] < 1e-2  # opposite signatures nearly meet (floats may round the lower end to 0)
+    if gap is None:  # 10^-digits from the collision the frequencies' balls may not separate: signatures then undecided
+        assert any(f["krein"] is None for f in inside.margin["frequencies"]), inside.margin
+    else:
+        assert 0 <= gap[0] <= gap[1] < 1e-2  # opposite signatures nearly meet (floats may round the lower end to 0)
 
 
 def test_krein_collision_as_a_parameter_moves():
