@@ -15,6 +15,7 @@ service answers `/v1/atlas` (and draws `/v1/atlas/figure`) over the same grid wi
 file, counting nothing again. The file must not hold any of the grid's points yet: a point read from it would not
 be a measurement.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,17 +38,25 @@ WARM_UP = {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_si
 
 def spec(steps: int) -> AtlasSpec:
     return AtlasSpec(
-        "two-body", FIXED, (Sweep("m1", -HALF_WIDTH, HALF_WIDTH, steps), Sweep("n1", -HALF_WIDTH, HALF_WIDTH, steps))
+        "two-body",
+        FIXED,
+        (Sweep("m1", -HALF_WIDTH, HALF_WIDTH, steps), Sweep("n1", -HALF_WIDTH, HALF_WIDTH, steps)),
     )
 
 
 def run_atlas(workers: int, steps: int, store=None):
     from distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      memory_limit=0) as cluster, Client(cluster) as client:
-        warm = [client.submit(count_point, "two-body", WARM_UP, pure=False, workers=[w])
-                for w in client.scheduler_info()["workers"]]
+    with (
+        LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, memory_limit=0
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        warm = [
+            client.submit(count_point, "two-body", WARM_UP, pure=False, workers=[w])
+            for w in client.scheduler_info()["workers"]
+        ]
         client.gather(warm)
         counter = PointCounter("two-body", store=store, client=client)
         t = time.perf_counter()
@@ -56,7 +65,10 @@ def run_atlas(workers: int, steps: int, store=None):
         def progress(fraction: float) -> None:
             if fraction - shown[0] >= 0.05:
                 shown[0] = fraction
-                print(f"  {workers} workers: {100 * fraction:.0f}% after {time.perf_counter() - t:.0f} s", flush=True)
+                print(
+                    f"  {workers} workers: {100 * fraction:.0f}% after {time.perf_counter() - t:.0f} s",
+                    flush=True,
+                )
 
         atlas = compute_atlas(spec(steps), counter, refine=0, probe=False, progress=progress)
         wall = time.perf_counter() - t
@@ -83,7 +95,9 @@ def main() -> int:
         if held:
             print(f"{args.store} already holds {held} of the grid's points: use a new file", file=sys.stderr)
             return 2
-    print(f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-49/20, 49/20]^2, m2 = -7/10, n2 = 17/10")
+    print(
+        f"two-body atlas {args.steps} x {args.steps} = {s.size} points, (m1, n1) in [-49/20, 49/20]^2, m2 = -7/10, n2 = 17/10"
+    )
     print("workers | wall s (median) | points/s | median s/point | speed-up")
     first = None
     per_point: list[float] = []
@@ -101,26 +115,35 @@ def main() -> int:
             total_real = total
         wall = statistics.median(walls)
         first = first or wall
-        print(f"{w} | {wall:.1f} | {s.size / wall:.2f} | {statistics.median(seconds):.2f} | {first / wall:.2f}x", flush=True)
+        print(
+            f"{w} | {wall:.1f} | {s.size / wall:.2f} | {statistics.median(seconds):.2f} | {first / wall:.2f}x",
+            flush=True,
+        )
     if args.figure:
         from mechanics.atlas_figure import render
 
         Path(args.figure).write_bytes(render(atlas, "count", Path(args.figure).suffix.lstrip(".") or "png"))
         seen = sorted({p.result.count for p in atlas.points})
-        print(f"figure: {args.figure}; counts seen: {seen}; boundaries (grid edges): {len(atlas.boundaries)}; "
-              f"named: {sorted({c.name for b in atlas.boundaries for c in b.crossings})}")
+        print(
+            f"figure: {args.figure}; counts seen: {seen}; boundaries (grid edges): {len(atlas.boundaries)}; "
+            f"named: {sorted({c.name for b in atlas.boundaries for c in b.crossings})}"
+        )
     if args.msolve_points:
+        from msolve_oracle import real_solutions
+
         from mechanics.parameters import dimensionless_coefficients
         from mechanics.two_body import two_body_system
-        from msolve_oracle import real_solutions
 
         ours = statistics.median(per_point)
         for index in s.indices()[: args.msolve_points]:
             p = s.params(index)
             c = dimensionless_coefficients(p["m1"], p["m2"], p["n1"], p["n2"], 1)
             boxes, theirs = real_solutions(two_body_system(c), threads=1)
-            print(f"msolve at m1 = {p['m1']}, n1 = {p['n1']}: {theirs:.1f} s, {len(boxes)} real; "
-                  f"ours (median per point in the atlas) {ours:.2f} s: ratio {theirs / ours:.0f}x", flush=True)
+            print(
+                f"msolve at m1 = {p['m1']}, n1 = {p['n1']}: {theirs:.1f} s, {len(boxes)} real; "
+                f"ours (median per point in the atlas) {ours:.2f} s: ratio {theirs / ours:.0f}x",
+                flush=True,
+            )
     return 0
 
 

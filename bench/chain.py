@@ -14,6 +14,7 @@ exactly, used here only as a measuring instrument where our engine does not reac
 F_p[x]/I from msolve's leading ideal modulo p = 1073741827: equal to the degree over Q for all but finitely many p,
 so it is evidence, NOT a proof.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -79,8 +80,13 @@ def _msolve(system, characteristic: int, flags: list[str], timeout: float) -> tu
         src, out = Path(d) / "in.ms", Path(d) / "out.ms"
         src.write_text("\n".join(text))
         start = time.perf_counter()
-        subprocess.run([msolve_binary(), "-t", "1", "-f", str(src), "-o", str(out), *flags], check=True,
-                       timeout=timeout, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        subprocess.run(
+            [msolve_binary(), "-t", "1", "-f", str(src), "-o", str(out), *flags],
+            check=True,
+            timeout=timeout,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         return out.read_text(), time.perf_counter() - start
 
 
@@ -115,13 +121,25 @@ def degree_mod_p(system, timeout: float) -> tuple[int, float]:
 def run(case: str, n: int, seed: int, engine: str, timeout: float) -> dict:
     model = random_chain(case, n, seed)
     system = chain_system(model)
-    out = {"case": case, "bodies": n, "seed": seed, "engine": engine, "unknowns": system.nvars,
-           "sign_group": sign_symmetries(system).order}
+    out = {
+        "case": case,
+        "bodies": n,
+        "seed": seed,
+        "engine": engine,
+        "unknowns": system.nvars,
+        "sign_group": sign_symmetries(system).order,
+    }
     if engine == "ours":
         start = time.perf_counter()
         res = solve_chain(model)
-        out.update(real=len(res.equilibria), complex=res.complex_count, degree=res.degree, complete=res.complete,
-                   families=len(res.families), seconds=round(time.perf_counter() - start, 2))
+        out.update(
+            real=len(res.equilibria),
+            complex=res.complex_count,
+            degree=res.degree,
+            complete=res.complete,
+            families=len(res.families),
+            seconds=round(time.perf_counter() - start, 2),
+        )
     elif engine == "msolve":
         from msolve_oracle import real_solutions
 

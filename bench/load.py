@@ -12,6 +12,7 @@ before and after. With `--hostile N`, N further clients send a hostile mix (a tw
 nesting, made-up methods); the cheap requests' p99 with and without them is the figure to watch.
 Every loop is bounded by the duration; the script stops by itself and exits 1 when there was any error.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -95,8 +96,13 @@ def start_server(db: Path, log: Path) -> tuple[subprocess.Popen, str]:
     script = Path(sys.executable).with_name("orbeq")
     command = [str(script)] if script.exists() else [sys.executable, "-m", "service.cli"]
     with open(log, "ab") as out:
-        proc = subprocess.Popen(command + ["serve", "--host", "127.0.0.1", "--port", str(port)],
-                                env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        proc = subprocess.Popen(
+            command + ["serve", "--host", "127.0.0.1", "--port", str(port)],
+            env=env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
     url = f"http://127.0.0.1:{port}"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
@@ -120,7 +126,9 @@ def request_mix(paths: set[str], job_id: str | None, job_submission: dict | None
     kinds = [
         Kind("healthz", 30, "GET", "/healthz"),
         Kind("metrics", 5, "GET", "/metrics"),
-        Kind("invalid job (422)", 10, "POST", "/v1/jobs", {"path": "/v1/no-such-model", "request": {}}, (422,)),
+        Kind(
+            "invalid job (422)", 10, "POST", "/v1/jobs", {"path": "/v1/no-such-model", "request": {}}, (422,)
+        ),
         Kind("unknown job (404)", 5, "GET", "/v1/jobs/0000", None, (404,)),
     ]
     if job_submission is not None:
@@ -128,13 +136,23 @@ def request_mix(paths: set[str], job_id: str | None, job_submission: dict | None
     if job_id is not None:
         kinds.append(Kind("job status", 20, "GET", f"/v1/jobs/{job_id}"))
     if PRECESSION in paths:
-        kinds.append(Kind("precession, invalid (422)", 10, "POST", PRECESSION, {"alpha": "x", "eccentricity": 2}, (422,)))
+        kinds.append(
+            Kind(
+                "precession, invalid (422)", 10, "POST", PRECESSION, {"alpha": "x", "eccentricity": 2}, (422,)
+            )
+        )
     return kinds
 
 
 BIG = "12345678901234567890123456789012345678901234567890123456789"
-SIXTY_DIGITS = {"dimensionless": {"m1": f"{BIG}7/{BIG}1", "m2": f"{BIG}3/{BIG}9",
-                                  "n1": f"{BIG}1/{BIG}3", "n2": f"{BIG}9/{BIG}7"}}
+SIXTY_DIGITS = {
+    "dimensionless": {
+        "m1": f"{BIG}7/{BIG}1",
+        "m2": f"{BIG}3/{BIG}9",
+        "n1": f"{BIG}1/{BIG}3",
+        "n2": f"{BIG}9/{BIG}7",
+    }
+}
 TWO_BODY = "/v1/two-body/equilibria"
 
 
@@ -143,8 +161,14 @@ def hostile_mix(rng: random.Random) -> list[Kind]:
     generic = {"dimensionless": {"m1": f"17/{rng.randint(10, 99)}", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
     return [
         Kind("hostile: 60-digit two-body", 3, "POST", TWO_BODY, SIXTY_DIGITS, (413, 429)),
-        Kind("hostile: 60-digit two-body job", 2, "POST", "/v1/jobs", {"path": TWO_BODY, "request": SIXTY_DIGITS},
-             (202, 413, 429)),
+        Kind(
+            "hostile: 60-digit two-body job",
+            2,
+            "POST",
+            "/v1/jobs",
+            {"path": TWO_BODY, "request": SIXTY_DIGITS},
+            (202, 413, 429),
+        ),
         Kind("hostile: generic two-body", 2, "POST", TWO_BODY, generic, (200, 413, 429)),
         Kind("hostile: 2 MiB body", 2, "POST", TWO_BODY, {"pad": "x" * (2 << 20)}, (413,)),
         Kind("hostile: deep nesting", 2, "POST", TWO_BODY, None, (400, 413, 422)),
@@ -163,7 +187,9 @@ async def hostile_loop(client: httpx.AsyncClient, stop_at: float, tally: Tally, 
         error = None
         try:
             if kind.name.endswith("deep nesting"):
-                response = await client.post(kind.path, content=DEEP, headers={"content-type": "application/json"})
+                response = await client.post(
+                    kind.path, content=DEEP, headers={"content-type": "application/json"}
+                )
             else:  # a solve that runs may take the synchronous limit (60 s) and a wait for a slot
                 response = await client.request(kind.method, kind.path, json=kind.body, timeout=90)
             if response.status_code not in kind.expected:
@@ -173,8 +199,14 @@ async def hostile_loop(client: httpx.AsyncClient, stop_at: float, tally: Tally, 
         tally.record(kind.name, time.perf_counter() - start, error)
 
 
-async def client_loop(client: httpx.AsyncClient, kinds: list[Kind], weights: list[int], stop_at: float,
-                      tally: Tally, rng: random.Random) -> None:
+async def client_loop(
+    client: httpx.AsyncClient,
+    kinds: list[Kind],
+    weights: list[int],
+    stop_at: float,
+    tally: Tally,
+    rng: random.Random,
+) -> None:
     while time.monotonic() < stop_at:
         kind = rng.choices(kinds, weights)[0]
         start = time.perf_counter()
@@ -193,7 +225,9 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, int(q * len(ordered)))] if ordered else float("nan")
 
 
-async def run(url: str, clients: int, duration: float, seed: int, hostile: int = 0) -> tuple[Tally, float, list[Kind]]:
+async def run(
+    url: str, clients: int, duration: float, seed: int, hostile: int = 0
+) -> tuple[Tally, float, list[Kind]]:
     limits = httpx.Limits(max_connections=clients + hostile, max_keepalive_connections=clients + hostile)
     async with httpx.AsyncClient(base_url=url, timeout=httpx.Timeout(30.0), limits=limits) as client:
         paths = set((await client.get("/openapi.json")).json().get("paths", {}))
@@ -215,7 +249,10 @@ async def run(url: str, clients: int, duration: float, seed: int, hostile: int =
         rng = random.Random(seed)
         started = time.monotonic()
         stop_at = started + duration
-        loops = [client_loop(client, kinds, weights, stop_at, tally, random.Random(rng.random())) for _ in range(clients)]
+        loops = [
+            client_loop(client, kinds, weights, stop_at, tally, random.Random(rng.random()))
+            for _ in range(clients)
+        ]
         loops += [hostile_loop(client, stop_at, tally, random.Random(rng.random())) for _ in range(hostile)]
         await asyncio.gather(*loops)
         return tally, time.monotonic() - started, kinds
@@ -228,12 +265,18 @@ def report(tally: Tally, elapsed: float, clients: int, before: int | None, after
     mib = lambda b: "n/a" if b is None else f"{b / 2**20:.1f} MiB"  # noqa: E731
     print(f"clients: {clients}, duration: {elapsed:.1f} s, requests: {len(everything)}")
     print(f"requests per second: {len(everything) / elapsed:.1f}")
-    print(f"latency p50: {1000 * percentile(everything, 0.50):.1f} ms, p99: {1000 * percentile(everything, 0.99):.1f} ms")
-    print(f"cheap requests (all but the hostile): n={len(cheap)}, p50: {1000 * percentile(cheap, 0.50):.1f} ms, "
-          f"p99: {1000 * percentile(cheap, 0.99):.1f} ms")
+    print(
+        f"latency p50: {1000 * percentile(everything, 0.50):.1f} ms, p99: {1000 * percentile(everything, 0.99):.1f} ms"
+    )
+    print(
+        f"cheap requests (all but the hostile): n={len(cheap)}, p50: {1000 * percentile(cheap, 0.50):.1f} ms, "
+        f"p99: {1000 * percentile(cheap, 0.99):.1f} ms"
+    )
     for name, values in sorted(tally.latencies.items()):
-        print(f"  {name:32s} n={len(values):6d}  p50={1000 * percentile(values, 0.5):7.1f} ms  "
-              f"p99={1000 * percentile(values, 0.99):7.1f} ms  errors={tally.errors.get(name, 0)}")
+        print(
+            f"  {name:32s} n={len(values):6d}  p50={1000 * percentile(values, 0.5):7.1f} ms  "
+            f"p99={1000 * percentile(values, 0.99):7.1f} ms  errors={tally.errors.get(name, 0)}"
+        )
     print(f"errors: {errors}")
     for example in tally.examples:
         print(f"  e.g. {example}")
@@ -242,7 +285,9 @@ def report(tally: Tally, elapsed: float, clients: int, before: int | None, after
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--url", help="a running server on loopback (default: start one)")
     parser.add_argument("--pid", type=int, help="its process id, for the memory figures")
     parser.add_argument("--clients", type=int, default=50)

@@ -1,4 +1,5 @@
 """Time a 400 x 400 stability chart of seed 002 (grid integration + figure); prints the median wall time."""
+
 from __future__ import annotations
 
 import statistics
@@ -15,7 +16,9 @@ def main(runs: int = 3, n: int = 400) -> None:
         grid = chart_grid((0.0, 0.9), (0.8, 2.0), n, n)
         render(grid, "png")
         times.append(time.perf_counter() - start)
-    print(f"{n}x{n} chart (256 RK4 steps, resonance curves, PNG): median {statistics.median(times):.1f} s over {runs} runs {['%.1f' % t for t in times]}")
+    print(
+        f"{n}x{n} chart (256 RK4 steps, resonance curves, PNG): median {statistics.median(times):.1f} s over {runs} runs {[f'{t:.1f}' for t in times]}"
+    )
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ and classified: complete, families (positive-dimensional point), or incomplete w
 Prints the share complete, the reasons for the rest, and the median and 90th percentile time.
 `--old K` also runs the whole-ideal method on the first K points, for comparison.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -59,14 +60,18 @@ def design(rng: random.Random):
 def run(case, old: bool = False):
     """Solve one case; return (kind, outcome, seconds, real count, old method's outcome or None)."""
     import numpy as np
+    from interval_check import residual_contains_zero
 
     from groebner import solve
-    from interval_check import residual_contains_zero
     from mechanics.parameters import dimensionless_coefficients, two_body_coefficients
     from mechanics.two_body import SIGN_GENERATORS, solve_two_body, two_body_system
 
     kind, vals, sign = case
-    c = dimensionless_coefficients(*vals, coupling_sign=sign) if kind == "generic" else two_body_coefficients(*vals)
+    c = (
+        dimensionless_coefficients(*vals, coupling_sign=sign)
+        if kind == "generic"
+        else two_body_coefficients(*vals)
+    )
     t = time.perf_counter()
     try:
         r = solve_two_body(c)
@@ -99,7 +104,9 @@ def main() -> int:
     ap.add_argument("--points", type=int, default=20)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--seed", type=int, default=12)
-    ap.add_argument("--old", type=int, default=0, help="also run the whole-ideal method on this many generic points")
+    ap.add_argument(
+        "--old", type=int, default=0, help="also run the whole-ideal method on this many generic points"
+    )
     args = ap.parse_args()
     rng = random.Random(args.seed)
     cases = [generic(rng) if k % 2 == 0 else design(rng) for k in range(args.points)]
@@ -115,21 +122,27 @@ def main() -> int:
     times = sorted(s for _, _, s, _, _ in results)
     finite = sum(1 for _, o, _, _, _ in results if o != "families")
     print(f"points: {len(results)} ({wall:.0f} s wall, {args.workers} workers)")
-    print(f"complete: {outcomes['complete']} of {finite} finite points ({100 * outcomes['complete'] / max(1, finite):.1f} %); "
-          f"families: {outcomes['families']}")
+    print(
+        f"complete: {outcomes['complete']} of {finite} finite points ({100 * outcomes['complete'] / max(1, finite):.1f} %); "
+        f"families: {outcomes['families']}"
+    )
     for kind, cnt in sorted(by_kind.items()):
         print(f"  {kind:8s} " + ", ".join(f"{k} {v}" for k, v in sorted(cnt.items())))
-    for case, (kind, o, s, n, _) in zip(cases, results):
+    for case, (kind, o, s, _n, _) in zip(cases, results):
         if o not in ("complete", "families"):
             what = [str(v) for v in case[1]] if kind == "generic" else case[1]
             print(f"  not complete ({kind} {what}, {s:.1f} s): {o}")
-    print(f"time per point: median {statistics.median(times):.2f} s, 90th percentile {times[int(0.9 * (len(times) - 1))]:.2f} s, "
-          f"max {times[-1]:.2f} s")
+    print(
+        f"time per point: median {statistics.median(times):.2f} s, 90th percentile {times[int(0.9 * (len(times) - 1))]:.2f} s, "
+        f"max {times[-1]:.2f} s"
+    )
     olds = [(r[4], r[2]) for r in results if r[4] is not None]
     if olds:
         done = sum(1 for (c, _, _), _ in olds if c)
         ratio = statistics.median(t_old / t for (_, _, t_old), t in olds)
-        print(f"whole-ideal method on {len(olds)} generic points: {done} complete; median time ratio old/new {ratio:.2f}")
+        print(
+            f"whole-ideal method on {len(olds)} generic points: {done} complete; median time ratio old/new {ratio:.2f}"
+        )
     return 0
 
 

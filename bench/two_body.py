@@ -5,6 +5,7 @@
 Prints, per point, our median wall time over R runs, msolve's median over M runs
 (single-threaded, -t 1), both real-root counts, and the ratio msolve / ours.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -17,9 +18,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
+from msolve_oracle import real_solutions  # noqa: E402
+
 from mechanics.parameters import dimensionless_coefficients  # noqa: E402
 from mechanics.two_body import solve_two_body, two_body_system  # noqa: E402
-from msolve_oracle import real_solutions  # noqa: E402
 
 SPEC_POINT = (Fraction(3, 10), Fraction(-7, 10), Fraction(1, 2), Fraction(17, 10))
 

@@ -5,6 +5,7 @@ run on integer primitive generators) followed by autoreduction. Everything
 derived from it below (dimension, standard monomials, normal forms) is exact.
 Reference: Cox, Little, O'Shea, Ideals, Varieties, and Algorithms, ch. 2 and 5.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -15,6 +16,7 @@ import flint
 import numpy as np
 
 from groebner.system import Monomial, System, flint_context, integer_primitive
+
 
 class QuotientTooLarge(ValueError):
     """The quotient ring has more standard monomials than the solver will handle densely."""
@@ -98,7 +100,6 @@ class GroebnerBasis:
         if scale is None:
             raise ArithmeticError("normal form lost its marker")
         return out, scale
-
 
 
 def groebner_basis(system: System) -> GroebnerBasis:

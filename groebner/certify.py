@@ -7,6 +7,7 @@ of X, then X contains exactly one solution of F = 0, and J is nonsingular on X
 give real solutions; a complex box that excludes the real axis in some
 coordinate holds a non-real solution.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -68,16 +69,23 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
         box = [_ball(float(v), radius) for v in x]
         inner = [_ball(float(v), radius * SHRINK) for v in x]
         Y = flint.arb_mat([[float(v) for v in row] for row in Yf])
-        mat, ident = flint.arb_mat, flint.arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+        mat, ident = (
+            flint.arb_mat,
+            flint.arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)]),
+        )
     else:
         zero = flint.acb(0)
         mid = [flint.acb(complex(v).real, complex(v).imag) for v in x]
         box = [flint.acb(_ball(complex(v).real, radius), _ball(complex(v).imag, radius)) for v in x]
         inner = [
-            flint.acb(_ball(complex(v).real, radius * SHRINK), _ball(complex(v).imag, radius * SHRINK)) for v in x
+            flint.acb(_ball(complex(v).real, radius * SHRINK), _ball(complex(v).imag, radius * SHRINK))
+            for v in x
         ]
         Y = flint.acb_mat([[complex(v) for v in row] for row in Yf])
-        mat, ident = flint.acb_mat, flint.acb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+        mat, ident = (
+            flint.acb_mat,
+            flint.acb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)]),
+        )
     F = mat([[v] for v in compiled.value_ball(mid, zero)])
     JX = mat(compiled.jacobian_ball(box, zero))
     dX = mat([[b - m] for b, m in zip(box, mid)])
@@ -92,7 +100,9 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
     )
 
 
-def certify(compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1e-4)) -> CertifiedPoint | None:
+def certify(
+    compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1e-4)
+) -> CertifiedPoint | None:
     """Certify with the smallest radius that works."""
     scale = 1.0 + float(np.max(np.abs(x)))
     for r in radii:
@@ -102,7 +112,9 @@ def certify(compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1
     return None
 
 
-def from_ball(values, zeros: tuple[int, ...] = (), real: bool = False, multiplicity: int | None = 1) -> CertifiedPoint:
+def from_ball(
+    values, zeros: tuple[int, ...] = (), real: bool = False, multiplicity: int | None = 1
+) -> CertifiedPoint:
     """A certified point from acb enclosures: double midpoints, radii covering the ball and the rounding."""
     mids, rads = [], []
     for v in values:

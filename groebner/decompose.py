@@ -6,6 +6,7 @@ J_S = I + <x_S> + <1 - t prod x_N> (Rabinowitsch's trick, CLO 4.4). The branches
 partition V(I); each is split further only while it is positive-dimensional, so a
 branch that is empty or finite is settled with one Groebner basis.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -76,7 +77,11 @@ def describe(system: System, branch: Branch) -> tuple[str, ...]:
     """Equations of a branch as text: the system with its zeros substituted, and the coordinates that vanish."""
     reduced = system.substitute_zero(branch.zero)
     names = system.variables
-    eqs = [format_polynomial(f, names) for f in reduced.equations if sum(1 for m, _ in f.terms) > 1 or f.degree() > 1]
+    eqs = [
+        format_polynomial(f, names)
+        for f in reduced.equations
+        if sum(1 for m, _ in f.terms) > 1 or f.degree() > 1
+    ]
     eqs += [f"{names[i]} = 0" for i in branch.zero]
     eqs += [f"{names[i]} != 0" for i in branch.nonzero]
     return tuple(dict.fromkeys(eqs))

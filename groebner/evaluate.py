@@ -1,4 +1,5 @@
 """Evaluation of a system and its Jacobian: in floating point (numpy) and in ball arithmetic (arb/acb)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,7 +16,7 @@ def derivative(f: Polynomial, i: int) -> Polynomial:
     terms = {}
     for m, c in f.terms:
         if m[i]:
-            mm = m[:i] + (m[i] - 1,) + m[i + 1:]
+            mm = m[:i] + (m[i] - 1,) + m[i + 1 :]
             terms[mm] = terms.get(mm, Fraction(0)) + c * m[i]
     return Polynomial.from_terms(terms)
 
@@ -28,7 +29,7 @@ class CompiledSystem:
     jacobian: tuple[tuple[Polynomial, ...], ...]
 
     @staticmethod
-    def of(system: System) -> "CompiledSystem":
+    def of(system: System) -> CompiledSystem:
         jac = tuple(tuple(derivative(f, i) for i in range(system.nvars)) for f in system.equations)
         return CompiledSystem(system, jac)
 

@@ -14,6 +14,7 @@ For a zero-dimensional ideal J with reduced Groebner basis G and standard monomi
    with exactly zero imaginary part, the others with an imaginary part that excludes zero), and
    x_i = r_i(theta) is evaluated in ball arithmetic. Every ball is a proof: it holds the solution.
 """
+
 from __future__ import annotations
 
 import random
@@ -77,7 +78,9 @@ def _lift(gb: GroebnerBasis, terms: dict[Monomial, int]) -> flint.fmpz_mpoly:
     return gb.ctx.from_dict({m + (0,): c for m, c in terms.items()})
 
 
-def multiplication_matrix(gb: GroebnerBasis, std: list[Monomial], factor: dict[Monomial, int]) -> flint.fmpq_mat:
+def multiplication_matrix(
+    gb: GroebnerBasis, std: list[Monomial], factor: dict[Monomial, int]
+) -> flint.fmpq_mat:
     """M_f on the standard monomials, exactly: column j is NF(f b_j) (CLO, Using Algebraic Geometry, 2.4)."""
     index = {m: i for i, m in enumerate(std)}
     d = len(std)
@@ -122,7 +125,10 @@ def _radical(system: System, gb: GroebnerBasis, std: list[Monomial], n: int) -> 
 
             extra.append(
                 Polynomial.from_terms(
-                    {tuple(k if j == i else 0 for j in range(nv)): Fraction(int(c.p), int(c.q)) for k, c in enumerate(coeffs)}
+                    {
+                        tuple(k if j == i else 0 for j in range(nv)): Fraction(int(c.p), int(c.q))
+                        for k, c in enumerate(coeffs)
+                    }
                 )
             )
     return groebner_basis(system.add(*extra)) if extra else gb

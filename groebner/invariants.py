@@ -6,6 +6,7 @@
 - proven zeros have midpoint 0 (and radius 0 in an exact answer); real points have real midpoints;
 - with `tight`, every radius is at most TIGHT relative to its coordinate.
 """
+
 from __future__ import annotations
 
 import logging
@@ -33,7 +34,10 @@ def check(result, group, tight: bool = True) -> None:
     """Raise InvariantViolated unless the Solutions `result` satisfies every invariant above (orbits: unless group is None)."""
     points = list(result.points)
     for p in points:
-        if not (all(np.isfinite(v.real) and np.isfinite(v.imag) for v in p.midpoint) and np.all(np.isfinite(p.radius))):
+        if not (
+            all(np.isfinite(v.real) and np.isfinite(v.imag) for v in p.midpoint)
+            and np.all(np.isfinite(p.radius))
+        ):
             _fail("a certified box is not finite (a ball lost its precision)")
     if not pairwise_disjoint(points):
         _fail("two certified boxes meet: a solution would be listed twice")
@@ -61,7 +65,9 @@ def check(result, group, tight: bool = True) -> None:
             continue
         seen.add(p.orbit)
         zero = set(p.zeros)
-        stabilizer = sum(1 for s in group.elements if all(i in zero for i in np.nonzero(np.asarray(s) < 0)[0]))
+        stabilizer = sum(
+            1 for s in group.elements if all(i in zero for i in np.nonzero(np.asarray(s) < 0)[0])
+        )
         expected = group.order // stabilizer
         if sizes[p.orbit] != expected:
             _fail(f"an orbit has {sizes[p.orbit]} members where its stabilizer gives {expected}")

@@ -11,6 +11,7 @@ time (and the earlier factors saturated away, so the cases are disjoint). Nothin
 solution has Delta != 0 or makes exactly one first factor vanish. Determinants are fraction-free
 (Bareiss 1968) on FLINT's fmpq_mpoly.
 """
+
 from __future__ import annotations
 
 import random
@@ -60,7 +61,9 @@ def affine_variables(equations: tuple[Polynomial, ...], candidates: tuple[int, .
 
 
 def _to_mpoly(f: Polynomial, ctx: flint.fmpq_mpoly_ctx, keep: tuple[int, ...]) -> flint.fmpq_mpoly:
-    return ctx.from_dict({tuple(m[i] for i in keep): flint.fmpq(c.numerator, c.denominator) for m, c in f.terms})
+    return ctx.from_dict(
+        {tuple(m[i] for i in keep): flint.fmpq(c.numerator, c.denominator) for m, c in f.terms}
+    )
 
 
 def bareiss_det(M: list[list[flint.fmpq_mpoly]]) -> flint.fmpq_mpoly:
@@ -163,7 +166,7 @@ def _coprime_to(f: flint.fmpq_mpoly, delta: flint.fmpq_mpoly) -> flint.fmpq_mpol
 def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
     """k rows of A independent at a random rational point (so their determinant is not the zero polynomial)."""
     ctx = A[0][0].context()
-    point = [flint.fmpq(rng.randint(-10**6, 10**6), rng.randint(1, 10**6)) for _ in range(ctx.nvars())]
+    point = [flint.fmpq(rng.randint(-(10**6), 10**6), rng.randint(1, 10**6)) for _ in range(ctx.nvars())]
     rows: list[int] = []
     basis: list[tuple[list[flint.fmpq], int]] = []
     for r, row in enumerate(A):
@@ -218,5 +221,3 @@ def from_mpoly_in(p: flint.fmpq_mpoly, keep: tuple[int, ...], n: int) -> Polynom
             full[i] = e
         terms[tuple(full)] = Fraction(int(c.p), int(c.q))
     return Polynomial.from_terms(terms)
-
-

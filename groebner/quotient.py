@@ -15,6 +15,7 @@ row echelon form over F2 of the invariant exponents modulo 2 (its rows, with -1 
 a pivot, so that they are ratios x_b / prod x_i, and 2 e_i for those columns), so the lift back to x
 takes square roots of the squares x_i^2 only: |H| points per solution.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -108,7 +109,9 @@ class Quotient:
         return 1 << len(self.free)
 
 
-def quotient(system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, int]], group: Sequence[F2Vector]) -> Quotient:
+def quotient(
+    system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, int]], group: Sequence[F2Vector]
+) -> Quotient:
     """The stratum `zero` of the system in invariant coordinates of the pair-respecting sign group."""
     n = system.nvars
     zs = set(zero)
@@ -169,8 +172,10 @@ def quotient(system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, i
         poly = Polynomial.from_terms(out)
         if not poly.is_zero:
             eqs.append(poly)
-    names = tuple(f"_y{j}" for j in range(nb)) + tuple(f"_z{j}" for j in range(len(free))) + tuple(
-        f"_r{j}" for j in range(nr)
+    names = (
+        tuple(f"_y{j}" for j in range(nb))
+        + tuple(f"_z{j}" for j in range(len(free)))
+        + tuple(f"_r{j}" for j in range(nr))
     )
     base = System(names, tuple(Polynomial(tuple((m[:-1], c) for m, c in f.terms)) for f in eqs))
     return Quotient(
@@ -198,7 +203,7 @@ def _sqrt(v: flint.acb) -> flint.acb:
 def lift(Q: Quotient, point: ExactPoint) -> list[ExactPoint]:
     """The |H| solutions of the stratum over one solution (y, z, r) of the quotient system."""
     nb, nf = len(Q.bound), len(Q.free)
-    y, z, r = point.values[:nb], point.values[nb: nb + nf], point.values[nb + nf: nb + nf + len(Q.partners)]
+    y, z, r = point.values[:nb], point.values[nb : nb + nf], point.values[nb + nf : nb + nf + len(Q.partners)]
     roots = [_sqrt(v) for v in z]
     real = point.real and all(v.imag == 0 and v.real > 0 for v in z)
     out = []

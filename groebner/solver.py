@@ -20,21 +20,22 @@ The second, kept as a cross-check and for positive-dimensional sets, works on th
    solutions; if there are deg I of them, no solution (real or complex) is
    missing and every solution is simple. That is the proof `complete` stands for.
 """
+
 from __future__ import annotations
 
 import random
-from fractions import Fraction
-from dataclasses import dataclass
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
 from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint
-from groebner.exact import precision
-from groebner.invariants import InvariantViolated, check
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
+from groebner.exact import precision
+from groebner.invariants import InvariantViolated, check
 from groebner.symmetry import SignGroup, Signs
 from groebner.system import System
 
@@ -85,7 +86,7 @@ def _multiplication_matrix(gb: GroebnerBasis, std: list, weights: list[int]) -> 
     index = {m: i for i, m in enumerate(std)}
     M = np.zeros((len(std), len(std)))
     for j, b in enumerate(std):
-        shifted = {b[:i] + (b[i] + 1,) + b[i + 1:]: w for i, w in enumerate(weights) if w}
+        shifted = {b[:i] + (b[i] + 1,) + b[i + 1 :]: w for i, w in enumerate(weights) if w}
         if all(m in index for m in shifted):  # l b is already a combination of standard monomials
             for m, w in shifted.items():
                 M[index[m], j] = w
@@ -226,16 +227,26 @@ def solve(
     gb = groebner_basis(system)
     progress(0.3)
     if gb.is_unit:
-        return Solutions(system.variables, (), 0, True, notes=("the equations are inconsistent: no solution",))
+        return Solutions(
+            system.variables, (), 0, True, notes=("the equations are inconsistent: no solution",)
+        )
     dim = gb.dimension()
     if dim == 0:
         try:
-            points, degree, proven = _solve_finite(gb, compiled, group, rng, lambda f: progress(0.3 + 0.7 * f))
+            points, degree, proven = _solve_finite(
+                gb, compiled, group, rng, lambda f: progress(0.3 + 0.7 * f)
+            )
         except QuotientTooLarge:
-            return Solutions(system.variables, (), None, False, notes=("quotient too large for the dense solver",))
-        notes = () if proven else (
-            f"{len(points)} of {degree} solutions (counted with multiplicity) certified: "
-            "multiple or clustered solutions are not resolved",
+            return Solutions(
+                system.variables, (), None, False, notes=("quotient too large for the dense solver",)
+            )
+        notes = (
+            ()
+            if proven
+            else (
+                f"{len(points)} of {degree} solutions (counted with multiplicity) certified: "
+                "multiple or clustered solutions are not resolved",
+            )
         )
         if compiled is None:
             notes = ("the system is not square: solutions are not certified",)
@@ -254,7 +265,9 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
     proven = finished
     for k, br in enumerate(branches):
         if br.dimension == 0:
-            pts, d, ok = _solve_finite(br.basis, compiled, SignGroup(((1,) * system.nvars,)), rng, lambda f: None)
+            pts, d, ok = _solve_finite(
+                br.basis, compiled, SignGroup(((1,) * system.nvars,)), rng, lambda f: None
+            )
             points += pts
             degree += d
             proven = proven and ok
@@ -267,7 +280,9 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
                 )
             )
         progress(0.3 + 0.7 * (k + 1) / max(1, len(branches)))
-    notes = [f"the solution set has positive-dimensional components ({len(components)} branches by zero pattern)"]
+    notes = [
+        f"the solution set has positive-dimensional components ({len(components)} branches by zero pattern)"
+    ]
     if not finished:
         notes.append("the split by zero pattern ran out of its budget: some branches are not explored")
     if components:
@@ -312,7 +327,9 @@ def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
     if not (np.all(np.isfinite(mids)) and np.all(np.isfinite(rads))):
         raise InvariantViolated("a certified box is not finite (a ball lost its precision)")
     flat = np.concatenate([mids.real, mids.imag], axis=1)
-    keys = np.round(1e8 * flat / (1 + np.abs(flat))).astype(np.int64)  # odd in each entry, bounded for any size
+    keys = np.round(1e8 * flat / (1 + np.abs(flat))).astype(
+        np.int64
+    )  # odd in each entry, bounded for any size
     index = {row.tobytes(): i for i, row in enumerate(keys)}
     label = np.full(len(points), -1)
     k = 0
@@ -326,7 +343,9 @@ def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
             if j is None or not np.all(np.abs(mids[j] - img) <= rads[j] + rads[i]):
                 hits = np.nonzero(np.all(np.abs(mids - img) <= rads + rads[i], axis=1))[0]
                 if len(hits) != 1:
-                    raise InvariantViolated(f"the image of a solution under a symmetry meets {len(hits)} listed boxes")
+                    raise InvariantViolated(
+                        f"the image of a solution under a symmetry meets {len(hits)} listed boxes"
+                    )
                 j = int(hits[0])
             label[j] = k
         k += 1
@@ -358,7 +377,7 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
             exact.append(p)
     orbit = _orbits(points, group) if points else []
     simple: dict[int, bool] = {}
-    for i, p in enumerate(points):
+    for i in range(len(points)):
         if orbit[i] not in simple:
             simple[orbit[i]] = exact[i].multiplicity == 1 and _jacobian_simple(compiled, exact[i].values)
     unresolved = sorted({o for o in orbit if not simple[o]})
@@ -366,7 +385,9 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
         CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, orbit[i], 1 if simple[orbit[i]] else None)
         for i, p in enumerate(points)
     ]
-    notes: list[str] = [f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"]
+    notes: list[str] = [
+        f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
+    ]
     degree: int | None = len(points)
     complete = True
     if families:
@@ -382,13 +403,21 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
         notes += more
     progress(1.0)
     result = Solutions(
-        system.variables, tuple(_ordered(points)), degree, complete, tuple(families), tuple(notes), method="strata"
+        system.variables,
+        tuple(_ordered(points)),
+        degree,
+        complete,
+        tuple(families),
+        tuple(notes),
+        method="strata",
     )
     check(result, group)
     return result
 
 
-def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[CertifiedPoint], int | None, bool, list[str]]:
+def _multiplicities(
+    system, points, unresolved, in_stratum
+) -> tuple[list[CertifiedPoint], int | None, bool, list[str]]:
     """deg I from the whole ideal's basis; the orbits not proven simple share what the simple ones leave.
 
     An orbit's points have one multiplicity (the symmetries are automorphisms); it is at least 2 when
@@ -414,17 +443,21 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
         if degree == len(points):
             share = {o: 1 for o in unresolved}  # as many distinct solutions as deg I: every one is simple
         elif len(unresolved) == 1:
-            (o, size), = members.items()
+            ((o, size),) = members.items()
             share = {o: extra // size} if extra % size == 0 and extra // size >= 2 else None
         elif sum(members[o] * lower[o] for o in unresolved) == extra:
             share = dict(lower)  # each at least its lower bound, and the bounds already add up to deg I
         else:
             share = _trace_multiplicities(gb, std, points, unresolved, members)
         if share is not None:
-            notes.append(f"deg I = {degree}: multiplicities " + ", ".join(
-                f"{share[o]} (orbit of {members[o]})" for o in unresolved))
+            notes.append(
+                f"deg I = {degree}: multiplicities "
+                + ", ".join(f"{share[o]} (orbit of {members[o]})" for o in unresolved)
+            )
             points = [
-                CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, p.orbit, share.get(p.orbit, p.multiplicity))
+                CertifiedPoint(
+                    p.midpoint, p.radius, p.real, p.zeros, p.orbit, share.get(p.orbit, p.multiplicity)
+                )
                 for p in points
             ]
             return points, degree, True, notes
@@ -433,7 +466,8 @@ def _multiplicities(system, points, unresolved, in_stratum) -> tuple[list[Certif
     notes.append(
         "every distinct solution is listed (exact), but the multiplicities of these orbits are not determined"
         + (f" (deg I = {degree}, {n_simple} simple)" if degree is not None else "")
-        + "; their zero patterns: " + "; ".join(", ".join(z) + " = 0" if z else "none zero" for z in patterns)
+        + "; their zero patterns: "
+        + "; ".join(", ".join(z) + " = 0" if z else "none zero" for z in patterns)
     )
     return points, degree, False, notes
 
@@ -465,7 +499,7 @@ def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int
                 continue
             trace = Fraction(0)
             for b in std:
-                m = b[:i] + (b[i] + 2,) + b[i + 1:]
+                m = b[:i] + (b[i] + 2,) + b[i + 1 :]
                 if m in index:
                     continue  # NF(x_i^2 b) = x_i^2 b, a standard monomial other than b: no diagonal entry
                 nf, scale = gb.scaled_normal_form(gb.ctx.from_dict({m + (0,): 1}))
@@ -483,8 +517,9 @@ def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int
 
 def _integer_solution(rows, rhs, k: int) -> list[int] | None:
     """The positive integer vector proven to solve some k x k subsystem, or None."""
-    import flint
     from itertools import combinations
+
+    import flint
 
     for pick in combinations(range(len(rows)), k):
         A = flint.acb_mat([rows[r] for r in pick])
@@ -495,7 +530,13 @@ def _integer_solution(rows, rhs, k: int) -> list[int] | None:
         for j in range(k):
             v = x[j, 0]
             near = round(float(v.real.mid()))
-            if v.imag.contains(0) and v.real.contains(near) and float(v.real.rad()) < 0.25 and float(v.imag.rad()) < 0.25 and near >= 1:
+            if (
+                v.imag.contains(0)
+                and v.real.contains(near)
+                and float(v.real.rad()) < 0.25
+                and float(v.imag.rad()) < 0.25
+                and near >= 1
+            ):
                 out.append(near)
             else:
                 break

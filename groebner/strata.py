@@ -9,26 +9,30 @@ the invariant coordinates of a sign group (groebner.quotient), which divides its
 by the group's order. The union of exactly solved strata is complete by construction: no genericity
 assumption is involved.
 """
+
 from __future__ import annotations
 
 import random
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from functools import lru_cache
 
 import flint
-from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
 
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
-
-WORKING_BITS = 256
-"""Precision of the ball arithmetic that lifts exact solutions (square roots, the eliminated squares)."""
 from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System, saturated
 
+WORKING_BITS = 256
+"""Precision of the ball arithmetic that lifts exact solutions (square roots, the eliminated squares)."""
+
+
 def zero_patterns(system: System) -> Iterator[tuple[int, ...]]:
     """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum)."""
-    supports = tuple(tuple(sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms) for f in system.equations)
+    supports = tuple(
+        tuple(sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms) for f in system.equations
+    )
     yield from _patterns(system.nvars, supports)
 
 
@@ -114,7 +118,9 @@ def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], 
         earlier: list[Polynomial] = []
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
-            sol = solve_zero_dimensional(saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True)
+            sol = solve_zero_dimensional(
+                saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True
+            )
             points += list(sol.points)
             degree += sol.degree
             earlier.append(f)

@@ -1,4 +1,5 @@
 """Sign symmetries: diagonal maps x_i -> s_i x_i that send every equation to plus or minus itself."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,7 +39,7 @@ class SignGroup:
     elements: tuple[Signs, ...]
 
     @staticmethod
-    def generated_by(system: System, generators: list[Signs]) -> "SignGroup":
+    def generated_by(system: System, generators: list[Signs]) -> SignGroup:
         n = system.nvars
         for g in generators:
             if len(g) != n or any(v not in (1, -1) for v in g):

@@ -1,9 +1,10 @@
 """Polynomial systems over Q: named variables and equations with rational coefficients."""
+
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from collections.abc import Iterable, Mapping, Sequence
 
 import flint
 
@@ -18,7 +19,7 @@ class Polynomial:
     terms: tuple[tuple[Monomial, Fraction], ...]
 
     @staticmethod
-    def from_terms(terms: Terms) -> "Polynomial":
+    def from_terms(terms: Terms) -> Polynomial:
         return Polynomial(tuple(sorted((tuple(m), Fraction(c)) for m, c in terms.items() if c != 0)))
 
     @property
@@ -41,7 +42,7 @@ class System:
         return len(self.variables)
 
     @staticmethod
-    def from_sympy(equations: Iterable, variables: Sequence) -> "System":
+    def from_sympy(equations: Iterable, variables: Sequence) -> System:
         """Build from sympy expressions with rational coefficients in the given symbols."""
         import sympy
 
@@ -53,7 +54,7 @@ class System:
             polys.append(Polynomial.from_terms(terms))
         return System(tuple(str(g) for g in gens), tuple(q for q in polys if not q.is_zero))
 
-    def substitute_zero(self, zero: Iterable[int]) -> "System":
+    def substitute_zero(self, zero: Iterable[int]) -> System:
         """The system with the variables of index in `zero` set to 0 (they stay as variables)."""
         zero = set(zero)
         eqs = []
@@ -61,17 +62,19 @@ class System:
             terms = {m: c for m, c in f.terms if not any(m[i] for i in zero)}
             if terms:
                 eqs.append(Polynomial.from_terms(terms))
-        eqs += [Polynomial.from_terms({tuple(int(j == i) for j in range(self.nvars)): Fraction(1)}) for i in sorted(zero)]
+        eqs += [
+            Polynomial.from_terms({tuple(int(j == i) for j in range(self.nvars)): Fraction(1)})
+            for i in sorted(zero)
+        ]
         return System(self.variables, tuple(eqs))
 
-    def with_variable(self, name: str) -> "System":
+    def with_variable(self, name: str) -> System:
         """The same equations in one more (last) variable."""
         eqs = tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in self.equations)
         return System(self.variables + (name,), eqs)
 
-    def add(self, *equations: Polynomial) -> "System":
+    def add(self, *equations: Polynomial) -> System:
         return System(self.variables, self.equations + tuple(equations))
-
 
 
 def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
@@ -81,7 +84,9 @@ def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[P
     for g in away:
         sat = _multiply(sat, g)
     t_sat = Polynomial.from_terms({**{m + (1,): c for m, c in sat.terms}, (0,) * (n + 1): Fraction(-1)})
-    eqs = tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in tuple(system.equations) + tuple(extra))
+    eqs = tuple(
+        Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in tuple(system.equations) + tuple(extra)
+    )
     return System(system.variables + ("_t",), eqs + (t_sat,))
 
 

@@ -1,4 +1,5 @@
 """Which principal axes lie along which orbital axes: the paper's cases 1-9 and the mixed ones (seed 001, section 3)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -7,7 +8,17 @@ ORBITAL = ("X", "Y", "Z")
 BODY = ("x", "y", "z")
 
 # seed 001, section 3: case k has x_mn^2 = 1 for both bodies
-PAPER_CASES = {(1, 1): 1, (1, 2): 2, (2, 1): 3, (2, 2): 4, (0, 1): 5, (0, 2): 6, (0, 0): 7, (1, 0): 8, (2, 0): 9}
+PAPER_CASES = {
+    (1, 1): 1,
+    (1, 2): 2,
+    (2, 1): 3,
+    (2, 2): 4,
+    (0, 1): 5,
+    (0, 2): 6,
+    (0, 0): 7,
+    (1, 0): 8,
+    (2, 0): 9,
+}
 """(orbital row m, body column n), 0-based, of the aligned entry -> case number: 1: a22, 2: a23, 3: a32, 4: a33, 5: a12, 6: a13, 7: a11, 8: a21, 9: a31."""
 
 

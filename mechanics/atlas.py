@@ -5,6 +5,7 @@ alignment class (seed 001, cases 1-9), each from one certified solve at that poi
 function that counts many points at once (`count_many`), so the same code runs inline, on a Dask cluster, or from
 a cache of points already counted; `mechanics.bifurcation` refines where the count changes between neighbours.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -169,7 +170,9 @@ def count_two_body(p: Params) -> PointCount:
     c = dimensionless_coefficients(p["m1"], p["m2"], p["n1"], p["n2"], int(p.get("coupling_sign", 1)))
     result = solve_two_body(c)
     return _point_count(
-        result, lambda e: two_body_verdict(c, ball_matrix(e.R1, e.radius1), ball_matrix(e.R2, e.radius2)).verdict, start
+        result,
+        lambda e: two_body_verdict(c, ball_matrix(e.R1, e.radius1), ball_matrix(e.R2, e.radius2)).verdict,
+        start,
     )
 
 
@@ -188,7 +191,9 @@ def count_rigid_body(p: Params) -> PointCount:
         return excluded("A = B = C: every orientation is an equilibrium")
     inertia = Inertia(A, B, C)
     result = solve_rigid_body(inertia)
-    return _point_count(result, lambda e: rigid_body_verdict(inertia, ball_matrix(e.R, e.radius)).verdict, start)
+    return _point_count(
+        result, lambda e: rigid_body_verdict(inertia, ball_matrix(e.R, e.radius)).verdict, start
+    )
 
 
 @dataclass(frozen=True)
@@ -205,7 +210,11 @@ class AtlasModel:
 
 MODELS: dict[str, AtlasModel] = {
     "two-body": AtlasModel(
-        "two-body", ("m1", "m2", "n1", "n2", "coupling_sign"), {"coupling_sign": Fraction(1)}, count_two_body, 4.0
+        "two-body",
+        ("m1", "m2", "n1", "n2", "coupling_sign"),
+        {"coupling_sign": Fraction(1)},
+        count_two_body,
+        4.0,
     ),
     "rigid-body": AtlasModel("rigid-body", ("A", "B", "C"), {}, count_rigid_body, 0.15),
 }
@@ -242,7 +251,7 @@ class Atlas:
         if len(self.spec.sweeps) == 1:
             return flat
         n = self.spec.sweeps[1].steps
-        return [flat[i: i + n] for i in range(0, len(flat), n)]
+        return [flat[i : i + n] for i in range(0, len(flat), n)]
 
 
 def compute_atlas(
@@ -259,12 +268,20 @@ def compute_atlas(
     start = time.perf_counter()
     indices = spec.indices()
     grid_share = 0.8 if (refine or probe) else 1.0
-    results = count_many([spec.params(i) for i in indices], lambda done, total: progress(grid_share * done / total))
-    points = tuple(AtlasPoint(i, {s.name: s.value(k) for s, k in zip(spec.sweeps, i)}, r)
-                   for i, r in zip(indices, results))
+    results = count_many(
+        [spec.params(i) for i in indices], lambda done, total: progress(grid_share * done / total)
+    )
+    points = tuple(
+        AtlasPoint(i, {s.name: s.value(k) for s, k in zip(spec.sweeps, i)}, r)
+        for i, r in zip(indices, results)
+    )
     rest = 1 - grid_share
-    boundaries = refine_boundaries(spec, points, count_many, refine, lambda f: progress(grid_share + rest / 2 * f))
+    boundaries = refine_boundaries(
+        spec, points, count_many, refine, lambda f: progress(grid_share + rest / 2 * f)
+    )
     if probe:
-        boundaries += probe_conditions(spec, points, count_many, lambda f: progress(grid_share + rest / 2 * (1 + f)))
+        boundaries += probe_conditions(
+            spec, points, count_many, lambda f: progress(grid_share + rest / 2 * (1 + f))
+        )
     progress(1.0)
     return Atlas(spec, points, tuple(boundaries), time.perf_counter() - start)

@@ -1,6 +1,7 @@
 """The atlas as a picture: a heat map of one count over two swept parameters (a step plot over one), with the
 known bifurcation curves that the boundaries met drawn as the zero sets of their polynomials, and the refined
 boundary intervals marked."""
+
 from __future__ import annotations
 
 import io
@@ -28,8 +29,14 @@ def _edges(values: np.ndarray) -> np.ndarray:
     return np.concatenate([[2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]])
 
 
-_FAMILY_MARK = {"marker": "x", "ls": "", "mew": 1.2, "color": "white", "label": "families there (isolated equilibria counted)",
-                "path_effects": [patheffects.withStroke(linewidth=2.5, foreground="black")]}
+_FAMILY_MARK = {
+    "marker": "x",
+    "ls": "",
+    "mew": 1.2,
+    "color": "white",
+    "label": "families there (isolated equilibria counted)",
+    "path_effects": [patheffects.withStroke(linewidth=2.5, foreground="black")],
+}
 
 
 def _on_families(r: PointCount) -> bool:
@@ -76,7 +83,9 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         for b in atlas.boundaries:
             for c in b.crossings:
                 ax.axvline(c.approx, color="#d62728", ls="--", lw=0.8)
-                ax.annotate(c.name, (c.approx, ax.get_ylim()[1]), rotation=90, fontsize=7, va="top", ha="right")
+                ax.annotate(
+                    c.name, (c.approx, ax.get_ylim()[1]), rotation=90, fontsize=7, va="top", ha="right"
+                )
             if not b.crossings:
                 ax.axvspan(float(b.interval[0]), float(b.interval[1]), color="#999", alpha=0.3)
         ax.set_xlabel(s.name)
@@ -93,18 +102,25 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         fixed = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in spec.fixed.items()}
         colours = _curve_colours(len(met))
         handles = []
-        on_families = [(float(p.values[sx.name]), float(p.values[sy.name])) for p in atlas.points if _on_families(p.result)]
+        on_families = [
+            (float(p.values[sx.name]), float(p.values[sy.name]))
+            for p in atlas.points
+            if _on_families(p.result)
+        ]
         if on_families:
             fx, fy = zip(*on_families)
             handles.append(ax.plot(fx, fy, ms=5, **_FAMILY_MARK)[0])
         for k, c in enumerate(met):
-            f = sympy.lambdify((sympy.Symbol(sx.name), sympy.Symbol(sy.name)), c.polynomial.subs(fixed), "numpy")
+            f = sympy.lambdify(
+                (sympy.Symbol(sx.name), sympy.Symbol(sy.name)), c.polynomial.subs(fixed), "numpy"
+            )
             F = np.broadcast_to(np.asarray(f(X, Y), dtype=float), X.shape)
             if np.nanmin(F) < 0 < np.nanmax(F):
                 ax.contour(X, Y, F, levels=[0], colors=colours[k], linewidths=1.2)
                 handles.append(plt.Line2D([], [], color=colours[k], label=c.name))
         mids = [
-            ((float(b.interval[0]) + float(b.interval[1])) / 2, float(b.at[sy.name])) if b.axis == sx.name
+            ((float(b.interval[0]) + float(b.interval[1])) / 2, float(b.at[sy.name]))
+            if b.axis == sx.name
             else (float(b.at[sx.name]), (float(b.interval[0]) + float(b.interval[1])) / 2)
             for b in atlas.boundaries
         ]
@@ -113,8 +129,14 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
             ax.plot(px, py, "k.", ms=2)
             handles.append(plt.Line2D([], [], color="k", marker=".", ls="", label="refined boundary"))
         if handles:
-            ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=7,
-                      frameon=False)
+            ax.legend(
+                handles=handles,
+                loc="upper center",
+                bbox_to_anchor=(0.5, -0.12),
+                ncol=2,
+                fontsize=7,
+                frameon=False,
+            )
         ax.set_xlabel(sx.name)
         ax.set_ylabel(sy.name)
     ax.set_title(_title(atlas, show), fontsize=10)

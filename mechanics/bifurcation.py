@@ -6,6 +6,7 @@ interval is then matched against the conditions the papers give in closed form: 
 vanishes in the interval (a sign change, or an exact zero at an end) is named, with its exact root on the segment.
 A boundary that no known condition explains is reported as such, with its interval.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
@@ -41,14 +42,18 @@ def _case5(x, y, label: str, case: str) -> list[Condition]:
     p0, p1, p2 = _p(x, y)
     q0, q1, q2 = _p(y, x)
     return [
-        Condition(f"{label}1 {label}2 = 1", x * y - 1, f"{case}: families; (3.8) has (m1 m2 - 1) under the root"),
+        Condition(
+            f"{label}1 {label}2 = 1", x * y - 1, f"{case}: families; (3.8) has (m1 m2 - 1) under the root"
+        ),
         Condition(f"{label}1 {label}2 = 4", x * y - 4, f"{case}: (3.8) real only for m1 m2 < 1 or m1 m2 > 4"),
         Condition(
             f"(2 {label}1 {label}2 - 4)^2 = ({label}1 + {label}2)^2",
             sympy.expand((2 * x * y - 4) ** 2 - (x + y) ** 2),
             f"{case}: p2 of (3.7) vanishes, a root of (3.8) reaches 0",
         ),
-        Condition(f"P2(1) = 0 (body 1, {label})", sympy.factor(p0 + p1 + p2), f"{case}: a root of (3.8) reaches 1"),
+        Condition(
+            f"P2(1) = 0 (body 1, {label})", sympy.factor(p0 + p1 + p2), f"{case}: a root of (3.8) reaches 1"
+        ),
         Condition(f"P2(1) = 0 (body 2, {label})", sympy.factor(q0 + q1 + q2), f"{case}: the same for body 2"),
         Condition(
             f"2 {label}1^3 {label}2 - 5 {label}1 ({label}1 + {label}2) + 8 = 0",
@@ -61,8 +66,16 @@ def _case5(x, y, label: str, case: str) -> list[Condition]:
 TWO_BODY_CONDITIONS: tuple[Condition, ...] = (
     *_case5(m1, m2, "m", "case 5 (axes y || Y)"),
     *_case5(n1, n2, "n", "case 6 (axes z || Y)"),
-    Condition("n1 m2 = -1", n1 * m2 + 1, "families found by the general solver (not in seed 001): body 1 z || Y, body 2 y || Y"),
-    Condition("m1 n2 = -1", m1 * n2 + 1, "families found by the general solver (not in seed 001): body 1 y || Y, body 2 z || Y"),
+    Condition(
+        "n1 m2 = -1",
+        n1 * m2 + 1,
+        "families found by the general solver (not in seed 001): body 1 z || Y, body 2 y || Y",
+    ),
+    Condition(
+        "m1 n2 = -1",
+        m1 * n2 + 1,
+        "families found by the general solver (not in seed 001): body 1 y || Y, body 2 z || Y",
+    ),
     Condition("m1 + n1 = 0", m1 + n1, "D3_1 = -K (m1 + n1) / (m1 n1) = 0: body 1 axisymmetric, on families"),
     Condition("m2 + n2 = 0", m2 + n2, "D3_2 = 0: body 2 axisymmetric, on families"),
     Condition("m1^2 = 1", m1**2 - 1, "(3.2): solutions 1.3 exist for |m1| < 1"),
@@ -135,10 +148,14 @@ def _roots_in(poly: sympy.Expr, t: sympy.Symbol, lo: Fraction, hi: Fraction) -> 
     return [r for r in roots if L <= r <= H]
 
 
-def crossings(model: str, params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction) -> list[Crossing]:
+def crossings(
+    model: str, params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction
+) -> list[Crossing]:
     """The known conditions vanishing on the segment where `axis` runs over [lo, hi], the rest fixed at params."""
     t = sympy.Symbol(axis)
-    subs = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items() if k != axis}
+    subs = {
+        sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items() if k != axis
+    }
     found = []
     for c in CONDITIONS.get(model, ()):
         restricted = c.polynomial.subs(subs)
@@ -170,15 +187,26 @@ def probe_conditions(
         lines = {tuple(0 if k == axis else j for k, j in enumerate(p.index)) for p in points}
         for line in sorted(lines):
             params = spec.params(line)
-            subs = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items() if k != sweep.name}
+            subs = {
+                sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator)
+                for k, v in params.items()
+                if k != sweep.name
+            }
             for c in CONDITIONS.get(spec.model, ()):
                 for r in _roots_in(c.polynomial.subs(subs), t, lo, hi):
                     if not r.is_Rational:
                         continue
                     root = Fraction(int(r.p), int(r.q))
-                    k = next((k for k in range(sweep.steps - 1)
-                              if min(sweep.value(k), sweep.value(k + 1)) < root < max(sweep.value(k), sweep.value(k + 1))),
-                             None)
+                    k = next(
+                        (
+                            k
+                            for k in range(sweep.steps - 1)
+                            if min(sweep.value(k), sweep.value(k + 1))
+                            < root
+                            < max(sweep.value(k), sweep.value(k + 1))
+                        ),
+                        None,
+                    )
                     if k is None:
                         continue
                     i = list(line)

@@ -23,12 +23,13 @@ and |y_i| = |z_i| = 1, y_i . z_i = 0: 6N quadrics in 6N unknowns. Planar chains 
 orbital plane): y_i = e_Y, R_i the pitch matrix [[c, 0, s], [0, 1, 0], [-s, 0, c]] of seed 001 (1.1) with
 beta = gamma = 0, z_i = (-s_i, 0, c_i); one torque (about y) per body and s_i^2 + c_i^2 = 1: 2N equations.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import sympy as sp
@@ -91,9 +92,13 @@ def check_model(model: ChainModel) -> None:
         if any(J[a][c] != J[c][a] for a in range(3) for c in range(3)):
             raise ValueError(f"body {i}: the inertia tensor must be symmetric")
         if (i == 1) != (b.prev is None):
-            raise ValueError(f"body {i}: " + ("the first body has no prev" if i == 1 else "prev hinge point missing"))
+            raise ValueError(
+                f"body {i}: " + ("the first body has no prev" if i == 1 else "prev hinge point missing")
+            )
         if (i == model.n) != (b.next is None):
-            raise ValueError(f"body {i}: " + ("the last body has no next" if i == model.n else "next hinge point missing"))
+            raise ValueError(
+                f"body {i}: " + ("the last body has no next" if i == model.n else "next hinge point missing")
+            )
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -105,8 +110,10 @@ def description_symbols(n: int) -> dict[str, list]:
     m = [sp.Symbol(f"m{i + 1}", positive=True) for i in range(n)]
     J = []
     for i in range(n):
-        e = {(a, c): sp.Symbol(f"J{i + 1}_{min(a, c) + 1}{max(a, c) + 1}") for a in range(3) for c in range(3)}
-        J.append(sp.Matrix(3, 3, lambda a, c: e[(a, c)]))
+        e = {
+            (a, c): sp.Symbol(f"J{i + 1}_{min(a, c) + 1}{max(a, c) + 1}") for a in range(3) for c in range(3)
+        }
+        J.append(sp.Matrix(3, 3, lambda a, c, e=e: e[(a, c)]))
     prev = [None] + [sp.Matrix(sp.symbols(f"prev{i + 1}_1:4")) for i in range(1, n)]
     nxt = [sp.Matrix(sp.symbols(f"next{i + 1}_1:4")) for i in range(n - 1)] + [None]
     return {"m": m, "J": J, "prev": prev, "next": nxt}
@@ -135,9 +142,13 @@ def description_values(model: ChainModel) -> list[Fraction]:
 def centre_vectors(n: int, m: Sequence, prev: Sequence, nxt: Sequence) -> list[list]:
     """c_ij with r_i = sum_j R_j c_ij: p_i = sum_(j<i) R_j next_j - sum_(2<=j<=i) R_j prev_j, minus the mean."""
     zero = sp.zeros(3, 1)
-    d = [[(nxt[j] if j < i else zero) - (prev[j] if 0 < j <= i else zero) for j in range(n)] for i in range(n)]
+    d = [
+        [(nxt[j] if j < i else zero) - (prev[j] if 0 < j <= i else zero) for j in range(n)] for i in range(n)
+    ]
     total = sum(m)
-    return [[d[i][j] - sum((m[k] * d[k][j] for k in range(n)), zero) / total for j in range(n)] for i in range(n)]
+    return [
+        [d[i][j] - sum((m[k] * d[k][j] for k in range(n)), zero) / total for j in range(n)] for i in range(n)
+    ]
 
 
 def q_expression(n: int, syms: dict[str, list]) -> sp.Matrix:
@@ -150,7 +161,7 @@ def q_expression(n: int, syms: dict[str, list]) -> sp.Matrix:
             W = sum((m[i] * c[i][j] * c[i][k].T for i in range(n)), sp.zeros(3, 3))
             if j == k:
                 W = W - syms["J"][j]
-            Q[3 * j: 3 * j + 3, 3 * k: 3 * k + 3] = W
+            Q[3 * j : 3 * j + 3, 3 * k : 3 * k + 3] = W
     return Q
 
 
@@ -183,13 +194,19 @@ def _exact_printer():
     return Exact({"fully_qualified_modules": False})
 
 
-@lru_cache(maxsize=None)
+@cache
 def _q_function(n: int) -> Callable:
     """Q of `q_expression` lambdified in `parameter_list` (derived once per number of bodies)."""
     syms = description_symbols(n)
     Q = q_expression(n, syms)
     flat = [Q[a, b] for a in range(3 * n) for b in range(a, 3 * n)]
-    f = sp.lambdify(parameter_list(syms), flat, modules=[{"Fraction": Fraction}, "math"], printer=_exact_printer(), cse=True)
+    f = sp.lambdify(
+        parameter_list(syms),
+        flat,
+        modules=[{"Fraction": Fraction}, "math"],
+        printer=_exact_printer(),
+        cse=True,
+    )
     return f
 
 
@@ -228,8 +245,8 @@ def rows_of(n: int, planar: bool) -> tuple[list[sp.Matrix], list[sp.Matrix], lis
             ys.append(sp.Matrix([0, 1, 0]))
             zs.append(sp.Matrix([-s, 0, c]))
         else:
-            ys.append(sp.Matrix(xs[6 * i: 6 * i + 3]))
-            zs.append(sp.Matrix(xs[6 * i + 3: 6 * i + 6]))
+            ys.append(sp.Matrix(xs[6 * i : 6 * i + 3]))
+            zs.append(sp.Matrix(xs[6 * i + 3 : 6 * i + 6]))
     return ys, zs, list(xs)
 
 
@@ -238,8 +255,8 @@ def torque_expressions(Q: sp.Matrix, ys: list, zs: list, axes: Sequence[int]) ->
     n = len(ys)
     out = []
     for i in range(n):
-        u = sum((Q[3 * i: 3 * i + 3, 3 * j: 3 * j + 3] * ys[j] for j in range(n)), sp.zeros(3, 1))
-        w = sum((Q[3 * i: 3 * i + 3, 3 * j: 3 * j + 3] * zs[j] for j in range(n)), sp.zeros(3, 1))
+        u = sum((Q[3 * i : 3 * i + 3, 3 * j : 3 * j + 3] * ys[j] for j in range(n)), sp.zeros(3, 1))
+        w = sum((Q[3 * i : 3 * i + 3, 3 * j : 3 * j + 3] * zs[j] for j in range(n)), sp.zeros(3, 1))
         tau = u.cross(ys[i]) - 3 * w.cross(zs[i])
         out += [sp.expand(tau[k]) for k in axes]
     return out
@@ -249,7 +266,7 @@ Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[int, int], ...]], ...]
 """Per equation: (monomial, linear form in the entries of Q as ((flat index a <= b), integer coefficient)...)."""
 
 
-@lru_cache(maxsize=None)
+@cache
 def _torque_template(n: int, planar: bool) -> Template:
     """The torque equations of the structure, derived by sympy with symbolic Q, as integer linear forms in Q."""
     Q = q_symbols(n)
@@ -279,14 +296,18 @@ def _unit(n: int, planar: bool) -> list[Polynomial]:
     out = []
     for i in range(n):
         if planar:
-            out.append([Polynomial.from_terms({mono(2 * i, 2 * i): 1, mono(2 * i + 1, 2 * i + 1): 1, mono(): -1})])
+            out.append(
+                [Polynomial.from_terms({mono(2 * i, 2 * i): 1, mono(2 * i + 1, 2 * i + 1): 1, mono(): -1})]
+            )
             continue
         y, z = range(6 * i, 6 * i + 3), range(6 * i + 3, 6 * i + 6)
-        out.append([
-            Polynomial.from_terms({**{mono(k, k): 1 for k in y}, mono(): -1}),
-            Polynomial.from_terms({**{mono(k, k): 1 for k in z}, mono(): -1}),
-            Polynomial.from_terms({mono(a, b): 1 for a, b in zip(y, z)}),
-        ])
+        out.append(
+            [
+                Polynomial.from_terms({**{mono(k, k): 1 for k in y}, mono(): -1}),
+                Polynomial.from_terms({**{mono(k, k): 1 for k in z}, mono(): -1}),
+                Polynomial.from_terms({mono(a, b): 1 for a, b in zip(y, z)}),
+            ]
+        )
     return out
 
 
@@ -312,7 +333,7 @@ def chain_system(model: ChainModel) -> System:
     unit = _unit(model.n, model.planar)
     eqs = []
     for i in range(model.n):
-        eqs += torques[per * i: per * (i + 1)] + unit[i]
+        eqs += torques[per * i : per * (i + 1)] + unit[i]
     return System(variables(model.n, model.planar), tuple(f for f in eqs if not f.is_zero))
 
 
@@ -369,8 +390,8 @@ def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
             z |= {(2, 2)} if 2 * i + 1 in p.zeros else set()
             zeros.append(z)
             continue
-        row2, row3 = v[6 * i: 6 * i + 3], v[6 * i + 3: 6 * i + 6]
-        r2, r3 = r[6 * i: 6 * i + 3], r[6 * i + 3: 6 * i + 6]
+        row2, row3 = v[6 * i : 6 * i + 3], v[6 * i + 3 : 6 * i + 6]
+        r2, r3 = r[6 * i : 6 * i + 3], r[6 * i + 3 : 6 * i + 6]
         mats.append(complete_rotation(row2, row3))
         rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
         zeros.append({(1 + (k - 6 * i) // 3, (k - 6 * i) % 3) for k in p.zeros if 6 * i <= k < 6 * i + 6})
@@ -384,7 +405,9 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
     result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
     notes = list(result.notes) + [sym.describe()]
     if model.planar:
-        notes.append("planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal")
+        notes.append(
+            "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
+        )
     return ChainEquilibria(
         model=model,
         system=system,

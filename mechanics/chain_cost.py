@@ -15,6 +15,7 @@ and solve_chain on the 2-core build machine under the other engineers' load (loa
 | two bodies, general position | 12 | 960 (mod p) | Buchberger not done after 10 min |
 | three or more spatial bodies | 18+ | see README | out of reach |
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -54,10 +55,14 @@ def chain_cost(model: ChainModel) -> ChainCost:
     if model.planar:
         table = PLANAR_AXES_SECONDS if axes else PLANAR_GENERAL_SECONDS
         where = "with seed 000's geometry" if axes else "in general position"
-        return ChainCost(table.get(n, OUT_OF_REACH_SECONDS), f"a planar chain of {n} bodies {where} ({2 * n} unknowns)")
+        return ChainCost(
+            table.get(n, OUT_OF_REACH_SECONDS), f"a planar chain of {n} bodies {where} ({2 * n} unknowns)"
+        )
     if n == 1:
         return ChainCost(0.1, "one rigid body (6 unknowns)")
     if n == 2 and axes:
-        return ChainCost(SPATIAL_TWO_PRESET_SECONDS, "two bodies with hinges on their principal x axes (12 unknowns)")
+        return ChainCost(
+            SPATIAL_TWO_PRESET_SECONDS, "two bodies with hinges on their principal x axes (12 unknowns)"
+        )
     where = "with hinges off the axes or turned axes" if n == 2 else "in space"
     return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies {where} ({6 * n} unknowns)")

@@ -21,10 +21,12 @@ M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the conve
 B is taken by the complex step (b is a polynomial in the matrices: exact to rounding).
 Planar chains keep the pitch coordinates only (index 3i + 1, rotations about body y).
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from flint import arb, fmpq
@@ -46,19 +48,31 @@ def _part(Q: list[list], rows: list[list]) -> list[list]:
     zero = rows[0][0] * 0
     H = [[zero] * (3 * n) for _ in range(3 * n)]
     X = [_cross_matrix(r) for r in rows]
-    u = [[sum((Q[3 * i + a][3 * j + b] * rows[j][b] for j in range(n) for b in range(3)), zero) for a in range(3)]
-         for i in range(n)]
+    u = [
+        [
+            sum((Q[3 * i + a][3 * j + b] * rows[j][b] for j in range(n) for b in range(3)), zero)
+            for a in range(3)
+        ]
+        for i in range(n)
+    ]
     for i in range(n):
         for j in range(n):
             for a in range(3):
                 for b in range(3):
                     H[3 * i + a][3 * j + b] += sum(
-                        (X[i][c][a] * Q[3 * i + c][3 * j + d] * X[j][d][b] for c in range(3) for d in range(3)), zero
+                        (
+                            X[i][c][a] * Q[3 * i + c][3 * j + d] * X[j][d][b]
+                            for c in range(3)
+                            for d in range(3)
+                        ),
+                        zero,
                     )
         uy = sum((u[i][a] * rows[i][a] for a in range(3)), zero)
         for a in range(3):
             for b in range(3):
-                H[3 * i + a][3 * i + b] += (u[i][a] * rows[i][b] + rows[i][a] * u[i][b]) / 2 - (uy if a == b else zero)
+                H[3 * i + a][3 * i + b] += (u[i][a] * rows[i][b] + rows[i][a] * u[i][b]) / 2 - (
+                    uy if a == b else zero
+                )
     return H
 
 
@@ -73,8 +87,16 @@ def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> l
     balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
     if balls:
         Q = [[arb(fmpq(q.numerator, q.denominator)) for q in row] for row in Q]
-        Rs = [[[x if isinstance(x, arb) else arb(fmpq(Fraction(x).numerator, Fraction(x).denominator)) for x in row]
-               for row in R] for R in Rs]
+        Rs = [
+            [
+                [
+                    x if isinstance(x, arb) else arb(fmpq(Fraction(x).numerator, Fraction(x).denominator))
+                    for x in row
+                ]
+                for row in R
+            ]
+            for R in Rs
+        ]
     HY = _part(Q, [list(R[1]) for R in Rs])
     HZ = _part(Q, [list(R[2]) for R in Rs])
     idx = planar_indices(model)
@@ -111,8 +133,8 @@ def _kinetic_parts(model: ChainModel, Rs: Sequence[np.ndarray]) -> tuple[np.ndar
     M = np.zeros((3 * n, 3 * n), dtype=dtype)
     b = np.zeros(3 * n, dtype=dtype)
     for j in range(n):
-        M[3 * j: 3 * j + 3, 3 * j: 3 * j + 3] += J[j]
-        b[3 * j: 3 * j + 3] += J[j] @ Rs[j].T @ eY
+        M[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] += J[j]
+        b[3 * j : 3 * j + 3] += J[j] @ Rs[j].T @ eY
     for i in range(n):
         Pi = np.hstack(P[i])
         M += m[i] * Pi.T @ Pi
@@ -146,7 +168,7 @@ def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> 
             B[:, 3 * l + k] = b.imag / h
     G = B - B.T
     for j in range(n):
-        G[3 * j: 3 * j + 3, 3 * j: 3 * j + 3] -= _cross_np(b0[3 * j: 3 * j + 3].real)
+        G[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] -= _cross_np(b0[3 * j : 3 * j + 3].real)
     idx = planar_indices(model)
     M, G = M.real[np.ix_(idx, idx)], G[np.ix_(idx, idx)]
     return Pencil(M=(M + M.T) / 2, G=G, K=(H + H.T) / 2)

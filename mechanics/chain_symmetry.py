@@ -7,6 +7,7 @@ them, not only the ones mechanics predicts. For a chain, the rotations by pi abo
 (about Z: every y_i -> -y_i; about Y: every z_i -> -z_i; about X: both); turns of a body by pi about one of its
 axes, and more, act when the geometry allows (seed 001's group of order 32 for hinges on the x axes).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -51,7 +52,7 @@ class SignSymmetries:
     @property
     def order(self) -> int:
         """Order of the full sign group (2^rank); the solver uses the first MAX_GENERATORS generators."""
-        return 2 ** self.rank
+        return 2**self.rank
 
     def negated(self, s: tuple[int, ...]) -> list[str]:
         return [v for v, si in zip(self.variables, s) if si < 0]
@@ -81,7 +82,9 @@ def orbital_rotations(variables: tuple[str, ...]) -> list[tuple[int, ...]]:
 def sign_symmetries(system: System) -> SignSymmetries:
     """All sign symmetries of `system` (GF(2) null space), each generator verified exactly; orbital ones first."""
     n = system.nvars
-    basis = [sum(1 << i for i, b in enumerate(v) if b) for v in groebner_sign_symmetries(system)]  # GF(2) null space
+    basis = [
+        sum(1 << i for i, b in enumerate(v) if b) for v in groebner_sign_symmetries(system)
+    ]  # GF(2) null space
     to_signs = lambda t: tuple(-1 if t >> i & 1 else 1 for i in range(n))  # noqa: E731
     to_bits = lambda s: sum(1 << i for i, v in enumerate(s) if v < 0)  # noqa: E731
     orbital = [to_bits(s) for s in orbital_rotations(system.variables)]

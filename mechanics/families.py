@@ -11,10 +11,12 @@ a gyroscopic pencil again (G_r skew, K_r = K_rr + G_rx W G_rx^T symmetric: the H
 The verdict rules then apply on the normal space of the family: `stable` means stability modulo the symmetry
 (Routh's theorem: the amended potential has a strict minimum on the reduced space), not of one member.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
-from typing import Any, Sequence
+from typing import Any
 
 from flint import arb_mat, fmpq_mat
 
@@ -43,7 +45,9 @@ def _back(A, exact: bool) -> list[list[Any]]:
     from fractions import Fraction
 
     if exact:
-        return [[Fraction(int(A[i, j].p), int(A[i, j].q)) for j in range(A.ncols())] for i in range(A.nrows())]
+        return [
+            [Fraction(int(A[i, j].p), int(A[i, j].q)) for j in range(A.ncols())] for i in range(A.nrows())
+        ]
     return [[A[i, j] for j in range(A.ncols())] for i in range(A.nrows())]
 
 

@@ -6,11 +6,12 @@ back), so any model can draw its planar configurations. The picture uses X to th
 the Earth), like Fig. 4 of seed 000. Body i turned by the pitch alpha has its x-axis along (cos a, -sin a) and
 its z-axis along (sin a, cos a) in (X, Z) (the columns of the pitch matrix, seed 001 (1.1), beta = gamma = 0).
 """
+
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from collections.abc import Sequence
+from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
 Point = tuple[float, float]
@@ -67,10 +68,10 @@ def signature(panel: Panel, digits: int = 6) -> tuple:
     for b in panel.bodies:
         ux, uz = b.x_axis
         ends = sorted(
-            ((r(b.centre[0] + s * b.half_x * ux), r(b.centre[1] + s * b.half_x * uz)) for s in (1, -1))
+            (r(b.centre[0] + s * b.half_x * ux), r(b.centre[1] + s * b.half_x * uz)) for s in (1, -1)
         )
         side = sorted(
-            ((r(b.centre[0] + s * b.half_z * uz), r(b.centre[1] - s * b.half_z * ux)) for s in (1, -1))
+            (r(b.centre[0] + s * b.half_z * uz), r(b.centre[1] - s * b.half_z * ux)) for s in (1, -1)
         )
         bodies.append((b.kind, tuple(ends), tuple(side)))
     hinges = sorted((r(x), r(z)) for x, z in panel.hinges)
@@ -146,7 +147,15 @@ def _arm_svg(b: BodyShape, hinge: Point, to_px, colour: str) -> str:
     return f'<line x1="{x0:.2f}" y1="{y0:.2f}" x2="{x1:.2f}" y2="{y1:.2f}" stroke="{colour}" stroke-width="1.2"/>'
 
 
-def panel_svg(panel: Panel, x: float, y: float, size: float, scale: float, arms: Sequence[tuple[int, Point]] = (), count: int = 1) -> str:
+def panel_svg(
+    panel: Panel,
+    x: float,
+    y: float,
+    size: float,
+    scale: float,
+    arms: Sequence[tuple[int, Point]] = (),
+    count: int = 1,
+) -> str:
     """One panel at (x, y) of the page, size x size pixels, orbital origin at its centre."""
     ox, oy = x + size / 2, y + size / 2 + 6
 
@@ -178,7 +187,9 @@ def panel_svg(panel: Panel, x: float, y: float, size: float, scale: float, arms:
         out.append(_body_svg(b, to_px, scale, COLOURS[i % len(COLOURS)]))
     for h in panel.hinges:
         hx, hy = to_px(h)
-        out.append(f'<circle cx="{hx:.2f}" cy="{hy:.2f}" r="3.6" fill="#fff" stroke="#000" stroke-width="1.5"/>')
+        out.append(
+            f'<circle cx="{hx:.2f}" cy="{hy:.2f}" r="3.6" fill="#fff" stroke="#000" stroke-width="1.5"/>'
+        )
     for k, line in enumerate(panel.caption):
         out.append(
             f'<text x="{x + 10:.2f}" y="{y + size + 10 + 12 * k:.2f}" font-size="10" fill="#333">{escape(line)}</text>'
@@ -211,7 +222,9 @@ def render_svg(
         f'<rect x="0" y="0" width="{width:.0f}" height="{height:.0f}" fill="#f4f4f4"/>',
     ]
     if title:
-        out.append(f'<text x="10" y="22" font-size="15" font-weight="bold" fill="#111">{escape(title)}</text>')
+        out.append(
+            f'<text x="10" y="22" font-size="15" font-weight="bold" fill="#111">{escape(title)}</text>'
+        )
     if not items:
         out.append(f'<text x="10" y="{head + 20}" font-size="12" fill="#333">no equilibria to draw</text>')
     for k, (p, n) in enumerate(items):

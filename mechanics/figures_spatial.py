@@ -13,6 +13,7 @@ orbital plane, dashed when it points away; an axis along the line of sight is a 
 axes are unsigned on purpose (both halves are drawn): turning a box by pi about a principal axis leaves the
 picture unchanged, so such equilibria merge into one panel with a count.
 """
+
 from __future__ import annotations
 
 import math
@@ -138,7 +139,9 @@ def convex_hull(points: Sequence[Point], eps: float = 1e-12) -> tuple[Point, ...
         changed = False
         for k in range(len(hull)):
             a, b, c = hull[k - 1], hull[k], hull[(k + 1) % len(hull)]
-            if abs(_cross(a, b, c)) <= eps * scale * max(math.dist(a, c), eps * scale):  # b within eps of line ac
+            if abs(_cross(a, b, c)) <= eps * scale * max(
+                math.dist(a, c), eps * scale
+            ):  # b within eps of line ac
                 del hull[k]
                 changed = True
                 break
@@ -186,16 +189,17 @@ def axis_marks(body: BoxBody, end_on_ratio: float = 0.2) -> tuple[AxisMark, ...]
             solid = abs(depth) <= FLAT or s * depth < 0
             ends.append((project(c + s * L * u), solid))
         planar = math.hypot(R[0, k], R[2, k])
-        marks.append(
-            AxisMark(name, project(c), (ends[0], ends[1]), end_on=planar < end_on_ratio)
-        )
+        marks.append(AxisMark(name, project(c), (ends[0], ends[1]), end_on=planar < end_on_ratio))
     return tuple(marks)
 
 
 def drawing(body: BoxBody) -> Drawing:
     """What is drawn of a body: the hull of its projected corners, its edges and its axes."""
     return Drawing(
-        convex_hull([project(p) for p in corners(body)]), box_edges(body), axis_marks(body), project(body.centre)
+        convex_hull([project(p) for p in corners(body)]),
+        box_edges(body),
+        axis_marks(body),
+        project(body.centre),
     )
 
 
@@ -207,13 +211,17 @@ def axis_lengths(half: Vector, hinge: float = 0.0) -> Vector:
     return tuple(h + margin for h in half)  # type: ignore[return-value]
 
 
-def rigid_body_panel(R: Matrix, half: Vector, title: str, caption: Sequence[str] = (), refs=(), key=(), family=False) -> SpatialPanel:
+def rigid_body_panel(
+    R: Matrix, half: Vector, title: str, caption: Sequence[str] = (), refs=(), key=(), family=False
+) -> SpatialPanel:
     """One body with its centre of mass at the origin of the orbital frame."""
     body = BoxBody((0.0, 0.0, 0.0), _matrix(R), tuple(half), "", 0, axis_lengths(half))
     return SpatialPanel(title, (body,), (), tuple(caption), family, tuple(refs), tuple(key))
 
 
-def hinged_centres(R1: Matrix, R2: Matrix, a1: float, a2: float, M1: float, M2: float) -> tuple[Vector, Vector, Vector]:
+def hinged_centres(
+    R1: Matrix, R2: Matrix, a1: float, a2: float, M1: float, M2: float
+) -> tuple[Vector, Vector, Vector]:
     """Centres of bodies 1, 2 and the hinge: c2 = c1 + a1 R1 e_x - a2 R2 e_x, the centre of mass at the origin."""
     d = a1 * np.asarray(R1, float)[:, 0] - a2 * np.asarray(R2, float)[:, 0]
     c1 = -M2 / (M1 + M2) * d
@@ -264,8 +272,7 @@ def signature(panel: SpatialPanel, digits: int = 6) -> tuple:
         hull = tuple(sorted(_rp(p, digits) for p in d.hull))
         edges = tuple(sorted(tuple(sorted((_rp(p, digits), _rp(q, digits)))) + (v,) for p, q, v in d.edges))
         axes = tuple(
-            (m.name, m.end_on, tuple(sorted((_rp(p, digits), s) for p, s in m.ends)))
-            for m in d.axes
+            (m.name, m.end_on, tuple(sorted((_rp(p, digits), s) for p, s in m.ends))) for m in d.axes
         )
         bodies.append((b.colour, _rp(d.centre, digits), hull, edges, axes))
     hinges = tuple(sorted(_rp(project(h), digits) for h in panel.hinges))
@@ -280,8 +287,18 @@ def distinct(panels: Sequence[SpatialPanel]) -> list[tuple[SpatialPanel, int]]:
         k = signature(p)
         if k in seen:
             first, n = out[seen[k]]
-            out[seen[k]] = [SpatialPanel(first.title, first.bodies, first.hinges, first.caption, first.family,
-                                         first.refs + p.refs, first.key), n + 1]
+            out[seen[k]] = [
+                SpatialPanel(
+                    first.title,
+                    first.bodies,
+                    first.hinges,
+                    first.caption,
+                    first.family,
+                    first.refs + p.refs,
+                    first.key,
+                ),
+                n + 1,
+            ]
         else:
             seen[k] = len(out)
             out.append([p, 1])
@@ -328,21 +345,35 @@ def body_svg(b: BoxBody, to_px, hinge: Vector | None = None) -> str:
     hull = [to_px(p) for p in d.hull]
     if len(hull) >= 3:
         pts = " ".join(f"{x:.2f},{y:.2f}" for x, y in hull)
-        out.append(f'<polygon points="{pts}" fill="{colour}" fill-opacity="0.3" stroke="{colour}" stroke-width="1.6"/>')
+        out.append(
+            f'<polygon points="{pts}" fill="{colour}" fill-opacity="0.3" stroke="{colour}" stroke-width="1.6"/>'
+        )
     elif len(hull) == 2:  # a rod seen side-on, or any flat body seen edge-on
         out.append(_line(hull[0], hull[1], colour, 6, False, 0.85))
     else:  # a point mass
-        out.append(f'<circle cx="{hull[0][0]:.2f}" cy="{hull[0][1]:.2f}" r="5" fill="{colour}" fill-opacity="0.6"/>')
+        out.append(
+            f'<circle cx="{hull[0][0]:.2f}" cy="{hull[0][1]:.2f}" r="5" fill="{colour}" fill-opacity="0.6"/>'
+        )
     for p, q, visible in sorted(d.edges, key=lambda e: e[2]):  # hidden first, visible on top
         if math.dist(p, q) > 1e-9:
-            out.append(_line(to_px(p), to_px(q), colour, 1.0 if visible else 0.7, not visible, 1.0 if visible else 0.55))
+            out.append(
+                _line(
+                    to_px(p), to_px(q), colour, 1.0 if visible else 0.7, not visible, 1.0 if visible else 0.55
+                )
+            )
     if hinge is not None:  # the arm from the centre to the hinge
-        out.append(_line(to_px(d.centre), to_px(project(hinge)), colour, 1.4, False).replace("<line", '<line class="arm"', 1))
+        out.append(
+            _line(to_px(d.centre), to_px(project(hinge)), colour, 1.4, False).replace(
+                "<line", '<line class="arm"', 1
+            )
+        )
     for m in d.axes:
         ac = AXIS_COLOURS[AXIS_NAMES.index(m.name)]
         c = to_px(m.centre)
         if m.end_on:
-            out.append(f'<circle cx="{c[0]:.2f}" cy="{c[1]:.2f}" r="6" fill="#fff" stroke="{ac}" stroke-width="1.5"/>')
+            out.append(
+                f'<circle cx="{c[0]:.2f}" cy="{c[1]:.2f}" r="6" fill="#fff" stroke="{ac}" stroke-width="1.5"/>'
+            )
             out.append(f'<circle cx="{c[0]:.2f}" cy="{c[1]:.2f}" r="1.8" fill="{ac}"/>')
             out.append(
                 f'<text x="{c[0] + 7:.2f}" y="{c[1] + 12:.2f}" font-size="10" font-weight="bold" fill="{ac}">{m.name}</text>'
@@ -351,7 +382,9 @@ def body_svg(b: BoxBody, to_px, hinge: Vector | None = None) -> str:
         for p, solid in m.ends:
             out.append(_line(c, to_px(p), ac, 1.7, not solid))
         lx, ly = to_px(_label_end(m))
-        out.append(f'<text x="{lx + 3:.2f}" y="{ly - 3:.2f}" font-size="10" font-weight="bold" fill="{ac}">{m.name}</text>')
+        out.append(
+            f'<text x="{lx + 3:.2f}" y="{ly - 3:.2f}" font-size="10" font-weight="bold" fill="{ac}">{m.name}</text>'
+        )
     cx, cy = to_px(d.centre)
     out.append(f'<circle cx="{cx:.2f}" cy="{cy:.2f}" r="2.2" fill="#222"/>')
     if b.label:  # body 1 up-left of its centre, body 2 down-left: readable when the centres coincide
@@ -363,7 +396,9 @@ def body_svg(b: BoxBody, to_px, hinge: Vector | None = None) -> str:
     return "".join(out)
 
 
-def spatial_panel_svg(panel: SpatialPanel, x: float, y: float, size: float, scale: float, count: int = 1) -> str:
+def spatial_panel_svg(
+    panel: SpatialPanel, x: float, y: float, size: float, scale: float, count: int = 1
+) -> str:
     """One panel: the frame of mechanics/figures.panel_svg (no planar bodies), then the boxes, far ones first."""
     ox, oy = x + size / 2, y + size / 2 + 6  # the origin of figures.panel_svg
 
@@ -372,13 +407,20 @@ def spatial_panel_svg(panel: SpatialPanel, x: float, y: float, size: float, scal
 
     frame = panel_svg(Panel(panel.title, (), (), panel.caption, panel.family), x, y, size, scale, (), count)
     refs = " ".join(panel.refs)
-    out = [f'<g class="spatial-panel" data-refs="{escape(refs)}"><title>{escape(panel.title)}: {escape(refs)}</title>', frame]
-    order = sorted(range(len(panel.bodies)), key=lambda i: -panel.bodies[i].centre[1])  # larger Y = further away
+    out = [
+        f'<g class="spatial-panel" data-refs="{escape(refs)}"><title>{escape(panel.title)}: {escape(refs)}</title>',
+        frame,
+    ]
+    order = sorted(
+        range(len(panel.bodies)), key=lambda i: -panel.bodies[i].centre[1]
+    )  # larger Y = further away
     for i in order:
         out.append(body_svg(panel.bodies[i], to_px, panel.hinges[0] if panel.hinges else None))
     for h in panel.hinges:
         hx, hy = to_px(project(h))
-        out.append(f'<circle class="hinge" cx="{hx:.2f}" cy="{hy:.2f}" r="3.6" fill="#fff" stroke="#000" stroke-width="1.5"/>')
+        out.append(
+            f'<circle class="hinge" cx="{hx:.2f}" cy="{hy:.2f}" r="3.6" fill="#fff" stroke="#000" stroke-width="1.5"/>'
+        )
     out.append("</g>")
     return "".join(out)
 
@@ -396,9 +438,13 @@ def _legend_svg(x: float, y: float) -> str:
     for k, name in enumerate(AXIS_NAMES):
         cx = x + 26 * k
         parts.append(_line((cx, y - 4), (cx + 14, y - 4), AXIS_COLOURS[k], 2, False))
-        parts.append(f'<text x="{cx + 16:.1f}" y="{y:.1f}" font-size="10" font-weight="bold" fill="{AXIS_COLOURS[k]}">{name}</text>')
+        parts.append(
+            f'<text x="{cx + 16:.1f}" y="{y:.1f}" font-size="10" font-weight="bold" fill="{AXIS_COLOURS[k]}">{name}</text>'
+        )
     for k, line in enumerate(LEGEND):
-        parts.append(f'<text x="{x + 82:.1f}" y="{y + 13 * k:.1f}" font-size="10" fill="#333">{escape(line)}</text>')
+        parts.append(
+            f'<text x="{x + 82:.1f}" y="{y + 13 * k:.1f}" font-size="10" fill="#333">{escape(line)}</text>'
+        )
     return "".join(parts)
 
 
@@ -466,7 +512,9 @@ def chosen(verdicts: Sequence[str], which: str) -> list[int]:
 
 def angles_text(a: dict) -> str:
     """Pitch, yaw, roll of (1.1) in degrees, one decimal."""
-    return ", ".join(f"{name} {round(math.degrees(a[name]), 1) + 0.0:.1f}\u00b0" for name in ("pitch", "yaw", "roll"))
+    return ", ".join(
+        f"{name} {round(math.degrees(a[name]), 1) + 0.0:.1f}\u00b0" for name in ("pitch", "yaw", "roll")
+    )
 
 
 VERDICT_TEXT = {
@@ -495,11 +543,11 @@ def sample_matrices(sample: Sequence[float], bodies: int) -> list[np.ndarray] | 
     """Direction-cosine matrices of a family member given flattened: full matrices (9 per body) or rows 2, 3 (6)."""
     v = np.asarray(sample, float)
     if v.size == 9 * bodies:
-        return [v[9 * i: 9 * i + 9].reshape(3, 3) for i in range(bodies)]
+        return [v[9 * i : 9 * i + 9].reshape(3, 3) for i in range(bodies)]
     if v.size == 6 * bodies:
         out = []
         for i in range(bodies):
-            row2, row3 = v[6 * i: 6 * i + 3], v[6 * i + 3: 6 * i + 6]
+            row2, row3 = v[6 * i : 6 * i + 3], v[6 * i + 3 : 6 * i + 6]
             out.append(np.vstack([np.cross(row2, row3), row2, row3]))
         return out
     return None

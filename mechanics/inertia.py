@@ -1,14 +1,20 @@
 """The Hessian of V: certified eigenvalue enclosures (Weyl + Ostrowski in ball arithmetic) and exact inertia."""
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from flint import arb, arb_mat, fmpq, fmpq_mat
 
-from mechanics.intervals import Interval, is_exact as _is_exact, mid as _mid, outward as _outward, to_arb as _to_arb
+from mechanics.intervals import Interval
+from mechanics.intervals import is_exact as _is_exact
+from mechanics.intervals import mid as _mid
+from mechanics.intervals import outward as _outward
+from mechanics.intervals import to_arb as _to_arb
 
 
 @dataclass(frozen=True)
@@ -22,7 +28,9 @@ class HessianEvidence:
     method: str
 
 
-def eigenvalue_enclosures(H: Sequence[Sequence[Any]], B: Sequence[Sequence[Any]] | None = None) -> tuple[Interval, ...]:
+def eigenvalue_enclosures(
+    H: Sequence[Sequence[Any]], B: Sequence[Sequence[Any]] | None = None
+) -> tuple[Interval, ...]:
     """Certified enclosures of the eigenvalues of symmetric H (ascending), by Weyl's and Ostrowski's theorems.
 
     With Q a floating approximation of the eigenvectors and Lam the floating eigenvalues, in ball arithmetic:
@@ -80,10 +88,14 @@ def hessian_evidence(H: Sequence[Sequence[Any]]) -> HessianEvidence:
     encl = eigenvalue_enclosures(H)
     if all(_is_exact(x) for row in H for x in row):
         neg, zero, pos = exact_inertia(H)
-        return HessianEvidence(encl, neg, zero, pos, "exact: Descartes' rule on the characteristic polynomial")
+        return HessianEvidence(
+            encl, neg, zero, pos, "exact: Descartes' rule on the characteristic polynomial"
+        )
     if any(e.contains_zero() or not (e.lo <= e.hi) for e in encl):
         neg = sum(1 for e in encl if e.hi < 0)
         pos = sum(1 for e in encl if e.lo > 0)
-        return HessianEvidence(encl, None, None, None, f"ball arithmetic: {neg} < 0, {pos} > 0, rest unresolved")
+        return HessianEvidence(
+            encl, None, None, None, f"ball arithmetic: {neg} < 0, {pos} > 0, rest unresolved"
+        )
     neg = sum(1 for e in encl if e.hi < 0)
     return HessianEvidence(encl, neg, 0, len(encl) - neg, "ball arithmetic: Weyl and Ostrowski enclosures")

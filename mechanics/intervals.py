@@ -1,4 +1,5 @@
 """Numbers of the verdicts: exact rationals, arb balls, and certified float intervals (outward rounded)."""
+
 from __future__ import annotations
 
 import math
@@ -34,7 +35,11 @@ def outward(x: arb) -> Interval:
 def exact_interval(x: Fraction) -> Interval:
     """The float interval just containing the rational x."""
     f = float(x)
-    return Interval(f, f) if Fraction(f) == x else Interval(math.nextafter(f, -math.inf), math.nextafter(f, math.inf))
+    return (
+        Interval(f, f)
+        if Fraction(f) == x
+        else Interval(math.nextafter(f, -math.inf), math.nextafter(f, math.inf))
+    )
 
 
 def is_exact(x: Any) -> bool:

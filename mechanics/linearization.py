@@ -16,12 +16,14 @@ Small rotations theta_i about body i's own axes, R_i = R_i0 exp(theta_i^), give 
 - 1/2 q^T K q; the Euler-Lagrange equations are M q'' + (F - F^T) q' + K q = 0, so G = F - F^T, and K is the
 Hessian of -(T0 + U) = V of mechanics.potential (checked in the tests, not assumed).
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
-from typing import Any, Callable, Sequence
+from functools import cache
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -94,7 +96,11 @@ def three_body_chain(masses: Sequence, inertias: Sequence[Inertia], a1, a2, s1, 
 
 
 def _div(x, y):
-    return Fraction(x) / Fraction(y) if isinstance(x, (int, Fraction)) and isinstance(y, (int, Fraction)) else x / y
+    return (
+        Fraction(x) / Fraction(y)
+        if isinstance(x, (int, Fraction)) and isinstance(y, (int, Fraction))
+        else x / y
+    )
 
 
 def potential_coefficients(chain: Chain) -> PotentialCoefficients:
@@ -132,7 +138,13 @@ def _parameter_symbols(k: int) -> _Symbols:
 
 
 def _parameter_values(chain: Chain) -> list[float]:
-    vals = list(chain.A) + list(chain.B) + list(chain.C) + list(chain.L) + [chain.pair(i, j) for i, j in _pairs(chain.k)]
+    vals = (
+        list(chain.A)
+        + list(chain.B)
+        + list(chain.C)
+        + list(chain.L)
+        + [chain.pair(i, j) for i, j in _pairs(chain.k)]
+    )
     return [float(v) for v in vals]
 
 
@@ -142,7 +154,9 @@ def kinetic_energy(Rs: Sequence[sp.Matrix], Omegas: Sequence[sp.Matrix], p: _Sym
     u = []
     for i, (R, Om) in enumerate(zip(Rs, Omegas)):
         w = Om + R.T * E_Y
-        T += sp.Rational(1, 2) * (p.A[i] * w[0] ** 2 + (p.B[i] + p.L[i]) * w[1] ** 2 + (p.C[i] + p.L[i]) * w[2] ** 2)
+        T += sp.Rational(1, 2) * (
+            p.A[i] * w[0] ** 2 + (p.B[i] + p.L[i]) * w[1] ** 2 + (p.C[i] + p.L[i]) * w[2] ** 2
+        )
         u.append(R * w.cross(E_1))
     for (i, j), n in zip(_pairs(len(Rs)), p.N):
         T += n * u[i].dot(u[j])
@@ -153,7 +167,9 @@ def force_function(Rs: Sequence[sp.Matrix], p: _Symbols) -> sp.Expr:
     """U of seed 000 (circular orbit form; = seed 001 (1.2) for two bodies up to constants), omega0 = 1."""
     U = sp.Integer(0)
     for i, R in enumerate(Rs):
-        U += -sp.Rational(3, 2) * ((p.A[i] - p.L[i]) * R[2, 0] ** 2 + p.B[i] * R[2, 1] ** 2 + p.C[i] * R[2, 2] ** 2)
+        U += -sp.Rational(3, 2) * (
+            (p.A[i] - p.L[i]) * R[2, 0] ** 2 + p.B[i] * R[2, 1] ** 2 + p.C[i] * R[2, 2] ** 2
+        )
     for (i, j), n in zip(_pairs(len(Rs)), p.N):
         U += -n * Rs[i][:, 0].dot(Rs[j][:, 0]) + 3 * n * Rs[i][2, 0] * Rs[j][2, 0]
     return U
@@ -227,7 +243,7 @@ def _intermediate(k: int):
     return Ry, Oy, ys, y_of_x, q, dq, R0_syms
 
 
-@lru_cache(maxsize=None)
+@cache
 def _body_symbolic() -> tuple[list, tuple]:
     """Arguments (R0 entries, A, B, C, L) and M, F, K of one body's own terms of T + U (L_i included)."""
     Ry, Oy, ys, y_of_x, q, dq, R0 = _intermediate(1)
@@ -236,7 +252,7 @@ def _body_symbolic() -> tuple[list, tuple]:
     return R0 + p.A + p.B + p.C + p.L, _quadratic_part(Lag, ys, y_of_x, q, dq)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pair_symbolic() -> tuple[list, tuple]:
     """Arguments (R_i0, R_j0 entries, N_ij) and M, F, K (6x6) of the coupling terms N_ij of T + U for one pair."""
     Ry, Oy, ys, y_of_x, q, dq, R0 = _intermediate(2)
@@ -246,14 +262,14 @@ def _pair_symbolic() -> tuple[list, tuple]:
     return R0 + p.N, _quadratic_part(Lag, ys, y_of_x, q, dq)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _body_block() -> tuple[Callable, Callable, Callable]:
     """M, F, K of one body's own terms of T + U (L_i included), lambdified in (R0 entries, A, B, C, L)."""
     args, blocks = _body_symbolic()
     return tuple(sp.lambdify(args, X.tolist(), modules="numpy") for X in blocks)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pair_block() -> tuple[Callable, Callable, Callable]:
     """M, F, K (6x6) of the coupling terms N_ij of T + U for one pair, lambdified in (R_i0, R_j0 entries, N_ij)."""
     args, blocks = _pair_symbolic()
@@ -274,11 +290,14 @@ def _derive_certified_blocks() -> str:
     """The code of M and G = F - F^T of the body terms and of the pair terms."""
     out = []
     for tag, (args, (M, F, _)) in (("body", _body_symbolic()), ("pair", _pair_symbolic())):
-        out += [_integer_code(f"{tag}_M", args, sp.expand(M)), _integer_code(f"{tag}_G", args, sp.expand(F - F.T))]
+        out += [
+            _integer_code(f"{tag}_M", args, sp.expand(M)),
+            _integer_code(f"{tag}_G", args, sp.expand(F - F.T)),
+        ]
     return "".join(out)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
     """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments;
     derived once and kept on disk (mechanics.potential.cached_code)."""
@@ -306,10 +325,15 @@ def linearize_certified(chain: Chain, Rs: Sequence) -> Pencil:
 
     k = chain.k
     n = 3 * k
-    flat = [[R[m][n_] if isinstance(R, (list, tuple)) else R[m, n_] for m in range(3) for n_ in range(3)] for R in Rs]
+    flat = [
+        [R[m][n_] if isinstance(R, (list, tuple)) else R[m, n_] for m in range(3) for n_ in range(3)]
+        for R in Rs
+    ]
     params = [[chain.A[i], chain.B[i], chain.C[i], chain.L[i]] for i in range(k)]
     pairs = [(i, j, nij) for (i, j), nij in chain.N if nij != 0]
-    values = _lift([x for f in flat for x in f] + [x for p in params for x in p] + [nij for _, _, nij in pairs])
+    values = _lift(
+        [x for f in flat for x in f] + [x for p in params for x in p] + [nij for _, _, nij in pairs]
+    )
     cut = 9 * k
     flat = [values[9 * i : 9 * i + 9] for i in range(k)]
     params = [values[cut + 4 * i : cut + 4 * i + 4] for i in range(k)]
@@ -396,7 +420,7 @@ class _DynamicsCompiled:
     rhs: Callable
 
 
-@lru_cache(maxsize=None)
+@cache
 def _dynamics_compiled(k: int) -> _DynamicsCompiled:
     """Hamel equations of T + U on SO(3)^k, derived and lambdified once per k."""
     Rs = rotation_symbols(k)
@@ -438,8 +462,10 @@ def equations_of_motion(chain: Chain) -> Callable[[float, np.ndarray], np.ndarra
         W = y[9 * k :]
         args = list(y[: 9 * k]) + list(W) + pv
         Wdot = np.linalg.solve(np.array(c.mass(*args), dtype=float), np.array(c.rhs(*args), dtype=float))
-        Rdot = [R @ np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]) for R, w in
-                zip(Rs, W.reshape(k, 3))]
+        Rdot = [
+            R @ np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+            for R, w in zip(Rs, W.reshape(k, 3))
+        ]
         return np.concatenate([r.ravel() for r in Rdot] + [Wdot])
 
     return f

@@ -12,18 +12,19 @@ frequency of positive energy and falls by one at each of negative energy.  nu is
 input, by certified enclosures for balls) at points s between the certified frequency enclosures, where H(s) is
 regular, through the real symmetric embedding [[X, -Y], [Y, X]] of X + iY (each eigenvalue twice).
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
-
-from mechanics.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia
 from flint import arb
 
+from mechanics.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia
 from mechanics.intervals import Interval, fraction_of_arb, mid, to_arb
 from mechanics.pencil import Eigenvalue, Spectrum, blocks, certified_spectrum, sub
 
@@ -77,11 +78,18 @@ def energy_margin(H: Sequence[Sequence[Any]], ev: HessianEvidence, names: Sequen
 def growth_margin(spectrum: Spectrum | None) -> dict:
     """The largest growth rate max Re(lambda), certified: [max of lower ends, max of upper ends] over all enclosures."""
     if spectrum is None or not spectrum.eigenvalues:
-        return {"kind": "growth", "growth_rate": None, "meaning": "no certified pencil spectrum (kinetic energy unknown)"}
+        return {
+            "kind": "growth",
+            "growth_rate": None,
+            "meaning": "no certified pencil spectrum (kinetic energy unknown)",
+        }
     lo = max(e.re.lo for e in spectrum.eigenvalues)
     hi = max(e.re.hi for e in spectrum.eigenvalues)
-    return {"kind": "growth", "growth_rate": [max(lo, 0.0), hi], "meaning": "perturbations grow like exp(rate * tau), "
-            "tau = omega0 t"}
+    return {
+        "kind": "growth",
+        "growth_rate": [max(lo, 0.0), hi],
+        "meaning": "perturbations grow like exp(rate * tau), tau = omega0 t",
+    }
 
 
 def _hermitian_negatives(M: Any, G: Any, K: Any, s: Any, exact: bool) -> int | None:
@@ -119,7 +127,9 @@ def _block_frequencies(M: Any, G: Any, K: Any, spectrum: Spectrum) -> list[Frequ
     freqs: list[Eigenvalue] = spectrum.frequencies()
     if not freqs:
         return []
-    if spectrum.method.startswith("symmetric"):  # G = 0, K > 0 on the axis: every mode has energy 2 omega^2 u*Mu > 0
+    if spectrum.method.startswith(
+        "symmetric"
+    ):  # G = 0, K > 0 on the axis: every mode has energy 2 omega^2 u*Mu > 0
         return [Frequency(e.im, e.multiplicity, e.multiplicity, 0) for e in freqs]
     exact = spectrum.exact
     if exact:
@@ -198,7 +208,7 @@ def krein_margin(M: Any, G: Any, K: Any, spectrum: Spectrum) -> dict:
         "opposite_signature_gap": gap.to_list() if gap is not None else None,
         "resonances_to_order_4": resonances(freqs) if len(freqs) <= 4 else None,
         "meaning": "lambda = +-i omega; krein '+' or '-' is the sign of the mode's energy omega^2 u*Mu + u*Ku; "
-                   "frequencies of opposite signature that meet can leave the imaginary axis (Krein collision); "
-                   "gap null: all signatures equal (or undecided); resonances_to_order_4: integer k with "
-                   "k . omega = 0 not excluded by the enclosures (empty: none up to order 4)",
+        "frequencies of opposite signature that meet can leave the imaginary axis (Krein collision); "
+        "gap null: all signatures equal (or undecided); resonances_to_order_4: integer k with "
+        "k . omega = 0 not excluded by the enclosures (empty: none up to order 4)",
     }

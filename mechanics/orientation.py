@@ -1,4 +1,5 @@
 """Direction-cosine matrices and the pitch, yaw, roll angles of seed 001 (1.1)."""
+
 from __future__ import annotations
 
 import math
@@ -28,7 +29,11 @@ def cross_radius(row2: np.ndarray, row3: np.ndarray, r2: np.ndarray, r3: np.ndar
     ulp = 2.0**-52
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
         out[k] = (
-            a[i] * r3[j] + b[j] * r2[i] + a[j] * r3[i] + b[i] * r2[j] + 2 * (r2[i] * r3[j] + r2[j] * r3[i])
+            a[i] * r3[j]
+            + b[j] * r2[i]
+            + a[j] * r3[i]
+            + b[i] * r2[j]
+            + 2 * (r2[i] * r3[j] + r2[j] * r3[i])
             + 3 * ulp * (a[i] * b[j] + a[j] * b[i])
         )
     return out

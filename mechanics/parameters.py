@@ -1,4 +1,5 @@
 """Physical and dimensionless parameters of the models (exact rationals throughout)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -19,15 +19,16 @@ Two ways to enclose it, chosen by the input:
   is its own reflection, purely imaginary.  Repeated eigenvalues cannot be isolated: their Jordan structure is not
   decided from balls, and the spectrum says so.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
 
 from groebner.exact import precision
-
 from mechanics.intervals import Interval, is_exact, outward, to_arb, to_fmpq
 
 Location = Literal["right", "left", "axis", "zero", "unresolved"]
@@ -47,7 +48,9 @@ class Eigenvalue:
     multiplicity: int
     location: Location
     jordan: int | None
-    imag_ball: Any = field(default=None, compare=False, repr=False)  # the arb enclosure of Im, when finer than floats
+    imag_ball: Any = field(
+        default=None, compare=False, repr=False
+    )  # the arb enclosure of Im, when finer than floats
 
     def to_dict(self) -> dict:
         """JSON-ready: re, im as [lo, hi]."""
@@ -80,7 +83,9 @@ class Spectrum:
 
     def on_axis(self) -> bool:
         """True when the spectrum is enclosed and every eigenvalue is proven purely imaginary and nonzero."""
-        return self.complete and bool(self.eigenvalues) and all(e.location == "axis" for e in self.eigenvalues)
+        return (
+            self.complete and bool(self.eigenvalues) and all(e.location == "axis" for e in self.eigenvalues)
+        )
 
     def jordan_blocks(self) -> list[Eigenvalue]:
         """Eigenvalues on the imaginary axis with a proven Jordan block of size > 1."""
@@ -194,13 +199,22 @@ def symmetric_spectrum(M: Any, K: Any) -> Spectrum:
             out += [Eigenvalue(Interval(0.0, 0.0), outward(s * w), 1, "axis", 1) for s in (1, -1)]
         elif mu.hi < 0:
             w = arb(-mu.hi).union(arb(-mu.lo)).sqrt()
-            out += [Eigenvalue(outward(s * w), Interval(0.0, 0.0), 1, "right" if s > 0 else "left", 1) for s in (1, -1)]
+            out += [
+                Eigenvalue(outward(s * w), Interval(0.0, 0.0), 1, "right" if s > 0 else "left", 1)
+                for s in (1, -1)
+            ]
         else:  # mu not separated from 0: |lambda| <= sqrt(max |mu|)
             r = outward(arb(max(abs(mu.lo), abs(mu.hi))).sqrt())
             box = Interval(-r.hi, r.hi)
             out += [Eigenvalue(box, box, 1, "unresolved", None)] * 2
-    return Spectrum(tuple(out), "symmetric: G = 0, lambda^2 = -mu with mu the certified eigenvalues of K - mu M "
-                    "(Weyl + Ostrowski), semisimple", False, "", all(e.location != "unresolved" for e in out))
+    return Spectrum(
+        tuple(out),
+        "symmetric: G = 0, lambda^2 = -mu with mu the certified eigenvalues of K - mu M "
+        "(Weyl + Ostrowski), semisimple",
+        False,
+        "",
+        all(e.location != "unresolved" for e in out),
+    )
 
 
 # ---- exact input
@@ -270,7 +284,11 @@ def _factor_eigenvalues(f: fmpq_poly, mult: int, jordan: int) -> list[Eigenvalue
             if y.imag == 0 and y.real > 0:  # lambda = +-sqrt(y) real
                 w = y.real.sqrt()
                 for s in (1, -1):
-                    out.append(Eigenvalue(outward(s * w), Interval(0.0, 0.0), mult, "right" if s > 0 else "left", jordan))
+                    out.append(
+                        Eigenvalue(
+                            outward(s * w), Interval(0.0, 0.0), mult, "right" if s > 0 else "left", jordan
+                        )
+                    )
                 continue
             if y.imag == 0:
                 return None  # real root of h not separated from 0 (cannot be 0: h irreducible, f != x^2)
@@ -301,11 +319,14 @@ def _located(z: acb, mult: int, jordan: int | None) -> Eigenvalue | None:
 
 def _overlapping(eigs: Sequence[Eigenvalue]) -> bool:
     """Two enclosures of distinct roots share a point of the float grid (raise the precision)."""
+
     def box(e: Eigenvalue):
         return e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi))
+
     return any(
         a.re.lo <= b.re.hi and b.re.lo <= a.re.hi and box(a).overlaps(box(b))
-        for i, a in enumerate(eigs) for b in eigs[i + 1:]
+        for i, a in enumerate(eigs)
+        for b in eigs[i + 1 :]
     )
 
 
@@ -325,8 +346,12 @@ def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
             else:
                 if _overlapping(eigs) and prec != PRECISIONS[-1]:
                     continue
-                return Spectrum(tuple(eigs), "exact: factors of the characteristic polynomial of the companion "
-                                "matrix over Q, Jordan block sizes from its minimal polynomial (FLINT)", True)
+                return Spectrum(
+                    tuple(eigs),
+                    "exact: factors of the characteristic polynomial of the companion "
+                    "matrix over Q, Jordan block sizes from its minimal polynomial (FLINT)",
+                    True,
+                )
     raise ArithmeticError("roots not separated from the imaginary axis at 800 bits")  # pragma: no cover
 
 
@@ -383,16 +408,27 @@ def _clusters(E: Sequence[acb]) -> list[Eigenvalue]:
         elif u.real < 0:
             loc = "left"
         elif m == 1:
-            loc = "axis" if not any(_symmetric_hull(u).overlaps(w) for w in E if w is not g[0]) and not u.imag.contains(0) else "unresolved"
+            loc = (
+                "axis"
+                if not any(_symmetric_hull(u).overlaps(w) for w in E if w is not g[0])
+                and not u.imag.contains(0)
+                else "unresolved"
+            )
         else:
             loc = "unresolved"
-        out.append(Eigenvalue(outward(u.real), outward(u.imag), m, loc, 1 if (m == 1 and loc != "unresolved") else None))
+        out.append(
+            Eigenvalue(
+                outward(u.real), outward(u.imag), m, loc, 1 if (m == 1 and loc != "unresolved") else None
+            )
+        )
     return out
 
 
 def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
     """Isolating enclosures by acb_mat.eig; clusters (multiple eigenvalues) when isolation fails."""
-    exact_points = all(not isinstance(x, arb) or x.rad() == 0 for X in (M, G, K) for row in _rows(X) for x in row)
+    exact_points = all(
+        not isinstance(x, arb) or x.rad() == 0 for X in (M, G, K) for row in _rows(X) for x in row
+    )
     for prec in PRECISIONS if exact_points else PRECISIONS[:2]:
         with precision(prec):
             A = companion_ball(M, G, K)
@@ -403,14 +439,27 @@ def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
             eigs = _classify_simple(E)
             if exact_points and any(e.location == "unresolved" for e in eigs) and prec != PRECISIONS[-1]:
                 continue
-            return Spectrum(tuple(eigs), f"ball arithmetic: acb_mat.eig isolated 2n simple eigenvalues ({prec} bits); "
-                            "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc", False)
+            return Spectrum(
+                tuple(eigs),
+                f"ball arithmetic: acb_mat.eig isolated 2n simple eigenvalues ({prec} bits); "
+                "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc",
+                False,
+            )
     with precision(PRECISIONS[0]):
         A = companion_ball(M, G, K)
         E = A.eig(multiple=True, nonstop=True)
         if any(not z.is_finite() for z in E):
-            return Spectrum((), "ball arithmetic: acb_mat.eig", False, "eigenvalues not enclosed at this precision "
-                            "(repeated or too close for the input balls)", False)
-        return Spectrum(tuple(_clusters(E)), "ball arithmetic: acb_mat.eig(multiple=True) clusters", False,
-                        "eigenvalues not isolated (repeated or too close): the Jordan structure of a cluster is not "
-                        "decided by ball arithmetic")
+            return Spectrum(
+                (),
+                "ball arithmetic: acb_mat.eig",
+                False,
+                "eigenvalues not enclosed at this precision (repeated or too close for the input balls)",
+                False,
+            )
+        return Spectrum(
+            tuple(_clusters(E)),
+            "ball arithmetic: acb_mat.eig(multiple=True) clusters",
+            False,
+            "eigenvalues not isolated (repeated or too close): the Jordan structure of a cluster is not "
+            "decided by ball arithmetic",
+        )

@@ -13,19 +13,21 @@ Tangent coordinates: body i is turned as R_i -> R_i exp(theta_i^) (small rotatio
 The Hessian is the matrix of second derivatives of V(R_i exp(theta_i^)) at theta = 0; at a critical point of V it
 is the Riemannian Hessian (independent of the choice of coordinates up to congruence).
 """
+
 from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import sympy as sp
-from sympy.printing.pycode import PythonCodePrinter
 from flint import arb, fmpq
+from sympy.printing.pycode import PythonCodePrinter
 
 from mechanics.parameters import Inertia, TwoBodyCoefficients
 
@@ -66,9 +68,7 @@ def _pairs(k: int) -> list[tuple[int, int]]:
 
 def rotation_symbols(k: int) -> list[sp.Matrix]:
     """Symbolic direction-cosine matrices a_mn, b_mn, ... (row = orbital axis, column = body axis)."""
-    return [
-        sp.Matrix(3, 3, lambda m, n, L=LETTERS[i]: sp.Symbol(f"{L}{m + 1}{n + 1}")) for i in range(k)
-    ]
+    return [sp.Matrix(3, 3, lambda m, n, L=LETTERS[i]: sp.Symbol(f"{L}{m + 1}{n + 1}")) for i in range(k)]
 
 
 def coefficient_symbols(k: int) -> tuple[list[sp.Symbol], list[sp.Symbol], list[sp.Symbol]]:
@@ -83,7 +83,12 @@ def potential_expr(Rs: Sequence[sp.Matrix], D1: Sequence, D3: Sequence, N: Seque
     """V of the energy integral (SPEC.md; seed 000 -(T0 + U)/omega0^2 up to constants) as a sympy expression."""
     V = sp.Integer(0)
     for R, d1, d3 in zip(Rs, D1, D3):
-        V += -d1 / 2 * R[1, 0] ** 2 + d3 / 2 * R[1, 1] ** 2 + 3 * d1 / 2 * R[2, 0] ** 2 - 3 * d3 / 2 * R[2, 1] ** 2
+        V += (
+            -d1 / 2 * R[1, 0] ** 2
+            + d3 / 2 * R[1, 1] ** 2
+            + 3 * d1 / 2 * R[2, 0] ** 2
+            - 3 * d3 / 2 * R[2, 1] ** 2
+        )
     for (i, j), n in zip(_pairs(len(Rs)), N):
         V += n * (Rs[i][1, 0] * Rs[j][1, 0] - 3 * Rs[i][2, 0] * Rs[j][2, 0])
     return V
@@ -159,11 +164,13 @@ def cached_code(tag: str, source: str, derive: Callable[[], str]) -> dict:
     return namespace
 
 
-@lru_cache(maxsize=None)
+@cache
 def _compiled(k: int) -> _Compiled:
     """2V, grad(2V) and 4 Hess(V) as integer-coefficient polynomial code, derived once per k and kept on disk."""
     namespace = cached_code(f"potential_k{k}", __file__, lambda: _derive(k))
-    return _Compiled(k=k, gradient=namespace["gradient"], hessian=namespace["hessian"], value=namespace["value"])
+    return _Compiled(
+        k=k, gradient=namespace["gradient"], hessian=namespace["hessian"], value=namespace["value"]
+    )
 
 
 def _derive(k: int) -> str:
@@ -185,7 +192,9 @@ def _derive(k: int) -> str:
 
 
 def _args(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
-    flat = [R[m][n] if isinstance(R, (list, tuple)) else R[m, n] for R in Rs for m in range(3) for n in range(3)]
+    flat = [
+        R[m][n] if isinstance(R, (list, tuple)) else R[m, n] for R in Rs for m in range(3) for n in range(3)
+    ]
     Ns = [coeffs.pair(i, j) for i, j in _pairs(coeffs.k)]
     args = flat + list(coeffs.D1) + list(coeffs.D3) + Ns
     if any(isinstance(x, arb) for x in args):  # Fraction * arb is not defined: lift exact rationals to balls
@@ -223,4 +232,7 @@ def hessian(coeffs: PotentialCoefficients, Rs: Sequence) -> list[list]:
 
 def as_fraction_matrix(R) -> list[list[Fraction]]:
     """A 3x3 matrix of ints/Fractions/floats as exact Fractions (floats are taken at their exact binary value)."""
-    return [[Fraction(R[m][n]) if isinstance(R, (list, tuple)) else Fraction(R[m, n]) for n in range(3)] for m in range(3)]
+    return [
+        [Fraction(R[m][n]) if isinstance(R, (list, tuple)) else Fraction(R[m, n]) for n in range(3)]
+        for m in range(3)
+    ]

@@ -7,6 +7,7 @@ iff -2 < a2 < 6 and 4 (a2 - 2) < a1^2 < (a2 + 2)^2 / 4 [Lyapunov].  Since the in
 point whose slacks are within what the integration error can move them is reported as on a boundary
 and never called stable.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,4 +1,5 @@
 """The stability chart in the (e, alpha) plane like Figures 1-3 of seed 002: unstable regions shaded, resonances drawn."""
+
 from __future__ import annotations
 
 import base64
@@ -53,8 +54,14 @@ def _fractional_lambdas(X: np.ndarray, alpha: np.ndarray, beta: float, stable: n
 
 
 def chart_grid(
-    e_range: tuple[float, float], alpha_range: tuple[float, float], e_points: int, alpha_points: int,
-    beta: float = -1.0, steps: int = 256, progress=None, lambdas: bool = True,
+    e_range: tuple[float, float],
+    alpha_range: tuple[float, float],
+    e_points: int,
+    alpha_points: int,
+    beta: float = -1.0,
+    steps: int = 256,
+    progress=None,
+    lambdas: bool = True,
 ) -> ChartGrid:
     """Integrate every grid point at once (vectorised RK4) and apply the test of section 2.3."""
     e = np.linspace(*e_range, e_points)
@@ -64,7 +71,11 @@ def chart_grid(
     a1, a2 = characteristic_coefficients(X)
     stable = stability_margin(a1, a2) > 0
     frac = _fractional_lambdas(X, alpha, beta, stable) if lambdas else np.full((2,) + stable.shape, np.nan)
-    region = regions_from_fractions(frac[0], frac[1], A, E) if beta == -1.0 else np.full(stable.shape, None, dtype=object)
+    region = (
+        regions_from_fractions(frac[0], frac[1], A, E)
+        if beta == -1.0
+        else np.full(stable.shape, None, dtype=object)
+    )
     return ChartGrid(e=e, alpha=alpha, a1=a1, a2=a2, stable=stable, frac_lambda=frac, region=region)
 
 
@@ -81,7 +92,9 @@ def _label_regions(ax, grid: ChartGrid, least: int = 12) -> None:
         if i.size < least:
             continue
         k = int(np.argmin((i - i.mean()) ** 2 + (j - j.mean()) ** 2))
-        ax.annotate(name, (grid.e[j[k]], grid.alpha[i[k]]), fontsize=8, ha="center", va="center", color="tab:green")
+        ax.annotate(
+            name, (grid.e[j[k]], grid.alpha[i[k]]), fontsize=8, ha="center", va="center", color="tab:green"
+        )
 
 
 def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, beta: float = -1.0) -> bytes:
@@ -92,7 +105,9 @@ def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, bet
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 7), dpi=100)
-    ax.contourf(grid.e, grid.alpha, (~grid.stable).astype(float), levels=[0.5, 1.5], colors=["0.6"], hatches=["///"])
+    ax.contourf(
+        grid.e, grid.alpha, (~grid.stable).astype(float), levels=[0.5, 1.5], colors=["0.6"], hatches=["///"]
+    )
     ax.contour(grid.e, grid.alpha, grid.stable.astype(float), levels=[0.5], colors="k", linewidths=0.8)
     if resonance_curves and np.isfinite(grid.frac_lambda).any():
         l1, l2 = grid.frac_lambda
@@ -102,7 +117,14 @@ def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, bet
             if key in seen:
                 continue
             seen.add(key)
-            ax.contour(grid.e, grid.alpha, _wrapped(p.n1 * l1 + p.n2 * l2), levels=[0.0], colors="tab:blue", linewidths=0.5)
+            ax.contour(
+                grid.e,
+                grid.alpha,
+                _wrapped(p.n1 * l1 + p.n2 * l2),
+                levels=[0.0],
+                colors="tab:blue",
+                linewidths=0.5,
+            )
     _label_regions(ax, grid)
     rows: dict[float, list[int]] = {}  # A_i carries the row numbers i of Table 1 (A3,4,5 at alpha = 1)
     for number, p in enumerate(table1(beta), start=1):
@@ -111,10 +133,14 @@ def render(grid: ChartGrid, fmt: str = "png", resonance_curves: bool = True, bet
     ax.plot([grid.e[0]] * len(rows), list(rows), "o", color="tab:red", ms=4)
     for alpha0, numbers in rows.items():
         label = "A" + ",".join(map(str, numbers))
-        ax.annotate(label, (grid.e[0], alpha0), textcoords="offset points", xytext=(4, 2), fontsize=7, color="tab:red")
+        ax.annotate(
+            label, (grid.e[0], alpha0), textcoords="offset points", xytext=(4, 2), fontsize=7, color="tab:red"
+        )
     ax.set_xlabel("e")
     ax.set_ylabel("alpha = C/A")
-    ax.set_title("Cylindrical precession, beta = %g: unstable in the first approximation shaded" % beta, fontsize=9)
+    ax.set_title(
+        f"Cylindrical precession, beta = {beta:g}: unstable in the first approximation shaded", fontsize=9
+    )
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt)
     plt.close(fig)

@@ -3,6 +3,7 @@
 The polynomial is derived here from H2 (2) at e = 0 (det(J S - lambda I)) rather than copied; at beta = -1
 it is (3), lambda^4 + (alpha^2 + 5 alpha - 1) lambda^2 - 2 (alpha + 1)(alpha - 2) (checked by the tests).
 """
+
 from __future__ import annotations
 
 from functools import lru_cache
@@ -55,5 +56,9 @@ def lower_stability_bound(beta: float = -1.0) -> float:
     disc = lambda a: fb(a) ** 2 - 4.0 * fc(a)  # noqa: E731
     grid = np.linspace(1e-3, 2.0, 2001)
     values = [disc(a) for a in grid]
-    roots = [brentq(disc, grid[i], grid[i + 1], xtol=1e-15) for i in range(len(grid) - 1) if values[i] * values[i + 1] < 0]
+    roots = [
+        brentq(disc, grid[i], grid[i + 1], xtol=1e-15)
+        for i in range(len(grid) - 1)
+        if values[i] * values[i + 1] < 0
+    ]
     return float(max(roots))

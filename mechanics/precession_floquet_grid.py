@@ -6,6 +6,7 @@ component z_m = y_m - i y_(2+m) that stays farthest from zero winds 2 pi lambda 
 larger of the two lambdas is lambda_1.  One more RK4 pass integrates X(nu) U for the matrix U of the
 eigenvectors' real and imaginary parts and accumulates the windings step by step.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -40,7 +41,11 @@ def krein_positive_vectors(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     flip = kappa < 0
     v = np.where(flip, v.conj(), v)
     u = np.where(flip[:, None, :], u.conj(), u)
-    elliptic = finite & (np.max(np.abs(np.abs(values) - 1.0), axis=1) < 1e-6) & (np.min(np.abs(values.imag), axis=1) > 1e-9)
+    elliptic = (
+        finite
+        & (np.max(np.abs(np.abs(values) - 1.0), axis=1) < 1e-6)
+        & (np.min(np.abs(values.imag), axis=1) > 1e-9)
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         u = u / np.sqrt(np.abs(kappa))[:, None, :]
     return v, u, elliptic

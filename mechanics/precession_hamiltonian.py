@@ -15,6 +15,7 @@ which at beta = -1 is the paper's (2) term by term.  The quartic part for any be
 which at beta = -1 is the paper's H4 term by term (the tests re-derive both from (1) with sympy).
 There is no cubic part for any beta, so third-order resonances are harmless (section 3).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

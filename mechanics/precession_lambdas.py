@@ -7,6 +7,7 @@ has rotating components q' - i p'; the one that stays farthest from zero winds 2
 (exactly lambda = omega at e = 0).  lambda_1 is the larger of the two (see `precession_regions`: they never meet).
 Table 2 and the regions of Figure 1 are in `precession_regions`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -5,6 +5,7 @@ with d nu / d E = rho / sqrt(1 - e^2) and rho = 1 + e cos nu = (1 - e^2) / (1 - 
 nu = 2 pi, so X(2 pi) is the same matrix; the change balances the fast apogee (1/rho^2 terms of (2)) against
 the perigee (the 3 (1 - alpha) rho term) and keeps the steps uniform up to e ~ 0.95.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -70,7 +71,9 @@ def monodromy_grid(
 
     alpha, e (and beta) broadcast to one shape P; the answer has shape P + (4, 4).
     """
-    alpha, e, beta = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(e, float), np.asarray(beta, float))
+    alpha, e, beta = np.broadcast_arrays(
+        np.asarray(alpha, float), np.asarray(e, float), np.asarray(beta, float)
+    )
     shape = alpha.shape
     a, ee, b = alpha.ravel(), e.ravel(), beta.ravel()
     out = np.empty((a.size, 4, 4))
@@ -143,7 +146,9 @@ class FundamentalSolution:
         return self.X[-1]
 
 
-def fundamental_solution(params: PrecessionParameters, rtol: float = 1e-12, samples: int = 256) -> FundamentalSolution:
+def fundamental_solution(
+    params: PrecessionParameters, rtol: float = 1e-12, samples: int = 256
+) -> FundamentalSolution:
     """X(E) on [0, 2 pi] by scipy DOP853 with relative and absolute tolerance `rtol` (section 2.3)."""
     e = params.e
     sq = np.sqrt(1.0 - e**2)

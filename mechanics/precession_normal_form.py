@@ -14,6 +14,7 @@ is exact through degree four, i.e. through r^2; (3/2) would swallow G), and the 
 Markeev's criterion is the strict inequality |G(n1, n2)| < n1^(n1/2) n2^(n2/2) sqrt(beta^2 + gamma^2), where
 the paper prints "=" (with "=" the "reverse inequality" of the next sentence would not make sense).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,11 +44,18 @@ class AngleFunction:
     """(1 / 2 pi) d nu/dE dE, summing to 1 over one orbit"""
 
 
-def _angle_function(params: PrecessionParameters, solution: FundamentalSolution, N: np.ndarray, r1: float, r2: float) -> AngleFunction:
+def _angle_function(
+    params: PrecessionParameters, solution: FundamentalSolution, N: np.ndarray, r1: float, r2: float
+) -> AngleFunction:
     phi = 2 * np.pi * np.arange(ANGLE_POINTS) / ANGLE_POINTS
     P1, P2 = np.meshgrid(phi, phi, indexing="ij")
     w = np.stack(
-        [np.sqrt(2 * r1) * np.sin(P1), np.sqrt(2 * r2) * np.sin(P2), np.sqrt(2 * r1) * np.cos(P1), np.sqrt(2 * r2) * np.cos(P2)]
+        [
+            np.sqrt(2 * r1) * np.sin(P1),
+            np.sqrt(2 * r2) * np.sin(P2),
+            np.sqrt(2 * r1) * np.cos(P1),
+            np.sqrt(2 * r2) * np.cos(P2),
+        ]
     )
     E = solution.E[:-1]
     X = solution.X[:-1]
@@ -89,7 +97,9 @@ def _mean(f: AngleFunction) -> float:
     return float(np.sum(f.values.mean(axis=(1, 2)) * f.weights))
 
 
-def normal_form_coefficients(params: PrecessionParameters, solution: FundamentalSolution, modes: FloquetModes) -> NormalFormCoefficients:
+def normal_form_coefficients(
+    params: PrecessionParameters, solution: FundamentalSolution, modes: FloquetModes
+) -> NormalFormCoefficients:
     """c20, c11, c02: the torus mean of K4 at r = (1, 0), (0, 1), (1, 1) (8)."""
     g10 = _mean(_angle_function(params, solution, modes.N, 1.0, 0.0))
     g01 = _mean(_angle_function(params, solution, modes.N, 0.0, 1.0))
@@ -97,7 +107,9 @@ def normal_form_coefficients(params: PrecessionParameters, solution: Fundamental
     return NormalFormCoefficients(c20=g10, c11=g11 - g10 - g01, c02=g01)
 
 
-def resonant_amplitude(params: PrecessionParameters, solution: FundamentalSolution, modes: FloquetModes, res: Resonance) -> float:
+def resonant_amplitude(
+    params: PrecessionParameters, solution: FundamentalSolution, modes: FloquetModes, res: Resonance
+) -> float:
     """sqrt(beta^2 + gamma^2) of (8) for n1 lambda_1 + n2 lambda_2 = N: twice the K4 Fourier coefficient at r = (1, 1)."""
     f = _angle_function(params, solution, modes.N, 1.0, 1.0)
     phi = 2 * np.pi * np.arange(ANGLE_POINTS) / ANGLE_POINTS
@@ -132,7 +144,10 @@ def _power(n: int) -> float:
 
 
 def nonlinear_verdict(
-    params: PrecessionParameters, solution: FundamentalSolution, modes: FloquetModes, resonances: list[Resonance]
+    params: PrecessionParameters,
+    solution: FundamentalSolution,
+    modes: FloquetModes,
+    resonances: list[Resonance],
 ) -> NonlinearVerdict:
     """Formal stability, stability for most initial conditions (D != 0), or the fourth-order resonance test (section 3)."""
     c = normal_form_coefficients(params, solution, modes)
@@ -144,7 +159,11 @@ def nonlinear_verdict(
     if on is not None:
         if on.n1 * on.n2 < 0:
             return NonlinearVerdict(
-                "formally_stable", **base, resonance=on, resonance_G=None, resonance_bound=None,
+                "formally_stable",
+                **base,
+                resonance=on,
+                resonance_G=None,
+                resonance_bound=None,
                 explanation="fourth-order resonance with n1, n2 of opposite signs: formal stability [Moser]",
             )
         amplitude = resonant_amplitude(params, solution, modes, on)
@@ -153,7 +172,10 @@ def nonlinear_verdict(
         unstable = g < bound
         return NonlinearVerdict(
             "unstable_fourth_order_resonance" if unstable else "stable_fourth_order_resonance",
-            **base, resonance=on, resonance_G=g, resonance_bound=bound,
+            **base,
+            resonance=on,
+            resonance_G=g,
+            resonance_bound=bound,
             explanation=(
                 f"on the resonance {on.n1} lambda1 + {on.n2} lambda2 = {on.N}: |G(n1, n2)| = {g:.6g} "
                 + ("<" if unstable else ">=")
@@ -163,15 +185,27 @@ def nonlinear_verdict(
         )
     if definite:
         return NonlinearVerdict(
-            "formally_stable", **base, resonance=None, resonance_G=None, resonance_bound=None,
+            "formally_stable",
+            **base,
+            resonance=None,
+            resonance_G=None,
+            resonance_bound=None,
             explanation="no resonance up to order four and G sign-definite on r1, r2 >= 0: formal stability [Glimm]",
         )
     if abs(c.D) > 1e-9 * scale**2:
         return NonlinearVerdict(
-            "stable_for_most_initial_conditions", **base, resonance=None, resonance_G=None, resonance_bound=None,
+            "stable_for_most_initial_conditions",
+            **base,
+            resonance=None,
+            resonance_G=None,
+            resonance_bound=None,
             explanation="no resonance up to order four and D = c11^2 - 4 c20 c02 != 0 (9): stable for most initial conditions",
         )
     return NonlinearVerdict(
-        "undetermined", **base, resonance=None, resonance_G=None, resonance_bound=None,
+        "undetermined",
+        **base,
+        resonance=None,
+        resonance_G=None,
+        resonance_bound=None,
         explanation="D = 0 within the numerical error: condition (9) fails, section 3 decides nothing",
     )

@@ -29,6 +29,7 @@ through the touching point and crosses 3 there; in X, lambda_1 = 3 - arccos(z1) 
 -arccos(z2) / 2 pi (VI's formulas).  This matters for section 3: the resonances n1 lambda_1 + n2 lambda_2 = N
 are those of these lambdas.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

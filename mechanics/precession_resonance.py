@@ -5,6 +5,7 @@ frequencies of (3).  Second order: omega_1 - omega_2 = N, 2 omega_1 = N, 2 omega
 Krein-Gelfand-Lidskii); fourth order: |n1| + |n2| = 4 (Table 3).  Where one frequency alone is resonant,
 m omega_k = N, substituting omega^2 = N^2/m^2 into (3) leaves a quadratic in alpha: the closed forms of the tables.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -13,7 +14,12 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from mechanics.precession_circular import ALPHA, characteristic_polynomial, circular_frequencies, lower_stability_bound
+from mechanics.precession_circular import (
+    ALPHA,
+    characteristic_polynomial,
+    circular_frequencies,
+    lower_stability_bound,
+)
 
 
 @dataclass(frozen=True)
@@ -55,7 +61,9 @@ def _single_frequency_closed_forms(m: int, N: int, beta: float) -> list[sp.Expr]
     return [r for r in sp.solve(sp.expand(w2**2 - b * w2 + c), ALPHA) if r.is_real]
 
 
-def generating_points(n1: int, n2: int, N: int, beta: float = -1.0, samples: int = 4000) -> list[GeneratingPoint]:
+def generating_points(
+    n1: int, n2: int, N: int, beta: float = -1.0, samples: int = 4000
+) -> list[GeneratingPoint]:
     """All alpha_0 in the e = 0 interval of stability with n1 omega_1 - n2 omega_2 = N (Tables 1 and 3)."""
     low = lower_stability_bound(beta)
     f = _detuning(n1, n2, N, beta)
@@ -126,12 +134,27 @@ def table3(beta: float = -1.0) -> list[GeneratingPoint]:
         for p in generating_points(*rel, beta=beta, samples=1500)
     ]
     special = [1.0, 2.0]
-    return sorted((p for p in points if min(abs(p.alpha0 - s) for s in special) > 1e-9), key=lambda p: p.alpha0)
+    return sorted(
+        (p for p in points if min(abs(p.alpha0 - s) for s in special) > 1e-9), key=lambda p: p.alpha0
+    )
 
 
 def nearby_resonances(lambda1: float, lambda2: float, window: float = 0.05) -> list[Resonance]:
     """Second- and fourth-order relations (7) with |n1 lambda_1 + n2 lambda_2 - N| < window, closest first."""
-    pairs = [(2, 0), (1, 1), (1, -1), (0, 2), (4, 0), (3, 1), (3, -1), (2, 2), (2, -2), (1, 3), (1, -3), (0, 4)]
+    pairs = [
+        (2, 0),
+        (1, 1),
+        (1, -1),
+        (0, 2),
+        (4, 0),
+        (3, 1),
+        (3, -1),
+        (2, 2),
+        (2, -2),
+        (1, 3),
+        (1, -3),
+        (0, 4),
+    ]
     found = []
     for n1, n2 in pairs:
         value = n1 * lambda1 + n2 * lambda2
@@ -141,7 +164,9 @@ def nearby_resonances(lambda1: float, lambda2: float, window: float = 0.05) -> l
     return sorted(found, key=lambda r: abs(r.detuning))
 
 
-def resonance_curve(n1, n2, N, alpha0, e, steps: int = 2048, iterations: int = 4, beta: float = -1.0) -> np.ndarray:
+def resonance_curve(
+    n1, n2, N, alpha0, e, steps: int = 2048, iterations: int = 4, beta: float = -1.0
+) -> np.ndarray:
     """alpha on the resonance curve n1 lambda_1 + n2 lambda_2 = N at eccentricity e, by Newton's method from alpha0.
 
     All arguments broadcast: many curves and eccentricities are integrated together (vectorised RK4 with `steps`
@@ -151,7 +176,9 @@ def resonance_curve(n1, n2, N, alpha0, e, steps: int = 2048, iterations: int = 4
 
     n1, n2, N, alpha, e = (np.array(v, dtype=float) for v in np.broadcast_arrays(n1, n2, N, alpha0, e))
     shape = alpha.shape
-    n1, n2, N, alpha, e = (np.tile(v.ravel(), 2) for v in (n1, n2, N, alpha, e))  # each point and a shifted copy
+    n1, n2, N, alpha, e = (
+        np.tile(v.ravel(), 2) for v in (n1, n2, N, alpha, e)
+    )  # each point and a shifted copy
     h = np.repeat([0.0, 1e-6], int(np.prod(shape)))
     for _ in range(iterations):
         lam = lambdas_at(alpha + h, e, beta, steps)

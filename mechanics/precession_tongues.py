@@ -6,6 +6,7 @@ P(-1) = 2 + 2 a1 + a2.  On an edge of omega_1 - omega_2 = N the two pairs meet o
 (Krein collision): z1 = z2, i.e. a1^2 - 4 a2 + 8 = 0.  Each function is positive on the stable side near the
 tongue and negative inside it, so a tongue at fixed e is the interval where it is negative around its centre.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,4 +1,5 @@
 """One rigid body on a circular orbit: the classical 24 equilibria (SPEC.md 'Model: one rigid body')."""
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -78,16 +79,23 @@ def _equilibrium(p: CertifiedPoint) -> RigidBodyEquilibrium:
     return RigidBodyEquilibrium(R, radius, angles(R), classify([zeros]), p)
 
 
-def solve_rigid_body(inertia: Inertia, progress: Callable[[float], None] | None = None) -> RigidBodyEquilibria:
+def solve_rigid_body(
+    inertia: Inertia, progress: Callable[[float], None] | None = None
+) -> RigidBodyEquilibria:
     """All real equilibria of one body, certified; families (equal moments) reported as components."""
     system = rigid_body_system(inertia)
     square = len(system.equations) == system.nvars
     result = solve(
-        system, symmetries=list(SIGN_GENERATORS) if square else [], progress=progress, pairs=COLUMN_PAIRS if square else None
+        system,
+        symmetries=list(SIGN_GENERATORS) if square else [],
+        progress=progress,
+        pairs=COLUMN_PAIRS if square else None,
     )
     notes = list(result.notes)
     if not square:
-        notes.append("two principal moments are equal: the body turns freely about its symmetry axis (families)")
+        notes.append(
+            "two principal moments are equal: the body turns freely about its symmetry axis (families)"
+        )
     return RigidBodyEquilibria(
         inertia,
         tuple(_equilibrium(p) for p in result.real),

@@ -17,12 +17,14 @@ Each verdict carries a margin (mechanics.margins).  An equilibrium given as ball
 rational point in its balls satisfies the equilibrium equations exactly (then it is the box's unique solution, the
 boxes of the solver being isolating), so that exact equilibria (signed permutations, ...) get exact verdicts.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from numbers import Rational
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 import numpy as np
 from flint import arb, fmpq_mat
@@ -36,7 +38,9 @@ from mechanics.potential import PotentialCoefficients, gradient, hessian
 VerdictName = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
 RULE_ENERGY = "energy: Hessian of V positive definite (Lyapunov function from the Jacobi integral)"
-RULE_ODD = "odd number of negative Hessian eigenvalues: det K < 0, so the pencil has a real positive eigenvalue"
+RULE_ODD = (
+    "odd number of negative Hessian eigenvalues: det K < 0, so the pencil has a real positive eigenvalue"
+)
 RULE_PENCIL_UNSTABLE = "linearisation: a pencil eigenvalue has positive real part (certified enclosure)"
 RULE_PENCIL_CENTRE = (
     "linearisation: even nonzero number of negative Hessian eigenvalues, all pencil eigenvalues proven on the "
@@ -48,8 +52,12 @@ RULE_JORDAN = (
 )
 RULE_PENCIL_UNRESOLVED = "linearisation: the certified spectrum does not decide (see spectrum.reason)"
 RULE_ZERO = "zero Hessian eigenvalue: the quadratic tests do not decide"
-RULE_UNRESOLVED = "a Hessian eigenvalue enclosure contains 0 at this precision: the energy test does not decide"
-RULE_NO_KINETIC = "even nonzero number of negative Hessian eigenvalues and no kinetic energy: linearisation out of reach"
+RULE_UNRESOLVED = (
+    "a Hessian eigenvalue enclosure contains 0 at this precision: the energy test does not decide"
+)
+RULE_NO_KINETIC = (
+    "even nonzero number of negative Hessian eigenvalues and no kinetic energy: linearisation out of reach"
+)
 
 OUT_OF_REACH_DIMENSIONLESS = (
     "linearly_stable and unstable-by-linearisation are out of reach: dimensionless input (m1, m2, n1, n2) fixes V "
@@ -97,7 +105,8 @@ class StabilityVerdict:
                 "method": self.hessian.method,
             },
             "negative_count": self.hessian.negative,
-            "pencil_eigenvalues": None if self.pencil_eigenvalues is None
+            "pencil_eigenvalues": None
+            if self.pencil_eigenvalues is None
             else [[z.real, z.imag] for z in self.pencil_eigenvalues],
             "spectrum": self.spectrum.to_dict() if self.spectrum is not None else None,
             "margin": self.margin,
@@ -185,7 +194,9 @@ def _spectrum_of(p: Pencil) -> Spectrum:
     try:
         return certified_spectrum(p.M, p.G, p.K)
     except (ZeroDivisionError, ArithmeticError, ValueError) as e:
-        return Spectrum((), "failed", False, f"no certified spectrum: {e or type(e).__name__} (is M singular?)")
+        return Spectrum(
+            (), "failed", False, f"no certified spectrum: {e or type(e).__name__} (is M singular?)"
+        )
 
 
 def _midpoints(s: Spectrum) -> tuple[complex, ...]:
@@ -207,8 +218,12 @@ def judge(
     kept = tuple(x for i, x in enumerate(names) if i not in set(frozen))
     H = _keep(H, frozen)
     if pencil is not None:
-        pencil = Pencil(*(_keep([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
-                          for X in (pencil.M, pencil.G, pencil.K)))
+        pencil = Pencil(
+            *(
+                _keep([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
+                for X in (pencil.M, pencil.G, pencil.K)
+            )
+        )
     ev = hessian_evidence(H)
     cache: dict[str, Spectrum] = {}
 
@@ -219,11 +234,17 @@ def judge(
             cache["s"] = _spectrum_of(pencil)
         return cache["s"]
 
-    def verdict(v: VerdictName, rule: str, reach: tuple[str, ...] = (), margin: dict | None = None,
-                modes: tuple[dict, ...] = ()) -> StabilityVerdict:
+    def verdict(
+        v: VerdictName,
+        rule: str,
+        reach: tuple[str, ...] = (),
+        margin: dict | None = None,
+        modes: tuple[dict, ...] = (),
+    ) -> StabilityVerdict:
         s = cache.get("s")
-        return StabilityVerdict(v, rule, ev, _midpoints(s) if s is not None else None, reach, s, margin, modes,
-                                removed, kept)
+        return StabilityVerdict(
+            v, rule, ev, _midpoints(s) if s is not None else None, reach, s, margin, modes, removed, kept
+        )
 
     if ev.negative == 0 and ev.zero == 0:
         spectrum()  # evidence only: positive definite K puts it on the imaginary axis
@@ -240,7 +261,9 @@ def judge(
     if s is None:
         return verdict("undetermined", RULE_NO_KINETIC, out_of_reach)
     if s.on_axis() and not s.jordan_blocks():
-        return verdict("linearly_stable", RULE_PENCIL_CENTRE, margin=krein_margin(pencil.M, pencil.G, pencil.K, s))
+        return verdict(
+            "linearly_stable", RULE_PENCIL_CENTRE, margin=krein_margin(pencil.M, pencil.G, pencil.K, s)
+        )
     if s.on_axis():
         return verdict("undetermined", RULE_JORDAN)
     return verdict("undetermined", RULE_PENCIL_UNRESOLVED)
@@ -282,8 +305,11 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
             if any(q is None for q in E[-1]):
                 return None
         RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
-        det = (E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1]) - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
-               + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0]))
+        det = (
+            E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1])
+            - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
+            + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0])
+        )
         if RRt != [[int(i == j) for j in range(3)] for i in range(3)] or det != 1:
             return None
         out.append(E)
@@ -307,7 +333,9 @@ def potential_verdict(
 ) -> StabilityVerdict:
     """Verdict at R_1..R_k from the coefficients of V and, when known, the linearisation pencil."""
     Rs, exact = _equilibrium(coeffs, Rs)
-    v = judge(hessian(coeffs, Rs), pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else (), frozen=frozen)
+    v = judge(
+        hessian(coeffs, Rs), pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else (), frozen=frozen
+    )
     return _with_exactness(v, exact)
 
 

@@ -25,13 +25,14 @@ Paper notes (checked with sympy in the tests):
   atan2(s, c) in [-pi, pi], equal to the paper's modulo 2 pi;
 - the inequalities (20), (22) are strict: at equality sin alpha_3 = +-1, and the point belongs to group (11).
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import product
-from collections.abc import Callable, Sequence
 
 import sympy as sp
 
@@ -153,7 +154,9 @@ def group_system(c: ChainCoefficients, label: str) -> tuple[list[sp.Expr], tuple
         if i in Z:
             eqs.append(C[i])
         else:
-            scale = max((abs(x) for x in K[i]), default=Fraction(1)) or Fraction(1)  # exact; helps the certifier
+            scale = max((abs(x) for x in K[i]), default=Fraction(1)) or Fraction(
+                1
+            )  # exact; helps the certifier
             eqs.append(sum(_rat(K[i][j] / scale) * S[j] for j in range(3)))
             eqs.append(U[i] * C[i] - 1)
             variables.append(U[i])
@@ -546,7 +549,9 @@ def planar_equilibria(
                     proven = True
             equilibria += found
             complete &= proven
-            reports.append(GroupReport(label, det, result.degree, proven, 0, len(found), 0, tuple(group_notes)))
+            reports.append(
+                GroupReport(label, det, result.degree, proven, 0, len(found), 0, tuple(group_notes))
+            )
         else:
             fams, complex_families = _families(c, label)
             families += fams
@@ -555,13 +560,13 @@ def planar_equilibria(
                 group_notes.append(
                     f"engine and analysis disagree: {complex_families} complex families, engine dimension {engine_dim}"
                 )
-            reports.append(
-                GroupReport(label, det, None, False, engine_dim, 0, len(fams), tuple(group_notes))
-            )
+            reports.append(GroupReport(label, det, None, False, engine_dim, 0, len(fams), tuple(group_notes)))
         progress((n + 1) / (len(GROUPS) + 1))
     kept = [e for e in equilibria if not any(on_family(e, f, c) for f in families)]
     if len(kept) < len(equilibria):
-        notes.append(f"{len(equilibria) - len(kept)} solutions of group subsystems lie on families (not isolated)")
+        notes.append(
+            f"{len(equilibria) - len(kept)} solutions of group subsystems lie on families (not isolated)"
+        )
     families = _maximal(families, c)
     degree_sum = None if any(r.degree is None for r in reports) else sum(r.degree for r in reports)
     whole_degree = None
@@ -569,7 +574,9 @@ def planar_equilibria(
         whole = solve(System.from_sympy(planar_system(c), VARIABLES))
         whole_degree = whole.degree if not whole.components else None
     else:
-        notes.append("families of equilibria: the isolated ones are complete, each family is described exactly")
+        notes.append(
+            "families of equilibria: the isolated ones are complete, each family is described exactly"
+        )
     if whole_degree is not None and whole_degree != degree_sum:
         notes.append(
             f"degree of (10) is {whole.degree}, the groups' degrees add up to {degree_sum}: "
@@ -612,7 +619,9 @@ def positions(chain: Chain, alpha: Sequence[float]) -> dict[str, list[tuple[floa
     return {"centres": centres, "hinges": hinges}
 
 
-def chain_panel(chain: Chain, alpha: Sequence[float], title: str, caption: Sequence[str] = (), family: bool = False):
+def chain_panel(
+    chain: Chain, alpha: Sequence[float], title: str, caption: Sequence[str] = (), family: bool = False
+):
     """A figure panel (mechanics.figures) of the chain at pitch angles alpha, with its arms to the hinges."""
     from mechanics.figures import BodyShape, Panel, box_half_axes
 

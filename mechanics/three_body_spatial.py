@@ -12,18 +12,19 @@ pair coefficients N_23 = N1, N_31 = N2, N_12 = N3.
 Gradient: body i turned as A_i -> A_i exp(theta e_k^) (about its own axis k); dW/dtheta at 0 is
 sum_mn dW/da_mn (A_i e_k^)_mn.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
 from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cache
 
 import sympy as sp
 
 from mechanics.three_body_planar import ChainCoefficients
 
 
-@lru_cache(maxsize=None)
+@cache
 def matrices() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     """Symbolic direction-cosine matrices a^(nu)_mn (rows X, Y, Z orbital; columns x, y, z body), nu = 1, 2, 3."""
     return tuple(sp.Matrix(3, 3, lambda m, n, v=v: sp.Symbol(f"a{v}_{m + 1}{n + 1}")) for v in (1, 2, 3))
@@ -74,7 +75,9 @@ def force_U(p: SpatialParameters, R=None) -> sp.Expr:
     R = R or matrices()
     U = sp.Integer(0)
     for i in range(3):
-        U += -sp.Rational(3, 2) * ((p.A[i] - p.L[i]) * R[i][2, 0] ** 2 + p.B[i] * R[i][2, 1] ** 2 + p.C[i] * R[i][2, 2] ** 2)
+        U += -sp.Rational(3, 2) * (
+            (p.A[i] - p.L[i]) * R[i][2, 0] ** 2 + p.B[i] * R[i][2, 1] ** 2 + p.C[i] * R[i][2, 2] ** 2
+        )
     for v, u, n in _pairs(p.N):
         U += -n * sum(R[v][row, 0] * R[u][row, 0] for row in range(3))
         U += 3 * n * R[v][2, 0] * R[u][2, 0]
@@ -123,8 +126,11 @@ def parameters_of(chain, c: ChainCoefficients) -> SpatialParameters:
     q = lambda x: sp.Rational(x.numerator, x.denominator)
     I = [b.inertia for b in chain.bodies]
     return SpatialParameters(
-        tuple(q(i.A) for i in I), tuple(q(i.B) for i in I), tuple(q(i.C) for i in I),
-        tuple(q(x) for x in c.L), tuple(q(x) for x in c.N),
+        tuple(q(i.A) for i in I),
+        tuple(q(i.B) for i in I),
+        tuple(q(i.C) for i in I),
+        tuple(q(x) for x in c.L),
+        tuple(q(x) for x in c.N),
     )
 
 

@@ -1,4 +1,5 @@
 """Two bodies joined by a spherical hinge on their x-axes (seed 001): the equilibrium system (2.1)-(2.2) and its solutions."""
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -116,8 +117,8 @@ def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
         zero_entries[body].add((1 + k // 3, k % 3))
     mats, rads = [], []
     for body in (0, 1):
-        row2, row3 = v[6 * body: 6 * body + 3], v[6 * body + 3: 6 * body + 6]
-        r2, r3 = r[6 * body: 6 * body + 3], r[6 * body + 3: 6 * body + 6]
+        row2, row3 = v[6 * body : 6 * body + 3], v[6 * body + 3 : 6 * body + 6]
+        r2, r3 = r[6 * body : 6 * body + 3], r[6 * body + 3 : 6 * body + 6]
         mats.append(complete_rotation(row2, row3))
         rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
     return TwoBodyEquilibrium(
@@ -132,12 +133,16 @@ def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
     )
 
 
-def solve_two_body(c: TwoBodyCoefficients, progress: Callable[[float], None] | None = None) -> TwoBodyEquilibria:
+def solve_two_body(
+    c: TwoBodyCoefficients, progress: Callable[[float], None] | None = None
+) -> TwoBodyEquilibria:
     """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds."""
     if 0 in c.D3:
         return _solve_axisymmetric(c, progress)
     system = two_body_system(c)
-    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS)
+    result = solve(
+        system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS
+    )
     notes = list(result.notes)
     return TwoBodyEquilibria(
         coefficients=c,
@@ -155,7 +160,9 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
     """Bodies with D3 = 0 turn freely about x: solve the gauge slice x23 = 0; each solution is a member of a family."""
     free = [i for i in (0, 1) if c.D3[i] == 0]
     system = two_body_system(c, gauge=True)
-    result = solve(system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS)
+    result = solve(
+        system, symmetries=list(SIGN_GENERATORS), progress=progress, split_seconds=30.0, pairs=COLUMN_PAIRS
+    )
     dim = len(free)
     names = " and ".join(f"body {i + 1}" for i in free)
     families = []

@@ -18,6 +18,7 @@ measured on the 2-core build machine, which was loaded (load average 5-8: wall t
 
 The estimates below keep a margin of about 4x for a loaded server.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -60,9 +61,9 @@ def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
         found.append("m1 m2 = 1")
     if c.D2[0] * c.D2[1] == c.K**2:
         found.append("n1 n2 = 1")
-    if c.D2[0] * c.D1[1] == -c.K**2:
+    if c.D2[0] * c.D1[1] == -(c.K**2):
         found.append("n1 m2 = -1")
-    if c.D1[0] * c.D2[1] == -c.K**2:
+    if c.D1[0] * c.D2[1] == -(c.K**2):
         found.append("m1 n2 = -1")
     return tuple(found)
 

@@ -1,4 +1,5 @@
 """Parameter atlas: request (model, fixed parameters, one or two sweeps) and response (SPEC.md, POST /v1/atlas)."""
+
 from __future__ import annotations
 
 from typing import Literal
@@ -54,7 +55,9 @@ class AtlasRequest(BaseModel):
     model: Literal["two-body", "rigid-body"]
     fixed: dict[str, Exact] = Field(default_factory=dict)
     sweep: list[SweepIn] = Field(min_length=1, max_length=2)
-    coupling_sign: StrictInt = Field(1, description="two-body: the sign of K = M a1 a2, 1 or -1 (verdicts depend on it)")
+    coupling_sign: StrictInt = Field(
+        1, description="two-body: the sign of K = M a1 a2, 1 or -1 (verdicts depend on it)"
+    )
     refine: int = Field(3, ge=0, le=12, description="bisections of each edge where the count changes")
     probe: bool = Field(
         True,
@@ -68,7 +71,9 @@ class AtlasRequest(BaseModel):
         swept = [s.name for s in self.sweep]
         for n in list(self.fixed) + swept:
             if n not in names:
-                raise ValueError(f"{n!r} is not a parameter of {self.model} (its parameters: {', '.join(names)})")
+                raise ValueError(
+                    f"{n!r} is not a parameter of {self.model} (its parameters: {', '.join(names)})"
+                )
         if len(set(swept)) != len(swept):
             raise ValueError("a parameter is swept twice")
         both = set(swept) & set(self.fixed)

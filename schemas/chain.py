@@ -6,6 +6,7 @@ the last no `next`). Orbital frame X (velocity), Y (orbit normal), Z (radius vec
 X, Y, Z and columns x, y, z of the body. Seed 001's bodies are `next: [a1, 0, 0]` and `prev: [a2, 0, 0]`; seed
 000's chain is body 1, body 3, body 2 with body 3's `prev: [s1, 0, 0]`, `next: [s2, 0, 0]`.
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -13,7 +14,16 @@ from itertools import combinations
 
 from pydantic import BaseModel, Field, StrictBool, field_validator, model_validator
 
-from schemas.common import AlignmentOut, Certificate, FamilyOut, InertiaIn, Matrix3, Stability, Strict, positive_mass
+from schemas.common import (
+    AlignmentOut,
+    Certificate,
+    FamilyOut,
+    InertiaIn,
+    Matrix3,
+    Stability,
+    Strict,
+    positive_mass,
+)
 from schemas.exact import Exact
 
 MAX_BODIES = 6
@@ -31,7 +41,10 @@ WORKED_EXAMPLE = {
 def _det(M: list[list[Fraction]]) -> Fraction:
     if len(M) == 1:
         return M[0][0]
-    return sum(((-1) ** j * M[0][j] * _det([row[:j] + row[j + 1:] for row in M[1:]]) for j in range(len(M))), Fraction(0))
+    return sum(
+        ((-1) ** j * M[0][j] * _det([row[:j] + row[j + 1 :] for row in M[1:]]) for j in range(len(M))),
+        Fraction(0),
+    )
 
 
 def physical_tensor(J: list[list[Fraction]]) -> str | None:
@@ -55,12 +68,19 @@ class ChainBodyIn(Strict):
     """One body of the chain: mass, inertia (principal moments or a full tensor in body axes), hinge points."""
 
     mass: Exact = Field(description="mass, positive")
-    inertia: InertiaIn | None = Field(None, description="principal moments A, B, C about the body axes x, y, z")
-    inertia_tensor: list[list[Exact]] | None = Field(
-        None, description="full symmetric inertia tensor about the centre of mass, body axes (instead of inertia)"
+    inertia: InertiaIn | None = Field(
+        None, description="principal moments A, B, C about the body axes x, y, z"
     )
-    prev: list[Exact] | None = Field(None, description="hinge with the previous body, from this body's centre of mass, body axes")
-    next: list[Exact] | None = Field(None, description="hinge with the next body, from this body's centre of mass, body axes")
+    inertia_tensor: list[list[Exact]] | None = Field(
+        None,
+        description="full symmetric inertia tensor about the centre of mass, body axes (instead of inertia)",
+    )
+    prev: list[Exact] | None = Field(
+        None, description="hinge with the previous body, from this body's centre of mass, body axes"
+    )
+    next: list[Exact] | None = Field(
+        None, description="hinge with the next body, from this body's centre of mass, body axes"
+    )
 
     _mass = field_validator("mass")(positive_mass)
 
@@ -93,7 +113,10 @@ class ChainRequest(Strict):
     """A chain of 1..6 rigid bodies joined by ideal spherical hinges (or cylindrical ones normal to the orbit plane)."""
 
     bodies: list[ChainBodyIn] = Field(description="bodies in chain order")
-    planar: StrictBool = Field(False, description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000")
+    planar: StrictBool = Field(
+        False,
+        description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000",
+    )
 
     model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
 
@@ -118,24 +141,34 @@ class ChainEquilibriumOut(BaseModel):
     direction_cosines: list[Matrix3] = Field(
         description="one 3x3 matrix per body, in chain order: rows X, Y, Z (orbital); columns x, y, z (body)"
     )
-    radius: list[Matrix3] = Field(description="each true direction cosine lies within this distance of the given one")
+    radius: list[Matrix3] = Field(
+        description="each true direction cosine lies within this distance of the given one"
+    )
     exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
     alignment: AlignmentOut
-    pitch: list[float] | None = Field(None, description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians")
+    pitch: list[float] | None = Field(
+        None, description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians"
+    )
     stability: Stability
 
 
 class SymmetriesOut(BaseModel):
-    order: int = Field(description="order of the group of sign symmetries of the system (found over GF(2), verified)")
+    order: int = Field(
+        description="order of the group of sign symmetries of the system (found over GF(2), verified)"
+    )
     generators: list[list[str]] = Field(description="each generator as the unknowns it negates")
-    orbital_rotations: list[list[str]] = Field(description="the rotations by pi about the orbital axes, always present")
+    orbital_rotations: list[list[str]] = Field(
+        description="the rotations by pi about the orbital axes, always present"
+    )
 
 
 class ChainResponse(BaseModel):
     model: str = "chain"
     bodies: int
     planar: bool
-    unknowns: list[str] = Field(description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar")
+    unknowns: list[str] = Field(
+        description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar"
+    )
     input: dict
     count: int = Field(description="number of real isolated equilibria")
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")

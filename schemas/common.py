@@ -1,4 +1,5 @@
 """Request and response pieces shared by the models: inertia, bodies, matrices, verdicts, families."""
+
 from __future__ import annotations
 
 from typing import Literal
@@ -91,7 +92,9 @@ class FamilyOut(BaseModel):
     dimension: int
     equations: list[str] = Field(description="defining equations and conditions of the branch")
     zero_coordinates: list[str]
-    member: list[float] | None = Field(None, description="one member's direction cosines, flattened row by row")
+    member: list[float] | None = Field(
+        None, description="one member's direction cosines, flattened row by row"
+    )
 
 
 class Certificate(BaseModel):

@@ -1,4 +1,5 @@
 """Exact numbers at the edge: JSON numbers and strings such as "3/10" or "0.3"."""
+
 from __future__ import annotations
 
 import re

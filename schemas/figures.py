@@ -1,4 +1,5 @@
 """Figure requests for the spatial models: the equilibria request plus how to draw it."""
+
 from __future__ import annotations
 
 from typing import Literal
@@ -21,8 +22,12 @@ class DrawingOptions(Strict):
     """How to lay out a page of spatial equilibria."""
 
     columns: int = Field(4, ge=1, le=8, description="panels per row")
-    merge: bool = Field(True, description="one panel per distinct picture (equilibria that draw the same, with a count)")
-    max_panels: int = Field(48, ge=1, le=600, description="at most this many panels; the title says when some are left out")
+    merge: bool = Field(
+        True, description="one panel per distinct picture (equilibria that draw the same, with a count)"
+    )
+    max_panels: int = Field(
+        48, ge=1, le=600, description="at most this many panels; the title says when some are left out"
+    )
     families: bool = Field(True, description="also draw one member of each family when the answer gives one")
 
 

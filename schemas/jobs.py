@@ -1,4 +1,5 @@
 """Jobs at the edge: a submission and the state of a job."""
+
 from __future__ import annotations
 
 from typing import Any, Literal
@@ -15,7 +16,12 @@ class JobSubmission(BaseModel):
     model_config = ConfigDict(
         extra="forbid",
         json_schema_extra={
-            "examples": [{"path": "/v1/cylindrical-precession/stability", "request": {"alpha": "1", "eccentricity": "0.1"}}]
+            "examples": [
+                {
+                    "path": "/v1/cylindrical-precession/stability",
+                    "request": {"alpha": "1", "eccentricity": "0.1"},
+                }
+            ]
         },
     )
 
@@ -42,7 +48,9 @@ class JobStatus(BaseModel):
         description="When failed: why (the path's error answer, or the runner's, e.g. the time limit). "
         "When cancelled: by what.",
     )
-    status_code: int | None = Field(default=None, description="HTTP status the path answered (none when it did not).")
+    status_code: int | None = Field(
+        default=None, description="HTTP status the path answered (none when it did not)."
+    )
     attempts: int = Field(description="Runs started so far (a run cut short by a restart is run again).")
     created: float = Field(description="Unix time of submission.")
     updated: float = Field(description="Unix time of the last change.")

@@ -1,4 +1,5 @@
 """Request and response models of /v1/cylindrical-precession (seed 002)."""
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -59,7 +60,9 @@ class FirstApproximationOut(BaseModel):
     a1: float
     a2: float
     margin: float = Field(description="smallest slack of the four strict inequalities")
-    on_boundary: bool = Field(description="a slack within its integration-error bound: undecidable, reported not stable")
+    on_boundary: bool = Field(
+        description="a slack within its integration-error bound: undecidable, reported not stable"
+    )
 
 
 class Multiplier(BaseModel):
@@ -117,7 +120,9 @@ class NonlinearOut(BaseModel):
     G_sign_definite: bool
     resonance: ResonanceOut | None = None
     resonance_G: float | None = Field(default=None, description="|G(n1, n2)| of (8)")
-    resonance_bound: float | None = Field(default=None, description="n1^(n1/2) n2^(n2/2) sqrt(beta^2 + gamma^2)")
+    resonance_bound: float | None = Field(
+        default=None, description="n1^(n1/2) n2^(n2/2) sqrt(beta^2 + gamma^2)"
+    )
     explanation: str
 
 
@@ -163,7 +168,9 @@ class ChartRequest(BaseModel):
     @classmethod
     def _e(cls, value: Fraction) -> Fraction:
         if not (0 <= value <= MAX_CHART_ECCENTRICITY):
-            raise ValueError(f"eccentricity of a chart must satisfy 0 <= e <= {float(MAX_CHART_ECCENTRICITY)}")
+            raise ValueError(
+                f"eccentricity of a chart must satisfy 0 <= e <= {float(MAX_CHART_ECCENTRICITY)}"
+            )
         return value
 
     @model_validator(mode="after")

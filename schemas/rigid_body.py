@@ -1,9 +1,19 @@
 """One rigid body: request and response."""
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field
 
-from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, InertiaIn, Matrix3, Stability, Strict
+from schemas.common import (
+    AlignmentOut,
+    AnglesOut,
+    Certificate,
+    FamilyOut,
+    InertiaIn,
+    Matrix3,
+    Stability,
+    Strict,
+)
 
 
 class RigidBodyRequest(Strict):

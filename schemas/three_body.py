@@ -1,11 +1,11 @@
 """Three-body chain (seed 000): request (physical bodies) and the answer's pieces."""
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field, field_validator
 
 from schemas.common import HingedBodyIn, InertiaIn, Matrix3, Stability, Strict, positive_mass
 from schemas.exact import Exact
-
 
 EndBodyIn = HingedBodyIn
 """Body 1 or 2: hinge P_i at a_i on its principal x-axis (O_i P_i = a_i e1)."""
@@ -61,15 +61,21 @@ class ChainFamilyOut(BaseModel):
     dimension: int
     equations: list[str] = Field(description="defining equations in the sines (with sin^2 + cos^2 = 1)")
     parametrisation: dict
-    cos_signs: list[int] = Field(description="sign of cos alpha_i where the sine is constant; 0 where it varies")
+    cos_signs: list[int] = Field(
+        description="sign of cos alpha_i where the sine is constant; 0 where it varies"
+    )
     sample: list[float] = Field(description="pitch angles of one member, radians")
     sample_direction_cosines: DirectionCosines3
 
 
 class GroupOut(BaseModel):
     group: str
-    determinant: str = Field(description="det of the group's block of system (10): zero means a family or nothing")
-    degree: int | None = Field(description="number of complex solutions of the group's subsystem (None: families)")
+    determinant: str = Field(
+        description="det of the group's block of system (10): zero means a family or nothing"
+    )
+    degree: int | None = Field(
+        description="number of complex solutions of the group's subsystem (None: families)"
+    )
     complete: bool
     isolated: int
     families: int

@@ -1,4 +1,5 @@
 """Two-body model: request (physical or dimensionless) and response."""
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field, StrictInt, model_validator
@@ -23,7 +24,9 @@ class DimensionlessIn(Strict):
     m2: Exact
     n1: Exact
     n2: Exact
-    coupling_sign: StrictInt = Field(1, description="sign of K = M a1 a2 (1 or -1, a JSON integer); needed only for verdicts")
+    coupling_sign: StrictInt = Field(
+        1, description="sign of K = M a1 a2 (1 or -1, a JSON integer); needed only for verdicts"
+    )
 
     @model_validator(mode="after")
     def _check(self):
@@ -61,10 +64,13 @@ class DirectionCosines(BaseModel):
 
 class TwoBodyEquilibriumOut(BaseModel):
     direction_cosines: DirectionCosines = Field(description="rows X, Y, Z (orbital); columns x, y, z (body)")
-    radius: DirectionCosines = Field(description="each true direction cosine lies within this distance of the given one")
+    radius: DirectionCosines = Field(
+        description="each true direction cosine lies within this distance of the given one"
+    )
     exact_zeros: list[str] = Field(description="direction cosines proven to be exactly zero")
     multiplicity: int | None = Field(
-        1, description="multiplicity of this solution of (2.1)-(2.2): 1 = simple (det J proven nonzero); null = not determined"
+        1,
+        description="multiplicity of this solution of (2.1)-(2.2): 1 = simple (det J proven nonzero); null = not determined",
     )
     angles: dict[str, AnglesOut]
     alignment: AlignmentOut
@@ -89,7 +95,9 @@ class TwoBodyResponse(BaseModel):
     count: int = Field(description="number of real isolated equilibria")
     complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
     complex_count: int = Field(description="certified complex solutions of (2.1)-(2.2), real ones included")
-    degree: int | None = Field(description="dimension of the quotient ring: complex solutions with multiplicity")
+    degree: int | None = Field(
+        description="dimension of the quotient ring: complex solutions with multiplicity"
+    )
     certificate: Certificate
     equilibria: list[TwoBodyEquilibriumOut]
     families: list[FamilyOut]

@@ -1,4 +1,5 @@
 """The FastAPI application: thin routes over the library, models at the edge; repeated requests from the store."""
+
 from __future__ import annotations
 
 import json
@@ -78,7 +79,6 @@ class StoredAnswers:
         self.app, self.api, self.store, self.metrics = app, api, store, metrics
         self._route = PostRoutes(api)
 
-
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")
         if (
@@ -97,7 +97,9 @@ class StoredAnswers:
             return
         body, receive = await _read_body(receive)
         key = await run_in_threadpool(_key_of, self.api, path, route, body)
-        if key is None:  # not JSON, or refused by the route's model: the route answers (422), nothing is stored
+        if (
+            key is None
+        ):  # not JSON, or refused by the route's model: the route answers (422), nothing is stored
             await self.app(scope, receive, send)
             return
         fault = None
@@ -147,7 +149,12 @@ class StoredAnswers:
                     log.warning("could not store the answer to POST %s: %s", path, problem)
             extra = [(STORED_HEADER.encode(), b"false")]
             if problem is not None:
-                extra.append((STORE_STATE_HEADER.encode(), f"unavailable: {problem}"[:200].encode("latin-1", "replace")))
+                extra.append(
+                    (
+                        STORE_STATE_HEADER.encode(),
+                        f"unavailable: {problem}"[:200].encode("latin-1", "replace"),
+                    )
+                )
             await send({**start, "headers": [*start.get("headers", []), *extra]})
             await send({"type": "http.response.body", "body": content, "more_body": False})
 
@@ -244,12 +251,19 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=_lifespan,
     )
     store = Store(
-        settings.db_path, busy_seconds=settings.db_busy_seconds, max_answer_bytes=int(settings.store_mb * 2**20)
+        settings.db_path,
+        busy_seconds=settings.db_busy_seconds,
+        max_answer_bytes=int(settings.store_mb * 2**20),
     )
     metrics = Metrics()
     runner = JobRunner(store, settings)
     metrics.watch_jobs(store.counts, lambda: runner.status().running, store.answers_count)
-    app.state.settings, app.state.store, app.state.runner, app.state.metrics = settings, store, runner, metrics
+    app.state.settings, app.state.store, app.state.runner, app.state.metrics = (
+        settings,
+        store,
+        runner,
+        metrics,
+    )
     app.state.answer_version = f"{VERSION}+{code_fingerprint()}+{engine_versions()}"
     app.add_middleware(Isolated, api=app, settings=settings)
     if settings.store_results:
@@ -264,7 +278,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @app.get("/healthz", tags=["service"], summary="Liveness and the state of the store and the job runner")
     def healthz(request: Request) -> JSONResponse:
         runner_status = request.app.state.runner.status()
-        db = request.app.state.store.state()  # reads and writes one row: "ok", "locked", "read-only", "full", ...
+        db = (
+            request.app.state.store.state()
+        )  # reads and writes one row: "ok", "locked", "read-only", "full", ...
         ok = db == "ok"
         return JSONResponse(
             status_code=200 if ok else 503,
@@ -272,8 +288,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 "status": "ok" if ok else "degraded",
                 "version": VERSION,
                 "db": db,
-                "jobs": {"runner": runner_status.state, "dask": runner_status.scheduler,
-                         "dispatched": runner_status.running, "error": runner_status.error},
+                "jobs": {
+                    "runner": runner_status.state,
+                    "dask": runner_status.scheduler,
+                    "dispatched": runner_status.running,
+                    "error": runner_status.error,
+                },
             },
         )
 

@@ -6,14 +6,14 @@ are counted in this thread. After each point the progress callback runs, and whi
 inside a job they raise `service.progress.Cancelled` when the job was cancelled (or ran out of time), and then
 the outstanding tasks are cancelled too. A point is stored before that check, so every finished point is kept.
 """
+
 from __future__ import annotations
 
 import contextvars
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
-from typing import Iterator
 
 from mechanics.atlas import MODELS, PointCount, count_point
 from service.atlas_store import PointStore
@@ -28,8 +28,12 @@ class PointCounter:
         self.computed = 0
         self.cached = 0
 
-    def __call__(self, batch: Sequence[Mapping[str, Fraction]], on_done: Callable[[int, int], None]) -> list[PointCount]:
-        out: list[PointCount | None] = self.store.get_many(self.model, batch) if self.store else [None] * len(batch)
+    def __call__(
+        self, batch: Sequence[Mapping[str, Fraction]], on_done: Callable[[int, int], None]
+    ) -> list[PointCount]:
+        out: list[PointCount | None] = (
+            self.store.get_many(self.model, batch) if self.store else [None] * len(batch)
+        )
         todo = [i for i, r in enumerate(out) if r is None]
         self.cached += len(batch) - len(todo)
         done = len(batch) - len(todo)
@@ -71,7 +75,9 @@ class PointCounter:
             raise
 
 
-_job_scheduler: contextvars.ContextVar[str | None] = contextvars.ContextVar("orbeq_job_scheduler", default=None)
+_job_scheduler: contextvars.ContextVar[str | None] = contextvars.ContextVar(
+    "orbeq_job_scheduler", default=None
+)
 
 
 @contextmanager

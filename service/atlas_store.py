@@ -5,6 +5,7 @@ engine's source (`groebner/`, `mechanics/`: a changed solver never serves counts
 (or refinement) asks for it again, and after any restart, reads it from here. Each point is written as soon as it is
 counted, so an atlas job cut short (cancel, `kill -9`) keeps every finished point.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -45,7 +46,12 @@ def engine_fingerprint() -> str:
 def point_key(model: str, params: Mapping[str, Fraction], version: str) -> str:
     """Model, exact parameters (as reduced fractions, any order), version and engine, hashed."""
     text = json.dumps(
-        {"v": version, "engine": engine_fingerprint(), "model": model, "params": {k: str(Fraction(v)) for k, v in sorted(params.items())}},
+        {
+            "v": version,
+            "engine": engine_fingerprint(),
+            "model": model,
+            "params": {k: str(Fraction(v)) for k, v in sorted(params.items())},
+        },
         separators=(",", ":"),
     )
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
@@ -68,7 +74,7 @@ class PointStore:
         found: dict[str, PointCount] = {}
         with self._db() as db:
             for i in range(0, len(keys), 500):
-                chunk = keys[i: i + 500]
+                chunk = keys[i : i + 500]
                 rows = db.execute(
                     f"SELECT key, result FROM atlas_points WHERE key IN ({','.join('?' * len(chunk))})", chunk
                 ).fetchall()

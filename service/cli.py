@@ -10,6 +10,7 @@
 `job` commands talk to the server at --url (default $ORBEQ_URL or http://127.0.0.1:8000).
 Exit status: 0 on success (2xx, job done, job cancelled by `cancel`), 1 otherwise.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -66,7 +67,9 @@ def _print_answer(response, out: TextIO) -> None:
     """JSON answers as JSON; SVG, CSV and other text as it is; PNG and other bytes raw (redirect to a file)."""
     media = response.headers.get("content-type", "")
     if "json" in media and not (hasattr(out, "isatty") and out.isatty()):
-        out.write(response.text)  # the body as the server sent it (indenting 480 equilibria in Python costs ~1 s)
+        out.write(
+            response.text
+        )  # the body as the server sent it (indenting 480 equilibria in Python costs ~1 s)
         out.write("\n")
     elif "json" in media or not media:
         _print_json(_payload(response), out)
@@ -157,8 +160,16 @@ def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, po
 
     deadline = time.monotonic() + timeout
     payload: Any = {"detail": "no answer"}
-    with _client(url) as client, tqdm(total=100, desc=f"job {job_id[:8]}", unit="%", file=err,
-                                      bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}") as bar:
+    with (
+        _client(url) as client,
+        tqdm(
+            total=100,
+            desc=f"job {job_id[:8]}",
+            unit="%",
+            file=err,
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}",
+        ) as bar,
+    ):
         while True:
             try:
                 response = client.get(f"/v1/jobs/{job_id}")
@@ -177,7 +188,9 @@ def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, po
                     break
             if time.monotonic() >= deadline:
                 bar.close()
-                _print_json({"detail": f"job {job_id} not finished after {timeout:g} s", "last": payload}, out)
+                _print_json(
+                    {"detail": f"job {job_id} not finished after {timeout:g} s", "last": payload}, out
+                )
                 return 1
             time.sleep(poll)
     if payload.get("state") == "done":
@@ -188,7 +201,9 @@ def job_wait(url: str, job_id: str, timeout: float, out: TextIO, err: TextIO, po
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="orbeq", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="orbeq", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     p_call = sub.add_parser("call", help="POST a JSON file to a path of the application, print the answer")
     p_call.add_argument("path")
@@ -197,7 +212,9 @@ def _parser() -> argparse.ArgumentParser:
     p_serve.add_argument("--host", default="127.0.0.1")
     p_serve.add_argument("--port", type=int, default=8000)
     p_job = sub.add_parser("job", help="submit and follow jobs on a running server")
-    p_job.add_argument("--url", default=os.environ.get("ORBEQ_URL", DEFAULT_URL), help="server (default %(default)s)")
+    p_job.add_argument(
+        "--url", default=os.environ.get("ORBEQ_URL", DEFAULT_URL), help="server (default %(default)s)"
+    )
     job_sub = p_job.add_subparsers(dest="job_command", required=True)
     p_submit = job_sub.add_parser("submit", help="submit PATH with the JSON in FILE, print the job")
     p_submit.add_argument("path")

@@ -10,6 +10,7 @@ beyond them (the growth of a Groebner basis in the coefficient size is not linea
 `request_estimate` gives the cost of a job submission (`POST /v1/jobs`) so that work beyond the job time limit
 is refused before it is queued.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -84,7 +85,9 @@ def request_estimate(path: str, request: Any) -> Estimate | None:
             size *= s.steps
         per_point = MODELS[req.model].seconds_per_point
         if req.model == "two-body":
-            per_point *= parameters_factor([*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))])
+            per_point *= parameters_factor(
+                [*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))]
+            )
         edges = size * len(req.sweep)
         return Estimate((size + min(edges, size) * req.refine / 4) * per_point, f"an atlas of {size} points")
     return None

@@ -5,6 +5,7 @@ The files come from an installed Python package that ships Swagger UI's dist fil
 Without any of them /docs still answers, with a page that says what to install and links
 the schema: nothing is ever fetched from the network.
 """
+
 from __future__ import annotations
 
 import html

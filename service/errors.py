@@ -14,6 +14,7 @@ A model route that can foresee long work takes the budget as a dependency and ra
         budget.require(estimate_seconds(body), "an atlas of this size")
         ...
 """
+
 from __future__ import annotations
 
 import logging
@@ -36,7 +37,9 @@ class UseAJob(Exception):
 
     status_code = 413
 
-    def __init__(self, reason: str, estimated_seconds: float | None = None, budget_seconds: float | None = None):
+    def __init__(
+        self, reason: str, estimated_seconds: float | None = None, budget_seconds: float | None = None
+    ):
         super().__init__(reason)
         self.reason = reason
         self.estimated_seconds = estimated_seconds
@@ -132,17 +135,23 @@ def install_error_handlers(app: FastAPI) -> None:
         if isinstance(exc, MemoryError):  # the process's memory limit (ORBEQ_MEMORY_MB), not a bug
             return JSONResponse(
                 status_code=413,
-                content={"detail": "this request needed more memory than the limit of its process (ORBEQ_MEMORY_MB)",
-                         "use": JOBS_PATH},
+                content={
+                    "detail": "this request needed more memory than the limit of its process (ORBEQ_MEMORY_MB)",
+                    "use": JOBS_PATH,
+                },
             )
         from groebner.invariants import InvariantViolated
 
-        if isinstance(exc, InvariantViolated):  # groebner.invariants: the answer contradicts itself, never listed
+        if isinstance(
+            exc, InvariantViolated
+        ):  # groebner.invariants: the answer contradicts itself, never listed
             log.error("engine invariant violated on %s %s: %s", request.method, request.url.path, exc)
             return JSONResponse(
                 status_code=500,
-                content={"detail": f"the engine's answer failed its own checks ({exc}); it is refused rather than "
-                                   "listed. This is a bug of the engine at these parameters: please report the request"},
+                content={
+                    "detail": f"the engine's answer failed its own checks ({exc}); it is refused rather than "
+                    "listed. This is a bug of the engine at these parameters: please report the request"
+                },
             )
         log.exception("unhandled error on %s %s", request.method, request.url.path)
         return JSONResponse(

@@ -13,6 +13,7 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
    server (413), or when the client disconnects. The event loop only moves bytes.
 """
+
 from __future__ import annotations
 
 import asyncio
@@ -99,7 +100,9 @@ class _Exact(str):
     """A number's text carried through `json.dumps` as a string."""
 
 
-def json_response(status: int, content: Any, headers: dict[str, str] | None = None) -> tuple[int, list, bytes]:
+def json_response(
+    status: int, content: Any, headers: dict[str, str] | None = None
+) -> tuple[int, list, bytes]:
     body = json.dumps(content, separators=(",", ":")).encode("utf-8")
     out = [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]
     out += [(k.encode("latin-1"), v.encode("latin-1")) for k, v in (headers or {}).items()]
@@ -130,10 +133,15 @@ def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> 
 
     async def post() -> tuple[int, list, bytes]:
         transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
-        async with httpx.AsyncClient(transport=transport, base_url="http://orbeq.child", timeout=None) as client:
+        async with httpx.AsyncClient(
+            transport=transport, base_url="http://orbeq.child", timeout=None
+        ) as client:
             response = await client.post(path, content=body, headers={"content-type": content_type})
-        headers = [(k.encode("latin-1"), v.encode("latin-1")) for k, v in response.headers.multi_items()
-                   if k.lower() not in ("transfer-encoding",)]
+        headers = [
+            (k.encode("latin-1"), v.encode("latin-1"))
+            for k, v in response.headers.multi_items()
+            if k.lower() not in ("transfer-encoding",)
+        ]
         return response.status_code, headers, response.content
 
     return asyncio.run(post())
@@ -198,9 +206,16 @@ class BodyLimit:
                 raise BodyTooLarge()
             body = await read_body(receive, limit)
         except BodyTooLarge:
-            await send_answer(send, *json_response(
-                413, {"detail": f"the request body is larger than the limit of {limit} bytes (ORBEQ_MAX_BODY)"},
-                {"connection": "close"}))
+            await send_answer(
+                send,
+                *json_response(
+                    413,
+                    {
+                        "detail": f"the request body is larger than the limit of {limit} bytes (ORBEQ_MAX_BODY)"
+                    },
+                    {"connection": "close"},
+                ),
+            )
             return
         if scope.get("path", "").startswith("/v1/") and body:
             body = await run_in_threadpool(exact_numbers, body)
@@ -214,7 +229,6 @@ class Isolated:
         self.app, self.api, self.settings = app, api, settings
         self._route = PostRoutes(api)
         self._slots = threading.BoundedSemaphore(settings.sync_workers)
-
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")
@@ -245,13 +259,17 @@ class Isolated:
             await asyncio.sleep(0.05)
         return True
 
-    async def _isolated(self, path: str, body: bytes, content_type: str, receive: Receive) -> tuple[int, list, bytes]:
+    async def _isolated(
+        self, path: str, body: bytes, content_type: str, receive: Receive
+    ) -> tuple[int, list, bytes]:
         wait = self.settings.sync_wait_seconds
         if not await self._take_slot(wait):
             return json_response(
                 429,
-                {"detail": f"all {self.settings.sync_workers} computing slots stayed busy for {wait:g} s; "
-                 f"try again later or submit the request as a job (POST {JOBS_PATH})"},
+                {
+                    "detail": f"all {self.settings.sync_workers} computing slots stayed busy for {wait:g} s; "
+                    f"try again later or submit the request as a job (POST {JOBS_PATH})"
+                },
                 {"retry-after": str(max(1, round(wait)))},
             )
         gone = threading.Event()
@@ -275,19 +293,26 @@ class Isolated:
                 stop=lambda: "the client disconnected" if gone.is_set() else None,
             )
         except OverTime:
-            return json_response(413, {
-                "detail": f"this request ran longer than the synchronous limit of {limit:g} s (ORBEQ_SYNC_LIMIT) and "
-                f"was stopped. Submit it as a job: POST {JOBS_PATH} with "
-                f'{{"path": "{path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
-                "use": JOBS_PATH, "job": {"path": path}, "limit_seconds": limit,
-            })
+            return json_response(
+                413,
+                {
+                    "detail": f"this request ran longer than the synchronous limit of {limit:g} s (ORBEQ_SYNC_LIMIT) and "
+                    f"was stopped. Submit it as a job: POST {JOBS_PATH} with "
+                    f'{{"path": "{path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
+                    "use": JOBS_PATH,
+                    "job": {"path": path},
+                    "limit_seconds": limit,
+                },
+            )
         except OverMemory as exc:
             return json_response(413, {"detail": f"this request {exc} (ORBEQ_MEMORY_MB)", "use": JOBS_PATH})
         except StoppedOnRequest as exc:
             return json_response(499, {"detail": f"stopped: {exc}"})
         except Stopped as exc:
             log.error("the child computing POST %s failed: %s", path, exc)
-            return json_response(500, {"detail": f"internal error in the computing process ({str(exc)[:200]})"})
+            return json_response(
+                500, {"detail": f"internal error in the computing process ({str(exc)[:200]})"}
+            )
         finally:
             watcher.cancel()
             self._slots.release()

@@ -9,6 +9,7 @@ client gone), and dies with the thread that forked it (PR_SET_PDEATHSIG), so a s
 `kill -9` leaves no solve running. Its address space is limited to what the server already maps
 plus `memory_bytes` (RLIMIT_AS): past that, allocations fail and the child ends.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -109,7 +110,7 @@ def _child(write_fd: int, parent: int, fn: Callable[..., Any], args: tuple, memo
             data = pickle.dumps(("error", f"the answer could not be sent back: {type(exc).__name__}"))
         view = memoryview(data)
         while view:
-            view = view[os.write(write_fd, view):]
+            view = view[os.write(write_fd, view) :]
     except BaseException:  # noqa: BLE001
         status = 1
     finally:
@@ -185,7 +186,9 @@ def _reap(pid: int) -> int | None:
 def _outcome(data: bytes, memory_bytes: int | None, status: int | None = None) -> Any:
     if not data:
         # No answer: killed from outside, or a C allocation under RLIMIT_AS aborted the process.
-        how = f"signal {os.WTERMSIG(status)}" if status is not None and os.WIFSIGNALED(status) else "no answer"
+        how = (
+            f"signal {os.WTERMSIG(status)}" if status is not None and os.WIFSIGNALED(status) else "no answer"
+        )
         raise OverMemory(memory_bytes, f" (the process ended: {how})")
     kind, value = pickle.loads(data)
     if kind == "ok":

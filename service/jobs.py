@@ -15,6 +15,7 @@ watching the child kills it for the same reasons without waiting for a report.
 Answers are stored: a job whose request already has a stored answer finishes from it without
 running, and a job's 200 answer is stored for the synchronous requests that follow.
 """
+
 from __future__ import annotations
 
 import asyncio
@@ -316,7 +317,9 @@ async def _post(app: FastAPI, path: str, request: Any) -> Answer:
     transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
     async with httpx.AsyncClient(transport=transport, base_url="http://orbeq.job", timeout=None) as client:
         response = await client.post(path, json=request)
-    return Answer(response.status_code, response.headers.get("content-type", JSON_MEDIA_TYPE), response.content)
+    return Answer(
+        response.status_code, response.headers.get("content-type", JSON_MEDIA_TYPE), response.content
+    )
 
 
 def answer_in_process(app: FastAPI, path: str, request: Any) -> Answer:
@@ -343,7 +346,9 @@ def _leave_thread_pool() -> None:
 class _Supervisor:
     """`stop` of a job's child: the reason to kill it (cancelled, superseded, gone), and a heartbeat meanwhile."""
 
-    def __init__(self, store: Store, job_id: str, run: str | None, check_every: float = 0.5, beat_every: float = 2.0):
+    def __init__(
+        self, store: Store, job_id: str, run: str | None, check_every: float = 0.5, beat_every: float = 2.0
+    ):
         self.store, self.job_id, self.run = store, job_id, run
         self.check_every, self.beat_every = check_every, beat_every
         self._checked = self._beat = time.monotonic()
@@ -370,8 +375,16 @@ class _Supervisor:
         return None
 
 
-def _job_child(app: FastAPI, db_path: str, job_id: str, run: str | None, seconds: float, path: str, request: Any,
-               scheduler: str | None) -> tuple[str, Any]:
+def _job_child(
+    app: FastAPI,
+    db_path: str,
+    job_id: str,
+    run: str | None,
+    seconds: float,
+    path: str,
+    request: Any,
+    scheduler: str | None,
+) -> tuple[str, Any]:
     """In the job's child process: POST the request in process, progress to the store; ("answer", Answer) or
     ("stopped", (time limit?, message)) when the path stopped cooperatively."""
     from service.atlas_runner import job_scheduler_is

@@ -2,6 +2,7 @@
 
 Each application has its own registry, so several apps in one process (tests) never clash.
 """
+
 from __future__ import annotations
 
 import time
@@ -69,11 +70,15 @@ class _JobCollector:
             pass
         yield jobs
         yield GaugeMetricFamily(
-            "orbeq_jobs_dispatched", "Jobs this server has handed to Dask and not yet seen end.", value=self._running()
+            "orbeq_jobs_dispatched",
+            "Jobs this server has handed to Dask and not yet seen end.",
+            value=self._running(),
         )
         if self._answers is not None:
             try:
-                yield GaugeMetricFamily("orbeq_stored_answers", "Answers kept in the store.", value=self._answers())
+                yield GaugeMetricFamily(
+                    "orbeq_stored_answers", "Answers kept in the store.", value=self._answers()
+                )
             except Exception:
                 pass
 

@@ -1,4 +1,5 @@
 """Library results -> response models (the one place that knows both)."""
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -46,7 +47,9 @@ def family_out(c: Component) -> FamilyOut:
     )
 
 
-def certificate(complete: bool, count: int, complex_count: int, degree: int | None, method: str = "basis") -> Certificate:
+def certificate(
+    complete: bool, count: int, complex_count: int, degree: int | None, method: str = "basis"
+) -> Certificate:
     if method == "strata" and complete:
         statement = (
             f"every stratum solved exactly: {complex_count} distinct solutions, each in a ball that provably holds it, "

@@ -6,6 +6,7 @@ was cancelled (`POST /v1/jobs/{id}/cancel`) and `TimeLimitExceeded` when it has 
 way; the job's child process is also killed from outside (`service.jobs.execute_job`), so a step that
 reports nothing, such as one Groebner basis computation in FLINT, is stopped all the same.
 """
+
 from __future__ import annotations
 
 import contextvars

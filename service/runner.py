@@ -19,6 +19,7 @@ cancelled before it began does nothing; a running one computes in a child proces
 `ORBEQ_JOB_SECONDS`. At most `ORBEQ_MAX_RUNNING` jobs are handed to Dask at once; the rest wait,
 `queued`. The in-process cluster listens on 127.0.0.1 only and serves no HTTP routes.
 """
+
 from __future__ import annotations
 
 import logging
@@ -100,7 +101,9 @@ class JobRunner:
             state = "idle"
         with self._lock:
             running = len(self._futures)
-        return RunnerStatus(state, self.settings.dask_scheduler or "in-process LocalCluster", running, self._error)
+        return RunnerStatus(
+            state, self.settings.dask_scheduler or "in-process LocalCluster", running, self._error
+        )
 
     # --- the loop -------------------------------------------------------------------------
 

@@ -25,6 +25,7 @@
 Every model request, synchronous or a job, is computed in a forked child process
 (`service.isolation`), killed at its wall-clock limit, on cancel and when its client disconnects.
 """
+
 from __future__ import annotations
 
 import os
@@ -76,7 +77,9 @@ class Settings:
 
     def __post_init__(self) -> None:
         if not self.job_seconds > 0:
-            raise ValueError(f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}")
+            raise ValueError(
+                f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}"
+            )
         if self.sync_limit_seconds is not None and not self.sync_limit_seconds > 0:
             raise ValueError(f"ORBEQ_SYNC_LIMIT must be positive, not {self.sync_limit_seconds!r}")
         for name in ("memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
@@ -92,7 +95,11 @@ class Settings:
         (at least the budget + 10 s):
         the budget is an estimate on a quiet machine, and a loaded one takes up to four times as long (issue 14);
         a route that stops itself at the budget, keeping its work (a synchronous atlas), has room to do so."""
-        return self.sync_limit_seconds if self.sync_limit_seconds is not None else max(6 * self.sync_budget_seconds, self.sync_budget_seconds + 10)
+        return (
+            self.sync_limit_seconds
+            if self.sync_limit_seconds is not None
+            else max(6 * self.sync_budget_seconds, self.sync_budget_seconds + 10)
+        )
 
     @property
     def memory_bytes(self) -> int:

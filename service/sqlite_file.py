@@ -4,6 +4,7 @@ Short connections (autocommit) make a store safe to use from any thread and from
 machine. A locked file is waited for only `busy_seconds` (default 2 s, `ORBEQ_DB_BUSY`): then `StoreBusy`, which
 the service answers 503 with Retry-After. A file that vanished (deleted under a running server) is made again.
 """
+
 from __future__ import annotations
 
 import os
@@ -60,6 +61,7 @@ def _counted() -> Iterator[None]:
             _open_connections -= 1
             _quiet.notify_all()
 
+
 BUSY_SECONDS = 2.0
 
 
@@ -87,7 +89,9 @@ class SqliteFile:
     def _open(self) -> sqlite3.Connection:
         conn = sqlite3.connect(self.path, timeout=self.busy_seconds, isolation_level=None)
         conn.execute(f"PRAGMA busy_timeout = {int(self.busy_seconds * 1000)}")
-        conn.execute("PRAGMA synchronous = NORMAL")  # WAL: no fsync per commit; a killed process loses nothing
+        conn.execute(
+            "PRAGMA synchronous = NORMAL"
+        )  # WAL: no fsync per commit; a killed process loses nothing
         return conn
 
     def _create(self) -> None:

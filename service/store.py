@@ -15,6 +15,7 @@ a newer one, can neither overwrite nor resurrect the job.
 The `results` table holds the answers of synchronous requests (and of finished jobs), keyed
 by `service.jobs.request_key`, so that the same request again is answered from the file.
 """
+
 from __future__ import annotations
 
 import json
@@ -259,8 +260,19 @@ class Store:
                         db.execute(
                             "INSERT INTO jobs (id, key, path, request, state, progress, status_code, result,"
                             " created, updated, finished) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                            (job_id, key, path, _dumps(request), state, progress, status_code, result, now, now,
-                             finished),
+                            (
+                                job_id,
+                                key,
+                                path,
+                                _dumps(request),
+                                state,
+                                progress,
+                                status_code,
+                                result,
+                                now,
+                                now,
+                                finished,
+                            ),
                         )
                     else:
                         job_id = row["id"]
@@ -521,7 +533,7 @@ def _evict(db: sqlite3.Connection, cap: int) -> None:
         doomed.append(row[0])
         total -= row[1]
     for i in range(0, len(doomed), 500):
-        chunk = doomed[i: i + 500]
+        chunk = doomed[i : i + 500]
         db.execute(f"DELETE FROM results WHERE key IN ({','.join('?' * len(chunk))})", chunk)
 
 

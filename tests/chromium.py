@@ -1,4 +1,5 @@
 """Headless Chromium for the browser tests: where it is, how it is started, and the skip when it is absent."""
+
 from __future__ import annotations
 
 from pathlib import Path

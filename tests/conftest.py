@@ -1,5 +1,6 @@
 """The tests' applications store jobs and answers in a session-temporary SQLite file, never in the user's own
 state (`~/.local/state/orbeq`): answers stored by an earlier run must not answer this run's requests."""
+
 from __future__ import annotations
 
 import os

@@ -1,4 +1,5 @@
 """Independent check of a certified answer: the equations evaluated on each box in ball arithmetic contain 0."""
+
 from __future__ import annotations
 
 import flint

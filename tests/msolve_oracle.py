@@ -1,4 +1,5 @@
 """msolve as an independent oracle (tests) and baseline (bench): never used by the product."""
+
 from __future__ import annotations
 
 import shutil
@@ -38,7 +39,9 @@ def _parse(text: str):
     return eval(body, {"__builtins__": {}}, {})  # msolve prints nested lists of integers and 'a / 2**b'
 
 
-def real_solutions(system: System, threads: int = 1, timeout: float = 3600) -> tuple[list[list[tuple[float, float]]], float]:
+def real_solutions(
+    system: System, threads: int = 1, timeout: float = 3600
+) -> tuple[list[list[tuple[float, float]]], float]:
     """msolve's isolating boxes of all real solutions (one (lo, hi) per variable), and its wall time."""
     exe = msolve_binary()
     if exe is None:
@@ -47,8 +50,13 @@ def real_solutions(system: System, threads: int = 1, timeout: float = 3600) -> t
         src, out = Path(d) / "in.ms", Path(d) / "out.ms"
         src.write_text(msolve_input(system))
         start = time.perf_counter()
-        subprocess.run([exe, "-t", str(threads), "-f", str(src), "-o", str(out)], check=True, timeout=timeout,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        subprocess.run(
+            [exe, "-t", str(threads), "-f", str(src), "-o", str(out)],
+            check=True,
+            timeout=timeout,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         seconds = time.perf_counter() - start
         data = _parse(out.read_text())
     if data[0] == -1:
@@ -58,4 +66,3 @@ def real_solutions(system: System, threads: int = 1, timeout: float = 3600) -> t
     sols = data[1][1] if len(data[1]) > 1 else []
     boxes = [[(float(lo), float(hi)) for lo, hi in sol] for sol in sols]
     return boxes, seconds
-

@@ -1,4 +1,5 @@
 """Child processes of the tests and benchmarks: stopped politely, then for sure."""
+
 from __future__ import annotations
 
 import subprocess

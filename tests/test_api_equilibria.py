@@ -1,4 +1,5 @@
 """The equilibria endpoints through the same application the server runs."""
+
 import collections
 import io
 import json
@@ -37,7 +38,11 @@ def test_rigid_body_equal_moments_reports_families(client):
 
 def test_two_body_spec_point_verdicts_via_cli(tmp_path):
     f = tmp_path / "req.json"
-    f.write_text(json.dumps({"dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": 0.5, "n2": "17/10", "coupling_sign": 1}}))
+    f.write_text(
+        json.dumps(
+            {"dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": 0.5, "n2": "17/10", "coupling_sign": 1}}
+        )
+    )
     out = io.StringIO()
     assert call("/v1/two-body/equilibria", str(f), out=out) == 0
     d = json.loads(out.getvalue())
@@ -57,8 +62,14 @@ def test_two_body_spec_point_verdicts_via_cli(tmp_path):
         {"dimensionless": {"m1": 0, "m2": 1, "n1": 1, "n2": 2}},
         {"dimensionless": {"m1": "1/0", "m2": 1, "n1": 1, "n2": 2}},
         {"dimensionless": {"m1": "abc", "m2": 1, "n1": 1, "n2": 2}},
-        {"body1": {"mass": -1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}, "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
-        {"body1": {"mass": 1, "inertia": {"A": 10, "B": 1, "C": 1}, "hinge": 1}, "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
+        {
+            "body1": {"mass": -1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1},
+            "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1},
+        },
+        {
+            "body1": {"mass": 1, "inertia": {"A": 10, "B": 1, "C": 1}, "hinge": 1},
+            "body2": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1},
+        },
         {"body1": {"mass": 1, "inertia": {"A": 1, "B": 1, "C": 1}, "hinge": 1}},
         {"dimensionless": {"m1": 1, "m2": 1, "n1": 1, "n2": 2}, "extra": 1},
         {"dimensionless": {"m1": "1" * 80, "m2": 1, "n1": 1, "n2": 2}},

@@ -1,5 +1,6 @@
 """The atlas: counts equal single solves, boundaries hold a change of count, the papers' conditions show up,
 jobs spread it over Dask, finished points survive, and the outputs (JSON, CSV, PNG, SVG) are what they say."""
+
 from __future__ import annotations
 
 import csv
@@ -10,7 +11,8 @@ from fractions import Fraction
 import pytest
 import sympy
 from fastapi.testclient import TestClient
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from mechanics.atlas import AtlasSpec, Sweep
 from mechanics.bifurcation import CONDITIONS, crossings
@@ -70,7 +72,8 @@ def test_rigid_body_atlas_points_equal_single_solves_and_boundaries_hold_a_chang
     for p in atlas["points"]:
         assert p["A"] == float(Fraction(p["exact"]["A"]))
         single = client.post(
-            "/v1/rigid-body/equilibria", json={"inertia": {"A": p["exact"]["A"], "B": req["fixed"]["B"], "C": str(C)}}
+            "/v1/rigid-body/equilibria",
+            json={"inertia": {"A": p["exact"]["A"], "B": req["fixed"]["B"], "C": str(C)}},
         )
         if p["excluded"]:
             assert single.status_code == 422 or single.json()["families"], single.text
@@ -91,16 +94,23 @@ def test_rigid_body_atlas_points_equal_single_solves_and_boundaries_hold_a_chang
             cond = next(k for k in CONDITIONS["rigid-body"] if k.name == c["name"])
             value = sympy.sympify(c["value"])
             assert lo_b <= value <= hi_b
-            at = {sympy.Symbol("A"): value, sympy.Symbol("B"): sympy.Rational(req["fixed"]["B"]),
-                  sympy.Symbol("C"): sympy.Rational(str(C))}
+            at = {
+                sympy.Symbol("A"): value,
+                sympy.Symbol("B"): sympy.Rational(req["fixed"]["B"]),
+                sympy.Symbol("C"): sympy.Rational(str(C)),
+            }
             assert sympy.simplify(cond.polynomial.subs(at)) == 0
 
 
 def test_two_body_atlas_points_equal_single_solves(client):
     """At SPEC's point (m1 = 3/10) and one beside it: count and verdicts as the equilibria endpoint gives them."""
     fixed = {"m2": "-7/10", "n1": "1/2", "n2": "17/10"}
-    req = {"model": "two-body", "fixed": fixed, "sweep": [{"name": "m1", "from": "3/10", "to": "2/5", "steps": 2}],
-           "refine": 0}
+    req = {
+        "model": "two-body",
+        "fixed": fixed,
+        "sweep": [{"name": "m1", "from": "3/10", "to": "2/5", "steps": 2}],
+        "refine": 0,
+    }
     answer = client.post("/v1/atlas", json=req)
     assert answer.status_code == 200, answer.text
     points = answer.json()["points"]
@@ -108,7 +118,8 @@ def test_two_body_atlas_points_equal_single_solves(client):
     assert points[0]["by_verdict"]["unstable"] == 240
     for p in points:
         single = client.post(
-            "/v1/two-body/equilibria", json={"dimensionless": {**fixed, "m1": p["exact"]["m1"], "coupling_sign": 1}}
+            "/v1/two-body/equilibria",
+            json={"dimensionless": {**fixed, "m1": p["exact"]["m1"], "coupling_sign": 1}},
         ).json()
         assert p["count"] == single["count"] and p["complete"] == single["complete"]
         assert p["by_verdict"] == by_verdict(single)
@@ -124,8 +135,12 @@ def test_the_boundary_at_m1_m2_equal_1_is_found_and_named(client):
     Here the real count is 464 on both sides, so only the probe at the condition's exact root sees it; from 17/10
     bisection also meets the change at m1 = 7/4, where p2 of (3.7) vanishes (a root of (3.8) reaches a23 = 0).
     """
-    req = {"model": "two-body", "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-           "sweep": [{"name": "m1", "from": "17/10", "to": "23/10", "steps": 2}], "refine": 2}
+    req = {
+        "model": "two-body",
+        "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+        "sweep": [{"name": "m1", "from": "17/10", "to": "23/10", "steps": 2}],
+        "refine": 2,
+    }
     atlas = client.post("/v1/atlas", json=req).json()
     named = {b["name"]: b for b in atlas["bifurcations"]}
     assert named["m1 m2 = 1"]["values"] == ["2"], atlas["bifurcations"]
@@ -140,22 +155,33 @@ def test_the_boundary_at_m1_m2_equal_1_is_found_and_named(client):
 
 def test_m1_m2_equal_4_is_found_by_solving_at_the_value(client):
     """(3.8): at m1 m2 = 4 solutions pass through infinity: the complex count drops there, not around it."""
-    req = {"model": "two-body", "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-           "sweep": [{"name": "m1", "from": "77/10", "to": "84/10", "steps": 2}], "refine": 0}
+    req = {
+        "model": "two-body",
+        "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+        "sweep": [{"name": "m1", "from": "77/10", "to": "84/10", "steps": 2}],
+        "refine": 0,
+    }
     atlas = client.post("/v1/atlas", json=req).json()
     point = next(b for b in atlas["boundaries"] if b["kind"] == "point")
     assert point["interval"] == ["8", "8"] and point["crossings"][0]["name"] == "m1 m2 = 4"
     assert point["complex_counts"][0] < min(p["complex_count"] for p in atlas["points"]) == 960
     assert {"name": "m1 m2 = 4", "values": ["8"]}.items() <= next(
-        b for b in atlas["bifurcations"] if b["name"] == "m1 m2 = 4").items()
+        b for b in atlas["bifurcations"] if b["name"] == "m1 m2 = 4"
+    ).items()
 
 
 def test_an_axisymmetric_body_is_a_point_boundary_with_families_and_drawn_as_such(client):
     """D3_1 = C_1 - B_1 = 0 exactly at m1 + n1 = 0: every equilibrium of body 1 lies on a family there."""
-    req = {"model": "two-body", "fixed": {"m1": "3/10", "m2": "-7/10", "n2": "17/10"},
-           "sweep": [{"name": "n1", "from": "-1/2", "to": "-1/10", "steps": 2}], "refine": 0}
+    req = {
+        "model": "two-body",
+        "fixed": {"m1": "3/10", "m2": "-7/10", "n2": "17/10"},
+        "sweep": [{"name": "n1", "from": "-1/2", "to": "-1/10", "steps": 2}],
+        "refine": 0,
+    }
     atlas = client.post("/v1/atlas", json=req).json()
-    point = next(b for b in atlas["boundaries"] if b["kind"] == "point" and b["interval"] == ["-3/10", "-3/10"])
+    point = next(
+        b for b in atlas["boundaries"] if b["kind"] == "point" and b["interval"] == ["-3/10", "-3/10"]
+    )
     assert "m1 + n1 = 0" in [c["name"] for c in point["crossings"]]
     assert point["families"][0] > 0 and point["counts"][0] == 0
     assert all(p["families"] == 0 and p["complete"] for p in atlas["points"])
@@ -173,8 +199,11 @@ def test_crossings_find_the_exact_roots_of_the_conditions():
 
 
 def test_large_two_body_atlas_asks_for_a_job(client):
-    req = {"model": "two-body", "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-           "sweep": [{"name": "m1", "from": "-3", "to": "3", "steps": 100}]}
+    req = {
+        "model": "two-body",
+        "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+        "sweep": [{"name": "m1", "from": "-3", "to": "3", "steps": 100}],
+    }
     answer = client.post("/v1/atlas", json=req)
     assert answer.status_code == 413
     assert answer.json()["use"] == "/v1/jobs" and answer.json()["job"]["path"] == "/v1/atlas"
@@ -186,11 +215,19 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
 
     from mechanics import atlas as atlas_module
 
-    fast = dataclasses.replace(atlas_module.MODELS["rigid-body"], seconds_per_point=1e-3)  # the estimate lets it start
+    fast = dataclasses.replace(
+        atlas_module.MODELS["rigid-body"], seconds_per_point=1e-3
+    )  # the estimate lets it start
     monkeypatch.setitem(atlas_module.MODELS, "rigid-body", fast)
     settings = Settings(db_path=db.with_name("outgrown.sqlite3"), run_jobs=False, sync_budget_seconds=0.2)
-    req = rigid(2, [{"name": "A", "from": "1/3", "to": "5/3", "steps": 6}, {"name": "B", "from": "1/3", "to": "5/3",
-                                                                         "steps": 2}], refine=12)
+    req = rigid(
+        2,
+        [
+            {"name": "A", "from": "1/3", "to": "5/3", "steps": 6},
+            {"name": "B", "from": "1/3", "to": "5/3", "steps": 2},
+        ],
+        refine=12,
+    )
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         answer = c.post("/v1/atlas", json=req)
         assert answer.status_code == 413 and "kept" in answer.json()["detail"], answer.text
@@ -203,8 +240,16 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
         ({"sweep": [{"name": "D", "from": 1, "to": 2, "steps": 3}]}, "not a parameter"),
         ({"fixed": {"C": 2, "A": 1}}, "both fixed and swept"),
         ({"fixed": {}}, "give a value"),
-        ({"fixed": {"C": 2}, "sweep": [{"name": "A", "from": 1, "to": 2, "steps": 200},
-                                       {"name": "B", "from": 1, "to": 2, "steps": 200}]}, "at most"),
+        (
+            {
+                "fixed": {"C": 2},
+                "sweep": [
+                    {"name": "A", "from": 1, "to": 2, "steps": 200},
+                    {"name": "B", "from": 1, "to": 2, "steps": 200},
+                ],
+            },
+            "at most",
+        ),
         ({"sweep": [{"name": "A", "from": 1, "to": 1, "steps": 3}]}, "must differ"),
         ({"coupling_sign": -1}, "two-body"),
         ({"refine": 40}, "less than or equal"),
@@ -212,15 +257,25 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
     ],
 )
 def test_bad_atlas_requests_get_field_messages(client, change, message):
-    req = {**rigid(2, [{"name": "A", "from": 1, "to": 2, "steps": 3}]), "fixed": {"C": 2, "B": "3/2"}, **change}
+    req = {
+        **rigid(2, [{"name": "A", "from": 1, "to": 2, "steps": 3}]),
+        "fixed": {"C": 2, "B": "3/2"},
+        **change,
+    }
     answer = client.post("/v1/atlas", json=req)
     assert answer.status_code == 422, answer.text
     assert message in answer.json()["message"]
 
 
 def test_csv_png_svg_come_from_the_stored_points(client, db):
-    req = rigid(2, [{"name": "A", "from": "1/2", "to": "3/2", "steps": 4},
-                    {"name": "B", "from": "1/2", "to": "3/2", "steps": 3}], refine=1)
+    req = rigid(
+        2,
+        [
+            {"name": "A", "from": "1/2", "to": "3/2", "steps": 4},
+            {"name": "B", "from": "1/2", "to": "3/2", "steps": 3},
+        ],
+        refine=1,
+    )
     first = client.post("/v1/atlas", json=req).json()
     assert len(first["points"]) == 12 and first["shape"] == [4, 3]
     assert {"A + B = C", "A = B"} <= {b["name"] for b in first["bifurcations"]}
@@ -233,7 +288,9 @@ def test_csv_png_svg_come_from_the_stored_points(client, db):
     svg = client.post("/v1/atlas/figure", json={**req, "show": "stable"})
     assert svg.headers["content-type"].startswith("image/svg+xml")
     ET.fromstring(svg.content)
-    again = client.post("/v1/atlas", json={**req, "refine": 0, "probe": False}).json()  # another request, same grid
+    again = client.post(
+        "/v1/atlas", json={**req, "refine": 0, "probe": False}
+    ).json()  # another request, same grid
     assert again["computed"] == 0 and again["cached"] == 12
     assert again["points"] == first["points"]
     assert PointStore(db, "0.1.0").count() >= 12
@@ -250,7 +307,13 @@ def job_app():
 def test_an_atlas_job_counts_its_points_in_its_child_and_a_synchronous_atlas_reads_them(tmp_path):
     JOB_DB["path"] = tmp_path / "orbeq.sqlite3"
     settings = Settings(db_path=JOB_DB["path"], poll_seconds=0.2, app_ref=f"{__name__}:job_app")
-    req = rigid(3, [{"name": "A", "from": "1", "to": "2", "steps": 5}, {"name": "B", "from": "1", "to": "2", "steps": 4}])
+    req = rigid(
+        3,
+        [
+            {"name": "A", "from": "1", "to": "2", "steps": 5},
+            {"name": "B", "from": "1", "to": "2", "steps": 4},
+        ],
+    )
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         job = c.post("/v1/jobs", json={"path": "/v1/atlas", "request": req}).json()
         final, seen = wait_for(c, job["id"], timeout=300)
@@ -258,7 +321,9 @@ def test_an_atlas_job_counts_its_points_in_its_child_and_a_synchronous_atlas_rea
         result = final["result"]
         assert result["computed"] >= 20 and len(result["points"]) == 20
         sync = c.post("/v1/atlas", json={**req, "probe": False, "refine": 1}).json()
-    assert sync["computed"] == 0 and sync["points"] == result["points"]  # refine 1's midpoints are refine 2's first
+    assert (
+        sync["computed"] == 0 and sync["points"] == result["points"]
+    )  # refine 1's midpoints are refine 2's first
 
 
 def _route_sees_scheduler() -> str | None:
@@ -279,6 +344,10 @@ def test_a_route_inside_a_dask_task_finds_the_worker_scheduler_and_outside_none(
     from service.atlas_runner import worker_scheduler
 
     assert worker_scheduler() is None
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        assert client.submit(_route_sees_scheduler, pure=False).result(timeout=60) == cluster.scheduler_address
+    with (
+        LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
+        assert (
+            client.submit(_route_sees_scheduler, pure=False).result(timeout=60) == cluster.scheduler_address
+        )

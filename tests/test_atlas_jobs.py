@@ -1,5 +1,6 @@
 """An atlas job against a real `orbeq serve`: cancelled, it stops and keeps its finished points; killed with
 SIGKILL, it runs again after the restart and counts only the points it had not finished."""
+
 from __future__ import annotations
 
 import os
@@ -86,9 +87,15 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
         result = final["result"]
         assert len(result["points"]) == 4
         assert before_restart >= 1, before_restart
-        assert result["cached"] >= before_restart and result["computed"] + result["cached"] == 4, (result["cached"], result["computed"], final["attempts"])
+        assert result["cached"] >= before_restart and result["computed"] + result["cached"] == 4, (
+            result["cached"],
+            result["computed"],
+            final["attempts"],
+        )
 
         again = httpx.post(url + "/v1/jobs", json=cancelled, timeout=30).json()  # runs anew after a cancel
         final = poll_job(url, again["id"], lambda j: j["state"] in ("done", "failed", "cancelled"), 240)
         assert final["state"] == "done", final
-        assert final["result"]["cached"] >= kept and final["result"]["computed"] == 5 - final["result"]["cached"]
+        assert (
+            final["result"]["cached"] >= kept and final["result"]["computed"] == 5 - final["result"]["cached"]
+        )

@@ -1,4 +1,5 @@
 """The chain model: its derivation against SPEC.md's formula, and the seed models as special cases (set to set)."""
+
 from __future__ import annotations
 
 import math
@@ -7,7 +8,8 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from mechanics import three_body_planar as tb
 from mechanics.chain import (
@@ -64,17 +66,26 @@ def chains(draw, n: int, planar: bool = False):
     """A chain of n bodies with general tensors and hinge points off the axes."""
     bodies = []
     for i in range(n):
-        bodies.append(ChainBody(draw(masses), draw(tensors()), draw(vectors) if i else None, draw(vectors) if i < n - 1 else None))
+        bodies.append(
+            ChainBody(
+                draw(masses),
+                draw(tensors()),
+                draw(vectors) if i else None,
+                draw(vectors) if i < n - 1 else None,
+            )
+        )
     return ChainModel(tuple(bodies), planar)
 
 
 def preset_two(body1: HingedBody, body2: HingedBody) -> ChainModel:
     """Seed 001 as a chain: next_1 = (a1, 0, 0), prev_2 = (a2, 0, 0), principal axes."""
     i1, i2 = body1.inertia, body2.inertia
-    return ChainModel((
-        ChainBody(body1.mass, principal(i1.A, i1.B, i1.C), None, (body1.hinge, F(0), F(0))),
-        ChainBody(body2.mass, principal(i2.A, i2.B, i2.C), (body2.hinge, F(0), F(0)), None),
-    ))
+    return ChainModel(
+        (
+            ChainBody(body1.mass, principal(i1.A, i1.B, i1.C), None, (body1.hinge, F(0), F(0))),
+            ChainBody(body2.mass, principal(i2.A, i2.B, i2.C), (body2.hinge, F(0), F(0)), None),
+        )
+    )
 
 
 hinged = st.builds(HingedBody, masses, moments(), nonzero)
@@ -121,7 +132,9 @@ def test_torques_are_derivatives_of_v(model):
         for k in range(3):
             e = sp.Matrix([int(j == k) for j in range(3)])
             dy, dz = y.cross(e), z.cross(e)
-            expected.append(sp.expand(sum(sp.diff(V, y[j]) * dy[j] + sp.diff(V, z[j]) * dz[j] for j in range(3))))
+            expected.append(
+                sp.expand(sum(sp.diff(V, y[j]) * dy[j] + sp.diff(V, z[j]) * dz[j] for j in range(3)))
+            )
     got = torque_polynomials(model)
     for f, g in zip(got, expected):
         assert sp.expand(sum(c * sp.prod([x**e for x, e in zip(xs, m)]) for m, c in f.terms) - g) == 0
@@ -152,7 +165,9 @@ def test_two_body_preset_potential_is_twice_seed_001(body1, body2):
     ours = (Y.T * Q * Y - 3 * Z.T * Q * Z)[0]
     c = two_body_potential_coefficients(two_body_coefficients(body1, body2))
     q = lambda x: sp.Rational(x.numerator, x.denominator)  # noqa: E731
-    seed = potential_expr(Rs, [q(x) for x in c.D1], [q(x) for x in c.D3], [q(-two_body_coefficients(body1, body2).K)])
+    seed = potential_expr(
+        Rs, [q(x) for x in c.D1], [q(x) for x in c.D3], [q(-two_body_coefficients(body1, body2).K)]
+    )
     unit = {}
     for R in Rs:
         unit[R[1, 2] ** 2] = 1 - R[1, 0] ** 2 - R[1, 1] ** 2
@@ -169,8 +184,14 @@ def _matrices(equilibria, key) -> set:
 @pytest.mark.parametrize(
     "body1, body2",
     [
-        (HingedBody(F(100), Inertia(F(30), F(40), F(50)), F(1)), HingedBody(F(60), Inertia(F(20), F(35), F(45)), F(-2))),
-        (HingedBody(F(7), Inertia(F(5), F(3), F(4)), F(3, 2)), HingedBody(F(2), Inertia(F(1), F(2), F(8, 3)), F(1, 3))),
+        (
+            HingedBody(F(100), Inertia(F(30), F(40), F(50)), F(1)),
+            HingedBody(F(60), Inertia(F(20), F(35), F(45)), F(-2)),
+        ),
+        (
+            HingedBody(F(7), Inertia(F(5), F(3), F(4)), F(3, 2)),
+            HingedBody(F(2), Inertia(F(1), F(2), F(8, 3)), F(1, 3)),
+        ),
     ],
 )
 def test_two_body_preset_solutions_are_seed_001(body1, body2):
@@ -179,7 +200,9 @@ def test_two_body_preset_solutions_are_seed_001(body1, body2):
     theirs = solve_two_body(two_body_coefficients(body1, body2))
     assert ours.complete == theirs.complete and ours.complex_count == theirs.complex_count
     assert ours.degree == theirs.degree
-    assert _matrices(ours.equilibria, lambda e: e.matrices) == _matrices(theirs.equilibria, lambda e: (e.R1, e.R2))
+    assert _matrices(ours.equilibria, lambda e: e.matrices) == _matrices(
+        theirs.equilibria, lambda e: (e.R1, e.R2)
+    )
 
 
 @FAST
@@ -275,10 +298,14 @@ def test_three_planar_solutions_are_seed_000(chain):
     got = set()
     for e in ours.equilibria:
         alpha = [math.atan2(R[0, 2], R[0, 0]) for R in e.matrices]
-        got.add(tuple(round(math.sin(alpha[p]), 7) + 0.0 for p in PAPER_ORDER)
-                + tuple(round(math.cos(alpha[p]), 7) + 0.0 for p in PAPER_ORDER))
-    want = {tuple(round(float(s), 7) + 0.0 for s in e.sin) + tuple(round(c, 7) + 0.0 for c in e.cos)
-            for e in theirs.equilibria}
+        got.add(
+            tuple(round(math.sin(alpha[p]), 7) + 0.0 for p in PAPER_ORDER)
+            + tuple(round(math.cos(alpha[p]), 7) + 0.0 for p in PAPER_ORDER)
+        )
+    want = {
+        tuple(round(float(s), 7) + 0.0 for s in e.sin) + tuple(round(c, 7) + 0.0 for c in e.cos)
+        for e in theirs.equilibria
+    }
     assert got == want
 
 
@@ -306,8 +333,12 @@ def test_planar_symmetries(model):
 
 
 def test_a_non_symmetry_is_refused():
-    model = ChainModel((ChainBody(F(1), principal(1, 2, 3), None, (F(1), F(1, 2), F(0))),
-                        ChainBody(F(2), principal(2, 3, 4), (F(1), F(0), F(1, 3)), None)))
+    model = ChainModel(
+        (
+            ChainBody(F(1), principal(1, 2, 3), None, (F(1), F(1, 2), F(0))),
+            ChainBody(F(2), principal(2, 3, 4), (F(1), F(0), F(1, 3)), None),
+        )
+    )
     system = chain_system(model)
     assert not verified(system, tuple(-1 if v == "a21" else 1 for v in system.variables))
 
@@ -315,8 +346,14 @@ def test_a_non_symmetry_is_refused():
 def test_planar_variables_and_unknown_counts():
     assert variables(2, True) == ("s1", "c1", "s2", "c2")
     assert len(variables(6, False)) == 36
-    model = ChainModel(tuple(ChainBody(F(1), principal(1, 2, F(5, 2)), (F(1), 0, 0) if i else None, (F(1), 0, 0) if i < 5 else None)
-                             for i in range(6)))
+    model = ChainModel(
+        tuple(
+            ChainBody(
+                F(1), principal(1, 2, F(5, 2)), (F(1), 0, 0) if i else None, (F(1), 0, 0) if i < 5 else None
+            )
+            for i in range(6)
+        )
+    )
     assert chain_system(model).nvars == 36 and len(chain_system(model).equations) == 36
 
 

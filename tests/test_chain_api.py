@@ -1,4 +1,5 @@
 """POST /v1/chain/equilibria through the application the server runs: presets against the seed models' endpoints."""
+
 from __future__ import annotations
 
 import collections
@@ -54,36 +55,50 @@ def test_three_planar_preset_is_the_three_body_endpoint(client):
         "body3": {"mass": 3, "inertia": {"A": "1/4", "B": "1", "C": "6/5"}, "hinges": [-1, "3/2"]},
     }
     theirs = client.post("/v1/three-body-planar/equilibria", json=seed).json()
-    chain = {"bodies": [
-        {"mass": 1, "inertia": rod, "next": [1, 0, 0]},
-        {"mass": 3, "inertia": seed["body3"]["inertia"], "prev": [-1, 0, 0], "next": ["3/2", 0, 0]},
-        {"mass": 2, "inertia": seed["body2"]["inertia"], "prev": [-1, 0, 0]},
-    ], "planar": True}
+    chain = {
+        "bodies": [
+            {"mass": 1, "inertia": rod, "next": [1, 0, 0]},
+            {"mass": 3, "inertia": seed["body3"]["inertia"], "prev": [-1, 0, 0], "next": ["3/2", 0, 0]},
+            {"mass": 2, "inertia": seed["body2"]["inertia"], "prev": [-1, 0, 0]},
+        ],
+        "planar": True,
+    }
     ours = client.post(PATH, json=chain).json()
     assert ours["count"] == theirs["count"] and ours["complete"] and theirs["complete"]
-    key = lambda a: tuple(round(math.sin(x), 7) + 0.0 for x in a) + tuple(round(math.cos(x), 7) + 0.0 for x in a)  # noqa: E731
+    key = lambda a: (
+        tuple(round(math.sin(x), 7) + 0.0 for x in a) + tuple(round(math.cos(x), 7) + 0.0 for x in a)
+    )  # noqa: E731
     assert {key([e["pitch"][0], e["pitch"][2], e["pitch"][1]]) for e in ours["equilibria"]} == {
         key(e["alpha"]) for e in theirs["equilibria"]
     }
 
 
 def test_spatial_three_bodies_ask_for_a_job(client):
-    body = {"bodies": [
-        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "next": [1, 0, 0]},
-        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, 0], "next": [1, 0, 0]},
-        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, 0]},
-    ]}
+    body = {
+        "bodies": [
+            {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "next": [1, 0, 0]},
+            {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, 0], "next": [1, 0, 0]},
+            {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, 0]},
+        ]
+    }
     r = client.post(PATH, json=body)
     assert r.status_code == 413
     d = r.json()
-    assert d["use"] == "/v1/jobs" and d["job"]["path"] == PATH and "18 unknowns" in d["detail"] and "in space" in d["detail"]
+    assert (
+        d["use"] == "/v1/jobs"
+        and d["job"]["path"] == PATH
+        and "18 unknowns" in d["detail"]
+        and "in space" in d["detail"]
+    )
 
 
 def test_two_bodies_off_the_axes_ask_for_a_job(client):
-    body = {"bodies": [
-        {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "next": [1, "1/2", 0]},
-        {"mass": 2, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, "1/3"]},
-    ]}
+    body = {
+        "bodies": [
+            {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "next": [1, "1/2", 0]},
+            {"mass": 2, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "prev": [-1, 0, "1/3"]},
+        ]
+    }
     r = client.post(PATH, json=body)
     assert r.status_code == 413 and r.json()["use"] == "/v1/jobs"
 
@@ -99,7 +114,12 @@ ROD = {"A": 1, "B": 2, "C": 2}
         {"bodies": [{"mass": 1, "inertia": ROD, "prev": [1, 0, 0]}]},
         {"bodies": [{"mass": 1, "inertia": ROD, "next": [1, 0, 0]}]},
         {"bodies": [{"mass": 1, "inertia": ROD, "next": [1, 0, 0]}, {"mass": 1, "inertia": ROD}]},
-        {"bodies": [{"mass": 1, "inertia": ROD, "next": [1, 0]}, {"mass": 1, "inertia": ROD, "prev": [1, 0, 0]}]},
+        {
+            "bodies": [
+                {"mass": 1, "inertia": ROD, "next": [1, 0]},
+                {"mass": 1, "inertia": ROD, "prev": [1, 0, 0]},
+            ]
+        },
         {"bodies": [{"mass": 0, "inertia": ROD}]},
         {"bodies": [{"mass": 1}]},
         {"bodies": [{"mass": 1, "inertia": ROD, "inertia_tensor": [[1, 0, 0], [0, 2, 0], [0, 0, 2]]}]},
@@ -122,7 +142,9 @@ def test_two_body_preset_is_the_two_body_endpoint(client):
     """Seed 001's bodies as next: [a1, 0, 0], prev: [a2, 0, 0]: the answer of /v1/two-body/equilibria, set to set."""
     b1 = {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}}
     b2 = {"mass": 60, "inertia": {"A": 20, "B": 35, "C": 45}}
-    theirs = client.post("/v1/two-body/equilibria", json={"body1": {**b1, "hinge": 1}, "body2": {**b2, "hinge": -2}}).json()
+    theirs = client.post(
+        "/v1/two-body/equilibria", json={"body1": {**b1, "hinge": 1}, "body2": {**b2, "hinge": -2}}
+    ).json()
     ours = client.post(PATH, json={"bodies": [{**b1, "next": [1, 0, 0]}, {**b2, "prev": [-2, 0, 0]}]})
     assert ours.status_code == 200, ours.text
     ours = ours.json()
@@ -130,6 +152,8 @@ def test_two_body_preset_is_the_two_body_endpoint(client):
         assert ours[field] == theirs[field]
     key = lambda Ms: tuple(np.round(np.array(Ms, float).ravel(), 7) + 0.0)  # noqa: E731
     mine = {key(e["direction_cosines"]): e["stability"]["verdict"] for e in ours["equilibria"]}
-    seed = {key([e["direction_cosines"]["body1"], e["direction_cosines"]["body2"]]): e["stability"]["verdict"]
-            for e in theirs["equilibria"]}
+    seed = {
+        key([e["direction_cosines"]["body1"], e["direction_cosines"]["body2"]]): e["stability"]["verdict"]
+        for e in theirs["equilibria"]
+    }
     assert mine == seed

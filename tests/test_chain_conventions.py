@@ -4,6 +4,7 @@ Body 2 of seed 001 described in new axes x' = P^T x (P a proper rotation, v_old 
 P^T (a2, 0, 0), its tensor P^T J P. Then R2' = R2 P, so with P e_y = e_x (hinge on the y axis) the new columns are
 (-y, x, z) of the old ones, and the torques about the new axes are P^T times the old torques.
 """
+
 from __future__ import annotations
 
 from fractions import Fraction as F
@@ -11,12 +12,13 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_chain import hinged, preset_two
 
 from mechanics.chain import ChainBody, ChainModel, chain_system, principal, solve_chain
 from mechanics.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.two_body import solve_two_body
-from test_chain import hinged, preset_two
 
 P_SWAP = ((0, 1, 0), (-1, 0, 0), (0, 0, 1))
 """A proper rotation with P e_y = e_x: the hinge moves to the y axis, moments A, B swap."""
@@ -30,10 +32,17 @@ def relabelled(body1: HingedBody, body2: HingedBody, P) -> ChainModel:
     prev = Pm.T * sp.Matrix([body2.hinge, 0, 0])
     q = lambda x: F(int(sp.fraction(x)[0]), int(sp.fraction(x)[1]))  # noqa: E731
     i1 = body1.inertia
-    return ChainModel((
-        ChainBody(body1.mass, principal(i1.A, i1.B, i1.C), None, (body1.hinge, F(0), F(0))),
-        ChainBody(body2.mass, tuple(tuple(q(J[a, b]) for b in range(3)) for a in range(3)), tuple(q(v) for v in prev), None),
-    ))
+    return ChainModel(
+        (
+            ChainBody(body1.mass, principal(i1.A, i1.B, i1.C), None, (body1.hinge, F(0), F(0))),
+            ChainBody(
+                body2.mass,
+                tuple(tuple(q(J[a, b]) for b in range(3)) for a in range(3)),
+                tuple(q(v) for v in prev),
+                None,
+            ),
+        )
+    )
 
 
 def cayley(a, b, c) -> sp.Matrix:
@@ -43,7 +52,9 @@ def cayley(a, b, c) -> sp.Matrix:
 
 
 def _expr(f, xs):
-    return sum(sp.Rational(c.numerator, c.denominator) * sp.prod([x**e for x, e in zip(xs, m)]) for m, c in f.terms)
+    return sum(
+        sp.Rational(c.numerator, c.denominator) * sp.prod([x**e for x, e in zip(xs, m)]) for m, c in f.terms
+    )
 
 
 small = st.fractions(min_value=-2, max_value=2, max_denominator=4)

@@ -1,4 +1,5 @@
 """A chain over the synchronous budget: 413 naming /v1/jobs, then the same request as a job gives the answer."""
+
 from __future__ import annotations
 
 import time
@@ -42,4 +43,8 @@ def test_over_the_budget_it_runs_as_a_job(client):
         time.sleep(0.2)
     assert state["state"] == "done", state
     result = state["result"]
-    assert result["count"] == 44 and result["complete"] and len(result["equilibria"][0]["direction_cosines"]) == 3
+    assert (
+        result["count"] == 44
+        and result["complete"]
+        and len(result["equilibria"][0]["direction_cosines"]) == 3
+    )

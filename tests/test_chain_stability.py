@@ -1,23 +1,27 @@
 """Chain verdicts: the Hessian from Q and the pencil from the chain's kinetic energy against the seed-001 derivations."""
+
 from __future__ import annotations
 
 from fractions import Fraction as F
 
 import numpy as np
 import sympy as sp
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_chain import hinged, masses, moments, preset_two
+from test_chain_conventions import cayley
 
 from mechanics.chain import ChainBody, ChainModel, principal, solve_chain
 from mechanics.chain_stability import chain_hessian, chain_pencil, chain_verdict
 from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
-from mechanics.parameters import Inertia
 from mechanics.potential import hessian
-from test_chain import hinged, masses, moments, preset_two
-from test_chain_conventions import cayley
 
 small = st.fractions(min_value=-2, max_value=2, max_denominator=5)
-rotations = st.tuples(small, small, small).map(lambda abc: [[F(int(sp.fraction(x)[0]), int(sp.fraction(x)[1])) for x in row]
-                                                            for row in cayley(*abc).tolist()])
+rotations = st.tuples(small, small, small).map(
+    lambda abc: [
+        [F(int(sp.fraction(x)[0]), int(sp.fraction(x)[1])) for x in row] for row in cayley(*abc).tolist()
+    ]
+)
 
 SETTINGS = settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -66,7 +70,10 @@ def test_rigid_body_with_a_full_tensor_has_the_same_verdicts():
     """The same body in turned axes (tensor R^T J R): the verdict counts do not change."""
     P = cayley(F(1, 2), F(-1, 3), F(1, 4))
     J = P.T * sp.diag(30, 40, 50) * P
-    tensor = tuple(tuple(F(int(sp.fraction(J[a, b])[0]), int(sp.fraction(J[a, b])[1])) for b in range(3)) for a in range(3))
+    tensor = tuple(
+        tuple(F(int(sp.fraction(J[a, b])[0]), int(sp.fraction(J[a, b])[1])) for b in range(3))
+        for a in range(3)
+    )
     turned = solve_chain(ChainModel((ChainBody(F(1), tensor),)))
     plain = solve_chain(ChainModel((ChainBody(F(1), principal(30, 40, 50)),)))
     count = lambda r: sorted(chain_verdict(r.model, e).verdict for e in r.equilibria)  # noqa: E731
@@ -76,11 +83,17 @@ def test_rigid_body_with_a_full_tensor_has_the_same_verdicts():
 def test_planar_verdicts_of_the_worked_example():
     """Two rods end to end in the orbital plane: the straight chain along the radius vector is energy-stable."""
     rod = principal(1, 2, 2)
-    model = ChainModel((ChainBody(F(1), rod, None, (F(1), 0, 0)), ChainBody(F(1), rod, (F(-1), 0, 0), None)), planar=True)
+    model = ChainModel(
+        (ChainBody(F(1), rod, None, (F(1), 0, 0)), ChainBody(F(1), rod, (F(-1), 0, 0), None)), planar=True
+    )
     result = solve_chain(model)
     assert result.complete and len(result.equilibria) == 16
-    by_pitch = {tuple(round(float(np.arctan2(R[0, 2], R[0, 0])), 6) for R in e.matrices): chain_verdict(model, e).verdict
-                for e in result.equilibria}
+    by_pitch = {
+        tuple(round(float(np.arctan2(R[0, 2], R[0, 0])), 6) for R in e.matrices): chain_verdict(
+            model, e
+        ).verdict
+        for e in result.equilibria
+    }
     half = round(np.pi / 2, 6)
     assert by_pitch[(half, half)] == "stable" and by_pitch[(-half, -half)] == "stable"
     assert by_pitch[(0.0, 0.0)] == "unstable"  # the chain along the velocity

@@ -14,8 +14,16 @@ def test_call_unknown_path_exits_one(tmp_path):
 
 def test_call_prints_csv_and_svg_answers_as_they_are(tmp_path):
     f = tmp_path / "atlas.json"
-    f.write_text(json.dumps({"model": "rigid-body", "fixed": {"B": "3/2", "C": 2},
-                             "sweep": [{"name": "A", "from": 1, "to": 2, "steps": 3}], "refine": 0}))
+    f.write_text(
+        json.dumps(
+            {
+                "model": "rigid-body",
+                "fixed": {"B": "3/2", "C": 2},
+                "sweep": [{"name": "A", "from": 1, "to": 2, "steps": 3}],
+                "refine": 0,
+            }
+        )
+    )
     out = io.StringIO()
     assert call("/v1/atlas/csv", str(f), out=out) == 0
     rows = out.getvalue().splitlines()

@@ -1,4 +1,5 @@
 """Jobs on a real Dask cluster: a `dask scheduler` and a `dask worker` on 127.0.0.1, named by the settings."""
+
 from __future__ import annotations
 
 import shutil
@@ -12,6 +13,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from service.settings import Settings
+
 if __package__:
     from .processes import stop
     from .test_jobs import APP_REF, build_app, wait_for
@@ -58,20 +60,45 @@ def cluster(tmp_path):
     env = server_env(tmp_path / "unused.sqlite3")
     log = tmp_path / "dask.log"
     with ExitStack() as stack:
-        stack.enter_context(process(dask_command() + ["scheduler", "--host", "127.0.0.1", "--port", str(port),
-                                                      "--no-dashboard", "--no-show"], env, log))
-        stack.enter_context(process(dask_command() + ["worker", address, "--host", "127.0.0.1", "--nthreads", "2",
-                                                      "--no-dashboard", "--no-nanny", "--memory-limit", "0"], env, log))
+        stack.enter_context(
+            process(
+                dask_command()
+                + ["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard", "--no-show"],
+                env,
+                log,
+            )
+        )
+        stack.enter_context(
+            process(
+                dask_command()
+                + [
+                    "worker",
+                    address,
+                    "--host",
+                    "127.0.0.1",
+                    "--nthreads",
+                    "2",
+                    "--no-dashboard",
+                    "--no-nanny",
+                    "--memory-limit",
+                    "0",
+                ],
+                env,
+                log,
+            )
+        )
         try:
             wait_for_worker(address)
         except Exception:
-            raise AssertionError(f"cluster did not start:\n{log.read_text()[-3000:]}")
+            raise AssertionError(f"cluster did not start:\n{log.read_text()[-3000:]}") from None
         yield address
 
 
 @pytest.mark.timeout(120)
 def test_a_job_runs_through_a_real_scheduler_and_worker(tmp_path, cluster):
-    settings = Settings(db_path=tmp_path / "jobs.sqlite3", dask_scheduler=cluster, app_ref=APP_REF, poll_seconds=0.2)
+    settings = Settings(
+        db_path=tmp_path / "jobs.sqlite3", dask_scheduler=cluster, app_ref=APP_REF, poll_seconds=0.2
+    )
     with TestClient(build_app(settings)) as client:
         job = client.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 1.0, "steps": 10}})
         assert job.status_code == 202
@@ -86,7 +113,9 @@ def test_a_job_runs_through_a_real_scheduler_and_worker(tmp_path, cluster):
 @pytest.mark.timeout(60)
 def test_an_unreachable_scheduler_delays_jobs_but_loses_none(tmp_path):
     address = f"tcp://127.0.0.1:{free_port()}"  # nothing listens there
-    settings = Settings(db_path=tmp_path / "jobs.sqlite3", dask_scheduler=address, app_ref=APP_REF, poll_seconds=0.2)
+    settings = Settings(
+        db_path=tmp_path / "jobs.sqlite3", dask_scheduler=address, app_ref=APP_REF, poll_seconds=0.2
+    )
     with TestClient(build_app(settings)) as client:
         job = client.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0, "steps": 1}})
         assert job.status_code == 202

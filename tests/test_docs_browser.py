@@ -3,6 +3,7 @@
 Chromium is driven over the DevTools protocol on a pipe (--remote-debugging-pipe), so no
 websocket library is needed. Every request the page makes is recorded: all must go to our server.
 """
+
 from __future__ import annotations
 
 import base64
@@ -18,6 +19,7 @@ from fastapi.testclient import TestClient
 
 from service.docs import STATIC_URL, swagger_ui_dir
 from service.settings import Settings
+
 if __package__:
     from .test_jobs import build_app
 else:
@@ -57,7 +59,9 @@ class DevTools:
         self._next_id = 0
         self.events: list[dict] = []
 
-    def send(self, method: str, params: dict | None = None, session: str | None = None, timeout: float = 30.0) -> dict:
+    def send(
+        self, method: str, params: dict | None = None, session: str | None = None, timeout: float = 30.0
+    ) -> dict:
         self._next_id += 1
         message = {"id": self._next_id, "method": method, "params": params or {}}
         if session:
@@ -158,7 +162,9 @@ def test_docs_render_in_headless_chromium_and_make_a_call(tmp_path):
         try:
             targets = browser.send("Target.getTargets")["targetInfos"]
             page = next(t for t in targets if t["type"] == "page")
-            session = browser.send("Target.attachToTarget", {"targetId": page["targetId"], "flatten": True})["sessionId"]
+            session = browser.send("Target.attachToTarget", {"targetId": page["targetId"], "flatten": True})[
+                "sessionId"
+            ]
             browser.send("Network.enable", session=session)
             browser.send("Page.enable", session=session)
             browser.send("Page.navigate", {"url": url + "/docs"}, session=session)
@@ -179,7 +185,11 @@ def test_docs_render_in_headless_chromium_and_make_a_call(tmp_path):
     assert outcome["operations"] >= 3
     assert outcome["called"] and outcome["status"] == "200", outcome
     assert json.loads(outcome["body"])["status"] == "ok"
-    requested = [e["params"]["request"]["url"] for e in browser.events if e.get("method") == "Network.requestWillBeSent"]
+    requested = [
+        e["params"]["request"]["url"]
+        for e in browser.events
+        if e.get("method") == "Network.requestWillBeSent"
+    ]
     assert any(u.endswith("/healthz") for u in requested)
     foreign = [u for u in requested if not (u.startswith(url) or u.startswith("data:"))]
     assert not foreign, f"the page fetched from elsewhere: {foreign}"

@@ -1,4 +1,5 @@
 """The exact stratified engine (groebner.strata, quotient, exact): its pieces, and its answers against independent ones."""
+
 from __future__ import annotations
 
 import random
@@ -7,7 +8,10 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 import sympy
-from hypothesis import HealthCheck, Phase, given, settings, strategies as st
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+from interval_check import residual_contains_zero
+from msolve_oracle import msolve_binary, real_solutions
 
 from groebner import System, solve
 from groebner.certify import CertifiedPoint, krawczyk, pairwise_disjoint
@@ -17,8 +21,6 @@ from groebner.invariants import TIGHT, InvariantViolated, check
 from groebner.quotient import f2_kernel, f2_rref, quotient, sign_symmetries
 from groebner.strata import quotient_points, solve_by_strata, stratum_system, zero_patterns
 from groebner.symmetry import SignGroup
-from interval_check import residual_contains_zero
-from msolve_oracle import msolve_binary, real_solutions
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.two_body import COLUMN_PAIRS, SIGN_GENERATORS, solve_two_body, two_body_system
 
@@ -167,7 +169,12 @@ def _boom_design(draw):
 
 @pytest.mark.slow
 @given(st.data())
-@settings(max_examples=3, deadline=None, suppress_health_check=list(HealthCheck), phases=[Phase.explicit, Phase.generate])
+@settings(
+    max_examples=3,
+    deadline=None,
+    suppress_health_check=list(HealthCheck),
+    phases=[Phase.explicit, Phase.generate],
+)
 def test_near_axisymmetric_booms_are_exact(data):
     """Hypothesis over the most common appendage: every answer certified, tight, listed once, complete."""
     b1, b2 = _boom_design(data.draw)
@@ -175,14 +182,21 @@ def test_near_axisymmetric_booms_are_exact(data):
     r = solve_two_body(c)
     assert r.degree is not None and r.degree <= 960
     assert sum(e.point.multiplicity or 0 for e in r.equilibria) <= r.degree
-    if not r.complete:  # every distinct solution listed; an orbit whose multiplicity is undecided must be named
+    if (
+        not r.complete
+    ):  # every distinct solution listed; an orbit whose multiplicity is undecided must be named
         assert any("not determined" in n and "zero patterns" in n for n in r.notes), r.notes
     _independent_check(c, r)
 
 
 @pytest.mark.slow
 @given(st.sampled_from(["plate", "twins", "light", "heavy"]), st.integers(1, 10**6))
-@settings(max_examples=4, deadline=None, suppress_health_check=list(HealthCheck), phases=[Phase.explicit, Phase.generate])
+@settings(
+    max_examples=4,
+    deadline=None,
+    suppress_health_check=list(HealthCheck),
+    phases=[Phase.explicit, Phase.generate],
+)
 def test_degenerate_designs_are_exact(kind, seed):
     """Flat plates (A + B = C), twin bodies, very light and very heavy appendages."""
     rnd = random.Random(seed)
@@ -194,7 +208,10 @@ def test_degenerate_designs_are_exact(kind, seed):
     elif kind == "twins":
         b1, b2 = HingedBody(F(100), base, F(1)), HingedBody(F(100), base, F(-1))
     elif kind == "light":
-        b1, b2 = HingedBody(F(1000), base, F(1)), HingedBody(F(1, 1000), Inertia(F(1, 10**6), F(2, 10**6), F(3, 10**6)), F(-5))
+        b1, b2 = (
+            HingedBody(F(1000), base, F(1)),
+            HingedBody(F(1, 1000), Inertia(F(1, 10**6), F(2, 10**6), F(3, 10**6)), F(-5)),
+        )
     else:
         b1, b2 = HingedBody(F(10**6), base, F(1, 2)), HingedBody(F(5), base, F(-3))
     c = two_body_coefficients(b1, b2)

@@ -1,4 +1,5 @@
 """The three-body figure renders in a real browser (headless Chromium screenshot, then pixels checked)."""
+
 from __future__ import annotations
 
 import os

@@ -1,4 +1,5 @@
 """Pictures of the spatial models: the projection, the panels against the JSON answers, the options, a browser."""
+
 from __future__ import annotations
 
 import math
@@ -28,8 +29,8 @@ from mechanics.figures_spatial import (
 )
 from schemas.figures import TwoBodyFigureRequest
 from service.app import create_app
-from service.settings import Settings
 from service.routes.two_body_figure import figure_of, geometry_of
+from service.settings import Settings
 
 if __package__:
     from .chromium import needs_chromium
@@ -111,7 +112,9 @@ def test_hull_area_is_the_projected_area_of_the_box(q, h):
 def test_box_with_one_axis_in_the_plane_projects_to_four_corners():
     a = 0.3
     R = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])  # turned about Z
-    hull = convex_hull([project(p) for p in corners(BoxBody((0, 0, 0), tuple(map(tuple, R)), (1, 2, 3), "1"))])
+    hull = convex_hull(
+        [project(p) for p in corners(BoxBody((0, 0, 0), tuple(map(tuple, R)), (1, 2, 3), "1"))]
+    )
     assert len(hull) == 4
 
 
@@ -160,7 +163,9 @@ def test_a_turn_by_pi_about_a_body_axis_draws_the_same():
     from mechanics.figures_spatial import signature
 
     assert signature(a) == signature(b)
-    assert signature(a) != signature(rigid_body_panel(R @ np.diag([-1, -1, 1]) @ rotation((1, 0.2, 0, 0)), half, "t"))
+    assert signature(a) != signature(
+        rigid_body_panel(R @ np.diag([-1, -1, 1]) @ rotation((1, 0.2, 0, 0)), half, "t")
+    )
     da = drawing(a.bodies[0])
     assert sorted(da.hull) == sorted(drawing(b.bodies[0]).hull)
 
@@ -191,13 +196,18 @@ def verdict_of_title(text: str) -> str:
 
 
 def degrees(a: dict) -> list[str]:
-    return [f"{abs(math.degrees(a[k])) if abs(math.degrees(a[k])) < 0.05 else math.degrees(a[k]):.1f}\u00b0" for k in ("pitch", "yaw", "roll")]
+    return [
+        f"{abs(math.degrees(a[k])) if abs(math.degrees(a[k])) < 0.05 else math.degrees(a[k]):.1f}\u00b0"
+        for k in ("pitch", "yaw", "roll")
+    ]
 
 
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
     """The application on a store of its own that keeps no answers: every request is computed."""
-    settings = Settings(db_path=tmp_path_factory.mktemp("figures") / "orbeq.sqlite3", store_results=False, run_jobs=False)
+    settings = Settings(
+        db_path=tmp_path_factory.mktemp("figures") / "orbeq.sqlite3", store_results=False, run_jobs=False
+    )
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         yield c
 
@@ -220,7 +230,10 @@ def test_rigid_body_figure_is_the_json_answer(rigid):
     # one picture per assignment, and the 4 equilibria of a picture have the same |R|
     assert len(panels) == 6 and all(len(r) == 4 for r in refs)
     for p, r in zip(panels, refs):
-        absR = {tuple(np.round(np.abs(answer["equilibria"][k]["direction_cosines"]["body1"]), 9).ravel()) for k in r}
+        absR = {
+            tuple(np.round(np.abs(answer["equilibria"][k]["direction_cosines"]["body1"]), 9).ravel())
+            for k in r
+        }
         assert len(absR) == 1
         title, *rest = texts_of(p)
         assert title.endswith("(x4)")
@@ -274,7 +287,11 @@ def test_two_body_figure_is_the_json_answer(client, two):
     assert answer["count"] == 576 and len(stable) == 16
     for body, alone in zip(("body1", "body2"), TWO_ALONE):
         rigid = client.post("/v1/rigid-body/equilibria", json=alone).json()
-        expected = {abs_matrix(e["direction_cosines"]["body1"]) for e in rigid["equilibria"] if e["stability"]["verdict"] == "stable"}
+        expected = {
+            abs_matrix(e["direction_cosines"]["body1"])
+            for e in rigid["equilibria"]
+            if e["stability"]["verdict"] == "stable"
+        }
         assert {abs_matrix(answer["equilibria"][k]["direction_cosines"][body]) for k in stable} == expected
     # body 1 turns about its centre, the hinge: its 4 stable turns draw the same; body 2's turn about its x-axis
     # (through the hinge) too; its other turns swing it to the other side of the hinge: 2 pictures of 8
@@ -290,7 +307,9 @@ def test_two_body_figure_is_the_json_answer(client, two):
 def hinge_and_arm_ends(panel: ET.Element):
     (hinge,) = [c for c in panel.iter(SVG + "circle") if c.get("class") == "hinge"]
     arms = [l for l in panel.iter(SVG + "line") if l.get("class") == "arm"]
-    return (float(hinge.get("cx")), float(hinge.get("cy"))), [(float(l.get("x2")), float(l.get("y2"))) for l in arms]
+    return (float(hinge.get("cx")), float(hinge.get("cy"))), [
+        (float(l.get("x2")), float(l.get("y2"))) for l in arms
+    ]
 
 
 def test_two_body_hinge_points_coincide_in_the_drawing(two):
@@ -320,7 +339,10 @@ def test_dimensionless_input_draws_unit_cubes_with_hinges_at_one(two):
     orientations of TWO's answer (a drawing test: any orientations will do), the hinges must still meet."""
     answer, _ = two
     req = TwoBodyFigureRequest.model_validate(
-        {"dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": -1}, "which": "stable"}
+        {
+            "dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": -1},
+            "which": "stable",
+        }
     )
     g = geometry_of(req)
     assert g.halves == ((0.5, 0.5, 0.5),) * 2 and g.hinges == (1.0, -1.0) and g.masses == (1.0, 1.0)
@@ -338,8 +360,15 @@ def test_dimensionless_input_draws_unit_cubes_with_hinges_at_one(two):
 def test_two_body_figure_over_the_budget_is_413_like_the_json_answer(client):
     """58-digit rationals: a solve estimated longer than the synchronous budget, for both paths."""
     big = "123456789012345678901234567890123456789012345678901234567"
-    body = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3",
-                              "n2": f"{big}9/{big}7", "coupling_sign": 1}}
+    body = {
+        "dimensionless": {
+            "m1": f"{big}7/{big}1",
+            "m2": f"{big}3/{big}9",
+            "n1": f"{big}1/{big}3",
+            "n2": f"{big}9/{big}7",
+            "coupling_sign": 1,
+        }
+    }
     for path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
         r = client.post(path, json=body)
         assert r.status_code == 413 and r.json()["use"] == "/v1/jobs", path
@@ -371,7 +400,7 @@ def test_bad_options_are_422_with_the_field(client, path, body, field):
 
 
 def colour_mask(rgb: np.ndarray, hex_colour: str, tol: float = 0.12) -> np.ndarray:
-    target = np.array([int(hex_colour[i: i + 2], 16) / 255 for i in (1, 3, 5)])
+    target = np.array([int(hex_colour[i : i + 2], 16) / 255 for i in (1, 3, 5)])
     return (np.abs(rgb - target) < tol).all(axis=-1)
 
 

@@ -1,9 +1,11 @@
 """The generic solver on systems whose solutions we know independently."""
+
 from itertools import product
 
 import numpy as np
 import sympy
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from groebner import System, solve
 
@@ -43,7 +45,9 @@ def test_double_root_is_not_claimed_complete():
     assert not r.complete
 
 
-roots = st.lists(st.fractions(min_value=-5, max_value=5, max_denominator=7), min_size=1, max_size=3, unique=True)
+roots = st.lists(
+    st.fractions(min_value=-5, max_value=5, max_denominator=7), min_size=1, max_size=3, unique=True
+)
 
 
 @settings(max_examples=25, deadline=None)

@@ -3,6 +3,7 @@
 `build_app` (the application plus a small test-only router) is also what the restart and Dask
 tests run in their subprocesses, through ORBEQ_APP=<this module>:build_app and PYTHONPATH=tests:<repo>.
 """
+
 from __future__ import annotations
 
 import os
@@ -108,7 +109,9 @@ def test_repeated_request_is_answered_from_the_store(client):
 
 
 def test_a_failing_path_fails_the_job_with_the_reason(client):
-    job = client.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0, "steps": 1, "fail": True}})
+    job = client.post(
+        "/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0, "steps": 1, "fail": True}}
+    )
     final, _ = wait_for(client, job.json()["id"])
     assert final["state"] == "failed"
     assert final["status_code"] == 500 and "RuntimeError" in final["error"]["detail"]
@@ -185,7 +188,9 @@ def test_claims_lapse_and_gone_owners_are_taken_over(tmp_path):
     import subprocess
     import sys
 
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+    )
     gone_owner = f"{socket.gethostname()}:{int(dead.stdout)}:x"
     job2, _ = store.submit("k2", "/v1/a", {"x": 2})
     store.claim(gone_owner, lease_seconds=1000)
@@ -197,7 +202,9 @@ def test_interrupted_runs_are_retried_then_failed(tmp_path):
     job, _ = store.submit("k", "/v1/a", {})
     for attempt in (1, 2):
         assert store.begin(job.id, max_attempts=2).attempts == attempt
-        assert store.interrupted(job.id, "worker lost", max_attempts=2).state == ("queued" if attempt < 2 else "failed")
+        assert store.interrupted(job.id, "worker lost", max_attempts=2).state == (
+            "queued" if attempt < 2 else "failed"
+        )
     final = store.get(job.id)
     assert final.state == "failed" and "worker lost" in final.error["detail"]
     again, fresh = store.submit("k", "/v1/a", {})  # a failed job is run anew when asked again

@@ -3,6 +3,7 @@
 The facts checked are the store's and the runner's, not the answers' words: a stopped run frees
 its Dask task (the runner sees it end), writes no more progress, and never records a result.
 """
+
 from __future__ import annotations
 
 import time
@@ -123,7 +124,10 @@ def test_cancelling_a_finished_job_is_409_and_changes_nothing(client):
     done = poll(client, job["id"], lambda j: j["state"] == "done")
     answer = client.post(f"/v1/jobs/{job['id']}/cancel")
     assert answer.status_code == 409
-    assert "already finished (done)" in answer.json()["detail"] and f"GET /v1/jobs/{job['id']}" in answer.json()["detail"]
+    assert (
+        "already finished (done)" in answer.json()["detail"]
+        and f"GET /v1/jobs/{job['id']}" in answer.json()["detail"]
+    )
     assert client.get(f"/v1/jobs/{job['id']}").json() == done
 
 
@@ -159,7 +163,9 @@ def test_a_queued_job_that_is_cancelled_never_runs(tmp_path):
         job = submit(idle, "/v1/test/nap", {"seconds": 5, "steps": 5})
         assert job["state"] == "queued"
         assert idle.post(f"/v1/jobs/{job['id']}/cancel").json()["state"] == "cancelled"
-    assert execute_job(job["id"], str(db), APP_REF, max_attempts=3) == "cancelled"  # a task that was already on Dask
+    assert (
+        execute_job(job["id"], str(db), APP_REF, max_attempts=3) == "cancelled"
+    )  # a task that was already on Dask
     with TestClient(build_app(settings_for(db))) as server:  # a server that runs jobs, on the same file
         time.sleep(1.0)
         final = server.get(f"/v1/jobs/{job['id']}").json()
@@ -217,7 +223,13 @@ def test_store_cancel_only_touches_unfinished_jobs(tmp_path):
     assert store.begin(job.id, max_attempts=3) is None
     assert store.counts()["cancelled"] == 1
     again, fresh = store.submit("k", "/v1/a", {})
-    assert fresh and again.id == job.id and again.state == "queued" and again.attempts == 0 and again.error is None
+    assert (
+        fresh
+        and again.id == job.id
+        and again.state == "queued"
+        and again.attempts == 0
+        and again.error is None
+    )
 
 
 def test_the_writer_reads_the_store_at_most_every_check_interval(tmp_path):
@@ -290,4 +302,3 @@ def test_check_cancelled_is_a_no_op_outside_a_job(tmp_path):
             check_cancelled()
         with pytest.raises(Cancelled):
             current_progress()(0.9)
-

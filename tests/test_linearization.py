@@ -1,4 +1,5 @@
 """The sympy linearisation M q'' + G q' + K q = 0 against the paper, the potential, and the classical rigid body."""
+
 from __future__ import annotations
 
 import itertools
@@ -8,6 +9,7 @@ from fractions import Fraction as F
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_potential import quaternion_rotation, signed_permutation_rotations
 
 from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
 from mechanics.parameters import HingedBody, Inertia, two_body_coefficients
@@ -19,7 +21,6 @@ from mechanics.stability import (
     rigid_body_verdict,
     two_body_verdict,
 )
-from test_potential import quaternion_rotation, signed_permutation_rotations
 
 BODY1 = HingedBody(F(100), Inertia(F(30), F(40), F(50)), F(1))
 BODY2 = HingedBody(F(20), Inertia(F(3), F(5), F(4)), F(-2))
@@ -32,7 +33,9 @@ def _f(R):
 def test_stiffness_is_the_hessian_of_V():
     """K from T0 + U of seed 001 (1.2) equals the Hessian of the SPEC.md potential V, even off equilibrium."""
     chain = two_body_chain(BODY1, BODY2)
-    assert potential_coefficients(chain) == two_body_potential_coefficients(two_body_coefficients(BODY1, BODY2))
+    assert potential_coefficients(chain) == two_body_potential_coefficients(
+        two_body_coefficients(BODY1, BODY2)
+    )
     for q1, q2 in [((1, 2, 3, 4), (2, 0, -1, 1)), ((3, -1, 0, 2), (1, 1, 1, 5))]:
         Rs = [_f(quaternion_rotation(*q1)), _f(quaternion_rotation(*q2))]
         p = linearize(chain, Rs)
@@ -76,10 +79,15 @@ def classical_conditions(I1, I2, I3) -> tuple[float, ...]:
 def test_roll_yaw_characteristic_polynomial_is_classical():
     """The pencil at the identity has the roots of s^2 + 3(I1 - I3)/I2 and s^4 + (1 + 3k1 + k1k3) s^2 + 4 k1k3."""
     inertia = Inertia(F(3), F(4), F(5))
-    lam = sorted(pencil_eigenvalues(linearize(rigid_body_chain(inertia), [np.eye(3)])), key=lambda z: (round(z.real, 6), round(z.imag, 6)))
+    lam = sorted(
+        pencil_eigenvalues(linearize(rigid_body_chain(inertia), [np.eye(3)])),
+        key=lambda z: (round(z.real, 6), round(z.imag, 6)),
+    )
     I1, I2, I3 = 3.0, 4.0, 5.0
     k1, k3 = (I2 - I3) / I1, (I2 - I1) / I3
-    roots = list(np.roots([1, 0, 3 * (I1 - I3) / I2])) + list(np.roots([1, 0, 1 + 3 * k1 + k1 * k3, 0, 4 * k1 * k3]))
+    roots = list(np.roots([1, 0, 3 * (I1 - I3) / I2])) + list(
+        np.roots([1, 0, 1 + 3 * k1 + k1 * k3, 0, 4 * k1 * k3])
+    )
     roots = sorted(roots, key=lambda z: (round(z.real, 6), round(z.imag, 6)))
     assert np.allclose(lam, roots, atol=1e-9)
 
@@ -122,7 +130,9 @@ def test_grid_reproduces_lagrange_and_debra_delp_regions():
 def test_debra_delp_point_is_linearly_stable_not_energy_stable():
     """A DeBra-Delp point (k1 = -0.05, k3 = -0.6): even negative count, pencil on the imaginary axis."""
     inertia = _inertia_from_k(-0.05, -0.6)
-    assert all(c > 0 for c in classical_conditions(*classical_moments(inertia, np.eye(3, dtype=int).tolist())))
+    assert all(
+        c > 0 for c in classical_conditions(*classical_moments(inertia, np.eye(3, dtype=int).tolist()))
+    )
     v = rigid_body_verdict(inertia, np.eye(3))
     assert v.verdict == "linearly_stable" and v.hessian.negative == 2
     assert max(abs(z.real) for z in v.pencil_eigenvalues) < 1e-9

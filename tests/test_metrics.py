@@ -1,10 +1,12 @@
 """/healthz and Prometheus /metrics: request counts and latencies by route template, the job queue."""
+
 from __future__ import annotations
 
 from fastapi.testclient import TestClient
 from prometheus_client.parser import text_string_to_metric_families
 
 from service.settings import Settings
+
 if __package__:
     from .test_jobs import APP_REF, build_app, wait_for
 else:
@@ -25,7 +27,9 @@ def test_metrics_count_requests_latencies_and_jobs(tmp_path):
         assert client.get("/healthz").status_code == 200
         for _ in range(3):
             client.get("/v1/jobs/nope")
-        job = client.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0, "steps": 1}}).json()
+        job = client.post(
+            "/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0, "steps": 1}}
+        ).json()
         wait_for(client, job["id"])
         client.get("/no/such/page")
         answer = client.get("/metrics")
@@ -33,9 +37,16 @@ def test_metrics_count_requests_latencies_and_jobs(tmp_path):
     got = samples(answer.text)
     route = (("method", "GET"), ("route", "/v1/jobs/{job_id}"), ("status", "404"))
     assert got[("orbeq_http_requests_total", route)] == 3
-    assert got[("orbeq_http_requests_total", (("method", "GET"), ("route", "/healthz"), ("status", "200")))] == 1
-    assert got[("orbeq_http_requests_total", (("method", "GET"), ("route", "unmatched"), ("status", "404")))] == 1
-    assert got[("orbeq_http_request_duration_seconds_count", (("method", "POST"), ("route", "/v1/jobs")))] == 1
+    assert (
+        got[("orbeq_http_requests_total", (("method", "GET"), ("route", "/healthz"), ("status", "200")))] == 1
+    )
+    assert (
+        got[("orbeq_http_requests_total", (("method", "GET"), ("route", "unmatched"), ("status", "404")))]
+        == 1
+    )
+    assert (
+        got[("orbeq_http_request_duration_seconds_count", (("method", "POST"), ("route", "/v1/jobs")))] == 1
+    )
     assert got[("orbeq_jobs", (("state", "done"),))] == 1
     assert got[("orbeq_jobs", (("state", "queued"),))] == 0
     assert ("orbeq_jobs_dispatched", ()) in got

@@ -1,14 +1,18 @@
 """Our solver against msolve, an independent Groebner solver, on random dense systems."""
+
 import random
 
 import pytest
 import sympy
-from hypothesis import HealthCheck, given, settings, strategies as st
-
-from groebner import System, solve
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from msolve_oracle import msolve_binary, real_solutions
 
-pytestmark = pytest.mark.skipif(msolve_binary() is None, reason="msolve oracle not installed (scripts/test installs it)")
+from groebner import System, solve
+
+pytestmark = pytest.mark.skipif(
+    msolve_binary() is None, reason="msolve oracle not installed (scripts/test installs it)"
+)
 
 x, y, z = sympy.symbols("x y z")
 MONOMIALS = [1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z]
@@ -27,9 +31,7 @@ def test_dense_quadrics_agree_with_msolve(seed):
     assert len(ours.real) == len(boxes)
     for p in ours.real:
         # each of our certified points lies in exactly one of msolve's isolating boxes (slightly widened)
-        inside = [
-            all(lo - 1e-9 <= v <= hi + 1e-9 for v, (lo, hi) in zip(p.values, box)) for box in boxes
-        ]
+        inside = [all(lo - 1e-9 <= v <= hi + 1e-9 for v, (lo, hi) in zip(p.values, box)) for box in boxes]
         assert sum(inside) == 1
 
 

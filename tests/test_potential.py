@@ -1,4 +1,5 @@
 """V on SO(3)^k: its gradient is the multiplied-out system of SPEC.md, its Hessian is the second derivative of V."""
+
 from __future__ import annotations
 
 import itertools
@@ -87,7 +88,10 @@ def _hat(w):
 def test_hessian_matches_finite_differences_of_V_exp():
     """Hessian = d^2/dtheta^2 V(R_i expm(theta_i^)) at 0 (scipy expm, central differences), off equilibrium too."""
     coeffs = PotentialCoefficients(D1=(F(2), F(-3)), D3=(F(1, 2), F(5, 3)), N=(((0, 1), F(7, 4)),))
-    Rs = [np.array(quaternion_rotation(1, 2, -1, 3), dtype=float), np.array(quaternion_rotation(2, 0, 1, -1), dtype=float)]
+    Rs = [
+        np.array(quaternion_rotation(1, 2, -1, 3), dtype=float),
+        np.array(quaternion_rotation(2, 0, 1, -1), dtype=float),
+    ]
     H = np.array(hessian(coeffs, Rs), dtype=float)
     h = 1e-4
 
@@ -99,7 +103,10 @@ def test_hessian_matches_finite_differences_of_V_exp():
     for i in range(6):
         for j in range(6):
             num[i, j] = (
-                f(h * E[i] + h * E[j]) - f(h * E[i] - h * E[j]) - f(-h * E[i] + h * E[j]) + f(-h * E[i] - h * E[j])
+                f(h * E[i] + h * E[j])
+                - f(h * E[i] - h * E[j])
+                - f(-h * E[i] + h * E[j])
+                + f(-h * E[i] - h * E[j])
             ) / (4 * h * h)
     assert np.allclose((H + H.T) / 2, num, atol=1e-6)
     # at a critical point the second-order coordinate choice cannot matter: H is symmetric there

@@ -1,4 +1,5 @@
 """Seed 002 (cylindrical precession on an elliptic orbit): checks against the paper's own numbers."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -8,7 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mechanics.precession import analyse_linear, characteristic_coefficients, stability_margin
-from mechanics.precession_circular import ALPHA, characteristic_polynomial, circular_frequencies, lower_stability_bound
+from mechanics.precession_circular import (
+    ALPHA,
+    characteristic_polynomial,
+    circular_frequencies,
+    lower_stability_bound,
+)
 from mechanics.precession_hamiltonian import PrecessionParameters, h2_matrix, h4_value
 from mechanics.precession_monodromy import J4, fundamental_solution, monodromy_grid, symplectic_defect
 
@@ -21,9 +27,14 @@ def _hamiltonian_1():
     th, ps = sp.pi / 2 + t * q1, sp.pi + t * q2
     pt, pp = t * p1, t * p2
     H = (
-        pp**2 / (2 * rho**2 * sp.sin(th) ** 2) + pt**2 / (2 * rho**2) - pp * sp.cot(th) * sp.cos(ps)
-        - a * b * k / rho**2 * pp * sp.cos(th) / sp.sin(th) ** 2 - pt * sp.sin(ps) + a * b * k * sp.cos(ps) / sp.sin(th)
-        + a**2 * b**2 * k**2 / (2 * rho**2) * sp.cot(th) ** 2 + sp.Rational(3, 2) * (a - 1) * rho * sp.cos(th) ** 2
+        pp**2 / (2 * rho**2 * sp.sin(th) ** 2)
+        + pt**2 / (2 * rho**2)
+        - pp * sp.cot(th) * sp.cos(ps)
+        - a * b * k / rho**2 * pp * sp.cos(th) / sp.sin(th) ** 2
+        - pt * sp.sin(ps)
+        + a * b * k * sp.cos(ps) / sp.sin(th)
+        + a**2 * b**2 * k**2 / (2 * rho**2) * sp.cot(th) ** 2
+        + sp.Rational(3, 2) * (a - 1) * rho * sp.cos(th) ** 2
     )
     series = sp.series(H, t, 0, 5).removeO()
     args = (a, e, b, nu, q1, q2, p1, p2)
@@ -145,12 +156,15 @@ def test_table1_generating_points_and_closed_forms():
     assert len(points) == len(TABLE_1)
     for p, (rel, value, closed) in zip(points, TABLE_1):
         assert (p.n1, p.n2, p.N) == rel
-        assert p.alpha0 == pytest.approx(value, abs=1e-6)  # the paper truncates to 6 digits (1.5619446 -> 1.561944)
+        assert p.alpha0 == pytest.approx(
+            value, abs=1e-6
+        )  # the paper truncates to 6 digits (1.5619446 -> 1.561944)
         if closed is not None:
             assert sp.simplify(sp.sympify(p.closed_form) - closed) == 0
 
 
 # ---- Table 2: lambdas and regions ----
+
 
 def test_table2_regions_follow_the_e0_intervals():
     from mechanics.precession import analyse_stability
@@ -175,17 +189,43 @@ def test_table2_regions_follow_the_e0_intervals():
 # ---- Table 3: fourth-order resonances ----
 
 TABLE_3 = [
-    (3, 1, 3, 0.871206), (3, -1, 6, 0.878839), (0, 4, -5, 0.890734), (1, 3, -2, 0.89728), (2, 2, 1, 0.903822),
-    (3, 1, 4, 0.910103), (4, 0, 7, 0.915975), (4, 0, 9, 1.112892), (3, 1, 6, 1.128706), (2, 2, 3, 1.150128),
-    (1, 3, 0, 1.181059), (3, -1, 8, 1.194643), (0, 4, -3, 1.230383), (3, 1, 7, 1.28661), (4, 0, 11, 1.397985),
-    (1, 3, 1, 1.425415), (3, -1, 9, 1.431207), (3, 1, 8, 1.466094), (2, 2, 5, 1.561668), (2, -2, 7, 1.562747),
-    (3, 1, 9, 1.660386), (1, 3, 2, 1.698657), (3, -1, 10, 1.701734), (4, 0, 13, 1.736623), (3, 1, 10, 1.8608),
-    (0, 4, -1, 1.871605), (1, 3, 3, 1.936229), (1, -3, 4, 1.949989), (2, 2, 7, 1.984416),
+    (3, 1, 3, 0.871206),
+    (3, -1, 6, 0.878839),
+    (0, 4, -5, 0.890734),
+    (1, 3, -2, 0.89728),
+    (2, 2, 1, 0.903822),
+    (3, 1, 4, 0.910103),
+    (4, 0, 7, 0.915975),
+    (4, 0, 9, 1.112892),
+    (3, 1, 6, 1.128706),
+    (2, 2, 3, 1.150128),
+    (1, 3, 0, 1.181059),
+    (3, -1, 8, 1.194643),
+    (0, 4, -3, 1.230383),
+    (3, 1, 7, 1.28661),
+    (4, 0, 11, 1.397985),
+    (1, 3, 1, 1.425415),
+    (3, -1, 9, 1.431207),
+    (3, 1, 8, 1.466094),
+    (2, 2, 5, 1.561668),
+    (2, -2, 7, 1.562747),
+    (3, 1, 9, 1.660386),
+    (1, 3, 2, 1.698657),
+    (3, -1, 10, 1.701734),
+    (4, 0, 13, 1.736623),
+    (3, 1, 10, 1.8608),
+    (0, 4, -1, 1.871605),
+    (1, 3, 3, 1.936229),
+    (1, -3, 4, 1.949989),
+    (2, 2, 7, 1.984416),
 ]
 TABLE_3_CLOSED = {
-    (0, 4, -5): (3 * sp.sqrt(1869) - 62) / 76, (4, 0, 7): (sp.sqrt(58045) - 142) / 108,
-    (4, 0, 9): (3 * sp.sqrt(173341) - 746) / 452, (0, 4, -3): (3 * sp.sqrt(5765) - 26) / 164,
-    (4, 0, 11): (sp.sqrt(445141) - 382) / 204, (4, 0, 13): (3 * sp.sqrt(112765) - 542) / 268,
+    (0, 4, -5): (3 * sp.sqrt(1869) - 62) / 76,
+    (4, 0, 7): (sp.sqrt(58045) - 142) / 108,
+    (4, 0, 9): (3 * sp.sqrt(173341) - 746) / 452,
+    (0, 4, -3): (3 * sp.sqrt(5765) - 26) / 164,
+    (4, 0, 11): (sp.sqrt(445141) - 382) / 204,
+    (4, 0, 13): (3 * sp.sqrt(112765) - 542) / 268,
     (0, 4, -1): (sp.sqrt(4141) + 18) / 44,
 }
 
@@ -202,6 +242,7 @@ def test_table3_generating_points():
 
 
 # ---- Section 3: normal form of H2 + H4 ----
+
 
 def _coefficients(alpha, e):
     from mechanics.precession_lambdas import floquet_modes

@@ -1,4 +1,5 @@
 """The /v1/cylindrical-precession routes and `orbeq call` over them."""
+
 from __future__ import annotations
 
 import io
@@ -78,7 +79,14 @@ def test_orbeq_call(tmp_path):
 
 
 def test_chart_json_and_png(client):
-    body = {"e_max": "0.5", "alpha_min": "0.8", "alpha_max": 2, "e_points": 12, "alpha_points": 30, "steps": 128}
+    body = {
+        "e_max": "0.5",
+        "alpha_min": "0.8",
+        "alpha_max": 2,
+        "e_points": 12,
+        "alpha_points": 30,
+        "steps": 128,
+    }
     r = client.post("/v1/cylindrical-precession/chart", json=body)
     assert r.status_code == 200, r.text
     data = r.json()

@@ -5,6 +5,7 @@ touches VII.  These tests derive where it is from the monodromy alone (see mecha
 the strip between tongue 9 (2 lambda_1 = 6) and tongue 8 (2 lambda_2 = -1) beyond the cusp e ~ 0.657, touching
 VII at the coexistence point where tongue 9 closes.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,7 +14,12 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize
 
-from mechanics.precession import analyse_linear, characteristic_coefficients, lambdas_and_region, stability_margin
+from mechanics.precession import (
+    analyse_linear,
+    characteristic_coefficients,
+    lambdas_and_region,
+    stability_margin,
+)
 from mechanics.precession_floquet_grid import krein_positive_vectors, lambdas_at
 from mechanics.precession_hamiltonian import PrecessionParameters
 from mechanics.precession_lambdas import floquet_modes
@@ -53,7 +59,9 @@ def test_points_of_vii(alpha, e):
     assert 3 < lam.lambda1 < 3.5 and -0.5 < lam.lambda2 < 0 and lam.lambda1 + lam.lambda2 < 3
 
 
-@pytest.mark.parametrize("name, alpha, e", [("VII", 1.55, 0.8), ("X", 1.47, 0.85), ("VI", 1.5618, 0.003), ("II", 0.93, 0.5)])
+@pytest.mark.parametrize(
+    "name, alpha, e", [("VII", 1.55, 0.8), ("X", 1.47, 0.85), ("VI", 1.5618, 0.003), ("II", 0.93, 0.5)]
+)
 def test_table2_formulas_give_the_continued_lambdas(name, alpha, e):
     """The row read off the lambdas reproduces them through z1, z2 (Table 2's formulas) to integration accuracy.
 
@@ -82,8 +90,12 @@ def test_x_touches_vii_at_a_coexistence_point():
 
     start = [0.889, 1.4793]
     simplex = [start, [0.891, 1.4793], [0.889, 1.4797]]
-    found = minimize(second_smallest_singular_value, start, method="Nelder-Mead",
-                     options={"xatol": 1e-9, "fatol": 1e-14, "initial_simplex": simplex})
+    found = minimize(
+        second_smallest_singular_value,
+        start,
+        method="Nelder-Mead",
+        options={"xatol": 1e-9, "fatol": 1e-14, "initial_simplex": simplex},
+    )
     e, alpha = found.x
     assert found.fun < 1e-10
     assert (e, alpha) == pytest.approx(TOUCH_POINT, abs=2e-6)
@@ -99,14 +111,25 @@ def _upper_edge_of_tongue_8(e):
     """The alpha where tongue 8 (2 lambda_2 = -1) ends upwards at eccentricity e: the edge function P(-1) turns positive."""
     lo, hi = (1.5611 - 0.3 * e - 1e-4, 1.5611 + 0.3 * e + 1e-4) if e < 0.05 else (1.40, 1.60)
     a = np.linspace(lo, hi, 401)
-    g = edge_function(0, 2, -1)(*characteristic_coefficients(monodromy_grid(a, np.full_like(a, e), steps=1024)))
+    g = edge_function(0, 2, -1)(
+        *characteristic_coefficients(monodromy_grid(a, np.full_like(a, e), steps=1024))
+    )
     i = next(i for i in range(400) if g[i] < 0 < g[i + 1])
     return brentq(lambda x: edge_value(0, 2, -1, x, e), a[i], a[i + 1], xtol=1e-14)
 
 
 @pytest.mark.parametrize(
     "e, region",
-    [(0.002, "VI"), (0.0045, "VI"), (0.005, "VII"), (0.1, "VII"), (0.6, "VII"), (0.65, "VII"), (0.66, "X"), (0.75, "X")],
+    [
+        (0.002, "VI"),
+        (0.0045, "VI"),
+        (0.005, "VII"),
+        (0.1, "VII"),
+        (0.6, "VII"),
+        (0.65, "VII"),
+        (0.66, "X"),
+        (0.75, "X"),
+    ],
 )
 def test_vi_and_x_are_the_two_ends_of_tongue_8s_upper_edge(e, region):
     """Just above tongue 8, lambda_1 < 3 (VI's row) only for e < 0.0047 (VI's corner, where alpha_8^+ = alpha_9; the
@@ -165,13 +188,23 @@ def _fractions_along(a0, e0, a1, e1, samples=33):
     steps = np.abs(np.diff(f, axis=0))
     far = np.minimum(np.abs(f), 0.5 - np.abs(f))
     order = np.sign(np.abs(f[:, 0]) - np.abs(f[:, 1]))
-    if steps.max() > 0.02 or far.min() < 0.002 or np.ptp(order) != 0 or np.abs(np.abs(f[:, 0]) - np.abs(f[:, 1])).min() < 0.002:
+    if (
+        steps.max() > 0.02
+        or far.min() < 0.002
+        or np.ptp(order) != 0
+        or np.abs(np.abs(f[:, 0]) - np.abs(f[:, 1])).min() < 0.002
+    ):
         return None
     return f
 
 
 @settings(max_examples=25, deadline=None)
-@given(alpha=st.floats(0.872, 1.999), e=st.floats(0.0, 0.93), da=st.floats(-0.004, 0.004), de=st.floats(-0.004, 0.004))
+@given(
+    alpha=st.floats(0.872, 1.999),
+    e=st.floats(0.0, 0.93),
+    da=st.floats(-0.004, 0.004),
+    de=st.floats(-0.004, 0.004),
+)
 def test_region_is_constant_along_moves_that_cross_no_boundary(alpha, e, da, de):
     """Along a segment that stays stable and meets no second-order resonance value, the region does not change."""
     e1 = min(max(e + de, 0.0), 0.93)
@@ -189,7 +222,9 @@ def test_chart_regions_agree_with_one_point_regions():
     i, j = np.nonzero(grid.stable)
     named = np.array([grid.region[a, b] is not None for a, b in zip(i, j)])
     assert named.mean() > 0.97
-    assert {"II", "III", "IV", "V", "VII", "VIII", "IX"} <= set(grid.region[grid.stable].tolist())  # I, VI are thin
+    assert {"II", "III", "IV", "V", "VII", "VIII", "IX"} <= set(
+        grid.region[grid.stable].tolist()
+    )  # I, VI are thin
     pick = np.random.default_rng(3).choice(np.nonzero(named)[0], 30, replace=False)
     for k in pick:
         a, b = i[k], j[k]

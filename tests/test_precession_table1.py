@@ -4,6 +4,7 @@ Each tongue is located on the monodromy matrix at two eccentricities e and 2e (m
 the edge function vanishes on its edges), and the coefficient of e^k is extracted by Richardson extrapolation,
 removing the next even term.  alpha_0 is the exact generating point, so no printed digit enters the computation.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -26,7 +27,15 @@ ALPHA_0 = {  # row of Table 1 -> its alpha_0: closed forms, or our root for the 
     10: generating_points(1, 1, 3)[0].alpha0,
     11: float((3 * sp.sqrt(2566) - 79) / 38),
 }
-RELATION = {2: (2, 0, 3), 6: (2, 0, 5), 7: (1, 1, 2), 8: (0, 2, -1), 9: (2, 0, 6), 10: (1, 1, 3), 11: (2, 0, 7)}
+RELATION = {
+    2: (2, 0, 3),
+    6: (2, 0, 5),
+    7: (1, 1, 2),
+    8: (0, 2, -1),
+    9: (2, 0, 6),
+    10: (1, 1, 3),
+    11: (2, 0, 7),
+}
 
 
 def _richardson(f, e):
@@ -52,7 +61,9 @@ def test_row2_narrowest_printed_tongue_alpha2_pm():
 def test_row10_alpha10_pm_with_e3_term():
     """alpha_10^+- = 1.790815 - 0.352016 e^2 +- 0.071064 e^3."""
     t = {e: _tongue(10, e) for e in (0.05, 0.1)}
-    assert _richardson(lambda e: (t[e].centre - ALPHA_0[10]) / e**2, 0.05) == pytest.approx(-0.352016, abs=5e-6)
+    assert _richardson(lambda e: (t[e].centre - ALPHA_0[10]) / e**2, 0.05) == pytest.approx(
+        -0.352016, abs=5e-6
+    )
     assert _richardson(lambda e: t[e].width / 2 / e**3, 0.05) == pytest.approx(0.071064, rel=1e-4)
 
 
@@ -129,6 +140,9 @@ def test_rows3_to_5_alpha_1_is_a_line_of_identity_monodromy(e):
     """
     X = fundamental_solution(PrecessionParameters(1.0, e), rtol=1e-12, samples=2).monodromy
     assert np.max(np.abs(X - np.eye(4))) < 1e-8
-    for alpha in (0.99, 1.01):  # just beside the line the edge functions are already positive (no open tongue)
+    for alpha in (
+        0.99,
+        1.01,
+    ):  # just beside the line the edge functions are already positive (no open tongue)
         for rel in ((2, 0, 4), (0, 2, -2), (1, 1, 1)):
             assert edge_value(*rel, alpha, e) > 0, (alpha, rel)

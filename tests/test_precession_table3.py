@@ -1,4 +1,5 @@
 """Seed 002, Table 3: the fourth-order resonance curves leave the alpha axis at alpha^(0) with the printed alpha^(2)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -7,9 +8,35 @@ import pytest
 from mechanics.precession_resonance import resonance_curve, table3
 
 ALPHA_2 = [  # Table 3, column alpha^(2), rows 1..29 as printed
-    0.063882, 0.053448, 0.06086, 0.054451, 0.047893, 0.041725, 0.036215, -0.041378, -0.05373, -0.0733296,
-    0.010792, -0.052969, -0.180541, -0.116361, -0.13129, -0.293554, -0.090612, -0.196473, 8.666139, -8.888501,
-    -0.223782, -0.334593, -0.172509, -0.225413, -0.327226, -0.621367, -0.588486, -0.865985, -0.590403,
+    0.063882,
+    0.053448,
+    0.06086,
+    0.054451,
+    0.047893,
+    0.041725,
+    0.036215,
+    -0.041378,
+    -0.05373,
+    -0.0733296,
+    0.010792,
+    -0.052969,
+    -0.180541,
+    -0.116361,
+    -0.13129,
+    -0.293554,
+    -0.090612,
+    -0.196473,
+    8.666139,
+    -8.888501,
+    -0.223782,
+    -0.334593,
+    -0.172509,
+    -0.225413,
+    -0.327226,
+    -0.621367,
+    -0.588486,
+    -0.865985,
+    -0.590403,
 ]
 MISPRINTS = {11: -0.107920}
 """Row 11 (lambda_1 + 3 lambda_2 = 0): printed 0.010792, computed -0.107920 (sign and a decimal place lost)."""
@@ -31,14 +58,18 @@ def test_table3_alpha2_of_every_curve():
     e = np.where(np.isin(k, list(STEEP)), 0.0005, 0.02)
     n1, n2, N, a0 = (np.array([getattr(p, f) for p in rows], float) for f in ("n1", "n2", "N", "alpha0"))
     both = lambda v: np.stack([v, v])  # noqa: E731
-    alpha = resonance_curve(both(n1), both(n2), both(N), both(a0), np.stack([e, 2 * e]), steps=2048, iterations=3)
+    alpha = resonance_curve(
+        both(n1), both(n2), both(N), both(a0), np.stack([e, 2 * e]), steps=2048, iterations=3
+    )
     d = (alpha - a0) / np.stack([e, 2 * e]) ** 2
     alpha2 = (4 * d[0] - d[1]) / 3
     for row, value, printed in zip(k, alpha2, ALPHA_2):
         expected = MISPRINTS.get(int(row), printed)
         rel = 1e-3 if row in STEEP else 2e-4
         assert value == pytest.approx(expected, rel=rel), (row, rows[row - 1], value, printed)
-    assert alpha2[10] == pytest.approx(-10 * ALPHA_2[10], rel=1e-4)  # the digits of the misprint are ours, shifted
+    assert alpha2[10] == pytest.approx(
+        -10 * ALPHA_2[10], rel=1e-4
+    )  # the digits of the misprint are ours, shifted
 
 
 SAME_SIGN_ROWS = [3, 5, 9, 11, 13, 16, 22, 26, 29]
@@ -51,7 +82,12 @@ def points_on_curves():
     rows = table3()
     chosen = [rows[k - 1] for k in SAME_SIGN_ROWS]
     alpha = resonance_curve(
-        [p.n1 for p in chosen], [p.n2 for p in chosen], [p.N for p in chosen], [p.alpha0 for p in chosen], 0.1, steps=2048
+        [p.n1 for p in chosen],
+        [p.n2 for p in chosen],
+        [p.N for p in chosen],
+        [p.alpha0 for p in chosen],
+        0.1,
+        steps=2048,
     )
     return {k: ((p.n1, p.n2, p.N), float(a)) for k, p, a in zip(SAME_SIGN_ROWS, chosen, alpha)}
 

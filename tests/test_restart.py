@@ -1,4 +1,5 @@
 """A restart loses nothing: a real `orbeq serve` is killed with SIGKILL while a job runs, and started again."""
+
 from __future__ import annotations
 
 import os
@@ -37,7 +38,9 @@ def server_env(db: Path, **extra: str) -> dict[str, str]:
     env.update(
         ORBEQ_DB=str(db),
         ORBEQ_APP=APP_REF,
-        PYTHONPATH=os.pathsep.join([TESTS_DIR, os.path.dirname(TESTS_DIR), env.get("PYTHONPATH", "")]).rstrip(os.pathsep),
+        PYTHONPATH=os.pathsep.join([TESTS_DIR, os.path.dirname(TESTS_DIR), env.get("PYTHONPATH", "")]).rstrip(
+            os.pathsep
+        ),
     )
     env.update(extra)
     return env
@@ -51,7 +54,10 @@ def running_server(env: dict[str, str], log: Path, timeout: float = 60.0):
     with open(log, "ab") as out:
         proc = subprocess.Popen(
             orbeq_command() + ["serve", "--host", "127.0.0.1", "--port", str(port)],
-            env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+            env=env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
         )
     try:
         deadline = time.monotonic() + timeout

@@ -4,6 +4,7 @@ Bounded: a few examples per operation, derandomized (the same inputs on every ru
 timeout per call. The model endpoints whose valid inputs are heavy (a Groebner basis per call)
 get invalid inputs only (schemathesis' negative mode); every other operation gets both.
 """
+
 from __future__ import annotations
 
 import re
@@ -57,8 +58,13 @@ def policy_of(method: str, path: str) -> Policy:
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     folder = tmp_path_factory.mktemp("schemathesis")
-    env = server_env(folder / "jobs.sqlite3", ORBEQ_APP="service.app:app", ORBEQ_RUN_JOBS="0", ORBEQ_SYNC_BUDGET="2",
-                     ORBEQ_MAX_QUEUED="100000")
+    env = server_env(
+        folder / "jobs.sqlite3",
+        ORBEQ_APP="service.app:app",
+        ORBEQ_RUN_JOBS="0",
+        ORBEQ_SYNC_BUDGET="2",
+        ORBEQ_MAX_QUEUED="100000",
+    )
     with running_server(env, folder / "server.log") as (_, url):
         yield url
 
@@ -78,7 +84,11 @@ def accepted_as_job(base_url: str, path: str, body) -> bool:
         slow.append(f"POST /v1/jobs screening {path}: {body!r:.200}")
         return True
     assert answer.status_code < 500, answer.text
-    return answer.status_code in (202, 413, 429)  # 413: valid, but over the job time limit; 429: valid, queue full
+    return answer.status_code in (
+        202,
+        413,
+        429,
+    )  # 413: valid, but over the job time limit; 429: valid, queue full
 
 
 skipped: list[str] = []
@@ -130,11 +140,11 @@ def run_operation(operation, policy: Policy, base_url: str, problems: list, slow
             try:
                 response = case.call(base_url=base_url, timeout=policy.timeout)
             except requests.RequestException:
-                slow.append(f"{operation.method.upper()} {operation.path} ({mode.value}): {case.body!r:.200}")
+                slow.append(f"{operation.method.upper()} {operation.path} ({mode.value}): {case.body!r:.200}")  # noqa: B023 (called in the loop)
                 return
             if response.status_code >= 500:
                 problems.append(
-                    f"{operation.method.upper()} {operation.path} ({mode.value}) -> {response.status_code}: "
+                    f"{operation.method.upper()} {operation.path} ({mode.value}) -> {response.status_code}: "  # noqa: B023
                     f"body {case.body!r:.300} answer {response.text[:300]}"
                 )
 
@@ -160,8 +170,10 @@ def test_no_server_error_on_generated_input(server):
         )
         print(f"{operation.method.upper()} {operation.path}: {time.monotonic() - began:.1f} s", flush=True)
     elapsed = time.monotonic() - start
-    print(f"schemathesis: {sum(counted.values())} calls in {elapsed:.1f} s: {counted}; "
-          f"valid heavy inputs not sent: {len(skipped)}; timed out: {slow}")
+    print(
+        f"schemathesis: {sum(counted.values())} calls in {elapsed:.1f} s: {counted}; "
+        f"valid heavy inputs not sent: {len(skipped)}; timed out: {slow}"
+    )
     assert "POST /v1/jobs" in counted and "GET /v1/jobs/{job_id}" in counted
     assert not problems, "\n".join(problems)
     assert elapsed < 90, f"schemathesis took {elapsed:.0f} s"

@@ -6,6 +6,7 @@ survives `kill -9` of the server only as a job row (its child dies with the serv
 restart without freezing the new server, and is killed at once when cancelled. A client that disconnects
 takes its solve with it.
 """
+
 from __future__ import annotations
 
 import os
@@ -88,20 +89,26 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
         assert answer["seconds"] < 10
         wait_until(lambda: not children(proc.pid), 5, "the killed child reaped")
 
-        with pytest.raises(httpx.ReadTimeout):  # a client that gives up: its solve is killed, not left running
+        with pytest.raises(
+            httpx.ReadTimeout
+        ):  # a client that gives up: its solve is killed, not left running
             httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=1.5)
         wait_until(lambda: not children(proc.pid), 3, "the child of a disconnected client killed")
 
-        job = httpx.post(url + "/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": HOSTILE},
-                         timeout=10).json()
+        job = httpx.post(
+            url + "/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": HOSTILE}, timeout=10
+        ).json()
         poll_job(url, job["id"], lambda b: b["state"] == "running", timeout=30)
         wait_until(lambda: children(proc.pid), 10, "the job computing in a child")
         assert worst_healthz(url, 3.0) < 1.0
         orphans = children(proc.pid)
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(10)
-        wait_until(lambda: not any(p.is_running() and p.status() != psutil.STATUS_ZOMBIE for p in orphans), 5,
-                   "the job's child dies with the server")
+        wait_until(
+            lambda: not any(p.is_running() and p.status() != psutil.STATUS_ZOMBIE for p in orphans),
+            5,
+            "the job's child dies with the server",
+        )
 
     with running_server(env, log) as (proc, url):
         assert healthz_seconds(url) < 1.0

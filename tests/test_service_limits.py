@@ -1,4 +1,5 @@
 """Limits of the service (issue 14): killed children, size and queue limits, private Dask, store faults, strict input."""
+
 from __future__ import annotations
 
 import json
@@ -12,7 +13,9 @@ import psutil
 import pytest
 from fastapi import APIRouter
 from fastapi.testclient import TestClient
-from hypothesis import given, settings as hsettings, strategies as st
+from hypothesis import given
+from hypothesis import settings as hsettings
+from hypothesis import strategies as st
 from pydantic import BaseModel, ConfigDict
 
 from schemas.exact import Exact
@@ -151,8 +154,12 @@ def test_the_queue_is_bounded_with_retry_after(db):
 def test_at_most_max_running_jobs_run_at_once(db):
     settings = settings_for(db, max_running=1)
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
-        ids = [c.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 1.0 + i / 10}}).json()["id"]
-               for i in range(3)]
+        ids = [
+            c.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 1.0 + i / 10}}).json()[
+                "id"
+            ]
+            for i in range(3)
+        ]
         most = 0
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
@@ -168,14 +175,22 @@ def test_work_beyond_the_job_time_limit_is_refused_at_submit(db):
     settings = settings_for(db, run_jobs=False, job_seconds=8)
     big = "1234567890" * 5
     hostile = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
-    atlas = {"model": "two-body", "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-             "sweep": [{"name": "m1", "from": "1/10", "to": "3", "steps": 100}], "refine": 0}
+    atlas = {
+        "model": "two-body",
+        "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+        "sweep": [{"name": "m1", "from": "1/10", "to": "3", "steps": 100}],
+        "refine": 0,
+    }
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
         for path, request in (("/v1/two-body/equilibria", hostile), ("/v1/atlas", atlas)):
             answer = c.post("/v1/jobs", json={"path": path, "request": request})
-            assert answer.status_code == 413 and "job time limit of 8 s" in answer.json()["detail"], answer.text
+            assert answer.status_code == 413 and "job time limit of 8 s" in answer.json()["detail"], (
+                answer.text
+            )
         small = {"dimensionless": {"m1": "17/10", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
-        assert c.post("/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": small}).status_code == 202
+        assert (
+            c.post("/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": small}).status_code == 202
+        )
 
 
 def test_the_cost_of_a_two_body_solve_grows_with_the_bit_size():
@@ -184,8 +199,14 @@ def test_the_cost_of_a_two_body_solve_grows_with_the_bit_size():
 
     def cost(q: int) -> float:
         shift = Fraction(1, q)
-        return two_body_estimate(dimensionless_coefficients(
-            Fraction(17, 10) + shift, Fraction(1, 2) + shift, Fraction(1, 3) + shift, Fraction(5, 7) + shift)).seconds
+        return two_body_estimate(
+            dimensionless_coefficients(
+                Fraction(17, 10) + shift,
+                Fraction(1, 2) + shift,
+                Fraction(1, 3) + shift,
+                Fraction(5, 7) + shift,
+            )
+        ).seconds
 
     costs = [cost(q) for q in (1, 10**8, 10**16, 10**60)]
     assert costs == sorted(costs) and costs[1] > 1.5 * costs[0] and costs[3] > 10 * costs[0]
@@ -200,7 +221,9 @@ def test_nothing_listens_on_all_interfaces(db):
         job = c.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0.1}}).json()
         final, _ = wait_for(c, job["id"])
         assert final["state"] == "done"
-        listening = [s.laddr for s in psutil.Process().net_connections(kind="inet") if s.status == psutil.CONN_LISTEN]
+        listening = [
+            s.laddr for s in psutil.Process().net_connections(kind="inet") if s.status == psutil.CONN_LISTEN
+        ]
     assert listening, "the in-process cluster's (routeless) HTTP servers should be found listening"
     assert all(addr.ip in ("127.0.0.1", "::1") for addr in listening), listening
 
@@ -211,8 +234,11 @@ def test_nothing_listens_on_all_interfaces(db):
 def test_bodies_over_the_limit_are_refused_before_reading(db):
     settings = settings_for(db, run_jobs=False, max_body_bytes=1000)
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
-        big = c.post("/v1/test/echo", content=b'{"q": "' + b"1" * 5000 + b'"}',
-                     headers={"content-type": "application/json"})
+        big = c.post(
+            "/v1/test/echo",
+            content=b'{"q": "' + b"1" * 5000 + b'"}',
+            headers={"content-type": "application/json"},
+        )
         assert big.status_code == 413 and len(big.content) < 300
         jobs = c.post("/v1/jobs", json={"path": "/v1/test/echo", "request": {"q": "1" * 5000}})
         assert jobs.status_code == 413
@@ -237,10 +263,12 @@ def test_made_up_methods_share_one_metrics_label(db):
 
 
 @hsettings(max_examples=60, deadline=None)
-@given(st.integers(-10**30, 10**30), st.integers(0, 30))
+@given(st.integers(-(10**30), 10**30), st.integers(0, 30))
 def test_long_json_numbers_are_read_exactly(mantissa, scale):
     digits = str(abs(mantissa)).rjust(scale + 1, "0")
-    text = ("-" if mantissa < 0 else "") + (f"{digits[:-scale]}.{digits[-scale:]}" if scale else f"{digits}.0")
+    text = ("-" if mantissa < 0 else "") + (
+        f"{digits[:-scale]}.{digits[-scale:]}" if scale else f"{digits}.0"
+    )
     value = json.loads(exact_numbers(f'{{"q": {text}}}'.encode()))["q"]
     read = Fraction(value) if isinstance(value, str) else Fraction(repr(value))
     assert read == Fraction(mantissa, 10**scale)
@@ -261,8 +289,11 @@ def test_the_same_rational_in_any_spelling_is_one_stored_answer_and_invalid_bodi
             assert again.headers["x-orbeq-stored"] == "true" and again.json() == first.json(), spelling
         refused = c.post("/v1/test/echo", json={"q": "1/2", "unknown": 1})
         assert refused.status_code == 422
-        long_number = c.post("/v1/test/echo", content=b'{"q": 0.12345678901234567891}',
-                             headers={"content-type": "application/json"})
+        long_number = c.post(
+            "/v1/test/echo",
+            content=b'{"q": 0.12345678901234567891}',
+            headers={"content-type": "application/json"},
+        )
         assert long_number.json()["q"] == "12345678901234567891/100000000000000000000"
 
 
@@ -284,10 +315,13 @@ def test_job_keys_carry_the_code_fingerprint(db):
         assert a.post("/v1/jobs", json=body).json()["id"] != b.post("/v1/jobs", json=body).json()["id"]
 
 
-@pytest.mark.parametrize("request_body", [
-    {"dimensionless": {"m1": 2, "m2": 3, "n1": 5, "n2": 7, "coupling_sign": True}},
-    {"dimensionless": {"m1": 2, "m2": 3, "n1": 5, "n2": 7, "coupling_sign": "1"}},
-])
+@pytest.mark.parametrize(
+    "request_body",
+    [
+        {"dimensionless": {"m1": 2, "m2": 3, "n1": 5, "n2": 7, "coupling_sign": True}},
+        {"dimensionless": {"m1": 2, "m2": 3, "n1": 5, "n2": 7, "coupling_sign": "1"}},
+    ],
+)
 def test_coupling_sign_is_an_integer_not_a_boolean_nor_a_string(db, request_body):
     with TestClient(build_app(settings_for(db, run_jobs=False)), raise_server_exceptions=False) as c:
         assert c.post("/v1/two-body/equilibria", json=request_body).status_code == 422

@@ -1,4 +1,5 @@
 """Verdict rules of SPEC.md and the energy test on classical cases (one body: 4 of 24; two uncoupled: 16 of 576)."""
+
 from __future__ import annotations
 
 import itertools
@@ -8,11 +9,11 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 from flint import arb
+from test_potential import signed_permutation_rotations
 
 from mechanics.linearization import potential_coefficients, three_body_chain
 from mechanics.parameters import Inertia, TwoBodyCoefficients
-from mechanics.potential import gradient, hessian
-from mechanics.potential import rigid_body_coefficients, two_body_potential_coefficients
+from mechanics.potential import gradient, hessian, rigid_body_coefficients, two_body_potential_coefficients
 from mechanics.stability import (
     OUT_OF_REACH_DIMENSIONLESS,
     RULE_ENERGY,
@@ -27,7 +28,6 @@ from mechanics.stability import (
     judge,
     potential_verdict,
 )
-from test_potential import signed_permutation_rotations
 
 
 def moment_along(inertia: Inertia, R, axis: int):
@@ -36,7 +36,12 @@ def moment_along(inertia: Inertia, R, axis: int):
     return (inertia.A, inertia.B, inertia.C)[col]
 
 
-INERTIAS = [Inertia(F(3), F(4), F(5)), Inertia(F(50), F(30), F(40)), Inertia(F(7, 2), F(1), F(6)), Inertia(F(2), F(9), F(8))]
+INERTIAS = [
+    Inertia(F(3), F(4), F(5)),
+    Inertia(F(50), F(30), F(40)),
+    Inertia(F(7, 2), F(1), F(6)),
+    Inertia(F(2), F(9), F(8)),
+]
 
 
 @pytest.mark.parametrize("inertia", INERTIAS)
@@ -131,11 +136,17 @@ def test_rules_of_spec():
     g = 1.0
     assert judge([[F(-1), 0], [0, F(-1)]], _pencil(I2, [[0, g], [-g, 0]], -I2)).verdict == "unstable"
     v = judge([[F(-1), 0], [0, F(-1)]], None, (OUT_OF_REACH_DIMENSIONLESS,))
-    assert (v.verdict, v.rule, v.out_of_reach) == ("undetermined", RULE_NO_KINETIC, (OUT_OF_REACH_DIMENSIONLESS,))
+    assert (v.verdict, v.rule, v.out_of_reach) == (
+        "undetermined",
+        RULE_NO_KINETIC,
+        (OUT_OF_REACH_DIMENSIONLESS,),
+    )
     v = judge([[F(1), 0], [0, F(0)]])
     assert (v.verdict, v.rule) == ("undetermined", RULE_ZERO)
     d = v.to_dict()
-    assert d["verdict"] == "undetermined" and d["negative_count"] == 0 and len(d["hessian"]["eigenvalues"]) == 2
+    assert (
+        d["verdict"] == "undetermined" and d["negative_count"] == 0 and len(d["hessian"]["eigenvalues"]) == 2
+    )
 
 
 # ---- three-body chain (seed 000): the 9x9 matrix S and the sufficient conditions (24)
@@ -166,8 +177,10 @@ def planar_equilibria(chain) -> list[tuple[float, float, float]]:
                 s[free] = np.linalg.solve(A, -Kmat[np.ix_(free, list(Z))] @ np.array(signs)) if Z else 0.0
             if any(abs(s[j]) >= 1 - 1e-12 for j in free):
                 continue
-            choices = [[math.copysign(math.pi / 2, s[i])] if i in Z else
-                       [math.asin(s[i]), math.pi - math.asin(s[i])] for i in range(3)]
+            choices = [
+                [math.copysign(math.pi / 2, s[i])] if i in Z else [math.asin(s[i]), math.pi - math.asin(s[i])]
+                for i in range(3)
+            ]
             out.extend(itertools.product(*choices))
     return out
 
@@ -202,15 +215,23 @@ def conditions_24(S: np.ndarray) -> bool:
     N3, N2, N1 = s(4, 5), s(4, 6), s(5, 6)
     D1 = s(1, 1)
     D2 = s(1, 1) * s(2, 2) - s(1, 2) ** 2
-    D3 = (s(1, 1) * s(2, 2) * s(3, 3) + 2 * s(1, 2) * s(2, 3) * s(3, 1) - s(1, 1) * s(2, 3) ** 2
-          - s(2, 2) * s(3, 1) ** 2 - s(3, 3) * s(1, 2) ** 2)
+    D3 = (
+        s(1, 1) * s(2, 2) * s(3, 3)
+        + 2 * s(1, 2) * s(2, 3) * s(3, 1)
+        - s(1, 1) * s(2, 3) ** 2
+        - s(2, 2) * s(3, 1) ** 2
+        - s(3, 3) * s(1, 2) ** 2
+    )
     d1 = s(4, 4)
-    d2 = s(4, 4) * s(5, 5) - N3 ** 2
-    d3 = s(4, 4) * s(5, 5) * s(6, 6) + 2 * N1 * N2 * N3 - s(4, 4) * N1 ** 2 - s(5, 5) * N2 ** 2 - s(6, 6) * N3 ** 2
-    d4 = s(7, 7) * d3 - s(4, 7) ** 2 * (s(5, 5) * s(6, 6) - N1 ** 2)
-    d5 = s(8, 8) * d4 - s(5, 8) ** 2 * (s(7, 7) * (s(4, 4) * s(6, 6) - N2 ** 2) - s(6, 6) * s(4, 7) ** 2)
-    d6 = s(9, 9) * d5 - s(6, 9) ** 2 * (s(7, 7) * s(8, 8) * (s(4, 4) * s(5, 5) - N3 ** 2)
-                                        - s(5, 5) * s(8, 8) * s(4, 7) ** 2 - s(5, 8) ** 2 * (s(4, 4) * s(7, 7) - s(4, 7) ** 2))
+    d2 = s(4, 4) * s(5, 5) - N3**2
+    d3 = s(4, 4) * s(5, 5) * s(6, 6) + 2 * N1 * N2 * N3 - s(4, 4) * N1**2 - s(5, 5) * N2**2 - s(6, 6) * N3**2
+    d4 = s(7, 7) * d3 - s(4, 7) ** 2 * (s(5, 5) * s(6, 6) - N1**2)
+    d5 = s(8, 8) * d4 - s(5, 8) ** 2 * (s(7, 7) * (s(4, 4) * s(6, 6) - N2**2) - s(6, 6) * s(4, 7) ** 2)
+    d6 = s(9, 9) * d5 - s(6, 9) ** 2 * (
+        s(7, 7) * s(8, 8) * (s(4, 4) * s(5, 5) - N3**2)
+        - s(5, 5) * s(8, 8) * s(4, 7) ** 2
+        - s(5, 8) ** 2 * (s(4, 4) * s(7, 7) - s(4, 7) ** 2)
+    )
     return min(D1, D2, D3, d1, d2, d3, d4, d5, d6) > 0
 
 

@@ -1,4 +1,5 @@
 """Linear verdicts against direct integration of the full nonlinear equations (Hamel form of the same Lagrangian)."""
+
 from __future__ import annotations
 
 from fractions import Fraction as F
@@ -7,13 +8,17 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
-
-from mechanics.linearization import equations_of_motion, rigid_body_chain, two_body_chain
-from mechanics.parameters import Inertia
-from mechanics.linearization import linearize
-from mechanics.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
 from test_linearization import BODY1, BODY2, _inertia_from_k, coupled_equilibria
-from mechanics.linearization import potential_coefficients
+
+from mechanics.linearization import (
+    equations_of_motion,
+    linearize,
+    potential_coefficients,
+    rigid_body_chain,
+    two_body_chain,
+)
+from mechanics.parameters import Inertia
+from mechanics.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
 
 EPS = 1e-5
 T_END = 25.0
@@ -30,10 +35,20 @@ def max_deviation(chain, Rs, seed: int = 0) -> float:
     R0 = [np.array(R, dtype=float) for R in Rs]
     start = [R @ expm(_hat(EPS * rng.normal(size=3))) for R in R0]
     y0 = np.concatenate([R.ravel() for R in start] + [EPS * rng.normal(size=3 * k)])
-    sol = solve_ivp(equations_of_motion(chain), (0, T_END), y0, method="DOP853", rtol=1e-10, atol=1e-13,
-                    dense_output=False, max_step=0.5)
-    dev = [max(np.abs(sol.y[9 * i: 9 * i + 9, j].reshape(3, 3) - R0[i]).max() for i in range(k))
-           for j in range(sol.y.shape[1])]
+    sol = solve_ivp(
+        equations_of_motion(chain),
+        (0, T_END),
+        y0,
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-13,
+        dense_output=False,
+        max_step=0.5,
+    )
+    dev = [
+        max(np.abs(sol.y[9 * i : 9 * i + 9, j].reshape(3, 3) - R0[i]).max() for i in range(k))
+        for j in range(sol.y.shape[1])
+    ]
     return max(dev)
 
 
@@ -55,7 +70,9 @@ def test_equilibrium_is_at_rest_and_the_jacobian_matches_the_pencil():
     h = 1e-6
     J = np.column_stack([(g(h * e) - g(-h * e)) / (2 * h) for e in np.eye(6)])
     lam = sorted(np.linalg.eigvals(J), key=lambda z: (round(z.real, 5), round(z.imag, 5)))
-    pen = sorted(pencil_eigenvalues(linearize(chain, [R0])), key=lambda z: (round(z.real, 5), round(z.imag, 5)))
+    pen = sorted(
+        pencil_eigenvalues(linearize(chain, [R0])), key=lambda z: (round(z.real, 5), round(z.imag, 5))
+    )
     assert np.allclose(lam, pen, atol=1e-6)
 
 

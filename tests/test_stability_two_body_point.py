@@ -1,5 +1,6 @@
 """SPEC.md measured fact at m1 = 3/10, m2 = -7/10, n1 = 1/2, n2 = 17/10: of 480 real equilibria, 16 pass the energy
 test and 240 have an odd number of negative Hessian eigenvalues (needs the lead's exact solver)."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -33,6 +34,8 @@ def test_spec_point_16_energy_stable_240_odd():
     assert all(v.verdict != "linearly_stable" for v in verdicts)  # no kinetic energy: never claimed
     assert all(OUT_OF_REACH_DIMENSIONLESS in v.out_of_reach for v in verdicts if v.verdict == "undetermined")
     # K -> -K turns V into -V: the 16 minima become maxima (6 negative eigenvalues), odd counts stay odd
-    flipped = [two_body_verdict(dimensionless_coefficients(m1, m2, n1, n2, -1), e.R1, e.R2) for e in sol.equilibria]
+    flipped = [
+        two_body_verdict(dimensionless_coefficients(m1, m2, n1, n2, -1), e.R1, e.R2) for e in sol.equilibria
+    ]
     assert sum(v.hessian.negative == 6 for v in flipped) == 16
     assert sum(v.rule == RULE_ODD for v in flipped) == 240

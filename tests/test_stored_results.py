@@ -2,6 +2,7 @@
 
 The independent fact is a call counter in the route: an answer from the store never reaches it.
 """
+
 from __future__ import annotations
 
 import fcntl
@@ -66,7 +67,9 @@ def count(body: Count, budget: Budget = Depends(sync_budget)):
     if body.fail:
         raise HTTPException(status_code=500, detail="asked to fail")
     if body.format == "png":
-        return Response(content=b"\x89PNG\r\n\x1a\n" + bytes(range(256)) + str(body.x).encode(), media_type="image/png")
+        return Response(
+            content=b"\x89PNG\r\n\x1a\n" + bytes(range(256)) + str(body.x).encode(), media_type="image/png"
+        )
     return {"x": body.x, "tag": body.tag, "call": n}
 
 
@@ -119,10 +122,17 @@ def test_only_200_answers_are_stored(client):
     before = calls()
     for _ in range(2):
         assert post(client, {"x": 4, "fail": True}).status_code == 500
-        assert post(client, {"x": 4, "cost": 5}).status_code == 413  # over the budget: never reaches the count
+        assert (
+            post(client, {"x": 4, "cost": 5}).status_code == 413
+        )  # over the budget: never reaches the count
         bad = post(client, {"x": "four"})
         assert bad.status_code == 422 and bad.json()["detail"][0]["loc"] == ["body", "x"]
-        assert client.post("/v1/test/count", content=b"{not json", headers={"content-type": "application/json"}).status_code == 422
+        assert (
+            client.post(
+                "/v1/test/count", content=b"{not json", headers={"content-type": "application/json"}
+            ).status_code
+            == 422
+        )
     assert calls() == before + 2
 
 
@@ -158,7 +168,9 @@ def test_a_request_answered_before_gives_a_job_done_at_once(client):
     before = calls()
     job = client.post("/v1/jobs", json={"path": "/v1/test/count", "request": {"x": 7}})
     assert job.status_code == 202
-    assert job.json()["state"] == "done" and job.json()["result"] == first.json() and job.json()["attempts"] == 0
+    assert (
+        job.json()["state"] == "done" and job.json()["result"] == first.json() and job.json()["attempts"] == 0
+    )
     assert calls() == before
 
 
@@ -170,7 +182,12 @@ def test_a_job_answer_serves_the_synchronous_requests_after_it(client):
     assert final["state"] == "done"
     before = calls()
     answer = post(client, request)
-    assert answer.status_code == 200 and stored(answer) and answer.json() == final["result"] and calls() == before
+    assert (
+        answer.status_code == 200
+        and stored(answer)
+        and answer.json() == final["result"]
+        and calls() == before
+    )
 
 
 def test_a_queued_job_finishes_from_an_answer_stored_after_it_was_submitted(tmp_path):
@@ -189,7 +206,9 @@ def test_a_queued_job_finishes_from_an_answer_stored_after_it_was_submitted(tmp_
 def test_answers_outlive_the_server_and_belong_to_one_code_version(db, client):
     first = post(client, {"x": 10})
     before = calls()
-    with TestClient(build_app(settings_for(db, run_jobs=False))) as restarted:  # another server on the same file
+    with TestClient(
+        build_app(settings_for(db, run_jobs=False))
+    ) as restarted:  # another server on the same file
         assert stored(post(restarted, {"x": 10})) and calls() == before
     changed = build_app(settings_for(db, run_jobs=False))
     changed.state.answer_version = "0.1.0+another-solver"

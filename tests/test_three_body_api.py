@@ -1,4 +1,5 @@
 """POST /v1/three-body-planar/equilibria and /figure through the application."""
+
 from __future__ import annotations
 
 import math
@@ -74,8 +75,14 @@ def test_exact_strings_and_decimals_are_accepted(client):
     [
         ({"body1": {"mass": 0, "inertia": ROD, "hinge": 1}}, ["body", "body1", "mass"]),
         ({"body1": {"mass": -2, "inertia": ROD, "hinge": 1}}, ["body", "body1", "mass"]),
-        ({"body2": {"mass": 1, "inertia": {"A": 3, "B": 1, "C": 1}, "hinge": 1}}, ["body", "body2", "inertia"]),
-        ({"body2": {"mass": 1, "inertia": {"A": -1, "B": 1, "C": 1}, "hinge": 1}}, ["body", "body2", "inertia"]),
+        (
+            {"body2": {"mass": 1, "inertia": {"A": 3, "B": 1, "C": 1}, "hinge": 1}},
+            ["body", "body2", "inertia"],
+        ),
+        (
+            {"body2": {"mass": 1, "inertia": {"A": -1, "B": 1, "C": 1}, "hinge": 1}},
+            ["body", "body2", "inertia"],
+        ),
         ({"body3": {"mass": 1, "inertia": ROD, "hinges": [1]}}, ["body", "body3", "hinges"]),
         ({"body3": {"mass": 1, "inertia": ROD, "hinges": [1, 2], "x": 1}}, ["body", "body3", "x"]),
         ({"body1": {"mass": "nan", "inertia": ROD, "hinge": 1}}, ["body", "body1", "mass"]),

@@ -1,4 +1,5 @@
 """Planar equilibria of the three-body chain (seed 000) against the paper's own numbers and formulas."""
+
 from __future__ import annotations
 
 import math
@@ -6,7 +7,8 @@ from fractions import Fraction as F
 from itertools import product
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from mechanics.parameters import Inertia
 from mechanics.three_body_planar import (
@@ -98,8 +100,16 @@ def paper_coefficients(ch: Chain) -> ChainCoefficients:
     a1, a2 = ch.body1.hinge, ch.body2.hinge
     s1, s2 = ch.body3.hinges
     m = m1 + m2 + m3
-    L = ((1 - m1 / m) * m1 * a1**2, (1 - m2 / m) * m2 * a2**2, m1 * s1**2 + m2 * s2**2 - (m1 * s1 + m2 * s2) ** 2 / m)
-    N = ((m1 * s1 - (m1 + m3) * s2) * m2 / m * a2, (m2 * s2 - (m2 + m3) * s1) * m1 / m * a1, -m1 * m2 / m * a1 * a2)
+    L = (
+        (1 - m1 / m) * m1 * a1**2,
+        (1 - m2 / m) * m2 * a2**2,
+        m1 * s1**2 + m2 * s2**2 - (m1 * s1 + m2 * s2) ** 2 / m,
+    )
+    N = (
+        (m1 * s1 - (m1 + m3) * s2) * m2 / m * a2,
+        (m2 * s2 - (m2 + m3) * s1) * m1 / m * a1,
+        -m1 * m2 / m * a1 * a2,
+    )
     P = tuple(b.inertia.A - b.inertia.C - l for b, l in zip(ch.bodies, L))
     return ChainCoefficients(L, N, P)
 
@@ -174,7 +184,9 @@ def test_random_chains_match_conditions_20_23(ch):
             sg = float(e.sin[0])
             options = [sg * (math.pi / 2 + pm * (math.pi / 2 - math.asin(x))) for pm in (1, -1)]
             assert min(abs(wrap(e.alpha[2] - o)) for o in options) < 1e-9
-        if e.group == "15":  # sin alpha_2 = Delta_2 / Delta sin alpha_1, sin alpha_3 = Delta_3 / Delta sin alpha_1
+        if (
+            e.group == "15"
+        ):  # sin alpha_2 = Delta_2 / Delta sin alpha_1, sin alpha_3 = Delta_3 / Delta sin alpha_1
             D = P2 * P3 - N1**2
             assert e.sin[1] == (N3 * P3 + N1 * N2) / D * e.sin[0]
             assert e.sin[2] == (P2 * N2 + N1 * N3) / D * e.sin[0]
@@ -207,8 +219,14 @@ def seed001_case1(m1: F, m2: F) -> set:
 @pytest.mark.parametrize(
     "b1,b2",
     [
-        (EndBody(F(100), Inertia(F(30), F(40), F(50)), F(1)), EndBody(F(50), Inertia(F(20), F(25), F(30)), F(-2))),
-        (EndBody(F(10), Inertia(F(60), F(40), F(30)), F(1, 2)), EndBody(F(7), Inertia(F(50), F(45), F(20)), F(3))),
+        (
+            EndBody(F(100), Inertia(F(30), F(40), F(50)), F(1)),
+            EndBody(F(50), Inertia(F(20), F(25), F(30)), F(-2)),
+        ),
+        (
+            EndBody(F(10), Inertia(F(60), F(40), F(30)), F(1, 2)),
+            EndBody(F(7), Inertia(F(50), F(45), F(20)), F(3)),
+        ),
     ],
 )
 def test_two_body_limit_matches_seed001_case1(b1, b2):
@@ -304,7 +322,9 @@ def test_degenerate_integer_coefficients_never_fail(xs):
         assert not any(
             all(e.sin[i] == f.base[i] for i in GROUPS[f.group])
             and all(b[j] == 0 for j in range(3) if j not in GROUPS[f.group])
-            and all(e.sin[j] == f.base[j] and e.cos_sign[j] == f.cos_sign[j] for j in range(3) if f.cos_sign[j])
+            and all(
+                e.sin[j] == f.base[j] and e.cos_sign[j] == f.cos_sign[j] for j in range(3) if f.cos_sign[j]
+            )
             for f in sol.families
         )
     for f in sol.families:
@@ -331,7 +351,11 @@ def test_derived_potential_is_the_papers_final_expression_up_to_a_constant():
     p = spatial.parameter_symbols()
     diff = sp.expand(spatial.potential(p) - spatial.paper_final(p))
     values = []
-    for vs in [((1, 2, 3), (0, 1, -1), (2, -1, 1)), ((F(1, 2), 0, 1), (3, 1, 1), (0, 0, 0)), ((-1, 1, 2), (1, 1, 1), (F(1, 3), 2, -1))]:
+    for vs in [
+        ((1, 2, 3), (0, 1, -1), (2, -1, 1)),
+        ((F(1, 2), 0, 1), (3, 1, 1), (0, 0, 0)),
+        ((-1, 1, 2), (1, 1, 1), (F(1, 3), 2, -1)),
+    ]:
         R = [cayley(v) for v in vs]
         for M in R:
             assert M * M.T == sp.eye(3) and M.det() == 1
@@ -339,7 +363,13 @@ def test_derived_potential_is_the_papers_final_expression_up_to_a_constant():
     assert values[0] == values[1] == values[2]
     # and it is not trivially so: the potential itself changes with the rotations
     W = spatial.potential(p)
-    assert sp.expand(W.xreplace(spatial.substitution([cayley(v) for v in ((1, 2, 3), (0, 1, -1), (2, -1, 1))])) - W.xreplace(spatial.substitution([cayley(v) for v in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]))) != 0
+    assert (
+        sp.expand(
+            W.xreplace(spatial.substitution([cayley(v) for v in ((1, 2, 3), (0, 1, -1), (2, -1, 1))]))
+            - W.xreplace(spatial.substitution([cayley(v) for v in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]))
+        )
+        != 0
+    )
 
 
 def rational_angle(t) -> tuple[sp.Rational, sp.Rational]:
@@ -359,7 +389,9 @@ def test_in_plane_gradient_is_system_10_and_out_of_plane_vanishes_on_the_plane()
         b = brackets(c, [sp.Rational(x) for x in s])
         for v in range(3):
             assert g[3 * v + 0] == 0 and g[3 * v + 2] == 0  # about body x and z: out of the plane
-            assert g[3 * v + 1] == 3 * sc[v][1] * b[v] != 0  # about body y: 3 cos(alpha) times the bracket of (10)
+            assert (
+                g[3 * v + 1] == 3 * sc[v][1] * b[v] != 0
+            )  # about body y: 3 cos(alpha) times the bracket of (10)
 
 
 def test_every_planar_equilibrium_is_a_spatial_equilibrium_three_rods():
@@ -370,7 +402,10 @@ def test_every_planar_equilibrium_is_a_spatial_equilibrium_three_rods():
     assert sol.count == 56
     for e in sol.equilibria:
         sub = spatial.substitution(
-            [spatial.pitch_matrix(sp.Rational(s.numerator, s.denominator), co) for s, co in zip(e.sin, e.exact_cos())]
+            [
+                spatial.pitch_matrix(sp.Rational(s.numerator, s.denominator), co)
+                for s, co in zip(e.sin, e.exact_cos())
+            ]
         )
         assert all(sp.radsimp(sp.expand(x.xreplace(sub))) == 0 for x in grad)
 
@@ -381,7 +416,9 @@ def test_every_planar_equilibrium_is_a_spatial_equilibrium_random(ch):
     c = chain_coefficients(ch)
     sol = planar_equilibria(c)
     for e in sol.equilibria[::3]:
-        g = spatial.planar_gradient(ch, c, [sp.Rational(s.numerator, s.denominator) for s in e.sin], e.exact_cos())
+        g = spatial.planar_gradient(
+            ch, c, [sp.Rational(s.numerator, s.denominator) for s in e.sin], e.exact_cos()
+        )
         assert all(x == 0 for x in g)
 
 

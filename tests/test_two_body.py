@@ -1,13 +1,15 @@
 """The two-body model against facts we did not compute: SPEC.md's measured counts, seed 001's closed forms."""
+
 from fractions import Fraction as F
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings, strategies as st
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+from interval_check import residual_contains_zero
 
 from mechanics.parameters import TwoBodyCoefficients
 from mechanics.two_body import SIGN_GENERATORS, solve_dimensionless, solve_two_body, two_body_system
-from interval_check import residual_contains_zero
 
 SPEC_POINT = (F(3, 10), F(-7, 10), F(1, 2), F(17, 10))
 
@@ -122,7 +124,12 @@ def _case5_closed_form(m1, m2):
 params = st.fractions(min_value=F(-3), max_value=F(3), max_denominator=12).filter(lambda v: v != 0)
 
 
-@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow], phases=[Phase.explicit, Phase.generate])
+@settings(
+    max_examples=4,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    phases=[Phase.explicit, Phase.generate],
+)
 @given(params, params, params, params)
 def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
     """On random rational parameters: cases 1, 2 equal (3.2), (3.4); case 5's a23 solve (3.6)-(3.7) and match (3.8)."""
@@ -145,13 +152,20 @@ def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
         assert residual_contains_zero(system, e.point.values, e.point.radius)
     if not r.complete:
         return
-    got1 = {tuple(round(float(v), 9) + 0.0 for v in (e.R1[2, 0], e.R1[2, 2], e.R2[2, 0], e.R2[2, 2])) for e in _planar_case(r, 1)}
+    got1 = {
+        tuple(round(float(v), 9) + 0.0 for v in (e.R1[2, 0], e.R1[2, 2], e.R2[2, 0], e.R2[2, 2]))
+        for e in _planar_case(r, 1)
+    }
     assert got1 == _closed_form_case1(m1, m2)
-    got2 = {tuple(round(float(v), 9) + 0.0 for v in (e.R1[2, 0], e.R1[2, 1], e.R2[2, 0], e.R2[2, 1])) for e in _planar_case(r, 2)}
+    got2 = {
+        tuple(round(float(v), 9) + 0.0 for v in (e.R1[2, 0], e.R1[2, 1], e.R2[2, 0], e.R2[2, 1]))
+        for e in _planar_case(r, 2)
+    }
     assert got2 == _closed_form_case2(n1, n2)
     # case 5: a12 = b12 = 1 with a23 not in {0, +-1}
     a23 = _distinct(
-        float(e.R1[1, 2]) for e in r.equilibria
+        float(e.R1[1, 2])
+        for e in r.equilibria
         if abs(e.R1[0, 1] - 1) < 1e-9 and abs(e.R2[0, 1] - 1) < 1e-9 and 1e-7 < abs(e.R1[1, 2]) < 1 - 1e-7
     )
     roots = _distinct(_case5_polynomial_roots(m1, m2))
@@ -174,7 +188,10 @@ def test_family_at_m1_m2_equal_one_is_reported():
     """m1 m2 = 1: case 1's (3.1) degenerates to the line a31 = -m1 b31 (a one-parameter family)."""
     r = solve_dimensionless(F(1, 2), F(2), F(1, 3), F(5, 7))
     assert not r.complete
-    assert any(f.dimension == 1 and set(f.zero_variables) == {"a21", "a23", "a32", "b21", "b23", "b32"} for f in r.families)
+    assert any(
+        f.dimension == 1 and set(f.zero_variables) == {"a21", "a23", "a32", "b21", "b23", "b32"}
+        for f in r.families
+    )
     assert r.notes
 
 

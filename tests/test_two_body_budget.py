@@ -6,6 +6,7 @@ family conditions of (3.1); D3_i = C_i - B_i = 0 is n_i = -m_i (D1 + D2 + D3 = 0
 stratified engine, families are strata that are not finite and cost about as much as a generic point,
 so they are answered at once; what grows is the coefficients' size (service.cost).
 """
+
 from __future__ import annotations
 
 import time
@@ -28,7 +29,15 @@ signs = st.sampled_from([1, -1])
 
 
 def dimensionless(m1, m2, n1, n2, coupling_sign: int = 1) -> dict:
-    return {"dimensionless": {"m1": str(m1), "m2": str(m2), "n1": str(n1), "n2": str(n2), "coupling_sign": coupling_sign}}
+    return {
+        "dimensionless": {
+            "m1": str(m1),
+            "m2": str(m2),
+            "n1": str(n1),
+            "n2": str(n2),
+            "coupling_sign": coupling_sign,
+        }
+    }
 
 
 def body(mass, A, B, C, hinge) -> HingedBody:
@@ -37,7 +46,11 @@ def body(mass, A, B, C, hinge) -> HingedBody:
 
 def physical_json(b: HingedBody) -> dict:
     i = b.inertia
-    return {"mass": str(b.mass), "inertia": {"A": str(i.A), "B": str(i.B), "C": str(i.C)}, "hinge": str(b.hinge)}
+    return {
+        "mass": str(b.mass),
+        "inertia": {"A": str(i.A), "B": str(i.B), "C": str(i.C)},
+        "hinge": str(b.hinge),
+    }
 
 
 # --- the estimate ---------------------------------------------------------------------------
@@ -80,7 +93,9 @@ def test_generic_parameters_are_within_the_budget(m1, m2, n1, n2, sign):
 @given(m1=nonzero, m2=nonzero, n2=nonzero, sign=signs)
 def test_mixed_families_n1_m2_equal_minus_1_are_named_like_m1_m2_equal_1(m1, m2, n2, sign):
     """The families found by the general solver at n1 m2 = -1 (tests/test_two_body.py) cost like m1 m2 = 1."""
-    assume(m2 != 1 and m1 * m2 != 1 and -1 / m2 != -m1 and n2 != -m2)  # no axisymmetric body, not also m1 m2 = 1
+    assume(
+        m2 != 1 and m1 * m2 != 1 and -1 / m2 != -m1 and n2 != -m2
+    )  # no axisymmetric body, not also m1 m2 = 1
     cost = two_body_cost(dimensionless_coefficients(m1, m2, -1 / m2, n2, sign))
     assert "n1 m2 = -1" in cost.case and cost.seconds <= BUDGET
 
@@ -88,11 +103,15 @@ def test_mixed_families_n1_m2_equal_minus_1_are_named_like_m1_m2_equal_1(m1, m2,
 def test_physical_cases():
     other = body(20, 3, 4, 6, "-1/2")
     assert two_body_cost(two_body_coefficients(body(100, 30, 40, 50, 1), other)).case == "generic parameters"
-    assert "axisymmetric" in two_body_cost(two_body_coefficients(body(100, 30, 40, 40, 1), other)).case  # B = C
+    assert (
+        "axisymmetric" in two_body_cost(two_body_coefficients(body(100, 30, 40, 40, 1), other)).case
+    )  # B = C
     # masses 2 and 2: M = 1; A - C = M a^2 = 1 makes D1 = 0 (two equal effective moments)
     stiff = two_body_cost(two_body_coefficients(body(2, 3, "5/2", 2, 1), body(2, 3, 4, 6, "-1/2")))
     assert "body 1 with D1 = 0" in stiff.case and stiff.seconds <= BUDGET
-    uncoupled = two_body_cost(two_body_coefficients(body(100, 30, 40, 50, 0), other))  # hinge at the centre: K = 0
+    uncoupled = two_body_cost(
+        two_body_coefficients(body(100, 30, 40, 50, 0), other)
+    )  # hinge at the centre: K = 0
     assert uncoupled.case.startswith("K = 0") and uncoupled.seconds <= BUDGET
 
 
@@ -104,7 +123,9 @@ FAMILY = dimensionless(F(1, 2), F(2), F(1, 3), F(5, 7))  # m1 m2 = 1 (tests/test
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
     db = tmp_path_factory.mktemp("two_body_budget") / "orbeq.sqlite3"
-    with TestClient(create_app(Settings(db_path=db, dask_threads=1, poll_seconds=0.2)), raise_server_exceptions=False) as c:
+    with TestClient(
+        create_app(Settings(db_path=db, dask_threads=1, poll_seconds=0.2)), raise_server_exceptions=False
+    ) as c:
         yield c
 
 
@@ -127,8 +148,17 @@ def test_a_request_over_the_budget_is_413_naming_jobs_before_any_solving(client)
 @pytest.mark.parametrize(
     "request_body, line",
     [
-        (FAMILY, {"a21", "a23", "a32", "b21", "b23", "b32"}),  # seed 001 (3.1): case 1 degenerates to a31 = -m1 b31
-        ({"body1": physical_json(body(2, 3, "5/2", 2, 1)), "body2": physical_json(body(2, 3, 4, 6, "-1/2"))}, None),
+        (
+            FAMILY,
+            {"a21", "a23", "a32", "b21", "b23", "b32"},
+        ),  # seed 001 (3.1): case 1 degenerates to a31 = -m1 b31
+        (
+            {
+                "body1": physical_json(body(2, 3, "5/2", 2, 1)),
+                "body2": physical_json(body(2, 3, 4, 6, "-1/2")),
+            },
+            None,
+        ),
     ],
 )
 def test_family_and_stiff_requests_are_answered_synchronously(client, request_body, line):
@@ -142,7 +172,10 @@ def test_family_and_stiff_requests_are_answered_synchronously(client, request_bo
 
 
 def test_an_axisymmetric_pair_is_answered_synchronously(client):
-    rods = {"body1": physical_json(body(100, 30, 40, 40, 1)), "body2": physical_json(body(20, 3, 5, 5, "-1/2"))}
+    rods = {
+        "body1": physical_json(body(100, 30, 40, 40, 1)),
+        "body2": physical_json(body(20, 3, 5, 5, "-1/2")),
+    }
     answer = client.post("/v1/two-body/equilibria", json=rods)
     assert answer.status_code == 200, answer.text
     assert answer.json()["families"] and not answer.json()["complete"]
@@ -161,4 +194,6 @@ def test_a_family_request_runs_as_a_job(client):
     assert not result["complete"]
     # seed 001 (3.1) at m1 m2 = 1: case 1 degenerates to the line a31 = -m1 b31
     line = {"a21", "a23", "a32", "b21", "b23", "b32"}
-    assert any(f["dimension"] == 1 and set(f["zero_coordinates"]) == line for f in result["families"]), result["families"]
+    assert any(f["dimension"] == 1 and set(f["zero_coordinates"]) == line for f in result["families"]), (
+        result["families"]
+    )

@@ -1,5 +1,6 @@
 """Certified verdicts against what we did not write: the Lagrange and DeBra-Delp regions of one rigid body (exact,
 boundaries included), a pencil with a known Jordan block, a Krein collision, balls against exact arithmetic."""
+
 from __future__ import annotations
 
 from fractions import Fraction as F
@@ -8,10 +9,11 @@ import numpy as np
 from flint import arb
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from test_potential import signed_permutation_rotations
 
 from mechanics.margins import krein_frequencies
 from mechanics.parameters import Inertia
-from mechanics.pencil import ball_spectrum, certified_spectrum, exact_spectrum
+from mechanics.pencil import ball_spectrum, exact_spectrum
 from mechanics.stability import (
     RULE_ENERGY,
     RULE_JORDAN,
@@ -21,7 +23,6 @@ from mechanics.stability import (
     judge,
     rigid_body_verdict,
 )
-from test_potential import signed_permutation_rotations
 
 IDENTITY = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 
@@ -109,10 +110,14 @@ def test_gyroscopic_boundary_on_both_sides_and_on_it(t, digits):
     assert {s.verdict for s in sides.values()} == {"linearly_stable", "unstable"}
     inside = next(s for s in sides.values() if s.verdict == "linearly_stable")
     gap = inside.margin["opposite_signature_gap"]
-    if gap is None:  # 10^-digits from the collision the frequencies' balls may not separate: signatures then undecided
+    if (
+        gap is None
+    ):  # 10^-digits from the collision the frequencies' balls may not separate: signatures then undecided
         assert any(f["krein"] is None for f in inside.margin["frequencies"]), inside.margin
     else:
-        assert 0 <= gap[0] <= gap[1] < 1e-2  # opposite signatures nearly meet (floats may round the lower end to 0)
+        assert (
+            0 <= gap[0] <= gap[1] < 1e-2
+        )  # opposite signatures nearly meet (floats may round the lower end to 0)
 
 
 def test_krein_collision_as_a_parameter_moves():
@@ -153,15 +158,21 @@ def test_semisimple_double_eigenvalue_is_not_a_jordan_block():
     s = exact_spectrum([[1, 0], [0, 1]], [[0, 0], [0, 0]], [[1, 0], [0, 1]])
     assert [(e.multiplicity, e.jordan) for e in s.eigenvalues] == [(2, 1)] * 2
     v = judge([[F(1), 0], [0, F(1)]], Pencil([[1, 0], [0, 1]], [[0, 0], [0, 0]], [[1, 0], [0, 1]]))
-    assert v.rule == RULE_ENERGY and v.margin["smallest_hessian_eigenvalue"][0] <= 1 <= v.margin["smallest_hessian_eigenvalue"][1]
+    assert (
+        v.rule == RULE_ENERGY
+        and v.margin["smallest_hessian_eigenvalue"][0] <= 1 <= v.margin["smallest_hessian_eigenvalue"][1]
+    )
 
 
 small = st.integers(min_value=-6, max_value=6)
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.lists(small, min_size=9, max_size=9), st.lists(small, min_size=3, max_size=3),
-       st.lists(small, min_size=6, max_size=6))
+@given(
+    st.lists(small, min_size=9, max_size=9),
+    st.lists(small, min_size=3, max_size=3),
+    st.lists(small, min_size=6, max_size=6),
+)
 def test_ball_enclosures_agree_with_the_exact_decision(m, g, k):
     """Random integer gyroscopic pencils (n = 3): wherever the ball path decides a location, it is the exact one."""
     A = np.array(m, dtype=int).reshape(3, 3)
@@ -174,37 +185,45 @@ def test_ball_enclosures_agree_with_the_exact_decision(m, g, k):
     balls = ball_spectrum(*([[arb(x) for x in row] for row in X] for X in (M, G, K)))
     growing_exact = bool(ex.growing())
     if balls.eigenvalues:
-        assert bool(balls.growing()) == growing_exact or any(e.location == "unresolved" for e in balls.eigenvalues)
+        assert bool(balls.growing()) == growing_exact or any(
+            e.location == "unresolved" for e in balls.eigenvalues
+        )
         if balls.on_axis():
             assert ex.on_axis()
     if ex.on_axis() and not ex.jordan_blocks():
         f = krein_frequencies(M, G, K, ex)
         neg_K = sum(1 for w in np.linalg.eigvalsh(np.array(K, float)) if w < 0)
-        assert sum(x.negative for x in f) == neg_K // 2  # Krein count: frequencies of negative energy = neg(K)/2
+        assert (
+            sum(x.negative for x in f) == neg_K // 2
+        )  # Krein count: frequencies of negative energy = neg(K)/2
 
 
 def test_energy_stable_rigid_body_margin_names_the_mode():
     """At a Lagrange point the margin is the smallest Hessian eigenvalue with its mode, by coordinate name."""
-    inertia = Inertia(F(3), F(5), F(4))  # I2 = 5 > I1 = 3 > I3 = 4? no: choose the equilibrium with Y <- y, Z <- x
+    inertia = Inertia(
+        F(3), F(5), F(4)
+    )  # I2 = 5 > I1 = 3 > I3 = 4? no: choose the equilibrium with Y <- y, Z <- x
     for R in signed_permutation_rotations():
         v = rigid_body_verdict(inertia, R)
         if v.verdict == "stable":
             m = v.margin
             lo, hi = m["smallest_hessian_eigenvalue"]
-            assert 0 < lo <= hi and len(m["mode"]) >= 1 and all(k.startswith("body1 about ") for k in m["mode"])
+            assert (
+                0 < lo <= hi and len(m["mode"]) >= 1 and all(k.startswith("body1 about ") for k in m["mode"])
+            )
             return
     raise AssertionError("no stable equilibrium among the 24")
 
 
 def test_resonances_up_to_order_four():
     """Enclosures exclude k . omega = 0 unless it holds: omega = (1, 2, 3 + 1/7) has 2 w1 - w2 = 0 only."""
-    from mechanics.margins import Frequency, resonances
     from mechanics.intervals import Interval
+    from mechanics.margins import Frequency, resonances
 
     def f(x):
         return Frequency(Interval(x - 1e-12, x + 1e-12), 1, 1, 0)
 
     assert resonances([f(1.0), f(2.0), f(3 + 1 / 7)]) == [[2, -1, 0]]
-    assert resonances([f(1.0), f(2 ** 0.5)]) == []
+    assert resonances([f(1.0), f(2**0.5)]) == []
     v = rigid_body_verdict(inertia_from_k(F(-1, 20), F(-3, 5)), IDENTITY)  # a DeBra-Delp point
     assert v.verdict == "linearly_stable" and isinstance(v.margin["resonances_to_order_4"], list)

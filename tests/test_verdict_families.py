@@ -1,4 +1,5 @@
 """Family verdicts: an axisymmetric body's spin Routh-reduced, the verdict on the family's normal space."""
+
 from __future__ import annotations
 
 from fractions import Fraction as F
@@ -49,7 +50,9 @@ def test_reduced_spectrum_is_the_limit_of_the_isolated_one():
         fam = family_verdict(rigid_body_chain(Inertia(F(3, 2), F(1), F(1))), [R])
         reduced = sorted(z.imag for z in fam.pencil_eigenvalues)
         eps = 1e-8
-        full = pencil_eigenvalues(linearize(rigid_body_chain(Inertia(1.5, 1 + eps, 1.0)), [np.array(R, float)]))
+        full = pencil_eigenvalues(
+            linearize(rigid_body_chain(Inertia(1.5, 1 + eps, 1.0)), [np.array(R, float)])
+        )
         slow = sorted(full, key=abs)[:2]
         assert all(abs(z) < 1e-3 for z in slow)
         rest = sorted(z.imag for z in full if all(z != w for w in slow))

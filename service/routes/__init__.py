@@ -1,4 +1,5 @@
 """One module per model; every module here that defines `router` is mounted by the app."""
+
 from __future__ import annotations
 
 import importlib

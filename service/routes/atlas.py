@@ -5,6 +5,7 @@ kept in the store, so the CSV and the figure of an atlas computed before (say, a
 A request whose missing points would take longer than the synchronous budget is answered 413: run it as a job,
 where it is spread over the Dask cluster.
 """
+
 from __future__ import annotations
 
 import csv
@@ -132,19 +133,26 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
                 counts=[b.counts[0].count, b.counts[1].count],
                 complex_counts=[b.counts[0].complex_count, b.counts[1].complex_count],
                 families=[b.counts[0].families, b.counts[1].families],
-                crossings=[CrossingOut(name=c.name, source=c.source, value=c.value, approx=c.approx) for c in b.crossings],
+                crossings=[
+                    CrossingOut(name=c.name, source=c.source, value=c.value, approx=c.approx)
+                    for c in b.crossings
+                ],
                 solves=b.solves,
             )
         )
         for c in b.crossings:
-            entry = bifurcations.setdefault(c.name, BifurcationOut(name=c.name, source=c.source, values=[], approx=[]))
+            entry = bifurcations.setdefault(
+                c.name, BifurcationOut(name=c.name, source=c.source, values=[], approx=[])
+            )
             if c.value not in entry.values:
                 entry.values.append(c.value)
                 entry.approx.append(c.approx)
     incomplete = sum(not p.result.complete for p in atlas.points)
     notes = []
     if incomplete:
-        notes.append(f"{incomplete} grid points are not proven complete (families or colliding solutions there)")
+        notes.append(
+            f"{incomplete} grid points are not proven complete (families or colliding solutions there)"
+        )
     unexplained = sum(not b.crossings for b in boundaries)
     if unexplained:
         notes.append(
@@ -181,13 +189,21 @@ def csv_text(atlas: Atlas) -> str:
     names = [s.name for s in atlas.spec.sweeps]
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
-    w.writerow(names + [f"{n}_exact" for n in names] + ["count", "complete", "families", *VERDICTS, "excluded"])
+    w.writerow(
+        names + [f"{n}_exact" for n in names] + ["count", "complete", "families", *VERDICTS, "excluded"]
+    )
     for p in atlas.points:
         r = p.result
         w.writerow(
             [float(p.values[n]) for n in names]
             + [str(p.values[n]) for n in names]
-            + [r.count, str(r.complete).lower(), r.families, *(r.by_verdict.get(v, 0) for v in VERDICTS), r.excluded or ""]
+            + [
+                r.count,
+                str(r.complete).lower(),
+                r.families,
+                *(r.by_verdict.get(v, 0) for v in VERDICTS),
+                r.excluded or "",
+            ]
         )
     return out.getvalue()
 
@@ -209,11 +225,15 @@ def atlas_csv(req: AtlasRequest, request: Request, budget: Budget = Depends(sync
     summary="The atlas as a heat map with the bifurcation curves (SVG or PNG)",
     responses={200: {"content": {"image/svg+xml": {}, "image/png": {}}, "description": "the picture"}},
 )
-def atlas_figure(req: AtlasFigureRequest, request: Request, budget: Budget = Depends(sync_budget)) -> Response:
+def atlas_figure(
+    req: AtlasFigureRequest, request: Request, budget: Budget = Depends(sync_budget)
+) -> Response:
     from mechanics.atlas_figure import render
 
     start = time.perf_counter()
     atlas_, _ = run(req, request, budget)
     data = render(atlas_, req.show, req.format)
     media = "image/png" if req.format == "png" else "image/svg+xml"
-    return Response(content=data, media_type=media, headers={"X-Orbeq-Seconds": f"{time.perf_counter() - start:.3f}"})
+    return Response(
+        content=data, media_type=media, headers={"X-Orbeq-Seconds": f"{time.perf_counter() - start:.3f}"}
+    )

@@ -1,4 +1,5 @@
 """POST /v1/chain/equilibria: every equilibrium of any chain of hinged bodies (SPEC.md, "Model: any chain")."""
+
 from __future__ import annotations
 
 import math

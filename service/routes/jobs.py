@@ -1,4 +1,5 @@
 """Jobs for long work: POST /v1/jobs stores and queues, GET /v1/jobs/{id} reads the store, POST .../cancel stops."""
+
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, HTTPException, Request
@@ -60,9 +61,7 @@ def checked_submission(submission: JobSubmission, request: Request) -> JobSubmis
         )
     errors = validation_errors(route, submission.request)
     if errors:
-        raise RequestValidationError(
-            [{**e, "loc": ("body", "request", *e.get("loc", ()))} for e in errors]
-        )
+        raise RequestValidationError([{**e, "loc": ("body", "request", *e.get("loc", ()))} for e in errors])
     return submission
 
 

@@ -1,11 +1,18 @@
 """Routes of the cylindrical-precession model (seed 002): one point's stability, and the (e, alpha) chart."""
+
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends
 
 from mechanics.precession import analyse_stability
 from mechanics.precession_hamiltonian import PrecessionParameters
-from schemas.precession import ChartRequest, ChartResponse, StabilityRequest, StabilityResponse, stability_response
+from schemas.precession import (
+    ChartRequest,
+    ChartResponse,
+    StabilityRequest,
+    StabilityResponse,
+    stability_response,
+)
 from service.errors import Budget, sync_budget
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
@@ -60,7 +67,13 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
     figure = render_text(grid, "svg", request.resonance_curves, beta)
     current_progress()(1.0)
     return ChartResponse(
-        e=grid.e.tolist(), alpha=grid.alpha.tolist(), stable=grid.stable.tolist(), region=grid.region.tolist(),
-        a1=grid.a1.tolist(), a2=grid.a2.tolist(), figure_format="svg", figure=figure,
+        e=grid.e.tolist(),
+        alpha=grid.alpha.tolist(),
+        stable=grid.stable.tolist(),
+        region=grid.region.tolist(),
+        a1=grid.a1.tolist(),
+        a2=grid.a2.tolist(),
+        figure_format="svg",
+        figure=figure,
         seconds=time.perf_counter() - start,
     )

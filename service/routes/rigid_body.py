@@ -1,4 +1,5 @@
 """POST /v1/rigid-body/equilibria: the classical baseline, one body."""
+
 from __future__ import annotations
 
 import time
@@ -24,7 +25,9 @@ def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
     result = solve_rigid_body(inertia, progress=current_progress())
     verdicts = P.verdicts_by_orbit(
         [e.point.orbit for e in result.equilibria],
-        lambda k: rigid_body_verdict(inertia, ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)),
+        lambda k: rigid_body_verdict(
+            inertia, ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)
+        ),
     )
     items = [
         RigidBodyEquilibriumOut(

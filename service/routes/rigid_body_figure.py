@@ -1,4 +1,5 @@
 """POST /v1/rigid-body/figure: the equilibria of /v1/rigid-body/equilibria drawn as boxes on the orbital plane (SVG)."""
+
 from __future__ import annotations
 
 from fastapi import APIRouter
@@ -21,7 +22,9 @@ from service.routes.rigid_body import equilibria as rigid_body_equilibria
 
 router = APIRouter(prefix="/v1/rigid-body", tags=["rigid body"])
 
-UNIT_MASS_NOTE = "the request has no mass: the box has unit mass and the moments given (only its proportions matter)"
+UNIT_MASS_NOTE = (
+    "the request has no mass: the box has unit mass and the moments given (only its proportions matter)"
+)
 
 
 def axes_text(pairs: list[str]) -> str:
@@ -60,9 +63,11 @@ def equilibrium_panels(answer: RigidBodyResponse, half: Vector, which: str) -> l
 def family_panels(answer: RigidBodyResponse, half: Vector) -> tuple[list[SpatialPanel], int]:
     """A panel for each family whose answer gives a member; and how many families have none."""
     return member_panels(
-        answer.families, 1,
+        answer.families,
+        1,
         lambda mats, title, caption, refs: rigid_body_panel(
-            mats[0], half, title, caption, refs=refs, key=("family",), family=True),
+            mats[0], half, title, caption, refs=refs, key=("family",), family=True
+        ),
     )
 
 
@@ -77,7 +82,9 @@ def figure_svg(req: RigidBodyFigureRequest) -> str:
         drawn, missing = family_panels(answer, half)
         panels += drawn
         if missing:
-            notes.append(f"{missing} families of equilibria (equal moments) are not drawn: the answer gives no member; see 'families'")
+            notes.append(
+                f"{missing} families of equilibria (equal moments) are not drawn: the answer gives no member; see 'families'"
+            )
     if not answer.complete:
         notes.append("completeness is not proven for this input: see the JSON answer's notes")
     n_stable = sum(e.stability.verdict == "stable" for e in answer.equilibria)
@@ -86,7 +93,9 @@ def figure_svg(req: RigidBodyFigureRequest) -> str:
         f"Rigid body A = {i.A}, B = {i.B}, C = {i.C}: {answer.count} equilibria, {n_stable} stable; "
         f"{shown} drawn (which: {req.which})"
     )
-    return render_spatial_svg(panels, req.columns, title=title, notes=notes, merge=req.merge, max_panels=req.max_panels)
+    return render_spatial_svg(
+        panels, req.columns, title=title, notes=notes, merge=req.merge, max_panels=req.max_panels
+    )
 
 
 @router.post(

@@ -1,19 +1,19 @@
 """POST /v1/three-body-planar/equilibria and /figure: planar equilibria of the three-body chain (seed 000)."""
+
 from __future__ import annotations
 
 import math
 import time
 from fractions import Fraction
 
-from flint import arb, fmpq
-
 from fastapi import APIRouter
 from fastapi.responses import Response
+from flint import arb, fmpq
 
 from mechanics.figures import render_svg
 from mechanics.linearization import three_body_chain
-from mechanics.stability import chain_verdict
 from mechanics.parameters import Inertia
+from mechanics.stability import chain_verdict
 from mechanics.three_body_planar import (
     Chain,
     EndBody,
@@ -39,6 +39,7 @@ from service import presenters as P
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/three-body-planar", tags=["three-body chain"])
+
 
 def pitch_matrix(s: Fraction, c) -> list[list]:
     """(1.1) with beta = gamma = 0, as exact balls: rows X, Y, Z; cos alpha a ball around +-sqrt(1 - s^2)."""
@@ -128,7 +129,9 @@ def response_of(sol: PlanarSolution, chain: Chain, seconds: float) -> ChainRespo
         else "completeness is not proven: see the groups' notes"
     )
     return ChainResponse(
-        coefficients=CoefficientsOut(L=[str(x) for x in c.L], N=[str(x) for x in c.N], P=[str(x) for x in c.P]),
+        coefficients=CoefficientsOut(
+            L=[str(x) for x in c.L], N=[str(x) for x in c.N], P=[str(x) for x in c.P]
+        ),
         count=sol.count,
         complete=sol.complete,
         by_group=sol.by_group(),
@@ -171,7 +174,11 @@ def figure_svg(req: FigureRequest) -> str:
             deg = ", ".join(f"{math.degrees(a):.1f}" for a in sample)
             free = ", ".join(f"alpha_{j + 1}" for j in f.varying)
             p, a = chain_panel(
-                chain, sample, f"family ({f.group})", (f"{free} free; one member:", f"alpha = {deg} deg"), True
+                chain,
+                sample,
+                f"family ({f.group})",
+                (f"{free} free; one member:", f"alpha = {deg} deg"),
+                True,
             )
             panels.append(p)
             arms.append(a)

@@ -1,4 +1,5 @@
 """POST /v1/two-body/equilibria: every equilibrium of two hinged bodies (seed 001)."""
+
 from __future__ import annotations
 
 import time
@@ -9,8 +10,7 @@ from fastapi import APIRouter, Depends
 from mechanics.orientation import ball_matrix
 from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.stability import two_body_verdict
-from mechanics.two_body import TwoBodyEquilibria, solve_two_body, VARIABLES
-from service.cost import two_body_estimate
+from mechanics.two_body import VARIABLES, TwoBodyEquilibria, solve_two_body
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,
@@ -19,6 +19,7 @@ from schemas.two_body import (
     TwoBodyResponse,
 )
 from service import presenters as P
+from service.cost import two_body_estimate
 from service.errors import Budget, sync_budget
 from service.progress import current_progress
 
@@ -82,7 +83,9 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
 @router.post(
     "/equilibria",
     response_model=TwoBodyResponse,
-    responses={413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"}},
+    responses={
+        413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"}
+    },
 )
 def equilibria(req: TwoBodyRequest, budget: Budget = Depends(sync_budget)) -> TwoBodyResponse:
     """Every real equilibrium of (2.1)-(2.2), certified, with completeness proven when it holds.

@@ -1,4 +1,5 @@
 """POST /v1/two-body/figure: the equilibria of /v1/two-body/equilibria drawn as two hinged boxes (SVG)."""
+
 from __future__ import annotations
 
 import threading
@@ -21,9 +22,9 @@ from mechanics.figures_spatial import (
     two_body_panel,
 )
 from mechanics.two_body import solve_two_body
-from service.cost import two_body_estimate
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
+from service.cost import two_body_estimate
 from service.errors import Budget, sync_budget
 from service.progress import current_progress
 from service.routes.two_body import coefficients_of, response_of
@@ -50,9 +51,14 @@ def geometry_of(req: TwoBodyRequest) -> Geometry:
     """Physical input: each body's equivalent box and its hinge; dimensionless input: unit cubes, hinges at 1."""
     if req.dimensionless is not None:
         cube = (0.5, 0.5, 0.5)
-        return Geometry((cube, cube), (1.0, float(req.dimensionless.coupling_sign)), (1.0, 1.0), (DIMENSIONLESS_NOTE,))
+        return Geometry(
+            (cube, cube), (1.0, float(req.dimensionless.coupling_sign)), (1.0, 1.0), (DIMENSIONLESS_NOTE,)
+        )
     bodies = (req.body1, req.body2)
-    halves = tuple(box_half_sizes(float(b.mass), float(b.inertia.A), float(b.inertia.B), float(b.inertia.C)) for b in bodies)
+    halves = tuple(
+        box_half_sizes(float(b.mass), float(b.inertia.A), float(b.inertia.B), float(b.inertia.C))
+        for b in bodies
+    )
     return Geometry(halves, tuple(float(b.hinge) for b in bodies), tuple(float(b.mass) for b in bodies))
 
 
@@ -109,8 +115,15 @@ def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list
         label = f"case {case}" if case[0].isdigit() else case
         panels.append(
             two_body_panel(
-                e.direction_cosines.body1, e.direction_cosines.body2, g.halves, g.hinges, g.masses,
-                f"{VERDICT_TEXT[v]} \u00b7 {label}", angle_lines(e), refs=(f"equilibria/{k}",), key=(v,),
+                e.direction_cosines.body1,
+                e.direction_cosines.body2,
+                g.halves,
+                g.hinges,
+                g.masses,
+                f"{VERDICT_TEXT[v]} \u00b7 {label}",
+                angle_lines(e),
+                refs=(f"equilibria/{k}",),
+                key=(v,),
             )
         )
     return panels
@@ -119,9 +132,20 @@ def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list
 def family_panels(answer: TwoBodyResponse, g: Geometry) -> tuple[list[SpatialPanel], int]:
     """A panel for each family whose answer gives a member; and how many families have none."""
     return member_panels(
-        answer.families, 2,
+        answer.families,
+        2,
         lambda mats, title, caption, refs: two_body_panel(
-            mats[0], mats[1], g.halves, g.hinges, g.masses, title, caption, refs=refs, key=("family",), family=True),
+            mats[0],
+            mats[1],
+            g.halves,
+            g.hinges,
+            g.masses,
+            title,
+            caption,
+            refs=refs,
+            key=("family",),
+            family=True,
+        ),
     )
 
 
@@ -138,10 +162,10 @@ def figure_of(answer: TwoBodyResponse, g: Geometry, opts: TwoBodyFigureRequest) 
         notes.append("completeness is not proven for this input: see the JSON answer's notes")
     n_stable = sum(e.stability.verdict == "stable" for e in answer.equilibria)
     shown = sum(not p.family for p in panels)
-    title = (
-        f"Two hinged bodies: {answer.count} equilibria, {n_stable} stable; {shown} drawn (which: {opts.which})"
+    title = f"Two hinged bodies: {answer.count} equilibria, {n_stable} stable; {shown} drawn (which: {opts.which})"
+    return render_spatial_svg(
+        panels, opts.columns, title=title, notes=notes, merge=opts.merge, max_panels=opts.max_panels
     )
-    return render_spatial_svg(panels, opts.columns, title=title, notes=notes, merge=opts.merge, max_panels=opts.max_panels)
 
 
 def figure_svg(req: TwoBodyFigureRequest, budget: Budget) -> str:
