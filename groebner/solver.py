@@ -28,6 +28,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
+import flint
 import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
@@ -37,7 +38,7 @@ from groebner.evaluate import CompiledSystem, newton
 from groebner.exact import precision
 from groebner.invariants import InvariantViolated, check
 from groebner.symmetry import SignGroup, Signs
-from groebner.system import System
+from groebner.system import Polynomial, System
 
 MAX_DENSE_DEGREE = 6000
 """Largest quotient dimension solved by dense eigenvectors."""
@@ -65,6 +66,12 @@ class Solutions:
     notes: tuple[str, ...] = ()
     method: str = "basis"
     """'strata' (exact, by zero pattern and rational univariate representation) or 'basis' (whole ideal, Krawczyk)."""
+    isolated_complete: bool | None = None
+    """Every isolated solution is listed (proven); with families, `complete` is False (no deg I) but this may hold."""
+
+    @property
+    def every_isolated_listed(self) -> bool:
+        return self.complete if self.isolated_complete is None else self.isolated_complete
 
     @property
     def real(self) -> tuple[CertifiedPoint, ...]:
@@ -360,7 +367,7 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
     strata = solve_by_strata(system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f))
     families = []
     for st in strata:
-        if st.points is None:
+        if st.dimension > 0:
             nonzero = tuple(i for i in range(system.nvars) if i not in st.zero)
             families.append(
                 Component(
@@ -371,31 +378,37 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
             )
     points: list[CertifiedPoint] = []
     exact = []
-    for st in strata:
-        for p in st.points or ():
+    doubt: list[bool] = []
+    where: list[tuple[int, int]] = []
+    for s, st in enumerate(strata):
+        for k, p in enumerate(st.points):
             points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
             exact.append(p)
+            doubt.append(bool(st.undecided and st.undecided[k]))
+            where.append((s, k))
     orbit = _orbits(points, group) if points else []
     simple: dict[int, bool] = {}
     for i in range(len(points)):
         if orbit[i] not in simple:
             simple[orbit[i]] = exact[i].multiplicity == 1 and _jacobian_simple(compiled, exact[i].values)
+    notes: list[str] = [
+        f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
+    ]
+    isolated_complete = None
+    if families:
+        keep, more, isolated_complete = _isolated_beside_families(
+            system, strata, points, exact, where, orbit, simple, doubt
+        )
+        points, orbit = [points[i] for i in keep], [orbit[i] for i in keep]
+        notes += more
     unresolved = sorted({o for o in orbit if not simple[o]})
     points = [
         CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, orbit[i], 1 if simple[orbit[i]] else None)
         for i, p in enumerate(points)
     ]
-    notes: list[str] = [
-        f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
-    ]
     degree: int | None = len(points)
     complete = True
     if families:
-        notes += [
-            f"the solution set has positive-dimensional components ({len(families)} strata by zero pattern are families)",
-            "every isolated solution of the finite strata is listed exactly; isolated solutions inside a family's "
-            "stratum are not separated from it",
-        ]
         degree, complete = None, False
     elif unresolved:
         in_stratum = {orbit[i]: e.multiplicity for i, e in enumerate(exact)}
@@ -410,9 +423,120 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
         tuple(families),
         tuple(notes),
         method="strata",
+        isolated_complete=isolated_complete,
     )
     check(result, group)
     return result
+
+
+def _isolated_beside_families(
+    system, strata, points, exact, where, orbit, simple, doubt
+) -> tuple[list[int], list[str], bool]:
+    """Which listed points are proven isolated when the solution set has families, and what the answer says.
+
+    A point whose Jacobian is nonsingular is isolated. Otherwise it must be off its own stratum's family
+    pieces (groebner.isolated.separate) and off the closure of every family stratum with fewer zeros than its
+    own (only those closures reach its stratum): then it is isolated; on one of them it is a family member
+    (a point of a positive-dimensional set), left out; the rest are left out as undecided, and named.
+    """
+    from groebner.isolated import closure, excluded, located
+    from groebner.strata import stratum_system
+
+    names = system.variables
+    rng = random.Random(20261215)
+    fam = [st for st in strata if st.dimension > 0]
+    closures: dict[tuple[int, ...], tuple[Polynomial, ...]] = {}
+
+    def closure_of(zero):
+        if zero not in closures:
+            closures[zero] = closure(system, zero)
+        return closures[zero]
+
+    status: dict[int, str] = {}  # index -> "isolated" | "member" | "undecided"
+    for i in range(len(points)):
+        if simple[orbit[i]]:
+            status[i] = "isolated"
+        elif doubt[i]:
+            status[i] = "undecided"
+    by_stratum: dict[int, list[int]] = {}
+    for i in range(len(points)):
+        if i not in status:
+            by_stratum.setdefault(where[i][0], []).append(i)
+    for s, members in by_stratum.items():
+        st = strata[s]
+        below = [f for f in fam if frozenset(f.zero) < frozenset(st.zero)]
+        if not below:
+            for i in members:
+                status[i] = "isolated"
+            continue
+        verdict = {i: "isolated" for i in members}
+        for f in below:
+            C = closure_of(f.zero)
+            if st.dimension > 0:  # its points are not all known: only the balls decide
+                for i in members:
+                    if not excluded(exact[i].values, C) and verdict[i] == "isolated":
+                        verdict[i] = "undecided"
+                continue
+            base, keep = stratum_system(system, st.zero), [j for j in range(system.nvars) if j not in st.zero]
+            on = located(base, [_in_stratum(p, keep) for p in st.points], _restricted(C, st.zero, keep), rng)
+            for i in members:
+                v = on[where[i][1]]
+                if v is True:
+                    verdict[i] = "member"
+                elif v is None and verdict[i] == "isolated":
+                    verdict[i] = "undecided"
+        status.update(verdict)
+    keep_ix = [i for i in range(len(points)) if status[i] == "isolated"]
+    left = [i for i in range(len(points)) if status[i] == "undecided"]
+    n_members = sum(1 for v in status.values() if v == "member")
+    notes = [
+        f"the solution set has positive-dimensional components ({len(fam)} strata by zero pattern are families)"
+    ]
+    if n_members:
+        notes.append(
+            f"{n_members} solutions of finite strata lie on the closure of a family: members, not listed"
+        )
+    failed = [st for st in fam if not st.separated]
+    if not left and not failed:
+        notes.append(
+            "every isolated solution is listed: family strata split by factoring and their finite pieces' points "
+            "separated exactly from the family pieces; points with a singular Jacobian tested exactly against the "
+            "closures of the families (groebner.isolated)"
+        )
+    if left:
+        patterns = sorted({tuple(names[j] for j in points[i].zeros) for i in left})
+        notes.append(
+            f"{len(left)} solutions with a singular Jacobian are not listed: not decided whether they lie on a "
+            "family; their zero patterns: "
+            + "; ".join(", ".join(z) + " = 0" if z else "none zero" for z in patterns)
+        )
+    for st in failed:
+        notes.append(
+            "the family stratum " + ", ".join(names[j] for j in st.zero) + " = 0 could not be split: "
+            "isolated solutions inside it are not separated from its family"
+        )
+    return keep_ix, notes, not left and not failed
+
+
+def _in_stratum(p, keep: list[int]):
+    """A point of a stratum in stratum_system's coordinates: its nonzero coordinates and t = 1 / their product."""
+    from groebner.exact import ExactPoint
+
+    values = [p.values[j] for j in keep]
+    prod = flint.acb(1)
+    for v in values:
+        prod *= v
+    return ExactPoint(tuple(values) + (1 / prod,), p.multiplicity, p.real)
+
+
+def _restricted(C, zero, keep: list[int]) -> System:
+    """Equations in all variables restricted to a stratum (x_zero = 0), in stratum_system's variables (x_keep, t)."""
+    out = []
+    for f in C:
+        terms = {tuple(m[j] for j in keep) + (0,): c for m, c in f.terms if not any(m[j] for j in zero)}
+        if terms:
+            out.append(Polynomial.from_terms(terms))
+    return System(tuple(f"x{j}" for j in keep) + ("_t",), tuple(out))
 
 
 def _multiplicities(

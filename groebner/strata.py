@@ -20,6 +20,7 @@ from functools import lru_cache
 import flint
 
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
+from groebner.isolated import TooManyPieces, separate
 from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System, saturated
@@ -82,13 +83,20 @@ def stratum_system(system: System, zero: tuple[int, ...]) -> System:
 
 @dataclass(frozen=True)
 class Stratum:
-    """The solutions with exactly the coordinates `zero` equal to 0; None when they are not finitely many."""
+    """The solutions with exactly the coordinates `zero` equal to 0.
+
+    A finite stratum (dimension 0) lists all its points and its degree. A stratum with a family
+    (dimension > 0, degree None) lists the candidates for isolated points that `groebner.isolated` separated
+    from its family pieces; `undecided[i]` marks a candidate that may lie on one, and `separated` is False
+    when the split itself failed (then no candidate is known).
+    """
 
     zero: tuple[int, ...]
-    points: tuple[ExactPoint, ...] | None
+    points: tuple[ExactPoint, ...]
     degree: int | None
     dimension: int = 0
-    """The stratum's dimension: 0 when finite (points given), else that of the family it is."""
+    undecided: tuple[bool, ...] = ()
+    separated: bool = True
 
 
 def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
@@ -162,11 +170,27 @@ def solve_stratum(
     Q = quotient(system, zero, pairs, group)
     found = quotient_points(Q, rng)
     if isinstance(found, int):
-        return Stratum(zero, None, None, found)
+        return _family_stratum(Q, zero, found, rng)
     qpoints, degree = found
+    return Stratum(zero, _lifted(Q, qpoints), degree * Q.order)
+
+
+def _lifted(Q: Quotient, qpoints: Sequence[ExactPoint]) -> tuple[ExactPoint, ...]:
+    """Every solution of the stratum over the given solutions of its quotient system (|H| over each)."""
     with precision(max(WORKING_BITS, *(_bits_of(p) for p in qpoints)) if qpoints else WORKING_BITS):
-        points = tuple(p for pt in qpoints for p in lift(Q, pt))
-    return Stratum(zero, points, degree * Q.order)
+        return tuple(p for pt in qpoints for p in lift(Q, pt))
+
+
+def _family_stratum(Q: Quotient, zero: tuple[int, ...], dimension: int, rng: random.Random) -> Stratum:
+    """A stratum with a family: its isolated candidates separated from the family pieces (groebner.isolated)."""
+    try:
+        sep = separate(Q.system, rng, nonzero=True)
+    except (TooManyPieces, NotZeroDimensional, ArithmeticError):
+        return Stratum(zero, (), None, dimension, separated=False)
+    n = Q.base.nvars
+    qpoints = [ExactPoint(p.values[:n], p.multiplicity, p.real) for p in sep.points]
+    undecided = tuple(u for u in sep.undecided for _ in range(Q.order))
+    return Stratum(zero, _lifted(Q, qpoints), None, dimension, undecided)
 
 
 def solve_by_strata(
@@ -183,7 +207,7 @@ def solve_by_strata(
     out = []
     for k, zero in enumerate(patterns):
         st = solve_stratum(system, zero, rng, pairs, group)
-        if st.points is None or st.points:
+        if st.dimension > 0 or st.points:
             out.append(st)
         progress((k + 1) / len(patterns))
     return out
