@@ -20,6 +20,7 @@ from __future__ import annotations
 import random
 from contextlib import contextmanager
 from dataclasses import dataclass
+from functools import lru_cache
 
 import flint
 
@@ -154,6 +155,19 @@ def _relative_width(values: list[flint.acb]) -> float:
     return worst
 
 
+@dataclass(frozen=True)
+class Representation:
+    """A rational univariate representation of a zero-dimensional ideal J (steps 1-3 of the module docstring)."""
+
+    degree: int
+    chi: flint.fmpz_poly
+    """The square-free characteristic polynomial of the separating form on sqrt J, with integer coefficients."""
+    rur: tuple[tuple[flint.fmpq, ...], ...]
+    """x_k = rur[k](theta) for the first nvars coordinates."""
+    factors: tuple[tuple[flint.fmpq_poly, int], ...]
+    """The square-free factorisation of chi_J: the multiplicity of each root in J."""
+
+
 def solve_zero_dimensional(
     system: System,
     nvars: int | None = None,
@@ -167,12 +181,23 @@ def solve_zero_dimensional(
     `nvars` (default all): only the first nvars coordinates are returned (later ones, e.g. a
     Rabinowitsch variable, are functions of them). With `nonzero` (the caller knows no coordinate
     vanishes, e.g. a saturated stratum) the precision is raised until every ball also excludes 0.
-    Raises NotZeroDimensional otherwise.
+    Raises NotZeroDimensional otherwise. The representation is kept (`representation`, a small cache), so
+    the same system solved again to a tighter target costs only the root isolation; `rng` is not used (the
+    representation's linear forms come from a fixed seed, so that it can be kept).
     """
-    rng = rng or random.Random(20261214)
+    rep = representation(system, nvars)
+    if rep is None:
+        return ExactSolutions((), 0)
+    return isolate(rep, bits, target, nonzero)
+
+
+@lru_cache(maxsize=128)
+def representation(system: System, nvars: int | None = None) -> Representation | None:
+    """The rational univariate representation of the system's ideal; None when it has no solution."""
+    rng = random.Random(20261214)
     gb = groebner_basis(system)
     if gb.is_unit:
-        return ExactSolutions((), 0)
+        return None
     dim = gb.dimension()
     if dim != 0:
         raise NotZeroDimensional("the ideal is not zero-dimensional", dim)
@@ -220,13 +245,20 @@ def solve_zero_dimensional(
     P = flint.fmpq_mat(d, d, [powers[j][i, 0] for i in range(d) for j in range(d)])
     targets = [_vector(radical, _lift(radical, {_unit(nv, i): 1}), index) for i in range(nvars)]
     R = P.solve(flint.fmpq_mat(d, nvars, [targets[k][i] for i in range(d) for k in range(nvars)]))
-    rur = [[R[j, k] for j in range(d)] for k in range(nvars)]
-    factors = [(f, m) for f, m in chi_J.factor_squarefree()[1]]
-    points = []
-    chi_int = _integer_poly(chi)
+    rur = tuple(tuple(R[j, k] for j in range(d)) for k in range(nvars))
+    factors = tuple((f, int(m)) for f, m in chi_J.factor_squarefree()[1])
+    return Representation(degree, _integer_poly(chi), rur, factors)
+
+
+def isolate(
+    rep: Representation, bits: int = 128, target: float = 1e-30, nonzero: bool = False
+) -> ExactSolutions:
+    """The solutions of a representation in balls of relative radius <= target (step 4 of the module docstring)."""
+    rur = [list(r) for r in rep.rur]
+    factors = list(rep.factors)
     while True:
         with precision(bits):
-            roots = chi_int.complex_roots()
+            roots = rep.chi.complex_roots()
             points = []
             ok = True
             for theta, _ in roots:
@@ -251,7 +283,7 @@ def solve_zero_dimensional(
         bits *= 2
         if bits > 1 << 16:
             raise ArithmeticError("precision needed exceeds 65536 bits")
-    return ExactSolutions(tuple(points), degree, bits)
+    return ExactSolutions(tuple(points), rep.degree, bits)
 
 
 def _multiplicity(factors: list[tuple[flint.fmpq_poly, int]], theta: flint.acb) -> int:

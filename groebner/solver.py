@@ -312,11 +312,9 @@ def _ordered(points: list[CertifiedPoint]) -> list[CertifiedPoint]:
     return sorted(points, key=lambda p: (not p.real, tuple(round(v.real, 12) + 0.0 for v in p.midpoint)))
 
 
-def _jacobian_simple(compiled: CompiledSystem, values) -> bool:
+def _jacobian_simple(compiled: CompiledSystem, values, bits: int = 256) -> bool:
     """True when det J excludes 0 at the ball: the solution is simple (multiplicity 1) in I."""
-    import flint
-
-    with precision(256):
+    with precision(bits):
         J = compiled.jacobian_ball(list(values), flint.acb(0))
         det = flint.acb_mat(J).det()
     return not det.contains(0)
@@ -359,6 +357,41 @@ def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
     return [int(v) for v in label]
 
 
+TARGET = 1e-30
+"""Relative radius of the exact solutions' balls on the first pass."""
+TIGHTER = 3
+"""Passes that square the target (1e-60, 1e-120, 1e-240) for strata whose simple points the Jacobian left undecided."""
+
+
+def _collected(strata):
+    """The strata's points as certified boxes, their exact balls, whether undecided beside a family, and where."""
+    points: list[CertifiedPoint] = []
+    exact = []
+    doubt: list[bool] = []
+    where: list[tuple[int, int]] = []
+    for s, st in enumerate(strata):
+        for k, p in enumerate(st.points):
+            points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
+            exact.append(p)
+            doubt.append(bool(st.undecided and st.undecided[k]))
+            where.append((s, k))
+    return points, exact, doubt, where
+
+
+def _simple_orbits(compiled, exact, orbit, target: float) -> dict[int, bool]:
+    """Per orbit: simple in its stratum and det J excludes 0 on the balls (at a precision that keeps them)."""
+    import math
+
+    bits = max(256, int(-2 * math.log2(target)) + 64)
+    simple: dict[int, bool] = {}
+    for i in range(len(exact)):
+        if orbit[i] not in simple:
+            simple[orbit[i]] = exact[i].multiplicity == 1 and _jacobian_simple(
+                compiled, exact[i].values, bits
+            )
+    return simple
+
+
 def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
     """The exact stratified method; strata that are not finite are families, described by their equations."""
     from groebner.decompose import Branch, describe
@@ -376,21 +409,29 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
                     tuple(system.variables[i] for i in st.zero),
                 )
             )
-    points: list[CertifiedPoint] = []
-    exact = []
-    doubt: list[bool] = []
-    where: list[tuple[int, int]] = []
-    for s, st in enumerate(strata):
-        for k, p in enumerate(st.points):
-            points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
-            exact.append(p)
-            doubt.append(bool(st.undecided and st.undecided[k]))
-            where.append((s, k))
+    points, exact, doubt, where = _collected(strata)
     orbit = _orbits(points, group) if points else []
-    simple: dict[int, bool] = {}
-    for i in range(len(points)):
-        if orbit[i] not in simple:
-            simple[orbit[i]] = exact[i].multiplicity == 1 and _jacobian_simple(compiled, exact[i].values)
+    simple = _simple_orbits(compiled, exact, orbit, TARGET)
+    target = TARGET
+    sign_group = None
+    for _ in range(TIGHTER):  # simple in its stratum, yet the Jacobian undecided: the balls are too wide
+        doubtful = {
+            where[i][0] for i in range(len(points)) if not simple[orbit[i]] and exact[i].multiplicity == 1
+        }
+        doubtful = {s for s in doubtful if strata[s].dimension == 0}
+        if not doubtful:
+            break
+        target = target * target
+        if sign_group is None:
+            from groebner.quotient import sign_symmetries
+            from groebner.strata import solve_stratum
+
+            sign_group = sign_symmetries(system, pairs)
+        for s in sorted(doubtful):
+            strata[s] = solve_stratum(system, strata[s].zero, rng, pairs, sign_group, target=target)
+        points, exact, doubt, where = _collected(strata)
+        orbit = _orbits(points, group)
+        simple = _simple_orbits(compiled, exact, orbit, target)
     notes: list[str] = [
         f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
     ]

@@ -99,26 +99,28 @@ class Stratum:
     separated: bool = True
 
 
-def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
+def quotient_points(
+    Q: Quotient, rng: random.Random, target: float = 1e-30
+) -> tuple[list[ExactPoint], int] | int:
     """The solutions of the quotient system (in y, z, r) and its degree (its dimension if not finite); squares z
     eliminated where they occur affinely."""
     base = Q.base
     E = eliminate(base, affine_variables(base.equations, Q.squares), rng)
     if E is None:
-        return _plain(Q, rng)
+        return _plain(Q, rng, target)
     try:
-        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng, nonzero=True)
+        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng, nonzero=True, target=target)
         points = []
         for p in main.points:
             with precision(max(WORKING_BITS, 2 * main.bits)):
                 values = substitute_back(E, list(p.values), base.nvars)
             if values is None:
-                return _plain(Q, rng)
+                return _plain(Q, rng, target)
             z = [values[i] for i in E.eliminated]
             if any(v.contains(0) for v in z):
                 if all(v.real == 0 and v.imag == 0 for v in z if v.contains(0)):
                     continue  # exactly outside the stratum (cannot happen with balls; kept for clarity)
-                return _plain(Q, rng)  # z_i = 0 not decided: solve without elimination
+                return _plain(Q, rng, target)  # z_i = 0 not decided: solve without elimination
             if p.real:
                 values = [flint.acb(v.real) for v in values]
             points.append(ExactPoint(tuple(values), p.multiplicity, p.real))
@@ -127,20 +129,20 @@ def quotient_points(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], 
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
             sol = solve_zero_dimensional(
-                saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True
+                saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True, target=target
             )
             points += list(sol.points)
             degree += sol.degree
             earlier.append(f)
     except NotZeroDimensional:
-        return _plain(Q, rng)
+        return _plain(Q, rng, target)
     return points, degree
 
 
-def _plain(Q: Quotient, rng: random.Random) -> tuple[list[ExactPoint], int] | int:
+def _plain(Q: Quotient, rng: random.Random, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
     """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
     try:
-        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng, nonzero=True)
+        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng, nonzero=True, target=target)
     except NotZeroDimensional as exc:
         return exc.dimension
     return list(sol.points), sol.degree
@@ -165,10 +167,11 @@ def solve_stratum(
     rng: random.Random,
     pairs: Sequence[tuple[int, int]] = (),
     group: Sequence[F2Vector] = (),
+    target: float = 1e-30,
 ) -> Stratum:
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
-    found = quotient_points(Q, rng)
+    found = quotient_points(Q, rng, target)
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
     qpoints, degree = found
