@@ -11,6 +11,14 @@ from schemas.exact import Exact
 MAX_POINTS = 10_000
 """Largest grid (a 100 x 100 atlas); larger ones are refused with a message."""
 
+EXAMPLE = {
+    "model": "rigid-body",
+    "fixed": {"A": 30, "C": 50},
+    "sweep": [{"name": "B", "from": 25, "to": 55, "steps": 7}],
+    "refine": 2,
+}
+"""One body, B swept across A and C: the counts change where two moments are equal (families), about 1 s."""
+
 MODEL_PARAMETERS = {
     "two-body": ("m1", "m2", "n1", "n2"),
     "rigid-body": ("A", "B", "C"),
@@ -23,10 +31,14 @@ class SweepIn(BaseModel):
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
-    name: str = Field(description="a parameter of the model, e.g. m1", examples=["m1"])
-    start: Exact = Field(alias="from")
-    stop: Exact = Field(alias="to")
-    steps: int = Field(ge=1, le=500)
+    name: str = Field(
+        description="a parameter of the model: two-body m1, m2, n1, n2 (dimensionless, seed 001); rigid-body "
+        "A, B, C (kg m^2)",
+        examples=["m1"],
+    )
+    start: Exact = Field(alias="from", description="first value, in the parameter's units")
+    stop: Exact = Field(alias="to", description="last value, in the parameter's units")
+    steps: int = Field(ge=1, le=500, description="number of values from `from` to `to`, both included")
 
     @model_validator(mode="after")
     def _range(self):
@@ -38,23 +50,16 @@ class SweepIn(BaseModel):
 class AtlasRequest(BaseModel):
     """A model, its fixed parameters, one or two sweeps; `refine` bisections of each boundary."""
 
-    model_config = ConfigDict(
-        extra="forbid",
-        json_schema_extra={
-            "examples": [
-                {
-                    "model": "two-body",
-                    "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-                    "sweep": [{"name": "m1", "from": "17/10", "to": "23/10", "steps": 2}],
-                    "refine": 3,
-                }
-            ]
-        },
-    )
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE]})
 
-    model: Literal["two-body", "rigid-body"]
-    fixed: dict[str, Exact] = Field(default_factory=dict)
-    sweep: list[SweepIn] = Field(min_length=1, max_length=2)
+    model: Literal["two-body", "rigid-body"] = Field(
+        description="two-body: seed 001's dimensionless m1, m2, n1, n2 (and coupling_sign); rigid-body: the "
+        "principal moments A, B, C, kg m^2"
+    )
+    fixed: dict[str, Exact] = Field(
+        default_factory=dict, description="the parameters not swept, by name, in their units"
+    )
+    sweep: list[SweepIn] = Field(min_length=1, max_length=2, description="one or two swept parameters")
     coupling_sign: StrictInt = Field(
         1, description="two-body: the sign of K = M a1 a2, 1 or -1 (verdicts depend on it)"
     )
@@ -97,8 +102,10 @@ class AtlasRequest(BaseModel):
 class AtlasFigureRequest(AtlasRequest):
     """The atlas as a picture: a heat map of one count (one sweep: a step plot), bifurcation curves drawn."""
 
-    format: Literal["svg", "png"] = "svg"
-    show: Literal["count", "stable", "linearly_stable", "unstable", "undetermined"] = "count"
+    format: Literal["svg", "png"] = Field("svg", description="the picture's format")
+    show: Literal["count", "stable", "linearly_stable", "unstable", "undetermined"] = Field(
+        "count", description="what the colour counts: all real isolated equilibria, or those of one verdict"
+    )
 
 
 class CrossingOut(BaseModel):

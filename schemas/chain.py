@@ -15,6 +15,7 @@ from itertools import combinations
 from pydantic import BaseModel, Field, StrictBool, field_validator, model_validator
 
 from schemas.common import (
+    DIRECTION_COSINES,
     AlignmentOut,
     Certificate,
     FamilyOut,
@@ -67,19 +68,22 @@ def physical_tensor(J: list[list[Fraction]]) -> str | None:
 class ChainBodyIn(Strict):
     """One body of the chain: mass, inertia (principal moments or a full tensor in body axes), hinge points."""
 
-    mass: Exact = Field(description="mass, positive")
+    mass: Exact = Field(description="mass, kg (positive)")
     inertia: InertiaIn | None = Field(
-        None, description="principal moments A, B, C about the body axes x, y, z"
+        None, description="principal central moments A, B, C about the body axes x, y, z, kg m^2"
     )
     inertia_tensor: list[list[Exact]] | None = Field(
         None,
-        description="full symmetric inertia tensor about the centre of mass, body axes (instead of inertia)",
+        description="full symmetric 3 x 3 inertia tensor about the centre of mass in body axes, kg m^2 "
+        "(instead of inertia)",
     )
     prev: list[Exact] | None = Field(
-        None, description="hinge with the previous body, from this body's centre of mass, body axes"
+        None,
+        description="[x, y, z], m: the hinge with the previous body, from this body's centre of mass, in body axes",
     )
     next: list[Exact] | None = Field(
-        None, description="hinge with the next body, from this body's centre of mass, body axes"
+        None,
+        description="[x, y, z], m: the hinge with the next body, from this body's centre of mass, in body axes",
     )
 
     _mass = field_validator("mass")(positive_mass)
@@ -110,7 +114,11 @@ class ChainBodyIn(Strict):
 
 
 class ChainRequest(Strict):
-    """A chain of 1..6 rigid bodies joined by ideal spherical hinges (or cylindrical ones normal to the orbit plane)."""
+    """A chain of 1..6 rigid bodies joined by ideal spherical hinges (or cylindrical ones normal to the orbit plane).
+
+    SI units (kg, m, kg m^2). Orbital frame: X along the velocity, Y along the orbit normal (r x v), Z along the
+    radius vector; body frame x, y, z: the axes in which each body's inertia and hinge points are given.
+    """
 
     bodies: list[ChainBodyIn] = Field(description="bodies in chain order")
     planar: StrictBool = Field(
@@ -139,7 +147,7 @@ class ChainRequest(Strict):
 
 class ChainEquilibriumOut(BaseModel):
     direction_cosines: list[Matrix3] = Field(
-        description="one 3x3 matrix per body, in chain order: rows X, Y, Z (orbital); columns x, y, z (body)"
+        description="one 3x3 matrix per body, in chain order: " + DIRECTION_COSINES
     )
     radius: list[Matrix3] = Field(
         description="each true direction cosine lies within this distance of the given one"
@@ -147,7 +155,9 @@ class ChainEquilibriumOut(BaseModel):
     exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
     alignment: AlignmentOut
     pitch: list[float] | None = Field(
-        None, description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians"
+        None,
+        description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians: body i turned by alpha_i "
+        "about the orbit normal Y (R_i = [[cos a, 0, sin a], [0, 1, 0], [-sin a, 0, cos a]])",
     )
     stability: Stability
 

@@ -1,4 +1,12 @@
-"""Request and response pieces shared by the models: inertia, bodies, matrices, verdicts, families."""
+"""Request and response pieces shared by the models: inertia, bodies, matrices, verdicts, families.
+
+Units: SI throughout (kg, m, kg m^2); any consistent units give the same equilibria and verdicts, since scaling
+every mass times length^2 and every moment by one factor scales V, M, G and K of the linearisation alike.
+Frames (SPEC.md, seed 001 fig. 1): the orbital frame OXYZ has X along the orbital velocity, Z along the radius
+vector (from the Earth's centre to the system's centre of mass, pointing away from the Earth) and Y = Z x X along
+the orbit normal, i.e. along the orbital angular momentum r x v (the frame turns about +Y at the orbital rate
+omega0). A body frame xyz is the body's principal central axes of inertia.
+"""
 
 from __future__ import annotations
 
@@ -25,9 +33,9 @@ def positive_mass(v):
 class InertiaIn(Strict):
     """Principal central moments of inertia about the body axes x, y, z (non-negative, triangle inequalities)."""
 
-    A: Exact = Field(description="moment about x")
-    B: Exact = Field(description="moment about y")
-    C: Exact = Field(description="moment about z")
+    A: Exact = Field(description="principal central moment of inertia about the body x axis, kg m^2 (>= 0)")
+    B: Exact = Field(description="principal central moment of inertia about the body y axis, kg m^2 (>= 0)")
+    C: Exact = Field(description="principal central moment of inertia about the body z axis, kg m^2 (>= 0)")
 
     @model_validator(mode="after")
     def _physical(self):
@@ -44,14 +52,41 @@ class InertiaIn(Strict):
 class HingedBodyIn(Strict):
     """A body with its hinge on the principal x-axis at (hinge, 0, 0)."""
 
-    mass: Exact = Field(description="mass, positive")
-    inertia: InertiaIn
-    hinge: Exact = Field(description="x-coordinate a_i of the hinge in the body's principal frame")
+    mass: Exact = Field(description="mass M_i of the body, kg (positive)")
+    inertia: InertiaIn = Field(
+        description="principal central moments A_i, B_i, C_i about the body axes x, y, z, kg m^2"
+    )
+    hinge: Exact = Field(
+        description="a_i, m: the hinge is the point (a_i, 0, 0) of the body frame, i.e. on the body's principal x "
+        "axis at signed distance a_i from its centre of mass (the sign says which end; K = M a1 a2 with "
+        "M = M1 M2 / (M1 + M2))"
+    )
 
     _mass = field_validator("mass")(positive_mass)
 
 
 Matrix3 = list[list[float]]
+"""A direction-cosine matrix: entry [m][n] is the cosine between orbital axis m (X, Y, Z) and body axis n (x, y, z)."""
+
+FRAMES = (
+    "orbital frame: X along the orbital velocity, Y along the orbit normal (the orbital angular momentum r x v), "
+    "Z along the radius vector, away from the Earth; body frame: principal central axes x, y, z"
+)
+DIRECTION_COSINES = (
+    "rows X, Y, Z (orbital), columns x, y, z (body): entry [m][n] is the cosine between orbital axis m and body "
+    "axis n, so a vector with body components v has orbital components R v; det R = +1. " + FRAMES
+)
+
+HESSIAN_UNITS = (
+    "Hessian eigenvalues are second derivatives of V (the energy integral divided by omega0^2) per rad^2 of small "
+    "rotations about the body axes: kg m^2 for physical input (times omega0^2 they are J/rad^2), units of |K| for "
+    "dimensionless input"
+)
+PENCIL_UNITS = (
+    "eigenvalues lambda of lambda^2 M + lambda G + K and frequencies omega are in units of the orbital rate omega0 "
+    "(time tau = omega0 t): a growth rate 0.1 means perturbations grow like exp(0.1 omega0 t), a frequency 1 is "
+    "once per orbit in the orbital frame; multiply by omega0 (rad/s) for SI"
+)
 
 Verdict = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
@@ -65,25 +100,44 @@ class Stability(BaseModel):
         None,
         description="how far the verdict is from changing: stable -> smallest Hessian eigenvalue and its mode; "
         "linearly_stable -> frequencies, Krein signatures, smallest gap between opposite signatures; "
-        "unstable -> largest growth rate (certified intervals [lo, hi])",
+        "unstable -> largest growth rate (certified intervals [lo, hi]). Units: "
+        + HESSIAN_UNITS
+        + "; "
+        + PENCIL_UNITS,
     )
     evidence: dict = Field(default_factory=dict)
 
 
 class AnglesOut(BaseModel):
-    """Pitch alpha, yaw beta, roll gamma of (1.1), radians."""
+    """Pitch alpha, yaw beta, roll gamma (seed 001 (1.1)), radians: the body frame is the orbital frame turned
+    by alpha about Y, then by beta about the turned z axis, then by gamma about the body x axis (R = R_Y(alpha)
+    R_z(beta) R_x(gamma), right-handed; all zero: x || X, y || Y, z || Z)."""
 
-    pitch: float
-    yaw: float
-    roll: float
+    pitch: float = Field(
+        description="alpha, rad: rotation about the orbit normal Y, in the orbital plane; the body x axis is "
+        "(cos alpha cos beta, sin beta, -sin alpha cos beta) in X, Y, Z, so alpha > 0 turns x from X towards -Z"
+    )
+    yaw: float = Field(
+        description="beta, rad in [-pi/2, pi/2]: elevation of the body x axis out of the orbital plane towards "
+        "+Y (a21 = sin beta)"
+    )
+    roll: float = Field(
+        description="gamma, rad: rotation about the body's own x axis (a22 = cos beta cos gamma, "
+        "a23 = -cos beta sin gamma); at beta = +-pi/2 (gimbal lock) gamma is set to 0"
+    )
 
 
 class AlignmentOut(BaseModel):
     """Which body axes lie along which orbital axes; `case` is the paper's 1-9, 'mixed' or 'general'."""
 
-    case: str
+    case: str = Field(
+        description="seed 001's alignment case 1-9 (which body axes lie along which orbital axes), 'mixed' "
+        "(some axes aligned, not one of the nine) or 'general' (no axis aligned)"
+    )
     description: str
-    axes: dict[str, list[str]] = Field(description="per body, pairs 'orbital||body' such as 'Y||y'")
+    axes: dict[str, list[str]] = Field(
+        description="per body, pairs 'orbital||body' such as 'Y||y' (body axis y along the orbit normal)"
+    )
 
 
 class FamilyOut(BaseModel):

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from schemas.common import Strict
+from schemas.rigid_body import EXAMPLE as RIGID_BODY_EXAMPLE
 from schemas.rigid_body import RigidBodyRequest
-from schemas.two_body import TwoBodyRequest
+from schemas.two_body import PHYSICAL_EXAMPLE, TwoBodyRequest
 
 Which = Literal["stable", "not-unstable", "all"]
 
@@ -34,6 +35,10 @@ class DrawingOptions(Strict):
 class RigidBodyFigureRequest(RigidBodyRequest, DrawingOptions):
     """One body's equilibria (the /v1/rigid-body/equilibria request) and the drawing options."""
 
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [{**RIGID_BODY_EXAMPLE, "which": "stable"}]}
+    )
+
     which: Which = Field("all", description=WHICH_DESCRIPTION)
 
 
@@ -42,6 +47,10 @@ class TwoBodyFigureRequest(TwoBodyRequest, DrawingOptions):
 
     The default draws the equilibria that are not proven unstable: the candidates for a design.
     """
+
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [{**PHYSICAL_EXAMPLE, "which": "stable"}]}
+    )
 
     which: Which = Field("not-unstable", description=WHICH_DESCRIPTION)
 

@@ -16,6 +16,24 @@ MAX_CHART_ECCENTRICITY = Fraction(95, 100)
 """Largest e of a chart: the fixed-step grid integrator keeps ~1e-4 accuracy up to here with 256 steps."""
 
 
+BETA_DESCRIPTION = (
+    "beta = r0 / omega0, dimensionless: the projection r0 of the satellite's absolute angular velocity on its "
+    "symmetry axis (which stays along the orbit normal Y in the cylindrical precession), divided by the mean "
+    "motion omega0 of the orbit; positive r0 turns the body the way the orbit goes round (about +Y). The paper's "
+    "case is -1: after one orbit the satellite is back at its initial attitude in absolute space. |beta| <= 100"
+)
+ALPHA_DESCRIPTION = (
+    "alpha = C / A, dimensionless: the polar moment of inertia C (about the symmetry axis) over the equatorial one "
+    "A (= B); 0 < alpha <= 2 (a rigid body has C <= A + B = 2 A); alpha = 1 is a sphere-like body"
+)
+
+EXAMPLE = {"alpha": "1", "eccentricity": "0.1"}
+"""A body with C = A on an orbit of eccentricity 0.1, beta = -1 (the paper's case, the default)."""
+
+CHART_EXAMPLE = {"e_max": "0.5", "e_points": 20, "alpha_points": 20}
+"""A coarse chart (20 x 20 points, about 3 s): eccentricity 0 to 0.5, alpha 0.8 to 2."""
+
+
 def _check_alpha(value: Fraction) -> Fraction:
     if not (0 < value <= 2):
         raise ValueError("alpha = C/A must satisfy 0 < alpha <= 2 (a rigid body has C <= A + B = 2A)")
@@ -29,13 +47,18 @@ def _check_beta(value: Fraction) -> Fraction:
 
 
 class StabilityRequest(BaseModel):
-    """One point (alpha, e) of the parameter plane, with beta = r0/omega0 (the paper's case is -1)."""
+    """One point (alpha, e) of the parameter plane, with beta = r0/omega0 (the paper's case is -1).
 
-    model_config = ConfigDict(extra="forbid")
+    Seed 002: an axisymmetric satellite (A = B) on an elliptic orbit whose symmetry axis stays along the orbit
+    normal Y while it spins about it (cylindrical precession). All inputs are dimensionless; the independent
+    variable of the linear system is the true anomaly nu, so the monodromy X(2 pi) is over one orbit.
+    """
 
-    alpha: Exact = Field(description="alpha = C/A, 0 < alpha <= 2")
-    eccentricity: Exact = Field(description="orbit eccentricity, 0 <= e <= 0.99")
-    beta: Exact = Field(default=Fraction(-1), description="beta = r0/omega0; the paper's case is -1")
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE]})
+
+    alpha: Exact = Field(description=ALPHA_DESCRIPTION)
+    eccentricity: Exact = Field(description="orbit eccentricity e, dimensionless, 0 <= e <= 0.99")
+    beta: Exact = Field(default=Fraction(-1), description=BETA_DESCRIPTION)
 
     _alpha = field_validator("alpha")(_check_alpha)
     _beta = field_validator("beta")(_check_beta)
@@ -132,7 +155,10 @@ class StabilityResponse(BaseModel):
     alpha: Exact
     eccentricity: Exact
     beta: Exact
-    monodromy: list[list[float]] = Field(description="X(2 pi), rows and columns q1, q2, p1, p2")
+    monodromy: list[list[float]] = Field(
+        description="X(2 pi): the fundamental matrix of the linear system of H2 over one orbit (true anomaly 0 to "
+        "2 pi), dimensionless; rows and columns q1, q2, p1, p2"
+    )
     first_approximation: FirstApproximationOut
     multipliers: list[Multiplier]
     integration: IntegrationOut
@@ -142,19 +168,24 @@ class StabilityResponse(BaseModel):
 
 
 class ChartRequest(BaseModel):
-    """A stability chart over a rectangle of the (e, alpha) plane, like Figures 1-3."""
+    """A stability chart over a rectangle of the (e, alpha) plane, like Figures 1-3 (all inputs dimensionless)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [CHART_EXAMPLE]})
 
-    e_min: Exact = Field(default=Fraction(0))
-    e_max: Exact = Field(default=Fraction(9, 10))
-    alpha_min: Exact = Field(default=Fraction(4, 5))
-    alpha_max: Exact = Field(default=Fraction(2))
-    beta: Exact = Field(default=Fraction(-1))
-    e_points: int = Field(default=200, ge=2, le=400)
-    alpha_points: int = Field(default=200, ge=2, le=400)
+    e_min: Exact = Field(
+        default=Fraction(0), description="smallest orbit eccentricity of the chart, 0 <= e <= 0.95"
+    )
+    e_max: Exact = Field(default=Fraction(9, 10), description="largest orbit eccentricity, >= e_min, <= 0.95")
+    alpha_min: Exact = Field(default=Fraction(4, 5), description="smallest alpha = C / A, 0 < alpha <= 2")
+    alpha_max: Exact = Field(default=Fraction(2), description="largest alpha = C / A, >= alpha_min, <= 2")
+    beta: Exact = Field(default=Fraction(-1), description=BETA_DESCRIPTION)
+    e_points: int = Field(default=200, ge=2, le=400, description="grid points along e (columns)")
+    alpha_points: int = Field(default=200, ge=2, le=400, description="grid points along alpha (rows)")
     steps: int = Field(default=256, ge=32, le=1024, description="RK4 steps per orbit")
-    format: Literal["json", "png", "svg"] = "json"
+    format: Literal["json", "png", "svg"] = Field(
+        "json",
+        description="json: the grid (stable, region, a1, a2) and the figure as SVG text; png, svg: the figure alone",
+    )
     resonance_curves: bool = Field(default=True, description="draw the 4th-order resonance curves of Table 3")
 
     _beta = field_validator("beta")(_check_beta)

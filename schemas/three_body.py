@@ -2,10 +2,25 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from schemas.common import HingedBodyIn, InertiaIn, Matrix3, Stability, Strict, positive_mass
+from schemas.common import (
+    HingedBodyIn,
+    InertiaIn,
+    Matrix3,
+    Stability,
+    Strict,
+    positive_mass,
+)
 from schemas.exact import Exact
+
+ROD = {"A": 0, "B": 1, "C": 1}
+EXAMPLE = {
+    "body1": {"mass": 1, "inertia": ROD, "hinge": 1},
+    "body2": {"mass": 1, "inertia": ROD, "hinge": -1},
+    "body3": {"mass": 1, "inertia": ROD, "hinges": [-1, 1]},
+}
+"""Three equal thin rods (A = 0), bodies 1 and 2 hung at the ends of body 3 (seed 000's worked example is rods)."""
 
 EndBodyIn = HingedBodyIn
 """Body 1 or 2: hinge P_i at a_i on its principal x-axis (O_i P_i = a_i e1)."""
@@ -14,19 +29,33 @@ EndBodyIn = HingedBodyIn
 class MiddleBodyIn(Strict):
     """Body 3: hinges P1, P2 at s1, s2 on its principal x-axis (O_3 P_i = s_i e1)."""
 
-    mass: Exact = Field(description="mass m_3, positive")
-    inertia: InertiaIn
-    hinges: tuple[Exact, Exact] = Field(description="[s1, s2]: where bodies 1 and 2 hang on body 3's x-axis")
+    mass: Exact = Field(description="mass m_3 of the middle body, kg (positive)")
+    inertia: InertiaIn = Field(
+        description="principal central moments A_3, B_3, C_3 about its axes x, y, z, kg m^2"
+    )
+    hinges: tuple[Exact, Exact] = Field(
+        description="[s1, s2], m: bodies 1 and 2 hang at the points (s1, 0, 0) and (s2, 0, 0) of body 3's frame "
+        "(signed distances from its centre of mass along its principal x axis)"
+    )
 
     _mass = field_validator("mass")(positive_mass)
 
 
 class ChainRequest(Strict):
-    """Bodies 1 and 2 hang on body 3 at hinges on the principal x-axes (seed 000, Fig. 1)."""
+    """Bodies 1 and 2 hang on body 3 at hinges on the principal x-axes (seed 000, Fig. 1); SI units (kg, m, kg m^2).
 
-    body1: EndBodyIn
-    body2: EndBodyIn
-    body3: MiddleBodyIn
+    Planar equilibria: every body's y axis along the orbit normal Y, each turned by its pitch alpha_i about Y.
+    """
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE]})
+
+    body1: EndBodyIn = Field(
+        description="end body 1: mass kg, moments kg m^2, hinge P1 at (a1, 0, 0) m of its frame"
+    )
+    body2: EndBodyIn = Field(
+        description="end body 2: mass kg, moments kg m^2, hinge P2 at (a2, 0, 0) m of its frame"
+    )
+    body3: MiddleBodyIn = Field(description="the middle body, carrying both hinges")
 
 
 class FigureRequest(ChainRequest):
@@ -38,7 +67,7 @@ class FigureRequest(ChainRequest):
 
 
 class DirectionCosines3(BaseModel):
-    """Rows X, Y, Z (orbital), columns x, y, z (body)."""
+    """Rows X, Y, Z (orbital), columns x, y, z (body); X velocity, Y orbit normal (r x v), Z radius vector."""
 
     body1: Matrix3
     body2: Matrix3
@@ -47,12 +76,17 @@ class DirectionCosines3(BaseModel):
 
 class ChainEquilibriumOut(BaseModel):
     group: str = Field(description="the paper's solution group, '11'..'18' (which cos alpha_i vanish)")
-    alpha: list[float] = Field(description="pitch angles alpha_1..3, radians in [-pi, pi]")
+    alpha: list[float] = Field(
+        description="pitch angles alpha_1..3, radians in [-pi, pi]: body i is turned by alpha_i about the orbit "
+        "normal Y (R_i = [[cos a, 0, sin a], [0, 1, 0], [-sin a, 0, cos a]], seed 001 (1.1) with yaw = roll = 0)"
+    )
     alpha_degrees: list[float]
     sin_alpha: list[str] = Field(description="sin alpha_i exactly (rationals)")
     cos_alpha: list[str] = Field(description="cos alpha_i exactly (+- square roots of rationals)")
     direction_cosines: DirectionCosines3
-    certified_radius: float = Field(description="radius of the Krawczyk box holding the solution (s_i, c_i)")
+    certified_radius: float = Field(
+        description="radius of the Krawczyk box holding the solution (s_i, c_i) (dimensionless: sines and cosines)"
+    )
     stability: Stability
 
 

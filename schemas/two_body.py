@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field, StrictInt, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
 from schemas.common import (
+    DIRECTION_COSINES,
     AlignmentOut,
     AnglesOut,
     Certificate,
@@ -16,16 +17,32 @@ from schemas.common import (
 )
 from schemas.exact import Exact
 
+PHYSICAL_EXAMPLE = {
+    "body1": {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 1},
+    "body2": {"mass": 10, "inertia": {"A": 2, "B": 12, "C": 13}, "hinge": -2},
+}
+"""A 100 kg satellite and a 10 kg stabiliser hinged 1 m and 2 m from their centres on their x axes (about 1 s)."""
+
+DIMENSIONLESS_EXAMPLE = {
+    "dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": 1}
+}
+"""SPEC.md's point: 480 real equilibria of 960 (verdicts need physical input: the kinetic energy is not fixed)."""
+
 
 class DimensionlessIn(Strict):
     """The paper's parameters m_i = K/D1_i, n_i = K/D2_i (seed 001, section 2), and the sign of K."""
 
-    m1: Exact
-    m2: Exact
-    n1: Exact
-    n2: Exact
+    m1: Exact = Field(
+        description="m_1 = K / D1_1, dimensionless: D1_i = A_i - C_i - M a_i^2, K = M a1 a2, "
+        "M = M1 M2 / (M1 + M2) (seed 001, section 2); nonzero"
+    )
+    m2: Exact = Field(description="m_2 = K / D1_2, dimensionless; nonzero")
+    n1: Exact = Field(description="n_1 = K / D2_1, dimensionless: D2_i = B_i - A_i + M a_i^2; nonzero")
+    n2: Exact = Field(description="n_2 = K / D2_2, dimensionless; nonzero")
     coupling_sign: StrictInt = Field(
-        1, description="sign of K = M a1 a2 (1 or -1, a JSON integer); needed only for verdicts"
+        1,
+        description="sign of K = M a1 a2 (1 or -1, a JSON integer): +1 when both hinges lie on the same side "
+        "(a1 a2 > 0); it fixes V, and the answer's Hessian is then in units of |K|",
     )
 
     @model_validator(mode="after")
@@ -39,11 +56,23 @@ class DimensionlessIn(Strict):
 
 
 class TwoBodyRequest(Strict):
-    """Either both bodies' physical parameters, or the dimensionless four."""
+    """Either both bodies' physical parameters (SI: kg, m, kg m^2), or the dimensionless four; not both."""
 
-    body1: HingedBodyIn | None = None
-    body2: HingedBodyIn | None = None
-    dimensionless: DimensionlessIn | None = None
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [PHYSICAL_EXAMPLE, DIMENSIONLESS_EXAMPLE]}
+    )
+
+    body1: HingedBodyIn | None = Field(
+        None, description="body 1 (the satellite): mass kg, principal moments kg m^2, hinge at (a1, 0, 0) m"
+    )
+    body2: HingedBodyIn | None = Field(
+        None, description="body 2 (the stabiliser): mass kg, principal moments kg m^2, hinge at (a2, 0, 0) m"
+    )
+    dimensionless: DimensionlessIn | None = Field(
+        None,
+        description="instead of body1 and body2: seed 001's m1, m2, n1, n2 and the sign of K (verdicts then "
+        "use the energy test only: the kinetic energy is not fixed)",
+    )
 
     @model_validator(mode="after")
     def _one_form(self):
@@ -63,7 +92,7 @@ class DirectionCosines(BaseModel):
 
 
 class TwoBodyEquilibriumOut(BaseModel):
-    direction_cosines: DirectionCosines = Field(description="rows X, Y, Z (orbital); columns x, y, z (body)")
+    direction_cosines: DirectionCosines = Field(description="per body: " + DIRECTION_COSINES)
     radius: DirectionCosines = Field(
         description="each true direction cosine lies within this distance of the given one"
     )
@@ -72,7 +101,7 @@ class TwoBodyEquilibriumOut(BaseModel):
         1,
         description="multiplicity of this solution of (2.1)-(2.2): 1 = simple (det J proven nonzero); null = not determined",
     )
-    angles: dict[str, AnglesOut]
+    angles: dict[str, AnglesOut] = Field(description="per body: pitch, yaw, roll of seed 001 (1.1), radians")
     alignment: AlignmentOut
     stability: Stability
 
@@ -80,10 +109,12 @@ class TwoBodyEquilibriumOut(BaseModel):
 class ParametersOut(BaseModel):
     """The exact parameters solved for (canonical rationals)."""
 
-    D1: list[str]
-    D2: list[str]
-    D3: list[str]
-    K: str
+    D1: list[str] = Field(
+        description="D1_i = A_i - C_i - M a_i^2, kg m^2 (exact); for dimensionless input, K / m_i"
+    )
+    D2: list[str] = Field(description="D2_i = B_i - A_i + M a_i^2, kg m^2 (exact)")
+    D3: list[str] = Field(description="D3_i = C_i - B_i, kg m^2 (exact)")
+    K: str = Field(description="K = M a1 a2, kg m^2 (exact); for dimensionless input the sign of K")
     m: list[str | None] = Field(description="m_i = K / D1_i (null where D1_i = 0)")
     n: list[str | None] = Field(description="n_i = K / D2_i (null where D2_i = 0)")
     input: dict
