@@ -19,7 +19,7 @@ class JobSubmission(BaseModel):
             "examples": [
                 {
                     "path": "/v1/cylindrical-precession/stability",
-                    "request": {"alpha": "1", "eccentricity": "0.1"},
+                    "request": {"alpha": "6/5", "eccentricity": "0.1"},
                 }
             ]
         },

@@ -312,9 +312,31 @@ def test_forms_fill_the_table_with_the_apis_answer_which_sorts_and_filters(tmp_p
             " return svg.querySelectorAll('line.edge').length; })()"
         )
         assert drawn == 24  # two boxes
+        atlas = browser.run(
+            "(async () => { document.querySelector('#tabs button[data-tab=atlas]').click();"
+            " document.querySelector('#form-atlas').requestSubmit();"
+            " const img = await until(() => document.querySelector('#atlas-figure img'), 110000);"
+            " await until(() => img.complete && img.naturalWidth > 0, 10000);"
+            " return {bifurcations: [...document.querySelectorAll('#bifurcations tbody tr')].map(tr => tr.cells[0].textContent),"
+            " points: [...document.querySelectorAll('#atlas-points tbody tr')].map(tr => [...tr.cells].map(td => td.textContent))}; })()"
+        )
+        answer = httpx.post(
+            url + "/v1/atlas",
+            json={
+                "model": "rigid-body",
+                "fixed": {"A": "30", "C": "50"},
+                "sweep": [{"name": "B", "from": "25", "to": "55", "steps": 7}],
+                "refine": 2,
+            },
+            timeout=120,
+        ).json()
+        assert atlas["bifurcations"] == [b["name"] for b in answer["bifurcations"]]
+        assert [(p[0], int(p[1]), int(p[4])) for p in atlas["points"]] == [
+            (p["exact"]["B"], p["count"], p["by_verdict"].get("stable", 0)) for p in answer["points"]
+        ]
         seconds = time.perf_counter() - started
         browser.screenshot(tmp_path / "explorer.png")  # for a person to look at
-        print(f"explorer: rigid body + two bodies through the page in {seconds:.1f} s")
+        print(f"explorer: rigid body, two bodies and an atlas through the page in {seconds:.1f} s")
     foreign = [u for u in browser.requested() if not u.startswith((url, "data:", "blob:"))]
     assert not foreign, f"the page fetched from elsewhere: {foreign}"
 
