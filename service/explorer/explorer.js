@@ -528,6 +528,19 @@ async function submit(form) {
   }
 }
 
+const ATLAS_DEFAULTS = {
+  "rigid-body": {fixed: "A=30, C=50", "sweep.0.name": "B", "sweep.0.from": "25", "sweep.0.to": "55", "sweep.0.steps": "7", refine: "2"},
+  "two-body": {fixed: "m2=1/2, n1=1/3, n2=5/7", "sweep.0.name": "m1", "sweep.0.from": "17/10", "sweep.0.to": "23/10",
+               "sweep.0.steps": "2", refine: "3"},
+};
+
+function atlasModelChanged(form) {
+  // a model's own parameters in the fixed and swept fields (the other model's names would be refused)
+  const values = ATLAS_DEFAULTS[$("select[name=model]", form).value];
+  for (const [name, value] of Object.entries(values)) $(`[name="${name}"]`, form).value = value;
+  for (const el of $$("[name^='sweep.1.']", form)) el.value = "";
+}
+
 function showTab(name) {
   $$("#tabs button").forEach(b => b.classList.toggle("active", b.dataset.tab === name));
   $$(".model-form").forEach(f => f.classList.toggle("active", f.id === `form-${name}`));
@@ -539,5 +552,6 @@ document.addEventListener("DOMContentLoaded", () => {
   ["#filter-verdict", "#filter-case"].forEach(s => $(s).addEventListener("change", renderTable));
   $("#filter-margin").addEventListener("input", renderTable);
   $("#server-figure").addEventListener("click", serverFigure);
+  $("#form-atlas select[name=model]").addEventListener("change", () => atlasModelChanged($("#form-atlas")));
   document.body.dataset.ready = "1";
 });
