@@ -502,7 +502,6 @@ async function submit(form) {
       setStatus(`solving ${path} ...`);
       const answer = await call(path, body);
       showEquilibria(model === "two-body-dimensionless" ? "two-body" : model, body, answer);
-      state.figureModel = model;
     } else if (model === "precession-point") {
       const body = bodyOf(form);
       showRequest("/v1/cylindrical-precession/stability", body);

@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import json
 import os
+import re
 import select
 import socket
 import subprocess
@@ -375,3 +376,27 @@ def test_over_the_budget_the_page_runs_a_job_with_progress_and_can_cancel_one(tm
         assert "cancelled" in cancelled["status"]
     foreign = [u for u in browser.requested() if not u.startswith((url, "data:", "blob:"))]
     assert not foreign, f"the page fetched from elsewhere: {foreign}"
+
+
+def test_the_page_refers_only_to_its_own_files():
+    """Air-gapped: every src and href of the page is on this server (or a data: URL), and each one is served."""
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.settings import Settings
+
+    app = create_app(
+        Settings.from_env().with_(db_path=Path("/nonexistent/never-opened.sqlite3"), run_jobs=False)
+    )
+    client = TestClient(app)
+    page = client.get("/")
+    assert page.status_code == 200 and page.headers["content-type"].startswith("text/html")
+    refs = re.findall(r'(?:src|href)="([^"]*)"', page.text)
+    assert refs and all(r.startswith(("/", "data:", "#")) for r in refs), refs
+    for ref in refs:
+        if ref.startswith("/") and not ref.startswith("/docs"):
+            assert client.get(ref).status_code == 200, ref
+    script = client.get("/explorer/explorer.js").text
+    assert "fetch(" in script and not re.search(r"fetch\(\s*['\"`]https?:", script)
+    assert client.get("/explorer/../app.py").status_code == 404
+    assert client.get("/explorer/__init__.py").status_code == 404
