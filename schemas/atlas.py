@@ -109,10 +109,10 @@ class AtlasFigureRequest(AtlasRequest):
 
 
 class CrossingOut(BaseModel):
-    name: str
-    source: str
+    name: str = Field(description="the condition, e.g. 'm1 m2 = 1', or the swept parameter's name")
+    source: str = Field(description="where the condition comes from (the paper's case and equation)")
     value: str = Field(description="the exact root of the condition on the boundary's segment")
-    approx: float
+    approx: float = Field(description="the root as a float, in the swept parameter's units")
 
 
 class BoundaryOut(BaseModel):
@@ -123,33 +123,33 @@ class BoundaryOut(BaseModel):
     axis: str = Field(description="the swept parameter the interval runs along")
     at: dict[str, str] = Field(description="the other swept parameter, fixed along this edge")
     interval: list[str] = Field(description="exact ends of an interval holding a change of count")
-    interval_approx: list[float]
+    interval_approx: list[float] = Field(description="the interval's ends as floats")
     counts: list[int] = Field(description="the real counts at the two ends")
     complex_counts: list[int] = Field(description="the complex counts (certified solutions) at the two ends")
     families: list[int] = Field(description="the numbers of positive-dimensional families at the two ends")
     crossings: list[CrossingOut] = Field(description="known conditions vanishing in the interval")
-    solves: int
+    solves: int = Field(description="solves spent bisecting this boundary")
 
 
 class BifurcationOut(BaseModel):
     """A known condition met by at least one boundary, with every root found."""
 
-    name: str
-    source: str
-    values: list[str]
-    approx: list[float]
+    name: str = Field(description="the condition, e.g. 'm1 m2 = 1', or the swept parameter's name")
+    source: str = Field(description="where the condition comes from (the paper's case and equation)")
+    values: list[str] = Field(description="exact values (rationals as strings), in the parameter's units")
+    approx: list[float] = Field(description="the values as floats")
 
 
 class SweepOut(BaseModel):
-    name: str
-    values: list[str]
+    name: str = Field(description="the condition, e.g. 'm1 m2 = 1', or the swept parameter's name")
+    values: list[str] = Field(description="exact values (rationals as strings), in the parameter's units")
 
 
 class AtlasResponse(BaseModel):
-    model: str
-    fixed: dict[str, str]
+    model: str = Field(description="two-body or rigid-body")
+    fixed: dict[str, str] = Field(description="the fixed parameters, exact")
     sweep: list[SweepOut]
-    shape: list[int]
+    shape: list[int] = Field(description="grid size along each swept parameter")
     points: list[dict] = Field(
         description="one per grid point: the swept values under their names (numbers), `exact` (strings), `count`, "
         "`complete`, `complex_count`, `degree`, `families`, `by_verdict`, `by_alignment`, `excluded`"
@@ -160,5 +160,5 @@ class AtlasResponse(BaseModel):
     complete: bool = Field(description="every point's solve was proven complete")
     computed: int = Field(description="solves run for this answer")
     cached: int = Field(description="points read from the store")
-    notes: list[str]
-    seconds: float
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")

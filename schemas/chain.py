@@ -173,20 +173,24 @@ class SymmetriesOut(BaseModel):
 
 
 class ChainResponse(BaseModel):
-    model: str = "chain"
-    bodies: int
-    planar: bool
+    model: str = Field("chain", description="the model answered: chain")
+    bodies: int = Field(description="number of bodies in the chain")
+    planar: bool = Field(
+        description="the chain was solved in the orbital plane (every body's y axis on the orbit normal Y)"
+    )
     unknowns: list[str] = Field(
         description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar"
     )
-    input: dict
+    input: dict = Field(description="the request as read, exact (masses kg, moments kg m^2, hinge points m)")
     count: int = Field(description="number of real isolated equilibria")
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
-    complex_count: int
-    degree: int | None
+    complex_count: int = Field(description="certified complex solutions, real ones included")
+    degree: int | None = Field(
+        description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
+    )
     certificate: Certificate
     equilibria: list[ChainEquilibriumOut]
     families: list[FamilyOut]
     symmetries: SymmetriesOut
-    notes: list[str]
-    seconds: float
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")

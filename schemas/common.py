@@ -94,7 +94,9 @@ Verdict = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 class Stability(BaseModel):
     """A verdict and the evidence that decided it (SPEC.md, 'What a stability verdict means')."""
 
-    verdict: Verdict
+    verdict: Verdict = Field(
+        description="stable (energy test), unstable (a growing mode), linearly_stable (all modes on the imaginary axis) or undetermined; README 'What each verdict proves'"
+    )
     rule: str = Field(description="the rule that decided the verdict")
     margin: dict | None = Field(
         None,
@@ -105,7 +107,11 @@ class Stability(BaseModel):
         + "; "
         + PENCIL_UNITS,
     )
-    evidence: dict = Field(default_factory=dict)
+    evidence: dict = Field(
+        default_factory=dict,
+        description="what decided the verdict: Hessian eigenvalues (certified intervals, per rad^2), pencil "
+        "eigenvalues (units of omega0), removed coordinates, exact equilibrium points, zero modes",
+    )
 
 
 class AnglesOut(BaseModel):
@@ -134,7 +140,7 @@ class AlignmentOut(BaseModel):
         description="seed 001's alignment case 1-9 (which body axes lie along which orbital axes), 'mixed' "
         "(some axes aligned, not one of the nine) or 'general' (no axis aligned)"
     )
-    description: str
+    description: str = Field(description="the aligned axes in words, e.g. 'body 1: z || X, x || Y, y || Z'")
     axes: dict[str, list[str]] = Field(
         description="per body, pairs 'orbital||body' such as 'Y||y' (body axis y along the orbit normal)"
     )
@@ -143,9 +149,11 @@ class AlignmentOut(BaseModel):
 class FamilyOut(BaseModel):
     """A positive-dimensional set of equilibria."""
 
-    dimension: int
+    dimension: int = Field(
+        description="dimension of the family: 1 is a curve of equilibria (e.g. a free turn about an axis of symmetry)"
+    )
     equations: list[str] = Field(description="defining equations and conditions of the branch")
-    zero_coordinates: list[str]
+    zero_coordinates: list[str] = Field(description="direction cosines that are zero on the whole family")
     member: list[float] | None = Field(
         None, description="one member's direction cosines, flattened row by row"
     )
@@ -154,5 +162,7 @@ class FamilyOut(BaseModel):
 class Certificate(BaseModel):
     """What is proven about the answer, and how."""
 
-    method: str
-    statement: str
+    method: str = Field(
+        description="how the answer was computed (exact Groebner bases over Q, certified balls)"
+    )
+    statement: str = Field(description="what is proven, in words: e.g. that no equilibrium is missing")

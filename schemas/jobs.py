@@ -38,9 +38,11 @@ class JobStatus(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    id: str
-    path: str
-    state: JobState
+    id: str = Field(description="the job's id (the same request gives the same job)")
+    path: str = Field(description="the POST path the job runs")
+    state: JobState = Field(
+        description="queued, running, done, failed or cancelled (the last three are final)"
+    )
     progress: float = Field(ge=0, le=100, description="Percent done, 0 to 100.")
     result: Any | None = Field(default=None, description="When done: the path's answer.")
     error: Any | None = Field(

@@ -80,9 +80,11 @@ class StabilityRequest(BaseModel):
 class FirstApproximationOut(BaseModel):
     """Section 2.3: stable iff -2 < a2 < 6 and 4(a2 - 2) < a1^2 < (a2 + 2)^2/4."""
 
-    stable: bool
-    a1: float
-    a2: float
+    stable: bool = Field(
+        description="stable in the first approximation (the four strict inequalities hold beyond their error bounds)"
+    )
+    a1: float = Field(description="a1 = trace of the monodromy matrix X(2 pi), dimensionless")
+    a2: float = Field(description="a2 = sum of the principal 2 x 2 minors of X(2 pi), dimensionless")
     margin: float = Field(description="smallest slack of the four strict inequalities")
     on_boundary: bool = Field(
         description="a slack within its integration-error bound: undecidable, reported not stable"
@@ -92,16 +94,18 @@ class FirstApproximationOut(BaseModel):
 class Multiplier(BaseModel):
     """A Floquet multiplier, an eigenvalue of X(2 pi)."""
 
-    re: float
-    im: float
-    modulus: float
+    re: float = Field(description="real part, dimensionless (a multiplier over one orbit)")
+    im: float = Field(description="imaginary part")
+    modulus: float = Field(
+        description="|rho|: 1 on the unit circle (stable in the first approximation needs all four there)"
+    )
 
 
 class IntegrationOut(BaseModel):
     """How X(2 pi) was computed and how good it is."""
 
-    method: str
-    rtol: float
+    method: str = Field(description="the integrator")
+    rtol: float = Field(description="relative tolerance of the integration")
     error_estimate: float = Field(description="max |X(rtol) - X(1000 rtol)|")
     symplectic_defect: float = Field(description="max |X^T J X - J|")
 
@@ -109,21 +113,25 @@ class IntegrationOut(BaseModel):
 class LambdasOut(BaseModel):
     """Table 2: lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2, and the region."""
 
-    lambda1: float
-    lambda2: float
-    z1: float
-    z2: float
+    lambda1: float = Field(
+        description="lambda_1 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2: a frequency in units of the mean motion (per radian of true anomaly)"
+    )
+    lambda2: float = Field(description="lambda_2, the same units; lambda_1 > lambda_2")
+    z1: float = Field(
+        description="z1 of Table 2 (lambda_k = n_k + s_k arccos(z_i) / 2 pi; z1 >= z2, the cosine of the nearer one)"
+    )
+    z2: float = Field(description="z2 of Table 2")
     region: str | None = Field(description="I..X as on Figure 1; null when no row of Table 2 fits")
-    region_note: str | None = None
+    region_note: str | None = Field(None, description="why the region is ambiguous or absent, when it is")
 
 
 class ResonanceOut(BaseModel):
     """A resonance n1 lambda_1 + n2 lambda_2 = N near the point."""
 
-    n1: int
-    n2: int
-    N: int
-    order: int
+    n1: int = Field(description="coefficient of lambda_1")
+    n2: int = Field(description="coefficient of lambda_2")
+    N: int = Field(description="the integer the combination is near")
+    order: int = Field(description="|n1| + |n2|")
     detuning: float = Field(description="n1 lambda_1 + n2 lambda_2 - N")
 
 
@@ -136,32 +144,34 @@ class NonlinearOut(BaseModel):
         "unstable_fourth_order_resonance",
         "stable_fourth_order_resonance",
         "undetermined",
-    ]
-    c20: float
-    c11: float
-    c02: float
+    ] = Field(description="what the fourth-order normal form proves (section 3); `explanation` says why")
+    c20: float = Field(
+        description="c20 of G(r1, r2) = c20 r1^2 + c11 r1 r2 + c02 r2^2 (8), the torus mean of the fourth-order terms"
+    )
+    c11: float = Field(description="c11 of G (8)")
+    c02: float = Field(description="c02 of G (8)")
     D: float = Field(description="D = c11^2 - 4 c20 c02 (9)")
-    G_sign_definite: bool
+    G_sign_definite: bool = Field(description="G keeps one strict sign on r1, r2 >= 0 (section 3)")
     resonance: ResonanceOut | None = None
     resonance_G: float | None = Field(default=None, description="|G(n1, n2)| of (8)")
     resonance_bound: float | None = Field(
         default=None, description="n1^(n1/2) n2^(n2/2) sqrt(beta^2 + gamma^2)"
     )
-    explanation: str
+    explanation: str = Field(description="why the verdict follows, in words")
 
 
 class StabilityResponse(BaseModel):
     """Everything seed 002 says about one point (alpha, e)."""
 
-    alpha: Exact
-    eccentricity: Exact
-    beta: Exact
+    alpha: Exact = Field(description="alpha = C / A, exact as read, dimensionless")
+    eccentricity: Exact = Field(description="orbit eccentricity e, exact as read")
+    beta: Exact = Field(description="beta = r0 / omega0, exact as read")
     monodromy: list[list[float]] = Field(
         description="X(2 pi): the fundamental matrix of the linear system of H2 over one orbit (true anomaly 0 to "
         "2 pi), dimensionless; rows and columns q1, q2, p1, p2"
     )
     first_approximation: FirstApproximationOut
-    multipliers: list[Multiplier]
+    multipliers: list[Multiplier] = Field(description="the four Floquet multipliers, eigenvalues of X(2 pi)")
     integration: IntegrationOut
     lambdas: LambdasOut | None = None
     resonances: list[ResonanceOut] = Field(default_factory=list)
@@ -252,14 +262,16 @@ def _fields(obj) -> dict:
 class ChartResponse(BaseModel):
     """The grid data of the chart and the figure (SVG text or base64 PNG)."""
 
-    e: list[float]
-    alpha: list[float]
+    e: list[float] = Field(description="the eccentricities of the grid's columns")
+    alpha: list[float] = Field(description="the alpha = C / A of the grid's rows")
     stable: list[list[bool]] = Field(description="stable[i][j] at alpha[i], e[j] (section 2.3 test)")
     region: list[list[str | None]] = Field(
         description="region[i][j]: I..X of Figure 1 (Table 2); null where unstable, and everywhere without resonance_curves"
     )
-    a1: list[list[float]]
-    a2: list[list[float]]
-    figure_format: Literal["png", "svg"]
+    a1: list[list[float]] = Field(description="a1[i][j] = trace of X(2 pi) at alpha[i], e[j]")
+    a2: list[list[float]] = Field(
+        description="a2[i][j] = sum of the principal 2 x 2 minors of X(2 pi) at alpha[i], e[j]"
+    )
+    figure_format: Literal["png", "svg"] = Field(description="the format of `figure`")
     figure: str = Field(description="SVG source, or PNG bytes in base64")
-    seconds: float
+    seconds: float = Field(description="wall time of the computation on the server, s")

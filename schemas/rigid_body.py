@@ -31,7 +31,9 @@ class RigidBodyRequest(Strict):
 
 
 class BodyMatrix(BaseModel):
-    body1: Matrix3
+    body1: Matrix3 = Field(
+        description="body 1's direction-cosine matrix: rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
 
 
 class RigidBodyEquilibriumOut(BaseModel):
@@ -46,14 +48,18 @@ class RigidBodyEquilibriumOut(BaseModel):
 
 
 class RigidBodyResponse(BaseModel):
-    model: str = "rigid-body"
-    parameters: dict
-    count: int
-    complete: bool
-    complex_count: int
-    degree: int | None
+    model: str = Field("rigid-body", description="the model answered: rigid-body")
+    parameters: dict = Field(
+        description="the exact moments A, B, C solved for, kg m^2 (canonical rationals as strings)"
+    )
+    count: int = Field(description="number of real isolated equilibria")
+    complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
+    complex_count: int = Field(description="certified complex solutions, real ones included")
+    degree: int | None = Field(
+        description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
+    )
     certificate: Certificate
     equilibria: list[RigidBodyEquilibriumOut]
     families: list[FamilyOut]
-    notes: list[str]
-    seconds: float
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")

@@ -69,9 +69,9 @@ class FigureRequest(ChainRequest):
 class DirectionCosines3(BaseModel):
     """Rows X, Y, Z (orbital), columns x, y, z (body); X velocity, Y orbit normal (r x v), Z radius vector."""
 
-    body1: Matrix3
-    body2: Matrix3
-    body3: Matrix3
+    body1: Matrix3 = Field(description="body 1's matrix")
+    body2: Matrix3 = Field(description="body 2's matrix")
+    body3: Matrix3 = Field(description="body 3's (the middle body's) matrix")
 
 
 class ChainEquilibriumOut(BaseModel):
@@ -80,10 +80,12 @@ class ChainEquilibriumOut(BaseModel):
         description="pitch angles alpha_1..3, radians in [-pi, pi]: body i is turned by alpha_i about the orbit "
         "normal Y (R_i = [[cos a, 0, sin a], [0, 1, 0], [-sin a, 0, cos a]], seed 001 (1.1) with yaw = roll = 0)"
     )
-    alpha_degrees: list[float]
+    alpha_degrees: list[float] = Field(description="the pitch angles alpha_1..3 in degrees")
     sin_alpha: list[str] = Field(description="sin alpha_i exactly (rationals)")
     cos_alpha: list[str] = Field(description="cos alpha_i exactly (+- square roots of rationals)")
-    direction_cosines: DirectionCosines3
+    direction_cosines: DirectionCosines3 = Field(
+        description="per body, rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
     certified_radius: float = Field(
         description="radius of the Krawczyk box holding the solution (s_i, c_i) (dimensionless: sines and cosines)"
     )
@@ -91,29 +93,31 @@ class ChainEquilibriumOut(BaseModel):
 
 
 class ChainFamilyOut(BaseModel):
-    group: str
-    dimension: int
+    group: str = Field(description="the paper's solution group, '11'..'18' (which cos alpha_i vanish)")
+    dimension: int = Field(description="dimension of the family (1: one free pitch angle)")
     equations: list[str] = Field(description="defining equations in the sines (with sin^2 + cos^2 = 1)")
-    parametrisation: dict
+    parametrisation: dict = Field(description="how the family's pitch angles depend on its parameter")
     cos_signs: list[int] = Field(
         description="sign of cos alpha_i where the sine is constant; 0 where it varies"
     )
     sample: list[float] = Field(description="pitch angles of one member, radians")
-    sample_direction_cosines: DirectionCosines3
+    sample_direction_cosines: DirectionCosines3 = Field(
+        description="the sample member's matrices (rows X, Y, Z; columns x, y, z)"
+    )
 
 
 class GroupOut(BaseModel):
-    group: str
+    group: str = Field(description="the paper's solution group, '11'..'18' (which cos alpha_i vanish)")
     determinant: str = Field(
         description="det of the group's block of system (10): zero means a family or nothing"
     )
     degree: int | None = Field(
         description="number of complex solutions of the group's subsystem (None: families)"
     )
-    complete: bool
-    isolated: int
-    families: int
-    notes: list[str] = []
+    complete: bool = Field(description="the group's solutions are proven complete")
+    isolated: int = Field(description="real isolated equilibria in this group")
+    families: int = Field(description="one-parameter families in this group")
+    notes: list[str] = Field(default_factory=list, description="what is special about the group")
 
 
 class CoefficientsOut(BaseModel):
@@ -126,11 +130,11 @@ class ChainResponse(BaseModel):
     coefficients: CoefficientsOut
     count: int = Field(description="number of real isolated planar equilibria")
     complete: bool = Field(description="true only when completeness is proven")
-    by_group: dict[str, int]
+    by_group: dict[str, int] = Field(description="real isolated equilibria per group '11'..'18'")
     equilibria: list[ChainEquilibriumOut]
     families: list[ChainFamilyOut]
     groups: list[GroupOut]
     decomposition: dict = Field(description="degree of (10) against the sum of the groups' degrees")
-    certificate: dict
-    notes: list[str]
-    seconds: float
+    certificate: dict = Field(description="what is proven and how")
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")

@@ -87,8 +87,12 @@ class TwoBodyRequest(Strict):
 
 
 class DirectionCosines(BaseModel):
-    body1: Matrix3
-    body2: Matrix3
+    body1: Matrix3 = Field(
+        description="body 1 (the satellite): rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
+    body2: Matrix3 = Field(
+        description="body 2 (the stabiliser): rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
 
 
 class TwoBodyEquilibriumOut(BaseModel):
@@ -117,11 +121,13 @@ class ParametersOut(BaseModel):
     K: str = Field(description="K = M a1 a2, kg m^2 (exact); for dimensionless input the sign of K")
     m: list[str | None] = Field(description="m_i = K / D1_i (null where D1_i = 0)")
     n: list[str | None] = Field(description="n_i = K / D2_i (null where D2_i = 0)")
-    input: dict
+    input: dict = Field(
+        description="the request's parameters as read, exact (masses kg, moments kg m^2, hinges m)"
+    )
 
 
 class TwoBodyResponse(BaseModel):
-    model: str = "two-body"
+    model: str = Field("two-body", description="the model answered: two-body")
     parameters: ParametersOut
     count: int = Field(description="number of real isolated equilibria")
     complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
@@ -132,5 +138,5 @@ class TwoBodyResponse(BaseModel):
     certificate: Certificate
     equilibria: list[TwoBodyEquilibriumOut]
     families: list[FamilyOut]
-    notes: list[str]
-    seconds: float
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")

@@ -143,3 +143,21 @@ def test_descriptions_state_si_units_and_the_frame(spec):
     assert "angular velocity" in beta and "mean motion" in beta
     margin = components["Stability"]["properties"]["margin"]["description"]
     assert "per rad^2" in margin and "omega0" in margin
+
+
+def test_every_answer_field_is_described(spec):
+    """Answers too: each property of every model that is not itself a model (those carry their own docstring)."""
+
+    def is_model(prop: dict) -> bool:
+        inner = [prop, prop.get("items", {}), *prop.get("anyOf", [])]
+        return any("$ref" in p or "$ref" in p.get("items", {}) for p in inner)
+
+    undescribed = []
+    for name, schema in spec["components"]["schemas"].items():
+        if name in ("HTTPValidationError", "ValidationError"):  # FastAPI's own
+            continue
+        for field, prop in schema.get("properties", {}).items():
+            text = (prop.get("description") or "").strip()
+            if not is_model(prop) and (not text or text.startswith(GENERIC_EXACT)):
+                undescribed.append(f"{name}.{field}")
+    assert not undescribed, sorted(undescribed)
