@@ -114,7 +114,7 @@ class LambdasOut(BaseModel):
     """Table 2: lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2, and the region."""
 
     lambda1: float = Field(
-        description="lambda_1 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2: a frequency in units of the mean motion (per radian of true anomaly)"
+        description="lambda_1 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2: a frequency per radian of true anomaly nu (the independent variable: one orbit is 2 pi), dimensionless"
     )
     lambda2: float = Field(description="lambda_2, the same units; lambda_1 > lambda_2")
     z1: float = Field(
