@@ -302,6 +302,16 @@ function showEquilibria(model, request, answer) {
   $("#summary").textContent = `${answer.count} real${answer.complete ? " (complete: proven)" : " (completeness not proven)"}` +
     (answer.complex_count !== undefined ? `, ${answer.complex_count} complex` : "") + (families ? `, ${families} families` : "") +
     (answer.seconds !== undefined ? `, ${answer.seconds.toFixed(2)} s` : "");
+  const notes = $("#notes");
+  notes.replaceChildren(...(answer.notes || []).map(text => { const li = document.createElement("li"); li.textContent = text; return li; }));
+  const list = $("#families");
+  list.replaceChildren(...(answer.families || []).map(f => {
+    const li = document.createElement("li");
+    const what = f.group ? `group ${f.group}, ` : "";
+    li.textContent = `${what}dimension ${f.dimension}: ${(f.equations || []).join("; ")}`;
+    return li;
+  }));
+  $("#families-details").hidden = families === 0;
   $("#selected-figure").innerHTML = "";
   $("#selected-json").textContent = "";
   $("#server-figure-out").innerHTML = "";

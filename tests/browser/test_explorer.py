@@ -284,6 +284,21 @@ def test_forms_fill_the_table_with_the_apis_answer_which_sorts_and_filters(tmp_p
         )
         assert figure > 0
 
+        equal = {"inertia.A": "30", "inertia.B": "40", "inertia.C": "40"}  # B = C: families
+        outcome = browser.run(
+            f"(async () => {{ const o = await solved('form-rigid-body', {json.dumps(equal)});"
+            " o.families = [...document.querySelectorAll('#families li')].map(li => li.textContent);"
+            " o.familiesShown = !document.querySelector('#families-details').hidden;"
+            " o.notes = [...document.querySelectorAll('#notes li')].map(li => li.textContent); return o; })()"
+        )
+        answer = httpx.post(
+            url + "/v1/rigid-body/equilibria", json={"inertia": {"A": 30, "B": 40, "C": 40}}, timeout=60
+        ).json()
+        assert answer["families"] and outcome["familiesShown"]
+        assert len(outcome["families"]) == len(answer["families"])
+        assert outcome["notes"] == answer["notes"]
+        assert len(outcome["rows"]) == answer["count"]
+
         two_body = {
             "body1.mass": "100",
             "body1.inertia.A": "30",
