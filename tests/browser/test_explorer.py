@@ -350,9 +350,29 @@ def test_forms_fill_the_table_with_the_apis_answer_which_sorts_and_filters(tmp_p
         assert [(p[0], int(p[1]), int(p[4])) for p in atlas["points"]] == [
             (p["exact"]["B"], p["count"], p["by_verdict"].get("stable", 0)) for p in answer["points"]
         ]
+        outcome = browser.run("solved('form-three-body', {})")  # the form's defaults: three rods
+        rods = json.loads((REPO / "examples" / "three-body-planar-equilibria.json").read_text())
+        answer = httpx.post(url + "/v1/three-body-planar/equilibria", json=rods, timeout=60).json()
+        assert len(outcome["rows"]) == answer["count"] == len(answer["equilibria"])
+        for row, e in zip(outcome["rows"], answer["equilibria"]):
+            assert row["verdict"] == e["stability"]["verdict"] and row["case"] == f"group {e['group']}"
+            assert [float(row[f"alpha{k}"]) for k in (1, 2, 3)] == pytest.approx(
+                e["alpha_degrees"], rel=1e-5, abs=1e-9
+            )
+
+        dimensionless = {"dimensionless.m1": "3/10", "dimensionless.m2": "-7/10"}
+        outcome = browser.run(f"solved('form-two-body-dimensionless', {json.dumps(dimensionless)})")
+        answer = httpx.post(
+            url + "/v1/two-body/equilibria",
+            json={
+                "dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": 1}
+            },
+            timeout=120,
+        ).json()
+        assert_table_is_the_answer(outcome["rows"], answer)
         seconds = time.perf_counter() - started
         browser.screenshot(tmp_path / "explorer.png")  # for a person to look at
-        print(f"explorer: rigid body, two bodies and an atlas through the page in {seconds:.1f} s")
+        print(f"explorer: every equilibria form and an atlas through the page in {seconds:.1f} s")
     foreign = [u for u in browser.requested() if not u.startswith((url, "data:", "blob:"))]
     assert not foreign, f"the page fetched from elsewhere: {foreign}"
 
