@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field
 
 from schemas.common import (
+    DIRECTION_COSINES,
     AlignmentOut,
     AnglesOut,
     Certificate,
@@ -15,33 +16,50 @@ from schemas.common import (
     Strict,
 )
 
+EXAMPLE = {"inertia": {"A": 30, "B": 40, "C": 50}}
+"""Distinct moments: 24 equilibria, 4 of them energy-stable (SPEC.md)."""
+
 
 class RigidBodyRequest(Strict):
-    inertia: InertiaIn
+    """One rigid body on a circular orbit: its principal central moments (kg m^2; only their ratios matter)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE]})
+
+    inertia: InertiaIn = Field(
+        description="principal central moments A, B, C about the body axes x, y, z, kg m^2"
+    )
 
 
 class BodyMatrix(BaseModel):
-    body1: Matrix3
+    body1: Matrix3 = Field(
+        description="body 1's direction-cosine matrix: rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
 
 
 class RigidBodyEquilibriumOut(BaseModel):
-    direction_cosines: BodyMatrix = Field(description="rows X, Y, Z (orbital); columns x, y, z (body)")
-    radius: BodyMatrix
-    exact_zeros: list[str]
-    angles: dict[str, AnglesOut]
+    direction_cosines: BodyMatrix = Field(description=DIRECTION_COSINES)
+    radius: BodyMatrix = Field(
+        description="each true direction cosine lies within this distance of the given one"
+    )
+    exact_zeros: list[str] = Field(description="direction cosines proven to be exactly zero")
+    angles: dict[str, AnglesOut] = Field(description="pitch, yaw, roll of seed 001 (1.1), radians")
     alignment: AlignmentOut
     stability: Stability
 
 
 class RigidBodyResponse(BaseModel):
-    model: str = "rigid-body"
-    parameters: dict
-    count: int
-    complete: bool
-    complex_count: int
-    degree: int | None
+    model: str = Field("rigid-body", description="the model answered: rigid-body")
+    parameters: dict = Field(
+        description="the exact moments A, B, C solved for, kg m^2 (canonical rationals as strings)"
+    )
+    count: int = Field(description="number of real isolated equilibria")
+    complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
+    complex_count: int = Field(description="certified complex solutions, real ones included")
+    degree: int | None = Field(
+        description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
+    )
     certificate: Certificate
     equilibria: list[RigidBodyEquilibriumOut]
     families: list[FamilyOut]
-    notes: list[str]
-    seconds: float
+    notes: list[str] = Field(description="what the answer does not settle, and why")
+    seconds: float = Field(description="wall time of the computation on the server, s")
