@@ -90,7 +90,8 @@ class GroebnerBasis:
         """NF(poly) as integer coefficients over one common denominator (the marker variable keeps the scale)."""
         n = len(self.variables)
         marker = self.ctx.gens()[n]
-        r = (poly + marker).reduction_primitive_part(flint.fmpz_mpoly_vec(list(self.polys), self.ctx))
+        vec = flint.fmpz_mpoly_vec(list(self.polys), self.ctx)
+        r = (poly + marker).reduction_primitive_part(vec)  # type: ignore[attr-defined]
         scale, out = None, {}
         for m, c in r.to_dict().items():
             if m[n]:

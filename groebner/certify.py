@@ -11,6 +11,7 @@ coordinate holds a non-real solution.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import flint
 import numpy as np
@@ -53,7 +54,7 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
     n = compiled.system.nvars
     if len(compiled.system.equations) != n:
         raise ValueError("Krawczyk needs a square system")
-    is_real = not np.iscomplexobj(x) or np.all(np.asarray(x).imag == 0)
+    is_real = bool(not np.iscomplexobj(x) or np.all(np.asarray(x).imag == 0))
     x = np.asarray(x)
     x = np.real(x).astype(float) if is_real else x.astype(complex)
     J = compiled.jacobian_value(x)
@@ -63,6 +64,14 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
         return None
     if not np.all(np.isfinite(Yf)):
         return None
+    # real boxes are arb balls, complex ones acb balls: the same Krawczyk step on either type
+    zero: Any
+    mid: list[Any]
+    box: list[Any]
+    inner: list[Any]
+    Y: Any
+    mat: Any
+    ident: Any
     if is_real:
         zero = flint.arb(0)
         mid = [flint.arb(float(v)) for v in x]

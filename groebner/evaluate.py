@@ -13,7 +13,7 @@ from groebner.system import Polynomial, System
 
 def derivative(f: Polynomial, i: int) -> Polynomial:
     """d f / d x_i."""
-    terms = {}
+    terms: dict[tuple[int, ...], Fraction] = {}
     for m, c in f.terms:
         if m[i]:
             mm = m[:i] + (m[i] - 1,) + m[i + 1 :]
@@ -36,9 +36,9 @@ class CompiledSystem:
     # floating point -------------------------------------------------------
     @staticmethod
     def _eval_float(f: Polynomial, x: np.ndarray) -> complex:
-        total = 0
+        total: complex = 0
         for m, c in f.terms:
-            t = float(c)
+            t: complex = float(c)
             for xi, e in zip(x, m):
                 if e:
                     t = t * xi**e

@@ -107,10 +107,10 @@ def _square_free(p: flint.fmpq_poly) -> bool:
 
 
 def _square_free_part(p: flint.fmpq_poly) -> flint.fmpq_poly:
-    q = 1
+    q = flint.fmpq_poly([1])
     for f, _ in p.factor_squarefree()[1]:
         q = q * f
-    return flint.fmpq_poly(q)
+    return q
 
 
 def _radical(system: System, gb: GroebnerBasis, std: list[Monomial], n: int) -> GroebnerBasis:
@@ -258,7 +258,7 @@ def isolate(
     factors = list(rep.factors)
     while True:
         with precision(bits):
-            roots = rep.chi.complex_roots()
+            roots: list[tuple[flint.acb, int]] = rep.chi.complex_roots()  # type: ignore[assignment]
             points = []
             ok = True
             for theta, _ in roots:

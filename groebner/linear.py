@@ -133,8 +133,8 @@ def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimina
     sat = ctx.from_dict({(0,) * ctx.nvars(): 1})
     for g in ctx.gens():
         sat = sat * g
-    for f in factors:
-        sat = sat * f
+    for phi in factors:
+        sat = sat * phi
     nw = len(keep)
     new = [from_mpoly_in(e, tuple(range(nw)), nw + 1) for e in eqs]  # t, the last variable, absent
     t_sat = {tuple(mono) + (1,): Fraction(int(c.p), int(c.q)) for mono, c in sat.to_dict().items()}
@@ -175,9 +175,9 @@ def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
             if vec[piv] != 0:
                 f = vec[piv] / bvec[piv]
                 vec = [a - f * c for a, c in zip(vec, bvec)]
-        piv = next((j for j, a in enumerate(vec) if a != 0), None)
-        if piv is not None:
-            basis.append((vec, piv))
+        lead = next((j for j, a in enumerate(vec) if a != 0), None)
+        if lead is not None:
+            basis.append((vec, lead))
             rows.append(r)
             if len(rows) == k:
                 return rows

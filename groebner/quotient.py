@@ -46,7 +46,7 @@ def f2_rref(rows: Sequence[Sequence[int]], width: int) -> tuple[list[list[int]],
                 rows[i] = [a ^ b for a, b in zip(rows[i], rows[rank])]
         pivots.append(col)
         rank += 1
-    return rows[:rank], pivots
+    return [list(r) for r in rows[:rank]], pivots
 
 
 def f2_kernel(rows: Sequence[Sequence[int]], width: int) -> list[list[int]]:
@@ -90,7 +90,7 @@ class Quotient:
     """The quotient equations alone, in y, z, r."""
     nonzero: tuple[int, ...]
     pivots: tuple[int, ...]
-    partners: tuple[tuple[int, int], ...]
+    partners: tuple[tuple[int, int, int], ...]
     """(q, index of its ratio among the ratios, pivot p): x_q = r x_p."""
     basis_rows: tuple[tuple[int, ...], ...]
     bound: tuple[int, ...]
@@ -118,7 +118,7 @@ def quotient(
     nonzero = tuple(i for i in range(n) if i not in zs)
     pivot_of: dict[int, int] = {}
     ratio_of: dict[int, int] = {}
-    partners = []
+    partners: list[tuple[int, int, int]] = []
     for p, q in pairs:
         if p in zs and q in zs:
             continue
@@ -162,8 +162,8 @@ def quotient(
                     else:
                         e[col[i]] += m[i]
             split.append((e, g, c))
-        base = split[0][0]
-        rewritten = [(coords([a - b for a, b in zip(e, base)]) + g, c) for e, g, c in split]
+        first = split[0][0]
+        rewritten = [(coords([a - b for a, b in zip(e, first)]) + g, c) for e, g, c in split]
         low = [min(v[j] for v, _ in rewritten) for j in range(nb + len(free) + nr)]
         out: dict[tuple[int, ...], Fraction] = {}
         for v, c in rewritten:

@@ -99,7 +99,7 @@ def _multiplication_matrix(gb: GroebnerBasis, std: list, weights: list[int]) -> 
                 M[index[m], j] = w
             continue
         lb = ctx.from_dict({m + (0,): w for m, w in shifted.items()})
-        r = (lb + marker).reduction_primitive_part(vec).to_dict()
+        r = (lb + marker).reduction_primitive_part(vec).to_dict()  # type: ignore[attr-defined]
         scale = next(int(c) for m, c in r.items() if m[n])
         for m, c in r.items():
             if not m[n]:
@@ -130,9 +130,9 @@ def _approximate(gb: GroebnerBasis, std: list, rng: random.Random) -> np.ndarray
 def _stabilizer_zeros(x: np.ndarray, group: SignGroup, tol: float = 1e-9) -> tuple[int, ...]:
     """Coordinates negated by a group element that fixes x (to tol): candidates for exact zeros."""
     scale = 1 + float(np.max(np.abs(x)))
-    zeros = set()
-    for s in group.elements:
-        s = np.asarray(s)
+    zeros: set[int] = set()
+    for element in group.elements:
+        s = np.asarray(element)
         if np.max(np.abs(s * x - x)) <= tol * scale:
             zeros.update(int(i) for i in np.nonzero(s < 0)[0])
     return tuple(sorted(zeros))
@@ -210,7 +210,7 @@ def _solve_finite(
 
 def solve(
     system: System,
-    symmetries: list[Signs] = (),
+    symmetries: Sequence[Signs] = (),
     progress: Callable[[float], None] | None = None,
     seed: int = 20261213,
     split_budget: int = 2048,

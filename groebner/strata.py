@@ -152,7 +152,7 @@ def _bits_of(p: ExactPoint) -> int:
     """Enough precision to keep a point's balls as tight as they are: twice the bits of its tightest radius."""
     import math
 
-    worst = 0
+    worst = 0.0
     for v in p.values:
         for part in (v.real, v.imag):
             rad = float(part.rad())
