@@ -50,7 +50,19 @@ def _ball(mid: float, rad: float) -> flint.arb:
 
 
 def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> CertifiedPoint | None:
-    """Try to certify the solution near x in the box of the given radius (real or complex by the type of x)."""
+    """Try to certify the solution near x in the box of the given radius (real or complex by the type of x).
+
+    K(X) = m - Y F(m) + (I - Y J(X)) (X - m) inside the interior of X proves one solution in X (Krawczyk 1969).
+
+    >>> import sympy
+    >>> from groebner.system import System
+    >>> x, y = sympy.symbols("x y")
+    >>> c = CompiledSystem.of(System.from_sympy([x**2 + y**2 - 1, x - y], [x, y]))
+    >>> krawczyk(c, np.array([0.7071, 0.7071]), 1e-3) is not None  # a box around (1, 1)/sqrt(2)
+    True
+    >>> krawczyk(c, np.array([0.5, 0.5]), 1e-3) is None  # no solution in that box
+    True
+    """
     n = compiled.system.nvars
     if len(compiled.system.equations) != n:
         raise ValueError("Krawczyk needs a square system")

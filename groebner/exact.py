@@ -184,6 +184,16 @@ def solve_zero_dimensional(
     Raises NotZeroDimensional otherwise. The representation is kept (`representation`, a small cache), so
     the same system solved again to a tighter target costs only the root isolation; `rng` is not used (the
     representation's linear forms come from a fixed seed, so that it can be kept).
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> sol = solve_zero_dimensional(System.from_sympy([x**2 - 2, y - x**3], [x, y]))
+    >>> sol.degree, [p.real for p in sol.points]
+    (2, [True, True])
+    >>> sorted(round(float(p.values[1].real), 12) for p in sol.points)  # y = x^3 = +-2 sqrt(2)
+    [-2.828427124746, 2.828427124746]
+    >>> all(float(v.real.rad()) < 1e-30 for p in sol.points for v in p.values)
+    True
     """
     rep = representation(system, nvars)
     if rep is None:

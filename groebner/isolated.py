@@ -204,6 +204,13 @@ def members(J0: System, points: Sequence[ExactPoint], P: System, rng: random.Ran
 def separate(system: System, rng: random.Random, nonzero: bool = False) -> Separation:
     """The candidates of V(system) (all coordinates) and its family pieces; see the module docstring.
 
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> sep = separate(System.from_sympy([x * y, y * (y - x - 1)], [x, y]), random.Random(1))
+    >>> [[str(v) for v in p.values] for p in sep.points], sep.members  # (0, 0) lies on the line y = 0
+    ([['0', '[1.00000000000000 +/- 3e-20]']], 1)
+
+
     `nonzero`: the caller knows no coordinate vanishes on V(system) (a saturated stratum); the candidates'
     balls are then refined until they exclude 0.
     """

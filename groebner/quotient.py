@@ -50,7 +50,11 @@ def f2_rref(rows: Sequence[Sequence[int]], width: int) -> tuple[list[list[int]],
 
 
 def f2_kernel(rows: Sequence[Sequence[int]], width: int) -> list[list[int]]:
-    """A basis of {v in F2^width : r . v = 0 for every row r}."""
+    """A basis of {v in F2^width : r . v = 0 for every row r}.
+
+    >>> f2_kernel([[1, 1, 0]], 3)
+    [[1, 1, 0], [0, 0, 1]]
+    """
     R, pivots = f2_rref(rows, width)
     basis = []
     for free in (j for j in range(width) if j not in pivots):
@@ -68,6 +72,11 @@ def sign_symmetries(system: System, pairs: Sequence[tuple[int, int]] = ()) -> li
 
     s is a symmetry iff all terms of each equation have the same parity s . m (mod 2): a linear
     condition over F2, so the group is the kernel of one F2 matrix.
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> sign_symmetries(System.from_sympy([x**2 + y**2 - 1, x * y - 1], [x, y]))
+    [(1, 1)]
     """
     n = system.nvars
     rows = []

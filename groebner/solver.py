@@ -223,6 +223,14 @@ def solve(
     stratified method is used; where a stratum is not finite, or without pairs, the whole-ideal
     method. Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the
     finite branches are solved and certified, the others are returned as components.
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> r = solve(System.from_sympy([x**2 + y**2 - 1, x - y], [x, y]))
+    >>> r.complete, r.degree, len(r.real)
+    (True, 2, 2)
+    >>> sorted(round(p.values[0], 6) for p in r.real)
+    [-0.707107, 0.707107]
     """
     progress = progress or (lambda f: None)
     group = SignGroup.generated_by(system, list(symmetries))

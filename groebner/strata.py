@@ -30,7 +30,13 @@ WORKING_BITS = 256
 
 
 def zero_patterns(system: System) -> Iterator[tuple[int, ...]]:
-    """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum)."""
+    """Every zero set S not excluded by a one-term equation, largest first (each is a candidate stratum).
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> list(zero_patterns(System.from_sympy([x * y, x + y - 1], [x, y])))  # x y excludes (), x + y - 1 (0, 1)
+    [(0,), (1,)]
+    """
     supports = tuple(
         tuple(sum(1 << i for i, e in enumerate(m) if e) for m, _ in f.terms) for f in system.equations
     )
@@ -202,7 +208,13 @@ def solve_by_strata(
     rng: random.Random | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> list[Stratum]:
-    """Every nonempty stratum of the system, each solved exactly (or marked not finite)."""
+    """Every nonempty stratum of the system, each solved exactly (or marked not finite).
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> [(s.zero, len(s.points)) for s in solve_by_strata(System.from_sympy([x * y, x + y - 1], [x, y]))]
+    [((0,), 1), ((1,), 1)]
+    """
     rng = rng or random.Random(20261214)
     progress = progress or (lambda f: None)
     group = sign_symmetries(system, pairs)

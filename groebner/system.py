@@ -43,7 +43,14 @@ class System:
 
     @staticmethod
     def from_sympy(equations: Iterable, variables: Sequence) -> System:
-        """Build from sympy expressions with rational coefficients in the given symbols."""
+        """Build from sympy expressions with rational coefficients in the given symbols.
+
+        >>> import sympy
+        >>> x, y = sympy.symbols("x y")
+        >>> s = System.from_sympy([x**2 - sympy.Rational(1, 2) * y, x * y - 1], [x, y])
+        >>> s.variables, [format_polynomial(f, s.variables) for f in s.equations]
+        (('x', 'y'), ['x^2 - 1/2*y', 'x*y - 1'])
+        """
         import sympy
 
         gens = [sympy.Symbol(v) if isinstance(v, str) else v for v in variables]
@@ -78,7 +85,12 @@ class System:
 
 
 def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
-    """system + extra, saturated by t (prod of all variables) (prod of `away`) = 1, t a new last variable."""
+    """system + extra, saturated by t (prod of all variables) (prod of `away`) = 1, t a new last variable.
+
+    >>> s = saturated(System(("x",), (Polynomial.from_terms({(2,): Fraction(1), (1,): Fraction(-1)}),)))
+    >>> [format_polynomial(f, s.variables) for f in s.equations]
+    ['x^2 - x', 'x*_t - 1']
+    """
     n = system.nvars
     sat = Polynomial.from_terms({(1,) * n: Fraction(1)})
     for g in away:

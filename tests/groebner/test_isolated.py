@@ -164,7 +164,9 @@ def test_two_body_families_members_lie_on_curves(condition, a, n1, n2):
         return  # an axisymmetric body (solved on a gauge slice) or a collision of solutions as well
     r = solve_dimensionless(m1, m2, n1, n2)
     assert r.families or condition != "m1 m2 = 4" or a != 2
-    if not r.families:  # not every point of these loci has a family (only some of the alignment cases degenerate)
+    if (
+        not r.families
+    ):  # not every point of these loci has a family (only some of the alignment cases degenerate)
         assert r.complete or r.notes
         return
     assert any("every isolated solution is listed" in n for n in r.notes), r.notes
