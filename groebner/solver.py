@@ -300,7 +300,16 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
     ]
     if not finished:
         notes.append("the split by zero pattern ran out of its budget: some branches are not explored")
-    if components:
+    isolated_complete = None
+    deficit = system.nvars - len(system.equations)
+    if deficit > 0:
+        # the affine dimension theorem: every component of V(f_1..f_k) in C^n has dimension >= n - k
+        points, isolated_complete = [], True
+        notes.append(
+            f"{len(system.equations)} equations in {system.nvars} unknowns: every solution lies on a component "
+            f"of dimension at least {deficit}, so there is no isolated solution (every isolated one is listed: none)"
+        )
+    elif components:
         notes.append(
             "isolated solutions that share their zero pattern with a component are not separated from it"
         )
@@ -311,6 +320,7 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
         False,
         components=tuple(components),
         notes=tuple(notes),
+        isolated_complete=isolated_complete,
     )
     check(result, None, tight=False)
     return result
