@@ -31,7 +31,8 @@ from urllib.parse import urlparse
 
 import httpx
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+# the repository first: tests/groebner/ (no __init__) must not shadow the package groebner
+sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).resolve().parents[1] / "tests")]
 from processes import stop  # noqa: E402
 
 PRECESSION = "/v1/cylindrical-precession/stability"

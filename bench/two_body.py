@@ -16,7 +16,8 @@ import time
 from fractions import Fraction
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+# the repository first: tests/groebner/ (no __init__) must not shadow the package groebner
+sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).resolve().parents[1] / "tests")]
 
 from msolve_oracle import real_solutions  # noqa: E402
 
