@@ -28,7 +28,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from mechanics.atlas import AtlasSpec, Sweep, compute_atlas, count_point  # noqa: E402
+from mechanics.atlas.grid import AtlasSpec, Sweep, compute_atlas, count_point  # noqa: E402
 from service.atlas_runner import PointCounter  # noqa: E402
 
 HALF_WIDTH = Fraction(49, 20)
@@ -120,7 +120,7 @@ def main() -> int:
             flush=True,
         )
     if args.figure:
-        from mechanics.atlas_figure import render
+        from mechanics.drawing.atlas import render
 
         Path(args.figure).write_bytes(render(atlas, "count", Path(args.figure).suffix.lstrip(".") or "png"))
         seen = sorted({p.result.count for p in atlas.points})
@@ -131,8 +131,8 @@ def main() -> int:
     if args.msolve_points:
         from msolve_oracle import real_solutions
 
-        from mechanics.parameters import dimensionless_coefficients
-        from mechanics.two_body import two_body_system
+        from mechanics.core.parameters import dimensionless_coefficients
+        from mechanics.two_body.equilibria import two_body_system
 
         ours = statistics.median(per_point)
         for index in s.indices()[: args.msolve_points]:

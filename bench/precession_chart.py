@@ -6,7 +6,7 @@ import statistics
 import sys
 import time
 
-from mechanics.precession_chart import chart_grid, render
+from mechanics.precession.chart import chart_grid, render
 
 
 def main(runs: int = 3, n: int = 400) -> None:

@@ -1,7 +1,7 @@
 """Counting atlas points: from the point store first, the rest inline or on the Dask cluster, each stored at once.
 
-`PointCounter` is the `count_many` of `mechanics.atlas.compute_atlas`. With a Dask client every missing point is
-one task (`mechanics.atlas.count_point`, exact parameters as strings), collected as they finish; without one they
+`PointCounter` is the `count_many` of `mechanics.atlas.grid.compute_atlas`. With a Dask client every missing point is
+one task (`mechanics.atlas.grid.count_point`, exact parameters as strings), collected as they finish; without one they
 are counted in this thread. After each point the progress callback runs, and while points run `check_cancelled` every 0.1 s:
 inside a job they raise `service.progress.Cancelled` when the job was cancelled (or ran out of time), and then
 the outstanding tasks are cancelled too. A point is stored before that check, so every finished point is kept.
@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
 
-from mechanics.atlas import MODELS, PointCount, count_point
+from mechanics.atlas.grid import MODELS, PointCount, count_point
 from service.atlas_store import PointStore
 from service.progress import check_cancelled
 

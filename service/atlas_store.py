@@ -18,7 +18,7 @@ from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
-from mechanics.atlas import PointCount
+from mechanics.atlas.grid import PointCount
 from service.sqlite_file import SqliteFile
 
 _SCHEMA = """

@@ -1,6 +1,6 @@
 """What a request will cost, told before it runs: the case of the parameters and the bit size of their rationals.
 
-`mechanics.two_body_cost` tells the case (generic, families, axisymmetric, K = 0) for small rationals. The
+`mechanics.two_body.cost` tells the case (generic, families, axisymmetric, K = 0) for small rationals. The
 Groebner basis over Q grows with the coefficients' size: measured on the 2-core build machine (one solve,
 generic point m = (17/10, 1/2), n = (1/3, 5/7) each shifted by 1/q): small ratios 9-13 s, q of 8 digits
 (ratios of about 60 bits) 18.7 s, q of 16 digits (about 110 bits) 35 s; with 60-digit (400-bit) rationals a solve ran for over six minutes (issue 14). The factor
@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from mechanics.parameters import TwoBodyCoefficients
-from mechanics.two_body_cost import SolveCost, two_body_cost
+from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.two_body.cost import SolveCost, two_body_cost
 
 BASELINE_BITS = 14
 """Bit size (numerator plus denominator) of the rationals the case figures were measured at."""
@@ -44,7 +44,7 @@ def bit_factor(bits: int) -> float:
 
 
 def two_body_estimate(c: TwoBodyCoefficients) -> SolveCost:
-    """`mechanics.two_body_cost` at `c`, scaled by the bit size of its coefficients."""
+    """`mechanics.two_body.cost` at `c`, scaled by the bit size of its coefficients."""
     base = two_body_cost(c)
     bits = coefficient_bits(c)
     factor = bit_factor(bits)
@@ -77,7 +77,7 @@ def request_estimate(path: str, request: Any) -> Estimate | None:
         cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))
         return Estimate(cost.seconds, f"a two-body solve at {cost.case}")
     if path in ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure"):
-        from mechanics.atlas import MODELS
+        from mechanics.atlas.grid import MODELS
 
         req = (AtlasFigureRequest if path == "/v1/atlas/figure" else AtlasRequest).model_validate(request)
         size = 1

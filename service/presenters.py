@@ -7,8 +7,8 @@ from fractions import Fraction
 import numpy as np
 
 from groebner import Component
-from mechanics.alignment import Alignment
-from mechanics.orientation import Angles
+from mechanics.core.alignment import Alignment
+from mechanics.core.orientation import Angles
 from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability
 
 CERTIFICATE_METHOD = (

@@ -14,8 +14,8 @@ from fastapi.testclient import TestClient
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mechanics.atlas import AtlasSpec, Sweep
-from mechanics.bifurcation import CONDITIONS, crossings
+from mechanics.atlas.bifurcation import CONDITIONS, crossings
+from mechanics.atlas.grid import AtlasSpec, Sweep
 from service.app import create_app
 from service.atlas_store import PointStore
 from service.settings import Settings
@@ -213,7 +213,7 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
     """The estimate (grid points) cannot foresee the refinement: the atlas stops at the budget, points kept."""
     import dataclasses
 
-    from mechanics import atlas as atlas_module
+    from mechanics.atlas import grid as atlas_module
 
     fast = dataclasses.replace(
         atlas_module.MODELS["rigid-body"], seconds_per_point=1e-3

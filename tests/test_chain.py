@@ -11,8 +11,7 @@ import sympy as sp
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics import three_body_planar as tb
-from mechanics.chain import (
+from mechanics.chain.model import (
     ChainBody,
     ChainModel,
     chain_system,
@@ -25,11 +24,12 @@ from mechanics.chain import (
     torque_polynomials,
     variables,
 )
-from mechanics.chain_symmetry import sign_symmetries, verified
-from mechanics.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.potential import potential_expr, rotation_symbols, two_body_potential_coefficients
-from mechanics.rigid_body import rigid_body_system
-from mechanics.two_body import SIGN_GENERATORS, solve_two_body, two_body_system
+from mechanics.chain.symmetry import sign_symmetries, verified
+from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.potential import potential_expr, rotation_symbols, two_body_potential_coefficients
+from mechanics.rigid_body.equilibria import rigid_body_system
+from mechanics.three_body import planar as tb
+from mechanics.two_body.equilibria import SIGN_GENERATORS, solve_two_body, two_body_system
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -16,9 +16,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_chain import hinged, preset_two
 
-from mechanics.chain import ChainBody, ChainModel, chain_system, principal, solve_chain
-from mechanics.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.two_body import solve_two_body
+from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, solve_chain
+from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.two_body.equilibria import solve_two_body
 
 P_SWAP = ((0, 1, 0), (-1, 0, 0), (0, 0, 1))
 """A proper rotation with P e_y = e_x: the hinge moves to the y axis, moments A, B swap."""

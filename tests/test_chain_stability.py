@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 from test_chain import hinged, masses, moments, preset_two
 from test_chain_conventions import cayley
 
-from mechanics.chain import ChainBody, ChainModel, principal, solve_chain
-from mechanics.chain_stability import chain_hessian, chain_pencil, chain_verdict
-from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
-from mechanics.potential import hessian
+from mechanics.chain.model import ChainBody, ChainModel, principal, solve_chain
+from mechanics.chain.stability import chain_hessian, chain_pencil, chain_verdict
+from mechanics.core.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
+from mechanics.core.potential import hessian
 
 small = st.fractions(min_value=-2, max_value=2, max_denominator=5)
 rotations = st.tuples(small, small, small).map(
@@ -29,7 +29,7 @@ SETTINGS = settings(max_examples=10, deadline=None, suppress_health_check=[Healt
 @SETTINGS
 @given(hinged, hinged, rotations, rotations)
 def test_hessian_is_seed_001_hessian(body1, body2, R1, R2):
-    """At any exact rotations (not only equilibria) the Hessian from Q equals mechanics.potential's, exactly."""
+    """At any exact rotations (not only equilibria) the Hessian from Q equals mechanics.core.potential's, exactly."""
     model = preset_two(body1, body2)
     ours = chain_hessian(model, [R1, R2])
     theirs = hessian(potential_coefficients(two_body_chain(body1, body2)), [R1, R2])
@@ -39,7 +39,7 @@ def test_hessian_is_seed_001_hessian(body1, body2, R1, R2):
 @SETTINGS
 @given(hinged, hinged, rotations, rotations)
 def test_pencil_is_seed_001_linearisation(body1, body2, R1, R2):
-    """M and G from the chain's T equal mechanics.linearization's (seed 001 (1.2)) at any rotations."""
+    """M and G from the chain's T equal mechanics.core.linearization's (seed 001 (1.2)) at any rotations."""
     model = preset_two(body1, body2)
     Rs = [np.array(R, float) for R in (R1, R2)]
     theirs = linearize(two_body_chain(body1, body2), Rs)

@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from mechanics.figures_spatial import (
+from mechanics.drawing.spatial import (
     BoxBody,
     axis_marks,
     box_edges,
@@ -160,7 +160,7 @@ def test_a_turn_by_pi_about_a_body_axis_draws_the_same():
     half = (1.0, 2.0, 3.0)
     turned = R @ np.diag([1, -1, -1])
     a, b = rigid_body_panel(R, half, "t"), rigid_body_panel(turned, half, "t")
-    from mechanics.figures_spatial import signature
+    from mechanics.drawing.spatial import signature
 
     assert signature(a) == signature(b)
     assert signature(a) != signature(

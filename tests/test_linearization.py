@@ -11,10 +11,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_potential import quaternion_rotation, signed_permutation_rotations
 
-from mechanics.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
-from mechanics.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.potential import gradient, hessian, two_body_potential_coefficients
-from mechanics.stability import (
+from mechanics.core.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
+from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.potential import gradient, hessian, two_body_potential_coefficients
+from mechanics.core.stability import (
     RULE_ENERGY,
     RULE_ODD,
     pencil_eigenvalues,

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.linalg import expm
 
-from mechanics.parameters import Inertia, TwoBodyCoefficients
-from mechanics.potential import (
+from mechanics.core.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.potential import (
     PotentialCoefficients,
     gradient,
     hessian,

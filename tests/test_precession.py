@@ -8,15 +8,15 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mechanics.precession import analyse_linear, characteristic_coefficients, stability_margin
-from mechanics.precession_circular import (
+from mechanics.precession.circular import (
     ALPHA,
     characteristic_polynomial,
     circular_frequencies,
     lower_stability_bound,
 )
-from mechanics.precession_hamiltonian import PrecessionParameters, h2_matrix, h4_value
-from mechanics.precession_monodromy import J4, fundamental_solution, monodromy_grid, symplectic_defect
+from mechanics.precession.hamiltonian import PrecessionParameters, h2_matrix, h4_value
+from mechanics.precession.monodromy import J4, fundamental_solution, monodromy_grid, symplectic_defect
+from mechanics.precession.stability import analyse_linear, characteristic_coefficients, stability_margin
 
 
 def _hamiltonian_1():
@@ -150,7 +150,7 @@ TABLE_1 = [  # (n1, n2, N) in lambdas (lambda_1 = omega_1, lambda_2 = -omega_2),
 
 
 def test_table1_generating_points_and_closed_forms():
-    from mechanics.precession_resonance import table1
+    from mechanics.precession.resonance import table1
 
     points = table1()
     assert len(points) == len(TABLE_1)
@@ -167,8 +167,8 @@ def test_table1_generating_points_and_closed_forms():
 
 
 def test_table2_regions_follow_the_e0_intervals():
-    from mechanics.precession import analyse_stability
-    from mechanics.precession_resonance import table1
+    from mechanics.precession.resonance import table1
+    from mechanics.precession.stability import analyse_stability
 
     bounds = sorted({round(p.alpha0, 12) for p in table1()})  # 10 distinct points bound the 9 intervals I..IX
     names = ["I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX"]
@@ -231,7 +231,7 @@ TABLE_3_CLOSED = {
 
 
 def test_table3_generating_points():
-    from mechanics.precession_resonance import table3
+    from mechanics.precession.resonance import table3
 
     points = table3()
     assert [(p.n1, p.n2, p.N) for p in points] == [row[:3] for row in TABLE_3]
@@ -245,8 +245,8 @@ def test_table3_generating_points():
 
 
 def _coefficients(alpha, e):
-    from mechanics.precession_lambdas import floquet_modes
-    from mechanics.precession_normal_form import normal_form_coefficients
+    from mechanics.precession.lambdas import floquet_modes
+    from mechanics.precession.normal_form import normal_form_coefficients
 
     p = PrecessionParameters(alpha, e)
     sol = analyse_linear(p).solution
@@ -263,7 +263,7 @@ def test_curve_D_zero_leaves_the_axis_at_0_96121():
 
 
 def test_formal_stability_in_regions_I_and_II():
-    from mechanics.precession import analyse_stability
+    from mechanics.precession.stability import analyse_stability
 
     for alpha, e in [(0.8715, 0.02), (0.9, 0.0), (0.93, 0.2), (0.985, 0.1)]:
         a = analyse_stability(PrecessionParameters(alpha, e))

@@ -1,7 +1,7 @@
 """Seed 002, Figure 1 and Table 2: the regions I..X of stability in the first approximation, region X included.
 
 The figure is not in the seed's text; what the text says of X is that it has no point on the alpha axis and
-touches VII.  These tests derive where it is from the monodromy alone (see mechanics/precession_regions.py):
+touches VII.  These tests derive where it is from the monodromy alone (see mechanics/precession/regions.py):
 the strip between tongue 9 (2 lambda_1 = 6) and tongue 8 (2 lambda_2 = -1) beyond the cusp e ~ 0.657, touching
 VII at the coexistence point where tongue 9 closes.
 """
@@ -14,18 +14,18 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize
 
-from mechanics.precession import (
+from mechanics.precession.floquet_grid import krein_positive_vectors, lambdas_at
+from mechanics.precession.hamiltonian import PrecessionParameters
+from mechanics.precession.lambdas import floquet_modes
+from mechanics.precession.monodromy import fundamental_solution, monodromy_grid
+from mechanics.precession.regions import TABLE_2, TOUCH_POINT, VI_X_SPLIT_E, table2_row
+from mechanics.precession.stability import (
     analyse_linear,
     characteristic_coefficients,
     lambdas_and_region,
     stability_margin,
 )
-from mechanics.precession_floquet_grid import krein_positive_vectors, lambdas_at
-from mechanics.precession_hamiltonian import PrecessionParameters
-from mechanics.precession_lambdas import floquet_modes
-from mechanics.precession_monodromy import fundamental_solution, monodromy_grid
-from mechanics.precession_regions import TABLE_2, TOUCH_POINT, VI_X_SPLIT_E, table2_row
-from mechanics.precession_tongues import edge_function, edge_value
+from mechanics.precession.tongues import edge_function, edge_value
 
 ROW = {row.region: row for row in TABLE_2}
 
@@ -216,7 +216,7 @@ def test_region_is_constant_along_moves_that_cross_no_boundary(alpha, e, da, de)
 
 def test_chart_regions_agree_with_one_point_regions():
     """The chart names regions from lambda mod 1 alone (signs and order of the fractions, side of alpha = 1)."""
-    from mechanics.precession_chart import chart_grid
+    from mechanics.precession.chart import chart_grid
 
     grid = chart_grid((0.0, 0.9), (0.87, 2.0), 12, 40, steps=512)
     i, j = np.nonzero(grid.stable)

@@ -1,6 +1,6 @@
 """Seed 002, Table 1: the boundaries of the parametric-resonance tongues for small e, term by term.
 
-Each tongue is located on the monodromy matrix at two eccentricities e and 2e (mechanics.precession_tongues:
+Each tongue is located on the monodromy matrix at two eccentricities e and 2e (mechanics.precession.tongues:
 the edge function vanishes on its edges), and the coefficient of e^k is extracted by Richardson extrapolation,
 removing the next even term.  alpha_0 is the exact generating point, so no printed digit enters the computation.
 """
@@ -12,11 +12,11 @@ import pytest
 import sympy as sp
 from scipy.optimize import brentq
 
-from mechanics.precession_circular import lower_stability_bound
-from mechanics.precession_hamiltonian import PrecessionParameters
-from mechanics.precession_monodromy import fundamental_solution
-from mechanics.precession_resonance import generating_points
-from mechanics.precession_tongues import edge_value, tongue
+from mechanics.precession.circular import lower_stability_bound
+from mechanics.precession.hamiltonian import PrecessionParameters
+from mechanics.precession.monodromy import fundamental_solution
+from mechanics.precession.resonance import generating_points
+from mechanics.precession.tongues import edge_value, tongue
 
 ALPHA_0 = {  # row of Table 1 -> its alpha_0: closed forms, or our root for the omega_1 - omega_2 = N rows
     2: float((3 * sp.sqrt(494) - 37) / 34),

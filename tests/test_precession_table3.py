@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mechanics.precession_resonance import resonance_curve, table3
+from mechanics.precession.resonance import resonance_curve, table3
 
 ALPHA_2 = [  # Table 3, column alpha^(2), rows 1..29 as printed
     0.063882,
@@ -99,8 +99,8 @@ def test_fourth_order_resonance_curves_are_stable_to_fourth_order(row, points_on
     The one-point analysis (DOP853, winding lambdas) must find the same resonance within 1e-6 at the point the
     vectorised continuation put on the curve, and Markeev's inequality must come out the stable way.
     """
-    from mechanics.precession import analyse_stability
-    from mechanics.precession_hamiltonian import PrecessionParameters
+    from mechanics.precession.hamiltonian import PrecessionParameters
+    from mechanics.precession.stability import analyse_stability
 
     relation, alpha = points_on_curves[row]
     nl = analyse_stability(PrecessionParameters(alpha, 0.1)).nonlinear

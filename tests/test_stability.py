@@ -11,10 +11,15 @@ import pytest
 from flint import arb
 from test_potential import signed_permutation_rotations
 
-from mechanics.linearization import potential_coefficients, three_body_chain
-from mechanics.parameters import Inertia, TwoBodyCoefficients
-from mechanics.potential import gradient, hessian, rigid_body_coefficients, two_body_potential_coefficients
-from mechanics.stability import (
+from mechanics.core.linearization import potential_coefficients, three_body_chain
+from mechanics.core.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.potential import (
+    gradient,
+    hessian,
+    rigid_body_coefficients,
+    two_body_potential_coefficients,
+)
+from mechanics.core.stability import (
     OUT_OF_REACH_DIMENSIONLESS,
     RULE_ENERGY,
     RULE_NO_KINETIC,

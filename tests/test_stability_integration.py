@@ -10,15 +10,15 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from test_linearization import BODY1, BODY2, _inertia_from_k, coupled_equilibria
 
-from mechanics.linearization import (
+from mechanics.core.linearization import (
     equations_of_motion,
     linearize,
     potential_coefficients,
     rigid_body_chain,
     two_body_chain,
 )
-from mechanics.parameters import Inertia
-from mechanics.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
+from mechanics.core.parameters import Inertia
+from mechanics.core.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
 
 EPS = 1e-5
 T_END = 25.0

@@ -8,20 +8,20 @@ from fractions import Fraction as F
 
 import pytest
 
-from mechanics.parameters import dimensionless_coefficients
-from mechanics.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD, two_body_verdict
+from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD, two_body_verdict
 
 
 def _solver_landed() -> bool:
     try:
-        return importlib.util.find_spec("mechanics.two_body") is not None
+        return importlib.util.find_spec("mechanics.two_body.equilibria") is not None
     except ModuleNotFoundError:
         return False
 
 
 @pytest.mark.skipif(not _solver_landed(), reason="solver not landed yet")
 def test_spec_point_16_energy_stable_240_odd():
-    from mechanics.two_body import solve_dimensionless
+    from mechanics.two_body.equilibria import solve_dimensionless
 
     m1, m2, n1, n2 = F(3, 10), F(-7, 10), F(1, 2), F(17, 10)
     sol = solve_dimensionless(m1, m2, n1, n2)

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics.parameters import Inertia
-from mechanics.three_body_planar import (
+from mechanics.core.parameters import Inertia
+from mechanics.three_body.planar import (
     GROUPS,
     Chain,
     ChainCoefficients,
@@ -337,7 +337,7 @@ def test_degenerate_integer_coefficients_never_fail(xs):
 
 import sympy as sp  # noqa: E402
 
-from mechanics import three_body_spatial as spatial  # noqa: E402
+from mechanics.three_body import spatial as spatial  # noqa: E402
 
 
 def cayley(v) -> sp.Matrix:
@@ -423,7 +423,7 @@ def test_every_planar_equilibrium_is_a_spatial_equilibrium_random(ch):
 
 
 def test_engine_and_exact_linear_algebra_agree_and_bad_scaling_stays_complete():
-    from mechanics.three_body_planar import _exact_group
+    from mechanics.three_body.planar import _exact_group
 
     c = chain_coefficients(three_rods())
     sol = planar_equilibria(c)

@@ -8,8 +8,13 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 from interval_check import residual_contains_zero
 
-from mechanics.parameters import TwoBodyCoefficients
-from mechanics.two_body import SIGN_GENERATORS, solve_dimensionless, solve_two_body, two_body_system
+from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.two_body.equilibria import (
+    SIGN_GENERATORS,
+    solve_dimensionless,
+    solve_two_body,
+    two_body_system,
+)
 
 SPEC_POINT = (F(3, 10), F(-7, 10), F(1, 2), F(17, 10))
 
@@ -197,8 +202,8 @@ def test_family_at_m1_m2_equal_one_is_reported():
 
 def test_axisymmetric_body_gives_families_not_a_hang():
     """B = C for body 1 (D3 = 0): it turns freely about x; every equilibrium lies on a circle of them."""
-    from mechanics.parameters import HingedBody, Inertia
-    from mechanics.two_body import solve_physical
+    from mechanics.core.parameters import HingedBody, Inertia
+    from mechanics.two_body.equilibria import solve_physical
 
     b1 = HingedBody(F(100), Inertia(F(30), F(40), F(40)), F(1))
     b2 = HingedBody(F(20), Inertia(F(3), F(4), F(6)), F(-1, 2))

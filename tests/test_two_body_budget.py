@@ -17,8 +17,8 @@ from fastapi.testclient import TestClient
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
-from mechanics.two_body_cost import two_body_cost
+from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.two_body.cost import two_body_cost
 from service.app import create_app
 from service.settings import Settings
 

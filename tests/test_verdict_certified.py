@@ -11,10 +11,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from test_potential import signed_permutation_rotations
 
-from mechanics.margins import krein_frequencies
-from mechanics.parameters import Inertia
-from mechanics.pencil import ball_spectrum, exact_spectrum
-from mechanics.stability import (
+from mechanics.core.margins import krein_frequencies
+from mechanics.core.parameters import Inertia
+from mechanics.core.pencil import ball_spectrum, exact_spectrum
+from mechanics.core.stability import (
     RULE_ENERGY,
     RULE_JORDAN,
     RULE_PENCIL_CENTRE,
@@ -217,8 +217,8 @@ def test_energy_stable_rigid_body_margin_names_the_mode():
 
 def test_resonances_up_to_order_four():
     """Enclosures exclude k . omega = 0 unless it holds: omega = (1, 2, 3 + 1/7) has 2 w1 - w2 = 0 only."""
-    from mechanics.intervals import Interval
-    from mechanics.margins import Frequency, resonances
+    from mechanics.core.intervals import Interval
+    from mechanics.core.margins import Frequency, resonances
 
     def f(x):
         return Frequency(Interval(x - 1e-12, x + 1e-12), 1, 1, 0)

@@ -8,11 +8,11 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mechanics.families import cyclic_coordinates, family_verdict
-from mechanics.linearization import linearize, rigid_body_chain
-from mechanics.parameters import Inertia
-from mechanics.potential import gradient, rigid_body_coefficients
-from mechanics.stability import pencil_eigenvalues, rigid_body_verdict
+from mechanics.core.families import cyclic_coordinates, family_verdict
+from mechanics.core.linearization import linearize, rigid_body_chain
+from mechanics.core.parameters import Inertia
+from mechanics.core.potential import gradient, rigid_body_coefficients
+from mechanics.core.stability import pencil_eigenvalues, rigid_body_verdict
 
 
 def spin_about_x(R, t: F):

@@ -16,7 +16,7 @@ from fractions import Fraction
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import Response
 
-from mechanics.atlas import MODELS, VERDICTS, Atlas, AtlasSpec, PointCount, Sweep, compute_atlas
+from mechanics.atlas.grid import MODELS, VERDICTS, Atlas, AtlasSpec, PointCount, Sweep, compute_atlas
 from schemas.atlas import (
     AtlasFigureRequest,
     AtlasRequest,
@@ -228,7 +228,7 @@ def atlas_csv(req: AtlasRequest, request: Request, budget: Budget = Depends(sync
 def atlas_figure(
     req: AtlasFigureRequest, request: Request, budget: Budget = Depends(sync_budget)
 ) -> Response:
-    from mechanics.atlas_figure import render
+    from mechanics.drawing.atlas import render
 
     start = time.perf_counter()
     atlas_, _ = run(req, request, budget)

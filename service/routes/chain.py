@@ -7,9 +7,9 @@ import time
 
 from fastapi import APIRouter, Depends
 
-from mechanics.chain import ChainBody, ChainEquilibria, ChainModel, solve_chain
-from mechanics.chain_cost import chain_cost
-from mechanics.chain_stability import chain_verdict
+from mechanics.chain.cost import chain_cost
+from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
+from mechanics.chain.stability import chain_verdict
 from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut
 from service import presenters as P
 from service.errors import Budget, UseAJob, sync_budget

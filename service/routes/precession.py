@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Depends
 
-from mechanics.precession import analyse_stability
-from mechanics.precession_hamiltonian import PrecessionParameters
+from mechanics.precession.hamiltonian import PrecessionParameters
+from mechanics.precession.stability import analyse_stability
 from schemas.precession import (
     ChartRequest,
     ChartResponse,
@@ -45,7 +45,7 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
 
     from fastapi.responses import Response
 
-    from mechanics.precession_chart import chart_grid, render, render_text
+    from mechanics.precession.chart import chart_grid, render, render_text
     from service.progress import current_progress
 
     start = time.perf_counter()

@@ -6,10 +6,10 @@ import time
 
 from fastapi import APIRouter
 
-from mechanics.orientation import ball_matrix
-from mechanics.parameters import Inertia
-from mechanics.rigid_body import VARIABLES, solve_rigid_body
-from mechanics.stability import rigid_body_verdict
+from mechanics.core.orientation import ball_matrix
+from mechanics.core.parameters import Inertia
+from mechanics.core.stability import rigid_body_verdict
+from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
 from service import presenters as P
 from service.progress import current_progress

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fastapi import APIRouter
 from fastapi.responses import Response
 
-from mechanics.figures_spatial import (
+from mechanics.drawing.spatial import (
     VERDICT_TEXT,
     SpatialPanel,
     Vector,

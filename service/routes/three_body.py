@@ -10,11 +10,11 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 from flint import arb, fmpq
 
-from mechanics.figures import render_svg
-from mechanics.linearization import three_body_chain
-from mechanics.parameters import Inertia
-from mechanics.stability import chain_verdict
-from mechanics.three_body_planar import (
+from mechanics.core.linearization import three_body_chain
+from mechanics.core.parameters import Inertia
+from mechanics.core.stability import chain_verdict
+from mechanics.drawing.panels import render_svg
+from mechanics.three_body.planar import (
     Chain,
     EndBody,
     MiddleBody,

@@ -7,10 +7,10 @@ from fractions import Fraction
 
 from fastapi import APIRouter, Depends
 
-from mechanics.orientation import ball_matrix
-from mechanics.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
-from mechanics.stability import two_body_verdict
-from mechanics.two_body import VARIABLES, TwoBodyEquilibria, solve_two_body
+from mechanics.core.orientation import ball_matrix
+from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.core.stability import two_body_verdict
+from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,

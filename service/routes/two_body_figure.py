@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
-from mechanics.figures_spatial import (
+from mechanics.drawing.spatial import (
     VERDICT_TEXT,
     SpatialPanel,
     Vector,
@@ -21,7 +21,7 @@ from mechanics.figures_spatial import (
     render_spatial_svg,
     two_body_panel,
 )
-from mechanics.two_body import solve_two_body
+from mechanics.two_body.equilibria import solve_two_body
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
 from service.cost import two_body_estimate

@@ -1,0 +1,421 @@
+"""Any chain of hinged bodies (SPEC.md, "Model: any chain of hinged bodies"): description -> 2V -> torque system.
+
+Bodies 1..N in chain order; body i has mass m_i, inertia tensor J_i (body axes, about its centre of mass) and hinge
+points prev_i, next_i (from its centre of mass, body axes). R_i is its direction-cosine matrix (rows X, Y, Z orbital;
+columns x, y, z body), y_i, z_i its rows 2 and 3. Centres: p_1 = 0, p_(i+1) = p_i + R_i next_i - R_(i+1) prev_(i+1);
+r_i = p_i - (sum m_j p_j) / (sum m_j). With the orbital rate 1, up to a constant,
+
+    2V = sum_i [3 z_i J_i z_i^T - y_i J_i y_i^T] + sum_i m_i (r_iY^2 - 3 r_iZ^2).
+
+Every centre is linear in the columns of the matrices, r_i = sum_j R_j c_ij with constant body-j vectors c_ij, so
+
+    2V = Y^T Q Y - 3 Z^T Q Z,    Q_jk = sum_i m_i c_ij c_ik^T - delta_jk J_j     (3N x 3N, symmetric)
+
+with Y = (y_1, ..., y_N), Z = (z_1, ..., z_N). Q is derived by sympy from the symbols of the description once per
+number of bodies (`_q_function`, cached), the torque equations once per structure (N, planar) in the symbols of Q
+(`_torque_template`, cached); a request only evaluates them at its exact rationals.
+
+Torque of body i about its axis e_k (R_i -> R_i exp(theta e_k^), so y_i -> y_i + theta y_i x e_k):
+
+    dV/dtheta_ik = e_k . (u_i x y_i - 3 w_i x z_i),   u_i = sum_j Q_ij y_j,  w_i = sum_j Q_ij z_j,
+
+and |y_i| = |z_i| = 1, y_i . z_i = 0: 6N quadrics in 6N unknowns. Planar chains (cylindrical hinges normal to the
+orbital plane): y_i = e_Y, R_i the pitch matrix [[c, 0, s], [0, 1, 0], [-s, 0, c]] of seed 001 (1.1) with
+beta = gamma = 0, z_i = (-s_i, 0, c_i); one torque (about y) per body and s_i^2 + c_i^2 = 1: 2N equations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from groebner import CertifiedPoint, Component, Polynomial, System, solve
+from mechanics.chain.symmetry import SignSymmetries, sign_symmetries
+from mechanics.core.alignment import Alignment, classify
+from mechanics.core.orientation import complete_rotation, cross_radius
+
+Vector = tuple[Fraction, Fraction, Fraction]
+Tensor = tuple[Vector, Vector, Vector]
+
+LETTERS = "abcdef"
+"""Direction cosines a_mn of body 1, b_mn of body 2, ... (seed 001 naming, extended to six bodies)."""
+
+MAX_BODIES = 6
+
+
+@dataclass(frozen=True)
+class ChainBody:
+    """One body: mass, inertia tensor about its centre of mass (body axes), hinge points prev, next (body axes)."""
+
+    mass: Fraction
+    inertia: Tensor
+    prev: Vector | None = None
+    next: Vector | None = None
+
+
+@dataclass(frozen=True)
+class ChainModel:
+    """Bodies in chain order; `planar` keeps every body's y axis on the orbit normal (seed 000's planar problem)."""
+
+    bodies: tuple[ChainBody, ...]
+    planar: bool = False
+
+    @property
+    def n(self) -> int:
+        return len(self.bodies)
+
+    @property
+    def structure(self) -> tuple[int, bool]:
+        """What the symbolic derivation depends on: the number of bodies and planarity."""
+        return (self.n, self.planar)
+
+
+def principal(A, B, C) -> Tensor:
+    """diag(A, B, C): principal moments about x, y, z."""
+    z = Fraction(0)
+    return ((Fraction(A), z, z), (z, Fraction(B), z), (z, z, Fraction(C)))
+
+
+def check_model(model: ChainModel) -> None:
+    """Refuse descriptions that are not a chain: 1..6 bodies, positive masses, symmetric tensors, hinges paired."""
+    if not 1 <= model.n <= MAX_BODIES:
+        raise ValueError(f"a chain has 1 to {MAX_BODIES} bodies, got {model.n}")
+    for i, b in enumerate(model.bodies, 1):
+        if b.mass <= 0:
+            raise ValueError(f"body {i}: mass must be positive")
+        J = b.inertia
+        if any(J[a][c] != J[c][a] for a in range(3) for c in range(3)):
+            raise ValueError(f"body {i}: the inertia tensor must be symmetric")
+        if (i == 1) != (b.prev is None):
+            raise ValueError(
+                f"body {i}: " + ("the first body has no prev" if i == 1 else "prev hinge point missing")
+            )
+        if (i == model.n) != (b.next is None):
+            raise ValueError(
+                f"body {i}: " + ("the last body has no next" if i == model.n else "next hinge point missing")
+            )
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Symbolic derivation, once per structure
+
+
+def description_symbols(n: int) -> dict[str, list]:
+    """Symbols of a description of n bodies: masses, tensor entries (row-major, symmetric), hinge components."""
+    m = [sp.Symbol(f"m{i + 1}", positive=True) for i in range(n)]
+    J = []
+    for i in range(n):
+        e = {
+            (a, c): sp.Symbol(f"J{i + 1}_{min(a, c) + 1}{max(a, c) + 1}") for a in range(3) for c in range(3)
+        }
+        J.append(sp.Matrix(3, 3, lambda a, c, e=e: e[(a, c)]))
+    prev = [None] + [sp.Matrix(sp.symbols(f"prev{i + 1}_1:4")) for i in range(1, n)]
+    nxt = [sp.Matrix(sp.symbols(f"next{i + 1}_1:4")) for i in range(n - 1)] + [None]
+    return {"m": m, "J": J, "prev": prev, "next": nxt}
+
+
+def parameter_list(syms: dict[str, list]) -> list[sp.Symbol]:
+    """The free symbols of a description in the order `description_values` gives their values."""
+    out = list(syms["m"])
+    for J in syms["J"]:
+        out += [J[a, c] for a in range(3) for c in range(a, 3)]
+    for v in syms["prev"][1:] + syms["next"][:-1]:
+        out += list(v)
+    return out
+
+
+def description_values(model: ChainModel) -> list[Fraction]:
+    """The values of `parameter_list` for a concrete chain."""
+    out = [b.mass for b in model.bodies]
+    for b in model.bodies:
+        out += [b.inertia[a][c] for a in range(3) for c in range(a, 3)]
+    for v in [b.prev for b in model.bodies[1:]] + [b.next for b in model.bodies[:-1]]:
+        out += list(v)
+    return out
+
+
+def centre_vectors(n: int, m: Sequence, prev: Sequence, nxt: Sequence) -> list[list]:
+    """c_ij with r_i = sum_j R_j c_ij: p_i = sum_(j<i) R_j next_j - sum_(2<=j<=i) R_j prev_j, minus the mean."""
+    zero = sp.zeros(3, 1)
+    d = [
+        [(nxt[j] if j < i else zero) - (prev[j] if 0 < j <= i else zero) for j in range(n)] for i in range(n)
+    ]
+    total = sum(m)
+    return [
+        [d[i][j] - sum((m[k] * d[k][j] for k in range(n)), zero) / total for j in range(n)] for i in range(n)
+    ]
+
+
+def q_expression(n: int, syms: dict[str, list]) -> sp.Matrix:
+    """Q = (sum_i m_i c_ij c_ik^T - delta_jk J_j)_jk as a 3n x 3n sympy matrix in the description's symbols."""
+    m = syms["m"]
+    c = centre_vectors(n, m, syms["prev"], syms["next"])
+    Q = sp.zeros(3 * n, 3 * n)
+    for j in range(n):
+        for k in range(n):
+            W = sum((m[i] * c[i][j] * c[i][k].T for i in range(n)), sp.zeros(3, 3))
+            if j == k:
+                W = W - syms["J"][j]
+            Q[3 * j : 3 * j + 3, 3 * k : 3 * k + 3] = W
+    return Q
+
+
+def spec_potential(n: int, syms: dict[str, list], Rs: Sequence[sp.Matrix]) -> sp.Expr:
+    """2V exactly as SPEC.md writes it (centres by the recursion, r_i relative to the centre of mass)."""
+    m, J = syms["m"], syms["J"]
+    p = [sp.zeros(3, 1)]
+    for i in range(n - 1):
+        p.append(p[-1] + Rs[i] * syms["next"][i] - Rs[i + 1] * syms["prev"][i + 1])
+    mean = sum((m[i] * p[i] for i in range(n)), sp.zeros(3, 1)) / sum(m)
+    V = sp.Integer(0)
+    for i in range(n):
+        y, z = Rs[i][1, :], Rs[i][2, :]
+        r = p[i] - mean
+        V += 3 * (z * J[i] * z.T)[0] - (y * J[i] * y.T)[0] + m[i] * (r[1] ** 2 - 3 * r[2] ** 2)
+    return V
+
+
+def _exact_printer():
+    """A lambdify printer that keeps rationals exact (Fraction) instead of Python floats."""
+    from sympy.printing.pycode import PythonCodePrinter
+
+    class Exact(PythonCodePrinter):
+        def _print_Rational(self, expr):
+            return f"Fraction({expr.p}, {expr.q})"
+
+        def _print_Half(self, expr):
+            return "Fraction(1, 2)"
+
+    return Exact({"fully_qualified_modules": False})
+
+
+@cache
+def _q_function(n: int) -> Callable:
+    """Q of `q_expression` lambdified in `parameter_list` (derived once per number of bodies)."""
+    syms = description_symbols(n)
+    Q = q_expression(n, syms)
+    flat = [Q[a, b] for a in range(3 * n) for b in range(a, 3 * n)]
+    f = sp.lambdify(
+        parameter_list(syms),
+        flat,
+        modules=[{"Fraction": Fraction}, "math"],
+        printer=_exact_printer(),
+        cse=True,
+    )
+    return f
+
+
+def q_matrix(model: ChainModel) -> list[list[Fraction]]:
+    """The exact 3N x 3N matrix Q of the chain (2V = Y^T Q Y - 3 Z^T Q Z)."""
+    n = 3 * model.n
+    flat = iter(Fraction(v) for v in _q_function(model.n)(*description_values(model)))
+    Q = [[Fraction(0)] * n for _ in range(n)]
+    for a in range(n):
+        for b in range(a, n):
+            Q[a][b] = Q[b][a] = next(flat)
+    return Q
+
+
+def variables(n: int, planar: bool) -> tuple[str, ...]:
+    """Unknowns: rows 2 and 3 of each body (a21..a33, b21..), or sine and cosine of each pitch (s1, c1, ...)."""
+    if planar:
+        return tuple(v for i in range(n) for v in (f"s{i + 1}", f"c{i + 1}"))
+    return tuple(f"{LETTERS[i]}{r}{c}" for i in range(n) for r in (2, 3) for c in (1, 2, 3))
+
+
+def q_symbols(n: int) -> sp.Matrix:
+    """A symmetric matrix of symbols q_a_b (a <= b), the structure-level stand-in for Q."""
+    N = 3 * n
+    s = {(a, b): sp.Symbol(f"q{min(a, b)}_{max(a, b)}") for a in range(N) for b in range(N)}
+    return sp.Matrix(N, N, lambda a, b: s[(a, b)])
+
+
+def rows_of(n: int, planar: bool) -> tuple[list[sp.Matrix], list[sp.Matrix], list[sp.Symbol]]:
+    """Symbolic rows y_i, z_i (column vectors) of each body and the unknowns they use."""
+    xs = sp.symbols(variables(n, planar))
+    ys, zs = [], []
+    for i in range(n):
+        if planar:
+            s, c = xs[2 * i], xs[2 * i + 1]
+            ys.append(sp.Matrix([0, 1, 0]))
+            zs.append(sp.Matrix([-s, 0, c]))
+        else:
+            ys.append(sp.Matrix(xs[6 * i : 6 * i + 3]))
+            zs.append(sp.Matrix(xs[6 * i + 3 : 6 * i + 6]))
+    return ys, zs, list(xs)
+
+
+def torque_expressions(Q: sp.Matrix, ys: list, zs: list, axes: Sequence[int]) -> list[sp.Expr]:
+    """e_k . (u_i x y_i - 3 w_i x z_i) for each body i and each axis k in `axes` (SPEC.md torque equations)."""
+    n = len(ys)
+    out = []
+    for i in range(n):
+        u = sum((Q[3 * i : 3 * i + 3, 3 * j : 3 * j + 3] * ys[j] for j in range(n)), sp.zeros(3, 1))
+        w = sum((Q[3 * i : 3 * i + 3, 3 * j : 3 * j + 3] * zs[j] for j in range(n)), sp.zeros(3, 1))
+        tau = u.cross(ys[i]) - 3 * w.cross(zs[i])
+        out += [sp.expand(tau[k]) for k in axes]
+    return out
+
+
+Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[int, int], ...]], ...], ...]
+"""Per equation: (monomial, linear form in the entries of Q as ((flat index a <= b), integer coefficient)...)."""
+
+
+@cache
+def _torque_template(n: int, planar: bool) -> Template:
+    """The torque equations of the structure, derived by sympy with symbolic Q, as integer linear forms in Q."""
+    Q = q_symbols(n)
+    ys, zs, xs = rows_of(n, planar)
+    N = 3 * n
+    index = {Q[a, b]: (a, b) for a in range(N) for b in range(a, N)}
+    eqs = []
+    for e in torque_expressions(Q, ys, zs, (1,) if planar else (0, 1, 2)):
+        terms = []
+        for mono, coeff in sp.Poly(e, *xs).terms():
+            lin = tuple(sorted((index[q], int(k)) for q, k in coeff.as_coefficients_dict().items()))
+            terms.append((tuple(mono), tuple(lin)))
+        eqs.append(tuple(terms))
+    return tuple(eqs)
+
+
+def _unit(n: int, planar: bool) -> list[Polynomial]:
+    """|y_i| = |z_i| = 1, y_i . z_i = 0 per body (or s_i^2 + c_i^2 = 1), in the order of seed 001's (2.2)."""
+    nv = len(variables(n, planar))
+
+    def mono(*idx: int) -> tuple[int, ...]:
+        e = [0] * nv
+        for k in idx:
+            e[k] += 1
+        return tuple(e)
+
+    out = []
+    for i in range(n):
+        if planar:
+            out.append(
+                [Polynomial.from_terms({mono(2 * i, 2 * i): 1, mono(2 * i + 1, 2 * i + 1): 1, mono(): -1})]
+            )
+            continue
+        y, z = range(6 * i, 6 * i + 3), range(6 * i + 3, 6 * i + 6)
+        out.append(
+            [
+                Polynomial.from_terms({**{mono(k, k): 1 for k in y}, mono(): -1}),
+                Polynomial.from_terms({**{mono(k, k): 1 for k in z}, mono(): -1}),
+                Polynomial.from_terms({mono(a, b): 1 for a, b in zip(y, z)}),
+            ]
+        )
+    return out
+
+
+def torque_polynomials(model: ChainModel) -> list[Polynomial]:
+    """The torque equations of the chain with its exact Q (one per body and axis)."""
+    Q = q_matrix(model)
+    out = []
+    for eq in _torque_template(model.n, model.planar):
+        terms: dict[tuple[int, ...], Fraction] = {}
+        for mono, lin in eq:
+            c = sum((k * Q[a][b] for (a, b), k in lin), Fraction(0))
+            if c:
+                terms[mono] = terms.get(mono, Fraction(0)) + c
+        out.append(Polynomial.from_terms(terms))
+    return out
+
+
+def chain_system(model: ChainModel) -> System:
+    """The 6N (spatial) or 2N (planar) equations: per body its torques, then its orthonormality (seed 001 order)."""
+    check_model(model)
+    torques = torque_polynomials(model)
+    per = 1 if model.planar else 3
+    unit = _unit(model.n, model.planar)
+    eqs = []
+    for i in range(model.n):
+        eqs += torques[per * i : per * (i + 1)] + unit[i]
+    return System(variables(model.n, model.planar), tuple(f for f in eqs if not f.is_zero))
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Solutions
+
+
+@dataclass(frozen=True)
+class ChainEquilibrium:
+    """One certified equilibrium: every body's direction-cosine matrix and the radius of each entry."""
+
+    matrices: tuple[np.ndarray, ...]
+    radii: tuple[np.ndarray, ...]
+    alignment: Alignment
+    point: CertifiedPoint = field(repr=False)
+
+    @property
+    def orbit(self) -> int:
+        return self.point.orbit
+
+
+@dataclass(frozen=True)
+class ChainEquilibria:
+    """All real isolated equilibria, the complex count, the proof flag, families, the symmetries used."""
+
+    model: ChainModel
+    system: System
+    equilibria: tuple[ChainEquilibrium, ...]
+    complete: bool
+    complex_count: int
+    degree: int | None
+    families: tuple[Component, ...]
+    symmetries: SignSymmetries
+    notes: tuple[str, ...]
+
+
+def pitch_matrix(s, c) -> np.ndarray:
+    """Seed 001 (1.1) with beta = gamma = 0: rows X, Y, Z; columns x, y, z."""
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
+    """Rows 2, 3 (or sine, cosine) -> full matrices (row 1 = row 2 x row 3), their radii, the alignment."""
+    v, r = np.array(p.values), np.array(p.radius)
+    mats, rads, zeros = [], [], []
+    for i in range(model.n):
+        if model.planar:
+            s, c = v[2 * i], v[2 * i + 1]
+            rs, rc = r[2 * i], r[2 * i + 1]
+            mats.append(pitch_matrix(s, c))
+            rads.append(np.array([[rc, 0, rs], [0, 0, 0], [rs, 0, rc]]))
+            z = {(1, 0), (1, 2), (2, 1)}
+            z |= {(2, 0)} if 2 * i in p.zeros else set()
+            z |= {(2, 2)} if 2 * i + 1 in p.zeros else set()
+            zeros.append(z)
+            continue
+        row2, row3 = v[6 * i : 6 * i + 3], v[6 * i + 3 : 6 * i + 6]
+        r2, r3 = r[6 * i : 6 * i + 3], r[6 * i + 3 : 6 * i + 6]
+        mats.append(complete_rotation(row2, row3))
+        rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
+        zeros.append({(1 + (k - 6 * i) // 3, (k - 6 * i) % 3) for k in p.zeros if 6 * i <= k < 6 * i + 6})
+    return ChainEquilibrium(tuple(mats), tuple(rads), classify(zeros), p)
+
+
+def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
+    """Every real equilibrium of the chain, certified, completeness proven when it holds (groebner.solve)."""
+    system = chain_system(model)
+    sym = sign_symmetries(system)
+    result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
+    notes = list(result.notes) + [sym.describe()]
+    if model.planar:
+        notes.append(
+            "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
+        )
+    return ChainEquilibria(
+        model=model,
+        system=system,
+        equilibria=tuple(equilibrium_of(model, p) for p in result.real),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=result.components,
+        symmetries=sym,
+        notes=tuple(notes),
+    )

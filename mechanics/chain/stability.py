@@ -1,0 +1,186 @@
+"""Verdicts for a chain of hinged bodies: the Hessian of V (from Q) and the gyroscopic linearisation (from T).
+
+Hessian (energy test). With R_i -> R_i exp(theta_i^), a row y of R_i moves as y -> y + y x theta + theta x (theta x y)/2,
+so for 2V = Y^T Q Y - 3 Z^T Q Z (mechanics.chain.model) the tangent-space Hessian is
+
+    H = H(Y) - 3 H(Z),   H(Y)_ij = [y_i]x^T Q_ij [y_j]x + delta_ij ((u_i y_i^T + y_i u_i^T)/2 - (u_i . y_i) I),
+
+u_i = sum_j Q_ij y_j; it is evaluated in the number type of the input (exact rationals or arb balls), so
+mechanics.core.stability.judge counts its inertia rigorously.
+
+Linearisation. In the orbital frame (rate 1 about Y) body i has absolute angular velocity Omega_i + R_i^T e_Y and its
+centre r_i = sum_j R_j c_ij moves with r_i' = sum_j P_ij Omega_j, P_ij = -R_j [c_ij]x; the absolute velocity relative
+to the system's centre of mass is r_i' + e_Y x r_i. So T = T2 + T1 + T0 with
+
+    T2 = 1/2 Omega^T M Omega,  M = diag(J_j) + sum_i m_i P_i^T P_i;   T1 = b(R) . Omega,
+    b_j = J_j R_j^T e_Y + sum_i m_i P_ij^T (e_Y x r_i);   T0 = 1/2 sum_i [y_i J_i y_i^T + m_i |e_Y x r_i|^2],
+
+and V = Pi - T0 is the potential of mechanics.chain.model. With Omega = theta' - theta x theta'/2 + ..., the quadratic
+Lagrangian is 1/2 theta'^T M theta' + theta'^T F theta - 1/2 theta^T H theta with F = B - [b0]x/2, B = db/dtheta, so
+M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.linearization).
+B is taken by the complex step (b is a polynomial in the matrices: exact to rounding).
+Planar chains keep the pitch coordinates only (index 3i + 1, rotations about body y).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+from flint import arb, fmpq
+
+from mechanics.chain.model import ChainEquilibrium, ChainModel, q_matrix
+from mechanics.core.orientation import ball_matrix
+from mechanics.core.stability import Pencil, StabilityVerdict, judge
+
+
+def _cross_matrix(v: Sequence) -> list[list]:
+    """[v]x, with [v]x w = v x w."""
+    z = v[0] * 0
+    return [[z, -v[2], v[1]], [v[2], z, -v[0]], [-v[1], v[0], z]]
+
+
+def _part(Q: list[list], rows: list[list]) -> list[list]:
+    """H(rows) of the module docstring for one family of rows (all y_i or all z_i)."""
+    n = len(rows)
+    zero = rows[0][0] * 0
+    H = [[zero] * (3 * n) for _ in range(3 * n)]
+    X = [_cross_matrix(r) for r in rows]
+    u = [
+        [
+            sum((Q[3 * i + a][3 * j + b] * rows[j][b] for j in range(n) for b in range(3)), zero)
+            for a in range(3)
+        ]
+        for i in range(n)
+    ]
+    for i in range(n):
+        for j in range(n):
+            for a in range(3):
+                for b in range(3):
+                    H[3 * i + a][3 * j + b] += sum(
+                        (
+                            X[i][c][a] * Q[3 * i + c][3 * j + d] * X[j][d][b]
+                            for c in range(3)
+                            for d in range(3)
+                        ),
+                        zero,
+                    )
+        uy = sum((u[i][a] * rows[i][a] for a in range(3)), zero)
+        for a in range(3):
+            for b in range(3):
+                H[3 * i + a][3 * i + b] += (u[i][a] * rows[i][b] + rows[i][a] * u[i][b]) / 2 - (
+                    uy if a == b else zero
+                )
+    return H
+
+
+def planar_indices(model: ChainModel) -> list[int]:
+    """Tangent coordinates kept: all 3N, or the N pitch rotations of a planar chain."""
+    return [3 * i + 1 for i in range(model.n)] if model.planar else list(range(3 * model.n))
+
+
+def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> list[list]:
+    """d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0, entries in the number type of Rs (Fraction or arb)."""
+    Q = q_matrix(model)
+    balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
+    if balls:
+        Q = [[arb(fmpq(q.numerator, q.denominator)) for q in row] for row in Q]
+        Rs = [
+            [
+                [
+                    x if isinstance(x, arb) else arb(fmpq(Fraction(x).numerator, Fraction(x).denominator))
+                    for x in row
+                ]
+                for row in R
+            ]
+            for R in Rs
+        ]
+    HY = _part(Q, [list(R[1]) for R in Rs])
+    HZ = _part(Q, [list(R[2]) for R in Rs])
+    idx = planar_indices(model)
+    return [[HY[a][b] - 3 * HZ[a][b] for b in idx] for a in idx]
+
+
+def centre_offsets(model: ChainModel) -> np.ndarray:
+    """c[i, j] (3-vectors, floats) with r_i = sum_j R_j c_ij (mechanics.chain.model.centre_vectors, numerically)."""
+    n = model.n
+    nxt = [np.array(b.next, float) if b.next is not None else np.zeros(3) for b in model.bodies]
+    prv = [np.array(b.prev, float) if b.prev is not None else np.zeros(3) for b in model.bodies]
+    d = np.zeros((n, n, 3))
+    for i in range(n):
+        for j in range(n):
+            d[i, j] = (nxt[j] if j < i else 0) - (prv[j] if 0 < j <= i else 0)
+    m = np.array([float(b.mass) for b in model.bodies])
+    return d - np.einsum("k,kjx->jx", m, d)[None, :, :] / m.sum()
+
+
+def _cross_np(v: np.ndarray) -> np.ndarray:
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]], dtype=v.dtype)
+
+
+def _kinetic_parts(model: ChainModel, Rs: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """M(R) and b(R) of T2 and T1 (module docstring); Rs may be complex (for the complex step)."""
+    n = model.n
+    c = centre_offsets(model)
+    eY = np.array([0.0, 1.0, 0.0])
+    J = [np.array(b.inertia, float) for b in model.bodies]
+    m = [float(b.mass) for b in model.bodies]
+    P = [[-Rs[j] @ _cross_np(c[i, j]) for j in range(n)] for i in range(n)]
+    r = [sum(Rs[j] @ c[i, j] for j in range(n)) for i in range(n)]
+    dtype = np.result_type(*[R.dtype for R in Rs])
+    M = np.zeros((3 * n, 3 * n), dtype=dtype)
+    b = np.zeros(3 * n, dtype=dtype)
+    for j in range(n):
+        M[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] += J[j]
+        b[3 * j : 3 * j + 3] += J[j] @ Rs[j].T @ eY
+    for i in range(n):
+        Pi = np.hstack(P[i])
+        M += m[i] * Pi.T @ Pi
+        b += m[i] * Pi.T @ np.cross(eY, r[i])
+    return M, b
+
+
+def _rotation(axis: int, angle: complex) -> np.ndarray:
+    """exp(angle e_axis^), valid for complex angles."""
+    c, s = np.cos(angle), np.sin(angle)
+    R = np.eye(3, dtype=complex)
+    a, b = [k for k in range(3) if k != axis]
+    R[a, a], R[a, b], R[b, a], R[b, b] = c, -s, s, c
+    if axis == 1:
+        R[a, b], R[b, a] = s, -s
+    return R
+
+
+def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> Pencil:
+    """M theta'' + G theta' + H theta = 0 at R_1..R_N (floats), restricted to the planar coordinates if planar."""
+    n = model.n
+    Rs = [np.asarray(R, float) for R in Rs]
+    M, b0 = _kinetic_parts(model, Rs)
+    B = np.zeros((3 * n, 3 * n))
+    h = 1e-20
+    for l in range(n):
+        for k in range(3):
+            moved = [R.astype(complex) for R in Rs]
+            moved[l] = moved[l] @ _rotation(k, 1j * h)
+            _, b = _kinetic_parts(model, moved)
+            B[:, 3 * l + k] = b.imag / h
+    G = B - B.T
+    for j in range(n):
+        G[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] -= _cross_np(b0[3 * j : 3 * j + 3].real)
+    idx = planar_indices(model)
+    M, G = M.real[np.ix_(idx, idx)], G[np.ix_(idx, idx)]
+    return Pencil(M=(M + M.T) / 2, G=G, K=(H + H.T) / 2)
+
+
+def _mid(x: Any) -> float:
+    return float(x.mid()) if isinstance(x, arb) else float(x)
+
+
+def chain_verdict(model: ChainModel, e: ChainEquilibrium) -> StabilityVerdict:
+    """The verdict of SPEC.md at a certified equilibrium: Hessian in ball arithmetic, the pencil in floats."""
+    balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
+    H = chain_hessian(model, balls)
+    Hf = np.array([[_mid(x) for x in row] for row in H])
+    return judge(H, chain_pencil(model, e.matrices, Hf))

@@ -1,0 +1,465 @@
+"""Certified spectrum of the gyroscopic pencil lambda^2 M + lambda G + K (M, K symmetric, M > 0, G skew).
+
+The pencil's eigenvalues are those of its companion matrix A = [[0, I], [-M^-1 K, -M^-1 G]] (same partial
+multiplicities: the first-order form of M q'' + G q' + K q = 0).  For a real gyroscopic pencil
+det(lambda^2 M + lambda G + K) is real and even in lambda, so the spectrum is symmetric under lambda -> conj(lambda)
+and lambda -> -lambda, hence under the reflection lambda -> -conj(lambda) in the imaginary axis.
+
+Two ways to enclose it, chosen by the input:
+
+* exact (int / Fraction entries): the characteristic and minimal polynomials of A over Q (FLINT).  An irreducible
+  factor f of chi has roots on the imaginary axis only if f(-x) = +-f(x), i.e. f = h(x^2) with every root of h real
+  and negative (arb certifies real roots with an exactly zero imaginary part); otherwise none of its roots is on the
+  axis, and of lambda, -lambda one has Re > 0.  The exponent of f in the minimal polynomial is the size of the largest
+  Jordan block at each root of f: the Jordan structure is decided exactly.
+* balls (arb entries, e.g. from a certified equilibrium box): acb_mat.eig isolates 2n disjoint enclosures, each
+  holding exactly one eigenvalue, valid for every matrix in the input balls.  An enclosure strictly in Re > 0 is a
+  growing mode.  An enclosure D whose reflection-symmetric hull D' (the box [-a, a] x Im D, a = max |Re D|) meets no
+  other enclosure holds exactly one eigenvalue and is mapped onto itself by lambda -> -conj(lambda): that eigenvalue
+  is its own reflection, purely imaginary.  Repeated eigenvalues cannot be isolated: their Jordan structure is not
+  decided from balls, and the spectrum says so.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
+
+from groebner.exact import precision
+from mechanics.core.intervals import Interval, is_exact, outward, to_arb, to_fmpq
+
+Location = Literal["right", "left", "axis", "zero", "unresolved"]
+
+PRECISIONS = (53, 128, 320, 800)
+
+
+@dataclass(frozen=True)
+class Eigenvalue:
+    """A certified enclosure of one eigenvalue (or cluster) of the pencil: real and imaginary parts as intervals.
+
+    `location` is proven: right (Re > 0), left (Re < 0), axis (Re = 0, lambda != 0), zero (lambda = 0), or
+    unresolved.  `multiplicity` is algebraic; `jordan` the size of the largest Jordan block (None: not decided)."""
+
+    re: Interval
+    im: Interval
+    multiplicity: int
+    location: Location
+    jordan: int | None
+    imag_ball: Any = field(
+        default=None, compare=False, repr=False
+    )  # the arb enclosure of Im, when finer than floats
+
+    def to_dict(self) -> dict:
+        """JSON-ready: re, im as [lo, hi]."""
+        return {
+            "re": self.re.to_list(),
+            "im": self.im.to_list(),
+            "multiplicity": self.multiplicity,
+            "location": self.location,
+            "jordan_block": self.jordan,
+        }
+
+    def midpoint(self) -> complex:
+        """A complex number inside the enclosure."""
+        return complex((self.re.lo + self.re.hi) / 2, (self.im.lo + self.im.hi) / 2)
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """All 2n eigenvalues of the pencil, certified, with how they were enclosed."""
+
+    eigenvalues: tuple[Eigenvalue, ...]
+    method: str
+    exact: bool
+    reason: str = ""
+    complete: bool = True
+
+    def growing(self) -> list[Eigenvalue]:
+        """Eigenvalues proven to have Re > 0."""
+        return [e for e in self.eigenvalues if e.location == "right"]
+
+    def on_axis(self) -> bool:
+        """True when the spectrum is enclosed and every eigenvalue is proven purely imaginary and nonzero."""
+        return (
+            self.complete and bool(self.eigenvalues) and all(e.location == "axis" for e in self.eigenvalues)
+        )
+
+    def jordan_blocks(self) -> list[Eigenvalue]:
+        """Eigenvalues on the imaginary axis with a proven Jordan block of size > 1."""
+        return [e for e in self.eigenvalues if e.location in ("axis", "zero") and (e.jordan or 1) > 1]
+
+    def undecided_structure(self) -> list[Eigenvalue]:
+        """Repeated eigenvalues (clusters) whose Jordan structure is not decided."""
+        return [e for e in self.eigenvalues if e.multiplicity > 1 and e.jordan is None]
+
+    def frequencies(self) -> list[Eigenvalue]:
+        """The eigenvalues i omega with omega > 0 (one per conjugate pair), ascending."""
+        up = [e for e in self.eigenvalues if e.location == "axis" and e.im.lo > 0]
+        return sorted(up, key=lambda e: e.im.lo)
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {
+            "method": self.method,
+            "exact": self.exact,
+            "reason": self.reason,
+            "complete": self.complete,
+            "eigenvalues": [e.to_dict() for e in self.eigenvalues],
+        }
+
+
+# ---------------------------------------------------------------------------------------------------------------
+
+
+def _rows(X: Any) -> list[list[Any]]:
+    return [[X[i][j] for j in range(len(X[i]))] for i in range(len(X))]
+
+
+def all_exact(*mats: Any) -> bool:
+    """Every entry of every matrix is an int or a Fraction."""
+    return all(is_exact(x) for X in mats for row in _rows(X) for x in row)
+
+
+def _exact_zero(x: Any) -> bool:
+    return x == 0 if not isinstance(x, arb) else (x.rad() == 0 and x.mid() == 0)
+
+
+def blocks(M: Any, G: Any, K: Any) -> list[list[int]]:
+    """The coordinates split into classes no entry of M, G or K couples (exact zeros): the pencil is their direct sum.
+
+    E.g. at a planar equilibrium the in-plane (pitch) and out-of-plane (roll, yaw) motions decouple."""
+    n = len(M)
+    parent = list(range(n))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for X in (M, G, K):
+        rows = _rows(X)
+        for i in range(n):
+            for j in range(n):
+                if i != j and not _exact_zero(rows[i][j]):
+                    parent[root(i)] = root(j)
+    classes: dict[int, list[int]] = {}
+    for i in range(n):
+        classes.setdefault(root(i), []).append(i)
+    return sorted(classes.values())
+
+
+def sub(X: Any, idx: Sequence[int]) -> list[list[Any]]:
+    """The principal submatrix of X on the coordinates idx."""
+    rows = _rows(X)
+    return [[rows[i][j] for j in idx] for i in idx]
+
+
+def certified_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
+    """The eigenvalues of lambda^2 M + lambda G + K, exactly decided for rational input, enclosed for balls.
+
+    Each decoupled block (blocks()) is enclosed on its own: an eigenvalue shared by two blocks is then no obstacle,
+    and the Jordan structure of the direct sum is that of its blocks."""
+    parts = []
+    for idx in blocks(M, G, K):
+        m, g, k = (sub(X, idx) for X in (M, G, K))
+        if all_exact(m, g, k):
+            parts.append(exact_spectrum(m, g, k))
+        elif all(_exact_zero(x) for row in g for x in row):
+            parts.append(symmetric_spectrum(m, k))
+        else:
+            parts.append(ball_spectrum(m, g, k))
+    if len(parts) == 1:
+        return parts[0]
+    reasons = "; ".join(p.reason for p in parts if p.reason)
+    return Spectrum(
+        tuple(e for p in parts for e in p.eigenvalues),
+        f"{len(parts)} decoupled blocks (exact zeros): " + " | ".join(sorted({p.method for p in parts})),
+        all(p.exact for p in parts),
+        reasons,
+        all(p.complete for p in parts),
+    )
+
+
+# ---- no gyroscopic coupling: lambda^2 M + K, a symmetric definite pencil
+
+
+def symmetric_spectrum(M: Any, K: Any) -> Spectrum:
+    """G = 0: lambda^2 = -mu for the eigenvalues mu of K - mu M (M > 0), which is diagonalisable, so no Jordan block
+    can occur at lambda != 0 and repeated eigenvalues need no isolation.  mu > 0 gives lambda = +-i sqrt(mu)."""
+    from mechanics.core.inertia import eigenvalue_enclosures
+
+    out = []
+    for mu in eigenvalue_enclosures(K, M):
+        if mu.lo > 0:
+            w = arb(mu.lo).union(arb(mu.hi)).sqrt()
+            out += [Eigenvalue(Interval(0.0, 0.0), outward(s * w), 1, "axis", 1) for s in (1, -1)]
+        elif mu.hi < 0:
+            w = arb(-mu.hi).union(arb(-mu.lo)).sqrt()
+            out += [
+                Eigenvalue(outward(s * w), Interval(0.0, 0.0), 1, "right" if s > 0 else "left", 1)
+                for s in (1, -1)
+            ]
+        else:  # mu not separated from 0: |lambda| <= sqrt(max |mu|)
+            r = outward(arb(max(abs(mu.lo), abs(mu.hi))).sqrt())
+            box = Interval(-r.hi, r.hi)
+            out += [Eigenvalue(box, box, 1, "unresolved", None)] * 2
+    return Spectrum(
+        tuple(out),
+        "symmetric: G = 0, lambda^2 = -mu with mu the certified eigenvalues of K - mu M "
+        "(Weyl + Ostrowski), semisimple",
+        False,
+        "",
+        all(e.location != "unresolved" for e in out),
+    )
+
+
+# ---- exact input
+
+
+def companion_exact(M: Any, G: Any, K: Any) -> fmpq_mat:
+    """A = [[0, I], [-M^-1 K, -M^-1 G]] over Q (raises ZeroDivisionError if M is singular)."""
+    n = len(M)
+    q = lambda X: fmpq_mat([[to_fmpq(x) for x in row] for row in _rows(X)])  # noqa: E731
+    Mi = q(M).inv()
+    return _companion(fmpq_mat(2 * n, 2 * n), -(Mi * q(K)), -(Mi * q(G)))
+
+
+def _companion(A, B, C):
+    """Fill the 2n x 2n zero matrix A with [[0, I], [B, C]]: the first-order form of q'' = B q + C q'."""
+    n = A.nrows() // 2
+    for i in range(n):
+        A[i, n + i] = 1
+        for j in range(n):
+            A[n + i, j] = B[i, j]
+            A[n + i, n + j] = C[i, j]
+    return A
+
+
+def _multiplicity(f: fmpq_poly, p: fmpq_poly) -> int:
+    e = 0
+    while p.degree() >= f.degree():
+        qt, r = divmod(p, f)
+        if r != 0:
+            break
+        p, e = qt, e + 1
+    return e
+
+
+def _is_even(f: fmpq_poly) -> bool:
+    return all(c == 0 for c in f.coeffs()[1::2])
+
+
+def _integer(f: fmpq_poly) -> fmpz_poly:
+    c = f.coeffs()
+    den = 1
+    for x in c:
+        den = den * int(x.q) // _gcd(den, int(x.q))
+    return fmpz_poly([int(x * den) for x in c])
+
+
+def _gcd(a: int, b: int) -> int:
+    import math
+
+    return math.gcd(a, b)
+
+
+def _factor_eigenvalues(f: fmpq_poly, mult: int, jordan: int) -> list[Eigenvalue] | None:
+    """Certified enclosures of the roots of one irreducible factor f of chi (None: precision too low)."""
+    if f.degree() == 1 and f.coeffs()[0] == 0:
+        z = Interval(0.0, 0.0)
+        return [Eigenvalue(z, z, mult, "zero", jordan)]
+    out: list[Eigenvalue] = []
+    if _is_even(f):
+        h = _integer(fmpq_poly(f.coeffs()[0::2]))
+        for y, _ in h.complex_roots():
+            if y.imag == 0 and y.real < 0:  # lambda^2 = y < 0 exactly: lambda = +-i sqrt(-y)
+                w = (-y.real).sqrt()
+                for s in (1, -1):
+                    out.append(Eigenvalue(Interval(0.0, 0.0), outward(s * w), mult, "axis", jordan, s * w))
+                continue
+            if y.imag == 0 and y.real > 0:  # lambda = +-sqrt(y) real
+                w = y.real.sqrt()
+                for s in (1, -1):
+                    out.append(
+                        Eigenvalue(
+                            outward(s * w), Interval(0.0, 0.0), mult, "right" if s > 0 else "left", jordan
+                        )
+                    )
+                continue
+            if y.imag == 0:
+                return None  # real root of h not separated from 0 (cannot be 0: h irreducible, f != x^2)
+            for s in (1, -1):  # lambda = +-sqrt(y), y not real: Re lambda != 0
+                z = s * acb(y).sqrt()
+                e = _located(z, mult, jordan)
+                if e is None:
+                    return None
+                out.append(e)
+        return out
+    for z, _ in _integer(f).complex_roots():  # f(-x) != +-f(x): no root of f is on the imaginary axis
+        e = _located(z, mult, jordan)
+        if e is None:
+            return None
+        out.append(e)
+    return out
+
+
+def _located(z: acb, mult: int, jordan: int | None) -> Eigenvalue | None:
+    if z.real > 0:
+        loc: Location = "right"
+    elif z.real < 0:
+        loc = "left"
+    else:
+        return None
+    return Eigenvalue(outward(z.real), outward(z.imag), mult, loc, jordan)
+
+
+def _overlapping(eigs: Sequence[Eigenvalue]) -> bool:
+    """Two enclosures of distinct roots share a point of the float grid (raise the precision)."""
+
+    def box(e: Eigenvalue):
+        return e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi))
+
+    return any(
+        a.re.lo <= b.re.hi and b.re.lo <= a.re.hi and box(a).overlaps(box(b))
+        for i, a in enumerate(eigs)
+        for b in eigs[i + 1 :]
+    )
+
+
+def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
+    """Exact decision over Q: factors of the characteristic polynomial, Jordan sizes from the minimal polynomial."""
+    A = companion_exact(M, G, K)
+    chi, mu = A.charpoly(), A.minpoly()
+    _, factors = chi.factor()
+    for prec in PRECISIONS:
+        with precision(prec):
+            eigs: list[Eigenvalue] = []
+            for f, e in factors:
+                got = _factor_eigenvalues(f, e, _multiplicity(f, mu))
+                if got is None:
+                    break
+                eigs.extend(got)
+            else:
+                if _overlapping(eigs) and prec != PRECISIONS[-1]:
+                    continue
+                return Spectrum(
+                    tuple(eigs),
+                    "exact: factors of the characteristic polynomial of the companion "
+                    "matrix over Q, Jordan block sizes from its minimal polynomial (FLINT)",
+                    True,
+                )
+    raise ArithmeticError("roots not separated from the imaginary axis at 800 bits")  # pragma: no cover
+
+
+# ---- ball input
+
+
+def companion_ball(M: Any, G: Any, K: Any) -> acb_mat:
+    """A = [[0, I], [-M^-1 K, -M^-1 G]] in ball arithmetic (valid for every M, G, K in the balls)."""
+    n = len(M)
+    b = lambda X: arb_mat([[to_arb(x) for x in row] for row in _rows(X)])  # noqa: E731
+    Mb = b(M)
+    return _companion(acb_mat(2 * n, 2 * n), -Mb.solve(b(K)), -Mb.solve(b(G)))
+
+
+def _symmetric_hull(z: acb) -> acb:
+    """The box [-a, a] x Im z, a = max |Re z|: contains z and is mapped onto itself by lambda -> -conj(lambda)."""
+    a = abs(z.real).upper()
+    return acb(arb(0, a), z.imag)
+
+
+def _classify_simple(E: Sequence[acb]) -> list[Eigenvalue]:
+    out = []
+    for j, z in enumerate(E):
+        if z.real > 0:
+            loc: Location = "right"
+        elif z.real < 0:
+            loc = "left"
+        else:
+            hull = _symmetric_hull(z)
+            isolated = not any(hull.overlaps(w) for k, w in enumerate(E) if k != j)
+            loc = "axis" if isolated and not (z.imag.contains(0)) else "unresolved"
+        out.append(Eigenvalue(outward(z.real), outward(z.imag), 1, loc, 1 if loc != "unresolved" else None))
+    return out
+
+
+def _clusters(E: Sequence[acb]) -> list[Eigenvalue]:
+    """Group the output of eig(multiple=True): overlapping enclosures are one cluster of that multiplicity."""
+    groups: list[list[acb]] = []
+    for z in E:
+        for g in groups:
+            if any(z.overlaps(w) for w in g):
+                g.append(z)
+                break
+        else:
+            groups.append([z])
+    out = []
+    for g in groups:
+        u = g[0]
+        for w in g[1:]:
+            u = acb(u.real.union(w.real), u.imag.union(w.imag))
+        m = len(g)
+        if u.real > 0:
+            loc: Location = "right"
+        elif u.real < 0:
+            loc = "left"
+        elif m == 1:
+            loc = (
+                "axis"
+                if not any(_symmetric_hull(u).overlaps(w) for w in E if w is not g[0])
+                and not u.imag.contains(0)
+                else "unresolved"
+            )
+        else:
+            loc = "unresolved"
+        out.append(
+            Eigenvalue(
+                outward(u.real), outward(u.imag), m, loc, 1 if (m == 1 and loc != "unresolved") else None
+            )
+        )
+    return out
+
+
+def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
+    """Isolating enclosures by acb_mat.eig; clusters (multiple eigenvalues) when isolation fails."""
+    exact_points = all(
+        not isinstance(x, arb) or x.rad() == 0 for X in (M, G, K) for row in _rows(X) for x in row
+    )
+    for prec in PRECISIONS if exact_points else PRECISIONS[:2]:
+        with precision(prec):
+            A = companion_ball(M, G, K)
+            try:
+                E = A.eig()
+            except ValueError:
+                continue
+            eigs = _classify_simple(E)
+            if exact_points and any(e.location == "unresolved" for e in eigs) and prec != PRECISIONS[-1]:
+                continue
+            return Spectrum(
+                tuple(eigs),
+                f"ball arithmetic: acb_mat.eig isolated 2n simple eigenvalues ({prec} bits); "
+                "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc",
+                False,
+            )
+    with precision(PRECISIONS[0]):
+        A = companion_ball(M, G, K)
+        E = A.eig(multiple=True, nonstop=True)
+        if any(not z.is_finite() for z in E):
+            return Spectrum(
+                (),
+                "ball arithmetic: acb_mat.eig",
+                False,
+                "eigenvalues not enclosed at this precision (repeated or too close for the input balls)",
+                False,
+            )
+        return Spectrum(
+            tuple(_clusters(E)),
+            "ball arithmetic: acb_mat.eig(multiple=True) clusters",
+            False,
+            "eigenvalues not isolated (repeated or too close): the Jordan structure of a cluster is not "
+            "decided by ball arithmetic",
+        )

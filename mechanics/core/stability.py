@@ -1,0 +1,381 @@
+"""Stability verdicts with evidence and margins (SPEC.md, "What a stability verdict means").
+
+Before the tests, tangent coordinates that are not degrees of freedom (a rod's spin about its own axis,
+mechanics.core.linearization.frozen_coordinates) are removed.  Then, in this order:
+
+* the energy test: the Hessian of V on the tangent space of SO(3)^k (mechanics.core.potential); positive definite means
+  Lyapunov stability by the Jacobi integral (seed 000, conditions (24); seed 001 section 3).  Eigenvalues enclosed
+  rigorously, inertia counted exactly for exact input (mechanics.core.inertia).
+* an odd number of negative Hessian eigenvalues proves instability without kinetic data: det K < 0 while
+  det(lambda^2 M + lambda G + K) -> +inf as lambda -> +inf (M positive definite), so a real positive root exists.
+* the linearisation M q'' + G q' + K q = 0 (mechanics.core.linearization) with K = the same Hessian: its spectrum is
+  certified (mechanics.core.pencil): an eigenvalue proven off the imaginary axis means instability; all eigenvalues proven
+  on it and semisimple means stable in the first approximation (linearly_stable); a Jordan block on the axis, or an
+  enclosure not decided, leaves the verdict undetermined with the reason.
+
+Each verdict carries a margin (mechanics.core.margins).  An equilibrium given as balls is taken exactly when a simple
+rational point in its balls satisfies the equilibrium equations exactly (then it is the box's unique solution, the
+boxes of the solver being isolating), so that exact equilibria (signed permutations, ...) get exact verdicts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from numbers import Rational
+from typing import Any, Literal
+
+import numpy as np
+from flint import arb, fmpq_mat
+
+from mechanics.core.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia, hessian_evidence  # noqa: F401
+from mechanics.core.intervals import Interval, fraction_of_arb, is_exact, mid, to_fmpq  # noqa: F401
+from mechanics.core.margins import energy_margin, growth_margin, krein_margin, labelled
+from mechanics.core.pencil import Spectrum, certified_spectrum
+from mechanics.core.potential import PotentialCoefficients, gradient, hessian
+
+VerdictName = Literal["stable", "unstable", "linearly_stable", "undetermined"]
+
+RULE_ENERGY = "energy: Hessian of V positive definite (Lyapunov function from the Jacobi integral)"
+RULE_ODD = (
+    "odd number of negative Hessian eigenvalues: det K < 0, so the pencil has a real positive eigenvalue"
+)
+RULE_PENCIL_UNSTABLE = "linearisation: a pencil eigenvalue has positive real part (certified enclosure)"
+RULE_PENCIL_CENTRE = (
+    "linearisation: even nonzero number of negative Hessian eigenvalues, all pencil eigenvalues proven on the "
+    "imaginary axis and semisimple"
+)
+RULE_JORDAN = (
+    "linearisation: all pencil eigenvalues on the imaginary axis, but a repeated one has a Jordan block: the "
+    "linearised motion grows like t (not linearly stable), no eigenvalue has Re > 0 (not unstable by linearisation)"
+)
+RULE_PENCIL_UNRESOLVED = "linearisation: the certified spectrum does not decide (see spectrum.reason)"
+RULE_ZERO = "zero Hessian eigenvalue: the quadratic tests do not decide"
+RULE_UNRESOLVED = (
+    "a Hessian eigenvalue enclosure contains 0 at this precision: the energy test does not decide"
+)
+RULE_NO_KINETIC = (
+    "even nonzero number of negative Hessian eigenvalues and no kinetic energy: linearisation out of reach"
+)
+
+OUT_OF_REACH_DIMENSIONLESS = (
+    "linearly_stable and unstable-by-linearisation are out of reach: dimensionless input (m1, m2, n1, n2) fixes V "
+    "but not the kinetic energy T, so the gyroscopic linearisation M q'' + G q' + K q = 0 cannot be formed"
+)
+
+
+@dataclass(frozen=True)
+class Pencil:
+    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
+
+    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
+
+    M: Any
+    G: Any
+    K: Any
+
+
+@dataclass(frozen=True)
+class StabilityVerdict:
+    """One verdict of SPEC.md with its evidence: Hessian enclosures, certified pencil spectrum, margin, deciding rule."""
+
+    verdict: VerdictName
+    rule: str
+    hessian: HessianEvidence
+    pencil_eigenvalues: tuple[complex, ...] | None = None
+    out_of_reach: tuple[str, ...] = field(default=())
+    spectrum: Spectrum | None = None
+    margin: dict | None = None
+    zero_modes: tuple[dict, ...] = ()
+    removed: tuple[str, ...] = ()
+    coordinates: tuple[str, ...] = ()
+    exact_equilibrium: bool = False
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (complex numbers as [re, im], intervals as [lo, hi])."""
+        return {
+            "verdict": self.verdict,
+            "rule": self.rule,
+            "hessian": {
+                "eigenvalues": [e.to_list() for e in self.hessian.eigenvalues],
+                "negative": self.hessian.negative,
+                "zero": self.hessian.zero,
+                "positive": self.hessian.positive,
+                "method": self.hessian.method,
+            },
+            "negative_count": self.hessian.negative,
+            "pencil_eigenvalues": None
+            if self.pencil_eigenvalues is None
+            else [[z.real, z.imag] for z in self.pencil_eigenvalues],
+            "spectrum": self.spectrum.to_dict() if self.spectrum is not None else None,
+            "margin": self.margin,
+            "zero_modes": list(self.zero_modes),
+            "removed_coordinates": list(self.removed),
+            "coordinates": list(self.coordinates),
+            "exact_equilibrium": self.exact_equilibrium,
+            "out_of_reach": list(self.out_of_reach),
+        }
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Pencil (floating, for plots and comparisons; the verdicts use mechanics.core.pencil)
+
+
+def pencil_eigenvalues(p: Pencil) -> tuple[complex, ...]:
+    """Finite eigenvalues of lambda^2 M + lambda G + K via the 2n x 2n companion pencil (scipy.linalg.eig), floats."""
+    from scipy.linalg import eig
+
+    M, G, K = (np.array([[mid(x) for x in row] for row in X], dtype=float) for X in (p.M, p.G, p.K))
+    n = M.shape[0]
+    I, Z = np.eye(n), np.zeros((n, n))
+    A = np.block([[Z, I], [-K, -G]])
+    B = np.block([[I, Z], [Z, M]])
+    w = eig(A, B, right=False)
+    return tuple(complex(z) for z in w if np.isfinite(z))
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Coordinates: removal of non-degrees of freedom, names, zero modes
+
+
+def _rows(X: Any) -> list[list[Any]]:
+    return [[X[i][j] for j in range(len(X[i]))] for i in range(len(X))]
+
+
+def _exact_or_float(x: Any) -> Any:
+    """Floats (numpy too) as their exact binary value, numpy integers as int; balls unchanged."""
+    if isinstance(x, arb) or is_exact(x):
+        return x
+    if isinstance(x, Rational):
+        return Fraction(int(x.numerator), int(x.denominator))
+    return Fraction(float(x))
+
+
+def _keep(X: Any, drop: Sequence[int]) -> list[list[Any]]:
+    rows = _rows(X)
+    keep = [i for i in range(len(rows)) if i not in set(drop)]
+    return [[rows[i][j] for j in keep] for i in keep]
+
+
+def default_names(n: int) -> tuple[str, ...]:
+    """'body1 about x', ... for 3k coordinates, else q1..qn."""
+    from mechanics.core.linearization import coordinate_names
+
+    return coordinate_names(n // 3) if n % 3 == 0 else tuple(f"q{i + 1}" for i in range(n))
+
+
+def zero_modes(H: Sequence[Sequence[Any]], ev: HessianEvidence, names: Sequence[str]) -> tuple[dict, ...]:
+    """The Hessian's zero modes, named: an exact kernel basis for rational H, else the eigenvectors whose certified
+    eigenvalue enclosure contains 0 (approximate directions)."""
+    n = len(H)
+    if all(is_exact(x) for row in H for x in row):
+        num, _ = fmpq_mat([[to_fmpq(x) for x in row] for row in H]).numer_denom()
+        X, nullity = num.nullspace()
+        out = []
+        for c in range(nullity):
+            v = np.array([float(int(X[i, c])) for i in range(n)])
+            out.append({"exact": True, "direction": labelled(v, names)})
+        return tuple(out)
+    Hf = np.array([[mid(x) for x in row] for row in H])
+    _, Q = np.linalg.eigh((Hf + Hf.T) / 2)
+    return tuple(
+        {"exact": False, "eigenvalue": e.to_list(), "direction": labelled(Q[:, k], names)}
+        for k, e in enumerate(ev.eigenvalues)
+        if e.contains_zero()
+    )
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The rules
+
+
+def _spectrum_of(p: Pencil) -> Spectrum:
+    try:
+        return certified_spectrum(p.M, p.G, p.K)
+    except (ZeroDivisionError, ArithmeticError, ValueError) as e:
+        return Spectrum(
+            (), "failed", False, f"no certified spectrum: {e or type(e).__name__} (is M singular?)"
+        )
+
+
+def _midpoints(s: Spectrum) -> tuple[complex, ...]:
+    return tuple(z for e in s.eigenvalues for z in [e.midpoint()] * e.multiplicity)
+
+
+def judge(
+    H: Sequence[Sequence[Any]],
+    pencil: Pencil | None = None,
+    out_of_reach: tuple[str, ...] = (),
+    names: Sequence[str] | None = None,
+    frozen: Sequence[int] = (),
+) -> StabilityVerdict:
+    """The verdict rules of SPEC.md applied to the Hessian H of V and, if the kinetic energy is known, the pencil.
+
+    `frozen`: indices of coordinates that are not degrees of freedom, removed from H and the pencil first."""
+    names = tuple(names) if names is not None else default_names(len(H))
+    removed = tuple(names[i] for i in frozen)
+    kept = tuple(x for i, x in enumerate(names) if i not in set(frozen))
+    H = _keep(H, frozen)
+    if pencil is not None:
+        pencil = Pencil(
+            *(
+                _keep([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
+                for X in (pencil.M, pencil.G, pencil.K)
+            )
+        )
+    ev = hessian_evidence(H)
+    cache: dict[str, Spectrum] = {}
+
+    def spectrum() -> Spectrum | None:
+        if pencil is None:
+            return None
+        if "s" not in cache:
+            cache["s"] = _spectrum_of(pencil)
+        return cache["s"]
+
+    def verdict(
+        v: VerdictName,
+        rule: str,
+        reach: tuple[str, ...] = (),
+        margin: dict | None = None,
+        modes: tuple[dict, ...] = (),
+    ) -> StabilityVerdict:
+        s = cache.get("s")
+        return StabilityVerdict(
+            v, rule, ev, _midpoints(s) if s is not None else None, reach, s, margin, modes, removed, kept
+        )
+
+    if ev.negative == 0 and ev.zero == 0:
+        spectrum()  # evidence only: positive definite K puts it on the imaginary axis
+        return verdict("stable", RULE_ENERGY, margin=energy_margin(H, ev, kept))
+    if ev.negative is not None and ev.negative % 2 == 1 and ev.zero == 0:
+        return verdict("unstable", RULE_ODD, margin=growth_margin(spectrum()))
+    s = spectrum()
+    if s is not None and any(e.location in ("right", "left") for e in s.eigenvalues):
+        return verdict("unstable", RULE_PENCIL_UNSTABLE, margin=growth_margin(s))
+    if ev.zero is None:
+        return verdict("undetermined", RULE_UNRESOLVED, out_of_reach, modes=zero_modes(H, ev, kept))
+    if ev.zero > 0:
+        return verdict("undetermined", RULE_ZERO, out_of_reach, modes=zero_modes(H, ev, kept))
+    if s is None:
+        return verdict("undetermined", RULE_NO_KINETIC, out_of_reach)
+    if s.on_axis() and not s.jordan_blocks():
+        return verdict(
+            "linearly_stable", RULE_PENCIL_CENTRE, margin=krein_margin(pencil.M, pencil.G, pencil.K, s)
+        )
+    if s.on_axis():
+        return verdict("undetermined", RULE_JORDAN)
+    return verdict("undetermined", RULE_PENCIL_UNRESOLVED)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Model helpers
+
+
+def _exactify(R: Any) -> list[list[Any]]:
+    """Rows of R; ints, Fractions and arb balls kept, floats kept (treated as exact binary values)."""
+    return [[R[m][n] for n in range(3)] for m in range(3)]
+
+
+MAX_DENOMINATOR = 10**6
+
+
+def _simple_rational(x: Any) -> Fraction | None:
+    """The exact value of an int / Fraction / float; for a ball, the simplest nearby rational inside it (or None)."""
+    if isinstance(x, arb):
+        q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
+        return q if x.contains(arb(to_fmpq(q))) else None
+    if isinstance(x, Rational):
+        return Fraction(int(x.numerator), int(x.denominator))
+    q = Fraction(float(x))
+    return q if q.denominator <= MAX_DENOMINATOR else None  # a float far from a simple rational: not tried
+
+
+def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[list[list[Fraction]]] | None:
+    """Rational rotations R_1..R_k in the given balls that satisfy the equilibrium equations exactly, or None.
+
+    Checked exactly: R R^T = I, det R = 1 and grad V = 0 (the multiplied-out system of SPEC.md).  A solver's
+    certified box holds exactly one solution, so a rational solution in it is that solution."""
+    out = []
+    for R in Rs:
+        E = []
+        for row in _exactify(R):
+            E.append([_simple_rational(x) for x in row])
+            if any(q is None for q in E[-1]):
+                return None
+        RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
+        det = (
+            E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1])
+            - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
+            + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0])
+        )
+        if RRt != [[int(i == j) for j in range(3)] for i in range(3)] or det != 1:
+            return None
+        out.append(E)
+    exact_coeffs = all(is_exact(x) for x in list(coeffs.D1) + list(coeffs.D3) + [n for _, n in coeffs.N])
+    if not exact_coeffs or any(g != 0 for g in gradient(coeffs, out)):
+        return None
+    return out
+
+
+def _equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> tuple[list, bool]:
+    exact = exact_equilibrium(coeffs, Rs)
+    return (exact, True) if exact is not None else ([_exactify(R) for R in Rs], False)
+
+
+def potential_verdict(
+    coeffs: PotentialCoefficients,
+    Rs: Sequence[Any],
+    pencil: Pencil | None = None,
+    dimensionless: bool = False,
+    frozen: Sequence[int] = (),
+) -> StabilityVerdict:
+    """Verdict at R_1..R_k from the coefficients of V and, when known, the linearisation pencil."""
+    Rs, exact = _equilibrium(coeffs, Rs)
+    v = judge(
+        hessian(coeffs, Rs), pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else (), frozen=frozen
+    )
+    return _with_exactness(v, exact)
+
+
+def _with_exactness(v: StabilityVerdict, exact: bool) -> StabilityVerdict:
+    from dataclasses import replace
+
+    return replace(v, exact_equilibrium=exact)
+
+
+def chain_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
+    """Verdict for any chain of hinged bodies (mechanics.core.linearization.Chain), e.g. the three-body chain of seed 000.
+
+    The pencil is formed in exact or ball arithmetic at the (exact, when possible) equilibrium; a rod's spin about its
+    own axis is removed first (mechanics.core.linearization.frozen_coordinates)."""
+    from mechanics.core.linearization import frozen_coordinates, linearize_certified, potential_coefficients
+
+    coeffs = potential_coefficients(chain)
+    Rs, exact = _equilibrium(coeffs, list(Rs))
+    pencil = linearize_certified(chain, Rs)
+    v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
+    return _with_exactness(v, exact)
+
+
+def rigid_body_verdict(inertia: Any, R: Any) -> StabilityVerdict:
+    """Verdict for one rigid body (moments A, B, C; mechanics.core.parameters.Inertia) at equilibrium R (SPEC.md)."""
+    from mechanics.core.linearization import rigid_body_chain
+
+    return chain_verdict(rigid_body_chain(inertia), [R])
+
+
+def two_body_verdict(source: Any, R1: Any, R2: Any) -> StabilityVerdict:
+    """Verdict for the two-body model of seed 001 at (R1, R2).
+
+    `source` is either a pair (body1, body2) of mechanics.core.parameters.HingedBody (physical input: energy test and
+    linearisation) or a mechanics.core.parameters.TwoBodyCoefficients (dimensionless input, e.g. from
+    dimensionless_coefficients(m1, m2, n1, n2, coupling_sign): energy test only, the rest is reported out of reach).
+    """
+    from mechanics.core.linearization import two_body_chain
+    from mechanics.core.potential import two_body_potential_coefficients
+
+    if isinstance(source, tuple):
+        return chain_verdict(two_body_chain(*source), [R1, R2])
+    return potential_verdict(two_body_potential_coefficients(source), [R1, R2], None, dimensionless=True)

@@ -1,0 +1,90 @@
+"""How long a two-body solve of (2.1)-(2.2) takes, told from which case the coefficients are (seed 001, section 2).
+
+Since the exact stratified engine (groebner.strata) every case is solved stratum by stratum;
+families are the strata that are not finite, so they no longer cost a split by zero pattern.
+Figures: CPU time of one solve (groebner + lifting + invariants; the route adds the verdicts,
+about 0.1-0.4 s warm, and a fresh process derives its verdict code once, about 4 s),
+measured on the 2-core build machine, which was loaded (load average 5-8: wall times were
+5-6 times the CPU times; on a quiet machine wall is close to CPU):
+
+| case | CPU time of the solve |
+|---|---|
+| generic (SPEC point, a slender boom, random points; 400-480 real) | 0.37-0.43 s |
+| generic, 8-digit and 16-digit rationals | 0.67 s, 1.13 s |
+| K = 0 (576 equilibria) | 0.41 s |
+| D3_i = 0 (axisymmetric, gauge slice) | 0.21 s |
+| m1 m2 = 1 (two family strata, 464 isolated real) | 0.41 s |
+| D1_i = 0 (deg I computed for the multiplicities) | 2.1 s |
+
+The estimates below keep a margin of about 4x for a loaded server.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mechanics.core.parameters import TwoBodyCoefficients
+
+
+@dataclass(frozen=True)
+class SolveCost:
+    """The expected wall time of one solve, and the case of the parameters that decides it."""
+
+    seconds: float
+    case: str
+
+
+GENERIC_SECONDS = 2.0
+UNCOUPLED_SECONDS = 2.0
+AXISYMMETRIC_SECONDS = 1.5
+FAMILY_SECONDS = 8.0
+
+
+def equal_effective_moments(c: TwoBodyCoefficients) -> tuple[int, ...]:
+    """Bodies (1, 2) with D1_i = 0 or D2_i = 0 but D3_i != 0: a family the gauge slice does not remove."""
+    return tuple(i + 1 for i in (0, 1) if c.D3[i] != 0 and (c.D1[i] == 0 or c.D2[i] == 0))
+
+
+def axisymmetric(c: TwoBodyCoefficients) -> tuple[int, ...]:
+    """Bodies (1, 2) with D3_i = C_i - B_i = 0: free to turn about their x-axes."""
+    return tuple(i + 1 for i in (0, 1) if c.D3[i] == 0)
+
+
+def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
+    """Which of m1 m2 = 1 (D1_1 D1_2 = K^2), n1 n2 = 1 (D2_1 D2_2 = K^2) (seed 001, (3.1)) and the mixed
+    n1 m2 = -1, m1 n2 = -1 (D2_1 D1_2 = -K^2, D1_1 D2_2 = -K^2: families found by the general solver, not in the
+    paper: one body turned about its z-axis, the other about its y-axis, in the orbital plane) hold, K != 0."""
+    if c.K == 0:
+        return ()
+    found = []
+    if c.D1[0] * c.D1[1] == c.K**2:
+        found.append("m1 m2 = 1")
+    if c.D2[0] * c.D2[1] == c.K**2:
+        found.append("n1 n2 = 1")
+    if c.D2[0] * c.D1[1] == -(c.K**2):
+        found.append("n1 m2 = -1")
+    if c.D1[0] * c.D2[1] == -(c.K**2):
+        found.append("m1 n2 = -1")
+    return tuple(found)
+
+
+def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
+    """The expected wall time of solving (2.1)-(2.2) at `c`: the first case that applies decides it.
+
+    A body with D1 = 0 or D2 = 0 keeps a family even on the gauge slice; otherwise an axisymmetric
+    body sends the solve to the slice (cheap even at m1 m2 = 1); then the family conditions; then K = 0.
+    """
+    stiff = equal_effective_moments(c)
+    if stiff:
+        bodies = " and ".join(f"body {i}" for i in stiff)
+        return SolveCost(FAMILY_SECONDS, f"{bodies} with D1 = 0 or D2 = 0 (families of equilibria)")
+    free = axisymmetric(c)
+    if free:
+        bodies = " and ".join(f"body {i}" for i in free)
+        return SolveCost(AXISYMMETRIC_SECONDS, f"{bodies} axisymmetric (D3 = 0, solved on a gauge slice)")
+    families = family_conditions(c)
+    if families:
+        return SolveCost(FAMILY_SECONDS, f"{' and '.join(families)} (families of equilibria)")
+    if c.K == 0:
+        return SolveCost(UNCOUPLED_SECONDS, "K = 0 (uncoupled bodies, 576 equilibria)")
+    return SolveCost(GENERIC_SECONDS, "generic parameters")
