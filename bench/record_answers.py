@@ -25,7 +25,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 ROD = {"A": 0, "B": "1/3", "C": "1/3"}
-TWO_PHYSICAL = {  # body 1 hinged at its centre of mass (K = 0), as in tests/test_figures_spatial.py
+TWO_PHYSICAL = {  # body 1 hinged at its centre of mass (K = 0), as in tests/drawing/test_figures_spatial.py
     "body1": {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 0},
     "body2": {"mass": 50, "inertia": {"A": 10, "B": 25, "C": 30}, "hinge": -1},
 }

@@ -320,7 +320,7 @@ def linearize_certified(chain: Chain, Rs: Sequence) -> Pencil:
     """M q'' + G q' + K q = 0 at R_1..R_k in exact rationals (int/Fraction input) or balls (any arb or float input).
 
     Same Lagrangian as linearize(); K is the Hessian of V (mechanics.core.potential.hessian), equal to the pencil's
-    stiffness (tests/test_linearization.py).  Entries are nested lists of Fractions or of arb balls."""
+    stiffness (tests/models/core/test_linearization.py).  Entries are nested lists of Fractions or of arb balls."""
     from mechanics.core.potential import hessian
 
     k = chain.k

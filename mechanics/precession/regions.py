@@ -124,7 +124,7 @@ def regions_from_fractions(f1: np.ndarray, f2: np.ndarray, alpha: np.ndarray, e:
     """The region names (object array, None where no row fits) from lambda_k mod 1 in (-1/2, 1/2] alone.
 
     Table 2's rows differ already in (s1, s2, i1) on each side of alpha = 1, and alpha = 1 is a boundary for every
-    e (X(2 pi) = I there, tests/test_precession_table1.py): I, II lie below it, III..X above.  So the chart needs no
+    e (X(2 pi) = I there, tests/models/precession/test_precession_table1.py): I, II lie below it, III..X above.  So the chart needs no
     integer parts: the signs of the fractions and which is nearer 0 name the row; e > VI_X_SPLIT_E turns VI into X.
     """
     f1, f2, alpha, e = np.broadcast_arrays(*(np.asarray(v, float) for v in (f1, f2, alpha, e)))

@@ -125,7 +125,7 @@ def table3(beta: float = -1.0) -> list[GeneratingPoint]:
     and the points alpha = 1 (multiple second-order resonance) and alpha = 2 (omega_2 = 0, the boundary).
     The curves leave these points as alpha = alpha^(0) + alpha^(2) e^2 + ... (`resonance_curve`); all 29
     alpha^(2) of Table 3 come out to its 6 digits except row 11 (lambda_1 + 3 lambda_2 = 0), printed 0.010792,
-    which is -0.107920: the sign and one decimal place are lost (tests/test_precession_table3.py).
+    which is -0.107920: the sign and one decimal place are lost (tests/models/precession/test_precession_table3.py).
     """
     points = [
         p

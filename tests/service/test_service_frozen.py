@@ -1,0 +1,117 @@
+"""A hostile solve cannot freeze the server: a real `orbeq serve`, a two-body request with 59-digit rationals.
+
+Such a solve holds the GIL inside FLINT for minutes. Computed in a child process, it leaves the server free:
+`/healthz` answers within 1 s all along; the synchronous request is killed at its limit (413); as a job it
+survives `kill -9` of the server only as a job row (its child dies with the server), runs again after the
+restart without freezing the new server, and is killed at once when cancelled. A client that disconnects
+takes its solve with it.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import httpx
+import psutil
+import pytest
+from servers import poll_job, running_server, server_env
+
+BIG = "12345678901234567890123456789012345678901234567890123456789"
+HOSTILE = {
+    "dimensionless": {
+        "m1": f"{BIG}7/{BIG}1",
+        "m2": f"{BIG}3/{BIG}9",
+        "n1": f"{BIG}1/{BIG}3",
+        "n2": f"{BIG}9/{BIG}7",
+    }
+}
+for _k, _v in HOSTILE["dimensionless"].items():  # 60 digits each side: the schema's largest
+    assert all(len(p) == 60 for p in _v.split("/"))
+
+
+def healthz_seconds(url: str) -> float:
+    start = time.perf_counter()
+    answer = httpx.get(url + "/healthz", timeout=10)
+    assert answer.status_code == 200, answer.text
+    return time.perf_counter() - start
+
+
+def worst_healthz(url: str, seconds: float) -> float:
+    """The slowest of /healthz answers asked every 0.2 s for `seconds`."""
+    worst, deadline = 0.0, time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        worst = max(worst, healthz_seconds(url))
+        time.sleep(0.2)
+    return worst
+
+
+def children(pid: int) -> list[psutil.Process]:
+    try:
+        return [p for p in psutil.Process(pid).children(recursive=True) if p.status() != psutil.STATUS_ZOMBIE]
+    except psutil.NoSuchProcess:
+        return []
+
+
+def wait_until(condition, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"not within {timeout} s: {what}")
+        time.sleep(0.1)
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
+    db, log = tmp_path / "orbeq.sqlite3", tmp_path / "server.log"
+    env = server_env(db, ORBEQ_SYNC_BUDGET="100000", ORBEQ_SYNC_LIMIT="6", ORBEQ_JOB_SECONDS="3000")
+    with running_server(env, log) as (proc, url):
+        answer: dict = {}
+
+        def hostile() -> None:
+            start = time.perf_counter()
+            r = httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=60)
+            answer.update(status=r.status_code, body=r.json(), seconds=time.perf_counter() - start)
+
+        thread = threading.Thread(target=hostile)
+        thread.start()
+        wait_until(lambda: children(proc.pid), 10, "the hostile request computing in a child")
+        assert worst_healthz(url, 4.0) < 1.0
+        thread.join(30)
+        assert answer["status"] == 413 and "synchronous limit of 6 s" in answer["body"]["detail"], answer
+        assert answer["seconds"] < 10
+        wait_until(lambda: not children(proc.pid), 5, "the killed child reaped")
+
+        with pytest.raises(
+            httpx.ReadTimeout
+        ):  # a client that gives up: its solve is killed, not left running
+            httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=1.5)
+        wait_until(lambda: not children(proc.pid), 3, "the child of a disconnected client killed")
+
+        job = httpx.post(
+            url + "/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": HOSTILE}, timeout=10
+        ).json()
+        poll_job(url, job["id"], lambda b: b["state"] == "running", timeout=30)
+        wait_until(lambda: children(proc.pid), 10, "the job computing in a child")
+        assert worst_healthz(url, 3.0) < 1.0
+        orphans = children(proc.pid)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(10)
+        wait_until(
+            lambda: not any(p.is_running() and p.status() != psutil.STATUS_ZOMBIE for p in orphans),
+            5,
+            "the job's child dies with the server",
+        )
+
+    with running_server(env, log) as (proc, url):
+        assert healthz_seconds(url) < 1.0
+        again = poll_job(url, job["id"], lambda b: b["state"] == "running" and b["attempts"] == 2, timeout=60)
+        wait_until(lambda: children(proc.pid), 10, "the job running again in a child")
+        assert worst_healthz(url, 3.0) < 1.0
+        cancelled = httpx.post(f"{url}/v1/jobs/{again['id']}/cancel", timeout=10).json()
+        assert cancelled["state"] == "cancelled"
+        wait_until(lambda: not children(proc.pid), 3, "the cancelled job's child killed")
+        assert healthz_seconds(url) < 1.0
