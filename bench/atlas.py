@@ -28,7 +28,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from mechanics.atlas.grid import AtlasSpec, Sweep, compute_atlas, count_point  # noqa: E402
+from mechanics.atlas.grid import compute_atlas  # noqa: E402
+from mechanics.atlas.spec import AtlasSpec, Sweep  # noqa: E402
+from mechanics.models import MODELS, count_point  # noqa: E402
 from service.atlas_runner import PointCounter  # noqa: E402
 
 HALF_WIDTH = Fraction(49, 20)
@@ -70,7 +72,9 @@ def run_atlas(workers: int, steps: int, store=None):
                     flush=True,
                 )
 
-        atlas = compute_atlas(spec(steps), counter, refine=0, probe=False, progress=progress)
+        atlas = compute_atlas(
+            MODELS["two-body"], spec(steps), counter, refine=0, probe=False, progress=progress
+        )
         wall = time.perf_counter() - t
     return wall, [p.result.seconds for p in atlas.points], sum(p.result.count for p in atlas.points), atlas
 

@@ -15,21 +15,20 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.docs import install_docs
 from service.errors import install_error_handlers
+from service.fingerprint import code_fingerprint, engine_versions
 from service.gate import BodyLimit, Isolated
 from service.isolation import in_child
 from service.jobs import (
     PostRoutes,
     answer_version,
     canonical_request,
-    code_fingerprint,
-    engine_versions,
     is_model_path,
     request_key,
     running_job,
 )
 from service.metrics import Metrics, MetricsMiddleware
 from service.progress import Cancelled, TimeLimitExceeded
-from service.routes import discover
+from service.routers import ROUTERS
 from service.runner import JobRunner
 from service.settings import Settings
 from service.store import Store, store_fault
@@ -302,7 +301,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         body, content_type = request.app.state.metrics.render()
         return Response(content=body, media_type=content_type)
 
-    for router in discover():
+    for router in ROUTERS:
         app.include_router(router)
     return app
 

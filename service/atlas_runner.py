@@ -15,7 +15,8 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
 
-from mechanics.atlas.grid import MODELS, PointCount, count_point
+from mechanics.atlas.spec import PointCount
+from mechanics.models import MODELS, count_point
 from service.atlas_store import PointStore
 from service.progress import check_cancelled
 

@@ -1,7 +1,8 @@
 """Counted atlas points kept in the service's SQLite file, so no point is counted twice.
 
 A point is identified by its model, its exact parameters, the application version and a fingerprint of the
-engine's source (`groebner/`, `mechanics/`: a changed solver never serves counts of the old one): whatever atlas
+engine's source (`service.fingerprint.code_fingerprint` of `groebner/` and `mechanics/`, every subpackage: a changed
+solver never serves counts of the old one): whatever atlas
 (or refinement) asks for it again, and after any restart, reads it from here. Each point is written as soon as it is
 counted, so an atlas job cut short (cancel, `kill -9`) keeps every finished point.
 """
@@ -15,10 +16,10 @@ import time
 from collections.abc import Iterable, Mapping
 from contextlib import AbstractContextManager
 from fractions import Fraction
-from functools import lru_cache
 from pathlib import Path
 
-from mechanics.atlas.grid import PointCount
+from mechanics.atlas.spec import PointCount
+from service.fingerprint import ENGINE_PACKAGES, code_fingerprint
 from service.sqlite_file import SqliteFile
 
 _SCHEMA = """
@@ -32,23 +33,12 @@ CREATE TABLE IF NOT EXISTS atlas_points (
 """
 
 
-@lru_cache(maxsize=1)
-def engine_fingerprint() -> str:
-    """A hash of the solver's and the models' source files."""
-    root = Path(__file__).resolve().parent.parent
-    h = hashlib.sha256()
-    for package in ("groebner", "mechanics"):
-        for f in sorted((root / package).glob("*.py")):
-            h.update(f.name.encode() + b"\0" + f.read_bytes())
-    return h.hexdigest()[:16]
-
-
 def point_key(model: str, params: Mapping[str, Fraction], version: str) -> str:
     """Model, exact parameters (as reduced fractions, any order), version and engine, hashed."""
     text = json.dumps(
         {
             "v": version,
-            "engine": engine_fingerprint(),
+            "engine": code_fingerprint(packages=ENGINE_PACKAGES),
             "model": model,
             "params": {k: str(Fraction(v)) for k, v in sorted(params.items())},
         },

@@ -77,7 +77,7 @@ def request_estimate(path: str, request: Any) -> Estimate | None:
         cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))
         return Estimate(cost.seconds, f"a two-body solve at {cost.case}")
     if path in ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure"):
-        from mechanics.atlas.grid import MODELS
+        from mechanics.models import MODELS
 
         req = (AtlasFigureRequest if path == "/v1/atlas/figure" else AtlasRequest).model_validate(request)
         size = 1

@@ -27,7 +27,7 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 
-from service.jobs import JOBS_PATH, running_job
+from service.jobs import JOBS_PATH
 
 log = logging.getLogger("orbeq.errors")
 
@@ -68,14 +68,6 @@ class Budget:
                 estimated_seconds,
                 self.seconds,
             )
-
-
-def sync_budget(request: Request) -> Budget:
-    """FastAPI dependency: the budget of this request."""
-    if running_job() is not None:
-        return Budget(math.inf)
-    settings = getattr(request.app.state, "settings", None)
-    return Budget(float(getattr(settings, "sync_budget_seconds", 10.0)))
 
 
 QUOTE_CHARS = 64

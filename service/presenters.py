@@ -110,18 +110,7 @@ def stability_out(v) -> Stability:
     return Stability(verdict=verdict, rule=rule, margin=margin, evidence=d)
 
 
-def verdicts_by_orbit(orbits: list[int], judge) -> list[Stability]:
-    """One verdict per orbit of the sign symmetries (they preserve V and the linearisation's spectrum up to sign).
-
-    `judge(k)` judges the k-th equilibrium; points without an orbit are judged one by one.
-    """
-    cache: dict[int, Stability] = {}
-    out = []
-    for k, orbit in enumerate(orbits):
-        if orbit < 0:
-            out.append(stability_out(judge(k)))
-            continue
-        if orbit not in cache:
-            cache[orbit] = stability_out(judge(k))
-        out.append(cache[orbit])
-    return out
+def stabilities(verdicts) -> list[Stability]:
+    """The response model of each verdict (a model's `verdicts`: one per equilibrium, shared within an orbit)."""
+    out: dict[int, Stability] = {}
+    return [out.setdefault(id(v), stability_out(v)) for v in verdicts]

@@ -2,7 +2,7 @@
 
 Between two grid neighbours whose counts differ there is a parameter value where solutions collide or escape;
 bisection at exact rational midpoints (each midpoint one certified solve) shrinks the interval that holds it. The
-interval is then matched against the conditions the papers give in closed form: a condition whose polynomial
+interval is then matched against the conditions the papers give in closed form (each model's own, `AtlasModel.conditions`): a condition whose polynomial
 vanishes in the interval (a sign change, or an exact zero at an end) is named, with its exact root on the segment.
 A boundary that no known condition explains is reported as such, with its interval.
 """
@@ -12,88 +12,12 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import sympy
 
-from mechanics.atlas.grid import AtlasPoint, AtlasSpec, CountMany, PointCount
-
-m1, m2, n1, n2, A, B, C = sympy.symbols("m1 m2 n1 n2 A B C")
-
-
-@dataclass(frozen=True)
-class Condition:
-    """A bifurcation condition `polynomial = 0` in the model's parameters, and where it comes from."""
-
-    name: str
-    polynomial: sympy.Expr
-    source: str
-
-
-def _p(m_a, m_b):
-    """p0 + p1 a^2 + p2 of (3.7) at a^2 = 1 (p1 with a23^2, the corrected reading), for body a's own parameter."""
-    p0 = 64 * (m_a * m_b - 4) * (m_a * m_b - 1)
-    p1 = -32 * (m_a**2 + 2) * (m_a * m_b - 4) * (m_a * m_b - 1)
-    p2 = 9 * m_a**2 * ((2 * m_a * m_b - 4) ** 2 - (m_a + m_b) ** 2)
-    return p0, p1, p2
-
-
-def _case5(x, y, label: str, case: str) -> list[Condition]:
-    """Conditions of case 5 (seed 001 (3.5)-(3.8)) in the pair (x, y) = (m1, m2), or case 6 with (n1, n2)."""
-    p0, p1, p2 = _p(x, y)
-    q0, q1, q2 = _p(y, x)
-    return [
-        Condition(
-            f"{label}1 {label}2 = 1", x * y - 1, f"{case}: families; (3.8) has (m1 m2 - 1) under the root"
-        ),
-        Condition(f"{label}1 {label}2 = 4", x * y - 4, f"{case}: (3.8) real only for m1 m2 < 1 or m1 m2 > 4"),
-        Condition(
-            f"(2 {label}1 {label}2 - 4)^2 = ({label}1 + {label}2)^2",
-            sympy.expand((2 * x * y - 4) ** 2 - (x + y) ** 2),
-            f"{case}: p2 of (3.7) vanishes, a root of (3.8) reaches 0",
-        ),
-        Condition(
-            f"P2(1) = 0 (body 1, {label})", sympy.factor(p0 + p1 + p2), f"{case}: a root of (3.8) reaches 1"
-        ),
-        Condition(f"P2(1) = 0 (body 2, {label})", sympy.factor(q0 + q1 + q2), f"{case}: the same for body 2"),
-        Condition(
-            f"2 {label}1^3 {label}2 - 5 {label}1 ({label}1 + {label}2) + 8 = 0",
-            2 * x**3 * y - 5 * x * (x + y) + 8,
-            f"{case}: the two roots of (3.8) coincide",
-        ),
-    ]
-
-
-TWO_BODY_CONDITIONS: tuple[Condition, ...] = (
-    *_case5(m1, m2, "m", "case 5 (axes y || Y)"),
-    *_case5(n1, n2, "n", "case 6 (axes z || Y)"),
-    Condition(
-        "n1 m2 = -1",
-        n1 * m2 + 1,
-        "families found by the general solver (not in seed 001): body 1 z || Y, body 2 y || Y",
-    ),
-    Condition(
-        "m1 n2 = -1",
-        m1 * n2 + 1,
-        "families found by the general solver (not in seed 001): body 1 y || Y, body 2 z || Y",
-    ),
-    Condition("m1 + n1 = 0", m1 + n1, "D3_1 = -K (m1 + n1) / (m1 n1) = 0: body 1 axisymmetric, on families"),
-    Condition("m2 + n2 = 0", m2 + n2, "D3_2 = 0: body 2 axisymmetric, on families"),
-    Condition("m1^2 = 1", m1**2 - 1, "(3.2): solutions 1.3 exist for |m1| < 1"),
-    Condition("m2^2 = 1", m2**2 - 1, "(3.2): solutions 1.2 exist for |m2| < 1"),
-    Condition("n1^2 = 1", n1**2 - 1, "(3.4): solutions 2.3 exist for |n1| < 1"),
-    Condition("n2^2 = 1", n2**2 - 1, "(3.4): solutions 2.2 exist for |n2| < 1"),
-)
-
-RIGID_BODY_CONDITIONS: tuple[Condition, ...] = (
-    Condition("A = B", A - B, "two equal moments: a circle of equilibria"),
-    Condition("B = C", B - C, "two equal moments: a circle of equilibria"),
-    Condition("C = A", C - A, "two equal moments: a circle of equilibria"),
-    Condition("A + B = C", A + B - C, "edge of the triangle inequalities: a flat body"),
-    Condition("B + C = A", B + C - A, "edge of the triangle inequalities: a flat body"),
-    Condition("C + A = B", C + A - B, "edge of the triangle inequalities: a flat body"),
-)
-
-CONDITIONS = {"two-body": TWO_BODY_CONDITIONS, "rigid-body": RIGID_BODY_CONDITIONS}
+from mechanics.atlas.spec import AtlasPoint, AtlasSpec, Condition, CountMany, PointCount
+from mechanics.core.rationals import to_fraction, to_sympy
 
 
 @dataclass(frozen=True)
@@ -144,20 +68,18 @@ def _roots_in(poly: sympy.Expr, t: sympy.Symbol, lo: Fraction, hi: Fraction) -> 
     if expr == 0 or not expr.has(t):
         return []
     roots = sympy.Poly(expr, t).real_roots()
-    L, H = sympy.Rational(lo.numerator, lo.denominator), sympy.Rational(hi.numerator, hi.denominator)
+    L, H = to_sympy(lo), to_sympy(hi)
     return [r for r in roots if L <= r <= H]
 
 
 def crossings(
-    model: str, params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction
+    conditions: Sequence[Condition], params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction
 ) -> list[Crossing]:
-    """The known conditions vanishing on the segment where `axis` runs over [lo, hi], the rest fixed at params."""
+    """The conditions vanishing on the segment where `axis` runs over [lo, hi], the rest fixed at params."""
     t = sympy.Symbol(axis)
-    subs = {
-        sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items() if k != axis
-    }
+    subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != axis}
     found = []
-    for c in CONDITIONS.get(model, ()):
+    for c in conditions:
         restricted = c.polynomial.subs(subs)
         for r in _roots_in(restricted, t, lo, hi):
             found.append(Crossing(c.name, c.source, str(r), float(r)))
@@ -166,6 +88,7 @@ def crossings(
 
 def probe_conditions(
     spec: AtlasSpec,
+    conditions: Sequence[Condition],
     points: Sequence[AtlasPoint],
     count_many: CountMany,
     progress: Callable[[float], None] = lambda f: None,
@@ -187,16 +110,12 @@ def probe_conditions(
         lines = {tuple(0 if k == axis else j for k, j in enumerate(p.index)) for p in points}
         for line in sorted(lines):
             params = spec.params(line)
-            subs = {
-                sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator)
-                for k, v in params.items()
-                if k != sweep.name
-            }
-            for c in CONDITIONS.get(spec.model, ()):
+            subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != sweep.name}
+            for c in conditions:
                 for r in _roots_in(c.polynomial.subs(subs), t, lo, hi):
                     if not r.is_Rational:
                         continue
-                    root = Fraction(int(r.p), int(r.q))
+                    root = to_fraction(r)
                     k = next(
                         (
                             k
@@ -248,6 +167,7 @@ def _mid(a: Fraction, b: Fraction) -> Fraction:
 
 def refine_boundaries(
     spec: AtlasSpec,
+    conditions: Sequence[Condition],
     points: Sequence[AtlasPoint],
     count_many: CountMany,
     depth: int,
@@ -258,7 +178,7 @@ def refine_boundaries(
     A midpoint whose count differs from both ends splits its interval in two: each half holds a change. Two changes
     that cancel inside one interval (a count that goes down and back up) stay unseen at this resolution.
     """
-    intervals = []  # [axis, p, lo, r(lo), hi, r(hi), solves]
+    intervals: list[list[Any]] = []  # [axis, p, lo, r(lo), hi, r(hi), solves]
     for axis, p, q in edges(spec, points):
         name = spec.sweeps[axis].name
         intervals.append([axis, p, p.values[name], p.result, q.values[name], q.result, 0])
@@ -270,8 +190,12 @@ def refine_boundaries(
             params = spec.params(p.index)
             params[spec.sweeps[axis].name] = _mid(lo, hi)
             batch.append(params)
-        results = count_many(batch, lambda done, total, level=level: progress((level + done / total) / depth))
-        refined = []
+
+        def report(done: int, total: int, level: int = level) -> None:
+            progress((level + done / total) / depth)
+
+        results = count_many(batch, report)
+        refined: list[list[Any]] = []
         for (axis, p, lo, rlo, hi, rhi, solves), r, params in zip(intervals, results, batch):
             mid = params[spec.sweeps[axis].name]
             if r.signature != rlo.signature:
@@ -292,7 +216,7 @@ def refine_boundaries(
                 at={s.name: p.values[s.name] for s in spec.sweeps if s.name != name},
                 interval=(lo, hi),
                 counts=(rlo, rhi),
-                crossings=tuple(crossings(spec.model, params, name, lo, hi)),
+                crossings=tuple(crossings(conditions, params, name, lo, hi)),
                 solves=solves,
             )
         )

@@ -37,7 +37,7 @@ import sympy as sp
 from groebner import CertifiedPoint, Component, Polynomial, System, solve
 from mechanics.chain.symmetry import SignSymmetries, sign_symmetries
 from mechanics.core.alignment import Alignment, classify
-from mechanics.core.orientation import complete_rotation, cross_radius
+from mechanics.core.orientation import complete_rotation, cross_radius, pitch_matrix
 
 Vector = tuple[Fraction, Fraction, Fraction]
 Tensor = tuple[Vector, Vector, Vector]
@@ -46,6 +46,8 @@ LETTERS = "abcdef"
 """Direction cosines a_mn of body 1, b_mn of body 2, ... (seed 001 naming, extended to six bodies)."""
 
 MAX_BODIES = 6
+
+ONE = Fraction(1)
 
 
 @dataclass(frozen=True)
@@ -135,6 +137,7 @@ def description_values(model: ChainModel) -> list[Fraction]:
     for b in model.bodies:
         out += [b.inertia[a][c] for a in range(3) for c in range(a, 3)]
     for v in [b.prev for b in model.bodies[1:]] + [b.next for b in model.bodies[:-1]]:
+        assert v is not None  # check_model: every hinge between two bodies is given
         out += list(v)
     return out
 
@@ -262,7 +265,7 @@ def torque_expressions(Q: sp.Matrix, ys: list, zs: list, axes: Sequence[int]) ->
     return out
 
 
-Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[int, int], ...]], ...], ...]
+Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[tuple[int, int], int], ...]], ...], ...]
 """Per equation: (monomial, linear form in the entries of Q as ((flat index a <= b), integer coefficient)...)."""
 
 
@@ -283,7 +286,7 @@ def _torque_template(n: int, planar: bool) -> Template:
     return tuple(eqs)
 
 
-def _unit(n: int, planar: bool) -> list[Polynomial]:
+def _unit(n: int, planar: bool) -> list[list[Polynomial]]:
     """|y_i| = |z_i| = 1, y_i . z_i = 0 per body (or s_i^2 + c_i^2 = 1), in the order of seed 001's (2.2)."""
     nv = len(variables(n, planar))
 
@@ -293,19 +296,23 @@ def _unit(n: int, planar: bool) -> list[Polynomial]:
             e[k] += 1
         return tuple(e)
 
-    out = []
+    out: list[list[Polynomial]] = []
     for i in range(n):
         if planar:
             out.append(
-                [Polynomial.from_terms({mono(2 * i, 2 * i): 1, mono(2 * i + 1, 2 * i + 1): 1, mono(): -1})]
+                [
+                    Polynomial.from_terms(
+                        {mono(2 * i, 2 * i): ONE, mono(2 * i + 1, 2 * i + 1): ONE, mono(): -ONE}
+                    )
+                ]
             )
             continue
         y, z = range(6 * i, 6 * i + 3), range(6 * i + 3, 6 * i + 6)
         out.append(
             [
-                Polynomial.from_terms({**{mono(k, k): 1 for k in y}, mono(): -1}),
-                Polynomial.from_terms({**{mono(k, k): 1 for k in z}, mono(): -1}),
-                Polynomial.from_terms({mono(a, b): 1 for a, b in zip(y, z)}),
+                Polynomial.from_terms({**{mono(k, k): ONE for k in y}, mono(): -ONE}),
+                Polynomial.from_terms({**{mono(k, k): ONE for k in z}, mono(): -ONE}),
+                Polynomial.from_terms({mono(a, b): ONE for a, b in zip(y, z)}),
             ]
         )
     return out
@@ -331,7 +338,7 @@ def chain_system(model: ChainModel) -> System:
     torques = torque_polynomials(model)
     per = 1 if model.planar else 3
     unit = _unit(model.n, model.planar)
-    eqs = []
+    eqs: list[Polynomial] = []
     for i in range(model.n):
         eqs += torques[per * i : per * (i + 1)] + unit[i]
     return System(variables(model.n, model.planar), tuple(f for f in eqs if not f.is_zero))
@@ -370,11 +377,6 @@ class ChainEquilibria:
     notes: tuple[str, ...]
 
 
-def pitch_matrix(s, c) -> np.ndarray:
-    """Seed 001 (1.1) with beta = gamma = 0: rows X, Y, Z; columns x, y, z."""
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
     """Rows 2, 3 (or sine, cosine) -> full matrices (row 1 = row 2 x row 3), their radii, the alignment."""
     v, r = np.array(p.values), np.array(p.radius)
@@ -383,7 +385,7 @@ def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
         if model.planar:
             s, c = v[2 * i], v[2 * i + 1]
             rs, rc = r[2 * i], r[2 * i + 1]
-            mats.append(pitch_matrix(s, c))
+            mats.append(np.array(pitch_matrix(s, c), dtype=float))
             rads.append(np.array([[rc, 0, rs], [0, 0, 0], [rs, 0, rc]]))
             z = {(1, 0), (1, 2), (2, 1)}
             z |= {(2, 0)} if 2 * i in p.zeros else set()

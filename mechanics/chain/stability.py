@@ -31,9 +31,11 @@ from typing import Any
 import numpy as np
 from flint import arb, fmpq
 
-from mechanics.chain.model import ChainEquilibrium, ChainModel, q_matrix
+from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, q_matrix
+from mechanics.core.orbits import one_per_orbit
 from mechanics.core.orientation import ball_matrix
-from mechanics.core.stability import Pencil, StabilityVerdict, judge
+from mechanics.core.pencil import Pencil
+from mechanics.core.stability import StabilityVerdict, judge
 
 
 def _cross_matrix(v: Sequence) -> list[list]:
@@ -83,7 +85,7 @@ def planar_indices(model: ChainModel) -> list[int]:
 
 def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> list[list]:
     """d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0, entries in the number type of Rs (Fraction or arb)."""
-    Q = q_matrix(model)
+    Q: list[list[Any]] = q_matrix(model)
     balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
     if balls:
         Q = [[arb(fmpq(q.numerator, q.denominator)) for q in row] for row in Q]
@@ -184,3 +186,24 @@ def chain_verdict(model: ChainModel, e: ChainEquilibrium) -> StabilityVerdict:
     H = chain_hessian(model, balls)
     Hf = np.array([[_mid(x) for x in row] for row in H])
     return judge(H, chain_pencil(model, e.matrices, Hf))
+
+
+def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
+    """One verdict per equilibrium of `answer`, judged once per orbit of the chain's sign symmetries.
+
+    README's worked example, two equal rods hinged end to end in the orbital plane: 16 equilibria, 4 stable.
+
+    >>> from collections import Counter
+    >>> from fractions import Fraction as F
+    >>> from mechanics.chain.model import ChainBody, principal, solve_chain
+    >>> rod = principal(F(1), F(2), F(2))
+    >>> x = (F(1), F(0), F(0))
+    >>> model = ChainModel((ChainBody(F(1), rod, None, x), ChainBody(F(1), rod, tuple(-v for v in x), None)), True)
+    >>> answer = solve_chain(model)
+    >>> len(answer.equilibria), answer.complete
+    (16, True)
+    >>> sorted(Counter(v.verdict for v in chain_verdicts(answer)).items())
+    [('stable', 4), ('unstable', 12)]
+    """
+    eqs = answer.equilibria
+    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(answer.model, eqs[k]))

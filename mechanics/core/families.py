@@ -21,12 +21,20 @@ from typing import Any
 from flint import arb_mat, fmpq_mat
 
 from mechanics.core.intervals import is_exact, to_arb, to_fmpq
-from mechanics.core.stability import Pencil, StabilityVerdict, _equilibrium, _keep, default_names, judge
+from mechanics.core.linearization import (
+    HingedChain,
+    frozen_coordinates,
+    linearize_certified,
+    potential_coefficients,
+)
+from mechanics.core.pencil import Pencil
+from mechanics.core.rationals import to_fraction
+from mechanics.core.stability import StabilityVerdict, default_names, exact_or_given, judge, keep_coordinates
 
 ROUTH_NOTE = "family verdict: cyclic spin coordinates Routh-reduced (zero momentum perturbation); judged on the normal space"
 
 
-def cyclic_coordinates(chain: Any) -> tuple[int, ...]:
+def cyclic_coordinates(chain: HingedChain) -> tuple[int, ...]:
     """Coordinate 3i (body i about x) for each axisymmetric body B_i = C_i with A_i != 0 (a rod's spin is frozen)."""
     return tuple(3 * i for i in range(chain.k) if chain.B[i] == chain.C[i] and chain.A[i] != 0)
 
@@ -42,12 +50,8 @@ def _block(X: Any, rows: Sequence[int], cols: Sequence[int]) -> list[list[Any]]:
 
 
 def _back(A, exact: bool) -> list[list[Any]]:
-    from fractions import Fraction
-
     if exact:
-        return [
-            [Fraction(int(A[i, j].p), int(A[i, j].q)) for j in range(A.ncols())] for i in range(A.nrows())
-        ]
+        return [[to_fraction(A[i, j]) for j in range(A.ncols())] for i in range(A.nrows())]
     return [[A[i, j] for j in range(A.ncols())] for i in range(A.nrows())]
 
 
@@ -66,18 +70,16 @@ def routh_reduce(p: Pencil, cyclic: Sequence[int]) -> Pencil:
     return Pencil(_back(M, exact), _back(G, exact), _back(K, exact))
 
 
-def family_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
+def family_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
     """The verdict of the family through the member R_1..R_k: rods' spins removed, axisymmetric spins Routh-reduced."""
-    from mechanics.core.linearization import frozen_coordinates, linearize_certified, potential_coefficients
-
     coeffs = potential_coefficients(chain)
-    Rs, exact = _equilibrium(coeffs, list(Rs))
+    Rs, exact = exact_or_given(coeffs, list(Rs))
     pencil = linearize_certified(chain, Rs)
     frozen = frozen_coordinates(chain)
     cyclic = cyclic_coordinates(chain)
     names = default_names(len(pencil.M))
     keep = [i for i in range(len(names)) if i not in set(frozen)]
-    reduced = Pencil(*(_keep(X, frozen) for X in (pencil.M, pencil.G, pencil.K)))
+    reduced = Pencil(*(keep_coordinates(X, frozen) for X in (pencil.M, pencil.G, pencil.K)))
     local = [keep.index(i) for i in cyclic]
     if local:
         reduced = routh_reduce(reduced, local)

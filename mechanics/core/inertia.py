@@ -15,6 +15,7 @@ from mechanics.core.intervals import is_exact as _is_exact
 from mechanics.core.intervals import mid as _mid
 from mechanics.core.intervals import outward as _outward
 from mechanics.core.intervals import to_arb as _to_arb
+from mechanics.core.rationals import to_fraction
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,7 @@ def exact_inertia(H: Sequence[Sequence[Any]]) -> tuple[int, int, int]:
     """
     n = len(H)
     m = fmpq_mat([[fmpq(Fraction(x).numerator, Fraction(x).denominator) for x in row] for row in H])
-    c = [Fraction(int(q.p), int(q.q)) for q in m.charpoly().coeffs()]  # c[0] + c[1] x + ... + x^n
+    c = [to_fraction(q) for q in m.charpoly().coeffs()]  # c[0] + c[1] x + ... + x^n
     zero = next(i for i, v in enumerate(c) if v != 0)
     signs = [v > 0 for v in c[zero:] if v != 0]
     positive = sum(1 for a, b in zip(signs, signs[1:]) if a != b)

@@ -49,8 +49,8 @@ def is_exact(x: Any) -> bool:
 
 def fraction_of_arb(x: arb) -> Fraction:
     """The midpoint of a ball as an exact rational (a dyadic number)."""
-    m, e = x.mid().man_exp()
-    m, e = int(m), int(e)
+    man, exp = x.mid().man_exp()
+    m, e = int(man), int(exp)
     return Fraction(m * 2**e) if e >= 0 else Fraction(m, 2 ** (-e))
 
 

@@ -28,16 +28,25 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from mechanics.core.parameters import HingedBody, Inertia, reduced_mass
-from mechanics.core.potential import PotentialCoefficients, exp_second_order, hat, rotation_symbols
-from mechanics.core.stability import Pencil
+from mechanics.core.intervals import is_exact, to_arb
+from mechanics.core.pencil import Pencil
+from mechanics.core.potential import (
+    PotentialCoefficients,
+    body_pairs,
+    cached_code,
+    exp_second_order,
+    hat,
+    hessian,
+    polynomial_code,
+    rotation_symbols,
+)
 
 E_Y = sp.Matrix([0, 1, 0])
 E_1 = sp.Matrix([1, 0, 0])
 
 
 @dataclass(frozen=True)
-class Chain:
+class HingedChain:
     """Inertial data of k hinged bodies: moments A_i, B_i, C_i, hinge terms L_i and couplings N_ij (seed 000 (5))."""
 
     A: tuple[Any, ...]
@@ -56,54 +65,7 @@ class Chain:
         return dict(self.N).get((i, j), 0)
 
 
-def rigid_body_chain(inertia: Inertia) -> Chain:
-    """One rigid body: L = 0, no coupling."""
-    return Chain(A=(inertia.A,), B=(inertia.B,), C=(inertia.C,), L=(0,))
-
-
-def two_body_chain(body1: HingedBody, body2: HingedBody) -> Chain:
-    """Seed 001 (1.2): L_i = M a_i^2, N_12 = -M a1 a2 with M = M1 M2 / (M1 + M2)."""
-    M = reduced_mass(body1.mass, body2.mass)
-    b = (body1, body2)
-    return Chain(
-        A=tuple(x.inertia.A for x in b),
-        B=tuple(x.inertia.B for x in b),
-        C=tuple(x.inertia.C for x in b),
-        L=tuple(M * x.hinge**2 for x in b),
-        N=(((0, 1), -M * body1.hinge * body2.hinge),),
-    )
-
-
-def three_body_chain(masses: Sequence, inertias: Sequence[Inertia], a1, a2, s1, s2) -> Chain:
-    """Seed 000 (5): L_1..L_3 and N_1 (pair 2-3), N_2 (pair 3-1), N_3 (pair 1-2); body 3 is the middle body."""
-    m1, m2, m3 = masses
-    m = m1 + m2 + m3
-    L = (
-        (1 - _div(m1, m)) * m1 * a1**2,
-        (1 - _div(m2, m)) * m2 * a2**2,
-        m1 * s1**2 + m2 * s2**2 - _div(m1 * s1 + m2 * s2, m) * (m1 * s1 + m2 * s2),
-    )
-    N1 = (m1 * s1 - (m1 + m3) * s2) * _div(m2, m) * a2
-    N2 = (m2 * s2 - (m2 + m3) * s1) * _div(m1, m) * a1
-    N3 = -_div(m1 * m2, m) * a1 * a2
-    return Chain(
-        A=tuple(i.A for i in inertias),
-        B=tuple(i.B for i in inertias),
-        C=tuple(i.C for i in inertias),
-        L=L,
-        N=(((1, 2), N1), ((0, 2), N2), ((0, 1), N3)),
-    )
-
-
-def _div(x, y):
-    return (
-        Fraction(x) / Fraction(y)
-        if isinstance(x, (int, Fraction)) and isinstance(y, (int, Fraction))
-        else x / y
-    )
-
-
-def potential_coefficients(chain: Chain) -> PotentialCoefficients:
+def potential_coefficients(chain: HingedChain) -> PotentialCoefficients:
     """V = -(T0 + U): D1_i = A_i - C_i - L_i, D3_i = C_i - B_i, N_ij unchanged (seed 000, before "Плоская задача")."""
     return PotentialCoefficients(
         D1=tuple(a - c - l for a, c, l in zip(chain.A, chain.C, chain.L)),
@@ -114,10 +76,6 @@ def potential_coefficients(chain: Chain) -> PotentialCoefficients:
 
 # ---------------------------------------------------------------------------------------------------------------
 # The symbolic Lagrangian
-
-
-def _pairs(k: int) -> list[tuple[int, int]]:
-    return [(i, j) for i in range(k) for j in range(i + 1, k)]
 
 
 @dataclass(frozen=True)
@@ -134,16 +92,18 @@ class _Symbols:
 
 def _parameter_symbols(k: int) -> _Symbols:
     s = lambda name: [sp.Symbol(f"{name}_{i + 1}") for i in range(k)]  # noqa: E731
-    return _Symbols(s("A"), s("B"), s("C"), s("L"), [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in _pairs(k)])
+    return _Symbols(
+        s("A"), s("B"), s("C"), s("L"), [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in body_pairs(k)]
+    )
 
 
-def _parameter_values(chain: Chain) -> list[float]:
+def _parameter_values(chain: HingedChain) -> list[float]:
     vals = (
         list(chain.A)
         + list(chain.B)
         + list(chain.C)
         + list(chain.L)
-        + [chain.pair(i, j) for i, j in _pairs(chain.k)]
+        + [chain.pair(i, j) for i, j in body_pairs(chain.k)]
     )
     return [float(v) for v in vals]
 
@@ -158,7 +118,7 @@ def kinetic_energy(Rs: Sequence[sp.Matrix], Omegas: Sequence[sp.Matrix], p: _Sym
             p.A[i] * w[0] ** 2 + (p.B[i] + p.L[i]) * w[1] ** 2 + (p.C[i] + p.L[i]) * w[2] ** 2
         )
         u.append(R * w.cross(E_1))
-    for (i, j), n in zip(_pairs(len(Rs)), p.N):
+    for (i, j), n in zip(body_pairs(len(Rs)), p.N):
         T += n * u[i].dot(u[j])
     return T
 
@@ -170,7 +130,7 @@ def force_function(Rs: Sequence[sp.Matrix], p: _Symbols) -> sp.Expr:
         U += -sp.Rational(3, 2) * (
             (p.A[i] - p.L[i]) * R[2, 0] ** 2 + p.B[i] * R[2, 1] ** 2 + p.C[i] * R[2, 2] ** 2
         )
-    for (i, j), n in zip(_pairs(len(Rs)), p.N):
+    for (i, j), n in zip(body_pairs(len(Rs)), p.N):
         U += -n * Rs[i][:, 0].dot(Rs[j][:, 0]) + 3 * n * Rs[i][2, 0] * Rs[j][2, 0]
     return U
 
@@ -278,12 +238,10 @@ def _pair_block() -> tuple[Callable, Callable, Callable]:
 
 def _integer_code(name: str, args: list, X: sp.Matrix) -> str:
     """X as integer-coefficient polynomials (asserted), printed for exact and ball arithmetic (mechanics.core.potential)."""
-    from mechanics.core.potential import _code
-
     for e in X:
         if e != 0:
             assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()), e
-    return _code(name, args, X.tolist())
+    return polynomial_code(name, args, X.tolist())
 
 
 def _derive_certified_blocks() -> str:
@@ -301,28 +259,22 @@ def _derive_certified_blocks() -> str:
 def _certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
     """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments;
     derived once and kept on disk (mechanics.core.potential.cached_code)."""
-    from mechanics.core.potential import cached_code
-
     ns = cached_code("linearization_blocks", __file__, _derive_certified_blocks)
     return ns["body_M"], ns["body_G"], ns["pair_M"], ns["pair_G"]
 
 
 def _lift(values: list) -> list:
     """All exact (int/Fraction) stay exact; otherwise every value becomes a ball (floats at their binary value)."""
-    from mechanics.core.intervals import is_exact, to_arb
-
     if all(is_exact(v) for v in values):
         return [Fraction(v) for v in values]
     return [to_arb(v) for v in values]
 
 
-def linearize_certified(chain: Chain, Rs: Sequence) -> Pencil:
+def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:
     """M q'' + G q' + K q = 0 at R_1..R_k in exact rationals (int/Fraction input) or balls (any arb or float input).
 
     Same Lagrangian as linearize(); K is the Hessian of V (mechanics.core.potential.hessian), equal to the pencil's
     stiffness (tests/models/core/test_linearization.py).  Entries are nested lists of Fractions or of arb balls."""
-    from mechanics.core.potential import hessian
-
     k = chain.k
     n = 3 * k
     flat = [
@@ -360,7 +312,7 @@ def linearize_certified(chain: Chain, Rs: Sequence) -> Pencil:
     return Pencil(M=M, G=G, K=K)
 
 
-def frozen_coordinates(chain: Chain) -> tuple[int, ...]:
+def frozen_coordinates(chain: HingedChain) -> tuple[int, ...]:
     """Tangent coordinates that are not degrees of freedom: the spin of a rod (A_i = 0, hence B_i = C_i) about its axis.
 
     With A_i = 0 the triangle inequality forces B_i = C_i; then T and U do not depend on the rotation of body i about
@@ -387,7 +339,7 @@ def _rot_args(Rs: Sequence) -> list[float]:
     return [float(np.asarray(R, dtype=float)[m, n]) for R in Rs for m in range(3) for n in range(3)]
 
 
-def linearize(chain: Chain, Rs: Sequence) -> Pencil:
+def linearize(chain: HingedChain, Rs: Sequence) -> Pencil:
     """M q'' + G q' + K q = 0 at the equilibrium R_1..R_k (float), q = small rotations about the body axes.
 
     The Lagrangian is a sum of one-body terms and pair terms; each kind is derived once by sympy and the blocks added.
@@ -451,7 +403,7 @@ def _dynamics_compiled(k: int) -> _DynamicsCompiled:
     )
 
 
-def equations_of_motion(chain: Chain) -> Callable[[float, np.ndarray], np.ndarray]:
+def equations_of_motion(chain: HingedChain) -> Callable[[float, np.ndarray], np.ndarray]:
     """f(t, y) for scipy's solve_ivp; y = (R_1 row-major, ..., R_k, Omega_1, ..., Omega_k), Omega relative, body axes."""
     c = _dynamics_compiled(chain.k)
     pv = _parameter_values(chain)

@@ -146,10 +146,11 @@ def _block_frequencies(M: Any, G: Any, K: Any, spectrum: Spectrum) -> list[Frequ
     nu = [_hermitian_negatives(M, G, K, fraction_of_arb(s) if exact else s, exact) for s in points]
     out = []
     for j, e in enumerate(freqs):
-        if nu[j] is None or nu[j + 1] is None:
+        below, above = nu[j], nu[j + 1]
+        if below is None or above is None:
             out.append(Frequency(e.im, e.multiplicity, None, None))
             continue
-        d, m = nu[j + 1] - nu[j], e.multiplicity
+        d, m = above - below, e.multiplicity
         if abs(d) > m or (m - d) % 2:
             raise ArithmeticError(f"Krein count {d} inconsistent with multiplicity {m}")
         out.append(Frequency(e.im, m, (m + d) // 2, (m - d) // 2))
@@ -184,8 +185,6 @@ def resonances(freqs: Sequence[Frequency], order: int = 4) -> list[list[int]]:
     """Integer vectors k (1 <= |k|_1 <= order, first nonzero entry > 0) with k . omega = 0 not excluded by the
     certified enclosures: the resonances a Birkhoff normal form to that order must handle (empty: none possible)."""
     import itertools
-
-    from flint import arb
 
     w = [arb(f.omega.lo).union(arb(f.omega.hi)) for f in freqs]
     out = []

@@ -4,8 +4,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+
+def pitch_matrix(s: Any, c: Any) -> list[list[Any]]:
+    """Seed 001 (1.1) with beta = gamma = 0 (a turn by alpha about Y), sin alpha = s, cos alpha = c, in their number
+    type (float, sympy, arb): rows X, Y, Z; columns x, y, z.
+
+    >>> pitch_matrix(3, 4)
+    [[4, 0, 3], [0, 1, 0], [-3, 0, 4]]
+    """
+    return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
 
 
 def complete_rotation(row2: np.ndarray, row3: np.ndarray) -> np.ndarray:

@@ -42,9 +42,15 @@ def reduced_mass(M1: Fraction, M2: Fraction) -> Fraction:
 def two_body_coefficients(body1: HingedBody, body2: HingedBody) -> TwoBodyCoefficients:
     """D1_i = A_i - C_i - M a_i^2, D2_i = B_i - A_i + M a_i^2, D3_i = C_i - B_i, K = M a1 a2 (seed 001, section 2)."""
     M = reduced_mass(body1.mass, body2.mass)
-    D1 = tuple(b.inertia.A - b.inertia.C - M * b.hinge**2 for b in (body1, body2))
-    D2 = tuple(b.inertia.B - b.inertia.A + M * b.hinge**2 for b in (body1, body2))
-    D3 = tuple(b.inertia.C - b.inertia.B for b in (body1, body2))
+    D1 = (
+        body1.inertia.A - body1.inertia.C - M * body1.hinge**2,
+        body2.inertia.A - body2.inertia.C - M * body2.hinge**2,
+    )
+    D2 = (
+        body1.inertia.B - body1.inertia.A + M * body1.hinge**2,
+        body2.inertia.B - body2.inertia.A + M * body2.hinge**2,
+    )
+    D3 = (body1.inertia.C - body1.inertia.B, body2.inertia.C - body2.inertia.B)
     return TwoBodyCoefficients(D1=D1, D2=D2, D3=D3, K=M * body1.hinge * body2.hinge)
 
 

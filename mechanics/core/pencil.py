@@ -29,11 +29,23 @@ from typing import Any, Literal
 from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
 
 from groebner.exact import precision
+from mechanics.core.inertia import eigenvalue_enclosures
 from mechanics.core.intervals import Interval, is_exact, outward, to_arb, to_fmpq
 
 Location = Literal["right", "left", "axis", "zero", "unresolved"]
 
 PRECISIONS = (53, 128, 320, 800)
+
+
+@dataclass(frozen=True)
+class Pencil:
+    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
+
+    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
+
+    M: Any
+    G: Any
+    K: Any
 
 
 @dataclass(frozen=True)
@@ -190,8 +202,6 @@ def certified_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
 def symmetric_spectrum(M: Any, K: Any) -> Spectrum:
     """G = 0: lambda^2 = -mu for the eigenvalues mu of K - mu M (M > 0), which is diagonalisable, so no Jordan block
     can occur at lambda != 0 and repeated eigenvalues need no isolation.  mu > 0 gives lambda = +-i sqrt(mu)."""
-    from mechanics.core.inertia import eigenvalue_enclosures
-
     out = []
     for mu in eigenvalue_enclosures(K, M):
         if mu.lo > 0:
@@ -270,12 +280,13 @@ def _gcd(a: int, b: int) -> int:
 def _factor_eigenvalues(f: fmpq_poly, mult: int, jordan: int) -> list[Eigenvalue] | None:
     """Certified enclosures of the roots of one irreducible factor f of chi (None: precision too low)."""
     if f.degree() == 1 and f.coeffs()[0] == 0:
-        z = Interval(0.0, 0.0)
-        return [Eigenvalue(z, z, mult, "zero", jordan)]
+        origin = Interval(0.0, 0.0)
+        return [Eigenvalue(origin, origin, mult, "zero", jordan)]
     out: list[Eigenvalue] = []
     if _is_even(f):
         h = _integer(fmpq_poly(f.coeffs()[0::2]))
-        for y, _ in h.complex_roots():
+        roots: list[Any] = h.complex_roots()  # (acb root, multiplicity) pairs
+        for y, _ in roots:
             if y.imag == 0 and y.real < 0:  # lambda^2 = y < 0 exactly: lambda = +-i sqrt(-y)
                 w = (-y.real).sqrt()
                 for s in (1, -1):
@@ -299,7 +310,8 @@ def _factor_eigenvalues(f: fmpq_poly, mult: int, jordan: int) -> list[Eigenvalue
                     return None
                 out.append(e)
         return out
-    for z, _ in _integer(f).complex_roots():  # f(-x) != +-f(x): no root of f is on the imaginary axis
+    factor_roots: list[Any] = _integer(f).complex_roots()
+    for z, _ in factor_roots:  # f(-x) != +-f(x): no root of f is on the imaginary axis
         e = _located(z, mult, jordan)
         if e is None:
             return None

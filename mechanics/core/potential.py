@@ -30,6 +30,7 @@ from flint import arb, fmpq
 from sympy.printing.pycode import PythonCodePrinter
 
 from mechanics.core.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.rationals import quotient
 
 LETTERS = "abcdefgh"  # a_mn for body 1, b_mn for body 2, c_mn for body 3 (seed 001 naming, extended)
 
@@ -62,7 +63,8 @@ def two_body_potential_coefficients(c: TwoBodyCoefficients) -> PotentialCoeffici
     return PotentialCoefficients(D1=tuple(c.D1), D3=tuple(c.D3), N=(((0, 1), -c.K),))
 
 
-def _pairs(k: int) -> list[tuple[int, int]]:
+def body_pairs(k: int) -> list[tuple[int, int]]:
+    """The pairs (i, j), i < j, of k bodies (0-based): the index set of the couplings N_ij."""
     return [(i, j) for i in range(k) for j in range(i + 1, k)]
 
 
@@ -75,7 +77,7 @@ def coefficient_symbols(k: int) -> tuple[list[sp.Symbol], list[sp.Symbol], list[
     """Symbols D1_i, D3_i (i = 1..k) and N_ij (i < j, 1-based names)."""
     D1 = [sp.Symbol(f"D1_{i + 1}") for i in range(k)]
     D3 = [sp.Symbol(f"D3_{i + 1}") for i in range(k)]
-    N = [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in _pairs(k)]
+    N = [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in body_pairs(k)]
     return D1, D3, N
 
 
@@ -89,7 +91,7 @@ def potential_expr(Rs: Sequence[sp.Matrix], D1: Sequence, D3: Sequence, N: Seque
             + 3 * d1 / 2 * R[2, 0] ** 2
             - 3 * d3 / 2 * R[2, 1] ** 2
         )
-    for (i, j), n in zip(_pairs(len(Rs)), N):
+    for (i, j), n in zip(body_pairs(len(Rs)), N):
         V += n * (Rs[i][1, 0] * Rs[j][1, 0] - 3 * Rs[i][2, 0] * Rs[j][2, 0])
     return V
 
@@ -123,7 +125,7 @@ class _ProductPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
-def _code(name: str, args, expr) -> str:
+def polynomial_code(name: str, args, expr) -> str:
     """Python source of def name(*args): return expr (nested lists kept), powers written as products."""
     printer = _ProductPrinter({"fully_qualified_modules": False})
 
@@ -188,23 +190,22 @@ def _derive(k: int) -> str:
     for e in [V2, *grad2, *(h for row in hess4 for h in row)]:
         assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()) if e != 0 else True
     args = [x for R in Rs for x in R] + D1 + D3 + N
-    return _code("gradient", args, grad2) + _code("hessian", args, hess4) + _code("value", args, V2)
+    return (
+        polynomial_code("gradient", args, grad2)
+        + polynomial_code("hessian", args, hess4)
+        + polynomial_code("value", args, V2)
+    )
 
 
 def _args(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     flat = [
         R[m][n] if isinstance(R, (list, tuple)) else R[m, n] for R in Rs for m in range(3) for n in range(3)
     ]
-    Ns = [coeffs.pair(i, j) for i, j in _pairs(coeffs.k)]
+    Ns = [coeffs.pair(i, j) for i, j in body_pairs(coeffs.k)]
     args = flat + list(coeffs.D1) + list(coeffs.D3) + Ns
     if any(isinstance(x, arb) for x in args):  # Fraction * arb is not defined: lift exact rationals to balls
         args = [arb(fmpq(x.numerator, x.denominator)) if isinstance(x, Fraction) else x for x in args]
     return args
-
-
-def _div(x: Any, d: int) -> Any:
-    """x / d, exact for integers (the lambdified polynomials return int when all inputs are int)."""
-    return Fraction(x, d) if isinstance(x, int) else x / d
 
 
 def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
@@ -215,19 +216,19 @@ def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
 def potential(coeffs: PotentialCoefficients, Rs: Sequence) -> Any:
     """V at R_1..R_k (SPEC.md V), in the number type of the inputs (float, Fraction, flint.arb)."""
     _check(coeffs, Rs)
-    return _div(_compiled(coeffs.k).value(*_args(coeffs, Rs)), 2)
+    return quotient(_compiled(coeffs.k).value(*_args(coeffs, Rs)), 2)
 
 
 def gradient(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     """dV/dtheta_i at theta = 0, body i turned about its x, y, z axes: the multiplied-out equations of SPEC.md (2.1)."""
     _check(coeffs, Rs)
-    return [_div(g, 2) for g in _compiled(coeffs.k).gradient(*_args(coeffs, Rs))]
+    return [quotient(g, 2) for g in _compiled(coeffs.k).gradient(*_args(coeffs, Rs))]
 
 
 def hessian(coeffs: PotentialCoefficients, Rs: Sequence) -> list[list]:
     """3k x 3k matrix d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0 (tangent-space Hessian), as nested lists."""
     _check(coeffs, Rs)
-    return [[_div(h, 4) for h in row] for row in _compiled(coeffs.k).hessian(*_args(coeffs, Rs))]
+    return [[quotient(h, 4) for h in row] for row in _compiled(coeffs.k).hessian(*_args(coeffs, Rs))]
 
 
 def as_fraction_matrix(R) -> list[list[Fraction]]:

@@ -21,7 +21,7 @@ boxes of the solver being isolating), so that exact equilibria (signed permutati
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from numbers import Rational
 from typing import Any, Literal
@@ -31,9 +31,17 @@ from flint import arb, fmpq_mat
 
 from mechanics.core.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia, hessian_evidence  # noqa: F401
 from mechanics.core.intervals import Interval, fraction_of_arb, is_exact, mid, to_fmpq  # noqa: F401
+from mechanics.core.linearization import (
+    HingedChain,
+    coordinate_names,
+    frozen_coordinates,
+    linearize_certified,
+    potential_coefficients,
+)
 from mechanics.core.margins import energy_margin, growth_margin, krein_margin, labelled
-from mechanics.core.pencil import Spectrum, certified_spectrum
+from mechanics.core.pencil import Pencil, Spectrum, certified_spectrum
 from mechanics.core.potential import PotentialCoefficients, gradient, hessian
+from mechanics.core.rationals import to_fraction
 
 VerdictName = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
@@ -63,17 +71,6 @@ OUT_OF_REACH_DIMENSIONLESS = (
     "linearly_stable and unstable-by-linearisation are out of reach: dimensionless input (m1, m2, n1, n2) fixes V "
     "but not the kinetic energy T, so the gyroscopic linearisation M q'' + G q' + K q = 0 cannot be formed"
 )
-
-
-@dataclass(frozen=True)
-class Pencil:
-    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
-
-    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
-
-    M: Any
-    G: Any
-    K: Any
 
 
 @dataclass(frozen=True)
@@ -148,11 +145,11 @@ def _exact_or_float(x: Any) -> Any:
     if isinstance(x, arb) or is_exact(x):
         return x
     if isinstance(x, Rational):
-        return Fraction(int(x.numerator), int(x.denominator))
+        return to_fraction(x)
     return Fraction(float(x))
 
 
-def _keep(X: Any, drop: Sequence[int]) -> list[list[Any]]:
+def keep_coordinates(X: Any, drop: Sequence[int]) -> list[list[Any]]:
     rows = _rows(X)
     keep = [i for i in range(len(rows)) if i not in set(drop)]
     return [[rows[i][j] for j in keep] for i in keep]
@@ -160,8 +157,6 @@ def _keep(X: Any, drop: Sequence[int]) -> list[list[Any]]:
 
 def default_names(n: int) -> tuple[str, ...]:
     """'body1 about x', ... for 3k coordinates, else q1..qn."""
-    from mechanics.core.linearization import coordinate_names
-
     return coordinate_names(n // 3) if n % 3 == 0 else tuple(f"q{i + 1}" for i in range(n))
 
 
@@ -216,11 +211,11 @@ def judge(
     names = tuple(names) if names is not None else default_names(len(H))
     removed = tuple(names[i] for i in frozen)
     kept = tuple(x for i, x in enumerate(names) if i not in set(frozen))
-    H = _keep(H, frozen)
+    H = keep_coordinates(H, frozen)
     if pencil is not None:
         pencil = Pencil(
             *(
-                _keep([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
+                keep_coordinates([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
                 for X in (pencil.M, pencil.G, pencil.K)
             )
         )
@@ -261,6 +256,7 @@ def judge(
     if s is None:
         return verdict("undetermined", RULE_NO_KINETIC, out_of_reach)
     if s.on_axis() and not s.jordan_blocks():
+        assert pencil is not None  # s is the spectrum of the pencil
         return verdict(
             "linearly_stable", RULE_PENCIL_CENTRE, margin=krein_margin(pencil.M, pencil.G, pencil.K, s)
         )
@@ -287,7 +283,7 @@ def _simple_rational(x: Any) -> Fraction | None:
         q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
         return q if x.contains(arb(to_fmpq(q))) else None
     if isinstance(x, Rational):
-        return Fraction(int(x.numerator), int(x.denominator))
+        return to_fraction(x)
     q = Fraction(float(x))
     return q if q.denominator <= MAX_DENOMINATOR else None  # a float far from a simple rational: not tried
 
@@ -299,11 +295,12 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
     certified box holds exactly one solution, so a rational solution in it is that solution."""
     out = []
     for R in Rs:
-        E = []
+        E: list[list[Fraction]] = []
         for row in _exactify(R):
-            E.append([_simple_rational(x) for x in row])
-            if any(q is None for q in E[-1]):
+            qs = [_simple_rational(x) for x in row]
+            if any(q is None for q in qs):
                 return None
+            E.append([q for q in qs if q is not None])
         RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
         det = (
             E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1])
@@ -319,7 +316,7 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
     return out
 
 
-def _equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> tuple[list, bool]:
+def exact_or_given(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> tuple[list, bool]:
     exact = exact_equilibrium(coeffs, Rs)
     return (exact, True) if exact is not None else ([_exactify(R) for R in Rs], False)
 
@@ -332,7 +329,7 @@ def potential_verdict(
     frozen: Sequence[int] = (),
 ) -> StabilityVerdict:
     """Verdict at R_1..R_k from the coefficients of V and, when known, the linearisation pencil."""
-    Rs, exact = _equilibrium(coeffs, Rs)
+    Rs, exact = exact_or_given(coeffs, Rs)
     v = judge(
         hessian(coeffs, Rs), pencil, (OUT_OF_REACH_DIMENSIONLESS,) if dimensionless else (), frozen=frozen
     )
@@ -340,42 +337,16 @@ def potential_verdict(
 
 
 def _with_exactness(v: StabilityVerdict, exact: bool) -> StabilityVerdict:
-    from dataclasses import replace
-
     return replace(v, exact_equilibrium=exact)
 
 
-def chain_verdict(chain: Any, Rs: Sequence[Any]) -> StabilityVerdict:
-    """Verdict for any chain of hinged bodies (mechanics.core.linearization.Chain), e.g. the three-body chain of seed 000.
+def hinged_chain_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
+    """Verdict for any chain of hinged bodies (mechanics.core.linearization.HingedChain), e.g. the three-body chain of seed 000.
 
     The pencil is formed in exact or ball arithmetic at the (exact, when possible) equilibrium; a rod's spin about its
     own axis is removed first (mechanics.core.linearization.frozen_coordinates)."""
-    from mechanics.core.linearization import frozen_coordinates, linearize_certified, potential_coefficients
-
     coeffs = potential_coefficients(chain)
-    Rs, exact = _equilibrium(coeffs, list(Rs))
+    Rs, exact = exact_or_given(coeffs, list(Rs))
     pencil = linearize_certified(chain, Rs)
     v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
     return _with_exactness(v, exact)
-
-
-def rigid_body_verdict(inertia: Any, R: Any) -> StabilityVerdict:
-    """Verdict for one rigid body (moments A, B, C; mechanics.core.parameters.Inertia) at equilibrium R (SPEC.md)."""
-    from mechanics.core.linearization import rigid_body_chain
-
-    return chain_verdict(rigid_body_chain(inertia), [R])
-
-
-def two_body_verdict(source: Any, R1: Any, R2: Any) -> StabilityVerdict:
-    """Verdict for the two-body model of seed 001 at (R1, R2).
-
-    `source` is either a pair (body1, body2) of mechanics.core.parameters.HingedBody (physical input: energy test and
-    linearisation) or a mechanics.core.parameters.TwoBodyCoefficients (dimensionless input, e.g. from
-    dimensionless_coefficients(m1, m2, n1, n2, coupling_sign): energy test only, the rest is reported out of reach).
-    """
-    from mechanics.core.linearization import two_body_chain
-    from mechanics.core.potential import two_body_potential_coefficients
-
-    if isinstance(source, tuple):
-        return chain_verdict(two_body_chain(*source), [R1, R2])
-    return potential_verdict(two_body_potential_coefficients(source), [R1, R2], None, dimensionless=True)

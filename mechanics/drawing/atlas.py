@@ -11,8 +11,10 @@ import numpy as np
 import sympy
 from matplotlib import patheffects
 
-from mechanics.atlas.bifurcation import CONDITIONS
-from mechanics.atlas.grid import Atlas, PointCount
+from mechanics.atlas.grid import Atlas
+from mechanics.atlas.spec import PointCount
+from mechanics.core.rationals import to_sympy
+from mechanics.models import MODELS
 
 
 def _value(r: PointCount, show: str) -> float:
@@ -51,7 +53,7 @@ def _curve_colours(n: int) -> list:
 
 def _met_conditions(atlas: Atlas):
     names = {c.name for b in atlas.boundaries for c in b.crossings}
-    return [c for c in CONDITIONS.get(atlas.spec.model, ()) if c.name in names]
+    return [c for c in MODELS[atlas.spec.model].conditions if c.name in names]
 
 
 def _title(atlas: Atlas, show: str) -> str:
@@ -99,7 +101,7 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         mesh = ax.pcolormesh(_edges(x), _edges(y), np.ma.masked_invalid(z.T), cmap="viridis", shading="flat")
         fig.colorbar(mesh, ax=ax, label=show)
         X, Y = np.meshgrid(np.linspace(x.min(), x.max(), 400), np.linspace(y.min(), y.max(), 400))
-        fixed = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in spec.fixed.items()}
+        fixed = {sympy.Symbol(k): to_sympy(v) for k, v in spec.fixed.items()}
         colours = _curve_colours(len(met))
         handles = []
         on_families = [

@@ -18,6 +18,7 @@ the paper prints "=" (with "=" the "reverse inequality" of the next sentence wou
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -155,7 +156,7 @@ def nonlinear_verdict(
     definite = c.sign_definite(tol=1e-9 * scale)
     fourth = [r for r in resonances if r.order == 4]
     on = next((r for r in fourth if abs(r.detuning) < ON_RESONANCE), None)
-    base = dict(c20=c.c20, c11=c.c11, c02=c.c02, D=c.D, G_sign_definite=definite)
+    base: dict[str, Any] = dict(c20=c.c20, c11=c.c11, c02=c.c02, D=c.D, G_sign_definite=definite)
     if on is not None:
         if on.n1 * on.n2 < 0:
             return NonlinearVerdict(

@@ -20,6 +20,7 @@ from mechanics.precession.circular import (
     circular_frequencies,
     lower_stability_bound,
 )
+from mechanics.precession.floquet_grid import lambdas_at
 
 
 @dataclass(frozen=True)
@@ -172,8 +173,6 @@ def resonance_curve(
     All arguments broadcast: many curves and eccentricities are integrated together (vectorised RK4 with `steps`
     steps, lambdas continued from e = 0); NaN where the curve leaves the stable region before Newton settles.
     """
-    from mechanics.precession.floquet_grid import lambdas_at
-
     n1, n2, N, alpha, e = (np.array(v, dtype=float) for v in np.broadcast_arrays(n1, n2, N, alpha0, e))
     shape = alpha.shape
     n1, n2, N, alpha, e = (

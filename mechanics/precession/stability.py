@@ -15,7 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from mechanics.precession.hamiltonian import PrecessionParameters
+from mechanics.precession.lambdas import Lambdas, floquet_modes
 from mechanics.precession.monodromy import FundamentalSolution, fundamental_solution, symplectic_defect
+from mechanics.precession.normal_form import nonlinear_verdict
+from mechanics.precession.regions import figure1_region
+from mechanics.precession.resonance import nearby_resonances
 
 
 def characteristic_coefficients(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,9 +132,6 @@ class StabilityAnalysis:
 
 def lambdas_and_region(params: PrecessionParameters, linear: LinearAnalysis):
     """(Lambdas with the region I..X of Figure 1, FloquetModes) at a point stable in the first approximation, else None."""
-    from mechanics.precession.lambdas import Lambdas, floquet_modes
-    from mechanics.precession.regions import figure1_region
-
     if not linear.first_approximation.stable:
         return None
     modes = floquet_modes(linear.solution, params)
@@ -139,6 +140,8 @@ def lambdas_and_region(params: PrecessionParameters, linear: LinearAnalysis):
     fa = linear.first_approximation
     z1, z2 = (float(z) for z in z_values(fa.a1, fa.a2))
     l1, l2 = modes.lambdas
+    name: str | None
+    note: str | None
     if params.beta == -1.0:
         region = figure1_region(l1, l2, params.e)
         if region is None:
@@ -151,10 +154,12 @@ def lambdas_and_region(params: PrecessionParameters, linear: LinearAnalysis):
 
 
 def analyse_stability(params: PrecessionParameters, window: float = 0.05) -> StabilityAnalysis:
-    """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3."""
-    from mechanics.precession.normal_form import nonlinear_verdict
-    from mechanics.precession.resonance import nearby_resonances
+    """The full analysis of one point (alpha, e, beta): sections 2.3 (Table 2) and 3.
 
+    >>> a = analyse_stability(PrecessionParameters(alpha=1.2, e=0.1))
+    >>> a.linear.first_approximation.stable, a.lambdas.region
+    (True, 'III')
+    """
     linear = analyse_linear(params)
     found = lambdas_and_region(params, linear)
     if found is None:

@@ -82,7 +82,15 @@ def _equilibrium(p: CertifiedPoint) -> RigidBodyEquilibrium:
 def solve_rigid_body(
     inertia: Inertia, progress: Callable[[float], None] | None = None
 ) -> RigidBodyEquilibria:
-    """All real equilibria of one body, certified; families (equal moments) reported as components."""
+    """All real equilibria of one body, certified; families (equal moments) reported as components.
+
+    >>> from fractions import Fraction as F
+    >>> answer = solve_rigid_body(Inertia(F(30), F(40), F(50)))
+    >>> answer.complete, len(answer.equilibria), answer.complex_count
+    (True, 24, 24)
+    >>> solve_rigid_body(Inertia(F(30), F(40), F(40))).families != ()
+    True
+    """
     system = rigid_body_system(inertia)
     square = len(system.equations) == system.nvars
     result = solve(

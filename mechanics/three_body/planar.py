@@ -1,4 +1,4 @@
-"""Chain of three hinged bodies in the orbital plane (seed 000): L_i, N_i (5) -> system (10) -> groups (11)-(18).
+"""ThreeBodyChain of three hinged bodies in the orbital plane (seed 000): L_i, N_i (5) -> system (10) -> groups (11)-(18).
 
 Conventions (seed 000, "Плоская задача"): body i is turned by the pitch angle alpha_i about the orbit normal Y,
 beta_i = gamma_i = 0, so its direction-cosine matrix is (1.1) of seed 001 with beta = gamma = 0:
@@ -37,7 +37,9 @@ from itertools import product
 import sympy as sp
 
 from groebner import System, solve
+from mechanics.core.orientation import pitch_matrix
 from mechanics.core.parameters import HingedBody, Inertia
+from mechanics.core.rationals import to_fraction, to_sympy
 
 GROUPS: dict[str, frozenset[int]] = {
     "11": frozenset({0, 1, 2}),
@@ -71,7 +73,7 @@ class MiddleBody:
 
 
 @dataclass(frozen=True)
-class Chain:
+class ThreeBodyChain:
     """Bodies 1 and 2 hang on body 3 (seed 000)."""
 
     body1: EndBody
@@ -87,12 +89,12 @@ class Chain:
 class ChainCoefficients:
     """L_i, N_i of (5) and P_i = A_i - C_i - L_i, the diagonal of system (10)."""
 
-    L: tuple[Fraction, Fraction, Fraction]
-    N: tuple[Fraction, Fraction, Fraction]
-    P: tuple[Fraction, Fraction, Fraction]
+    L: tuple[Fraction, ...]
+    N: tuple[Fraction, ...]
+    P: tuple[Fraction, ...]
 
 
-def n_matrix(chain: Chain) -> tuple[tuple[Fraction, ...], ...]:
+def n_matrix(chain: ThreeBodyChain) -> tuple[tuple[Fraction, ...], ...]:
     """||n_iv||: r_i = r_0 + sum_v n_iv e1^(v) (seed 000, before (1))."""
     m1, m2, m3 = (b.mass for b in chain.bodies)
     a1, a2 = chain.body1.hinge, chain.body2.hinge
@@ -106,7 +108,7 @@ def n_matrix(chain: Chain) -> tuple[tuple[Fraction, ...], ...]:
     )
 
 
-def chain_coefficients(chain: Chain) -> ChainCoefficients:
+def chain_coefficients(chain: ThreeBodyChain) -> ChainCoefficients:
     """L_v = sum_i m_i n_iv^2, N_1 = sum m_i n_i2 n_i3, N_2 = sum m_i n_i3 n_i1, N_3 = sum m_i n_i1 n_i2 (5)."""
     n = n_matrix(chain)
     ms = [b.mass for b in chain.bodies]
@@ -136,12 +138,8 @@ def brackets(c: ChainCoefficients, s: Sequence) -> tuple:
 def planar_system(c: ChainCoefficients) -> list[sp.Expr]:
     """System (10) in sines and cosines, with s_i^2 + c_i^2 = 1."""
     K = stiffness(c)
-    eqs = [sp.expand(C[i] * sum(_rat(K[i][j]) * S[j] for j in range(3))) for i in range(3)]
+    eqs = [sp.expand(C[i] * sum(to_sympy(K[i][j]) * S[j] for j in range(3))) for i in range(3)]
     return eqs + [S[i] ** 2 + C[i] ** 2 - 1 for i in range(3)]
-
-
-def _rat(x: Fraction) -> sp.Rational:
-    return sp.Rational(x.numerator, x.denominator)
 
 
 def group_system(c: ChainCoefficients, label: str) -> tuple[list[sp.Expr], tuple[sp.Symbol, ...]]:
@@ -157,7 +155,7 @@ def group_system(c: ChainCoefficients, label: str) -> tuple[list[sp.Expr], tuple
             scale = max((abs(x) for x in K[i]), default=Fraction(1)) or Fraction(
                 1
             )  # exact; helps the certifier
-            eqs.append(sum(_rat(K[i][j] / scale) * S[j] for j in range(3)))
+            eqs.append(sum(to_sympy(K[i][j] / scale) * S[j] for j in range(3)))
             eqs.append(U[i] * C[i] - 1)
             variables.append(U[i])
     eqs += [S[i] ** 2 + C[i] ** 2 - 1 for i in range(3)]
@@ -183,20 +181,20 @@ def _block(c: ChainCoefficients, Z: frozenset[int]) -> tuple[list[int], sp.Matri
     """Indices not in Z and the block M_Z of K on them (rows and columns not in Z)."""
     free = [j for j in range(3) if j not in Z]
     K = stiffness(c)
-    return free, sp.Matrix(len(free), len(free), lambda a, b: _rat(K[free[a]][free[b]]))
+    return free, sp.Matrix(len(free), len(free), lambda a, b: to_sympy(K[free[a]][free[b]]))
 
 
 def _rhs(c: ChainCoefficients, Z: frozenset[int], free: list[int], sigma: dict[int, int]) -> sp.Matrix:
     """Right-hand side -sum_{i in Z} K_ji sigma_i of the group's linear equations for the free sines."""
     K = stiffness(c)
-    return sp.Matrix([-sum((_rat(K[j][i]) * sigma[i] for i in Z), sp.Integer(0)) for j in free])
+    return sp.Matrix([-sum((to_sympy(K[j][i]) * sigma[i] for i in Z), sp.Integer(0)) for j in free])
 
 
 def determinant(c: ChainCoefficients, label: str) -> Fraction:
     """det M_Z: Delta of the paper for (15)-(17), the 3x3 determinant for (18), P_j for (12)-(14); 1 for (11)."""
     free, M = _block(c, GROUPS[label])
     d = M.det() if free else sp.Integer(1)
-    return Fraction(int(d.p), int(d.q))
+    return to_fraction(d)
 
 
 # ---------------------------------------------------------------- results
@@ -207,8 +205,8 @@ class PlanarEquilibrium:
     """An isolated planar equilibrium: exact sines (rational), signs of the cosines, its group and certified box."""
 
     group: str
-    sin: tuple[Fraction, Fraction, Fraction]
-    cos_sign: tuple[int, int, int]
+    sin: tuple[Fraction, ...]
+    cos_sign: tuple[int, ...]
     radius: float
 
     @property
@@ -221,13 +219,13 @@ class PlanarEquilibrium:
         return tuple(sg * math.sqrt(float(q)) for sg, q in zip(self.cos_sign, self.cos2))
 
     @property
-    def alpha(self) -> tuple[float, float, float]:
+    def alpha(self) -> tuple[float, ...]:
         """Pitch angles alpha_1..3 = atan2(sin, cos) in [-pi, pi]."""
         return tuple(math.atan2(float(s), c) for s, c in zip(self.sin, self.cos))
 
     def exact_cos(self) -> tuple[sp.Expr, ...]:
         """cos alpha_i as exact sympy numbers (+- sqrt of a rational)."""
-        return tuple(sg * sp.sqrt(_rat(q)) for sg, q in zip(self.cos_sign, self.cos2))
+        return tuple(sg * sp.sqrt(to_sympy(q)) for sg, q in zip(self.cos_sign, self.cos2))
 
 
 @dataclass(frozen=True)
@@ -239,9 +237,9 @@ class Family:
     """
 
     group: str
-    base: tuple[Fraction, Fraction, Fraction]
-    directions: tuple[tuple[Fraction, Fraction, Fraction], ...]
-    cos_sign: tuple[int, int, int]
+    base: tuple[Fraction, ...]
+    directions: tuple[tuple[Fraction, ...], ...]
+    cos_sign: tuple[int, ...]
     t_range: tuple[Fraction, Fraction] | None
 
     @property
@@ -262,7 +260,7 @@ class Family:
 
     _equations: tuple[str, ...] = field(default=(), compare=False)
 
-    def sample(self, t: Sequence | None = None) -> tuple[float, float, float]:
+    def sample(self, t: Sequence | None = None) -> tuple[float, ...]:
         """Pitch angles of one member (the middle of the real range by default; positive cosines where they vary)."""
         if t is None:
             t = [(self.t_range[0] + self.t_range[1]) / 2] if self.t_range else [0] * self.dimension
@@ -277,7 +275,7 @@ class Family:
         names = ["t"] if self.dimension == 1 else [f"t{k + 1}" for k in range(self.dimension)]
         ts = sp.symbols(names)
         sines = [
-            str(_rat(self.base[j]) + sum(_rat(d[j]) * tk for tk, d in zip(ts, self.directions)))
+            str(to_sympy(self.base[j]) + sum(to_sympy(d[j]) * tk for tk, d in zip(ts, self.directions)))
             for j in range(3)
         ]
         cos = [
@@ -331,7 +329,7 @@ class PlanarSolution:
     @property
     def group_degree_sum(self) -> int | None:
         degrees = [g.degree for g in self.groups]
-        return None if any(d is None for d in degrees) else sum(degrees)
+        return None if any(d is None for d in degrees) else sum(d for d in degrees if d is not None)
 
 
 # ---------------------------------------------------------------- solving
@@ -352,7 +350,7 @@ def _isolated(c: ChainCoefficients, label: str, points) -> list[PlanarEquilibriu
         if free:
             sol = Minv * _rhs(c, Z, free, sigma)
             for k, j in enumerate(free):
-                s[j] = Fraction(int(sol[k].p), int(sol[k].q))
+                s[j] = to_fraction(sol[k])
         radius = max(p.radius[:6])
         for j in range(3):
             if abs(float(s[j]) - x[2 * j]) > 1e-6 + 10 * radius:
@@ -374,7 +372,7 @@ def _exact_group(c: ChainCoefficients, label: str) -> list[PlanarEquilibrium]:
         if free:
             sol = Minv * _rhs(c, Z, free, sigma)
             for k, j in enumerate(free):
-                s[j] = Fraction(int(sol[k].p), int(sol[k].q))
+                s[j] = to_fraction(sol[k])
         if any(abs(s[j]) >= 1 for j in free):
             continue
         for cs in product((1, -1), repeat=len(free)):
@@ -393,7 +391,7 @@ def _real_interval(family_base, direction, free_varying) -> tuple[Fraction, Frac
         a1, a2 = sorted(((-1 - b) / d, (1 - b) / d))
         lo = a1 if lo is None else max(lo, a1)
         hi = a2 if hi is None else min(hi, a2)
-    if lo is None or lo >= hi:
+    if lo is None or hi is None or lo >= hi:
         return None
     return (lo, hi)
 
@@ -434,12 +432,12 @@ def _families(c: ChainCoefficients, label: str) -> tuple[list[Family], int]:
         for i in Z:
             base[i] = Fraction(sigma[i])
         for k, j in enumerate(free):
-            base[j] = Fraction(int(part[k].p), int(part[k].q))
+            base[j] = to_fraction(part[k])
         directions = []
         for v in null:
             d = [Fraction(0)] * 3
             for k, j in enumerate(free):
-                d[j] = Fraction(int(v[k].p), int(v[k].q))
+                d[j] = to_fraction(v[k])
             directions.append(tuple(d))
         varying = [j for j in free if any(d[j] != 0 for d in directions)]
         fixed = [j for j in free if j not in varying]
@@ -474,7 +472,7 @@ def _family_equations(c: ChainCoefficients, Z: frozenset[int], sigma: dict[int, 
     eqs = [f"sin(alpha_{i + 1}) = {sigma[i]}" for i in sorted(Z)]
     for j in range(3):
         if j not in Z:
-            expr = sum(_rat(K[j][k]) * names[k] for k in range(3))
+            expr = sum(to_sympy(K[j][k]) * names[k] for k in range(3))
             eqs.append(f"{expr} = 0")
     return tuple(eqs)
 
@@ -568,7 +566,8 @@ def planar_equilibria(
             f"{len(equilibria) - len(kept)} solutions of group subsystems lie on families (not isolated)"
         )
     families = _maximal(families, c)
-    degree_sum = None if any(r.degree is None for r in reports) else sum(r.degree for r in reports)
+    degrees = [r.degree for r in reports]
+    degree_sum = None if any(d is None for d in degrees) else sum(d for d in degrees if d is not None)
     whole_degree = None
     if degree_sum is not None:
         whole = solve(System.from_sympy(planar_system(c), VARIABLES))
@@ -601,38 +600,4 @@ def direction_cosines(alpha: float, sin: float | None = None, cos: float | None 
     """
     sa = math.sin(alpha) if sin is None else float(sin)
     ca = math.cos(alpha) if cos is None else float(cos)
-    return [[ca, 0.0, sa], [0.0, 1.0, 0.0], [-sa, 0.0, ca]]
-
-
-def positions(chain: Chain, alpha: Sequence[float]) -> dict[str, list[tuple[float, float]]]:
-    """(X, Z) of the bodies' centres and of the hinges P1, P2 in the orbital plane, origin at the centre of mass."""
-    n = n_matrix(chain)
-    e1 = [(math.cos(a), -math.sin(a)) for a in alpha]  # body x-axis = column 1 of A_i: (cos a, 0, -sin a)
-    centres = [
-        (sum(float(n[i][v]) * e1[v][0] for v in range(3)), sum(float(n[i][v]) * e1[v][1] for v in range(3)))
-        for i in range(3)
-    ]
-    hinges = []
-    for i, body in enumerate((chain.body1, chain.body2)):
-        a = float(body.hinge)
-        hinges.append((centres[i][0] + a * e1[i][0], centres[i][1] + a * e1[i][1]))
-    return {"centres": centres, "hinges": hinges}
-
-
-def chain_panel(
-    chain: Chain, alpha: Sequence[float], title: str, caption: Sequence[str] = (), family: bool = False
-):
-    """A figure panel (mechanics.drawing.panels) of the chain at pitch angles alpha, with its arms to the hinges."""
-    from mechanics.drawing.panels import BodyShape, Panel, box_half_axes
-
-    where = positions(chain, alpha)
-    shapes = []
-    for i, (body, centre, a) in enumerate(zip(chain.bodies, where["centres"], alpha)):
-        I = body.inertia
-        hx, hz = box_half_axes(float(body.mass), float(I.A), float(I.B), float(I.C))
-        kind = f"{body.mass}|{I.A}|{I.B}|{I.C}"
-        shapes.append(BodyShape(tuple(centre), float(a), hx, hz, str(i + 1), kind))
-    P1, P2 = where["hinges"]
-    panel = Panel(title, tuple(shapes), (tuple(P1), tuple(P2)), tuple(caption), family)
-    arms = ((0, tuple(P1)), (1, tuple(P2)), (2, tuple(P1)), (2, tuple(P2)))
-    return panel, arms
+    return [[float(x) for x in row] for row in pitch_matrix(sa, ca)]

@@ -21,6 +21,9 @@ from functools import cache
 
 import sympy as sp
 
+from mechanics.core import orientation
+from mechanics.core.potential import hat
+from mechanics.core.rationals import to_sympy
 from mechanics.three_body.planar import ChainCoefficients
 
 
@@ -47,7 +50,7 @@ def parameter_symbols() -> SpatialParameters:
     return SpatialParameters(s("A"), s("B"), s("C"), s("L"), s("N"))
 
 
-def _pairs(N) -> list[tuple[int, int, sp.Expr]]:
+def coupled_pairs(N) -> list[tuple[int, int, sp.Expr]]:
     """(nu, mu, coefficient): N1 couples bodies 2, 3; N2 bodies 3, 1; N3 bodies 1, 2 (seed 000, (5))."""
     return [(1, 2, N[0]), (2, 0, N[1]), (0, 1, N[2])]
 
@@ -65,7 +68,7 @@ def kinetic_T0(p: SpatialParameters, R=None) -> sp.Expr:
         _, q, r = omega[v]
         return r * R[v][row, 1] - q * R[v][row, 2]
 
-    for v, u, n in _pairs(p.N):
+    for v, u, n in coupled_pairs(p.N):
         T += n * sum(w(v, row) * w(u, row) for row in range(3))
     return T
 
@@ -78,7 +81,7 @@ def force_U(p: SpatialParameters, R=None) -> sp.Expr:
         U += -sp.Rational(3, 2) * (
             (p.A[i] - p.L[i]) * R[i][2, 0] ** 2 + p.B[i] * R[i][2, 1] ** 2 + p.C[i] * R[i][2, 2] ** 2
         )
-    for v, u, n in _pairs(p.N):
+    for v, u, n in coupled_pairs(p.N):
         U += -n * sum(R[v][row, 0] * R[u][row, 0] for row in range(3))
         U += 3 * n * R[v][2, 0] * R[u][2, 0]
     return U
@@ -97,17 +100,14 @@ def paper_final(p: SpatialParameters, R=None) -> sp.Expr:
         a = R[i]
         W += (p.A[i] - p.L[i]) * (3 * a[2, 0] ** 2 - a[1, 0] ** 2)
         W += p.B[i] * (3 * a[2, 1] ** 2 - a[1, 1] ** 2) + p.C[i] * (3 * a[2, 2] ** 2 - a[1, 2] ** 2)
-    for v, u, n in _pairs(p.N):
+    for v, u, n in coupled_pairs(p.N):
         W += 2 * n * (R[v][1, 0] * R[u][1, 0] - 3 * R[v][2, 0] * R[u][2, 0])
     return sp.expand(W / 2)
 
 
-def hat(k: int) -> sp.Matrix:
-    """e_k^ (so that e_k^ v = e_k x v)."""
-    e = [0, 0, 0]
-    e[k] = 1
-    x, y, z = e
-    return sp.Matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+def axis_hat(k: int) -> sp.Matrix:
+    """e_k^ (so that e_k^ v = e_k x v): mechanics.core.potential.hat of the k-th unit vector."""
+    return hat([int(i == k) for i in range(3)])
 
 
 def gradient(W: sp.Expr, R=None) -> list[sp.Expr]:
@@ -116,14 +116,14 @@ def gradient(W: sp.Expr, R=None) -> list[sp.Expr]:
     out = []
     for Ri in R:
         for k in range(3):
-            D = Ri * hat(k)
+            D = Ri * axis_hat(k)
             out.append(sp.expand(sum(sp.diff(W, Ri[m, n]) * D[m, n] for m in range(3) for n in range(3))))
     return out
 
 
 def parameters_of(chain, c: ChainCoefficients) -> SpatialParameters:
     """Exact numeric parameters of a chain (sympy Rationals)."""
-    q = lambda x: sp.Rational(x.numerator, x.denominator)
+    q = to_sympy
     I = [b.inertia for b in chain.bodies]
     return SpatialParameters(
         tuple(q(i.A) for i in I),
@@ -135,8 +135,8 @@ def parameters_of(chain, c: ChainCoefficients) -> SpatialParameters:
 
 
 def pitch_matrix(s: sp.Expr, c: sp.Expr) -> sp.Matrix:
-    """Seed 001 (1.1) with beta = gamma = 0, exact."""
-    return sp.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    """Seed 001 (1.1) with beta = gamma = 0 (mechanics.core.orientation.pitch_matrix), as an exact sympy matrix."""
+    return sp.Matrix(orientation.pitch_matrix(s, c))
 
 
 def substitution(Rs: Sequence[sp.Matrix]) -> dict:

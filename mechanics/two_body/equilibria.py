@@ -111,7 +111,7 @@ def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
     """Rows 2, 3 -> full matrices (row 1 = row 2 x row 3), their radii, angles (1.1), alignment."""
     v = np.array(p.values)
     r = np.array(p.radius)
-    zero_entries = [set(), set()]
+    zero_entries: list[set[tuple[int, int]]] = [set(), set()]
     for i in p.zeros:
         body, k = divmod(i, 6)
         zero_entries[body].add((1 + k // 3, k % 3))
@@ -201,5 +201,5 @@ def solve_physical(body1: HingedBody, body2: HingedBody, progress=None) -> TwoBo
 
 def solve_dimensionless(m1, m2, n1, n2, coupling_sign: int = 1, progress=None) -> TwoBodyEquilibria:
     """Equilibria for the paper's four parameters m1, m2, n1, n2 (K = coupling_sign)."""
-    f = [Fraction(v) for v in (m1, m2, n1, n2)]
-    return solve_two_body(dimensionless_coefficients(*f, coupling_sign=coupling_sign), progress)
+    f1, f2, f3, f4 = (Fraction(v) for v in (m1, m2, n1, n2))
+    return solve_two_body(dimensionless_coefficients(f1, f2, f3, f4, coupling_sign=coupling_sign), progress)

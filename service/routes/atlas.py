@@ -13,10 +13,12 @@ import io
 import time
 from fractions import Fraction
 
-from fastapi import APIRouter, Depends, Request
+from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
-from mechanics.atlas.grid import MODELS, VERDICTS, Atlas, AtlasSpec, PointCount, Sweep, compute_atlas
+from mechanics.atlas.grid import Atlas, compute_atlas
+from mechanics.atlas.spec import VERDICTS, AtlasSpec, PointCount, Sweep
+from mechanics.models import MODELS
 from schemas.atlas import (
     AtlasFigureRequest,
     AtlasRequest,
@@ -29,7 +31,8 @@ from schemas.atlas import (
 from service.atlas_runner import PointCounter, cluster_client, job_scheduler
 from service.atlas_store import PointStore
 from service.cost import parameters_factor
-from service.errors import Budget, UseAJob, sync_budget
+from service.deps import get_point_store, sync_budget
+from service.errors import Budget, UseAJob
 from service.jobs import running_job
 from service.progress import current_progress
 
@@ -41,10 +44,6 @@ def spec_of(req: AtlasRequest) -> AtlasSpec:
     if req.model == "two-body":
         fixed["coupling_sign"] = Fraction(req.coupling_sign)
     return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
-
-
-def point_store(request: Request) -> PointStore:
-    return PointStore(request.app.state.settings.db_path, request.app.version)
 
 
 class _Uncached(Exception):
@@ -70,21 +69,22 @@ def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointSto
         return found  # type: ignore[return-value]
 
     try:
-        compute_atlas(spec, cached_only, refine, probe=probe)
+        compute_atlas(MODELS[spec.model], spec, cached_only, refine, probe=probe)
     except _Uncached as exc:
         return exc.missing * refine * per_point
     return 0.0
 
 
-def run(req: AtlasRequest, request: Request, budget: Budget) -> tuple[Atlas, PointCounter]:
+def run(req: AtlasRequest, store: PointStore, budget: Budget) -> tuple[Atlas, PointCounter]:
     """The atlas of a request: budget checked, points from the store, the rest inline or (in a job) on Dask."""
     spec = spec_of(req)
-    store = point_store(request)
     budget.require(estimated_seconds(spec, req.refine, req.probe, store), f"an atlas of {spec.size} points")
     address = job_scheduler() if running_job() is not None else None
     with cluster_client(address) as client:
         counter = PointCounter(spec.model, store, client)
-        atlas = compute_atlas(spec, counter, req.refine, progress=within(budget, spec), probe=req.probe)
+        atlas = compute_atlas(
+            MODELS[spec.model], spec, counter, req.refine, progress=within(budget, spec), probe=req.probe
+        )
     return atlas, counter
 
 
@@ -179,9 +179,11 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
 
 
 @router.post("", response_model=AtlasResponse, summary="Counts of equilibria over a parameter grid")
-def atlas(req: AtlasRequest, request: Request, budget: Budget = Depends(sync_budget)) -> AtlasResponse:
+def atlas(
+    req: AtlasRequest, store: PointStore = Depends(get_point_store), budget: Budget = Depends(sync_budget)
+) -> AtlasResponse:
     """Every grid point counted (real equilibria, per verdict, per alignment case); boundaries bisected and named."""
-    return response_of(req, *run(req, request, budget))
+    return response_of(req, *run(req, store, budget))
 
 
 def csv_text(atlas: Atlas) -> str:
@@ -214,8 +216,10 @@ def csv_text(atlas: Atlas) -> str:
     summary="The atlas as CSV",
     responses={200: {"content": {"text/csv": {}}, "description": "one row per grid point"}},
 )
-def atlas_csv(req: AtlasRequest, request: Request, budget: Budget = Depends(sync_budget)) -> Response:
-    atlas_, _ = run(req, request, budget)
+def atlas_csv(
+    req: AtlasRequest, store: PointStore = Depends(get_point_store), budget: Budget = Depends(sync_budget)
+) -> Response:
+    atlas_, _ = run(req, store, budget)
     return Response(content=csv_text(atlas_), media_type="text/csv")
 
 
@@ -226,12 +230,14 @@ def atlas_csv(req: AtlasRequest, request: Request, budget: Budget = Depends(sync
     responses={200: {"content": {"image/svg+xml": {}, "image/png": {}}, "description": "the picture"}},
 )
 def atlas_figure(
-    req: AtlasFigureRequest, request: Request, budget: Budget = Depends(sync_budget)
+    req: AtlasFigureRequest,
+    store: PointStore = Depends(get_point_store),
+    budget: Budget = Depends(sync_budget),
 ) -> Response:
     from mechanics.drawing.atlas import render
 
     start = time.perf_counter()
-    atlas_, _ = run(req, request, budget)
+    atlas_, _ = run(req, store, budget)
     data = render(atlas_, req.show, req.format)
     media = "image/png" if req.format == "png" else "image/svg+xml"
     return Response(

@@ -9,10 +9,11 @@ from fastapi import APIRouter, Depends
 
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
-from mechanics.chain.stability import chain_verdict
+from mechanics.chain.stability import chain_verdicts
 from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut
 from service import presenters as P
-from service.errors import Budget, UseAJob, sync_budget
+from service.deps import sync_budget
+from service.errors import Budget, UseAJob
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/chain", tags=["chain"])
@@ -37,7 +38,7 @@ def model_of(req: ChainRequest) -> ChainModel:
 def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
     model = result.model
     eqs = result.equilibria
-    verdicts = P.verdicts_by_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k]))
+    verdicts = P.stabilities(chain_verdicts(result))
     names = result.system.variables
     items = [
         ChainEquilibriumOut(

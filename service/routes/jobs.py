@@ -7,6 +7,7 @@ from fastapi.exceptions import RequestValidationError
 
 from schemas.jobs import JobStatus, JobSubmission
 from service.cost import request_estimate
+from service.deps import get_runner, get_store
 from service.errors import shorten
 from service.jobs import (
     JOBS_PATH,
@@ -21,14 +22,6 @@ from service.runner import JobRunner
 from service.store import Job, Store
 
 router = APIRouter(tags=["jobs"])
-
-
-def get_store(request: Request) -> Store:
-    return request.app.state.store
-
-
-def get_runner(request: Request) -> JobRunner:
-    return request.app.state.runner
 
 
 def job_status(job: Job) -> JobStatus:

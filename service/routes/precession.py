@@ -13,7 +13,8 @@ from schemas.precession import (
     StabilityResponse,
     stability_response,
 )
-from service.errors import Budget, sync_budget
+from service.deps import sync_budget
+from service.errors import Budget
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 

@@ -6,10 +6,9 @@ import time
 
 from fastapi import APIRouter
 
-from mechanics.core.orientation import ball_matrix
 from mechanics.core.parameters import Inertia
-from mechanics.core.stability import rigid_body_verdict
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
+from mechanics.rigid_body.verdicts import rigid_body_verdicts
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
 from service import presenters as P
 from service.progress import current_progress
@@ -23,12 +22,7 @@ def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
     start = time.perf_counter()
     inertia = Inertia(req.inertia.A, req.inertia.B, req.inertia.C)
     result = solve_rigid_body(inertia, progress=current_progress())
-    verdicts = P.verdicts_by_orbit(
-        [e.point.orbit for e in result.equilibria],
-        lambda k: rigid_body_verdict(
-            inertia, ball_matrix(result.equilibria[k].R, result.equilibria[k].radius)
-        ),
-    )
+    verdicts = P.stabilities(rigid_body_verdicts(inertia, result))
     items = [
         RigidBodyEquilibriumOut(
             direction_cosines=BodyMatrix(body1=P.matrix(e.R)),

@@ -4,27 +4,23 @@ from __future__ import annotations
 
 import math
 import time
-from fractions import Fraction
 
 from fastapi import APIRouter
 from fastapi.responses import Response
-from flint import arb, fmpq
 
-from mechanics.core.linearization import three_body_chain
 from mechanics.core.parameters import Inertia
-from mechanics.core.stability import chain_verdict
 from mechanics.drawing.panels import render_svg
+from mechanics.drawing.three_body import chain_panel
 from mechanics.three_body.planar import (
-    Chain,
     EndBody,
     MiddleBody,
     PlanarSolution,
+    ThreeBodyChain,
     chain_coefficients,
-    chain_panel,
     direction_cosines,
     planar_equilibria,
 )
-from schemas.common import Stability
+from mechanics.three_body.verdicts import planar_verdicts
 from schemas.three_body import (
     ChainEquilibriumOut,
     ChainFamilyOut,
@@ -41,30 +37,11 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/three-body-planar", tags=["three-body chain"])
 
 
-def pitch_matrix(s: Fraction, c) -> list[list]:
-    """(1.1) with beta = gamma = 0, as exact balls: rows X, Y, Z; cos alpha a ball around +-sqrt(1 - s^2)."""
-    s = arb(fmpq(s.numerator, s.denominator))
-    return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
-
-
-def verdict_of(chain: Chain, e) -> Stability:
-    """The verdict of seed 000's chain (body 3 in the middle) at a planar equilibrium."""
-    cos = [sg * arb(fmpq(q.numerator, q.denominator)).sqrt() for sg, q in zip(e.cos_sign, e.cos2)]
-    mech = three_body_chain(
-        (chain.body1.mass, chain.body2.mass, chain.body3.mass),
-        (chain.body1.inertia, chain.body2.inertia, chain.body3.inertia),
-        chain.body1.hinge,
-        chain.body2.hinge,
-        *chain.body3.hinges,
-    )
-    return P.stability_out(chain_verdict(mech, [pitch_matrix(s, c) for s, c in zip(e.sin, cos)]))
-
-
-def chain_of(req: ChainRequest) -> Chain:
+def chain_of(req: ChainRequest) -> ThreeBodyChain:
     def inertia(i) -> Inertia:
         return Inertia(i.A, i.B, i.C)
 
-    return Chain(
+    return ThreeBodyChain(
         EndBody(req.body1.mass, inertia(req.body1.inertia), req.body1.hinge),
         EndBody(req.body2.mass, inertia(req.body2.inertia), req.body2.hinge),
         MiddleBody(req.body3.mass, inertia(req.body3.inertia), tuple(req.body3.hinges)),
@@ -79,7 +56,7 @@ def _dcm(alpha, sin=None, cos=None) -> DirectionCosines3:
     )
 
 
-def response_of(sol: PlanarSolution, chain: Chain, seconds: float) -> ChainResponse:
+def response_of(sol: PlanarSolution, chain: ThreeBodyChain, seconds: float) -> ChainResponse:
     c = sol.coefficients
     equilibria = [
         ChainEquilibriumOut(
@@ -90,9 +67,9 @@ def response_of(sol: PlanarSolution, chain: Chain, seconds: float) -> ChainRespo
             cos_alpha=[str(x) for x in e.exact_cos()],
             direction_cosines=_dcm(e.alpha, e.sin, e.cos),
             certified_radius=e.radius,
-            stability=verdict_of(chain, e),
+            stability=P.stability_out(v),
         )
-        for e in sol.equilibria
+        for e, v in zip(sol.equilibria, planar_verdicts(chain, sol))
     ]
     families = [
         ChainFamilyOut(

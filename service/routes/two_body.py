@@ -7,10 +7,9 @@ from fractions import Fraction
 
 from fastapi import APIRouter, Depends
 
-from mechanics.core.orientation import ball_matrix
 from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
-from mechanics.core.stability import two_body_verdict
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
+from mechanics.two_body.verdicts import two_body_verdicts
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,
@@ -20,7 +19,8 @@ from schemas.two_body import (
 )
 from service import presenters as P
 from service.cost import two_body_estimate
-from service.errors import Budget, sync_budget
+from service.deps import sync_budget
+from service.errors import Budget
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
@@ -52,14 +52,9 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         n=[P.exact_text(_ratio(c.K, d)) for d in c.D2],
         input=req.model_dump(mode="json", exclude_none=True),
     )
-    source = (_body(req.body1), _body(req.body2)) if req.dimensionless is None else c
+    bodies = (_body(req.body1), _body(req.body2)) if req.dimensionless is None else None
     eqs = result.equilibria
-    verdicts = P.verdicts_by_orbit(
-        [e.point.orbit for e in eqs],
-        lambda k: two_body_verdict(
-            source, ball_matrix(eqs[k].R1, eqs[k].radius1), ball_matrix(eqs[k].R2, eqs[k].radius2)
-        ),
-    )
+    verdicts = P.stabilities(two_body_verdicts(result, bodies))
     items = [
         TwoBodyEquilibriumOut(
             direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
@@ -80,6 +75,16 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     )
 
 
+def answer(req: TwoBodyRequest, budget: Budget) -> TwoBodyResponse:
+    """The two-body pipeline: the budget checked against the estimate, solve, one verdict per orbit, the answer."""
+    coefficients = coefficients_of(req)
+    cost = two_body_estimate(coefficients)
+    budget.require(cost.seconds, f"a two-body solve at {cost.case}")
+    start = time.perf_counter()
+    result = solve_two_body(coefficients, progress=current_progress())
+    return response_of(req, result, time.perf_counter() - start)
+
+
 @router.post(
     "/equilibria",
     response_model=TwoBodyResponse,
@@ -93,9 +98,4 @@ def equilibria(req: TwoBodyRequest, budget: Budget = Depends(sync_budget)) -> Tw
     Parameters with families of equilibria (m1 m2 = 1, n1 n2 = 1, a body with D1 = 0 or D2 = 0)
     take about 20 s: over the synchronous budget they are answered 413; run them through /v1/jobs.
     """
-    coefficients = coefficients_of(req)
-    cost = two_body_estimate(coefficients)
-    budget.require(cost.seconds, f"a two-body solve at {cost.case}")
-    start = time.perf_counter()
-    result = solve_two_body(coefficients, progress=current_progress())
-    return response_of(req, result, time.perf_counter() - start)
+    return answer(req, budget)

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import threading
-import time
-from collections import OrderedDict
 from dataclasses import dataclass
 
 from fastapi import APIRouter, Depends
@@ -21,13 +18,11 @@ from mechanics.drawing.spatial import (
     render_spatial_svg,
     two_body_panel,
 )
-from mechanics.two_body.equilibria import solve_two_body
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
-from service.cost import two_body_estimate
-from service.errors import Budget, sync_budget
-from service.progress import current_progress
-from service.routes.two_body import coefficients_of, response_of
+from service.deps import StoredJson, stored_json, sync_budget
+from service.errors import Budget
+from service.routes.two_body import answer
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
 
@@ -62,42 +57,16 @@ def geometry_of(req: TwoBodyRequest) -> Geometry:
     return Geometry(halves, tuple(float(b.hinge) for b in bodies), tuple(float(b.mass) for b in bodies))
 
 
-class RecentAnswers:
-    """The last few JSON answers by equilibria request, so that redrawing with other options does not solve again."""
-
-    def __init__(self, size: int = 4):
-        self.size, self._items, self._lock = size, OrderedDict(), threading.Lock()
-
-    def get(self, key: str) -> TwoBodyResponse | None:
-        with self._lock:
-            if key in self._items:
-                self._items.move_to_end(key)
-            return self._items.get(key)
-
-    def put(self, key: str, answer: TwoBodyResponse) -> None:
-        with self._lock:
-            self._items[key] = answer
-            self._items.move_to_end(key)
-            while len(self._items) > self.size:
-                self._items.popitem(last=False)
+EQUILIBRIA_PATH = "/v1/two-body/equilibria"
 
 
-RECENT = RecentAnswers()
-
-
-def answer_of(req: TwoBodyRequest, budget: Budget) -> TwoBodyResponse:
-    """The JSON answer of /v1/two-body/equilibria to `req`: the same budget check, solve and presenter."""
-    key = req.model_dump_json(exclude_none=True)
-    answer = RECENT.get(key)
-    if answer is None:
-        coefficients = coefficients_of(req)
-        cost = two_body_estimate(coefficients)
-        budget.require(cost.seconds, f"a two-body solve at {cost.case}")
-        start = time.perf_counter()
-        result = solve_two_body(coefficients, progress=current_progress())
-        answer = response_of(req, result, time.perf_counter() - start)
-        RECENT.put(key, answer)
-    return answer
+def answer_of(req: TwoBodyRequest, budget: Budget, stored: StoredJson) -> TwoBodyResponse:
+    """The JSON answer of /v1/two-body/equilibria to `req`: the stored one when the store holds it (so redrawing
+    with other options does not solve again), else the same pipeline as that route."""
+    text = stored(EQUILIBRIA_PATH, req.model_dump(mode="json", exclude_none=True))
+    if text is not None:
+        return TwoBodyResponse.model_validate_json(text)
+    return answer(req, budget)
 
 
 def angle_lines(e) -> tuple[str, str]:
@@ -168,10 +137,10 @@ def figure_of(answer: TwoBodyResponse, g: Geometry, opts: TwoBodyFigureRequest) 
     )
 
 
-def figure_svg(req: TwoBodyFigureRequest, budget: Budget) -> str:
+def figure_svg(req: TwoBodyFigureRequest, budget: Budget, stored: StoredJson) -> str:
     """The SVG page of the two bodies' equilibria, exactly those of the JSON answer to the same request."""
     base = equilibria_request(req, TwoBodyRequest)
-    return figure_of(answer_of(base, budget), geometry_of(base), req)
+    return figure_of(answer_of(base, budget, stored), geometry_of(base), req)
 
 
 @router.post(
@@ -183,10 +152,15 @@ def figure_svg(req: TwoBodyFigureRequest, budget: Budget) -> str:
         413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"},
     },
 )
-def figure(req: TwoBodyFigureRequest, budget: Budget = Depends(sync_budget)) -> Response:
+def figure(
+    req: TwoBodyFigureRequest,
+    budget: Budget = Depends(sync_budget),
+    stored: StoredJson = Depends(stored_json),
+) -> Response:
     """Each body's equivalent box, hinge points joined, X (velocity) right and Z (radius vector) up, verdicts in the titles.
 
     The same budget as /v1/two-body/equilibria: a solve expected to take longer is answered 413 (use /v1/jobs);
-    the last few answers are kept, so drawing the same bodies with other options does not solve again.
+    the JSON answer is taken from the stored answers when it is there, so drawing the same bodies with other
+    options after asking for their equilibria does not solve again.
     """
-    return Response(content=figure_svg(req, budget), media_type="image/svg+xml")
+    return Response(content=figure_svg(req, budget, stored), media_type="image/svg+xml")

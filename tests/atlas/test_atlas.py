@@ -15,8 +15,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from nap_app import wait_for
 
-from mechanics.atlas.bifurcation import CONDITIONS, crossings
-from mechanics.atlas.grid import AtlasSpec, Sweep
+from mechanics.atlas.bifurcation import crossings
+from mechanics.atlas.spec import AtlasSpec, Sweep
+from mechanics.models import MODELS
 from service.app import create_app
 from service.atlas_store import PointStore
 from service.settings import Settings
@@ -87,7 +88,7 @@ def test_rigid_body_atlas_points_equal_single_solves_and_boundaries_hold_a_chang
         else:
             assert lo_b == hi_b and b["crossings"]
         for c in b["crossings"]:
-            cond = next(k for k in CONDITIONS["rigid-body"] if k.name == c["name"])
+            cond = next(k for k in MODELS["rigid-body"].conditions if k.name == c["name"])
             value = sympy.sympify(c["value"])
             assert lo_b <= value <= hi_b
             at = {
@@ -187,7 +188,9 @@ def test_an_axisymmetric_body_is_a_point_boundary_with_families_and_drawn_as_suc
 
 def test_crossings_find_the_exact_roots_of_the_conditions():
     params = {"m1": Fraction(0), "m2": Fraction(1, 2), "n1": Fraction(1, 3), "n2": Fraction(5, 7)}
-    found = {c.name: c for c in crossings("two-body", params, "m1", Fraction(1), Fraction(9))}
+    found = {
+        c.name: c for c in crossings(MODELS["two-body"].conditions, params, "m1", Fraction(1), Fraction(9))
+    }
     assert found["m1 m2 = 1"].value == "2" and found["m1 m2 = 4"].value == "8"
     assert found["(2 m1 m2 - 4)^2 = (m1 + m2)^2"].value == "7/4"
     assert "m1^2 = 1" in found and found["m1^2 = 1"].value == "1"
@@ -209,12 +212,8 @@ def test_a_synchronous_atlas_that_outgrows_the_budget_stops_with_413_and_keeps_i
     """The estimate (grid points) cannot foresee the refinement: the atlas stops at the budget, points kept."""
     import dataclasses
 
-    from mechanics.atlas import grid as atlas_module
-
-    fast = dataclasses.replace(
-        atlas_module.MODELS["rigid-body"], seconds_per_point=1e-3
-    )  # the estimate lets it start
-    monkeypatch.setitem(atlas_module.MODELS, "rigid-body", fast)
+    fast = dataclasses.replace(MODELS["rigid-body"], seconds_per_point=1e-3)  # the estimate lets it start
+    monkeypatch.setitem(MODELS, "rigid-body", fast)
     settings = Settings(db_path=db.with_name("outgrown.sqlite3"), run_jobs=False, sync_budget_seconds=0.2)
     req = rigid(
         2,

@@ -17,8 +17,10 @@ from fastapi.testclient import TestClient
 from metrics_text import samples
 from pydantic import BaseModel, ConfigDict, Field
 
-from service.errors import Budget, sync_budget
-from service.jobs import code_fingerprint, execute_job
+from service.deps import sync_budget
+from service.errors import Budget
+from service.fingerprint import code_fingerprint
+from service.jobs import execute_job
 from service.settings import Settings
 
 APP_REF = f"{__name__}:build_app"

@@ -215,7 +215,7 @@ def test_one_body_with_a_full_tensor_has_24(mass, J):
 # ------------------------------------------------------------------------------------------- seed 000, planar
 
 
-def seed_000_as_chain(chain: tb.Chain) -> ChainModel:
+def seed_000_as_chain(chain: tb.ThreeBodyChain) -> ChainModel:
     """Body 1, body 3, body 2: body 3's prev = (s1, 0, 0), next = (s2, 0, 0) (issue 17)."""
     b1, b2, b3 = chain.body1, chain.body2, chain.body3
     ax = lambda a: (F(a), F(0), F(0))  # noqa: E731
@@ -231,7 +231,7 @@ def seed_000_as_chain(chain: tb.Chain) -> ChainModel:
 
 
 seed_000 = st.builds(
-    tb.Chain,
+    tb.ThreeBodyChain,
     st.builds(tb.EndBody, masses, moments(), nonzero),
     st.builds(tb.EndBody, masses, moments(), nonzero),
     st.builds(tb.MiddleBody, masses, moments(), st.tuples(nonzero, nonzero)),

@@ -12,8 +12,10 @@ from hypothesis import strategies as st
 
 from mechanics.chain.model import ChainBody, ChainModel, principal, solve_chain
 from mechanics.chain.stability import chain_hessian, chain_pencil, chain_verdict
-from mechanics.core.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
+from mechanics.core.linearization import linearize, potential_coefficients
 from mechanics.core.potential import hessian
+from mechanics.rigid_body.verdicts import rigid_body_chain
+from mechanics.two_body.verdicts import two_body_chain
 
 small = st.fractions(min_value=-2, max_value=2, max_denominator=5)
 rotations = st.tuples(small, small, small).map(

@@ -12,16 +12,12 @@ from hypothesis import strategies as st
 from linearization_cases import BODY1, BODY2, _inertia_from_k, coupled_equilibria
 from rotations import quaternion_rotation, signed_permutation_rotations
 
-from mechanics.core.linearization import linearize, potential_coefficients, rigid_body_chain, two_body_chain
+from mechanics.core.linearization import linearize, potential_coefficients
 from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.core.potential import hessian, two_body_potential_coefficients
-from mechanics.core.stability import (
-    RULE_ENERGY,
-    RULE_ODD,
-    pencil_eigenvalues,
-    rigid_body_verdict,
-    two_body_verdict,
-)
+from mechanics.core.stability import RULE_ENERGY, RULE_ODD, pencil_eigenvalues
+from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
+from mechanics.two_body.verdicts import physical_verdict, two_body_chain
 
 
 def _f(R):
@@ -132,10 +128,10 @@ def test_debra_delp_point_is_linearly_stable_not_energy_stable():
 def test_a_verdict_costs_milliseconds():
     """Symbolic derivation cached: after warm-up a two-body verdict takes well under 20 ms."""
     a, b = _f(quaternion_rotation(1, 2, 3, 4)), _f(quaternion_rotation(2, 0, -1, 1))
-    two_body_verdict((BODY1, BODY2), a, b)
+    physical_verdict(BODY1, BODY2, a, b)
     t = time.perf_counter()
     for _ in range(20):
-        two_body_verdict((BODY1, BODY2), a, b)
+        physical_verdict(BODY1, BODY2, a, b)
     assert (time.perf_counter() - t) / 20 < 0.02
 
 
@@ -162,7 +158,7 @@ def test_energy_stable_implies_linearly_stable_and_odd_implies_growth(M1, M2, A1
     eqs = coupled_equilibria(coeffs)
     assert len(eqs) >= 16  # the planar cases 1.1 / 1.4 of seed 001 (3.2) at least
     for R1, R2 in eqs:
-        v = two_body_verdict((b1, b2), R1, R2)
+        v = physical_verdict(b1, b2, R1, R2)
         lam = v.pencil_eigenvalues
         scale = max(abs(z) for z in lam)
         if v.rule == RULE_ENERGY:

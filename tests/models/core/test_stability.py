@@ -11,8 +11,9 @@ import pytest
 from flint import arb
 from rotations import signed_permutation_rotations
 
-from mechanics.core.linearization import potential_coefficients, three_body_chain
+from mechanics.core.linearization import potential_coefficients
 from mechanics.core.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.pencil import Pencil
 from mechanics.core.potential import (
     gradient,
     hessian,
@@ -27,12 +28,12 @@ from mechanics.core.stability import (
     RULE_PENCIL_CENTRE,
     RULE_PENCIL_UNSTABLE,
     RULE_ZERO,
-    Pencil,
     exact_inertia,
     hessian_evidence,
     judge,
     potential_verdict,
 )
+from mechanics.three_body.verdicts import three_body_chain
 
 
 def moment_along(inertia: Inertia, R, axis: int):

@@ -10,15 +10,11 @@ from linearization_cases import BODY1, BODY2, _inertia_from_k, coupled_equilibri
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from mechanics.core.linearization import (
-    equations_of_motion,
-    linearize,
-    potential_coefficients,
-    rigid_body_chain,
-    two_body_chain,
-)
+from mechanics.core.linearization import equations_of_motion, linearize, potential_coefficients
 from mechanics.core.parameters import Inertia
-from mechanics.core.stability import pencil_eigenvalues, rigid_body_verdict, two_body_verdict
+from mechanics.core.stability import pencil_eigenvalues
+from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
+from mechanics.two_body.verdicts import physical_verdict, two_body_chain
 
 EPS = 1e-5
 T_END = 25.0
@@ -102,7 +98,7 @@ def test_two_body_linear_verdict_matches_nonlinear_flow():
     eqs = coupled_equilibria(potential_coefficients(chain))
     by = {}
     for R1, R2 in eqs:
-        v = two_body_verdict((BODY1, BODY2), R1, R2)
+        v = physical_verdict(BODY1, BODY2, R1, R2)
         by.setdefault(v.verdict, (R1, R2))
     assert "unstable" in by and ("stable" in by or "linearly_stable" in by), by.keys()
     for verdict, Rs in by.items():

@@ -13,16 +13,15 @@ from rotations import signed_permutation_rotations
 
 from mechanics.core.margins import krein_frequencies
 from mechanics.core.parameters import Inertia
-from mechanics.core.pencil import ball_spectrum, exact_spectrum
+from mechanics.core.pencil import Pencil, ball_spectrum, exact_spectrum
 from mechanics.core.stability import (
     RULE_ENERGY,
     RULE_JORDAN,
     RULE_PENCIL_CENTRE,
     RULE_PENCIL_UNRESOLVED,
-    Pencil,
     judge,
-    rigid_body_verdict,
 )
+from mechanics.rigid_body.verdicts import rigid_body_verdict
 
 IDENTITY = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 

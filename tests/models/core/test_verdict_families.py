@@ -9,10 +9,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mechanics.core.families import cyclic_coordinates, family_verdict
-from mechanics.core.linearization import linearize, rigid_body_chain
+from mechanics.core.linearization import linearize
 from mechanics.core.parameters import Inertia
 from mechanics.core.potential import gradient, rigid_body_coefficients
-from mechanics.core.stability import pencil_eigenvalues, rigid_body_verdict
+from mechanics.core.stability import pencil_eigenvalues
+from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
 
 
 def spin_about_x(R, t: F):

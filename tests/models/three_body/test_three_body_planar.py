@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 from mechanics.core.parameters import Inertia
 from mechanics.three_body.planar import (
     GROUPS,
-    Chain,
     ChainCoefficients,
     EndBody,
     MiddleBody,
+    ThreeBodyChain,
     brackets,
     chain_coefficients,
     direction_cosines,
@@ -24,11 +24,11 @@ from mechanics.three_body.planar import (
 )
 
 
-def three_rods(m=F(3), a=F(1)) -> Chain:
+def three_rods(m=F(3), a=F(1)) -> ThreeBodyChain:
     """The paper's example: three thin uniform rods of mass m/3, a1 = -a2 = -s1 = s2 = a (length 2a)."""
     mi = m / 3
     rod = Inertia(F(0), mi * (2 * a) ** 2 / 12, mi * (2 * a) ** 2 / 12)
-    return Chain(EndBody(mi, rod, a), EndBody(mi, rod, -a), MiddleBody(mi, rod, (-a, a)))
+    return ThreeBodyChain(EndBody(mi, rod, a), EndBody(mi, rod, -a), MiddleBody(mi, rod, (-a, a)))
 
 
 def test_three_rods_coefficients_as_in_the_paper():
@@ -87,14 +87,14 @@ def inertias(draw):
 
 @st.composite
 def chains(draw):
-    return Chain(
+    return ThreeBodyChain(
         EndBody(draw(positive), draw(inertias()), draw(small)),
         EndBody(draw(positive), draw(inertias()), draw(small)),
         MiddleBody(draw(positive), draw(inertias()), (draw(small), draw(small))),
     )
 
 
-def paper_coefficients(ch: Chain) -> ChainCoefficients:
+def paper_coefficients(ch: ThreeBodyChain) -> ChainCoefficients:
     """L_i, N_i by the closed forms (5) of the paper."""
     m1, m2, m3 = ch.body1.mass, ch.body2.mass, ch.body3.mass
     a1, a2 = ch.body1.hinge, ch.body2.hinge
@@ -195,10 +195,10 @@ def test_random_chains_match_conditions_20_23(ch):
 # ------------------------------------------------------------------ two-body limit (seed 001 (3.2), (3.4))
 
 
-def two_body_limit(b1: EndBody, b2: EndBody) -> Chain:
+def two_body_limit(b1: EndBody, b2: EndBody) -> ThreeBodyChain:
     """m3 = 0, A3 = B3 = C3 = 0, s1 = s2 = 0 (seed 000, end of "Решения (18)")."""
     zero = F(0)
-    return Chain(b1, b2, MiddleBody(zero, Inertia(zero, zero, zero), (zero, zero)))
+    return ThreeBodyChain(b1, b2, MiddleBody(zero, Inertia(zero, zero, zero), (zero, zero)))
 
 
 def seed001_case1(m1: F, m2: F) -> set:
@@ -431,7 +431,7 @@ def test_engine_and_exact_linear_algebra_agree_and_bad_scaling_stays_complete():
     key = lambda e: (e.group, e.sin, e.cos_sign)
     assert {key(e) for e in sol.equilibria} == {key(e) for g in GROUPS for e in _exact_group(c, g)}
     big = F("12345678901234567890123456789/98765432109876543210987654321")
-    ch = Chain(
+    ch = ThreeBodyChain(
         EndBody(big, Inertia(F(1, 7), big, big), F(-1234567890123456789, 7)),
         EndBody(F(1, 9999999999999999999), Inertia(F(1), F(2), F(2)), big),
         MiddleBody(F(5), Inertia(F(1), F(1), F(1)), (big, F(-3, 99999999999999999999999))),

@@ -9,7 +9,8 @@ from fractions import Fraction as F
 import pytest
 
 from mechanics.core.parameters import dimensionless_coefficients
-from mechanics.core.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD, two_body_verdict
+from mechanics.core.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD
+from mechanics.two_body.verdicts import dimensionless_verdict
 
 
 def _solver_landed() -> bool:
@@ -27,7 +28,7 @@ def test_spec_point_16_energy_stable_240_odd():
     sol = solve_dimensionless(m1, m2, n1, n2)
     assert len(sol.equilibria) == 480
     coeffs = dimensionless_coefficients(m1, m2, n1, n2, coupling_sign=1)
-    verdicts = [two_body_verdict(coeffs, e.R1, e.R2) for e in sol.equilibria]
+    verdicts = [dimensionless_verdict(coeffs, e.R1, e.R2) for e in sol.equilibria]
     assert sum(v.rule == RULE_ENERGY for v in verdicts) == 16
     assert sum(v.hessian.negative % 2 == 1 for v in verdicts if v.hessian.negative is not None) == 240
     assert sum(v.rule == RULE_ODD for v in verdicts) == 240
@@ -35,7 +36,8 @@ def test_spec_point_16_energy_stable_240_odd():
     assert all(OUT_OF_REACH_DIMENSIONLESS in v.out_of_reach for v in verdicts if v.verdict == "undetermined")
     # K -> -K turns V into -V: the 16 minima become maxima (6 negative eigenvalues), odd counts stay odd
     flipped = [
-        two_body_verdict(dimensionless_coefficients(m1, m2, n1, n2, -1), e.R1, e.R2) for e in sol.equilibria
+        dimensionless_verdict(dimensionless_coefficients(m1, m2, n1, n2, -1), e.R1, e.R2)
+        for e in sol.equilibria
     ]
     assert sum(v.hessian.negative == 6 for v in flipped) == 16
     assert sum(v.rule == RULE_ODD for v in flipped) == 240
