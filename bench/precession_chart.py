@@ -6,7 +6,8 @@ import statistics
 import sys
 import time
 
-from mechanics.precession.chart import chart_grid, render
+from mechanics.drawing.precession_chart import render
+from mechanics.precession.chart import chart_grid
 
 
 def main(runs: int = 3, n: int = 400) -> None:

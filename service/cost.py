@@ -58,6 +58,17 @@ def parameters_factor(values: list[Fraction]) -> float:
     return bit_factor(max((ratio_bits(v) for v in values), default=0))
 
 
+def atlas_point_seconds(model: str, values: list[Fraction]) -> float:
+    """One atlas point of `model`: its typical solve, for two bodies scaled by the bit size of the atlas's rationals
+    (its fixed values and sweep ends), as a two-body solve is (`two_body_estimate`)."""
+    from mechanics.models import MODELS
+
+    per_point = MODELS[model].seconds_per_point
+    if model == "two-body":
+        per_point *= parameters_factor(values)
+    return per_point
+
+
 @dataclass(frozen=True)
 class Estimate:
     seconds: float
@@ -77,17 +88,13 @@ def request_estimate(path: str, request: Any) -> Estimate | None:
         cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))
         return Estimate(cost.seconds, f"a two-body solve at {cost.case}")
     if path in ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure"):
-        from mechanics.models import MODELS
-
         req = (AtlasFigureRequest if path == "/v1/atlas/figure" else AtlasRequest).model_validate(request)
         size = 1
         for s in req.sweep:
             size *= s.steps
-        per_point = MODELS[req.model].seconds_per_point
-        if req.model == "two-body":
-            per_point *= parameters_factor(
-                [*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))]
-            )
+        per_point = atlas_point_seconds(
+            req.model, [*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))]
+        )
         edges = size * len(req.sweep)
         return Estimate((size + min(edges, size) * req.refine / 4) * per_point, f"an atlas of {size} points")
     return None

@@ -30,7 +30,7 @@ from schemas.atlas import (
 )
 from service.atlas_runner import PointCounter, cluster_client, job_scheduler
 from service.atlas_store import PointStore
-from service.cost import parameters_factor
+from service.cost import atlas_point_seconds
 from service.deps import get_point_store, sync_budget
 from service.errors import Budget, UseAJob
 from service.jobs import running_job
@@ -53,10 +53,8 @@ class _Uncached(Exception):
 
 def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointStore) -> float:
     """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
-    per_point = MODELS[spec.model].seconds_per_point
-    if spec.model == "two-body":
-        ends = [v for s in spec.sweeps for v in (s.start, s.stop)]
-        per_point *= parameters_factor([*spec.fixed.values(), *ends])
+    ends = [v for s in spec.sweeps for v in (s.start, s.stop)]
+    per_point = atlas_point_seconds(spec.model, [*spec.fixed.values(), *ends])
     missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
     if missing:
         return (missing + refine) * per_point

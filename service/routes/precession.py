@@ -46,7 +46,8 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
 
     from fastapi.responses import Response
 
-    from mechanics.precession.chart import chart_grid, render, render_text
+    from mechanics.drawing.precession_chart import render, render_text
+    from mechanics.precession.chart import chart_grid
     from service.progress import current_progress
 
     start = time.perf_counter()
