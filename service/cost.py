@@ -18,7 +18,11 @@ from fractions import Fraction
 from typing import Any
 
 from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.models import MODELS
 from mechanics.two_body.cost import SolveCost, two_body_cost
+from schemas.atlas import AtlasFigureRequest, AtlasRequest
+from schemas.two_body import TwoBodyRequest
+from service.inputs import coefficients_of
 
 BASELINE_BITS = 14
 """Bit size (numerator plus denominator) of the rationals the case figures were measured at."""
@@ -61,8 +65,6 @@ def parameters_factor(values: list[Fraction]) -> float:
 def atlas_point_seconds(model: str, values: list[Fraction]) -> float:
     """One atlas point of `model`: its typical solve, for two bodies scaled by the bit size of the atlas's rationals
     (its fixed values and sweep ends), as a two-body solve is (`two_body_estimate`)."""
-    from mechanics.models import MODELS
-
     per_point = MODELS[model].seconds_per_point
     if model == "two-body":
         per_point *= parameters_factor(values)
@@ -77,12 +79,7 @@ class Estimate:
 
 def request_estimate(path: str, request: Any) -> Estimate | None:
     """The estimated seconds of a request on `path` (already validated), None for paths without an estimate."""
-    from schemas.atlas import AtlasFigureRequest, AtlasRequest
-    from schemas.two_body import TwoBodyRequest
-
     if path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
-        from service.routes.two_body import coefficients_of
-
         fields = TwoBodyRequest.model_fields
         physics = {k: v for k, v in request.items() if k in fields}  # a figure request adds drawing options
         cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))

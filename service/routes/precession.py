@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Depends
+import time
 
+from fastapi import APIRouter, Depends
+from fastapi.responses import Response
+
+from mechanics.drawing.precession_chart import render, render_text
+from mechanics.precession.chart import chart_grid
 from mechanics.precession.hamiltonian import PrecessionParameters
 from mechanics.precession.stability import analyse_stability
 from schemas.precession import (
@@ -15,6 +20,7 @@ from schemas.precession import (
 )
 from service.deps import sync_budget
 from service.errors import Budget
+from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 
@@ -42,14 +48,6 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
     A chart expected to take longer than the synchronous budget is answered 413: run it through /v1/jobs.
     """
     budget.require(chart_seconds(request), f"a {request.e_points} x {request.alpha_points} chart")
-    import time
-
-    from fastapi.responses import Response
-
-    from mechanics.drawing.precession_chart import render, render_text
-    from mechanics.precession.chart import chart_grid
-    from service.progress import current_progress
-
     start = time.perf_counter()
     beta = float(request.beta)
     grid = chart_grid(

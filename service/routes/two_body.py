@@ -7,7 +7,6 @@ from fractions import Fraction
 
 from fastapi import APIRouter, Depends
 
-from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts
 from schemas.two_body import (
@@ -21,20 +20,10 @@ from service import presenters as P
 from service.cost import two_body_estimate
 from service.deps import sync_budget
 from service.errors import Budget
+from service.inputs import coefficients_of, two_bodies
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
-
-
-def _body(b) -> HingedBody:
-    return HingedBody(mass=b.mass, inertia=Inertia(b.inertia.A, b.inertia.B, b.inertia.C), hinge=b.hinge)
-
-
-def coefficients_of(req: TwoBodyRequest):
-    if req.dimensionless is not None:
-        d = req.dimensionless
-        return dimensionless_coefficients(d.m1, d.m2, d.n1, d.n2, d.coupling_sign)
-    return two_body_coefficients(_body(req.body1), _body(req.body2))
 
 
 def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
@@ -52,7 +41,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         n=[P.exact_text(_ratio(c.K, d)) for d in c.D2],
         input=req.model_dump(mode="json", exclude_none=True),
     )
-    bodies = (_body(req.body1), _body(req.body2)) if req.dimensionless is None else None
+    bodies = two_bodies(req)
     eqs = result.equilibria
     verdicts = P.stabilities(two_body_verdicts(result, bodies))
     items = [
