@@ -1,6 +1,6 @@
 """What a request will cost, told before it runs: the case of the parameters and the bit size of their rationals.
 
-`mechanics.two_body_cost` tells the case (generic, families, axisymmetric, K = 0) for small rationals. The
+`mechanics.two_body.cost` tells the case (generic, families, axisymmetric, K = 0) for small rationals. The
 Groebner basis over Q grows with the coefficients' size: measured on the 2-core build machine (one solve,
 generic point m = (17/10, 1/2), n = (1/3, 5/7) each shifted by 1/q): small ratios 9-13 s, q of 8 digits
 (ratios of about 60 bits) 18.7 s, q of 16 digits (about 110 bits) 35 s; with 60-digit (400-bit) rationals a solve ran for over six minutes (issue 14). The factor
@@ -17,8 +17,12 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from mechanics.parameters import TwoBodyCoefficients
-from mechanics.two_body_cost import SolveCost, two_body_cost
+from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.models import MODELS
+from mechanics.two_body.cost import SolveCost, two_body_cost
+from schemas.atlas import AtlasFigureRequest, AtlasRequest
+from schemas.two_body import TwoBodyRequest
+from service.inputs import coefficients_of
 
 BASELINE_BITS = 14
 """Bit size (numerator plus denominator) of the rationals the case figures were measured at."""
@@ -44,7 +48,7 @@ def bit_factor(bits: int) -> float:
 
 
 def two_body_estimate(c: TwoBodyCoefficients) -> SolveCost:
-    """`mechanics.two_body_cost` at `c`, scaled by the bit size of its coefficients."""
+    """`mechanics.two_body.cost` at `c`, scaled by the bit size of its coefficients."""
     base = two_body_cost(c)
     bits = coefficient_bits(c)
     factor = bit_factor(bits)
@@ -58,6 +62,15 @@ def parameters_factor(values: list[Fraction]) -> float:
     return bit_factor(max((ratio_bits(v) for v in values), default=0))
 
 
+def atlas_point_seconds(model: str, values: list[Fraction]) -> float:
+    """One atlas point of `model`: its typical solve, for two bodies scaled by the bit size of the atlas's rationals
+    (its fixed values and sweep ends), as a two-body solve is (`two_body_estimate`)."""
+    per_point = MODELS[model].seconds_per_point
+    if model == "two-body":
+        per_point *= parameters_factor(values)
+    return per_point
+
+
 @dataclass(frozen=True)
 class Estimate:
     seconds: float
@@ -66,28 +79,19 @@ class Estimate:
 
 def request_estimate(path: str, request: Any) -> Estimate | None:
     """The estimated seconds of a request on `path` (already validated), None for paths without an estimate."""
-    from schemas.atlas import AtlasFigureRequest, AtlasRequest
-    from schemas.two_body import TwoBodyRequest
-
     if path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
-        from service.routes.two_body import coefficients_of
-
         fields = TwoBodyRequest.model_fields
         physics = {k: v for k, v in request.items() if k in fields}  # a figure request adds drawing options
         cost = two_body_estimate(coefficients_of(TwoBodyRequest.model_validate(physics)))
         return Estimate(cost.seconds, f"a two-body solve at {cost.case}")
     if path in ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure"):
-        from mechanics.atlas import MODELS
-
         req = (AtlasFigureRequest if path == "/v1/atlas/figure" else AtlasRequest).model_validate(request)
         size = 1
         for s in req.sweep:
             size *= s.steps
-        per_point = MODELS[req.model].seconds_per_point
-        if req.model == "two-body":
-            per_point *= parameters_factor(
-                [*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))]
-            )
+        per_point = atlas_point_seconds(
+            req.model, [*req.fixed.values(), *(x for s in req.sweep for x in (s.start, s.stop))]
+        )
         edges = size * len(req.sweep)
         return Estimate((size + min(edges, size) * req.refine / 4) * per_point, f"an atlas of {size} points")
     return None

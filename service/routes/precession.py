@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Depends
+import time
 
-from mechanics.precession import analyse_stability
-from mechanics.precession_hamiltonian import PrecessionParameters
+from fastapi import APIRouter, Depends
+from fastapi.responses import Response
+
+from mechanics.drawing.precession_chart import render, render_text
+from mechanics.precession.chart import chart_grid
+from mechanics.precession.hamiltonian import PrecessionParameters
+from mechanics.precession.stability import analyse_stability
 from schemas.precession import (
     ChartRequest,
     ChartResponse,
@@ -13,7 +18,9 @@ from schemas.precession import (
     StabilityResponse,
     stability_response,
 )
-from service.errors import Budget, sync_budget
+from service.deps import sync_budget
+from service.errors import Budget
+from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 
@@ -41,13 +48,6 @@ def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
     A chart expected to take longer than the synchronous budget is answered 413: run it through /v1/jobs.
     """
     budget.require(chart_seconds(request), f"a {request.e_points} x {request.alpha_points} chart")
-    import time
-
-    from fastapi.responses import Response
-
-    from mechanics.precession_chart import chart_grid, render, render_text
-    from service.progress import current_progress
-
     start = time.perf_counter()
     beta = float(request.beta)
     grid = chart_grid(

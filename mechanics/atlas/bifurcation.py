@@ -1,0 +1,223 @@
+"""Where the number of equilibria changes: grid edges, bisection, and the known bifurcation conditions.
+
+Between two grid neighbours whose counts differ there is a parameter value where solutions collide or escape;
+bisection at exact rational midpoints (each midpoint one certified solve) shrinks the interval that holds it. The
+interval is then matched against the conditions the papers give in closed form (each model's own, `AtlasModel.conditions`): a condition whose polynomial
+vanishes in the interval (a sign change, or an exact zero at an end) is named, with its exact root on the segment.
+A boundary that no known condition explains is reported as such, with its interval.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import sympy
+
+from mechanics.atlas.spec import AtlasPoint, AtlasSpec, Condition, CountMany, PointCount
+from mechanics.core.rationals import to_fraction, to_sympy
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A known condition that vanishes inside a boundary's interval, with its root there."""
+
+    name: str
+    source: str
+    value: str
+    """The exact root on the segment (a rational, or a sympy algebraic number)."""
+    approx: float
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A change of count between two neighbours, narrowed by bisection along one swept parameter."""
+
+    axis: str
+    between: tuple[tuple[int, ...], tuple[int, ...]]
+    at: dict[str, Fraction]
+    """The other swept parameters (fixed along the edge)."""
+    interval: tuple[Fraction, Fraction]
+    counts: tuple[PointCount, PointCount]
+    crossings: tuple[Crossing, ...]
+    solves: int
+    kind: str = "change"
+    """"change": the counts at the interval's ends differ; "point": the interval is one exact value whose counts
+    differ from both grid neighbours' (found by `probe_conditions`)."""
+
+
+def edges(spec: AtlasSpec, points: Sequence[AtlasPoint]) -> list[tuple[int, AtlasPoint, AtlasPoint]]:
+    """Pairs of grid neighbours (axis, p, q) with p before q whose counts differ."""
+    by_index = {p.index: p for p in points}
+    out = []
+    for p in points:
+        for axis in range(len(spec.sweeps)):
+            j = list(p.index)
+            j[axis] += 1
+            q = by_index.get(tuple(j))
+            if q is not None and p.result.signature != q.result.signature:
+                out.append((axis, p, q))
+    return out
+
+
+def _roots_in(poly: sympy.Expr, t: sympy.Symbol, lo: Fraction, hi: Fraction) -> list[sympy.Expr]:
+    """Exact real roots of a univariate polynomial in [lo, hi]."""
+    expr = sympy.expand(poly)
+    if expr == 0 or not expr.has(t):
+        return []
+    roots = sympy.Poly(expr, t).real_roots()
+    L, H = to_sympy(lo), to_sympy(hi)
+    return [r for r in roots if L <= r <= H]
+
+
+def crossings(
+    conditions: Sequence[Condition], params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction
+) -> list[Crossing]:
+    """The conditions vanishing on the segment where `axis` runs over [lo, hi], the rest fixed at params."""
+    t = sympy.Symbol(axis)
+    subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != axis}
+    found = []
+    for c in conditions:
+        restricted = c.polynomial.subs(subs)
+        for r in _roots_in(restricted, t, lo, hi):
+            found.append(Crossing(c.name, c.source, str(r), float(r)))
+    return found
+
+
+def probe_conditions(
+    spec: AtlasSpec,
+    conditions: Sequence[Condition],
+    points: Sequence[AtlasPoint],
+    count_many: CountMany,
+    progress: Callable[[float], None] = lambda f: None,
+) -> list[Boundary]:
+    """One solve at each rational root of a known condition strictly between grid neighbours.
+
+    Some bifurcations change the count only at the value itself: at m1 m2 = 4 solutions of (3.8) pass through
+    infinity (the degree drops there, the real count around it need not change), at m1 m2 = 1 families appear.
+    Bisection cannot see them; solving exactly at the condition's root does. Roots that are not rational are
+    left to bisection (their points cannot be given exactly to the solver as rationals).
+    """
+    by_index = {p.index: p for p in points}
+    probes = []  # (axis, p, q, root, condition)
+    for axis, sweep in enumerate(spec.sweeps):
+        if sweep.steps < 2:
+            continue
+        t = sympy.Symbol(sweep.name)
+        lo, hi = min(sweep.start, sweep.stop), max(sweep.start, sweep.stop)
+        lines = {tuple(0 if k == axis else j for k, j in enumerate(p.index)) for p in points}
+        for line in sorted(lines):
+            params = spec.params(line)
+            subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != sweep.name}
+            for c in conditions:
+                for r in _roots_in(c.polynomial.subs(subs), t, lo, hi):
+                    if not r.is_Rational:
+                        continue
+                    root = to_fraction(r)
+                    k = next(
+                        (
+                            k
+                            for k in range(sweep.steps - 1)
+                            if min(sweep.value(k), sweep.value(k + 1))
+                            < root
+                            < max(sweep.value(k), sweep.value(k + 1))
+                        ),
+                        None,
+                    )
+                    if k is None:
+                        continue
+                    i = list(line)
+                    i[axis] = k
+                    j = list(i)
+                    j[axis] = k + 1
+                    probes.append((axis, by_index[tuple(i)], by_index[tuple(j)], root, c))
+    if not probes:
+        return []
+    batch = []
+    for axis, p, _, root, _ in probes:
+        params = spec.params(p.index)
+        params[spec.sweeps[axis].name] = root
+        batch.append(params)
+    results = count_many(batch, lambda done, total: progress(done / total))
+    out = []
+    for (axis, p, q, root, c), r in zip(probes, results):
+        if r.signature == p.result.signature and r.signature == q.result.signature:
+            continue
+        name = spec.sweeps[axis].name
+        out.append(
+            Boundary(
+                axis=name,
+                between=(p.index, q.index),
+                at={s.name: p.values[s.name] for s in spec.sweeps if s.name != name},
+                interval=(root, root),
+                counts=(r, r),
+                crossings=(Crossing(c.name, c.source, str(root), float(root)),),
+                solves=1,
+                kind="point",
+            )
+        )
+    return out
+
+
+def _mid(a: Fraction, b: Fraction) -> Fraction:
+    return (a + b) / 2
+
+
+def refine_boundaries(
+    spec: AtlasSpec,
+    conditions: Sequence[Condition],
+    points: Sequence[AtlasPoint],
+    count_many: CountMany,
+    depth: int,
+    progress: Callable[[float], None] = lambda f: None,
+) -> list[Boundary]:
+    """Bisect every differing edge `depth` times, all intervals of one level in one batch; then name the crossings.
+
+    A midpoint whose count differs from both ends splits its interval in two: each half holds a change. Two changes
+    that cancel inside one interval (a count that goes down and back up) stay unseen at this resolution.
+    """
+    intervals: list[list[Any]] = []  # [axis, p, lo, r(lo), hi, r(hi), solves]
+    for axis, p, q in edges(spec, points):
+        name = spec.sweeps[axis].name
+        intervals.append([axis, p, p.values[name], p.result, q.values[name], q.result, 0])
+    for level in range(depth):
+        if not intervals:
+            break
+        batch = []
+        for axis, p, lo, _, hi, _, _ in intervals:
+            params = spec.params(p.index)
+            params[spec.sweeps[axis].name] = _mid(lo, hi)
+            batch.append(params)
+
+        def report(done: int, total: int, level: int = level) -> None:
+            progress((level + done / total) / depth)
+
+        results = count_many(batch, report)
+        refined: list[list[Any]] = []
+        for (axis, p, lo, rlo, hi, rhi, solves), r, params in zip(intervals, results, batch):
+            mid = params[spec.sweeps[axis].name]
+            if r.signature != rlo.signature:
+                refined.append([axis, p, lo, rlo, mid, r, solves + 1])
+            if r.signature != rhi.signature:
+                refined.append([axis, p, mid, r, hi, rhi, solves + 1])
+        intervals = refined
+    out = []
+    for axis, p, lo, rlo, hi, rhi, solves in intervals:
+        name = spec.sweeps[axis].name
+        j = list(p.index)
+        j[axis] += 1
+        params = spec.params(p.index)
+        out.append(
+            Boundary(
+                axis=name,
+                between=(p.index, tuple(j)),
+                at={s.name: p.values[s.name] for s in spec.sweeps if s.name != name},
+                interval=(lo, hi),
+                counts=(rlo, rhi),
+                crossings=tuple(crossings(conditions, params, name, lo, hi)),
+                solves=solves,
+            )
+        )
+    return out
