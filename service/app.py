@@ -303,7 +303,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     for router in ROUTERS:
         app.include_router(router)
-    app.include_router(__import__("service.explorer", fromlist=["router"]).router)  # the explorer page at /
     return app
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
+from service import explorer
 from service.routes import (
     atlas,
     chain,
@@ -26,6 +27,6 @@ ROUTERS: list[APIRouter] = [
     three_body.router,
     two_body.router,
     two_body_figure.router,
-    # the explorer's router (service/explorer/) is added here
+    explorer.router,  # the explorer page at /
 ]
 """Every router of the API, explicitly: a new one is added to this list."""
