@@ -166,6 +166,8 @@ class Representation:
     """x_k = rur[k](theta) for the first nvars coordinates."""
     factors: tuple[tuple[flint.fmpq_poly, int], ...]
     """The square-free factorisation of chi_J: the multiplicity of each root in J."""
+    vanishing: tuple[tuple[flint.fmpq_poly, flint.fmpq_poly] | None, ...] = ()
+    """Per coordinate, (g, chi / g) with g = gcd(chi, r_k): x_k = 0 exactly at the roots of g (None if g = 1)."""
 
 
 def solve_zero_dimensional(
@@ -257,7 +259,11 @@ def representation(system: System, nvars: int | None = None) -> Representation |
     R = P.solve(flint.fmpq_mat(d, nvars, [targets[k][i] for i in range(d) for k in range(nvars)]))
     rur = tuple(tuple(R[j, k] for j in range(d)) for k in range(nvars))
     factors = tuple((f, int(m)) for f, m in chi_J.factor_squarefree()[1])
-    return Representation(degree, _integer_poly(chi), rur, factors)
+    vanishing = []
+    for r in rur:
+        g = chi.gcd(flint.fmpq_poly(list(r)))
+        vanishing.append((g, chi / g) if g.degree() > 0 and any(r) else None)
+    return Representation(degree, _integer_poly(chi), rur, factors, tuple(vanishing))
 
 
 def isolate(
@@ -279,6 +285,11 @@ def isolate(
                 vals = [_horner(r, theta) for r in rur]
                 if real:
                     vals = [flint.acb(v.real) for v in vals]
+                for k, v in enumerate(vals):
+                    if rep.vanishing and rep.vanishing[k] is not None and v.contains(0):
+                        g, rest = rep.vanishing[k]
+                        if not _horner(list(rest.coeffs()), theta).contains(0):
+                            vals[k] = flint.acb(0)  # theta is a root of g: x_k = 0 exactly
                 if _relative_width(vals) > target or (nonzero and any(v.contains(0) for v in vals)):
                     ok = False
                     break

@@ -205,7 +205,30 @@ def _solve_finite(
         points = _certify_all(compiled, approx, group, progress)
         if len(points) == degree and pairwise_disjoint(points):
             return points, degree, True
-    return points, degree, False
+    return _disjoint(compiled, points), degree, False
+
+
+def _disjoint(compiled: CompiledSystem, points: list[CertifiedPoint]) -> list[CertifiedPoint]:
+    """Certified boxes of which no two meet: of two that meet, one is kept when Krawczyk proves one solution in a
+    box holding both (the same solution twice); when it cannot, neither is listed (the answer is then incomplete)."""
+    from groebner.certify import krawczyk
+
+    kept: list[CertifiedPoint] = []
+    dropped: set[int] = set()
+    for p in points:
+        clash = [k for k, q in enumerate(kept) if k not in dropped and not pairwise_disjoint([p, q])]
+        if not clash:
+            kept.append(p)
+            continue
+        for k in clash:
+            q = kept[k]
+            a, b = np.array(p.midpoint), np.array(q.midpoint)
+            reach = float(np.max(np.abs(a - b))) + max(max(p.radius), max(q.radius))
+            x = b.real if q.real and p.real else b
+            if krawczyk(compiled, x, 2 * reach) is None:
+                dropped.add(k)
+        # p is the solution of a kept box (proven one), or it clashes with a box that was dropped: not listed
+    return [q for k, q in enumerate(kept) if k not in dropped]
 
 
 def solve(
@@ -255,6 +278,15 @@ def solve(
             return Solutions(
                 system.variables, (), None, False, notes=("quotient too large for the dense solver",)
             )
+        if (
+            not proven
+            and compiled is not None
+            and degree <= MAX_EXACT_DEGREE
+            and _bits(system) <= MAX_EXACT_BITS
+        ):
+            exact = _solve_whole_exactly(system, compiled, group, degree)  # the missing ones hunted, exactly
+            if exact is not None:
+                return exact
         notes = (
             ()
             if proven
@@ -269,6 +301,60 @@ def solve(
         check(result, group, tight=False)
         return result
     return _solve_by_branches(system, compiled, group, rng, progress, split_budget, split_seconds)
+
+
+MAX_EXACT_DEGREE = 4000
+"""Above this deg I the whole ideal's exact representation is not attempted (dense matrices of that size)."""
+MAX_EXACT_BITS = 64
+"""Nor above this coefficient size (bits of the largest numerator or denominator): 100-bit coefficients took 5 min."""
+
+
+def _bits(system: System) -> int:
+    """The bit size of the system's largest coefficient numerator or denominator."""
+    return max(
+        (
+            max(abs(c.numerator).bit_length(), c.denominator.bit_length())
+            for f in system.equations
+            for _, c in f.terms
+        ),
+        default=0,
+    )
+
+
+def _solve_whole_exactly(system, compiled, group, degree) -> Solutions | None:
+    """Every solution of the whole ideal by its rational univariate representation (groebner.exact), with its
+    multiplicity (a root's multiplicity in chi_J, Stickelberger): complete by construction."""
+    from groebner.exact import solve_zero_dimensional
+
+    try:
+        sol = solve_zero_dimensional(system)
+    except ArithmeticError:
+        return None
+    points = []
+    for p in sol.points:
+        zeros = tuple(i for i, v in enumerate(p.values) if v.real == 0 and v.imag == 0)
+        points.append(from_ball(p.values, zeros, p.real, p.multiplicity))  # exact: a separating form's chi_J
+    try:
+        orbit = _orbits(points, group) if points else []
+    except InvariantViolated:  # e.g. coordinates beyond double range: the numerical answer stands, incomplete
+        return None
+    points = [
+        CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, orbit[i], p.multiplicity)
+        for i, p in enumerate(points)
+    ]
+    total = sum(p.multiplicity or 0 for p in points)
+    notes = (
+        "the whole ideal solved exactly (rational univariate representation) after the numerical route left "
+        f"clustered solutions: {len(points)} distinct, multiplicities adding to deg I = {sol.degree}",
+    )
+    result = Solutions(
+        system.variables, tuple(_ordered(points)), sol.degree, total == sol.degree == degree, notes=notes
+    )
+    try:
+        check(result, group, tight=False)
+    except InvariantViolated:  # e.g. coordinates beyond double range: the numerical answer stands, incomplete
+        return None
+    return result
 
 
 def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) -> Solutions:

@@ -39,10 +39,11 @@ def test_positive_dimensional_is_reported_not_failed():
     assert r.components and r.components[0].dimension == 1
 
 
-def test_double_root_is_not_claimed_complete():
+def test_double_root_is_listed_once_with_its_multiplicity():
+    """Issue 12: a solution of multiplicity k is one cluster with multiplicity k; complete means they add to deg I."""
     r = solve(System.from_sympy([(x - 1) ** 2, y - 2], [x, y]))
-    assert r.degree == 2
-    assert not r.complete
+    assert r.degree == 2 and r.complete
+    assert [(p.values, p.multiplicity) for p in r.points] == [((1.0, 2.0), 2)]
 
 
 roots = st.lists(

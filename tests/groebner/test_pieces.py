@@ -199,3 +199,21 @@ def test_exact_solve_of_random_triangular_systems_is_complete():
 def test_polynomial_terms_are_canonical():
     f = Polynomial.from_terms({(1, 0): F(2), (0, 1): F(0), (0, 0): F(-1)})
     assert f.terms == (((0, 0), F(-1)), ((1, 0), F(2))) and f.degree() == 1
+
+
+def test_coordinates_that_vanish_are_exact_zeros():
+    """x (x - 1) = 0, y^2 = x + 1: at x = 0 the ball of x is exactly 0 (gcd(chi, r_x) decides), elsewhere not."""
+    sol = solve_zero_dimensional(_sys([x * (x - 1), y**2 - x - 1]))
+    zero_x = [p for p in sol.points if p.values[0] == 0]
+    assert len(zero_x) == 2 and all(p.values[0].rad() == 0 for p in zero_x)
+    assert all(not p.values[0].contains(0) for p in sol.points if p not in zero_x)
+
+
+def test_clustered_solutions_are_solved_exactly_when_the_numerics_fail():
+    """(x - 1)^2 (x - 2) = 0, y = x: a double root. The answer is complete, the double root listed once, with
+    multiplicity 2 (the whole ideal's exact representation), never two meeting boxes."""
+    from groebner.solver import solve
+
+    r = solve(_sys([(x - 1) ** 2 * (x - 2), y - x]))
+    assert r.complete and r.degree == 3
+    assert sorted((round(p.values[0].real, 9), p.multiplicity) for p in r.points) == [(1.0, 2), (2.0, 1)]
