@@ -54,6 +54,10 @@ class RigidBodyResponse(BaseModel):
     )
     count: int = Field(description="number of real isolated equilibria")
     complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
+    isolated_complete: bool = Field(
+        description="true when it is proven that every real isolated equilibrium is listed; unlike `complete` it "
+        "can hold beside families (positive-dimensional sets of equilibria), which `families` describes"
+    )
     complex_count: int = Field(description="certified complex solutions, real ones included")
     degree: int | None = Field(
         description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"

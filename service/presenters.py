@@ -88,6 +88,9 @@ def solution_fields(result, count: int) -> dict:
     return dict(
         count=count,
         complete=result.complete,
+        isolated_complete=result.complete
+        if getattr(result, "isolated_complete", None) is None
+        else result.isolated_complete,
         complex_count=result.complex_count,
         degree=result.degree,
         certificate=certificate(

@@ -69,6 +69,8 @@ class RigidBodyEquilibria:
     notes: tuple[str, ...]
     method: str = "basis"
     """How the solutions were found and proven: see groebner.solver."""
+    isolated_complete: bool | None = None
+    """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
 
 
 def _equilibrium(p: CertifiedPoint) -> RigidBodyEquilibrium:
@@ -113,4 +115,5 @@ def solve_rigid_body(
         result.components,
         tuple(notes),
         result.method,
+        result.every_isolated_listed,
     )

@@ -105,6 +105,8 @@ class TwoBodyEquilibria:
     notes: tuple[str, ...]
     method: str = "basis"
     """How the solutions were found and proven: see groebner.solver."""
+    isolated_complete: bool | None = None
+    """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
 
 
 def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
@@ -153,6 +155,7 @@ def solve_two_body(
         families=result.components,
         notes=tuple(notes),
         method=result.method,
+        isolated_complete=result.every_isolated_listed,
     )
 
 
@@ -191,6 +194,7 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
         families=tuple(families) + result.components,
         notes=tuple(notes),
         method=result.method,
+        isolated_complete=True,  # the turn about x moves every solution: none is isolated
     )
 
 

@@ -102,3 +102,16 @@ def test_three_rods_have_verdicts_and_none_is_energy_stable(client):
         ev = e["stability"]["evidence"]
         assert ev["removed_coordinates"] == ["body1 about x", "body2 about x", "body3 about x"]
         assert len(ev["hessian"]["eigenvalues"]) == 9 - 3
+
+
+def test_families_beside_isolated_equilibria_are_separated(client):
+    """m1 m2 = 4 (a family locus of seed 001): no deg I, so not `complete`, but every isolated one is listed."""
+    body = {"dimensionless": {"m1": "2", "m2": "2", "n1": "3/7", "n2": "-5/3", "coupling_sign": 1}}
+    d = client.post("/v1/two-body/equilibria", json=body).json()
+    assert d["families"] and d["complete"] is False and d["isolated_complete"] is True
+    assert d["count"] == len(d["equilibria"]) > 0
+    assert any("every isolated solution is listed" in n for n in d["notes"])
+    r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 30, "B": 40, "C": 40}}).json()
+    assert r["isolated_complete"] is True and r["count"] == 0 and r["families"]
+    g = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 30, "B": 40, "C": 50}}).json()
+    assert g["isolated_complete"] is True and g["complete"] is True and g["count"] == 24
