@@ -286,8 +286,9 @@ def isolate(
                 if real:
                     vals = [flint.acb(v.real) for v in vals]
                 for k, v in enumerate(vals):
-                    if rep.vanishing and rep.vanishing[k] is not None and v.contains(0):
-                        g, rest = rep.vanishing[k]
+                    pair = rep.vanishing[k] if rep.vanishing else None
+                    if pair is not None and v.contains(0):
+                        _, rest = pair
                         if not _horner(list(rest.coeffs()), theta).contains(0):
                             vals[k] = flint.acb(0)  # theta is a root of g: x_k = 0 exactly
                 if _relative_width(vals) > target or (nonzero and any(v.contains(0) for v in vals)):
