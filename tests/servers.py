@@ -40,7 +40,7 @@ def server_env(db: Path, **extra: str) -> dict[str, str]:
 
 
 @contextmanager
-def running_server(env: dict[str, str], log: Path, timeout: float = 60.0):
+def running_server(env: dict[str, str], log: Path, timeout: float = 60.0, cwd: Path | None = None):
     """`orbeq serve` on a free 127.0.0.1 port; yields (process, base url); always stopped."""
     port = free_port()
     url = f"http://127.0.0.1:{port}"
@@ -48,6 +48,7 @@ def running_server(env: dict[str, str], log: Path, timeout: float = 60.0):
         proc = subprocess.Popen(
             orbeq_command() + ["serve", "--host", "127.0.0.1", "--port", str(port)],
             env=env,
+            cwd=cwd,
             stdout=out,
             stderr=subprocess.STDOUT,
             start_new_session=True,

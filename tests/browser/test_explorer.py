@@ -12,9 +12,7 @@ import json
 import os
 import re
 import select
-import socket
 import subprocess
-import sys
 import time
 from collections import Counter
 from contextlib import contextmanager
@@ -24,50 +22,19 @@ import httpx
 import pytest
 from chromium import CHROMIUM, HEADLESS, needs_chromium
 from processes import stop
+from servers import running_server
 
 REPO = Path(__file__).resolve().parents[2]
 FLAGS = HEADLESS + ["--disable-dev-shm-usage", "--remote-debugging-pipe", "--window-size=1400,1000"]
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @contextmanager
 def server(tmp: Path, **env_extra: str):
     """`python -m service.cli serve` on a free port with its own SQLite file; yields its URL; always stopped."""
-    port = free_port()
     env = {k: v for k, v in os.environ.items() if not k.startswith("ORBEQ_")}
     env.update(ORBEQ_DB=str(tmp / "orbeq.sqlite3"), PYTHONPATH=str(REPO), **env_extra)
-    log = tmp / "server.log"
-    with open(log, "ab") as out:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "service.cli", "serve", "--host", "127.0.0.1", "--port", str(port)],
-            cwd=REPO,
-            env=env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-    url = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 90
-        while True:
-            if proc.poll() is not None:
-                raise AssertionError(f"server exited with {proc.returncode}:\n{log.read_text()[-3000:]}")
-            try:
-                if httpx.get(url + "/healthz", timeout=2).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass
-            if time.monotonic() > deadline:
-                raise AssertionError(f"server not up in 90 s:\n{log.read_text()[-3000:]}")
-            time.sleep(0.2)
+    with running_server(env, tmp / "server.log", timeout=90, cwd=REPO) as (_, url):
         yield url
-    finally:
-        stop(proc, grace=10)
 
 
 class Browser:

@@ -12,9 +12,6 @@ import ast
 import io
 import os
 import re
-import socket
-import subprocess
-import sys
 import textwrap
 import time
 from contextlib import contextmanager, redirect_stdout
@@ -27,7 +24,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 from hypothesis import given
 from hypothesis import strategies as st
-from processes import stop
+from servers import free_port, running_server
 
 import orbeq.client as client_module
 from orbeq.client import Client, JobCancelled, OrbeqError, body, exact, fraction, sweep
@@ -58,16 +55,9 @@ def build_app():
     return app
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @contextmanager
 def server(tmp: Path, **env_extra: str):
     """`python -m service.cli serve` on a free port with its own SQLite file; yields its URL; always stopped."""
-    port = free_port()
     env = {k: v for k, v in os.environ.items() if not k.startswith("ORBEQ_")}
     env.update(
         ORBEQ_DB=str(tmp / "orbeq.sqlite3"),
@@ -75,33 +65,8 @@ def server(tmp: Path, **env_extra: str):
         PYTHONPATH=os.pathsep.join([str(HERE), str(HERE.parent), str(REPO)]),
     )
     env.update(env_extra)
-    log = tmp / "server.log"
-    with open(log, "ab") as out:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "service.cli", "serve", "--host", "127.0.0.1", "--port", str(port)],
-            cwd=REPO,
-            env=env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-    url = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 90
-        while True:
-            if proc.poll() is not None:
-                raise AssertionError(f"server exited with {proc.returncode}:\n{log.read_text()[-3000:]}")
-            try:
-                if httpx.get(url + "/healthz", timeout=2).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass
-            if time.monotonic() > deadline:
-                raise AssertionError(f"server not up in 90 s:\n{log.read_text()[-3000:]}")
-            time.sleep(0.2)
+    with running_server(env, tmp / "server.log", timeout=90, cwd=REPO) as (_, url):
         yield url
-    finally:
-        stop(proc, grace=10)
 
 
 @pytest.fixture(scope="module")
