@@ -4,7 +4,7 @@ from fractions import Fraction as F
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 from interval_check import residual_contains_zero
 
@@ -112,7 +112,8 @@ def _case5_polynomial_roots(m1, m2):
     p1 = -32 * (m1**2 + 2) * (m1 * m2 - 4) * (m1 * m2 - 1)
     p2 = 9 * m1**2 * ((2 * m1 * m2 - 4) ** 2 - (m1 + m2) ** 2)
     roots = np.roots([float(p0), 0, float(p1), 0, float(p2)])
-    return sorted(r.real for r in roots if abs(r.imag) < 1e-9 and abs(r.real) < 1 - 1e-9)
+    # case 5 has a23 not in {0, +-1}: p2 = 0 (where (2 m1 m2 - 4)^2 = (m1 + m2)^2) makes a23 = 0 a root, not case 5's
+    return sorted(r.real for r in roots if abs(r.imag) < 1e-9 and 1e-7 < abs(r.real) < 1 - 1e-7)
 
 
 def _case5_closed_form(m1, m2):
@@ -136,6 +137,7 @@ params = st.fractions(min_value=F(-3), max_value=F(3), max_denominator=12).filte
     phases=[Phase.explicit, Phase.generate],
 )
 @given(params, params, params, params)
+@example(F(-1, 4), F(-5, 2), F(-5, 4), F(7, 4))  # p2 = 0: a23 = 0 a double root of (3.7)
 def test_closed_forms_come_out_of_the_general_solver(m1, m2, n1, n2):
     """On random rational parameters: cases 1, 2 equal (3.2), (3.4); case 5's a23 solve (3.6)-(3.7) and match (3.8)."""
     # known bifurcation values, where solutions collide (seed 001: |m_i| = 1, |n_i| = 1 in (3.2), (3.4); (3.8))
