@@ -21,6 +21,18 @@ def derivative(f: Polynomial, i: int) -> Polynomial:
     return Polynomial.from_terms(terms)
 
 
+def ball_value(f: Polynomial, x, zero):
+    """f at the balls x (arb or acb; `zero` of the same type), in ball arithmetic: the result holds every value."""
+    total = zero
+    for m, c in f.terms:
+        t = flint.fmpq(c.numerator, c.denominator)
+        for xi, e in zip(x, m):
+            for _ in range(e):
+                t = t * xi
+        total = total + t
+    return total
+
+
 @dataclass(frozen=True)
 class CompiledSystem:
     """A square or overdetermined system ready for repeated numeric and interval evaluation."""
@@ -52,16 +64,7 @@ class CompiledSystem:
         return np.array([[self._eval_float(d, x) for d in row] for row in self.jacobian])
 
     # balls -------------------------------------------------------------------
-    @staticmethod
-    def _eval_ball(f: Polynomial, x: list, zero):
-        total = zero
-        for m, c in f.terms:
-            t = flint.fmpq(c.numerator, c.denominator)
-            for xi, e in zip(x, m):
-                for _ in range(e):
-                    t = t * xi
-            total = total + t
-        return total
+    _eval_ball = staticmethod(lambda f, x, zero: ball_value(f, x, zero))
 
     def value_ball(self, x: list, zero) -> list:
         return [self._eval_ball(f, x, zero) for f in self.system.equations]

@@ -28,8 +28,9 @@ from fractions import Fraction
 import flint
 
 from groebner.basis import GroebnerBasis, groebner_basis
+from groebner.evaluate import ball_value
 from groebner.exact import ExactPoint, NotZeroDimensional, solve_zero_dimensional
-from groebner.system import Monomial, Polynomial, System, flint_context, integer_primitive
+from groebner.system import Monomial, Polynomial, System, flint_context, integer_primitive, restricted
 
 MAX_PIECES = 64
 """Factor splitting stops (and the stratum stays undecided) beyond this many pieces."""
@@ -140,20 +141,9 @@ def _from_int(d: IntTerms) -> Polynomial:
     return Polynomial.from_terms({m: Fraction(c) for m, c in d.items()})
 
 
-def _value(f: Polynomial, values: Sequence[flint.acb]) -> flint.acb:
-    total = flint.acb(0)
-    for m, c in f.terms:
-        term = flint.acb(flint.fmpq(c.numerator, c.denominator))
-        for v, e in zip(values, m):
-            if e:
-                term *= v**e
-        total += term
-    return total
-
-
 def excluded(values: Sequence[flint.acb], equations: Sequence[Polynomial]) -> bool:
     """True when some equation's value on the balls excludes 0: the point is proven off their zero set."""
-    return any(not _value(f, values).contains(0) for f in equations)
+    return any(not ball_value(f, values, flint.acb(0)).contains(0) for f in equations)
 
 
 def located(
@@ -196,7 +186,10 @@ def members(J0: System, points: Sequence[ExactPoint], P: System, rng: random.Ran
     base = System(names, tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in J0.equations))
     base = base.add(_from_int(w_minus_g))
     g_poly = _from_int(g)
-    extended = [ExactPoint(p.values + (_value(g_poly, p.values),), p.multiplicity, p.real) for p in points]
+    extended = [
+        ExactPoint(p.values + (ball_value(g_poly, p.values, flint.acb(0)),), p.multiplicity, p.real)
+        for p in points
+    ]
     on = located(base, extended, System(names, tuple(_from_int(k) for k in K)), rng)
     return [v is True for v in on]
 
@@ -261,12 +254,7 @@ def closure(system: System, zero: tuple[int, ...]) -> tuple[Polynomial, ...]:
     n = system.nvars
     zs = set(zero)
     keep = [i for i in range(n) if i not in zs]
-    polys = []
-    for f in system.equations:
-        terms = {m: c for m, c in f.terms if not any(m[i] for i in zs)}
-        if terms:
-            ints = integer_primitive(Polynomial.from_terms(terms))
-            polys.append({tuple(m[i] for i in keep): c for m, c in ints.items()})
+    polys = [_int_terms(g) for g in (restricted(f, zero, keep) for f in system.equations) if not g.is_zero]
     out = []
     for d in saturation(polys, len(keep), range(len(keep))):
         terms = {}

@@ -38,7 +38,7 @@ from groebner.evaluate import CompiledSystem, newton
 from groebner.exact import precision
 from groebner.invariants import InvariantViolated, check
 from groebner.symmetry import SignGroup, Signs
-from groebner.system import Polynomial, System
+from groebner.system import Polynomial, System, restricted
 
 MAX_DENSE_DEGREE = 6000
 """Largest quotient dimension solved by dense eigenvectors."""
@@ -676,12 +676,8 @@ def _in_stratum(p, keep: list[int]):
 
 def _restricted(C, zero, keep: list[int]) -> System:
     """Equations in all variables restricted to a stratum (x_zero = 0), in stratum_system's variables (x_keep, t)."""
-    out = []
-    for f in C:
-        terms = {tuple(m[j] for j in keep) + (0,): c for m, c in f.terms if not any(m[j] for j in zero)}
-        if terms:
-            out.append(Polynomial.from_terms(terms))
-    return System(tuple(f"x{j}" for j in keep) + ("_t",), tuple(out))
+    out = tuple(g for g in (restricted(f, zero, keep) for f in C) if not g.is_zero)
+    return System(tuple(f"x{j}" for j in keep), out).with_variable("_t")
 
 
 def _multiplicities(

@@ -23,7 +23,7 @@ from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
-from groebner.system import Polynomial, System, saturated
+from groebner.system import Polynomial, System, restricted, saturated
 
 WORKING_BITS = 256
 """Precision of the ball arithmetic that lifts exact solutions (square roots, the eliminated squares)."""
@@ -79,11 +79,7 @@ def _patterns(n: int, supports: tuple[tuple[int, ...], ...]) -> tuple[tuple[int,
 def stratum_system(system: System, zero: tuple[int, ...]) -> System:
     """J_S in the nonzero coordinates x_N and t: the system at x_S = 0 and t prod x_N = 1."""
     keep = [i for i in range(system.nvars) if i not in zero]
-    eqs = []
-    for f in system.equations:
-        terms = {tuple(m[i] for i in keep): c for m, c in f.terms if not any(m[i] for i in zero)}
-        if terms:
-            eqs.append(Polynomial.from_terms(terms))
+    eqs = [g for g in (restricted(f, zero, keep) for f in system.equations) if not g.is_zero]
     return saturated(System(tuple(system.variables[i] for i in keep), tuple(eqs)))
 
 

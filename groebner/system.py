@@ -84,6 +84,19 @@ class System:
         return System(self.variables, self.equations + tuple(equations))
 
 
+def restricted(f: Polynomial, zero: Iterable[int], keep: Sequence[int]) -> Polynomial:
+    """f at x_zero = 0, in the coordinates `keep` (the terms without a zero variable, exponents of `keep` only).
+
+    >>> f = Polynomial.from_terms({(1, 1, 0): Fraction(2), (0, 0, 2): Fraction(-1)})
+    >>> restricted(f, (0,), (1, 2)).terms
+    (((0, 2), Fraction(-1, 1)),)
+    """
+    zs = set(zero)
+    return Polynomial.from_terms(
+        {tuple(m[i] for i in keep): c for m, c in f.terms if not any(m[i] for i in zs)}
+    )
+
+
 def saturated(system: System, extra: Sequence[Polynomial] = (), away: Sequence[Polynomial] = ()) -> System:
     """system + extra, saturated by t (prod of all variables) (prod of `away`) = 1, t a new last variable.
 
