@@ -61,6 +61,24 @@ class System:
             polys.append(Polynomial.from_terms(terms))
         return System(tuple(str(g) for g in gens), tuple(q for q in polys if not q.is_zero))
 
+    @staticmethod
+    def from_flint(equations: Iterable[flint.fmpq_mpoly], variables: Sequence[str]) -> System:
+        """Build from FLINT polynomials over Q in the given variables (the generators of their context).
+
+        >>> ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "degrevlex")
+        >>> x, y = ctx.gens()
+        >>> s = System.from_flint([x**2 - flint.fmpq(1, 2) * y, x * y - 1], ("x", "y"))
+        >>> [format_polynomial(f, s.variables) for f in s.equations]
+        ['x^2 - 1/2*y', 'x*y - 1']
+        """
+        polys = [
+            Polynomial.from_terms(
+                {tuple(map(int, m)): Fraction(int(c.p), int(c.q)) for m, c in zip(e.monoms(), e.coeffs())}
+            )
+            for e in equations
+        ]
+        return System(tuple(variables), tuple(q for q in polys if not q.is_zero))
+
     def substitute_zero(self, zero: Iterable[int]) -> System:
         """The system with the variables of index in `zero` set to 0 (they stay as variables)."""
         zero = set(zero)

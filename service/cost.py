@@ -18,7 +18,6 @@ from fractions import Fraction
 from typing import Any
 
 from mechanics.core.parameters import TwoBodyCoefficients
-from mechanics.models import MODELS
 from mechanics.two_body.cost import SolveCost, two_body_cost
 from schemas.atlas import AtlasFigureRequest, AtlasRequest
 from schemas.two_body import TwoBodyRequest
@@ -65,6 +64,8 @@ def parameters_factor(values: list[Fraction]) -> float:
 def atlas_point_seconds(model: str, values: list[Fraction]) -> float:
     """One atlas point of `model`: its typical solve, for two bodies scaled by the bit size of the atlas's rationals
     (its fixed values and sweep ends), as a two-body solve is (`two_body_estimate`)."""
+    from mechanics.models import MODELS  # the atlases (and sympy, for their boundaries) only when asked
+
     per_point = MODELS[model].seconds_per_point
     if model == "two-body":
         per_point *= parameters_factor(values)

@@ -29,6 +29,14 @@ class HessianEvidence:
     method: str
 
 
+def _definite_eigh(H: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Floating eigenpairs of H - mu B, B = L L^T positive definite: eigh of L^-1 H L^-T, vectors L^-T V."""
+    Linv = np.linalg.inv(np.linalg.cholesky(B))
+    C = Linv @ H @ Linv.T
+    lam, V = np.linalg.eigh((C + C.T) / 2)
+    return lam, Linv.T @ V
+
+
 def eigenvalue_enclosures(
     H: Sequence[Sequence[Any]], B: Sequence[Sequence[Any]] | None = None
 ) -> tuple[Interval, ...]:
@@ -46,10 +54,8 @@ def eigenvalue_enclosures(
     if B is None:
         lam, Q = np.linalg.eigh(Hf)
     else:
-        from scipy.linalg import eigh
-
         Bf = np.array([[_mid(x) for x in row] for row in B])
-        lam, Q = eigh(Hf, (Bf + Bf.T) / 2)
+        lam, Q = _definite_eigh(Hf, (Bf + Bf.T) / 2)
     Ha = arb_mat([[_to_arb(x) for x in row] for row in H])
     Qa = arb_mat([[float(Q[i, j]) for j in range(n)] for i in range(n)])
     Hp = Qa.transpose() * Ha * Qa

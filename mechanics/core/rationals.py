@@ -15,13 +15,16 @@ from __future__ import annotations
 
 from fractions import Fraction
 from numbers import Rational
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import sympy
+if TYPE_CHECKING:
+    import sympy
 
 
 def to_sympy(q: Rational | int) -> sympy.Rational:
-    """The sympy Rational of an exact rational (Fraction or int)."""
+    """The sympy Rational of an exact rational (Fraction or int); sympy is imported only when a model needs it."""
+    import sympy
+
     return sympy.Rational(int(q.numerator), int(q.denominator))
 
 

@@ -10,7 +10,6 @@ equilibrium, judged once per orbit of the sign group) and the answer type `Answe
 """
 
 from mechanics.core.parameters import Inertia as Parameters
-from mechanics.rigid_body.atlas import RIGID_BODY_ATLAS
 from mechanics.rigid_body.equilibria import (
     COLUMN_PAIRS,
     SIGN_GENERATORS,
@@ -29,7 +28,6 @@ Answer = RigidBodyEquilibria
 
 __all__ = [
     "COLUMN_PAIRS",
-    "RIGID_BODY_ATLAS",
     "SIGN_GENERATORS",
     "VARIABLES",
     "Answer",

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import flint
 import numpy as np
-import sympy
 
 from groebner import CertifiedPoint, Component, System, solve
 from mechanics.core.alignment import Alignment, classify
@@ -35,8 +35,8 @@ COLUMN_PAIRS = ((0, 3), (1, 4), (2, 5))
 
 def rigid_body_system(inertia: Inertia) -> System:
     """(C-B)(a22 a23 - 3 a32 a33) = (A-C)(a23 a21 - 3 a33 a31) = (B-A)(a21 a22 - 3 a31 a32) = 0, rows 2, 3 orthonormal."""
-    a21, a22, a23, a31, a32, a33 = sympy.symbols(VARIABLES)
-    q = lambda v: sympy.Rational(v.numerator, v.denominator)
+    a21, a22, a23, a31, a32, a33 = flint.fmpq_mpoly_ctx.get(VARIABLES, "degrevlex").gens()
+    q = lambda v: flint.fmpq(v.numerator, v.denominator)
     A, B, C = q(inertia.A), q(inertia.B), q(inertia.C)
     eqs = [
         (C - B) * (a22 * a23 - 3 * a32 * a33),
@@ -46,7 +46,7 @@ def rigid_body_system(inertia: Inertia) -> System:
         a31**2 + a32**2 + a33**2 - 1,
         a21 * a31 + a22 * a32 + a23 * a33,
     ]
-    return System.from_sympy(eqs, sympy.symbols(VARIABLES))
+    return System.from_flint(eqs, VARIABLES)
 
 
 @dataclass(frozen=True)

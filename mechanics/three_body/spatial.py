@@ -22,8 +22,8 @@ from functools import cache
 import sympy as sp
 
 from mechanics.core import orientation
-from mechanics.core.potential import hat
 from mechanics.core.rationals import to_sympy
+from mechanics.core.symbolic import hat
 from mechanics.three_body.planar import ChainCoefficients
 
 
@@ -106,7 +106,7 @@ def paper_final(p: SpatialParameters, R=None) -> sp.Expr:
 
 
 def axis_hat(k: int) -> sp.Matrix:
-    """e_k^ (so that e_k^ v = e_k x v): mechanics.core.potential.hat of the k-th unit vector."""
+    """e_k^ (so that e_k^ v = e_k x v): mechanics.core.symbolic.hat of the k-th unit vector."""
     return hat([int(i == k) for i in range(3)])
 
 

@@ -12,7 +12,6 @@ The model's vocabulary: `Parameters` (the coefficients D1, D2, D3, K of V; from 
 
 from mechanics.core.parameters import HingedBody, dimensionless_coefficients, two_body_coefficients
 from mechanics.core.parameters import TwoBodyCoefficients as Parameters
-from mechanics.two_body.atlas import TWO_BODY_ATLAS
 from mechanics.two_body.equilibria import (
     COLUMN_PAIRS,
     SIGN_GENERATORS,
@@ -34,7 +33,6 @@ Answer = TwoBodyEquilibria
 __all__ = [
     "COLUMN_PAIRS",
     "SIGN_GENERATORS",
-    "TWO_BODY_ATLAS",
     "VARIABLES",
     "Answer",
     "HingedBody",

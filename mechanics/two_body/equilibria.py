@@ -6,8 +6,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+import flint
 import numpy as np
-import sympy
 
 from groebner import CertifiedPoint, Component, System, solve
 from mechanics.core.alignment import Alignment, classify
@@ -61,8 +61,8 @@ def two_body_system(c: TwoBodyCoefficients, gauge: bool = False) -> System:
     invariant under rotation of that body about its x-axis, each family of equilibria is such a circle, and every
     circle meets x23 = 0 (twice, related by the turn by pi, or lies in it when x22 = x23 = 0).
     """
-    s = sympy.symbols(VARIABLES)
-    q = lambda v: sympy.Rational(v.numerator, v.denominator)
+    s = flint.fmpq_mpoly_ctx.get(VARIABLES, "degrevlex").gens()
+    q = lambda v: flint.fmpq(v.numerator, v.denominator)
     a, b = list(s[:6]), list(s[6:])
     eqs1 = body_equations(a, b[0], b[3], q(c.D1[0]), q(c.D2[0]), q(c.D3[0]), q(c.K))
     eqs2 = body_equations(b, a[0], a[3], q(c.D1[1]), q(c.D2[1]), q(c.D3[1]), q(c.K))
@@ -71,7 +71,7 @@ def two_body_system(c: TwoBodyCoefficients, gauge: bool = False) -> System:
             eqs1[0] = a[2]
         if c.D3[1] == 0:
             eqs2[0] = b[2]
-    return System.from_sympy(eqs1 + eqs2, s)
+    return System.from_flint(eqs1 + eqs2, VARIABLES)
 
 
 @dataclass(frozen=True)

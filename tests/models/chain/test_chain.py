@@ -27,7 +27,8 @@ from mechanics.chain.model import (
 )
 from mechanics.chain.symmetry import sign_symmetries, verified
 from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.core.potential import potential_expr, rotation_symbols, two_body_potential_coefficients
+from mechanics.core.potential import two_body_potential_coefficients
+from mechanics.core.symbolic import potential_expr, rotation_symbols
 from mechanics.rigid_body.equilibria import rigid_body_system
 from mechanics.three_body import planar as tb
 from mechanics.two_body.equilibria import SIGN_GENERATORS, solve_two_body, two_body_system
