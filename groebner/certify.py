@@ -136,16 +136,25 @@ def certify(
 def from_ball(
     values, zeros: tuple[int, ...] = (), real: bool = False, multiplicity: int | None = 1
 ) -> CertifiedPoint:
-    """A certified point from acb enclosures: double midpoints, radii covering the ball and the rounding."""
+    """A certified point from acb enclosures: double midpoints, radii covering the ball and the rounding.
+
+    A double nearest to a ball's midpoint m is within |m| 2^-52 of it (or 2^-1074 below the normal range), so
+    radius = rad + |mid| 2^-52, rounded up by a factor 1 + 2^-50 and 2^-1074 for the double arithmetic itself.
+    """
     mids, rads = [], []
     for v in values:
-        re, im = float(v.real.mid()), float(v.imag.mid()) if not real else 0.0
-        err_re = abs(v.real.mid() - re) + v.real.rad()
-        err_im = abs(v.imag.mid() - im) + v.imag.rad()
-        r = float((err_re if real else err_re + err_im).upper())
+        a, b = v.real, v.imag
+        re, im = float(a), 0.0 if real else float(b)
+        r = _upper(a) + abs(re) * 2.0**-52 if real else _upper(a) + _upper(b) + (abs(re) + abs(im)) * 2.0**-52
         mids.append(complex(re, im))
-        rads.append(max(r, 0.0) * (1 + 2**-50) + (5e-324 if r else 0.0))
+        rads.append(r * (1 + 2**-50) + 5e-324 if r else 0.0)
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
+
+
+def _upper(x: flint.arb) -> float:
+    """A double at least the radius of x (an arb's radius may lie below the doubles' range)."""
+    r = float(x.rad())
+    return r if r or x.rad().is_zero() else 5e-324
 
 
 def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:

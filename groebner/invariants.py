@@ -33,26 +33,29 @@ def _fail(message: str):
 def check(result, group, tight: bool = True) -> None:
     """Raise InvariantViolated unless the Solutions `result` satisfies every invariant above (orbits: unless group is None)."""
     points = list(result.points)
-    for p in points:
-        if not (
-            all(np.isfinite(v.real) and np.isfinite(v.imag) for v in p.midpoint)
-            and np.all(np.isfinite(p.radius))
-        ):
-            _fail("a certified box is not finite (a ball lost its precision)")
+    if not points:
+        return
+    mids = np.array([p.midpoint for p in points], dtype=complex)
+    rads = np.array([p.radius for p in points], dtype=float)
+    if not (np.all(np.isfinite(mids)) and np.all(np.isfinite(rads))):
+        _fail("a certified box is not finite (a ball lost its precision)")
     if not pairwise_disjoint(points):
         _fail("two certified boxes meet: a solution would be listed twice")
     known = sum(p.multiplicity or 1 for p in points)
     if result.degree is not None and known > result.degree:
         _fail(f"{known} solutions counted with multiplicity exceed deg I = {result.degree}")
-    for p in points:
-        if any(p.midpoint[i] != 0 or (tight and p.radius[i] != 0) for i in p.zeros):
-            _fail("a coordinate proven zero is not exactly zero")
-        if p.real and any(v.imag != 0 for v in p.midpoint):
-            _fail("a real solution has a non-real midpoint")
-        if tight:
-            worst = max((r / (1 + abs(v)) for v, r in zip(p.midpoint, p.radius)), default=0.0)
-            if worst > TIGHT:
-                _fail(f"a radius of {worst:.1e} (relative) exceeds {TIGHT:.0e}")
+    zero = np.zeros(mids.shape, dtype=bool)
+    for k, p in enumerate(points):
+        zero[k, list(p.zeros)] = True
+    if np.any(zero & ((mids != 0) | ((rads != 0) if tight else False))):
+        _fail("a coordinate proven zero is not exactly zero")
+    real = np.array([p.real for p in points])
+    if np.any(real[:, None] & (mids.imag != 0)):
+        _fail("a real solution has a non-real midpoint")
+    if tight:
+        worst = float(np.max(rads / (1 + np.abs(mids))))
+        if worst > TIGHT:
+            _fail(f"a radius of {worst:.1e} (relative) exceeds {TIGHT:.0e}")
     if group is None:
         return
     sizes: dict[int, int] = {}

@@ -21,8 +21,8 @@ def pitch_matrix(s: Any, c: Any) -> list[list[Any]]:
 
 def complete_rotation(row2: np.ndarray, row3: np.ndarray) -> np.ndarray:
     """The 3x3 matrix with rows (row2 x row3, row2, row3): rows X, Y, Z of the orbital frame, det +1."""
-    row2, row3 = np.asarray(row2, float), np.asarray(row3, float)
-    return np.vstack([np.cross(row2, row3), row2, row3])
+    (a, b, c), (d, e, f) = (float(x) for x in row2), (float(x) for x in row3)
+    return np.array([[b * f - c * e, c * d - a * f, a * e - b * d], [a, b, c], [d, e, f]])
 
 
 def ball_matrix(R: np.ndarray, radius: np.ndarray) -> list[list]:
