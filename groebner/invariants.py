@@ -44,10 +44,10 @@ def check(result, group, tight: bool = True) -> None:
     known = sum(p.multiplicity or 1 for p in points)
     if result.degree is not None and known > result.degree:
         _fail(f"{known} solutions counted with multiplicity exceed deg I = {result.degree}")
-    zero = np.zeros(mids.shape, dtype=bool)
+    proven_zero = np.zeros(mids.shape, dtype=bool)
     for k, p in enumerate(points):
-        zero[k, list(p.zeros)] = True
-    if np.any(zero & ((mids != 0) | ((rads != 0) if tight else False))):
+        proven_zero[k, list(p.zeros)] = True
+    if np.any(proven_zero & ((mids != 0) | ((rads != 0) if tight else False))):
         _fail("a coordinate proven zero is not exactly zero")
     real = np.array([p.real for p in points])
     if np.any(real[:, None] & (mids.imag != 0)):

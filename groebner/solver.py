@@ -37,6 +37,7 @@ from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.exact import precision
 from groebner.invariants import InvariantViolated, check
+from groebner.parametric import ParameterPoint
 from groebner.symmetry import SignGroup, Signs
 from groebner.system import Polynomial, System, restricted
 
@@ -239,13 +240,16 @@ def solve(
     split_budget: int = 2048,
     split_seconds: float = 60.0,
     pairs: Sequence[tuple[int, int]] | None = None,
+    family: ParameterPoint | None = None,
 ) -> Solutions:
     """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds.
 
     With `pairs` (coordinates that the symmetries negate together, see groebner.quotient) the exact
     stratified method is used; where a stratum is not finite, or without pairs, the whole-ideal
     method. Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the
-    finite branches are solved and certified, the others are returned as components.
+    finite branches are solved and certified, the others are returned as components. With `family` (the
+    system as a parametric family at a point, groebner.parametric) the strata its eliminants prove empty
+    there are not solved.
 
     >>> import sympy
     >>> x, y = sympy.symbols("x y")
@@ -261,7 +265,8 @@ def solve(
     compiled = CompiledSystem.of(system) if square else None
     rng = random.Random(seed)
     if pairs is not None and compiled is not None:
-        return solve_exactly(system, compiled, group, pairs, rng, progress)
+        empty = family.empty_strata(system) if family is not None else frozenset()
+        return solve_exactly(system, compiled, group, pairs, rng, progress, empty)
     gb = groebner_basis(system)
     progress(0.3)
     if gb.is_unit:
@@ -496,12 +501,14 @@ def _simple_orbits(compiled, exact, orbit, target: float) -> dict[int, bool]:
     return simple
 
 
-def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
+def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset()) -> Solutions:
     """The exact stratified method; strata that are not finite are families, described by their equations."""
     from groebner.decompose import Branch, describe
     from groebner.strata import solve_by_strata
 
-    strata = solve_by_strata(system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f))
+    strata = solve_by_strata(
+        system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f), proven_empty=empty
+    )
     families = []
     for st in strata:
         if st.dimension > 0:
@@ -539,6 +546,10 @@ def solve_exactly(system, compiled, group, pairs, rng, progress) -> Solutions:
     notes: list[str] = [
         f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
     ]
+    if empty:
+        notes.append(
+            f"{len(empty)} strata proven empty by eliminants of the parametric family, not solved (groebner.parametric)"
+        )
     isolated_complete = None
     if families:
         keep, more, isolated_complete = _isolated_beside_families(

@@ -203,8 +203,10 @@ def solve_by_strata(
     pairs: Sequence[tuple[int, int]] = (),
     rng: random.Random | None = None,
     progress: Callable[[float], None] | None = None,
+    proven_empty: frozenset[tuple[int, ...]] = frozenset(),
 ) -> list[Stratum]:
-    """Every nonempty stratum of the system, each solved exactly (or marked not finite).
+    """Every nonempty stratum of the system, each solved exactly (or marked not finite); the patterns in
+    `proven_empty` (proven empty by the caller, e.g. groebner.parametric) are passed over.
 
     >>> import sympy
     >>> x, y = sympy.symbols("x y")
@@ -217,8 +219,9 @@ def solve_by_strata(
     patterns = list(zero_patterns(system))
     out = []
     for k, zero in enumerate(patterns):
-        st = solve_stratum(system, zero, rng, pairs, group)
-        if st.dimension > 0 or st.points:
-            out.append(st)
+        if zero not in proven_empty:
+            st = solve_stratum(system, zero, rng, pairs, group)
+            if st.dimension > 0 or st.points:
+                out.append(st)
         progress((k + 1) / len(patterns))
     return out

@@ -7,10 +7,12 @@ text of the deriving files and sympy's version.
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 from collections.abc import Callable
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
+from typing import Any
 
 SYMBOLIC = Path(__file__).with_name("symbolic.py")
 
@@ -30,23 +32,37 @@ def _cache_dir() -> Path:
     return Path(root)
 
 
-def cached_code(tag: str, source: str, derive: Callable[[], str]) -> dict:
-    """Exec the generated module `tag`: from the disk cache (keyed by the text of the deriving file `source`, of
-    this file and mechanics.core.symbolic, and by sympy's version) or derived anew by `derive()` and written there
-    atomically. A restart derives nothing, and nothing imports sympy unless `derive` runs."""
-    stamp = b"".join(Path(f).read_bytes() for f in (source, __file__, SYMBOLIC)) + _sympy_version().encode()
-    path = _cache_dir() / f"{tag}_{hashlib.sha256(stamp).hexdigest()[:16]}.py"
+def _cached_text(name: str, sources: tuple[str, ...], derive: Callable[[], str]) -> str:
+    """The text kept on disk as `name` with a key of the sources' text and sympy's version, else derived and kept
+    (written atomically: a concurrent reader sees the whole file or none; a read-only home derives again)."""
+    stamp = b"".join(Path(f).read_bytes() for f in sources) + _sympy_version().encode()
+    stem, suffix = name.rsplit(".", 1)
+    path = _cache_dir() / f"{stem}_{hashlib.sha256(stamp).hexdigest()[:16]}.{suffix}"
     try:
-        text = path.read_text()
+        return path.read_text()
     except OSError:
         text = derive()
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_suffix(f".{os.getpid()}.tmp")
             tmp.write_text(text)
-            os.replace(tmp, path)  # atomic: a concurrent reader sees the whole file or none
+            os.replace(tmp, path)
         except OSError:
             pass  # a read-only home: derive again next time, never fail the answer
+        return text
+
+
+def cached_code(tag: str, source: str, derive: Callable[[], str]) -> dict:
+    """Exec the generated module `tag`: from the disk cache (keyed by the text of the deriving file `source`, of
+    this file and mechanics.core.symbolic, and by sympy's version) or derived anew by `derive()` and kept. A
+    restart derives nothing, and nothing imports sympy unless `derive` runs."""
+    text = _cached_text(f"{tag}.py", (source, __file__, str(SYMBOLIC)), derive)
     namespace: dict = {}
     exec(compile(text, f"<orbeq {tag}>", "exec"), namespace)
     return namespace
+
+
+def cached_data(tag: str, sources: tuple[str, ...], derive: Callable[[], object]) -> Any:
+    """JSON data derived once (e.g. a model's eliminants) and kept like `cached_code`, keyed by `sources`."""
+    text = _cached_text(f"{tag}.json", (*sources, __file__), lambda: json.dumps(derive()))
+    return json.loads(text)

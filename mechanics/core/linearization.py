@@ -85,7 +85,7 @@ def _derived_blocks() -> str:
 
 
 @cache
-def _certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
+def certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
     """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments;
     derived once and kept on disk (mechanics.core.generated.cached_code)."""
     ns = cached_code("linearization_blocks", LAGRANGIAN, _derived_blocks)
@@ -122,7 +122,7 @@ def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:
     zero = values[0] * 0
     M = [[zero for _ in range(n)] for _ in range(n)]
     G = [[zero for _ in range(n)] for _ in range(n)]
-    bM, bG, pM, pG = _certified_blocks()
+    bM, bG, pM, pG = certified_blocks()
     for i in range(k):
         for X, f in ((M, bM), (G, bG)):
             B = f(*(flat[i] + params[i]))

@@ -71,7 +71,7 @@ class _Compiled:
 
 
 @cache
-def _compiled(k: int) -> _Compiled:
+def compiled_potential(k: int) -> _Compiled:
     """2V, grad(2V) and 4 Hess(V) as integer-coefficient polynomial code, derived once per k and kept on disk."""
     namespace = cached_code(f"potential_k{k}", __file__, lambda: _derive(k))
     return _Compiled(
@@ -105,19 +105,19 @@ def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
 def potential(coeffs: PotentialCoefficients, Rs: Sequence) -> Any:
     """V at R_1..R_k (SPEC.md V), in the number type of the inputs (float, Fraction, flint.arb)."""
     _check(coeffs, Rs)
-    return quotient(_compiled(coeffs.k).value(*_args(coeffs, Rs)), 2)
+    return quotient(compiled_potential(coeffs.k).value(*_args(coeffs, Rs)), 2)
 
 
 def gradient(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     """dV/dtheta_i at theta = 0, body i turned about its x, y, z axes: the multiplied-out equations of SPEC.md (2.1)."""
     _check(coeffs, Rs)
-    return [quotient(g, 2) for g in _compiled(coeffs.k).gradient(*_args(coeffs, Rs))]
+    return [quotient(g, 2) for g in compiled_potential(coeffs.k).gradient(*_args(coeffs, Rs))]
 
 
 def hessian(coeffs: PotentialCoefficients, Rs: Sequence) -> list[list]:
     """3k x 3k matrix d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0 (tangent-space Hessian), as nested lists."""
     _check(coeffs, Rs)
-    return [[quotient(h, 4) for h in row] for row in _compiled(coeffs.k).hessian(*_args(coeffs, Rs))]
+    return [[quotient(h, 4) for h in row] for row in compiled_potential(coeffs.k).hessian(*_args(coeffs, Rs))]
 
 
 def as_fraction_matrix(R) -> list[list[Fraction]]:
