@@ -16,11 +16,15 @@ from pydantic import BaseModel, Field, StrictBool, field_validator, model_valida
 
 from schemas.common import (
     DIRECTION_COSINES,
+    QUATERNION,
+    SELECT,
     AlignmentOut,
     Certificate,
     FamilyOut,
     InertiaIn,
     Matrix3,
+    Quaternion,
+    Select,
     Stability,
     Strict,
     positive_mass,
@@ -125,6 +129,7 @@ class ChainRequest(Strict):
         False,
         description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000",
     )
+    select: Select = Field("all", description=SELECT)
 
     model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
 
@@ -153,6 +158,7 @@ class ChainEquilibriumOut(BaseModel):
         description="each true direction cosine lies within this distance of the given one"
     )
     exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
+    quaternion: list[Quaternion] = Field(description="one per body, in chain order: " + QUATERNION)
     alignment: AlignmentOut
     pitch: list[float] | None = Field(
         None,
@@ -182,7 +188,13 @@ class ChainResponse(BaseModel):
         description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar"
     )
     input: dict = Field(description="the request as read, exact (masses kg, moments kg m^2, hinge points m)")
-    count: int = Field(description="number of real isolated equilibria")
+    count: int = Field(
+        description="number of real isolated equilibria: all of them, whatever `select` (see `listed`)"
+    )
+    select: str = Field(description="the request's `select`: which equilibria are listed, by verdict")
+    listed: int = Field(
+        description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
+    )
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
     complex_count: int = Field(description="certified complex solutions, real ones included")
     degree: int | None = Field(

@@ -166,3 +166,34 @@ class Certificate(BaseModel):
         description="how the answer was computed (exact Groebner bases over Q, certified balls)"
     )
     statement: str = Field(description="what is proven, in words: e.g. that no equilibrium is missing")
+
+
+Quaternion = list[float]
+"""A unit quaternion [w, x, y, z], scalar first."""
+
+QUATERNION = (
+    "unit quaternion [w, x, y, z] (scalar first, Hamilton convention i j = k) of the rotation whose matrix is the "
+    "listed direction-cosine matrix R (rows X, Y, Z; columns x, y, z): R = R(q), so q carries the orbital axes "
+    "X, Y, Z onto the body axes x, y, z (q e_k q* = column k of R, the body axis k in orbital components) and maps "
+    "body components to orbital ones, v_orbital = q v_body q*: the body-to-orbital attitude quaternion. Sign: "
+    "w > 0 (q and -q are one rotation; when w = 0 the first nonzero component is positive). Floats rounded from "
+    "the certified midpoints of the matrix (Shepperd's method, then normalised), not themselves certified"
+)
+
+Select = Literal["all", "stable", "not-unstable"]
+
+SELECT = (
+    "which equilibria the answer lists, by verdict: 'all' (default), 'stable' (verdict stable: the energy test), "
+    "'not-unstable' (every verdict but unstable: stable, linearly_stable, undetermined). Only the list is "
+    "shortened: `count`, `complete` and the certificate still speak of the whole set, `listed` says how many are "
+    "in this answer"
+)
+
+
+def selected(verdict: str, select: str) -> bool:
+    """Does an equilibrium with this verdict pass `select`?"""
+    if select == "stable":
+        return verdict == "stable"
+    if select == "not-unstable":
+        return verdict != "unstable"
+    return True

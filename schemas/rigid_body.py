@@ -6,12 +6,16 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from schemas.common import (
     DIRECTION_COSINES,
+    QUATERNION,
+    SELECT,
     AlignmentOut,
     AnglesOut,
     Certificate,
     FamilyOut,
     InertiaIn,
     Matrix3,
+    Quaternion,
+    Select,
     Stability,
     Strict,
 )
@@ -28,6 +32,7 @@ class RigidBodyRequest(Strict):
     inertia: InertiaIn = Field(
         description="principal central moments A, B, C about the body axes x, y, z, kg m^2"
     )
+    select: Select = Field("all", description=SELECT)
 
 
 class BodyMatrix(BaseModel):
@@ -43,6 +48,7 @@ class RigidBodyEquilibriumOut(BaseModel):
     )
     exact_zeros: list[str] = Field(description="direction cosines proven to be exactly zero")
     angles: dict[str, AnglesOut] = Field(description="pitch, yaw, roll of seed 001 (1.1), radians")
+    quaternion: dict[str, Quaternion] = Field(description="per body: " + QUATERNION)
     alignment: AlignmentOut
     stability: Stability
 
@@ -52,7 +58,13 @@ class RigidBodyResponse(BaseModel):
     parameters: dict = Field(
         description="the exact moments A, B, C solved for, kg m^2 (canonical rationals as strings)"
     )
-    count: int = Field(description="number of real isolated equilibria")
+    count: int = Field(
+        description="number of real isolated equilibria: all of them, whatever `select` (see `listed`)"
+    )
+    select: str = Field(description="the request's `select`: which equilibria are listed, by verdict")
+    listed: int = Field(
+        description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
+    )
     complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
     isolated_complete: bool = Field(
         description="true when it is proven that every real isolated equilibrium is listed; unlike `complete` it "

@@ -5,9 +5,13 @@ from __future__ import annotations
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from schemas.common import (
+    QUATERNION,
+    SELECT,
     HingedBodyIn,
     InertiaIn,
     Matrix3,
+    Quaternion,
+    Select,
     Stability,
     Strict,
     positive_mass,
@@ -56,6 +60,7 @@ class ChainRequest(Strict):
         description="end body 2: mass kg, moments kg m^2, hinge P2 at (a2, 0, 0) m of its frame"
     )
     body3: MiddleBodyIn = Field(description="the middle body, carrying both hinges")
+    select: Select = Field("all", description=SELECT + "; `by_group` counts the whole set too")
 
 
 class FigureRequest(ChainRequest):
@@ -85,6 +90,10 @@ class ChainEquilibriumOut(BaseModel):
     cos_alpha: list[str] = Field(description="cos alpha_i exactly (+- square roots of rationals)")
     direction_cosines: DirectionCosines3 = Field(
         description="per body, rows X, Y, Z (orbital), columns x, y, z (body)"
+    )
+    quaternion: dict[str, Quaternion] = Field(
+        description="per body (body1, body2, body3): " + QUATERNION + "; here a turn by alpha_i about Y: "
+        "[cos(alpha_i/2), 0, sin(alpha_i/2), 0] up to sign"
     )
     certified_radius: float = Field(
         description="radius of the Krawczyk box holding the solution (s_i, c_i) (dimensionless: sines and cosines)"
@@ -128,7 +137,13 @@ class CoefficientsOut(BaseModel):
 
 class ChainResponse(BaseModel):
     coefficients: CoefficientsOut
-    count: int = Field(description="number of real isolated planar equilibria")
+    count: int = Field(
+        description="number of real isolated planar equilibria: all of them, whatever `select` (see `listed`)"
+    )
+    select: str = Field(description="the request's `select`: which equilibria are listed, by verdict")
+    listed: int = Field(
+        description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
+    )
     complete: bool = Field(description="true only when completeness is proven")
     by_group: dict[str, int] = Field(description="real isolated equilibria per group '11'..'18'")
     equilibria: list[ChainEquilibriumOut]

@@ -6,12 +6,16 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
 from schemas.common import (
     DIRECTION_COSINES,
+    QUATERNION,
+    SELECT,
     AlignmentOut,
     AnglesOut,
     Certificate,
     FamilyOut,
     HingedBodyIn,
     Matrix3,
+    Quaternion,
+    Select,
     Stability,
     Strict,
 )
@@ -73,6 +77,7 @@ class TwoBodyRequest(Strict):
         description="instead of body1 and body2: seed 001's m1, m2, n1, n2 and the sign of K (verdicts then "
         "use the energy test only: the kinetic energy is not fixed)",
     )
+    select: Select = Field("all", description=SELECT)
 
     @model_validator(mode="after")
     def _one_form(self):
@@ -106,6 +111,7 @@ class TwoBodyEquilibriumOut(BaseModel):
         description="multiplicity of this solution of (2.1)-(2.2): 1 = simple (det J proven nonzero); null = not determined",
     )
     angles: dict[str, AnglesOut] = Field(description="per body: pitch, yaw, roll of seed 001 (1.1), radians")
+    quaternion: dict[str, Quaternion] = Field(description="per body: " + QUATERNION)
     alignment: AlignmentOut
     stability: Stability
 
@@ -129,7 +135,13 @@ class ParametersOut(BaseModel):
 class TwoBodyResponse(BaseModel):
     model: str = Field("two-body", description="the model answered: two-body")
     parameters: ParametersOut
-    count: int = Field(description="number of real isolated equilibria")
+    count: int = Field(
+        description="number of real isolated equilibria: all of them, whatever `select` (see `listed`)"
+    )
+    select: str = Field(description="the request's `select`: which equilibria are listed, by verdict")
+    listed: int = Field(
+        description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
+    )
     complete: bool = Field(description="true only when it is proven that no real equilibrium is missing")
     isolated_complete: bool = Field(
         description="true when it is proven that every real isolated equilibrium is listed; unlike `complete` it "

@@ -9,7 +9,8 @@ import numpy as np
 from groebner import Component
 from mechanics.core.alignment import Alignment
 from mechanics.core.orientation import Angles
-from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability
+from mechanics.core.quaternion import quaternion
+from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability, selected
 
 CERTIFICATE_METHOD = (
     "exact reduced Groebner basis over Q (degrevlex, FLINT) -> deg I = dim Q[x]/I; "
@@ -24,6 +25,11 @@ EXACT_METHOD = (
 
 def matrix(m: np.ndarray) -> list[list[float]]:
     return [[float(v) + 0.0 for v in row] for row in m]
+
+
+def quaternion_out(R) -> list[float]:
+    """The unit quaternion [w, x, y, z] (w > 0) of a listed direction-cosine matrix R: R(q) = R (v_orbital = q v_body q*)."""
+    return list(quaternion(R))
 
 
 def angles_out(a: Angles) -> AnglesOut:
@@ -83,10 +89,19 @@ def certificate(
     return Certificate(method=CERTIFICATE_METHOD, statement=statement)
 
 
-def solution_fields(result, count: int) -> dict:
-    """The fields every equilibria answer shares: counts, the proof, families and notes."""
+def chosen(items: list, select: str) -> list:
+    """The equilibria (response models with a `stability`) that pass `select`, in their order: whole equilibria are
+    kept or dropped by their own verdict (shared within a symmetry orbit, so an orbit goes as a whole)."""
+    return [e for e in items if selected(e.stability.verdict, select)]
+
+
+def solution_fields(result, count: int, listed: int | None = None, select: str = "all") -> dict:
+    """The fields every equilibria answer shares: counts (`count` of the whole set, `listed` of the answer's list),
+    the proof, families and notes."""
     return dict(
         count=count,
+        listed=count if listed is None else listed,
+        select=select,
         complete=result.complete,
         isolated_complete=result.complete
         if getattr(result, "isolated_complete", None) is None

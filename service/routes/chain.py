@@ -19,6 +19,10 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/chain", tags=["chain"])
 
 
+ANSWER_OPTIONS = {"select"}
+"""Request fields that choose what the answer lists, not what is solved: not part of `input`."""
+
+
 def model_of(req: ChainRequest) -> ChainModel:
     """The request as the library's exact description."""
     return ChainModel(
@@ -45,25 +49,27 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
             direction_cosines=[P.matrix(R) for R in e.matrices],
             radius=[P.matrix(r) for r in e.radii],
             exact_zeros=[names[i] for i in e.point.zeros],
+            quaternion=[P.quaternion_out(R) for R in e.matrices],
             alignment=P.alignment_out(e.alignment),
             pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
             stability=v,
         )
         for e, v in zip(eqs, verdicts)
     ]
+    listed = P.chosen(items, req.select)
     sym = result.symmetries
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,
         unknowns=list(names),
-        input=req.model_dump(mode="json", exclude_none=True),
-        equilibria=items,
+        input=req.model_dump(mode="json", exclude_none=True, exclude=ANSWER_OPTIONS),
+        equilibria=listed,
         symmetries=SymmetriesOut(
             order=sym.order,
             generators=[sym.negated(g) for g in sym.generators],
             orbital_rotations=[sym.negated(g) for g in sym.orbital],
         ),
-        **P.solution_fields(result, len(items)),
+        **P.solution_fields(result, len(items), len(listed), req.select),
         seconds=round(seconds, 3),
     )
 

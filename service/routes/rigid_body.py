@@ -29,14 +29,16 @@ def equilibria(req: RigidBodyRequest) -> RigidBodyResponse:
             radius=BodyMatrix(body1=P.matrix(e.radius)),
             exact_zeros=[VARIABLES[i] for i in e.point.zeros],
             angles={"body1": P.angles_out(e.angles)},
+            quaternion={"body1": P.quaternion_out(e.R)},
             alignment=P.alignment_out(e.alignment),
             stability=v,
         )
         for e, v in zip(result.equilibria, verdicts)
     ]
+    listed = P.chosen(items, req.select)
     return RigidBodyResponse(
         parameters={"A": str(inertia.A), "B": str(inertia.B), "C": str(inertia.C)},
-        equilibria=items,
-        **P.solution_fields(result, len(items)),
+        equilibria=listed,
+        **P.solution_fields(result, len(items), len(listed), req.select),
         seconds=round(time.perf_counter() - start, 3),
     )

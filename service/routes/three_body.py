@@ -21,6 +21,7 @@ from mechanics.three_body.planar import (
     planar_equilibria,
 )
 from mechanics.three_body.verdicts import planar_verdicts
+from schemas.common import selected
 from schemas.three_body import (
     ChainEquilibriumOut,
     ChainFamilyOut,
@@ -56,9 +57,18 @@ def _dcm(alpha, sin=None, cos=None) -> DirectionCosines3:
     )
 
 
-def response_of(sol: PlanarSolution, chain: ThreeBodyChain, seconds: float) -> ChainResponse:
+def _quaternions(alpha, sin, cos) -> dict[str, list[float]]:
+    return {
+        f"body{i + 1}": P.quaternion_out(direction_cosines(a, s, c))
+        for i, (a, s, c) in enumerate(zip(alpha, sin, cos))
+    }
+
+
+def response_of(
+    sol: PlanarSolution, chain: ThreeBodyChain, seconds: float, select: str = "all"
+) -> ChainResponse:
     c = sol.coefficients
-    equilibria = [
+    everything = [
         ChainEquilibriumOut(
             group=e.group,
             alpha=list(e.alpha),
@@ -66,11 +76,13 @@ def response_of(sol: PlanarSolution, chain: ThreeBodyChain, seconds: float) -> C
             sin_alpha=[str(s) for s in e.sin],
             cos_alpha=[str(x) for x in e.exact_cos()],
             direction_cosines=_dcm(e.alpha, e.sin, e.cos),
+            quaternion=_quaternions(e.alpha, e.sin, e.cos),
             certified_radius=e.radius,
             stability=P.stability_out(v),
         )
         for e, v in zip(sol.equilibria, planar_verdicts(chain, sol))
     ]
+    equilibria = P.chosen(everything, select)
     families = [
         ChainFamilyOut(
             group=f.group,
@@ -110,6 +122,8 @@ def response_of(sol: PlanarSolution, chain: ThreeBodyChain, seconds: float) -> C
             L=[str(x) for x in c.L], N=[str(x) for x in c.N], P=[str(x) for x in c.P]
         ),
         count=sol.count,
+        listed=len(equilibria),
+        select=select,
         complete=sol.complete,
         by_group=sol.by_group(),
         equilibria=equilibria,
@@ -132,7 +146,7 @@ def equilibria(req: ChainRequest) -> ChainResponse:
     start = time.perf_counter()
     chain = chain_of(req)
     sol = planar_equilibria(chain_coefficients(chain), progress=current_progress())
-    return response_of(sol, chain, time.perf_counter() - start)
+    return response_of(sol, chain, time.perf_counter() - start, req.select)
 
 
 def figure_svg(req: FigureRequest) -> str:
@@ -140,7 +154,11 @@ def figure_svg(req: FigureRequest) -> str:
     chain = chain_of(req)
     sol = planar_equilibria(chain_coefficients(chain), progress=current_progress())
     panels, arms = [], []
-    for e in sol.equilibria:
+    drawn = sol.equilibria
+    if req.select != "all":
+        verdicts = planar_verdicts(chain, sol)
+        drawn = [e for e, v in zip(sol.equilibria, verdicts) if selected(v.to_dict()["verdict"], req.select)]
+    for e in drawn:
         deg = ", ".join(f"{math.degrees(a):.1f}" for a in e.alpha)
         p, a = chain_panel(chain, e.alpha, f"group ({e.group})", (f"alpha = {deg} deg",))
         panels.append(p)
@@ -162,6 +180,8 @@ def figure_svg(req: FigureRequest) -> str:
     title = f"Planar equilibria of the three-body chain: {sol.count} isolated"
     if sol.families:
         title += f", {len(sol.families)} families"
+    if len(drawn) < len(sol.equilibria):
+        title += f" ({len(drawn)} drawn: select {req.select})"
     return render_svg(panels, columns=req.columns, title=title, merge=req.merge, arms=arms)
 
 

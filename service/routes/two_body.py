@@ -26,6 +26,10 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
 
 
+ANSWER_OPTIONS = {"select"}
+"""Request fields that choose what the answer lists, not what is solved: not part of `parameters.input`."""
+
+
 def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
     return None if D == 0 else K / D
 
@@ -39,7 +43,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         K=str(c.K),
         m=[P.exact_text(_ratio(c.K, d)) for d in c.D1],
         n=[P.exact_text(_ratio(c.K, d)) for d in c.D2],
-        input=req.model_dump(mode="json", exclude_none=True),
+        input=req.model_dump(mode="json", exclude_none=True, exclude=ANSWER_OPTIONS),
     )
     bodies = two_bodies(req)
     eqs = result.equilibria
@@ -51,15 +55,17 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
             exact_zeros=[VARIABLES[i] for i in e.point.zeros],
             multiplicity=e.point.multiplicity,
             angles={"body1": P.angles_out(e.angles1), "body2": P.angles_out(e.angles2)},
+            quaternion={"body1": P.quaternion_out(e.R1), "body2": P.quaternion_out(e.R2)},
             alignment=P.alignment_out(e.alignment),
             stability=v,
         )
         for e, v in zip(eqs, verdicts)
     ]
+    listed = P.chosen(items, req.select)
     return TwoBodyResponse(
         parameters=params,
-        equilibria=items,
-        **P.solution_fields(result, len(items)),
+        equilibria=listed,
+        **P.solution_fields(result, len(items), len(listed), req.select),
         seconds=round(seconds, 3),
     )
 
