@@ -16,15 +16,20 @@ from pydantic import BaseModel, Field, StrictBool, field_validator, model_valida
 
 from schemas.common import (
     DIRECTION_COSINES,
+    FEASIBLE,
+    FEASIBLE_ONLY,
     QUATERNION,
     SELECT,
+    SHAPE,
     AlignmentOut,
     Certificate,
     FamilyOut,
+    FeasibilityOut,
     InertiaIn,
     Matrix3,
     Quaternion,
     Select,
+    ShapeIn,
     Stability,
     Strict,
     positive_mass,
@@ -69,6 +74,14 @@ def physical_tensor(J: list[list[Fraction]]) -> str | None:
     return None
 
 
+def has_equivalent_box(J: tuple[tuple[Fraction, ...], ...]) -> bool:
+    """Is there a uniform box of nonzero sides with this inertia tensor? Its sides squared are 12 / mass times the
+    eigenvalues of the second moment tr(J)/2 I - J (positive semidefinite), so exactly when that is invertible."""
+    half = (J[0][0] + J[1][1] + J[2][2]) / 2
+    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
+    return _det(S) != 0
+
+
 class ChainBodyIn(Strict):
     """One body of the chain: mass, inertia (principal moments or a full tensor in body axes), hinge points."""
 
@@ -88,6 +101,11 @@ class ChainBodyIn(Strict):
     next: list[Exact] | None = Field(
         None,
         description="[x, y, z], m: the hinge with the next body, from this body's centre of mass, in body axes",
+    )
+
+    shape: ShapeIn | None = Field(
+        None,
+        description=SHAPE + "; for a full inertia_tensor the equivalent box lies along its principal axes",
     )
 
     _mass = field_validator("mass")(positive_mass)
@@ -130,6 +148,7 @@ class ChainRequest(Strict):
         description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000",
     )
     select: Select = Field("all", description=SELECT)
+    feasible_only: StrictBool = Field(False, description=FEASIBLE_ONLY)
 
     model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
 
@@ -147,6 +166,10 @@ class ChainRequest(Strict):
                 raise ValueError("the last body has no next hinge")
             if i < n and b.next is None:
                 raise ValueError(f"body {i} needs next (its hinge with body {i + 1})")
+            if self.feasible_only and b.shape is None and not has_equivalent_box(b.tensor()):
+                raise ValueError(
+                    f"feasible_only: body {i} has no equivalent box (a side would be zero: a rod or plate); give its shape"
+                )
         return self
 
 
@@ -160,6 +183,7 @@ class ChainEquilibriumOut(BaseModel):
     exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
     quaternion: list[Quaternion] = Field(description="one per body, in chain order: " + QUATERNION)
     alignment: AlignmentOut
+    feasible: bool | None = Field(description=FEASIBLE)
     pitch: list[float] | None = Field(
         None,
         description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians: body i turned by alpha_i "
@@ -201,6 +225,9 @@ class ChainResponse(BaseModel):
         description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
     )
     certificate: Certificate
+    feasibility: FeasibilityOut = Field(
+        description="the shapes `feasible` used and how many equilibria are feasible"
+    )
     equilibria: list[ChainEquilibriumOut]
     families: list[FamilyOut]
     symmetries: SymmetriesOut

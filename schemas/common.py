@@ -197,3 +197,85 @@ def selected(verdict: str, select: str) -> bool:
     if select == "not-unstable":
         return verdict != "unstable"
     return True
+
+
+class CylinderIn(Strict):
+    """A solid circular cylinder centred on the body's centre of mass, its axis along a body axis."""
+
+    radius: Exact = Field(description="radius, m (positive)")
+    length: Exact = Field(description="length along its axis, m (positive)")
+    axis: Literal["x", "y", "z"] = Field(description="the body axis the cylinder's axis lies along")
+
+    @model_validator(mode="after")
+    def _positive(self):
+        if self.radius <= 0 or self.length <= 0:
+            raise ValueError("a cylinder's radius and length must be positive")
+        return self
+
+
+class ShapeIn(Strict):
+    """The body's outer shape, for feasibility only (the moments of inertia stay those given): a box or a cylinder,
+    centred on the centre of mass, edges (axis) along the body axes."""
+
+    box: list[Exact] | None = Field(
+        None, description="[a, b, c], m: full side lengths along the body axes x, y, z (positive)"
+    )
+    cylinder: CylinderIn | None = Field(None, description="a cylinder: radius m, length m, axis x, y or z")
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.box is None) == (self.cylinder is None):
+            raise ValueError("give exactly one of box and cylinder")
+        if self.box is not None and (len(self.box) != 3 or any(v <= 0 for v in self.box)):
+            raise ValueError("box must be three positive side lengths [a, b, c]")
+        return self
+
+
+SHAPE = (
+    "optional outer shape for feasibility (box sides along x, y, z, or a cylinder along one body axis), centred on "
+    "the centre of mass; without it the equivalent box is used: the uniform box with this mass and these moments, "
+    "a^2 = 6 (B + C - A) / mass and cyclically (flagged 'equivalent box' in the answer; none when a side would be "
+    "zero, e.g. a thin rod or plate)"
+)
+
+FEASIBLE_ONLY = (
+    "true: list only the equilibria proven feasible (bodies not interpenetrating, see `feasible`), combined with "
+    "`select`; physical input only, and every body needs a shape or an equivalent box"
+)
+
+FEASIBLE = (
+    "false where the bodies interpenetrate in this orientation: some point lies deeper than the tolerance (1e-6 "
+    "times the largest half size of the pair) inside two bodies at once, the bodies placed by their hinges "
+    "(each hinge point of one body is its neighbour's); bodies that only touch (at the hinge point, face on face, "
+    "along an edge) are feasible. Boxes exact (separating-axis test), cylinders to 1e-5 of the radius. Null when "
+    "there is no geometry: dimensionless input, or a body without a shape and no equivalent box"
+)
+
+
+def equivalent_sides(mass, A, B, C) -> tuple | None:
+    """Side lengths squared of the uniform box with this mass and moments, a^2 = 6 (B + C - A) / m cyclically;
+    None when one is not positive."""
+    squares = tuple(6 * s / mass for s in (B + C - A, A + C - B, A + B - C))
+    return None if min(squares) <= 0 else squares
+
+
+class ShapeOut(BaseModel):
+    """The shape feasibility used for one body."""
+
+    kind: Literal["box", "cylinder", "equivalent box"] | None = Field(
+        description="'box' or 'cylinder' as given, 'equivalent box' from the mass and moments, null: none"
+    )
+    box: list[float] | None = Field(None, description="side lengths along x, y, z, m (box, equivalent box)")
+    cylinder: dict | None = Field(None, description="radius m, length m, axis (cylinder)")
+    note: str | None = Field(None, description="why there is no shape, when there is none")
+
+
+class FeasibilityOut(BaseModel):
+    """What `feasible` was decided with."""
+
+    shapes: list[ShapeOut] = Field(description="per body, in order: the shape used")
+    feasible_count: int | None = Field(
+        description="how many of all `count` equilibria are feasible (null when not decided)"
+    )
+    feasible_only: bool = Field(description="the request's `feasible_only`")
+    rule: str = Field(description="what interpenetration means here")

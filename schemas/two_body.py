@@ -2,22 +2,28 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, model_validator
 
 from schemas.common import (
     DIRECTION_COSINES,
+    FEASIBLE,
+    FEASIBLE_ONLY,
     QUATERNION,
     SELECT,
+    SHAPE,
     AlignmentOut,
     AnglesOut,
     Certificate,
     FamilyOut,
+    FeasibilityOut,
     HingedBodyIn,
     Matrix3,
     Quaternion,
     Select,
+    ShapeIn,
     Stability,
     Strict,
+    equivalent_sides,
 )
 from schemas.exact import Exact
 
@@ -26,6 +32,17 @@ PHYSICAL_EXAMPLE = {
     "body2": {"mass": 10, "inertia": {"A": 2, "B": 12, "C": 13}, "hinge": -2},
 }
 """A 100 kg satellite and a 10 kg stabiliser hinged 1 m and 2 m from their centres on their x axes (about 1 s)."""
+
+DESIGNER_EXAMPLE = {
+    "body1": {**PHYSICAL_EXAMPLE["body1"], "shape": {"box": ["1.9", "1.5", "1.1"]}},
+    "body2": {
+        **PHYSICAL_EXAMPLE["body2"],
+        "shape": {"cylinder": {"radius": "0.4", "length": "3.6", "axis": "x"}},
+    },
+    "select": "stable",
+    "feasible_only": True,
+}
+"""The same two bodies with their outer shapes (a box bus, a cylindrical boom): only the stable, feasible equilibria."""
 
 DIMENSIONLESS_EXAMPLE = {
     "dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": 1}
@@ -59,17 +76,24 @@ class DimensionlessIn(Strict):
         return self
 
 
+class TwoBodyBodyIn(HingedBodyIn):
+    """A body of the two-body model: mass, moments, hinge on its x axis, and optionally its outer shape."""
+
+    shape: ShapeIn | None = Field(None, description=SHAPE)
+
+
 class TwoBodyRequest(Strict):
     """Either both bodies' physical parameters (SI: kg, m, kg m^2), or the dimensionless four; not both."""
 
     model_config = ConfigDict(
-        extra="forbid", json_schema_extra={"examples": [PHYSICAL_EXAMPLE, DIMENSIONLESS_EXAMPLE]}
+        extra="forbid",
+        json_schema_extra={"examples": [PHYSICAL_EXAMPLE, DESIGNER_EXAMPLE, DIMENSIONLESS_EXAMPLE]},
     )
 
-    body1: HingedBodyIn | None = Field(
+    body1: TwoBodyBodyIn | None = Field(
         None, description="body 1 (the satellite): mass kg, principal moments kg m^2, hinge at (a1, 0, 0) m"
     )
-    body2: HingedBodyIn | None = Field(
+    body2: TwoBodyBodyIn | None = Field(
         None, description="body 2 (the stabiliser): mass kg, principal moments kg m^2, hinge at (a2, 0, 0) m"
     )
     dimensionless: DimensionlessIn | None = Field(
@@ -78,6 +102,7 @@ class TwoBodyRequest(Strict):
         "use the energy test only: the kinetic energy is not fixed)",
     )
     select: Select = Field("all", description=SELECT)
+    feasible_only: StrictBool = Field(False, description=FEASIBLE_ONLY)
 
     @model_validator(mode="after")
     def _one_form(self):
@@ -88,6 +113,16 @@ class TwoBodyRequest(Strict):
             raise ValueError("physical input needs both body1 and body2")
         if not physical and self.dimensionless is None:
             raise ValueError("give body1 and body2, or dimensionless")
+        if self.feasible_only and not physical:
+            raise ValueError("feasible_only needs physical input: dimensionless input has no geometry")
+        for i, b in enumerate((self.body1, self.body2), 1):
+            if self.feasible_only and b is not None and b.shape is None:
+                i_ = b.inertia
+                if equivalent_sides(b.mass, i_.A, i_.B, i_.C) is None:
+                    raise ValueError(
+                        f"feasible_only: body{i} has no equivalent box (a side would be zero: a rod or plate); "
+                        "give its shape"
+                    )
         return self
 
 
@@ -114,6 +149,7 @@ class TwoBodyEquilibriumOut(BaseModel):
     quaternion: dict[str, Quaternion] = Field(description="per body: " + QUATERNION)
     alignment: AlignmentOut
     stability: Stability
+    feasible: bool | None = Field(description=FEASIBLE)
 
 
 class ParametersOut(BaseModel):
@@ -152,6 +188,10 @@ class TwoBodyResponse(BaseModel):
         description="dimension of the quotient ring: complex solutions with multiplicity"
     )
     certificate: Certificate
+    feasibility: FeasibilityOut | None = Field(
+        description="the shapes `feasible` used and how many equilibria are feasible; null for dimensionless input "
+        "(no geometry: every `feasible` is null)"
+    )
     equilibria: list[TwoBodyEquilibriumOut]
     families: list[FamilyOut]
     notes: list[str] = Field(description="what the answer does not settle, and why")

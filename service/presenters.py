@@ -2,15 +2,27 @@
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import numpy as np
 
 from groebner import Component
+from mechanics.core import feasibility as F
 from mechanics.core.alignment import Alignment
 from mechanics.core.orientation import Angles
 from mechanics.core.quaternion import quaternion
-from schemas.common import AlignmentOut, AnglesOut, Certificate, FamilyOut, Stability, selected
+from schemas.common import (
+    AlignmentOut,
+    AnglesOut,
+    Certificate,
+    FamilyOut,
+    FeasibilityOut,
+    ShapeOut,
+    Stability,
+    equivalent_sides,
+    selected,
+)
 
 CERTIFICATE_METHOD = (
     "exact reduced Groebner basis over Q (degrevlex, FLINT) -> deg I = dim Q[x]/I; "
@@ -89,10 +101,60 @@ def certificate(
     return Certificate(method=CERTIFICATE_METHOD, statement=statement)
 
 
-def chosen(items: list, select: str) -> list:
+def chosen(items: list, select: str, feasible_only: bool = False) -> list:
     """The equilibria (response models with a `stability`) that pass `select`, in their order: whole equilibria are
-    kept or dropped by their own verdict (shared within a symmetry orbit, so an orbit goes as a whole)."""
-    return [e for e in items if selected(e.stability.verdict, select)]
+    kept or dropped by their own verdict (shared within a symmetry orbit, so an orbit goes as a whole); with
+    `feasible_only` also those not proven feasible are dropped."""
+    return [
+        e
+        for e in items
+        if selected(e.stability.verdict, select)
+        and (not feasible_only or getattr(e, "feasible", None) is True)
+    ]
+
+
+NO_BOX = (
+    "no equivalent box: a side would be zero (a thin rod or plate, B + C - A = 0 for an axis); give a shape"
+)
+INTERPENETRATION = (
+    "interpenetration: some point deeper than TOLERANCE x (the larger of the two bodies' largest half sizes) inside "
+    "two bodies at once, TOLERANCE = {tol:g}; touching (at a hinge, face on face, along an edge) is feasible. Bodies "
+    "placed by their hinge points; every pair is tested, neighbours or not. Boxes: separating-axis test of the boxes "
+    "shrunk by the tolerance (exact up to rounding); cylinders: inscribed and circumscribed prisms, to {gap:g} of "
+    "the radius"
+)
+
+
+def shape_of(shape, mass, A, B, C, principal_axes=None) -> tuple[F.Shape | None, ShapeOut]:
+    """The library shape of a body (its request `shape`, else the equivalent box of its mass and principal moments
+    A, B, C about `principal_axes`, the body axes when None), and how the answer reports it."""
+    if shape is not None and shape.box is not None:
+        sides = [float(v) for v in shape.box]
+        return F.Box(tuple(s / 2 for s in sides)), ShapeOut(kind="box", box=sides)  # type: ignore[arg-type]
+    if shape is not None and shape.cylinder is not None:
+        c = shape.cylinder
+        out = ShapeOut(
+            kind="cylinder", cylinder={"radius": float(c.radius), "length": float(c.length), "axis": c.axis}
+        )
+        return F.Cylinder(float(c.radius), float(c.length) / 2, "xyz".index(c.axis)), out
+    squares = equivalent_sides(mass, A, B, C)
+    if squares is None:
+        return None, ShapeOut(kind=None, note=NO_BOX)
+    sides = [math.sqrt(float(s)) for s in squares]
+    note = None if principal_axes is None else "sides along the principal axes of the inertia tensor"
+    return F.Box(tuple(s / 2 for s in sides)), ShapeOut(kind="equivalent box", box=sides, note=note)  # type: ignore[arg-type]
+
+
+def feasibility_out(
+    shapes: list[ShapeOut], feasible: list[bool | None], feasible_only: bool
+) -> FeasibilityOut:
+    decided = all(s.kind is not None for s in shapes)
+    return FeasibilityOut(
+        shapes=shapes,
+        feasible_count=sum(1 for f in feasible if f) if decided else None,
+        feasible_only=feasible_only,
+        rule=INTERPENETRATION.format(tol=F.TOLERANCE, gap=F.CYLINDER_GAP),
+    )
 
 
 def solution_fields(result, count: int, listed: int | None = None, select: str = "all") -> dict:

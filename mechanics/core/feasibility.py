@@ -8,9 +8,10 @@ TOLERANCE (1e-6) times the largest half dimension of the two shapes.
 Boxes: a point is deeper than t in a box exactly when it lies in the box shrunk by t on every side, so two boxes
 interpenetrate exactly when their shrunk boxes overlap, which the separating-axis theorem decides with 15 axes (the
 6 face normals and the 9 cross products of edge directions, those of parallel edges left out; any nonzero vector is
-a valid axis, so rounding can only cost a few ulp). Cylinders: between an inscribed and a circumscribed regular 2^k-gon prism (depth is monotone under
-inclusion), the deepest common point found by a linear programme (scipy's HiGHS), k raised until the two agree; a
-depth within CYLINDER_GAP (1e-5) of the cylinder's radius of `tol` counts as touching.
+a valid axis, so rounding can only cost a few ulp). Cylinders: first their inscribed and circumscribed boxes (often
+decisive: depth is monotone under inclusion), else the deepest common point of inscribed and of circumscribed regular
+prisms of 64, 256, 1024 sides, found by a linear programme (scipy's HiGHS), until the two agree; a depth within
+CYLINDER_GAP (1e-5) of the cylinder's radius of `tol` counts as touching.
 
 Pure geometry: numbers in, numbers out (no service imports).
 """
@@ -92,15 +93,30 @@ def _shrunk(box: Box, t: float) -> np.ndarray | None:
 
 def boxes_overlap(Ra: np.ndarray, ha: np.ndarray, Rb: np.ndarray, hb: np.ndarray, d: np.ndarray) -> bool:
     """Separating-axis test: do the open boxes (axes = columns of R, half sizes h) with centres 0 and d overlap?"""
-    axes = [Ra[:, i] for i in range(3)] + [Rb[:, j] for j in range(3)]
-    axes += [np.cross(Ra[:, i], Rb[:, j]) for i in range(3) for j in range(3)]
-    for L in axes:
-        if float(L @ L) < 1e-24:  # parallel edges: no axis of their own (the face normals cover that case)
-            continue
-        reach = float(np.abs(L @ Ra) @ ha + np.abs(L @ Rb) @ hb)
-        if abs(float(L @ d)) >= reach:
-            return False
-    return True
+    cross = np.cross(Ra.T[:, None, :], Rb.T[None, :, :]).reshape(9, 3)
+    axes = np.vstack(
+        [Ra.T, Rb.T, cross[np.einsum("ij,ij->i", cross, cross) >= 1e-24]]
+    )  # parallel edges: no axis
+    reach = np.abs(axes @ Ra) @ ha + np.abs(axes @ Rb) @ hb
+    return not bool(np.any(np.abs(axes @ d) >= reach))
+
+
+def _box_about(p: Placed, inscribed: bool) -> Placed:
+    """A cylinder's inscribed or circumscribed box (square cross-section), a box as itself."""
+    s = p.shape
+    if isinstance(s, Box):
+        return p
+    h = [s.radius / math.sqrt(2) if inscribed else s.radius] * 3
+    h[s.axis] = s.half_length
+    return Placed(Box(tuple(h)), p.R, p.centre)  # type: ignore[arg-type]
+
+
+def _boxes_interpenetrate(a: Placed, b: Placed, t: float) -> bool:
+    ha, hb = _shrunk(a.shape, t), _shrunk(b.shape, t)  # type: ignore[arg-type]
+    if ha is None or hb is None:
+        return False
+    d = np.asarray(b.centre, float) - np.asarray(a.centre, float)
+    return boxes_overlap(np.asarray(a.R, float), ha, np.asarray(b.R, float), hb, d)
 
 
 def _halfspaces(p: Placed, sides: int, inscribed: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -142,11 +158,11 @@ def interpenetrate(a: Placed, b: Placed) -> bool:
     """Does some point lie deeper than the pair's tolerance inside both? (see the module docstring)."""
     t = tolerance(a.shape, b.shape)
     if isinstance(a.shape, Box) and isinstance(b.shape, Box):
-        ha, hb = _shrunk(a.shape, t), _shrunk(b.shape, t)
-        if ha is None or hb is None:
-            return False
-        d = np.asarray(b.centre, float) - np.asarray(a.centre, float)
-        return boxes_overlap(np.asarray(a.R, float), ha, np.asarray(b.R, float), hb, d)
+        return _boxes_interpenetrate(a, b, t)
+    if not _boxes_interpenetrate(_box_about(a, False), _box_about(b, False), t):
+        return False  # even the boxes around the cylinders only touch
+    if _boxes_interpenetrate(_box_about(a, True), _box_about(b, True), t):
+        return True  # the boxes inside the cylinders already interpenetrate
     radius = min(s.radius for s in (a.shape, b.shape) if isinstance(s, Cylinder))
     sides = 64
     while True:

@@ -5,12 +5,15 @@ from __future__ import annotations
 import math
 import time
 
+import numpy as np
 from fastapi import APIRouter, Depends
 
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
 from mechanics.chain.stability import chain_verdicts
-from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut
+from mechanics.core import feasibility as F
+from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut, has_equivalent_box
+from schemas.common import ShapeOut
 from service import presenters as P
 from service.deps import sync_budget
 from service.errors import Budget, UseAJob
@@ -19,7 +22,7 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/chain", tags=["chain"])
 
 
-ANSWER_OPTIONS = {"select"}
+ANSWER_OPTIONS = {"select", "feasible_only"}
 """Request fields that choose what the answer lists, not what is solved: not part of `input`."""
 
 
@@ -39,10 +42,43 @@ def model_of(req: ChainRequest) -> ChainModel:
     )
 
 
+def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, object, np.ndarray]]:
+    """Each body's shape (given, or the equivalent box of its principal moments), how the answer reports it, and
+    the frame of the shape's axes in the body's (the identity, or the principal axes of a full inertia tensor)."""
+    out = []
+    for b in req.bodies:
+        if b.inertia is not None or b.shape is not None:
+            i = b.inertia
+            moments = (i.A, i.B, i.C) if i is not None else (0, 0, 0)
+            out.append((*P.shape_of(b.shape, b.mass, *moments), np.eye(3)))
+            continue
+        if not has_equivalent_box(b.tensor()):
+            out.append((None, ShapeOut(kind=None, note=P.NO_BOX), np.eye(3)))
+            continue
+        J = np.array([[float(v) for v in row] for row in b.inertia_tensor], float)
+        moments, axes = np.linalg.eigh(J)
+        if np.linalg.det(axes) < 0:
+            axes[:, 2] = -axes[:, 2]
+        out.append((*P.shape_of(None, float(b.mass), *moments, principal_axes=axes), axes))
+    return out
+
+
+def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
+    """`feasible` of each equilibrium: every pair of bodies, placed by the hinge points from the first body on."""
+    if any(s is None for s, _, _ in shapes):
+        return [None] * len(equilibria)
+    prev = [b.prev for b in req.bodies]
+    nxt = [b.next for b in req.bodies]
+    shape_list, frames = [s for s, _, _ in shapes], [E for _, _, E in shapes]
+    return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
+
+
 def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
     model = result.model
     eqs = result.equilibria
     verdicts = P.stabilities(chain_verdicts(result))
+    shapes = shapes_of(req)
+    feasible = feasible_of(req, shapes, eqs)
     names = result.system.variables
     items = [
         ChainEquilibriumOut(
@@ -53,16 +89,18 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
             alignment=P.alignment_out(e.alignment),
             pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
             stability=v,
+            feasible=f,
         )
-        for e, v in zip(eqs, verdicts)
+        for e, v, f in zip(eqs, verdicts, feasible)
     ]
-    listed = P.chosen(items, req.select)
+    listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,
         unknowns=list(names),
         input=req.model_dump(mode="json", exclude_none=True, exclude=ANSWER_OPTIONS),
+        feasibility=P.feasibility_out([o for _, o, _ in shapes], feasible, req.feasible_only),
         equilibria=listed,
         symmetries=SymmetriesOut(
             order=sym.order,

@@ -7,6 +7,7 @@ from fractions import Fraction
 
 from fastapi import APIRouter, Depends
 
+from mechanics.core import feasibility as F
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts
 from schemas.two_body import (
@@ -26,8 +27,24 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
 
 
-ANSWER_OPTIONS = {"select"}
+ANSWER_OPTIONS = {"select", "feasible_only"}
 """Request fields that choose what the answer lists, not what is solved: not part of `parameters.input`."""
+
+
+def shapes_of(req: TwoBodyRequest):
+    """Each body's shape for feasibility (given, or its equivalent box), and how the answer reports it."""
+    return [
+        P.shape_of(b.shape, b.mass, b.inertia.A, b.inertia.B, b.inertia.C) for b in (req.body1, req.body2)
+    ]
+
+
+def feasible_of(req: TwoBodyRequest, shapes, equilibria) -> list[bool | None]:
+    """`feasible` of each equilibrium: the two bodies (shapes) joined at the hinge, body i's at (a_i, 0, 0)."""
+    if shapes is None or any(s is None for s, _ in shapes):
+        return [None] * len(equilibria)
+    pair = (shapes[0][0], shapes[1][0])
+    hinges = ((float(req.body1.hinge), 0.0, 0.0), (float(req.body2.hinge), 0.0, 0.0))
+    return [F.feasible(F.hinged_pair(pair, e.R1, e.R2, hinges)) for e in equilibria]
 
 
 def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
@@ -48,6 +65,8 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     bodies = two_bodies(req)
     eqs = result.equilibria
     verdicts = P.stabilities(two_body_verdicts(result, bodies))
+    shapes = shapes_of(req) if req.dimensionless is None else None
+    feasible = feasible_of(req, shapes, eqs)
     items = [
         TwoBodyEquilibriumOut(
             direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
@@ -58,12 +77,16 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
             quaternion={"body1": P.quaternion_out(e.R1), "body2": P.quaternion_out(e.R2)},
             alignment=P.alignment_out(e.alignment),
             stability=v,
+            feasible=f,
         )
-        for e, v in zip(eqs, verdicts)
+        for e, v, f in zip(eqs, verdicts, feasible)
     ]
-    listed = P.chosen(items, req.select)
+    listed = P.chosen(items, req.select, req.feasible_only)
     return TwoBodyResponse(
         parameters=params,
+        feasibility=None
+        if shapes is None
+        else P.feasibility_out([o for _, o in shapes], feasible, req.feasible_only),
         equilibria=listed,
         **P.solution_fields(result, len(items), len(listed), req.select),
         seconds=round(seconds, 3),
