@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
+from schemas.common import HingedBodyIn, Strict
 from schemas.exact import Exact
 
 MAX_POINTS = 10_000
@@ -18,6 +19,25 @@ EXAMPLE = {
     "refine": 2,
 }
 """One body, B swept across A and C: the counts change where two moments are equal (families), about 1 s."""
+
+PHYSICAL_EXAMPLE = {
+    "model": "two-body",
+    "base": {
+        "body1": {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 1},
+        "body2": {"mass": 10, "inertia": {"A": 2, "B": 12, "C": 13}, "hinge": -2},
+    },
+    "sweep": [{"name": "body2.hinge", "from": -3, "to": -1, "steps": 2}],
+    "refine": 0,
+    "probe": False,
+}
+"""The stabiliser's hinge moved from 3 m to 1 m on the other side of its centre: 480 equilibria at -3 m, 576 at -1 m,
+and the conditions met in between named with their exact hinge values (physical verdicts at each point; refine
+bisects further, past the synchronous budget: as a job)."""
+
+PHYSICAL_PATHS = tuple(
+    f"body{i}.{leaf}" for i in (1, 2) for leaf in ("mass", "inertia.A", "inertia.B", "inertia.C", "hinge")
+)
+"""The fields of a physical two-body request (`base`) an atlas may sweep, by path: kg, kg m^2, m."""
 
 MODEL_PARAMETERS = {
     "two-body": ("m1", "m2", "n1", "n2"),
@@ -47,17 +67,46 @@ class SweepIn(BaseModel):
         return self
 
 
+class PhysicalBaseIn(Strict):
+    """A physical two-body request (SI: kg, m, kg m^2): the point the swept fields start from."""
+
+    body1: HingedBodyIn = Field(
+        description="body 1: mass kg, principal moments kg m^2, hinge at (a1, 0, 0) m"
+    )
+    body2: HingedBodyIn = Field(
+        description="body 2: mass kg, principal moments kg m^2, hinge at (a2, 0, 0) m"
+    )
+
+    def leaves(self) -> dict:
+        """Every numeric field by its path: body1.mass, body1.inertia.A, ..., body2.hinge."""
+        out = {}
+        for i, b in ((1, self.body1), (2, self.body2)):
+            out[f"body{i}.mass"] = b.mass
+            for k in "ABC":
+                out[f"body{i}.inertia.{k}"] = getattr(b.inertia, k)
+            out[f"body{i}.hinge"] = b.hinge
+        return out
+
+
 class AtlasRequest(BaseModel):
     """A model, its fixed parameters, one or two sweeps; `refine` bisections of each boundary."""
 
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE]})
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE, PHYSICAL_EXAMPLE]})
 
     model: Literal["two-body", "rigid-body"] = Field(
         description="two-body: seed 001's dimensionless m1, m2, n1, n2 (and coupling_sign); rigid-body: the "
         "principal moments A, B, C, kg m^2"
     )
     fixed: dict[str, Exact] = Field(
-        default_factory=dict, description="the parameters not swept, by name, in their units"
+        default_factory=dict,
+        description="the parameters not swept, by name, in their units (none with `base`: it fixes them)",
+    )
+    base: PhysicalBaseIn | None = Field(
+        None,
+        description="two-body only: a physical request whose fields are swept by path instead of m1, m2, n1, n2: "
+        "sweep names body1.mass, body1.inertia.A|B|C, body1.hinge, the same for body2 (kg, kg m^2, m); the "
+        "fields not swept keep their base values, verdicts are physical, bifurcation values are in the swept "
+        "field's units (exact roots of seed 001's conditions composed with m_i = K/D1_i, n_i = K/D2_i)",
     )
     sweep: list[SweepIn] = Field(min_length=1, max_length=2, description="one or two swept parameters")
     coupling_sign: StrictInt = Field(
@@ -72,8 +121,10 @@ class AtlasRequest(BaseModel):
 
     @model_validator(mode="after")
     def _parameters(self):
-        names = MODEL_PARAMETERS[self.model]
         swept = [s.name for s in self.sweep]
+        if self.base is not None:
+            return self._physical(swept)
+        names = MODEL_PARAMETERS[self.model]
         for n in list(self.fixed) + swept:
             if n not in names:
                 raise ValueError(
@@ -91,6 +142,29 @@ class AtlasRequest(BaseModel):
             raise ValueError("coupling_sign must be 1 or -1")
         if self.model != "two-body" and self.coupling_sign != 1:
             raise ValueError("coupling_sign belongs to the two-body model")
+        size = 1
+        for s in self.sweep:
+            size *= s.steps
+        if size > MAX_POINTS:
+            raise ValueError(f"{size} grid points: at most {MAX_POINTS}")
+        return self
+
+    def _physical(self, swept: list[str]):
+        if self.model != "two-body":
+            raise ValueError("base (a physical request) belongs to the two-body model")
+        if self.fixed:
+            raise ValueError(
+                "with base, give no fixed parameters: the base request fixes every field not swept"
+            )
+        if self.coupling_sign != 1:
+            raise ValueError("with base, the sign of K follows from the hinges: give no coupling_sign")
+        for n in swept:
+            if n not in PHYSICAL_PATHS:
+                raise ValueError(
+                    f"{n!r} is not a field of the physical request (fields: {', '.join(PHYSICAL_PATHS)})"
+                )
+        if len(set(swept)) != len(swept):
+            raise ValueError("a parameter is swept twice")
         size = 1
         for s in self.sweep:
             size *= s.steps
@@ -138,10 +212,16 @@ class BifurcationOut(BaseModel):
     source: str = Field(description="where the condition comes from (the paper's case and equation)")
     values: list[str] = Field(description="exact values (rationals as strings), in the parameter's units")
     approx: list[float] = Field(description="the values as floats")
+    axes: list[str] = Field(
+        default_factory=list, description="for each value, the swept parameter it is a value of (its units)"
+    )
 
 
 class SweepOut(BaseModel):
-    name: str = Field(description="the condition, e.g. 'm1 m2 = 1', or the swept parameter's name")
+    name: str = Field(
+        description="the swept parameter's name (a path such as body2.hinge for a physical atlas)"
+    )
+    units: str = Field(description="its units: kg, kg m^2, m, or dimensionless")
     values: list[str] = Field(description="exact values (rationals as strings), in the parameter's units")
 
 

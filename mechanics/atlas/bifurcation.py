@@ -63,8 +63,11 @@ def edges(spec: AtlasSpec, points: Sequence[AtlasPoint]) -> list[tuple[int, Atla
 
 
 def _roots_in(poly: sympy.Expr, t: sympy.Symbol, lo: Fraction, hi: Fraction) -> list[sympy.Expr]:
-    """Exact real roots of a univariate polynomial in [lo, hi]."""
+    """Exact real roots in [lo, hi] of a univariate polynomial, or of the numerator of a rational function (a
+    condition composed with a rational map, in lowest terms: no root where only a denominator vanishes)."""
     expr = sympy.expand(poly)
+    if not expr.is_polynomial(t):
+        expr = sympy.expand(sympy.fraction(sympy.cancel(sympy.together(expr)))[0])
     if expr == 0 or not expr.has(t):
         return []
     roots = sympy.Poly(expr, t).real_roots()

@@ -1,5 +1,10 @@
 """Seed 001 swept by the atlas: one point is one solve in m1, m2, n1, n2 (and the sign of K) with its verdicts, and
-the closed-form conditions of the paper where the count of equilibria changes (section 3)."""
+the closed-form conditions of the paper where the count of equilibria changes (section 3).
+
+Physical atlases sweep the bodies' own fields instead (`PHYSICAL`: body1.mass, body1.inertia.A, ..., body2.hinge): a
+point is then one physical solve (verdicts with the kinetic energy), and the conditions are the same ones composed
+with m_i = K / D1_i, n_i = K / D2_i (rational in the physical fields, so their roots on a segment stay exact), plus
+D1_i = 0, D2_i = 0 (families) and K = 0 (uncoupled)."""
 
 from __future__ import annotations
 
@@ -11,7 +16,7 @@ from fractions import Fraction
 import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
 from mechanics.two_body.equilibria import solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts
 
@@ -74,8 +79,78 @@ TWO_BODY_CONDITIONS: tuple[Condition, ...] = (
 )
 
 
+PHYSICAL: tuple[str, ...] = tuple(
+    f"body{i}.{leaf}" for i in (1, 2) for leaf in ("mass", "inertia.A", "inertia.B", "inertia.C", "hinge")
+)
+"""The fields of a physical two-body request an atlas may sweep, by path (kg, kg m^2, m)."""
+
+UNITS = {"mass": "kg", "inertia.A": "kg m^2", "inertia.B": "kg m^2", "inertia.C": "kg m^2", "hinge": "m"}
+
+
+def units(name: str) -> str:
+    """The units of a swept parameter: a physical path's, else seed 001's dimensionless m_i, n_i."""
+    leaf = name.split(".", 1)[1] if name in PHYSICAL else None
+    return UNITS[leaf] if leaf else "dimensionless"
+
+
+def _physical_maps():
+    """m_i, n_i and D1_i, D2_i, K as rational functions of the physical fields (seed 001, section 2)."""
+    s = {name: sympy.Symbol(name) for name in PHYSICAL}
+    M1, M2 = s["body1.mass"], s["body2.mass"]
+    M = M1 * M2 / (M1 + M2)
+    a = [s[f"body{i}.hinge"] for i in (1, 2)]
+    K = M * a[0] * a[1]
+    D1 = [s[f"body{i}.inertia.A"] - s[f"body{i}.inertia.C"] - M * a[i - 1] ** 2 for i in (1, 2)]
+    D2 = [s[f"body{i}.inertia.B"] - s[f"body{i}.inertia.A"] + M * a[i - 1] ** 2 for i in (1, 2)]
+    return {m1: K / D1[0], m2: K / D1[1], n1: K / D2[0], n2: K / D2[1]}, D1, D2, K
+
+
+def _physical_conditions() -> tuple[Condition, ...]:
+    maps, D1, D2, K = _physical_maps()
+    composed = tuple(
+        Condition(c.name, c.polynomial.subs(maps), c.source + "; through m_i = K/D1_i, n_i = K/D2_i")
+        for c in TWO_BODY_CONDITIONS
+    )
+    special = tuple(
+        Condition(
+            f"D{k}_{i} = 0", D[i - 1], f"m_{i} or n_{i} infinite: body {i} on families (seed 001, section 2)"
+        )
+        for k, D in ((1, D1), (2, D2))
+        for i in (1, 2)
+    )
+    return (
+        composed + special + (Condition("K = 0", K, "M a1 a2 = 0: a hinge at a centre of mass, uncoupled"),)
+    )
+
+
+def physical_bodies(p: Params) -> tuple[HingedBody, HingedBody] | str:
+    """The two bodies of a physical point, or why there are none (a mass <= 0, a moment < 0, a triangle broken)."""
+    bodies = []
+    for i in (1, 2):
+        mass = p[f"body{i}.mass"]
+        A, B, C = (p[f"body{i}.inertia.{k}"] for k in "ABC")
+        if mass <= 0:
+            return f"body{i}.mass = {mass}: a mass must be positive"
+        if min(A, B, C) < 0 or A > B + C or B > A + C or C > A + B:
+            return f"body{i}'s moments {A}, {B}, {C} are not those of a body (negative, or a triangle inequality broken)"
+        bodies.append(HingedBody(mass, Inertia(A, B, C), p[f"body{i}.hinge"]))
+    return bodies[0], bodies[1]
+
+
+def count_physical(p: Params) -> PointCount:
+    """One physical two-body point (the fields of `PHYSICAL`): solve and physical verdicts."""
+    start = time.perf_counter()
+    bodies = physical_bodies(p)
+    if isinstance(bodies, str):
+        return excluded(bodies)
+    answer = solve_two_body(two_body_coefficients(*bodies))
+    return point_count(answer, [v.verdict for v in two_body_verdicts(answer, bodies)], start)
+
+
 def count_two_body(p: Params) -> PointCount:
-    """Seed 001 in its own parameters m1, m2, n1, n2 (and the sign of K): count at one point."""
+    """Seed 001 in its own parameters m1, m2, n1, n2 (and the sign of K), or physical fields: count at one point."""
+    if PHYSICAL[0] in p:
+        return count_physical(p)
     start = time.perf_counter()
     zero = [k for k in ("m1", "m2", "n1", "n2") if p[k] == 0]
     if zero:
@@ -100,3 +175,9 @@ class TwoBodyAtlas:
 
 
 TWO_BODY_ATLAS = TwoBodyAtlas()
+
+PHYSICAL_TWO_BODY_ATLAS = TwoBodyAtlas(
+    parameters=PHYSICAL, defaults={}, seconds_per_point=4.0, conditions=_physical_conditions()
+)
+"""The two-body model swept in its physical fields: the same count (`count_two_body` sees the physical keys), the
+conditions composed with the physical map."""

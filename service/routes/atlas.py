@@ -17,8 +17,9 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from mechanics.atlas.grid import Atlas, compute_atlas
-from mechanics.atlas.spec import VERDICTS, AtlasSpec, PointCount, Sweep
+from mechanics.atlas.spec import VERDICTS, AtlasModel, AtlasSpec, PointCount, Sweep
 from mechanics.models import MODELS
+from mechanics.two_body.atlas import PHYSICAL, PHYSICAL_TWO_BODY_ATLAS, units
 from schemas.atlas import (
     AtlasFigureRequest,
     AtlasRequest,
@@ -40,10 +41,27 @@ router = APIRouter(prefix="/v1/atlas", tags=["atlas"])
 
 
 def spec_of(req: AtlasRequest) -> AtlasSpec:
+    if req.base is not None:  # a physical atlas: every field of the base not swept is fixed, by its path
+        swept = {s.name for s in req.sweep}
+        fixed = {k: v for k, v in req.base.leaves().items() if k not in swept}
+        return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
     fixed = dict(req.fixed)
     if req.model == "two-body":
         fixed["coupling_sign"] = Fraction(req.coupling_sign)
     return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
+
+
+def model_of(spec: AtlasSpec) -> AtlasModel:
+    """The model swept: the registered one, or the two-body model in its physical fields (same count, its
+    conditions composed with the physical map)."""
+    if spec.model == "two-body" and any(k in PHYSICAL for k in (*spec.fixed, *(s.name for s in spec.sweeps))):
+        return PHYSICAL_TWO_BODY_ATLAS
+    return MODELS[spec.model]
+
+
+def units_of(model: str, name: str) -> str:
+    """The units of a swept parameter: rigid-body moments kg m^2; two-body m_i, n_i dimensionless or physical fields."""
+    return "kg m^2" if model == "rigid-body" else units(name)
 
 
 class _Uncached(Exception):
@@ -67,7 +85,7 @@ def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointSto
         return found  # type: ignore[return-value]
 
     try:
-        compute_atlas(MODELS[spec.model], spec, cached_only, refine, probe=probe)
+        compute_atlas(model_of(spec), spec, cached_only, refine, probe=probe)
     except _Uncached as exc:
         return exc.missing * refine * per_point
     return 0.0
@@ -81,7 +99,7 @@ def run(req: AtlasRequest, store: PointStore, budget: Budget) -> tuple[Atlas, Po
     with cluster_client(address) as client:
         counter = PointCounter(spec.model, store, client)
         atlas = compute_atlas(
-            MODELS[spec.model], spec, counter, req.refine, progress=within(budget, spec), probe=req.probe
+            model_of(spec), spec, counter, req.refine, progress=within(budget, spec), probe=req.probe
         )
     return atlas, counter
 
@@ -142,9 +160,10 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
             entry = bifurcations.setdefault(
                 c.name, BifurcationOut(name=c.name, source=c.source, values=[], approx=[])
             )
-            if c.value not in entry.values:
+            if (c.value, b.axis) not in zip(entry.values, entry.axes):
                 entry.values.append(c.value)
                 entry.approx.append(c.approx)
+                entry.axes.append(b.axis)
     incomplete = sum(not p.result.complete for p in atlas.points)
     notes = []
     if incomplete:
@@ -162,7 +181,10 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
     return AtlasResponse(
         model=spec.model,
         fixed={k: str(v) for k, v in spec.fixed.items()},
-        sweep=[SweepOut(name=s.name, values=[str(v) for v in s.values()]) for s in spec.sweeps],
+        sweep=[
+            SweepOut(name=s.name, units=units_of(spec.model, s.name), values=[str(v) for v in s.values()])
+            for s in spec.sweeps
+        ],
         shape=list(spec.shape),
         points=[_point_out(spec, p.values, p.result) for p in atlas.points],
         boundaries=boundaries,
