@@ -166,3 +166,34 @@ def test_physical_conditions_are_rational_in_the_fields():
 def test_bad_physical_atlas_requests_are_422(client, change, message):
     r = client.post("/v1/atlas", json={**PHYSICAL_EXAMPLE, **change})
     assert r.status_code == 422 and message in r.text
+
+
+def test_csv_and_figure_name_the_swept_field(client):
+    r = client.post("/v1/atlas/csv", json=PHYSICAL_EXAMPLE)
+    assert r.status_code == 200
+    header, *rows = r.text.splitlines()
+    assert header.startswith("body2.hinge,body2.hinge_exact,count") and [
+        row.split(",")[2] for row in rows
+    ] == [
+        "480",
+        "576",
+    ]
+    r = client.post("/v1/atlas/figure", json={**PHYSICAL_EXAMPLE, "format": "svg"})
+    assert r.status_code == 200 and "body2.hinge" in r.text
+
+
+def test_the_dask_unit_of_work_counts_a_physical_point():
+    from mechanics.models import count_point
+
+    params = {k: str(v) for k, v in _flat(BASE).items()}
+    d = count_point("two-body", params)
+    assert d["count"] == 576 and d["by_verdict"]["stable"] == 16
+
+
+def _flat(base: dict) -> dict:
+    out = {}
+    for name, b in base.items():
+        out[f"{name}.mass"] = b["mass"]
+        out.update({f"{name}.inertia.{k}": v for k, v in b["inertia"].items()})
+        out[f"{name}.hinge"] = b["hinge"]
+    return out
