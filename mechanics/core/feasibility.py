@@ -81,6 +81,19 @@ def equivalent_box(mass: float, A: float, B: float, C: float) -> Box | None:
     return Box(tuple(math.sqrt(3 * s / (2 * mass)) for s in sides))  # type: ignore[arg-type]
 
 
+def inside(shape: Shape, point: Sequence[float]) -> bool:
+    """Does a point of the body frame lie strictly inside the shape (centred on the origin)?
+
+    >>> inside(Box((1.0, 0.5, 0.5)), (0.9, 0, 0)), inside(Cylinder(0.5, 2.0, 0), (2.5, 0, 0))
+    (True, False)
+    """
+    p = [abs(float(v)) for v in point]
+    if isinstance(shape, Box):
+        return all(v < h for v, h in zip(p, shape.half))
+    k = shape.axis
+    return p[k] < shape.half_length and math.hypot(p[(k + 1) % 3], p[(k + 2) % 3]) < shape.radius
+
+
 def tolerance(a: Shape, b: Shape) -> float:
     """The touching tolerance of a pair: TOLERANCE times the largest half dimension."""
     return TOLERANCE * max(a.largest(), b.largest())

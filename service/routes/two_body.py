@@ -31,11 +31,21 @@ ANSWER_OPTIONS = {"select", "feasible_only"}
 """Request fields that choose what the answer lists, not what is solved: not part of `parameters.input`."""
 
 
+HINGE_INSIDE = (
+    "the hinge (a_i, 0, 0) lies inside this shape: where it lies inside the other body too, every orientation "
+    "interpenetrates"
+)
+
+
 def shapes_of(req: TwoBodyRequest):
     """Each body's shape for feasibility (given, or its equivalent box), and how the answer reports it."""
-    return [
-        P.shape_of(b.shape, b.mass, b.inertia.A, b.inertia.B, b.inertia.C) for b in (req.body1, req.body2)
-    ]
+    out = []
+    for b in (req.body1, req.body2):
+        shape, shown = P.shape_of(b.shape, b.mass, b.inertia.A, b.inertia.B, b.inertia.C)
+        if shape is not None and F.inside(shape, (float(b.hinge), 0.0, 0.0)):
+            shown = shown.model_copy(update={"note": HINGE_INSIDE})
+        out.append((shape, shown))
+    return out
 
 
 def feasible_of(req: TwoBodyRequest, shapes, equilibria) -> list[bool | None]:

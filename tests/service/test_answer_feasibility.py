@@ -85,6 +85,22 @@ def test_feasible_only_lists_the_feasible_ones_passing_select(client, example, s
     assert "feasible_only" not in d["parameters"]["input"] and "select" not in d["parameters"]["input"]
 
 
+def test_hinges_inside_both_boxes_make_every_orientation_infeasible(client):
+    # 4 m x 2 m x 2 m boxes hinged 1 m from their centres: the hinge lies inside both
+    cube = {"mass": 6, "inertia": {"A": 3, "B": 8, "C": 10}, "shape": {"box": [4, 2, 2]}}
+    body = {
+        "body1": {**cube, "hinge": 1},
+        "body2": {**cube, "inertia": {"A": 4, "B": 9, "C": 11}, "hinge": -1},
+    }
+    d = client.post(TWO, json=body).json()
+    assert d["count"] > 0 and d["feasibility"]["feasible_count"] == 0
+    assert all("hinge" in s["note"] for s in d["feasibility"]["shapes"])
+    assert client.post(TWO, json={**body, "feasible_only": True}).json()["equilibria"] == []
+    assert all(
+        s.get("note") is None for s in client.post(TWO, json=PHYSICAL_EXAMPLE).json()["feasibility"]["shapes"]
+    )
+
+
 def test_small_boxes_on_long_hinges_are_always_feasible(client):
     body = {
         "body1": {**PHYSICAL_EXAMPLE["body1"], "shape": {"box": ["1/10", "1/10", "1/10"]}},
