@@ -16,11 +16,20 @@ from pydantic import BaseModel, Field, StrictBool, field_validator, model_valida
 
 from schemas.common import (
     DIRECTION_COSINES,
+    FEASIBLE,
+    FEASIBLE_ONLY,
+    QUATERNION,
+    SELECT,
+    SHAPE,
     AlignmentOut,
     Certificate,
     FamilyOut,
+    FeasibilityOut,
     InertiaIn,
     Matrix3,
+    Quaternion,
+    Select,
+    ShapeIn,
     Stability,
     Strict,
     positive_mass,
@@ -65,6 +74,14 @@ def physical_tensor(J: list[list[Fraction]]) -> str | None:
     return None
 
 
+def has_equivalent_box(J: tuple[tuple[Fraction, ...], ...]) -> bool:
+    """Is there a uniform box of nonzero sides with this inertia tensor? Its sides squared are 12 / mass times the
+    eigenvalues of the second moment tr(J)/2 I - J (positive semidefinite), so exactly when that is invertible."""
+    half = (J[0][0] + J[1][1] + J[2][2]) / 2
+    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
+    return _det(S) != 0
+
+
 class ChainBodyIn(Strict):
     """One body of the chain: mass, inertia (principal moments or a full tensor in body axes), hinge points."""
 
@@ -84,6 +101,11 @@ class ChainBodyIn(Strict):
     next: list[Exact] | None = Field(
         None,
         description="[x, y, z], m: the hinge with the next body, from this body's centre of mass, in body axes",
+    )
+
+    shape: ShapeIn | None = Field(
+        None,
+        description=SHAPE + "; for a full inertia_tensor the equivalent box lies along its principal axes",
     )
 
     _mass = field_validator("mass")(positive_mass)
@@ -125,6 +147,8 @@ class ChainRequest(Strict):
         False,
         description="true: every body's y axis on the orbit normal (cylindrical hinges), as in seed 000",
     )
+    select: Select = Field("all", description=SELECT)
+    feasible_only: StrictBool = Field(False, description=FEASIBLE_ONLY)
 
     model_config = {"extra": "forbid", "json_schema_extra": {"examples": [WORKED_EXAMPLE]}}
 
@@ -142,6 +166,10 @@ class ChainRequest(Strict):
                 raise ValueError("the last body has no next hinge")
             if i < n and b.next is None:
                 raise ValueError(f"body {i} needs next (its hinge with body {i + 1})")
+            if self.feasible_only and b.shape is None and not has_equivalent_box(b.tensor()):
+                raise ValueError(
+                    f"feasible_only: body {i} has no equivalent box (a side would be zero: a rod or plate); give its shape"
+                )
         return self
 
 
@@ -153,7 +181,9 @@ class ChainEquilibriumOut(BaseModel):
         description="each true direction cosine lies within this distance of the given one"
     )
     exact_zeros: list[str] = Field(description="unknowns proven to be exactly zero")
+    quaternion: list[Quaternion] = Field(description="one per body, in chain order: " + QUATERNION)
     alignment: AlignmentOut
+    feasible: bool | None = Field(description=FEASIBLE)
     pitch: list[float] | None = Field(
         None,
         description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians: body i turned by alpha_i "
@@ -182,13 +212,22 @@ class ChainResponse(BaseModel):
         description="rows 2, 3 of each body (a21..a33, b21.., ...), or s_i, c_i if planar"
     )
     input: dict = Field(description="the request as read, exact (masses kg, moments kg m^2, hinge points m)")
-    count: int = Field(description="number of real isolated equilibria")
+    count: int = Field(
+        description="number of real isolated equilibria: all of them, whatever `select` (see `listed`)"
+    )
+    select: str = Field(description="the request's `select`: which equilibria are listed, by verdict")
+    listed: int = Field(
+        description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
+    )
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
     complex_count: int = Field(description="certified complex solutions, real ones included")
     degree: int | None = Field(
         description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
     )
     certificate: Certificate
+    feasibility: FeasibilityOut = Field(
+        description="the shapes `feasible` used and how many equilibria are feasible"
+    )
     equilibria: list[ChainEquilibriumOut]
     families: list[FamilyOut]
     symmetries: SymmetriesOut
