@@ -1,6 +1,7 @@
 """The `orbeq` command line.
 
     orbeq call PATH FILE            POST the JSON in FILE (- for stdin) to PATH of the application, in process
+                                    (a model's equilibria: its pipeline alone, no budget, a progress bar)
     orbeq serve --host H --port P   start the HTTP server (settings from ORBEQ_* variables, see service.settings)
     orbeq job submit PATH FILE      submit a job to a running server, print its id (--wait: wait and print the result)
     orbeq job status ID             print the job's state, progress and result
@@ -43,24 +44,74 @@ def _payload(response) -> Any:
 def call(path: str, source: str, out: TextIO | None = None) -> int:
     """POST the JSON in `source` to `path` of the same application the server runs; 0 on 2xx.
 
-    Jobs submitted this way are stored (ORBEQ_DB) and left to a running server to execute.
+    A model's equilibria (service.pipelines) are answered by its pipeline alone, the one the route runs, without
+    the web stack: no synchronous budget (the work is the caller's own), a progress bar on a terminal, nothing
+    stored. A body the request model refuses, and every other path, go through the application itself (its
+    422, its stored answers). Jobs submitted this way are stored (ORBEQ_DB) and left to a running server.
     """
-    from fastapi.testclient import TestClient
-
-    from service.app import create_app
-    from service.settings import Settings
-
     out = out or sys.stdout
     try:
         body = _read_body(source)
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         _print_json({"detail": f"cannot read request body: {exc}"}, out)
         return 1
+    text = _pipeline_answer(path, body)
+    if text is not None:
+        out.write(
+            text if not (hasattr(out, "isatty") and out.isatty()) else json.dumps(json.loads(text), indent=2)
+        )
+        out.write("\n")
+        return 0
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.settings import Settings
+
     app = create_app(Settings.from_env().with_(run_jobs=False))
     with TestClient(app, raise_server_exceptions=False) as client:
         response = client.post(path, json=body)
     _print_answer(response, out)
     return 0 if 200 <= response.status_code < 300 else 1
+
+
+def _pipeline_answer(path: str, body: object) -> str | None:
+    """The JSON answer of the path's pipeline (service.pipelines), or None: no pipeline, or a body it refuses."""
+    import math
+
+    from pydantic import ValidationError
+
+    from service.pipelines import pipeline
+
+    found = pipeline(path)
+    if found is None:
+        return None
+    try:
+        req = found.Request.model_validate(body)
+    except ValidationError:
+        return None
+    from service.budget import Budget
+    from service.progress import reporting_to
+
+    with _progress_bar() as report, reporting_to(report):
+        answer = found.answer(req, Budget(math.inf))
+    return answer.model_dump_json()
+
+
+def _progress_bar():
+    """A context giving a progress callback: a bar on a terminal's stderr, else nothing drawn."""
+    from contextlib import contextmanager, nullcontext
+
+    if not sys.stderr.isatty():
+        return nullcontext(lambda fraction: None)
+
+    @contextmanager
+    def bar():
+        from tqdm import tqdm
+
+        with tqdm(total=100, unit="%", file=sys.stderr, leave=False) as t:
+            yield lambda fraction: t.update(max(0, round(100 * fraction) - t.n))
+
+    return bar()
 
 
 def _print_answer(response, out: TextIO) -> None:

@@ -13,7 +13,7 @@ from typing import Any
 from fastapi import Request
 
 from service.atlas_store import PointStore
-from service.errors import Budget
+from service.budget import Budget
 from service.jobs import answer_key, running_job
 from service.runner import JobRunner
 from service.settings import Settings

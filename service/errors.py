@@ -18,8 +18,6 @@ A model route that can foresee long work takes the budget as a dependency and ra
 from __future__ import annotations
 
 import logging
-import math
-from dataclasses import dataclass
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -27,47 +25,10 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 
+from service.budget import UseAJob
 from service.jobs import JOBS_PATH
 
 log = logging.getLogger("orbeq.errors")
-
-
-class UseAJob(Exception):
-    """This request is too long for a synchronous answer: submit it to /v1/jobs."""
-
-    status_code = 413
-
-    def __init__(
-        self, reason: str, estimated_seconds: float | None = None, budget_seconds: float | None = None
-    ):
-        super().__init__(reason)
-        self.reason = reason
-        self.estimated_seconds = estimated_seconds
-        self.budget_seconds = budget_seconds
-
-
-@dataclass(frozen=True)
-class Budget:
-    """Seconds a request may take before it must go through a job; unlimited inside a job."""
-
-    seconds: float
-
-    @property
-    def unlimited(self) -> bool:
-        return math.isinf(self.seconds)
-
-    def allows(self, estimated_seconds: float) -> bool:
-        return estimated_seconds <= self.seconds
-
-    def require(self, estimated_seconds: float, what: str = "this request") -> None:
-        """Raise `UseAJob` when `estimated_seconds` exceeds the budget."""
-        if not self.allows(estimated_seconds):
-            raise UseAJob(
-                f"{what} would take about {estimated_seconds:.3g} s, more than the synchronous budget of "
-                f"{self.seconds:.3g} s",
-                estimated_seconds,
-                self.seconds,
-            )
 
 
 QUOTE_CHARS = 64

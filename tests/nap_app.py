@@ -11,8 +11,8 @@ from fastapi import APIRouter, Depends
 from pydantic import BaseModel, ConfigDict, Field
 
 from service.app import create_app
+from service.budget import Budget
 from service.deps import sync_budget
-from service.errors import Budget
 from service.progress import current_progress
 from service.settings import Settings
 

@@ -31,9 +31,9 @@ from schemas.atlas import (
 )
 from service.atlas_runner import PointCounter, cluster_client, job_scheduler
 from service.atlas_store import PointStore
+from service.budget import Budget, UseAJob
 from service.cost import atlas_point_seconds
 from service.deps import get_point_store, sync_budget
-from service.errors import Budget, UseAJob
 from service.jobs import running_job
 from service.progress import current_progress
 

@@ -15,8 +15,8 @@ from mechanics.core import feasibility as F
 from schemas.chain import ChainEquilibriumOut, ChainRequest, ChainResponse, SymmetriesOut, has_equivalent_box
 from schemas.common import ShapeOut
 from service import presenters as P
+from service.budget import Budget, UseAJob
 from service.deps import sync_budget
-from service.errors import Budget, UseAJob
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/chain", tags=["chain"])

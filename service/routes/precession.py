@@ -18,8 +18,8 @@ from schemas.precession import (
     StabilityResponse,
     stability_response,
 )
+from service.budget import Budget
 from service.deps import sync_budget
-from service.errors import Budget
 from service.progress import current_progress
 
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])

@@ -20,9 +20,9 @@ from mechanics.drawing.spatial import (
 )
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
 from schemas.two_body import TwoBodyRequest, TwoBodyResponse
+from service.budget import Budget
 from service.deps import StoredJson, stored_json, sync_budget
-from service.errors import Budget
-from service.routes.two_body import answer
+from service.pipelines.two_body import answer
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
 

@@ -112,3 +112,51 @@ def test_job_cancel_stops_a_job_and_refuses_a_finished_one(server, tmp_path, cap
     capsys.readouterr()
     assert main(["job", "--url", server, "cancel", "0000"]) == 1  # 404
     assert "no job" in json.loads(capsys.readouterr().out)["detail"]
+
+
+def _without_seconds(answer: dict) -> dict:
+    return {k: v for k, v in answer.items() if k != "seconds"}
+
+
+@pytest.mark.parametrize(
+    "path, body",
+    [
+        (
+            "/v1/two-body/equilibria",
+            {
+                "body1": {"mass": 117, "inertia": {"A": 31, "B": 43, "C": 52}, "hinge": "7/5"},
+                "body2": {"mass": 13, "inertia": {"A": 3, "B": 11, "C": "25/2"}, "hinge": "-9/4"},
+                "select": "not-unstable",
+            },
+        ),
+        ("/v1/two-body/equilibria", {"dimensionless": {"m1": "2/3", "m2": -3, "n1": "5/4", "n2": "-7/2"}}),
+        ("/v1/rigid-body/equilibria", {"inertia": {"A": 3, "B": "41/10", "C": 5}}),
+    ],
+)
+def test_call_runs_the_pipeline_to_the_same_answer_as_the_service(tmp_path, monkeypatch, path, body):
+    """`orbeq call` answers a model's equilibria by its pipeline alone: the same answer as the application's."""
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.settings import Settings
+
+    monkeypatch.setenv("ORBEQ_DB", str(tmp_path / "cli.db"))
+    f = tmp_path / "body.json"
+    f.write_text(json.dumps(body))
+    out = io.StringIO()
+    assert call(path, str(f), out) == 0
+    mine = json.loads(out.getvalue())
+    app = create_app(Settings.from_env().with_(run_jobs=False, store_results=False))
+    with TestClient(app) as client:
+        theirs = client.post(path, json=body)
+    assert theirs.status_code == 200
+    assert _without_seconds(mine) == _without_seconds(theirs.json())
+
+
+def test_call_refers_a_refused_body_to_the_service(tmp_path, monkeypatch):
+    monkeypatch.setenv("ORBEQ_DB", str(tmp_path / "cli.db"))
+    f = tmp_path / "body.json"
+    f.write_text(json.dumps({"inertia": {"A": 3, "B": 4, "C": 99}}))  # breaks the triangle inequality
+    out = io.StringIO()
+    assert call("/v1/rigid-body/equilibria", str(f), out) == 1
+    assert "detail" in json.loads(out.getvalue())

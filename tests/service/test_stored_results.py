@@ -17,8 +17,8 @@ from fastapi.testclient import TestClient
 from metrics_text import samples
 from pydantic import BaseModel, ConfigDict, Field
 
+from service.budget import Budget
 from service.deps import sync_budget
-from service.errors import Budget
 from service.fingerprint import code_fingerprint
 from service.jobs import execute_job
 from service.settings import Settings
