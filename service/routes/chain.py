@@ -115,6 +115,7 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
 @router.post(
     "/equilibria",
     response_model=ChainResponse,
+    summary="Every equilibrium of a chain of 1-6 hinged bodies, certified, with verdicts",
     responses={413: {"description": "A chain whose solve does not fit the synchronous budget: use /v1/jobs"}},
 )
 def equilibria(req: ChainRequest, budget: Budget = Depends(sync_budget)) -> ChainResponse:

@@ -25,7 +25,11 @@ from service.progress import current_progress
 router = APIRouter(prefix="/v1/cylindrical-precession", tags=["cylindrical precession"])
 
 
-@router.post("/stability", response_model=StabilityResponse)
+@router.post(
+    "/stability",
+    response_model=StabilityResponse,
+    summary="Stability of the cylindrical precession on an elliptic orbit (monodromy, resonances)",
+)
 def stability(request: StabilityRequest) -> StabilityResponse:
     """Monodromy, first-approximation verdict, multipliers, Table 2 lambdas, resonances, section-3 verdict."""
     params = PrecessionParameters(float(request.alpha), float(request.eccentricity), float(request.beta))
@@ -41,7 +45,11 @@ def chart_seconds(request: ChartRequest) -> float:
     return request.e_points * request.alpha_points * request.steps * SECONDS_PER_POINT_STEP
 
 
-@router.post("/chart", response_model=None)
+@router.post(
+    "/chart",
+    response_model=None,
+    summary="The (e, alpha) stability chart of the precession (JSON, PNG or SVG)",
+)
 def chart(request: ChartRequest, budget: Budget = Depends(sync_budget)):
     """The (e, alpha) stability chart (Figures 1-3): JSON grid + figure, or the bare PNG/SVG with "format".
 

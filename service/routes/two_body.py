@@ -15,6 +15,7 @@ router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
 @router.post(
     "/equilibria",
     response_model=TwoBodyResponse,
+    summary="Every equilibrium of two hinged bodies (seed 001), certified, with verdicts and quaternions",
     responses={
         413: {"description": "Parameters whose solve takes longer than the synchronous budget: use /v1/jobs"}
     },
