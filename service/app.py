@@ -296,7 +296,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             },
         )
 
-    @app.get("/metrics", tags=["service"], summary="Prometheus metrics", response_class=Response)
+    @app.get(
+        "/metrics",
+        tags=["service"],
+        summary="Metrics of requests, jobs and solves (Prometheus text)",
+        response_class=Response,
+    )
     def prometheus(request: Request) -> Response:
         body, content_type = request.app.state.metrics.render()
         return Response(content=body, media_type=content_type)
