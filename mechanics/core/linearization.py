@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from flint import fmpq
 
 from mechanics.core.generated import cached_code
 from mechanics.core.intervals import is_exact, to_arb
@@ -93,10 +94,16 @@ def certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
 
 
 def _lift(values: list) -> list:
-    """All exact (int/Fraction) stay exact; otherwise every value becomes a ball (floats at their binary value)."""
+    """All exact (int/Fraction) stay exact, as FLINT rationals (fast); otherwise every value becomes a ball (floats at
+    their binary value)."""
     if all(is_exact(v) for v in values):
-        return [Fraction(v) for v in values]
+        return [fmpq(int(Fraction(v).numerator), int(Fraction(v).denominator)) for v in values]
     return [to_arb(v) for v in values]
+
+
+def _as_fraction(X: list[list]) -> list[list]:
+    """Exact entries (FLINT rationals) as Fractions, the type of exact answers; balls as they are."""
+    return [[Fraction(int(x.p), int(x.q)) if isinstance(x, fmpq) else x for x in row] for row in X]
 
 
 def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:
@@ -138,7 +145,7 @@ def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:
                     X[idx[a]][idx[b]] += B[a][b]
     Rv = [[[flat[i][3 * m + c] for c in range(3)] for m in range(3)] for i in range(k)]
     K = hessian(potential_coefficients(chain), Rv)
-    return Pencil(M=M, G=G, K=K)
+    return Pencil(M=_as_fraction(M), G=_as_fraction(G), K=K)
 
 
 def frozen_coordinates(chain: HingedChain) -> tuple[int, ...]:

@@ -94,7 +94,14 @@ def _args(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     args = flat + list(coeffs.D1) + list(coeffs.D3) + Ns
     if any(isinstance(x, arb) for x in args):  # Fraction * arb is not defined: lift exact rationals to balls
         args = [arb(fmpq(x.numerator, x.denominator)) if isinstance(x, Fraction) else x for x in args]
+    elif all(isinstance(x, (int, Fraction, fmpq)) for x in args):  # exact: FLINT's rationals, 5-10x Python's
+        args = [x if isinstance(x, fmpq) else fmpq(int(x.numerator), int(x.denominator)) for x in args]
     return args
+
+
+def _exact(x: Any) -> Any:
+    """A FLINT rational back as a Fraction (exact answers are Fractions); anything else as it is."""
+    return Fraction(int(x.p), int(x.q)) if isinstance(x, fmpq) else x
 
 
 def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
@@ -105,19 +112,20 @@ def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
 def potential(coeffs: PotentialCoefficients, Rs: Sequence) -> Any:
     """V at R_1..R_k (SPEC.md V), in the number type of the inputs (float, Fraction, flint.arb)."""
     _check(coeffs, Rs)
-    return quotient(compiled_potential(coeffs.k).value(*_args(coeffs, Rs)), 2)
+    return quotient(_exact(compiled_potential(coeffs.k).value(*_args(coeffs, Rs))), 2)
 
 
 def gradient(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     """dV/dtheta_i at theta = 0, body i turned about its x, y, z axes: the multiplied-out equations of SPEC.md (2.1)."""
     _check(coeffs, Rs)
-    return [quotient(g, 2) for g in compiled_potential(coeffs.k).gradient(*_args(coeffs, Rs))]
+    return [quotient(_exact(g), 2) for g in compiled_potential(coeffs.k).gradient(*_args(coeffs, Rs))]
 
 
 def hessian(coeffs: PotentialCoefficients, Rs: Sequence) -> list[list]:
     """3k x 3k matrix d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0 (tangent-space Hessian), as nested lists."""
     _check(coeffs, Rs)
-    return [[quotient(h, 4) for h in row] for row in compiled_potential(coeffs.k).hessian(*_args(coeffs, Rs))]
+    H = compiled_potential(coeffs.k).hessian(*_args(coeffs, Rs))
+    return [[quotient(_exact(h), 4) for h in row] for row in H]
 
 
 def as_fraction_matrix(R) -> list[list[Fraction]]:
