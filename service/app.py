@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import sqlite3
@@ -16,8 +17,8 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from service.docs import install_docs
 from service.errors import install_error_handlers
 from service.fingerprint import code_fingerprint, engine_versions
-from service.gate import BodyLimit, Isolated
-from service.isolation import in_child
+from service.gate import LARGE_BODY, BodyLimit, Isolated
+from service.isolation import Stopped, in_child, run_isolated
 from service.jobs import (
     PostRoutes,
     answer_version,
@@ -95,7 +96,7 @@ class StoredAnswers:
             await self.app(scope, receive, send)
             return
         body, receive = await _read_body(receive)
-        key = await run_in_threadpool(_key_of, self.api, path, route, body)
+        key = await run_in_threadpool(key_apart, self.api, path, route, body)
         if (
             key is None
         ):  # not JSON, or refused by the route's model: the route answers (422), nothing is stored
@@ -170,6 +171,16 @@ def _key_of(app: FastAPI, path: str, route, body: bytes) -> str | None:
     return None if canonical is None else request_key(path, canonical, answer_version(app))
 
 
+def key_apart(app: FastAPI, path: str, route, body: bytes) -> str | None:
+    """`_key_of`, computed in a child process for a large body (`service.gate.LARGE_BODY`): none if that fails."""
+    if len(body) <= LARGE_BODY:
+        return _key_of(app, path, route, body)
+    try:
+        return run_isolated(_key_of, (app, path, route, body), seconds=30.0)
+    except Stopped:
+        return None
+
+
 async def _read_body(receive: Receive) -> tuple[bytes, Receive]:
     """The whole request body, and a `receive` that replays it before passing on to the real one."""
     chunks = []
@@ -231,6 +242,7 @@ def _install_stop_handlers(app: FastAPI) -> None:
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    gc.freeze()  # the loaded code and data are permanent: the collector no longer walks them on every full pass
     app.state.runner.start()
     try:
         yield

@@ -96,6 +96,29 @@ def exact_numbers(body: bytes) -> bytes:
         return body
 
 
+LARGE_BODY = 64 * 1024
+"""Bodies over this many bytes are read in a forked child: building a megabyte of nested JSON values in the server
+holds its GIL (allocation, the collector) long enough to stall the event loop even from a worker thread."""
+
+
+def _rewritten(body: bytes) -> bytes | None:
+    """In the child: `exact_numbers(body)`, None when unchanged (nothing to send back)."""
+    out = exact_numbers(body)
+    return None if out is body else out
+
+
+def exact_numbers_apart(body: bytes, memory_bytes: int | None = None) -> bytes:
+    """`exact_numbers(body)`, computed in a child process for a large body (unchanged if that child fails)."""
+    if len(body) <= LARGE_BODY:
+        return exact_numbers(body)
+    try:
+        out = run_isolated(_rewritten, (body,), seconds=30.0, memory_bytes=memory_bytes)
+    except Stopped as exc:
+        log.warning("could not read a body of %d bytes for long numbers: %s", len(body), exc)
+        return body
+    return body if out is None else out
+
+
 class _Exact(str):
     """A number's text carried through `json.dumps` as a string."""
 
@@ -171,7 +194,10 @@ PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure")
 
 def answered_at_once(route, path: str, body: bytes, budget_seconds: float) -> bool:
     """True when the route answers without computing: its model refuses the body (422), or (on the paths that
-    estimate it the same way) the estimate is over the budget (413). Those need neither a slot nor a child."""
+    estimate it the same way) the estimate is over the budget (413). Those need neither a slot nor a child.
+    A large body is not read here (in the server) at all: the child reads it and answers, 422 as the case may be."""
+    if len(body) > LARGE_BODY:
+        return False
     if refused(route, body):
         return True
     if path not in PRECHECKED:
@@ -218,7 +244,7 @@ class BodyLimit:
             )
             return
         if scope.get("path", "").startswith("/v1/") and body:
-            body = await run_in_threadpool(exact_numbers, body)
+            body = await run_in_threadpool(exact_numbers_apart, body, self.settings.memory_bytes)
         await self.app(scope, _replaying(body, receive), send)
 
 

@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Depends, HTTPException, Request
+import email.message
+import json
+from collections.abc import Callable, Coroutine
+from typing import Any
+
+from fastapi import APIRouter, Depends, FastAPI, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
+from fastapi.routing import APIRoute
+from pydantic import ValidationError
+from starlette.concurrency import run_in_threadpool
+from starlette.responses import Response
 
 from schemas.jobs import JobStatus, JobSubmission
 from service.cost import request_estimate
 from service.deps import get_runner, get_store
 from service.errors import shorten
+from service.isolation import Stopped, run_isolated
 from service.jobs import (
     JOBS_PATH,
     answer_key,
@@ -21,7 +31,129 @@ from service.jobs import (
 from service.runner import JobRunner
 from service.store import Job, Store
 
-router = APIRouter(tags=["jobs"])
+
+def is_json_content(content_type: str | None) -> bool:
+    """What FastAPI parses as JSON: application/json or application/*+json (no content type: not JSON, strict)."""
+    if not content_type:
+        return False
+    message = email.message.Message()
+    message["content-type"] = content_type
+    subtype = message.get_content_subtype()
+    return message.get_content_maintype() == "application" and (
+        subtype == "json" or subtype.endswith("+json")
+    )
+
+
+LARGE_BODY = 64 * 1024
+"""Bodies over this many bytes are read in a forked child (`service.isolation`), smaller ones in a worker thread."""
+
+READ_SECONDS = 30.0
+"""Wall clock allowed to read one body (1 MiB of the deepest JSON Python reads takes well under a second)."""
+
+
+def _brief(errors: list[dict]) -> list[dict]:
+    """Validation errors without their inputs (which may be the whole body): location, message, type."""
+    return [
+        {"loc": tuple(e.get("loc", ())), "msg": e.get("msg", ""), "type": e.get("type", "")} for e in errors
+    ]
+
+
+def parse_submission(body: bytes) -> JobSubmission:
+    """`body` read as FastAPI reads a JobSubmission (json.loads, then the model, from attributes).
+
+    Raises what FastAPI would meet: `json.JSONDecodeError`, another ValueError or `RecursionError` (its 422
+    `json_invalid`, its 400), or `RequestValidationError` with the locations FastAPI gives (prefixed by "body")."""
+    value = json.loads(body)
+    try:
+        return JobSubmission.model_validate(value, from_attributes=True)
+    except ValidationError as exc:
+        errors = [{**e, "loc": ("body", *e.get("loc", ()))} for e in exc.errors(include_url=False)]
+        raise RequestValidationError(_brief(errors)) from None
+
+
+def read_submission(app: FastAPI, body: bytes, whole: bool) -> tuple[str, Any]:
+    """The outcome of reading `body`: ("ok", JobSubmission), ("raise", the parse error), ("invalid", errors).
+
+    With `whole`, the request is also checked against its path (`checked_submission`), so that a large body
+    comes back as a verdict, never as the large value itself (this runs in a child process then)."""
+    try:
+        submission = parse_submission(body)
+        if whole:
+            checked_submission_of(app, submission)
+    except RequestValidationError as exc:
+        return "invalid", _brief(list(exc.errors()))
+    except (ValueError, RecursionError) as exc:  # JSONDecodeError is a ValueError
+        return "raise", exc
+    return "ok", submission
+
+
+async def _read(app: FastAPI, body: bytes) -> tuple[str, Any]:
+    """`read_submission` off the event loop: a thread for a small body, a child process for a large one."""
+    if len(body) <= LARGE_BODY:
+        return await run_in_threadpool(read_submission, app, body, False)
+    settings = getattr(app.state, "settings", None)
+    memory = settings.memory_bytes if settings is not None else None
+    try:
+        return await run_in_threadpool(
+            run_isolated, read_submission, (app, body, True), seconds=READ_SECONDS, memory_bytes=memory
+        )
+    except Stopped as exc:
+        raise HTTPException(status_code=413, detail=f"reading this request body {exc}") from None
+
+
+class _ParsedRequest(Request):
+    """A request whose JSON body was read off the event loop: `json()` hands FastAPI the JobSubmission (which it
+    takes as it is, without validating it again) or raises the parse error met there."""
+
+    raw: bytes = b""
+    parsed: Any = None
+    failure: BaseException | None = None
+
+    async def body(self) -> bytes:
+        return self.raw
+
+    async def json(self) -> Any:
+        if self.failure is not None:
+            raise self.failure
+        return self.parsed
+
+
+class BodyOffTheLoop(APIRoute):
+    """The jobs routes: a JSON body is parsed and validated off the event loop, never on it.
+
+    Every other route's body is parsed off the loop by the middlewares (`service.gate`, `service.app`); FastAPI
+    itself runs `json.loads` and the model on the event loop, where 1 MiB of deep JSON took about half a second.
+    A large body is read in a child process: a megabyte of nested lists built in the server holds its GIL (their
+    allocation and collection) long enough to stall every other request even from a thread. The answers are
+    FastAPI's: the same 422 locations, types and messages, the same 400 for JSON too deep to read.
+    """
+
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        handle = super().get_route_handler()
+
+        async def handler(request: Request) -> Response:
+            if request.method not in ("POST", "PUT", "PATCH") or not is_json_content(
+                request.headers.get("content-type")
+            ):
+                return await handle(request)
+            body = await request.body()
+            if not body:
+                return await handle(request)
+            kind, value = await _read(request.app, body)
+            if kind == "invalid":
+                raise RequestValidationError(value)
+            parsed = _ParsedRequest(request.scope, request.receive)
+            parsed.raw = body
+            if kind == "ok":
+                parsed.parsed = value
+            else:
+                parsed.failure = value
+            return await handle(parsed)
+
+        return handler
+
+
+router = APIRouter(tags=["jobs"], route_class=BodyOffTheLoop)
 
 
 def job_status(job: Job) -> JobStatus:
@@ -41,7 +173,12 @@ def job_status(job: Job) -> JobStatus:
 
 def checked_submission(submission: JobSubmission, request: Request) -> JobSubmission:
     """422 unless the path is a POST route of this API and the request validates against it."""
-    route = find_post_route(request.app, submission.path)
+    return checked_submission_of(request.app, submission)
+
+
+def checked_submission_of(app: FastAPI, submission: JobSubmission) -> JobSubmission:
+    """`checked_submission` for the routes of `app`."""
+    route = find_post_route(app, submission.path)
     if route is None:
         raise RequestValidationError(
             [
