@@ -30,13 +30,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from itertools import product
 
 import sympy as sp
 
-from groebner import System, solve
+from groebner import Component, System, solve
 from mechanics.core.orientation import pitch_matrix
 from mechanics.core.parameters import HingedBody, Inertia
 from mechanics.core.rationals import to_fraction, to_sympy
@@ -229,22 +229,23 @@ class PlanarEquilibrium:
 
 
 @dataclass(frozen=True)
-class Family:
-    """A family of equilibria of one group: sin alpha = base + sum_k t_k directions[k], cos^2 = 1 - sin^2.
+class Family(Component):
+    """A family of equilibria of one group: a `groebner.Component` of (10), with its exact parametrisation
+    sin alpha = base + sum_k t_k directions[k], cos^2 = 1 - sin^2.
 
-    Bodies whose sine is constant on the family keep the cosine sign `cos_sign[i]` (0 when the sine varies, the
-    cosine then takes both signs along the family); `t_range` is the real parameter interval for dimension 1.
+    As a Component: `dimension` (the number of directions), `equations` (sin alpha_i = sigma_i for the group's
+    bodies, then the group's brackets of (10)), `zero_variables` (the cosines c_i of the group's bodies) and
+    `real_sample` (s1, c1, s2, c2, s3, c3 of `sample()`'s member). A Component alone keeps no parametrisation, which
+    the answer lists (`parametrisation`, `cos_sign`, the sample member), hence the fields below; build one with
+    `family`. Bodies whose sine is constant on the family keep the cosine sign `cos_sign[i]` (0 when the sine varies,
+    the cosine then takes both signs along the family); `t_range` is the real parameter interval for dimension 1.
     """
 
-    group: str
-    base: tuple[Fraction, ...]
-    directions: tuple[tuple[Fraction, ...], ...]
-    cos_sign: tuple[int, ...]
-    t_range: tuple[Fraction, Fraction] | None
-
-    @property
-    def dimension(self) -> int:
-        return len(self.directions)
+    group: str = ""
+    base: tuple[Fraction, ...] = ()
+    directions: tuple[tuple[Fraction, ...], ...] = ()
+    cos_sign: tuple[int, ...] = ()
+    t_range: tuple[Fraction, Fraction] | None = None
 
     @property
     def varying(self) -> tuple[int, ...]:
@@ -254,21 +255,9 @@ class Family:
         """The sines at parameter t (one value per direction)."""
         return tuple(self.base[j] + sum(tk * d[j] for tk, d in zip(t, self.directions)) for j in range(3))
 
-    def equations(self) -> tuple[str, ...]:
-        """Defining equations: cos alpha_i = 0 for the group's zeros, then the group's brackets of (10)."""
-        return tuple(self._equations)
-
-    _equations: tuple[str, ...] = field(default=(), compare=False)
-
     def sample(self, t: Sequence | None = None) -> tuple[float, ...]:
         """Pitch angles of one member (the middle of the real range by default; positive cosines where they vary)."""
-        if t is None:
-            t = [(self.t_range[0] + self.t_range[1]) / 2] if self.t_range else [0] * self.dimension
-        s = [float(x) for x in self.sines(t)]
-        s = [max(-1.0, min(1.0, x)) for x in s]
-        return tuple(
-            math.atan2(x, (self.cos_sign[j] or 1) * math.sqrt(max(0.0, 1 - x * x))) for j, x in enumerate(s)
-        )
+        return tuple(math.atan2(x, c) for x, c in _sines_cosines(self, t))
 
     def parametrisation(self) -> dict:
         """Human-readable parametrisation: sin alpha_i as affine functions of t (t1, t2, ... for dimension > 1)."""
@@ -288,6 +277,39 @@ class Family:
         if self.t_range is not None:
             out["t_range"] = [str(self.t_range[0]), str(self.t_range[1])]
         return out
+
+
+def _sines_cosines(f: Family, t: Sequence | None = None) -> list[tuple[float, float]]:
+    """(sin alpha_j, cos alpha_j) of one member as floats (the middle of the real range by default)."""
+    if t is None:
+        t = [(f.t_range[0] + f.t_range[1]) / 2] if f.t_range else [0] * f.dimension
+    s = [max(-1.0, min(1.0, float(x))) for x in f.sines(t)]
+    return [(x, (f.cos_sign[j] or 1) * math.sqrt(max(0.0, 1 - x * x))) for j, x in enumerate(s)]
+
+
+def family(
+    group: str,
+    base: tuple[Fraction, ...],
+    directions: tuple[tuple[Fraction, ...], ...],
+    cos_sign: tuple[int, ...],
+    t_range: tuple[Fraction, Fraction] | None,
+    equations: tuple[str, ...],
+) -> Family:
+    """The family of `group` through `base` along `directions`, with its Component data filled in."""
+    shape = Family(
+        dimension=len(directions),
+        equations=equations,
+        group=group,
+        base=base,
+        directions=directions,
+        cos_sign=cos_sign,
+        t_range=t_range,
+    )
+    return replace(
+        shape,
+        zero_variables=tuple(str(C[i]) for i in sorted(GROUPS[group])),
+        real_sample=tuple(v for pair in _sines_cosines(shape) for v in pair),
+    )
 
 
 @dataclass(frozen=True)
@@ -459,9 +481,7 @@ def _families(c: ChainCoefficients, label: str) -> tuple[list[Family], int]:
             cos_sign = [0, 0, 0]
             for j, sg in zip(fixed, cs):
                 cos_sign[j] = sg
-            out.append(
-                Family(label, tuple(base), tuple(directions), tuple(cos_sign), t_range, _equations=eqs)
-            )
+            out.append(family(label, tuple(base), tuple(directions), tuple(cos_sign), t_range, eqs))
     return out, complex_count
 
 

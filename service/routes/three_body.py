@@ -75,7 +75,7 @@ def response_of(sol: PlanarSolution, chain: ThreeBodyChain, seconds: float) -> C
         ChainFamilyOut(
             group=f.group,
             dimension=f.dimension,
-            equations=list(f.equations()),
+            equations=list(f.equations),
             parametrisation=f.parametrisation(),
             cos_signs=list(f.cos_sign),
             sample=list(f.sample()),

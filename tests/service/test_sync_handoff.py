@@ -1,0 +1,109 @@
+"""Honest budgets (issue 18): a synchronous solve that runs past its wait goes on as a job, answered 202 + Location.
+
+Real `orbeq serve` processes. With ORBEQ_SYNC_SECONDS shrunk below a generic two-body solve (about a second), the
+request is admitted (its estimate is within the budget), runs past the wait and is answered 202 with the job's URL;
+the job finishes with exactly the answer a synchronous run gives, after one solve only (the metrics count the child
+processes by purpose), and the Python client follows the 202 by itself. A cancel kills the handed-off solve.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+
+import httpx
+import psutil
+import pytest
+from servers import poll_job, running_server, server_env
+
+from orbeq.client import Client
+
+PATH = "/v1/two-body/equilibria"
+GENERIC = {"dimensionless": {"m1": "27/10", "m2": "3/7", "n1": "2/9", "n2": "8/5"}}
+
+
+def timeless(answer: dict) -> dict:
+    """An answer without its `seconds` (the wall time of its solve, different on every run)."""
+    return {k: v for k, v in answer.items() if k != "seconds"}
+
+
+def children_started(url: str) -> dict[str, float]:
+    text = httpx.get(url + "/metrics", timeout=10).text
+    return {m[0]: float(m[1]) for m in re.findall(r'^orbeq_children_total\{purpose="(\w+)"\} (\S+)$', text, re.M)}
+
+
+@pytest.fixture(scope="module")
+def synchronous_answer(tmp_path_factory):
+    """The generic point answered synchronously by a server with the default wait."""
+    folder = tmp_path_factory.mktemp("sync")
+    env = server_env(folder / "orbeq.sqlite3", ORBEQ_STORE_RESULTS="0", ORBEQ_CALIBRATE="0")
+    with running_server(env, folder / "server.log") as (_proc, url):
+        answer = httpx.post(url + PATH, json=GENERIC, timeout=120)
+        assert answer.status_code == 200, answer.text
+        return timeless(answer.json())
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_a_solve_past_the_wait_becomes_a_job_with_the_same_answer_and_one_solve(tmp_path, synchronous_answer):
+    env = server_env(tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0")
+    with running_server(env, tmp_path / "server.log") as (_proc, url):
+        before = children_started(url)
+        start = time.perf_counter()
+        answer = httpx.post(url + PATH, json=GENERIC, timeout=60)
+        waited = time.perf_counter() - start
+        assert answer.status_code == 202, answer.text
+        assert waited < 5, waited
+        location = answer.headers["location"]
+        job_id = answer.json()["id"]
+        assert location == f"/v1/jobs/{job_id}" and answer.json()["state"] == "running"
+        done = poll_job(url, job_id, lambda b: b["state"] in ("done", "failed", "cancelled"), timeout=120)
+        assert done["state"] == "done", done
+        assert done["attempts"] == 1 and done["status_code"] == 200
+        assert timeless(done["result"]) == synchronous_answer
+        after = children_started(url)
+        assert after["request"] - before.get("request", 0) == 1, (before, after)
+        assert after["job"] == before.get("job", 0), "the job ran the solve a second time"
+        # the same request again: the job's answer is served from the store, and as a job it is that job
+        again = httpx.post(url + PATH, json=GENERIC, timeout=60)
+        assert again.status_code == 200 and again.headers.get("x-orbeq-stored") == "true"
+        assert again.json() == done["result"]
+        submitted = httpx.post(url + "/v1/jobs", json={"path": PATH, "request": GENERIC}, timeout=30)
+        assert submitted.json()["id"] == job_id
+        assert children_started(url)["request"] == after["request"]
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_the_client_follows_the_202_to_the_answer(tmp_path, synchronous_answer):
+    env = server_env(
+        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0", ORBEQ_STORE_RESULTS="0"
+    )
+    with running_server(env, tmp_path / "server.log") as (_proc, url):
+        orbeq = Client(url, poll=0.2)
+        assert timeless(orbeq.post(PATH, GENERIC, progress=False)) == synchronous_answer
+        started = children_started(url)
+        assert started["request"] == 1 and started["job"] == 0, started
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_cancelling_a_handed_off_job_kills_its_solve(tmp_path):
+    big = "1234567890123456789012345678901234567"  # a slower solve: 37-digit rationals
+    hostile = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3", "n2": "5/7"}}
+    env = server_env(
+        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET="100000"
+    )
+    with running_server(env, tmp_path / "server.log") as (proc, url):
+        answer = httpx.post(url + PATH, json=hostile, timeout=60)
+        assert answer.status_code == 202, answer.text
+        job_id = answer.json()["id"]
+        server = psutil.Process(proc.pid)
+        assert server.children(recursive=True), "the handed-off solve should still be running"
+        cancelled = httpx.post(f"{url}/v1/jobs/{job_id}/cancel", timeout=10)
+        assert cancelled.status_code == 200 and cancelled.json()["state"] == "cancelled"
+        deadline = time.monotonic() + 5
+        while [p for p in server.children(recursive=True) if p.status() != psutil.STATUS_ZOMBIE]:
+            assert time.monotonic() < deadline, "the solve outlived its cancelled job"
+            time.sleep(0.1)
+        assert httpx.get(f"{url}/v1/jobs/{job_id}", timeout=10).json()["state"] == "cancelled"
