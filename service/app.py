@@ -6,6 +6,7 @@ import gc
 import json
 import logging
 import sqlite3
+import threading
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
@@ -14,6 +15,7 @@ from fastapi.responses import JSONResponse, Response
 from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.cost import Speed, calibrate
 from service.docs import install_docs
 from service.errors import install_error_handlers
 from service.fingerprint import code_fingerprint, engine_versions
@@ -176,7 +178,7 @@ def key_apart(app: FastAPI, path: str, route, body: bytes) -> str | None:
     if len(body) <= LARGE_BODY:
         return _key_of(app, path, route, body)
     try:
-        return run_isolated(_key_of, (app, path, route, body), seconds=30.0)
+        return run_isolated(_key_of, (app, path, route, body), seconds=30.0, purpose="read")
     except Stopped:
         return None
 
@@ -243,6 +245,10 @@ def _install_stop_handlers(app: FastAPI) -> None:
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     gc.freeze()  # the loaded code and data are permanent: the collector no longer walks them on every full pass
+    if app.state.settings.calibrate:  # a fixed small solve, timed in a child process off the event loop
+        threading.Thread(
+            target=calibrate, args=(app, app.state.speed), name="orbeq-calibration", daemon=True
+        ).start()
     app.state.runner.start()
     try:
         yield
@@ -269,12 +275,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     metrics = Metrics()
     runner = JobRunner(store, settings)
     metrics.watch_jobs(store.counts, lambda: runner.status().running, store.answers_count)
+    speed = Speed()
+    metrics.watch_processes(speed)
     app.state.settings, app.state.store, app.state.runner, app.state.metrics = (
         settings,
         store,
         runner,
         metrics,
     )
+    app.state.speed = speed  # this machine's seconds per cost-model second (service.cost)
     app.state.answer_version = f"{VERSION}+{code_fingerprint()}+{engine_versions()}"
     app.add_middleware(Isolated, api=app, settings=settings)
     if settings.store_results:

@@ -17,12 +17,14 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import json
 import logging
 import threading
 import time
+from collections.abc import Callable
 from decimal import Decimal
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from fastapi import FastAPI
 from starlette.concurrency import run_in_threadpool
@@ -30,7 +32,11 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
 from service.jobs import JOBS_PATH, PostRoutes, is_model_path
+from service.jobs.handoff import Flight, Watch, hand_off
 from service.settings import Settings
+
+if TYPE_CHECKING:
+    from service.cost import Estimate, Speed
 
 log = logging.getLogger("orbeq.gate")
 
@@ -112,7 +118,7 @@ def exact_numbers_apart(body: bytes, memory_bytes: int | None = None) -> bytes:
     if len(body) <= LARGE_BODY:
         return exact_numbers(body)
     try:
-        out = run_isolated(_rewritten, (body,), seconds=30.0, memory_bytes=memory_bytes)
+        out = run_isolated(_rewritten, (body,), seconds=30.0, memory_bytes=memory_bytes, purpose="read")
     except Stopped as exc:
         log.warning("could not read a body of %d bytes for long numbers: %s", len(body), exc)
         return body
@@ -151,8 +157,15 @@ def _replaying(body: bytes, receive: Receive) -> Receive:
 
 
 def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> tuple[int, list, bytes]:
-    """Run in the child: POST `body` to `path` of `app` in process; (status, headers, bytes)."""
+    """Run in the child: POST `body` to `path` of `app` in process; (status, headers, bytes). Estimates in the child
+    use the application's measured speed (`service.cost.use`)."""
     import httpx
+
+    from service import cost
+
+    speed = getattr(app.state, "speed", None)
+    if speed is not None:
+        cost.use(speed)
 
     async def post() -> tuple[int, list, bytes]:
         transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
@@ -192,23 +205,50 @@ PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure")
 """Paths whose routes check the budget with exactly `service.cost.request_estimate`, before any solve."""
 
 
-def answered_at_once(route, path: str, body: bytes, budget_seconds: float) -> bool:
-    """True when the route answers without computing: its model refuses the body (422), or (on the paths that
-    estimate it the same way) the estimate is over the budget (413). Those need neither a slot nor a child.
-    A large body is not read here (in the server) at all: the child reads it and answers, 422 as the case may be."""
+def screened(
+    route, path: str, body: bytes, budget_seconds: float, speed: Speed | None = None
+) -> tuple[bool, Estimate | None]:
+    """(answered at once, the estimate): True when the route answers without computing: its model refuses the body
+    (422), or (on the paths that estimate it the same way) the estimate is over the budget (413). Those need neither
+    a slot nor a child. A large body is not read here (in the server) at all: the child reads it and answers, 422 as
+    the case may be. The estimate (this machine's seconds) is None on paths without one."""
     if len(body) > LARGE_BODY:
-        return False
+        return False, None
     if refused(route, body):
-        return True
-    if path not in PRECHECKED:
-        return False
+        return True, None
     from service.cost import request_estimate
 
     try:
-        estimate = request_estimate(path, json.loads(body))
+        estimate = request_estimate(path, json.loads(body), speed)
     except Exception:  # noqa: BLE001 - no estimate: the child computes and the route decides
-        return False
-    return estimate is not None and estimate.seconds > budget_seconds
+        return False, None
+    over = estimate is not None and path in PRECHECKED and estimate.seconds > budget_seconds
+    return over, estimate
+
+
+def answered_at_once(route, path: str, body: bytes, budget_seconds: float) -> bool:
+    """True when the route answers without computing (`screened`)."""
+    return screened(route, path, body, budget_seconds)[0]
+
+
+MEASURED = ("/v1/two-body/equilibria",)
+"""Paths whose answers time the cost model: one solve each (a figure or an atlas may come from stored answers)."""
+
+
+def recorder(
+    speed: Speed | None, path: str, estimate: Estimate | None, flight: Flight
+) -> Callable[[concurrent.futures.Future], None]:
+    """A done-callback of `flight`: a 200 answer's wall time against its estimate goes to the application's speed."""
+
+    def record(future: concurrent.futures.Future) -> None:
+        if speed is None or estimate is None or path not in MEASURED or not estimate.model:
+            return
+        if future.cancelled() or future.exception() is not None:
+            return
+        if future.result()[0] == 200 and flight.seconds is not None:
+            speed.record(estimate.model, estimate.model_seconds, flight.seconds)
+
+    return record
 
 
 class BodyLimit:
@@ -256,6 +296,10 @@ class Isolated:
         self._route = PostRoutes(api)
         self._slots = threading.BoundedSemaphore(settings.sync_workers)
 
+    @property
+    def _speed(self) -> Speed | None:
+        return getattr(self.api.state, "speed", None)
+
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")
         if scope["type"] != "http" or scope.get("method") != "POST" or not is_model_path(path) or in_child():
@@ -266,7 +310,10 @@ class Isolated:
             await self.app(scope, receive, send)
             return
         body = await read_body(receive, max(self.settings.max_body_bytes, 1) * 4)
-        if await run_in_threadpool(answered_at_once, route, path, body, self.settings.sync_budget_seconds):
+        at_once, estimate = await run_in_threadpool(
+            screened, route, path, body, self.settings.sync_budget_seconds, self._speed
+        )
+        if at_once:
             await self.app(scope, _replaying(body, receive), send)  # 422 or 413 at once: no solve, no child
             return
         scope["route"] = route  # the metrics label this request by its route template
@@ -274,7 +321,9 @@ class Isolated:
         content_type = headers.get(b"content-type", b"application/json").decode("latin-1")
         query = scope.get("query_string", b"").decode("latin-1")
         target = f"{path}?{query}" if query else path
-        await send_answer(send, *await self._isolated(target, body, content_type, receive))
+        await send_answer(
+            send, *await self._isolated(route, target, body, content_type, receive, estimate, not query)
+        )
 
     async def _take_slot(self, wait: float) -> bool:
         """A computing slot within `wait` seconds; waiting holds no thread (threads answer /healthz)."""
@@ -286,7 +335,14 @@ class Isolated:
         return True
 
     async def _isolated(
-        self, path: str, body: bytes, content_type: str, receive: Receive
+        self,
+        route,
+        path: str,
+        body: bytes,
+        content_type: str,
+        receive: Receive,
+        estimate: Estimate | None = None,
+        may_hand_off: bool = True,
     ) -> tuple[int, list, bytes]:
         wait = self.settings.sync_wait_seconds
         if not await self._take_slot(wait):
@@ -308,17 +364,34 @@ class Isolated:
                     return
 
         watcher = asyncio.ensure_future(watch())
-        limit = self.settings.sync_limit
+        limit, wait_for = self.settings.sync_limit, self.settings.hand_off_seconds
+        hand_off_at = wait_for if may_hand_off and self.settings.run_jobs and wait_for < limit else None
+        flight = Flight(
+            answer_in_child,
+            (self.api, path, body, content_type),
+            seconds=self.settings.job_seconds if hand_off_at is not None else limit,
+            memory_bytes=self.settings.memory_bytes,
+            watch=Watch(gone, limit),
+        )
+        flight.future.add_done_callback(recorder(self._speed, path, estimate, flight))
         try:
-            return await run_in_threadpool(
-                run_isolated,
-                answer_in_child,
-                (self.api, path, body, content_type),
-                seconds=limit,
-                memory_bytes=self.settings.memory_bytes,
-                stop=lambda: "the client disconnected" if gone.is_set() else None,
-            )
-        except OverTime:
+            if not await flight.wait(hand_off_at):
+                job = await run_in_threadpool(hand_off, self.api, route, path, body, flight)
+                if job is not None:
+                    return accepted(job, wait_for)
+                await flight.wait(None)  # no job to hand it to: the synchronous limit still holds
+            return self._answer(flight, path, limit)
+        finally:
+            watcher.cancel()
+            self._slots.release()
+
+    def _answer(self, flight: Flight, path: str, limit: float) -> tuple[int, list, bytes]:
+        """The HTTP answer of an ended flight: the child's, or why there is none."""
+        try:
+            return flight.future.result()
+        except (OverTime, StoppedOnRequest) as exc:
+            if isinstance(exc, StoppedOnRequest) and not flight.watch.over_limit:
+                return json_response(499, {"detail": f"stopped: {exc}"})
             return json_response(
                 413,
                 {
@@ -332,13 +405,21 @@ class Isolated:
             )
         except OverMemory as exc:
             return json_response(413, {"detail": f"this request {exc} (ORBEQ_MEMORY_MB)", "use": JOBS_PATH})
-        except StoppedOnRequest as exc:
-            return json_response(499, {"detail": f"stopped: {exc}"})
         except Stopped as exc:
             log.error("the child computing POST %s failed: %s", path, exc)
             return json_response(
                 500, {"detail": f"internal error in the computing process ({str(exc)[:200]})"}
             )
-        finally:
-            watcher.cancel()
-            self._slots.release()
+
+
+def accepted(job, waited: float) -> tuple[int, list, bytes]:
+    """202: the request ran past the `waited` seconds of a synchronous answer and goes on as `job`; its URL in
+    Location."""
+    from service.routes.jobs import job_status
+
+    location = f"{JOBS_PATH}/{job.id}"
+    return json_response(
+        202,
+        job_status(job).model_dump(mode="json"),
+        {"location": location, "retry-after": "1", "x-orbeq-waited": f"{waited:g}"},
+    )

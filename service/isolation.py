@@ -19,12 +19,16 @@ import resource
 import select
 import signal
 import time
+from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
 from service.sqlite_file import no_open_connections
 
 _IN_CHILD = False
+
+STARTED: Counter[str] = Counter()
+"""Children started by this process, by purpose ("request", "job", "read", ...): the metrics count solves with it."""
 
 CHILD_NICENESS = 5
 
@@ -132,11 +136,13 @@ def run_isolated(
     memory_bytes: int | None = None,
     stop: Callable[[], str | None] | None = None,
     check_every: float = 0.25,
+    purpose: str = "other",
 ) -> Any:
     """`fn(*args)` in a forked child; its return value (picklable), or `Stopped` saying why not.
 
     `stop` is called about every `check_every` seconds while the child runs; a reason it returns
-    kills the child (`StoppedOnRequest`). Past `seconds` the child is killed (`OverTime`).
+    kills the child (`StoppedOnRequest`). Past `seconds` the child is killed (`OverTime`). `purpose` names the
+    child in `STARTED`.
     """
     read_fd, write_fd = os.pipe()
     parent = os.getpid()
@@ -145,6 +151,7 @@ def run_isolated(
     if pid == 0:  # pragma: no cover - the child (coverage does not follow forks)
         os.close(read_fd)
         _child(write_fd, parent, fn, args, memory_bytes)
+    STARTED[purpose] += 1
     os.close(write_fd)
     chunks: list[bytes] = []
     status: int | None = None

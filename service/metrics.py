@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable
 
 from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, Histogram, generate_latest
-from prometheus_client.core import GaugeMetricFamily
+from prometheus_client.core import CounterMetricFamily, GaugeMetricFamily
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 LATENCY_BUCKETS = (0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30, 60)
@@ -50,6 +50,11 @@ class Metrics:
         """Report the job queue (and the number of stored answers) at every scrape, read from the store."""
         self.registry.register(_JobCollector(counts, running, answers))
 
+    def watch_processes(self, speed=None) -> None:
+        """Report the child processes started (`service.isolation.STARTED`) and the measured speed (a
+        `service.cost.Speed`)."""
+        self.registry.register(_ProcessCollector(speed))
+
     def render(self) -> tuple[bytes, str]:
         return generate_latest(self.registry), CONTENT_TYPE_LATEST
 
@@ -81,6 +86,38 @@ class _JobCollector:
                 )
             except Exception:
                 pass
+
+
+class _ProcessCollector:
+    """Children started by purpose (a solve of a request or of a job is one child), and the speed factors."""
+
+    PURPOSES = ("request", "job", "read", "calibration", "other")
+
+    def __init__(self, speed=None):
+        self.speed = speed
+
+    def describe(self):
+        return []
+
+    def collect(self):
+        from service.isolation import STARTED
+
+        children = CounterMetricFamily(
+            "orbeq_children",
+            "Child processes started, by purpose (request, job: one per solve).",
+            labels=["purpose"],
+        )
+        for purpose in self.PURPOSES:
+            children.add_metric([purpose], STARTED.get(purpose, 0))
+        yield children
+        speed = GaugeMetricFamily(
+            "orbeq_speed_factor",
+            "This machine's seconds per second of the cost model, by model (median of recent solves).",
+            labels=["model"],
+        )
+        for model, seen in (self.speed.snapshot() if self.speed is not None else {}).items():
+            speed.add_metric([model], seen["factor"])
+        yield speed
 
 
 def route_template(scope: Scope) -> str:

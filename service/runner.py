@@ -26,10 +26,11 @@ import logging
 import threading
 import time
 from dataclasses import dataclass
+from typing import Any
 
 from service.jobs import execute_job
 from service.settings import Settings
-from service.store import Store, owner_id
+from service.store import Job, Store, owner_id
 
 log = logging.getLogger("orbeq.runner")
 
@@ -53,6 +54,7 @@ class JobRunner:
         self.store, self.settings = store, settings
         self.owner = owner_id()
         self._futures: dict[str, object] = {}
+        self._adopted: set[str] = set()  # jobs whose solve runs here already (`adopt`): never dispatched
         self._lock = threading.Lock()
         self._wake = threading.Event()
         self._stop = threading.Event()
@@ -100,10 +102,36 @@ class JobRunner:
         else:
             state = "idle"
         with self._lock:
-            running = len(self._futures)
+            running = len(self._futures) + len(self._adopted)
         return RunnerStatus(
             state, self.settings.dask_scheduler or "in-process LocalCluster", running, self._error
         )
+
+    # --- solves handed over by synchronous requests ---------------------------------------
+
+    def adopt(self, key: str, path: str, request: Any, answer_key: str | None) -> tuple[Job, str | None]:
+        """A synchronous solve already running in this server becomes the job of its request: (job, run token).
+
+        The job is created (or queued anew) and begun at once under this runner's lock, held by this server, and never
+        handed to Dask: the solve that runs is its run (`adopted_ended` when it ends). The token is None when nothing was
+        adopted: the request already has a job (queued, running or done), which the caller should point to instead.
+        """
+        with self._lock:
+            job, fresh = self.store.submit(key, path, request, answer_key=answer_key)
+            if not fresh:
+                return job, None
+            begun = self.store.begin(job.id, self.settings.max_attempts, self.settings.job_seconds)
+            if begun is None:
+                return self.store.get(job.id) or job, None
+            self._adopted.add(job.id)
+            self.store.claim(self.owner, self.settings.lease_seconds)  # held by this server from now on
+        return begun, begun.run
+
+    def adopted_ended(self, job_id: str) -> None:
+        """The adopted solve of `job_id` has ended (its answer is recorded)."""
+        with self._lock:
+            self._adopted.discard(job_id)
+        self._wake.set()
 
     # --- the loop -------------------------------------------------------------------------
 
@@ -125,8 +153,8 @@ class JobRunner:
     def _dispatch(self) -> None:
         held = self.store.claim(self.owner, self.settings.lease_seconds)
         with self._lock:
-            room = max(0, self.settings.max_running - len(self._futures))
-            todo = [job for job in held if job.id not in self._futures][:room]
+            room = max(0, self.settings.max_running - len(self._futures) - len(self._adopted))
+            todo = [job for job in held if job.id not in self._futures and job.id not in self._adopted][:room]
         if not todo:
             return
         client = self._connect()

@@ -5,7 +5,8 @@
 | `ORBEQ_DB` | `$XDG_STATE_HOME/orbeq/orbeq.sqlite3` (`~/.local/state/...`) | SQLite file holding jobs and results |
 | `ORBEQ_DASK_SCHEDULER` | unset: an in-process `LocalCluster` | address of a running `dask scheduler`, e.g. `tcp://127.0.0.1:8786` |
 | `ORBEQ_DASK_THREADS` | `2` | worker threads of the in-process cluster |
-| `ORBEQ_SYNC_BUDGET` | `10` | seconds a synchronous request may take; longer work must go through `/v1/jobs` |
+| `ORBEQ_SYNC_BUDGET` | `10` | estimated seconds (this machine's) a synchronous request may take; more is 413 (use `/v1/jobs`) |
+| `ORBEQ_SYNC_SECONDS` | the budget, at least 5 | wall seconds a synchronous request is waited for; a solve still running goes on as a job (202) |
 | `ORBEQ_RUN_JOBS` | `1` | `0`: store submitted jobs but leave running them to another server on the same store |
 | `ORBEQ_APP` | `service.app:app` | the application a job runs its path on, `module:attribute` (an app or a factory) |
 | `ORBEQ_MAX_ATTEMPTS` | `3` | a job whose runs were cut short (crash, kill) this many times is failed |
@@ -21,6 +22,7 @@
 | `ORBEQ_MAX_BODY` | `1048576` | bytes of a request body; longer bodies are refused (413) before they are read |
 | `ORBEQ_STORE_MB` | `512` | megabytes of stored answers; the least recently stored are evicted beyond it |
 | `ORBEQ_DB_BUSY` | `2` | seconds to wait for a locked SQLite file before answering 503 |
+| `ORBEQ_CALIBRATE` | `1` | `0`: no timed solve at start (the speed is then learnt from the first solves only) |
 
 Every model request, synchronous or a job, is computed in a forked child process
 (`service.isolation`), killed at its wall-clock limit, on cancel and when its client disconnects.
@@ -46,6 +48,10 @@ def cores() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):
         return max(1, os.cpu_count() or 1)
+
+
+MIN_SYNC_SECONDS = 5.0
+"""The least wall time a synchronous request is waited for unless ORBEQ_SYNC_SECONDS says otherwise."""
 
 
 def _flag(text: str) -> bool:
@@ -74,12 +80,16 @@ class Settings:
     max_body_bytes: int = 1 << 20
     store_mb: float = 512.0
     db_busy_seconds: float = 2.0
+    calibrate: bool = True
+    sync_seconds: float | None = None
 
     def __post_init__(self) -> None:
         if not self.job_seconds > 0:
             raise ValueError(
                 f"ORBEQ_JOB_SECONDS must be a positive number of seconds, not {self.job_seconds!r}"
             )
+        if self.sync_seconds is not None and not self.sync_seconds > 0:
+            raise ValueError(f"ORBEQ_SYNC_SECONDS must be positive, not {self.sync_seconds!r}")
         if self.sync_limit_seconds is not None and not self.sync_limit_seconds > 0:
             raise ValueError(f"ORBEQ_SYNC_LIMIT must be positive, not {self.sync_limit_seconds!r}")
         for name in ("memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
@@ -100,6 +110,15 @@ class Settings:
             if self.sync_limit_seconds is not None
             else max(6 * self.sync_budget_seconds, self.sync_budget_seconds + 10)
         )
+
+    @property
+    def hand_off_seconds(self) -> float:
+        """Wall seconds a synchronous request is waited for before its running solve is moved to a job:
+        ORBEQ_SYNC_SECONDS, by default the budget but at least `MIN_SYNC_SECONDS` (a route that refuses a request
+        over its budget does so from the child within that: a tiny budget means 413s, not jobs)."""
+        if self.sync_seconds is not None:
+            return self.sync_seconds
+        return max(self.sync_budget_seconds, MIN_SYNC_SECONDS)
 
     @property
     def memory_bytes(self) -> int:
@@ -128,6 +147,8 @@ class Settings:
             max_body_bytes=int(env.get("ORBEQ_MAX_BODY", str(1 << 20))),
             store_mb=float(env.get("ORBEQ_STORE_MB", "512")),
             db_busy_seconds=float(env.get("ORBEQ_DB_BUSY", "2")),
+            calibrate=_flag(env.get("ORBEQ_CALIBRATE", "1")),
+            sync_seconds=float(env["ORBEQ_SYNC_SECONDS"]) if env.get("ORBEQ_SYNC_SECONDS") else None,
         )
 
     def with_(self, **changes) -> Settings:

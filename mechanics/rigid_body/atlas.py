@@ -4,7 +4,7 @@ the count changes (equal moments: circles of equilibria; the triangle inequaliti
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -47,7 +47,7 @@ class RigidBodyAtlas:
     name: str = "rigid-body"
     parameters: tuple[str, ...] = ("A", "B", "C")
     defaults: Mapping[str, Fraction] = field(default_factory=dict)
-    seconds_per_point: float = 0.15
+    seconds_per_point: Callable[[Params], float] = lambda p: 0.15  # one solve of (1.1)-(1.3), any A, B, C
     conditions: tuple[Condition, ...] = RIGID_BODY_CONDITIONS
 
     def count(self, p: Params) -> PointCount:

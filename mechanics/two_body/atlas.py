@@ -4,7 +4,7 @@ the closed-form conditions of the paper where the count of equilibria changes (s
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -12,6 +12,7 @@ import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
 from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.two_body.cost import point_seconds
 from mechanics.two_body.equilibria import solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts
 
@@ -92,7 +93,7 @@ class TwoBodyAtlas:
     name: str = "two-body"
     parameters: tuple[str, ...] = ("m1", "m2", "n1", "n2", "coupling_sign")
     defaults: Mapping[str, Fraction] = field(default_factory=lambda: {"coupling_sign": Fraction(1)})
-    seconds_per_point: float = 4.0
+    seconds_per_point: Callable[[Params], float] = point_seconds  # mechanics.two_body.cost: one cost model
     conditions: tuple[Condition, ...] = TWO_BODY_CONDITIONS
 
     def count(self, p: Params) -> PointCount:

@@ -16,14 +16,24 @@ measured on the 2-core build machine, which was loaded (load average 5-8: wall t
 | m1 m2 = 1 (two family strata, 464 isolated real) | 0.41 s |
 | D1_i = 0 (deg I computed for the multiplicities) | 2.1 s |
 
-The estimates below keep a margin of about 4x for a loaded server.
+The figures below are the model's seconds, a margin of about 4x over the CPU times above; the service turns them into
+this machine's seconds with a measured factor (`service.cost.SPEED`). The coefficients' bit size scales them: the
+Groebner basis over Q grows with it. Measured on the 2-core build machine (one solve, generic point m = (17/10, 1/2),
+n = (1/3, 5/7) each shifted by 1/q): small ratios 9-13 s, q of 8 digits (ratios of about 60 bits) 18.7 s, q of 16
+digits (about 110 bits) 35 s; with 60-digit (400-bit) rationals a solve ran for over six minutes (issue 14). The
+factor 1 + b/120 + (b/250)^2 of the extra bits b over the 14-bit baseline (m = 27/10 and the like) follows these
+figures and grows faster beyond them (the growth of a Groebner basis in the coefficient size is not linear).
+
+One model for every caller: a request (`solve_cost`), an atlas point in the dimensionless m, n (`point_seconds`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from fractions import Fraction
 
-from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.core.parameters import TwoBodyCoefficients, dimensionless_coefficients
 
 
 @dataclass(frozen=True)
@@ -88,3 +98,48 @@ def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
     if c.K == 0:
         return SolveCost(UNCOUPLED_SECONDS, "K = 0 (uncoupled bodies, 576 equilibria)")
     return SolveCost(GENERIC_SECONDS, "generic parameters")
+
+
+BASELINE_BITS = 14
+"""Bit size (numerator plus denominator) of the rationals the case figures were measured at."""
+
+
+def ratio_bits(value: Fraction) -> int:
+    """Bits of numerator plus denominator of an exact rational."""
+    value = Fraction(value)
+    return abs(value.numerator).bit_length() + value.denominator.bit_length()
+
+
+def coefficient_bits(c: TwoBodyCoefficients) -> int:
+    """The largest bit size among the coefficients (2.1), scaled by K (or the first nonzero one): the paper's m_i, n_i."""
+    entries = [*c.D1, *c.D2, *c.D3, c.K]
+    reference = c.K if c.K != 0 else next((x for x in entries if x != 0), Fraction(1))
+    return max(ratio_bits(Fraction(x) / reference) for x in entries if x != 0) if any(entries) else 0
+
+
+def bit_factor(bits: int) -> float:
+    """How many times longer than at the baseline a solve with `bits`-bit coefficients takes (fit above)."""
+    extra = max(0, bits - BASELINE_BITS)
+    return 1.0 + extra / 120.0 + (extra / 250.0) ** 2
+
+
+def solve_cost(c: TwoBodyCoefficients) -> SolveCost:
+    """The model's seconds of a solve at `c`: its case (`two_body_cost`), scaled by the bit size of its coefficients."""
+    base = two_body_cost(c)
+    bits = coefficient_bits(c)
+    factor = bit_factor(bits)
+    if factor < 1.05:
+        return base
+    return SolveCost(base.seconds * factor, f"{base.case}, {bits}-bit coefficients")
+
+
+EXCLUDED_POINT_SECONDS = 0.0
+"""An atlas point where a dimensionless parameter is 0 is excluded, not solved."""
+
+
+def point_seconds(p: Mapping[str, Fraction]) -> float:
+    """The model's seconds of one atlas point (m1, m2, n1, n2, coupling_sign): the same solve as a request."""
+    m = [Fraction(p[k]) for k in ("m1", "m2", "n1", "n2")]
+    if any(x == 0 for x in m):
+        return EXCLUDED_POINT_SECONDS
+    return solve_cost(dimensionless_coefficients(*m, int(p.get("coupling_sign", 1)))).seconds

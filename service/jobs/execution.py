@@ -158,6 +158,7 @@ def execute_job(
                 seconds=seconds,
                 memory_bytes=memory_bytes,
                 stop=_Supervisor(store, job_id, job.run),
+                purpose="job",
             )
             if kind == "stopped":
                 over_time, message = value

@@ -95,7 +95,12 @@ async def _read(app: FastAPI, body: bytes) -> tuple[str, Any]:
     memory = settings.memory_bytes if settings is not None else None
     try:
         return await run_in_threadpool(
-            run_isolated, read_submission, (app, body, True), seconds=READ_SECONDS, memory_bytes=memory
+            run_isolated,
+            read_submission,
+            (app, body, True),
+            seconds=READ_SECONDS,
+            memory_bytes=memory,
+            purpose="read",
         )
     except Stopped as exc:
         raise HTTPException(status_code=413, detail=f"reading this request body {exc}") from None
@@ -216,17 +221,18 @@ def submit_job(
     if settings is not None and not settings.store_results:
         stored = None
     if settings is not None:
-        _check_quota(store, settings, submission, key)
+        _check_quota(store, settings, submission, key, getattr(request.app.state, "speed", None))
     job, fresh = store.submit(key, submission.path, submission.request, answer_key=stored)
     if fresh:
         runner.wake()
     return job_status(job)
 
 
-def _check_quota(store: Store, settings, submission: JobSubmission, key: str) -> None:
-    """413 when the estimate passes the job time limit; 429 (Retry-After) when the queue is full."""
+def _check_quota(store: Store, settings, submission: JobSubmission, key: str, speed=None) -> None:
+    """413 when the estimate (this machine's seconds) passes the job time limit; 429 (Retry-After) when the queue
+    is full."""
     try:
-        estimate = request_estimate(submission.path, submission.request)
+        estimate = request_estimate(submission.path, submission.request, speed)
     except Exception:  # noqa: BLE001 - no estimate (the request validated already): the job's limit still holds
         estimate = None
     if estimate is not None and estimate.seconds > settings.job_seconds:

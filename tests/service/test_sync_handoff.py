@@ -29,7 +29,9 @@ def timeless(answer: dict) -> dict:
 
 def children_started(url: str) -> dict[str, float]:
     text = httpx.get(url + "/metrics", timeout=10).text
-    return {m[0]: float(m[1]) for m in re.findall(r'^orbeq_children_total\{purpose="(\w+)"\} (\S+)$', text, re.M)}
+    return {
+        m[0]: float(m[1]) for m in re.findall(r'^orbeq_children_total\{purpose="(\w+)"\} (\S+)$', text, re.M)
+    }
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +92,9 @@ def test_the_client_follows_the_202_to_the_answer(tmp_path, synchronous_answer):
 @pytest.mark.timeout(300)
 def test_cancelling_a_handed_off_job_kills_its_solve(tmp_path):
     big = "1234567890123456789012345678901234567"  # a slower solve: 37-digit rationals
-    hostile = {"dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3", "n2": "5/7"}}
+    hostile = {
+        "dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3", "n2": "5/7"}
+    }
     env = server_env(
         tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET="100000"
     )
