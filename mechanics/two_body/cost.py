@@ -48,6 +48,10 @@ GENERIC_SECONDS = 2.0
 UNCOUPLED_SECONDS = 2.0
 AXISYMMETRIC_SECONDS = 1.5
 FAMILY_SECONDS = 8.0
+"""A body with D1 = 0 or D2 = 0 (its family survives the gauge slice): about 3-4 x a generic solve."""
+FAMILY_CONDITION_SECONDS = 3.0
+"""m1 m2 = 1 and the like: two family strata beside the isolated ones, about 1.4 x a generic solve (measured on the
+build machine against the generic point, e.g. m = (2, 1/2), n = (1/3, 5/7): 1.29 s against 0.86-0.99 s)."""
 
 
 def equal_effective_moments(c: TwoBodyCoefficients) -> tuple[int, ...]:
@@ -94,7 +98,7 @@ def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
         return SolveCost(AXISYMMETRIC_SECONDS, f"{bodies} axisymmetric (D3 = 0, solved on a gauge slice)")
     families = family_conditions(c)
     if families:
-        return SolveCost(FAMILY_SECONDS, f"{' and '.join(families)} (families of equilibria)")
+        return SolveCost(FAMILY_CONDITION_SECONDS, f"{' and '.join(families)} (families of equilibria)")
     if c.K == 0:
         return SolveCost(UNCOUPLED_SECONDS, "K = 0 (uncoupled bodies, 576 equilibria)")
     return SolveCost(GENERIC_SECONDS, "generic parameters")
