@@ -161,7 +161,9 @@ def hostile_mix(rng: random.Random) -> list[Kind]:
     """Requests an attacker or a careless client sends; each kind lists the answers a sound server may give."""
     generic = {"dimensionless": {"m1": f"17/{rng.randint(10, 99)}", "m2": "1/2", "n1": "1/3", "n2": "5/7"}}
     return [
-        Kind("hostile: 60-digit two-body", 3, "POST", TWO_BODY, SIXTY_DIGITS, (413, 429)),
+        Kind(
+            "hostile: 60-digit two-body", 3, "POST", TWO_BODY, SIXTY_DIGITS, (202, 413, 429)
+        ),  # 202: a job now
         Kind(
             "hostile: 60-digit two-body job",
             2,
@@ -170,7 +172,7 @@ def hostile_mix(rng: random.Random) -> list[Kind]:
             {"path": TWO_BODY, "request": SIXTY_DIGITS},
             (202, 413, 429),
         ),
-        Kind("hostile: generic two-body", 2, "POST", TWO_BODY, generic, (200, 413, 429)),
+        Kind("hostile: generic two-body", 2, "POST", TWO_BODY, generic, (200, 202, 413, 429)),
         Kind("hostile: 2 MiB body", 2, "POST", TWO_BODY, {"pad": "x" * (2 << 20)}, (413,)),
         Kind("hostile: deep nesting", 2, "POST", TWO_BODY, None, (400, 413, 422)),
         Kind("hostile: made-up method", 2, "BREW", "/healthz", None, (405,)),

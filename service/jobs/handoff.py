@@ -101,6 +101,15 @@ def media_type_of(headers: list) -> str:
     return JSON_MEDIA_TYPE
 
 
+def _identity(app: FastAPI, route: APIRoute, path: str, body: bytes) -> tuple[Any, str] | None:
+    """(request, job key) of a body, None when the route refuses it (the key POST /v1/jobs gives it)."""
+    request = json.loads(body)
+    canonical = canonical_request(route, request)
+    if canonical is None:
+        return None
+    return request, request_key(path, canonical, answer_version(app))
+
+
 def hand_off(app: FastAPI, route: APIRoute, path: str, body: bytes, flight: Flight) -> Job | None:
     """Make `flight` the run of its request's job; the job (to point the client to), None when there is none.
 
@@ -110,11 +119,10 @@ def hand_off(app: FastAPI, route: APIRoute, path: str, body: bytes, flight: Flig
     if not settings.run_jobs:
         return None
     try:
-        request = json.loads(body)
-        canonical = canonical_request(route, request)
-        if canonical is None:
+        identity = _identity(app, route, path, body)
+        if identity is None:
             return None
-        key = request_key(path, canonical, answer_version(app))
+        request, key = identity
         stored = answer_key(app, path, request) if settings.store_results else None
         job, run = runner.adopt(key, path, request, stored)
     except Exception as exc:  # noqa: BLE001 - no job: the request keeps waiting for its answer

@@ -201,7 +201,9 @@ def test_large_two_body_atlas_asks_for_a_job(client):
     req = {
         "model": "two-body",
         "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
-        "sweep": [{"name": "m1", "from": "-3", "to": "3", "steps": 100}],
+        "sweep": [
+            {"name": "m1", "from": "-3", "to": "3", "steps": 500}
+        ],  # 500 two-body solves: far over 300 s
     }
     answer = client.post("/v1/atlas", json=req)
     assert answer.status_code == 413

@@ -11,13 +11,16 @@ from fastapi.testclient import TestClient
 
 from schemas.chain import WORKED_EXAMPLE
 from service.app import create_app
+from service.settings import Settings
 
 PATH = "/v1/chain/equilibria"
 
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app(), raise_server_exceptions=False) as c:
+    # the two-body preset solves in about 14 s: waited for (ORBEQ_SYNC_SECONDS), not moved to a job (202)
+    settings = Settings.from_env().with_(sync_seconds=120.0)
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         yield c
 
 
