@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import sqlite3
+import threading
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
@@ -13,11 +15,12 @@ from fastapi.responses import JSONResponse, Response
 from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.cost import Speed, calibrate
 from service.docs import install_docs
 from service.errors import install_error_handlers
 from service.fingerprint import code_fingerprint, engine_versions
-from service.gate import BodyLimit, Isolated
-from service.isolation import in_child
+from service.gate import LARGE_BODY, BodyLimit, Isolated
+from service.isolation import Stopped, in_child, run_isolated
 from service.jobs import (
     PostRoutes,
     answer_version,
@@ -95,7 +98,7 @@ class StoredAnswers:
             await self.app(scope, receive, send)
             return
         body, receive = await _read_body(receive)
-        key = await run_in_threadpool(_key_of, self.api, path, route, body)
+        key = await run_in_threadpool(key_apart, self.api, path, route, body)
         if (
             key is None
         ):  # not JSON, or refused by the route's model: the route answers (422), nothing is stored
@@ -170,6 +173,16 @@ def _key_of(app: FastAPI, path: str, route, body: bytes) -> str | None:
     return None if canonical is None else request_key(path, canonical, answer_version(app))
 
 
+def key_apart(app: FastAPI, path: str, route, body: bytes) -> str | None:
+    """`_key_of`, computed in a child process for a large body (`service.gate.LARGE_BODY`): none if that fails."""
+    if len(body) <= LARGE_BODY:
+        return _key_of(app, path, route, body)
+    try:
+        return run_isolated(_key_of, (app, path, route, body), seconds=30.0, purpose="read")
+    except Stopped:
+        return None
+
+
 async def _read_body(receive: Receive) -> tuple[bytes, Receive]:
     """The whole request body, and a `receive` that replays it before passing on to the real one."""
     chunks = []
@@ -231,6 +244,11 @@ def _install_stop_handlers(app: FastAPI) -> None:
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    gc.freeze()  # the loaded code and data are permanent: the collector no longer walks them on every full pass
+    if app.state.settings.calibrate:  # a fixed small solve, timed in a child process off the event loop
+        threading.Thread(
+            target=calibrate, args=(app, app.state.speed), name="orbeq-calibration", daemon=True
+        ).start()
     app.state.runner.start()
     try:
         yield
@@ -257,12 +275,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     metrics = Metrics()
     runner = JobRunner(store, settings)
     metrics.watch_jobs(store.counts, lambda: runner.status().running, store.answers_count)
+    speed = Speed()
+    metrics.watch_processes(speed)
     app.state.settings, app.state.store, app.state.runner, app.state.metrics = (
         settings,
         store,
         runner,
         metrics,
     )
+    app.state.speed = speed  # this machine's seconds per cost-model second (service.cost)
     app.state.answer_version = f"{VERSION}+{code_fingerprint()}+{engine_versions()}"
     app.add_middleware(Isolated, api=app, settings=settings)
     if settings.store_results:

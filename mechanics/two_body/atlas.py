@@ -9,7 +9,7 @@ D1_i = 0, D2_i = 0 (families) and K = 0 (uncoupled)."""
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -17,6 +17,7 @@ import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
 from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.two_body.cost import EXCLUDED_POINT_SECONDS, point_seconds, solve_cost
 from mechanics.two_body.equilibria import solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts
 
@@ -147,6 +148,14 @@ def count_physical(p: Params) -> PointCount:
     return point_count(answer, [v.verdict for v in two_body_verdicts(answer, bodies)], start)
 
 
+def physical_point_seconds(p: Params) -> float:
+    """The model's seconds of one physical atlas point: the cost of the same physical request (one cost model)."""
+    bodies = physical_bodies(p)
+    if isinstance(bodies, str):
+        return EXCLUDED_POINT_SECONDS
+    return solve_cost(two_body_coefficients(*bodies)).seconds
+
+
 def count_two_body(p: Params) -> PointCount:
     """Seed 001 in its own parameters m1, m2, n1, n2 (and the sign of K), or physical fields: count at one point."""
     if PHYSICAL[0] in p:
@@ -167,7 +176,7 @@ class TwoBodyAtlas:
     name: str = "two-body"
     parameters: tuple[str, ...] = ("m1", "m2", "n1", "n2", "coupling_sign")
     defaults: Mapping[str, Fraction] = field(default_factory=lambda: {"coupling_sign": Fraction(1)})
-    seconds_per_point: float = 4.0
+    seconds_per_point: Callable[[Params], float] = point_seconds  # mechanics.two_body.cost: one cost model
     conditions: tuple[Condition, ...] = TWO_BODY_CONDITIONS
 
     def count(self, p: Params) -> PointCount:
@@ -177,7 +186,10 @@ class TwoBodyAtlas:
 TWO_BODY_ATLAS = TwoBodyAtlas()
 
 PHYSICAL_TWO_BODY_ATLAS = TwoBodyAtlas(
-    parameters=PHYSICAL, defaults={}, seconds_per_point=4.0, conditions=_physical_conditions()
+    parameters=PHYSICAL,
+    defaults={},
+    seconds_per_point=physical_point_seconds,
+    conditions=_physical_conditions(),
 )
 """The two-body model swept in its physical fields: the same count (`count_two_body` sees the physical keys), the
 conditions composed with the physical map."""

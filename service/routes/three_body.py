@@ -87,7 +87,7 @@ def response_of(
         ChainFamilyOut(
             group=f.group,
             dimension=f.dimension,
-            equations=list(f.equations()),
+            equations=list(f.equations),
             parametrisation=f.parametrisation(),
             cos_signs=list(f.cos_sign),
             sample=list(f.sample()),
