@@ -142,6 +142,10 @@ class AtlasRequest(BaseModel):
             raise ValueError("coupling_sign must be 1 or -1")
         if self.model != "two-body" and self.coupling_sign != 1:
             raise ValueError("coupling_sign belongs to the two-body model")
+        return self._within_size()
+
+    def _within_size(self):
+        """At most MAX_POINTS grid points."""
         size = 1
         for s in self.sweep:
             size *= s.steps
@@ -165,12 +169,7 @@ class AtlasRequest(BaseModel):
                 )
         if len(set(swept)) != len(swept):
             raise ValueError("a parameter is swept twice")
-        size = 1
-        for s in self.sweep:
-            size *= s.steps
-        if size > MAX_POINTS:
-            raise ValueError(f"{size} grid points: at most {MAX_POINTS}")
-        return self
+        return self._within_size()
 
 
 class AtlasFigureRequest(AtlasRequest):

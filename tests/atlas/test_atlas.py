@@ -200,10 +200,11 @@ def test_crossings_find_the_exact_roots_of_the_conditions():
 def test_large_two_body_atlas_asks_for_a_job(client):
     req = {
         "model": "two-body",
-        "fixed": {"m2": "1/2", "n1": "1/3", "n2": "5/7"},
+        "fixed": {"n1": "1/3", "n2": "5/7"},
         "sweep": [
-            {"name": "m1", "from": "-3", "to": "3", "steps": 500}
-        ],  # 500 two-body solves: far over 300 s
+            {"name": "m1", "from": "-3", "to": "3", "steps": 100},
+            {"name": "m2", "from": "-2", "to": "2", "steps": 100},
+        ],  # 10,000 two-body solves: over 300 s even at 0.03 s a point
     }
     answer = client.post("/v1/atlas", json=req)
     assert answer.status_code == 413
