@@ -68,7 +68,7 @@ def eliminants(ps: ParametricSystem, zero: Pattern) -> tuple[Polynomial, ...]:
     >>> eliminants(ParametricSystem(("x",), ("p",), (f,)), ())  # x = 1/p for every p != 0: dense, no eliminant
     ()
     """
-    n, k = len(ps.variables), len(ps.parameters)
+    n = len(ps.variables)
     ctx = flint.fmpz_mpoly_ctx.get(ps.variables + ("_t",) + ps.parameters, "lex")
     gens = ctx.gens()
     lift = lambda m: tuple(m[:n]) + (0,) + tuple(m[n:])  # noqa: E731
@@ -90,7 +90,6 @@ def eliminants(ps: ParametricSystem, zero: Pattern) -> tuple[Polynomial, ...]:
                 {tuple(int(e) for e in m[n + 1 :]): Fraction(int(c)) for m, c in zip(monoms, g.coeffs())}
             )
         )
-    assert all(len(next(iter(g.terms))[0]) == k for g in out)
     return tuple(out)
 
 

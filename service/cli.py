@@ -57,10 +57,7 @@ def call(path: str, source: str, out: TextIO | None = None) -> int:
         return 1
     text = _pipeline_answer(path, body)
     if text is not None:
-        out.write(
-            text if not (hasattr(out, "isatty") and out.isatty()) else json.dumps(json.loads(text), indent=2)
-        )
-        out.write("\n")
+        _print_json_text(text, out)
         return 0
     from fastapi.testclient import TestClient
 
@@ -114,15 +111,24 @@ def _progress_bar():
     return bar()
 
 
+def _print_json_text(text: str, out: TextIO) -> None:
+    """A JSON text as it is (indenting 480 equilibria in Python costs ~1 s), indented on a terminal."""
+    if hasattr(out, "isatty") and out.isatty():
+        try:
+            _print_json(json.loads(text), out)
+        except ValueError:
+            _print_json({"detail": text}, out)
+    else:
+        out.write(text)
+        out.write("\n")
+
+
 def _print_answer(response, out: TextIO) -> None:
     """JSON answers as JSON; SVG, CSV and other text as it is; PNG and other bytes raw (redirect to a file)."""
     media = response.headers.get("content-type", "")
-    if "json" in media and not (hasattr(out, "isatty") and out.isatty()):
-        out.write(
-            response.text
-        )  # the body as the server sent it (indenting 480 equilibria in Python costs ~1 s)
-        out.write("\n")
-    elif "json" in media or not media:
+    if "json" in media:
+        _print_json_text(response.text, out)
+    elif not media:
         _print_json(_payload(response), out)
     elif media.startswith("text/") or "svg" in media or "xml" in media:
         out.write(response.text)

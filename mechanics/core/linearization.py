@@ -21,7 +21,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -30,9 +29,10 @@ import numpy as np
 from flint import fmpq
 
 from mechanics.core.generated import cached_code
-from mechanics.core.intervals import is_exact, to_arb
+from mechanics.core.intervals import is_exact, to_arb, to_fmpq
 from mechanics.core.pencil import Pencil
 from mechanics.core.potential import PotentialCoefficients, body_pairs, hessian
+from mechanics.core.rationals import to_fraction
 
 LAGRANGIAN = str(Path(__file__).with_name("lagrangian.py"))
 """The module that derives the blocks: its text keys their cached code."""
@@ -97,13 +97,13 @@ def _lift(values: list) -> list:
     """All exact (int/Fraction) stay exact, as FLINT rationals (fast); otherwise every value becomes a ball (floats at
     their binary value)."""
     if all(is_exact(v) for v in values):
-        return [fmpq(int(Fraction(v).numerator), int(Fraction(v).denominator)) for v in values]
+        return [to_fmpq(v) for v in values]
     return [to_arb(v) for v in values]
 
 
 def _as_fraction(X: list[list]) -> list[list]:
     """Exact entries (FLINT rationals) as Fractions, the type of exact answers; balls as they are."""
-    return [[Fraction(int(x.p), int(x.q)) if isinstance(x, fmpq) else x for x in row] for row in X]
+    return [[to_fraction(x) if isinstance(x, fmpq) else x for x in row] for row in X]
 
 
 def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:

@@ -25,8 +25,9 @@ from typing import Any
 from flint import arb, fmpq
 
 from mechanics.core.generated import cached_code
+from mechanics.core.intervals import to_arb, to_fmpq
 from mechanics.core.parameters import Inertia, TwoBodyCoefficients
-from mechanics.core.rationals import quotient
+from mechanics.core.rationals import quotient, to_fraction
 
 
 @dataclass(frozen=True)
@@ -93,15 +94,15 @@ def _args(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     Ns = [coeffs.pair(i, j) for i, j in body_pairs(coeffs.k)]
     args = flat + list(coeffs.D1) + list(coeffs.D3) + Ns
     if any(isinstance(x, arb) for x in args):  # Fraction * arb is not defined: lift exact rationals to balls
-        args = [arb(fmpq(x.numerator, x.denominator)) if isinstance(x, Fraction) else x for x in args]
+        args = [to_arb(x) if isinstance(x, Fraction) else x for x in args]
     elif all(isinstance(x, (int, Fraction, fmpq)) for x in args):  # exact: FLINT's rationals, 5-10x Python's
-        args = [x if isinstance(x, fmpq) else fmpq(int(x.numerator), int(x.denominator)) for x in args]
+        args = [x if isinstance(x, fmpq) else to_fmpq(x) for x in args]
     return args
 
 
 def _exact(x: Any) -> Any:
     """A FLINT rational back as a Fraction (exact answers are Fractions); anything else as it is."""
-    return Fraction(int(x.p), int(x.q)) if isinstance(x, fmpq) else x
+    return to_fraction(x) if isinstance(x, fmpq) else x
 
 
 def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
