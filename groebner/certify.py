@@ -142,10 +142,22 @@ def from_ball(
     radius = rad + |mid| 2^-52, rounded up by a factor 1 + 2^-50 and 2^-1074 for the double arithmetic itself.
     """
     mids, rads = [], []
+    ulp = 2.0**-52
     for v in values:
-        a, b = v.real, v.imag
-        re, im = float(a), 0.0 if real else float(b)
-        r = _upper(a) + abs(re) * 2.0**-52 if real else _upper(a) + _upper(b) + (abs(re) + abs(im)) * 2.0**-52
+        a = v.real
+        re = float(a)
+        ra = float(a.rad())
+        if real:
+            im, r = 0.0, ra + abs(re) * ulp
+        else:
+            b = v.imag
+            im = float(b)
+            rb = float(b.rad())
+            if not rb and not b.rad().is_zero():
+                rb = 5e-324
+            r = ra + rb + (abs(re) + abs(im)) * ulp
+        if not ra and not a.rad().is_zero():
+            r += 5e-324  # an arb's radius may lie below the doubles' range
         mids.append(complex(re, im))
         rads.append(r * (1 + 2**-50) + 5e-324 if r else 0.0)
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)

@@ -21,6 +21,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from itertools import product
 
 import flint
@@ -122,7 +123,55 @@ def quotient(
     system: System, zero: tuple[int, ...], pairs: Sequence[tuple[int, int]], group: Sequence[F2Vector]
 ) -> Quotient:
     """The stratum `zero` of the system in invariant coordinates of the pair-respecting sign group."""
-    n = system.nvars
+    supports = tuple(tuple(m for m, _ in f.terms) for f in system.equations)
+    plan = _plan(supports, system.nvars, zero, tuple(pairs), tuple(tuple(g) for g in group))
+    eqs = []
+    for rows in plan.equations:
+        terms = []
+        for key, sources in rows:
+            c = sum((system.equations[e].terms[t][1] for e, t in sources), Fraction(0))
+            if c:
+                terms.append((key, c))
+        if terms:
+            eqs.append(Polynomial(tuple(terms)))
+    base = System(plan.names, tuple(eqs))
+    return Quotient(
+        system=saturated(base),
+        base=base,
+        nonzero=plan.nonzero,
+        pivots=plan.pivots,
+        partners=plan.partners,
+        basis_rows=plan.basis_rows,
+        bound=plan.bound,
+        free=plan.free,
+        nvars=system.nvars,
+    )
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """Where each term of a system with given supports goes in the quotient: the coefficients play no part."""
+
+    names: tuple[str, ...]
+    equations: tuple[tuple[tuple[tuple[int, ...], tuple[tuple[int, int], ...]], ...], ...]
+    """Per quotient equation, its monomials in (y, z, r) in sorted order, each with its (equation, term) sources."""
+    nonzero: tuple[int, ...]
+    pivots: tuple[int, ...]
+    partners: tuple[tuple[int, int, int], ...]
+    basis_rows: tuple[tuple[int, ...], ...]
+    bound: tuple[int, ...]
+    free: tuple[int, ...]
+
+
+@lru_cache(maxsize=4096)
+def _plan(
+    supports: tuple[tuple[tuple[int, ...], ...], ...],
+    n: int,
+    zero: tuple[int, ...],
+    pairs: tuple[tuple[int, int], ...],
+    group: tuple[F2Vector, ...],
+) -> _Plan:
+    """The quotient's monomial map for these supports (module docstring), computed once per supports and stratum."""
     zs = set(zero)
     nonzero = tuple(i for i in range(n) if i not in zs)
     pivot_of: dict[int, int] = {}
@@ -155,48 +204,43 @@ def quotient(
             rest.append(v // 2)
         return c + rest
 
-    eqs = []
-    for f in system.equations:
-        terms = [(m, c) for m, c in f.terms if not any(m[i] for i in zs)]
+    equations = []
+    for e, monomials in enumerate(supports):
+        terms = [(t, m) for t, m in enumerate(monomials) if not any(m[i] for i in zs)]
         if not terms:
             continue
         split = []
-        for m, c in terms:
-            e, g = [0] * k, [0] * nr
+        for t, m in terms:
+            ex, g = [0] * k, [0] * nr
             for i in nonzero:
                 if m[i]:
                     if i in pivot_of:
-                        e[col[pivot_of[i]]] += m[i]
+                        ex[col[pivot_of[i]]] += m[i]
                         g[ratio_of[i]] += m[i]
                     else:
-                        e[col[i]] += m[i]
-            split.append((e, g, c))
+                        ex[col[i]] += m[i]
+            split.append((ex, g, t))
         first = split[0][0]
-        rewritten = [(coords([a - b for a, b in zip(e, first)]) + g, c) for e, g, c in split]
+        rewritten = [(coords([a - b for a, b in zip(ex, first)]) + g, t) for ex, g, t in split]
         low = [min(v[j] for v, _ in rewritten) for j in range(nb + len(free) + nr)]
-        out: dict[tuple[int, ...], Fraction] = {}
-        for v, c in rewritten:
-            key = tuple(a - b for a, b in zip(v, low)) + (0,)
-            out[key] = out.get(key, Fraction(0)) + c
-        poly = Polynomial.from_terms(out)
-        if not poly.is_zero:
-            eqs.append(poly)
+        sources: dict[tuple[int, ...], list[tuple[int, int]]] = {}
+        for v, t in rewritten:
+            sources.setdefault(tuple(a - b for a, b in zip(v, low)), []).append((e, t))
+        equations.append(tuple(sorted((key, tuple(src)) for key, src in sources.items())))
     names = (
         tuple(f"_y{j}" for j in range(nb))
         + tuple(f"_z{j}" for j in range(len(free)))
         + tuple(f"_r{j}" for j in range(nr))
     )
-    base = System(names, tuple(Polynomial(tuple((m[:-1], c) for m, c in f.terms)) for f in eqs))
-    return Quotient(
-        system=saturated(base),
-        base=base,
+    return _Plan(
+        names=names,
+        equations=tuple(equations),
         nonzero=nonzero,
         pivots=pivots,
         partners=tuple(partners),
         basis_rows=tuple(tuple(r) for r in W),
         bound=tuple(bound),
         free=free,
-        nvars=n,
     )
 
 

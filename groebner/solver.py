@@ -445,23 +445,24 @@ def _orbits(points: list[CertifiedPoint], group: SignGroup) -> list[int]:
         np.int64
     )  # odd in each entry, bounded for any size
     index = {row.tobytes(): i for i, row in enumerate(keys)}
+    signs = np.array(group.elements, dtype=float)  # |G| x n
+    key_signs = np.concatenate([signs, signs], axis=1).astype(np.int64)
     label = np.full(len(points), -1)
     k = 0
     for i in range(len(points)):
         if label[i] >= 0:
             continue
-        for s in group.elements:
-            sign = np.asarray(s)
-            img = sign * mids[i]
-            j = index.get((np.concatenate([sign, sign]) * keys[i]).tobytes())
-            if j is None or not np.all(np.abs(mids[j] - img) <= rads[j] + rads[i]):
-                hits = np.nonzero(np.all(np.abs(mids - img) <= rads + rads[i], axis=1))[0]
-                if len(hits) != 1:
-                    raise InvariantViolated(
-                        f"the image of a solution under a symmetry meets {len(hits)} listed boxes"
-                    )
-                j = int(hits[0])
-            label[j] = k
+        images = signs * mids[i]  # every image of point i at once
+        found = np.array([index.get(row.tobytes(), -1) for row in key_signs * keys[i]])
+        meets = (found >= 0) & np.all(np.abs(mids[found] - images) <= rads[found] + rads[i], axis=1)
+        for g in np.nonzero(~meets)[0]:  # a key missed or its box does not meet: search all boxes
+            hits = np.nonzero(np.all(np.abs(mids - images[g]) <= rads + rads[i], axis=1))[0]
+            if len(hits) != 1:
+                raise InvariantViolated(
+                    f"the image of a solution under a symmetry meets {len(hits)} listed boxes"
+                )
+            found[g] = hits[0]
+        label[found] = k
         k += 1
     return [int(v) for v in label]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cache
 
 import numpy as np
 
@@ -61,14 +62,20 @@ class TwoBodyEquilibria:
     """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
 
 
+@cache
+def _alignment(zeros: tuple[int, ...]) -> Alignment:
+    """The alignment of both bodies from the proven zeros among a21..b33 (rows 2, 3 of each matrix)."""
+    zero_entries: list[set[tuple[int, int]]] = [set(), set()]
+    for i in zeros:
+        body, k = divmod(i, 6)
+        zero_entries[body].add((1 + k // 3, k % 3))
+    return classify(zero_entries)
+
+
 def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
     """Rows 2, 3 -> full matrices (row 1 = row 2 x row 3), their radii, angles (1.1), alignment."""
     v = np.array(p.values)
     r = np.array(p.radius)
-    zero_entries: list[set[tuple[int, int]]] = [set(), set()]
-    for i in p.zeros:
-        body, k = divmod(i, 6)
-        zero_entries[body].add((1 + k // 3, k % 3))
     mats, rads = [], []
     for body in (0, 1):
         row2, row3 = v[6 * body : 6 * body + 3], v[6 * body + 3 : 6 * body + 6]
@@ -82,7 +89,7 @@ def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
         radius2=rads[1],
         angles1=angles(mats[0]),
         angles2=angles(mats[1]),
-        alignment=classify(zero_entries),
+        alignment=_alignment(p.zeros),
         point=p,
     )
 
