@@ -163,12 +163,6 @@ def from_ball(
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
 
 
-def _upper(x: flint.arb) -> float:
-    """A double at least the radius of x (an arb's radius may lie below the doubles' range)."""
-    r = float(x.rad())
-    return r if r or x.rad().is_zero() else 5e-324
-
-
 def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:
     """True when no two certified boxes meet, so they hold distinct solutions.
 
