@@ -716,6 +716,8 @@ def _multiplicities(
     lower = {o: max(2, in_stratum[o]) for o in unresolved}
     if degree is not None:
         extra = degree - n_simple
+        if sum(members[o] * lower[o] for o in unresolved) < extra:
+            lower = _partial_lower_bounds(system, points, unresolved, members, lower, extra)
         share = None
         if degree == len(points):
             share = {o: 1 for o in unresolved}  # as many distinct solutions as deg I: every one is simple
@@ -749,6 +751,64 @@ def _multiplicities(
     return points, degree, False, notes
 
 
+PARTIAL_FREED = 2
+"""Coordinates of a zero pattern freed at most in _partial_lower_bounds (each freed one makes its basis larger)."""
+PARTIAL_BASES = 128
+"""And at most this many of its (small) bases per answer."""
+
+
+def _partial_lower_bounds(system, points, unresolved, members, lower, extra: int) -> dict[int, int]:
+    """Lower bounds mu_I(O) >= mu_{I_T}(O) from the ideals I_T = I + (x_j : j in T), T inside O's zero pattern S.
+
+    I_T contains I, so its local ring at a point of O is a quotient of that of I: mu_{I_T} <= mu_I. Localized where
+    the coordinates off S are nonzero (t prod x_N = 1), I_T's solutions are the points of the strata between T and S
+    (T <= S' <= S): all of them known here. When the others are simple (mu_I = 1, so mu_{I_T} = 1) and O is the only
+    orbit left, dim Q[x, t]/(I_T, t prod x_N - 1) = #others + |O| mu_{I_T}(O) gives mu_{I_T}(O) exactly.
+    """
+    from itertools import combinations
+
+    out = dict(lower)
+    tried = 0
+    n = system.nvars
+    patterns = {o: tuple(sorted(next(p for p in points if p.orbit == o).zeros)) for o in unresolved}
+    for k in range(1, PARTIAL_FREED + 1):  # one freed coordinate for every orbit first, then two
+        for o, S in patterns.items():
+            N = tuple(j for j in range(n) if j not in S)
+            for freed in combinations(S, k) if k <= len(S) else ():
+                T = frozenset(S) - frozenset(freed)
+                between = [p for p in points if T <= frozenset(p.zeros) <= frozenset(S)]
+                if any(p.orbit != o and p.multiplicity != 1 for p in between):
+                    continue
+                if tried >= PARTIAL_BASES:
+                    return out
+                tried += 1
+                deg = _localized_degree(system, tuple(sorted(T)), N)
+                others = sum(1 for p in between if p.orbit != o)
+                if deg is not None and (deg - others) % members[o] == 0:
+                    out[o] = max(out[o], (deg - others) // members[o])
+        if sum(members[o] * out[o] for o in unresolved) >= extra:
+            break
+    return out
+
+
+def _localized_degree(system: System, T: tuple[int, ...], N: tuple[int, ...]) -> int | None:
+    """dim Q[x, t]/(I + (x_T), t prod x_N - 1), None when not finite."""
+    keep = [j for j in range(system.nvars) if j not in T]
+    eqs = [g for g in (restricted(f, T, keep) for f in system.equations) if not g.is_zero]
+    sat = tuple(int(j in N) for j in keep) + (1,)
+    local = System(tuple(system.variables[j] for j in keep), tuple(eqs)).with_variable("_t")
+    local = local.add(Polynomial.from_terms({sat: Fraction(1), (0,) * len(sat): Fraction(-1)}))
+    gb = groebner_basis(local)
+    if gb.is_unit:
+        return 0
+    if gb.dimension() != 0:
+        return None
+    try:
+        return len(gb.standard_monomials(limit=MAX_DENSE_DEGREE))
+    except QuotientTooLarge:
+        return None
+
+
 def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int] | None:
     """Multiplicities from traces: Tr(M_{x_i^2}) = sum over all solutions of mu(xi) x_i(xi)^2 (Stickelberger).
 
@@ -774,14 +834,7 @@ def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int
         for i in range(n):
             if all(reps[o].midpoint[i] == 0 for o in unresolved):
                 continue
-            trace = Fraction(0)
-            for b in std:
-                m = b[:i] + (b[i] + 2,) + b[i + 1 :]
-                if m in index:
-                    continue  # NF(x_i^2 b) = x_i^2 b, a standard monomial other than b: no diagonal entry
-                nf, scale = gb.scaled_normal_form(gb.ctx.from_dict({m + (0,): 1}))
-                if b in nf:
-                    trace += Fraction(nf[b], scale)
+            trace = _trace_of_square(gb, std, index, i)
             known = sum((ball(p, i) ** 2 for p in points if p.multiplicity == 1), flint.acb(0))
             rows.append([members[o] * ball(reps[o], i) ** 2 for o in unresolved])
             rhs.append(flint.acb(flint.fmpq(trace.numerator, trace.denominator)) - known)
@@ -790,6 +843,23 @@ def _trace_multiplicities(gb, std, points, unresolved, members) -> dict[int, int
                 if mu is not None:
                     return dict(zip(unresolved, mu))
     return None
+
+
+def _trace_of_square(gb, std, index, i: int) -> Fraction:
+    """Tr(M_{x_i^2}) = Tr(M_{x_i}^2) = sum_{b, c} M[b, c] M[c, b], from the columns NF(x_i b) of M_{x_i}: a column
+    is a normal form only where x_i b is not itself standard (the border), fewer and lower than the x_i^2 b."""
+    columns: list[dict[int, Fraction]] = []
+    for b in std:
+        m = b[:i] + (b[i] + 1,) + b[i + 1 :]
+        if m in index:
+            columns.append({index[m]: Fraction(1)})
+        else:
+            nf, scale = gb.scaled_normal_form(gb.ctx.from_dict({m + (0,): 1}))
+            columns.append({index[c]: Fraction(v, scale) for c, v in nf.items()})
+    return sum(
+        (v * columns[c].get(k, Fraction(0)) for k, col in enumerate(columns) for c, v in col.items()),
+        Fraction(0),
+    )
 
 
 def _integer_solution(rows, rhs, k: int) -> list[int] | None:
