@@ -36,15 +36,15 @@ def cross_radius(row2: np.ndarray, row3: np.ndarray, r2: np.ndarray, r3: np.ndar
     """A bound on the error of row 1 = row2 x row3 given coordinate radii r2, r3: first order, product term, and
     the rounding of the two products and their difference in double precision (3 ulp of each product, bounded)."""
     a, b = [abs(float(x)) for x in row2], [abs(float(x)) for x in row3]
-    r2, r3 = [float(x) for x in r2], [float(x) for x in r3]
+    s2, s3 = [float(x) for x in r2], [float(x) for x in r3]
     ulp = 2.0**-52
     return np.array(
         [
-            a[i] * r3[j]
-            + b[j] * r2[i]
-            + a[j] * r3[i]
-            + b[i] * r2[j]
-            + 2 * (r2[i] * r3[j] + r2[j] * r3[i])
+            a[i] * s3[j]
+            + b[j] * s2[i]
+            + a[j] * s3[i]
+            + b[i] * s2[j]
+            + 2 * (s2[i] * s3[j] + s2[j] * s3[i])
             + 3 * ulp * (a[i] * b[j] + a[j] * b[i])
             for i, j in ((1, 2), (2, 0), (0, 1))
         ]
