@@ -146,6 +146,14 @@ class AlignmentOut(BaseModel):
     )
 
 
+FAMILY_STABILITY = (
+    "the family's verdict, judged on the directions normal to it: where a symmetry generates the family (a body "
+    "turning freely about its axis of symmetry, B = C) the spin is Routh-reduced and `stable` means stable modulo "
+    "that spin (every motion starting near the family stays near the family, not near one member); `undetermined` "
+    "with evidence.reason where the family is not judged (e.g. a bifurcation family). README 'What each verdict proves'"
+)
+
+
 class FamilyOut(BaseModel):
     """A positive-dimensional set of equilibria."""
 
@@ -155,8 +163,16 @@ class FamilyOut(BaseModel):
     equations: list[str] = Field(description="defining equations and conditions of the branch")
     zero_coordinates: list[str] = Field(description="direction cosines that are zero on the whole family")
     member: list[float] | None = Field(
-        None, description="one member's direction cosines, flattened row by row"
+        None,
+        description="one member's direction cosines, flattened row by row (9 per body; or rows 2, 3 only where no "
+        "full member is known); the same member as `member_direction_cosines`",
     )
+    member_direction_cosines: dict[str, Matrix3] | None = Field(
+        None,
+        description="one member of the family, per body ('body1', ...): its direction-cosine matrix (exact where "
+        "rational, e.g. 3/5, 4/5 entries, given as floats). " + DIRECTION_COSINES,
+    )
+    stability: Stability = Field(description=FAMILY_STABILITY)
 
 
 class Certificate(BaseModel):

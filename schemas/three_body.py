@@ -113,6 +113,10 @@ class ChainFamilyOut(BaseModel):
     sample_direction_cosines: DirectionCosines3 = Field(
         description="the sample member's matrices (rows X, Y, Z; columns x, y, z)"
     )
+    stability: Stability = Field(
+        description="the family's verdict (as every equilibria answer's families): undetermined here, the reason in "
+        "evidence.reason"
+    )
 
 
 class GroupOut(BaseModel):

@@ -10,6 +10,8 @@ import numpy as np
 from groebner import Component
 from mechanics.core import feasibility as F
 from mechanics.core.alignment import Alignment
+from mechanics.core.families import FamilyJudgement, NotJudged
+from mechanics.core.intervals import mid
 from mechanics.core.orientation import Angles
 from mechanics.core.quaternion import quaternion
 from schemas.common import (
@@ -56,12 +58,25 @@ def alignment_out(a: Alignment) -> AlignmentOut:
     )
 
 
-def family_out(c: Component) -> FamilyOut:
+NOT_JUDGED = NotJudged("this model does not judge its families yet")
+
+
+def _member_floats(member) -> dict[str, list[list[float]]]:
+    return {f"body{i}": [[float(mid(x)) + 0.0 for x in row] for row in R] for i, R in enumerate(member, 1)}
+
+
+def family_out(c: Component, judgement: FamilyJudgement | None = None) -> FamilyOut:
+    """A family as answered: its equations, a labelled member and its verdict (NotJudged when none was given)."""
+    j = judgement if judgement is not None else FamilyJudgement(None, NOT_JUDGED)
+    mats = _member_floats(j.member) if j.member is not None else None
+    flat = [v for R in mats.values() for row in R for v in row] if mats is not None else None
     return FamilyOut(
         dimension=c.dimension,
         equations=list(c.equations),
         zero_coordinates=list(c.zero_variables),
-        member=list(c.real_sample) if c.real_sample is not None else None,
+        member=flat if flat is not None else (list(c.real_sample) if c.real_sample is not None else None),
+        member_direction_cosines=mats,
+        stability=stability_out(j.verdict),
     )
 
 
@@ -157,9 +172,11 @@ def feasibility_out(
     )
 
 
-def solution_fields(result, count: int, listed: int | None = None, select: str = "all") -> dict:
+def solution_fields(
+    result, count: int, listed: int | None = None, select: str = "all", judgements=None
+) -> dict:
     """The fields every equilibria answer shares: counts (`count` of the whole set, `listed` of the answer's list),
-    the proof, families and notes."""
+    the proof, families (with `judgements`, one FamilyJudgement per family, else each NotJudged) and notes."""
     return dict(
         count=count,
         listed=count if listed is None else listed,
@@ -173,7 +190,10 @@ def solution_fields(result, count: int, listed: int | None = None, select: str =
         certificate=certificate(
             result.complete, count, result.complex_count, result.degree, getattr(result, "method", "basis")
         ),
-        families=[family_out(f) for f in result.families],
+        families=[
+            family_out(f, j)
+            for f, j in zip(result.families, judgements or [None] * len(result.families), strict=True)
+        ],
         notes=list(result.notes),
     )
 

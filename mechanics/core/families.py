@@ -10,12 +10,20 @@ reduction at unchanged momentum eliminates x' = -M_xx^-1 (M_xr q' + G_xr q) from
 a gyroscopic pencil again (G_r skew, K_r = K_rr + G_rx W G_rx^T symmetric: the Hessian of the amended potential).
 The verdict rules then apply on the normal space of the family: `stable` means stability modulo the symmetry
 (Routh's theorem: the amended potential has a strict minimum on the reduced space), not of one member.
+
+A rigid body on its own (no hinge term, no coupling) turns freely about whichever axis has the two other moments
+equal (A = B: about z), so that axis is the cyclic one (`symmetry_axes`).  Without the kinetic energy (dimensionless
+input) only the energy test on the normal space is available (`family_energy_verdict`): V restricted to the
+coordinates normal to the family, positive definite there, makes the Jacobi integral T2 + V a strict minimum modulo
+the symmetry, hence stability modulo the symmetry; a negative direction there proves nothing without T.
+Families that no symmetry generates (bifurcation families, where the Hessian is singular along the family for
+another reason) are not judged: `NotJudged` names why.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 from flint import arb_mat, fmpq_mat
@@ -28,15 +36,31 @@ from mechanics.core.linearization import (
     potential_coefficients,
 )
 from mechanics.core.pencil import Pencil
+from mechanics.core.potential import PotentialCoefficients, hessian
 from mechanics.core.rationals import to_fraction
 from mechanics.core.stability import StabilityVerdict, default_names, exact_or_given, judge, keep_coordinates
 
 ROUTH_NOTE = "family verdict: cyclic spin coordinates Routh-reduced (zero momentum perturbation); judged on the normal space"
 
 
+def _free(chain: HingedChain, i: int) -> bool:
+    """Body i carries no hinge term and no coupling: a rigid body on its own, every axis of symmetry is cyclic."""
+    return chain.L[i] == 0 and all(n == 0 for (a, b), n in chain.N if i in (a, b))
+
+
+def symmetry_axes(chain: HingedChain, i: int) -> tuple[int, ...]:
+    """The body axes a of body i about which it may turn freely: the moments about the two other axes equal, the one
+    about a nonzero (a rod's spin is frozen instead). A hinged body: only x (its hinge lies on x); a free body: any such
+    axis, unless all three moments are equal (then the symmetry is all of SO(3), not abelian: none is reduced)."""
+    moments = (chain.A[i], chain.B[i], chain.C[i])
+    axes = (0,) if not _free(chain, i) else (0, 1, 2)
+    out = tuple(a for a in axes if moments[(a + 1) % 3] == moments[(a + 2) % 3] and moments[a] != 0)
+    return () if len(out) > 1 else out
+
+
 def cyclic_coordinates(chain: HingedChain) -> tuple[int, ...]:
-    """Coordinate 3i (body i about x) for each axisymmetric body B_i = C_i with A_i != 0 (a rod's spin is frozen)."""
-    return tuple(3 * i for i in range(chain.k) if chain.B[i] == chain.C[i] and chain.A[i] != 0)
+    """Coordinate 3i + a (body i about its axis a) for each body with an axis of symmetry (`symmetry_axes`)."""
+    return tuple(3 * i + a for i in range(chain.k) for a in symmetry_axes(chain, i))
 
 
 def _matrix(rows: list[list[Any]], exact: bool):
@@ -87,3 +111,67 @@ def family_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
     v = judge(reduced.K, reduced, names=kept)
     removed = tuple(names[i] for i in frozen) + tuple(f"{names[i]} (cyclic, Routh-reduced)" for i in cyclic)
     return replace(v, removed=removed, exact_equilibrium=exact, out_of_reach=(ROUTH_NOTE,) if cyclic else ())
+
+
+RULE_ENERGY_ONLY_NEGATIVE = (
+    "family energy test on the normal space: the Hessian of V there is not positive definite, and without the "
+    "kinetic energy (dimensionless input) the amended potential of Routh's reduction cannot be formed: undecided"
+)
+ENERGY_ONLY_NOTE = (
+    "family verdict from V alone: the Hessian of V restricted to the coordinates normal to the family (the cyclic "
+    "spins removed); positive definite there makes the Jacobi integral a strict minimum modulo the symmetry"
+)
+
+
+def family_energy_verdict(
+    coeffs: PotentialCoefficients, Rs: Sequence[Any], cyclic: Sequence[int]
+) -> StabilityVerdict:
+    """The energy test on the normal space of the family through R_1..R_k, from V alone (no kinetic energy): `stable`
+    when the Hessian without the cyclic coordinates is positive definite, else `undetermined` (module docstring)."""
+    Rs, exact = exact_or_given(coeffs, list(Rs))
+    H = hessian(coeffs, Rs)
+    names = default_names(len(H))
+    kept = [n for i, n in enumerate(names) if i not in set(cyclic)]
+    v = judge(keep_coordinates(H, cyclic), None, names=kept)
+    if (
+        v.verdict == "unstable"
+    ):  # the odd-count rule needs the reduced pencil, whose stiffness V alone does not give
+        v = replace(v, verdict="undetermined", rule=RULE_ENERGY_ONLY_NEGATIVE, margin=None)
+    removed = tuple(f"{names[i]} (cyclic)" for i in cyclic)
+    return replace(v, removed=removed, exact_equilibrium=exact, out_of_reach=(ENERGY_ONLY_NOTE,))
+
+
+RULE_NOT_JUDGED = "family not judged: see evidence.reason"
+
+
+@dataclass(frozen=True)
+class NotJudged:
+    """An `undetermined` family verdict with the reason it was not judged (the shape of StabilityVerdict.to_dict)."""
+
+    reason: str
+    verdict: str = "undetermined"
+    rule: str = RULE_NOT_JUDGED
+
+    def to_dict(self) -> dict:
+        return {"verdict": self.verdict, "rule": self.rule, "margin": None, "reason": self.reason}
+
+
+NOT_A_SYMMETRY_FAMILY = (
+    "a family no symmetry of the model generates (e.g. a bifurcation family, such as two bodies at n1 m2 = -1): "
+    "the Hessian is singular along it, and the test on its normal space is not computed here"
+)
+
+PLANAR_FAMILY = (
+    "a family of the planar three-body chain (a group whose determinant vanishes): the Hessian is singular along it, "
+    "and for the planar model neither a symmetry's Routh reduction nor the test on the family's normal space is "
+    "computed; not judged"
+)
+
+
+@dataclass(frozen=True)
+class FamilyJudgement:
+    """What an answer says of one family beyond its equations: a member (one matrix per body, rows X, Y, Z; columns
+    x, y, z; exact rationals, balls or floats) and its verdict (StabilityVerdict or NotJudged)."""
+
+    member: tuple[Any, ...] | None
+    verdict: StabilityVerdict | NotJudged

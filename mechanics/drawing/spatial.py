@@ -535,7 +535,11 @@ def member_panels(families: Sequence, bodies: int, draw) -> tuple[list, int]:
             missing += 1
             continue
         caption = ("one member; its equations are in the JSON answer",)
-        panels.append(draw(mats, f"family ({f.dimension}-parameter)", caption, (f"families/{k}",)))
+        stability = getattr(f, "stability", None)
+        title = f"family ({f.dimension}-parameter)" + (
+            f", {stability.verdict}" if stability is not None else ""
+        )
+        panels.append(draw(mats, title, caption, (f"families/{k}",)))
     return panels, missing
 
 

@@ -59,6 +59,8 @@ class TwoBodyEquilibria:
     """How the solutions were found and proven: see groebner.solver."""
     isolated_complete: bool | None = None
     """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
+    family_members: tuple[TwoBodyEquilibrium, ...] = ()
+    """The certified member of each of the first len(family_members) families (axisymmetric bodies: the gauge slice)."""
 
 
 def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
@@ -125,9 +127,10 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
     )
     dim = len(free)
     names = " and ".join(f"body {i + 1}" for i in free)
-    families = []
+    families, members = [], []
     for p in result.real:
         e = _equilibrium(p)
+        members.append(e)
         families.append(
             Component(
                 dimension=dim,
@@ -152,6 +155,7 @@ def _solve_axisymmetric(c: TwoBodyCoefficients, progress) -> TwoBodyEquilibria:
         notes=tuple(notes),
         method=result.method,
         isolated_complete=True,  # the turn about x moves every solution: none is isolated
+        family_members=tuple(members),
     )
 
 

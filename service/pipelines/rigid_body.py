@@ -6,6 +6,7 @@ import time
 
 from mechanics.core.parameters import Inertia
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
+from mechanics.rigid_body.families import rigid_body_family_judgements
 from mechanics.rigid_body.verdicts import rigid_body_verdicts
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
 from service import presenters as P
@@ -38,6 +39,8 @@ def answer(req: RigidBodyRequest, budget: Budget | None = None) -> RigidBodyResp
     return RigidBodyResponse(
         parameters={"A": str(inertia.A), "B": str(inertia.B), "C": str(inertia.C)},
         equilibria=listed,
-        **P.solution_fields(result, len(items), len(listed), req.select),
+        **P.solution_fields(
+            result, len(items), len(listed), req.select, rigid_body_family_judgements(inertia, result)
+        ),
         seconds=round(time.perf_counter() - start, 3),
     )

@@ -10,6 +10,7 @@ from fractions import Fraction
 
 from mechanics.core import feasibility as F
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
+from mechanics.two_body.family_verdicts import two_body_family_judgements
 from mechanics.two_body.verdicts import two_body_verdicts
 from schemas.two_body import (
     DirectionCosines,
@@ -98,7 +99,9 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         if shapes is None
         else P.feasibility_out([o for _, o in shapes], feasible, req.feasible_only),
         equilibria=listed,
-        **P.solution_fields(result, len(items), len(listed), req.select),
+        **P.solution_fields(
+            result, len(items), len(listed), req.select, two_body_family_judgements(result, bodies)
+        ),
         seconds=round(seconds, 3),
     )
 

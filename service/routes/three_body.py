@@ -8,6 +8,7 @@ import time
 from fastapi import APIRouter
 from fastapi.responses import Response
 
+from mechanics.core.families import PLANAR_FAMILY, NotJudged
 from mechanics.core.parameters import Inertia
 from mechanics.drawing.panels import render_svg
 from mechanics.drawing.three_body import chain_panel
@@ -92,6 +93,7 @@ def response_of(
             cos_signs=list(f.cos_sign),
             sample=list(f.sample()),
             sample_direction_cosines=_dcm(f.sample()),
+            stability=P.stability_out(NotJudged(PLANAR_FAMILY)),
         )
         for f in sol.families
     ]

@@ -250,10 +250,16 @@ def test_rigid_body_options(client, rigid):
     assert len(panels_of(r.text)) == 2 and "showing 2 of 6 pictures" in page_title(r.text)
 
 
-def test_rigid_body_with_equal_moments_says_its_families_are_not_drawn(client):
-    r = client.post("/v1/rigid-body/figure", json={"inertia": {"A": 30, "B": 40, "C": 40}})
-    assert r.status_code == 200 and not panels_of(r.text)
-    assert "families" in r.text and "no equilibria to draw" in r.text
+def test_rigid_body_with_equal_moments_draws_one_member_of_each_family(client):
+    """B = C: no isolated equilibrium; each of the three families is drawn by the member its answer gives, titled
+    with the family's verdict."""
+    body = {"inertia": {"A": 30, "B": 40, "C": 40}}
+    answer = client.post("/v1/rigid-body/equilibria", json=body).json()
+    r = client.post("/v1/rigid-body/figure", json=body)
+    assert r.status_code == 200 and len(panels_of(r.text)) == len(answer["families"]) == 3
+    for f in answer["families"]:
+        assert f"family (1-parameter), {f['stability']['verdict']}" in r.text
+    assert "not drawn" not in r.text
 
 
 @pytest.fixture(scope="module")

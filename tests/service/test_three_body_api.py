@@ -62,6 +62,9 @@ def test_two_body_like_limit_with_a_light_middle_body_gives_families(client):
     for f in d["families"]:
         assert f["parametrisation"]["sin_alpha"][2] == "t"
         assert set(f) >= {"group", "equations", "sample", "sample_direction_cosines"}
+        assert (
+            f["stability"]["verdict"] == "undetermined" and "planar" in f["stability"]["evidence"]["reason"]
+        )
 
 
 def test_exact_strings_and_decimals_are_accepted(client):
