@@ -113,6 +113,15 @@ class AtlasRequest(BaseModel):
         1, description="two-body: the sign of K = M a1 a2, 1 or -1 (verdicts depend on it)"
     )
     refine: int = Field(3, ge=0, le=12, description="bisections of each edge where the count changes")
+    margins: bool = Field(
+        False,
+        description="also map margins: each point gets `margins` (and the CSV its columns) with certified intervals "
+        "[lo, hi]: smallest_stable_hessian_eigenvalue (the smallest Hessian eigenvalue among the stable equilibria, "
+        "where the energy test is closest to failing), largest_growth_rate (among the unstable ones; null if one "
+        "has no certified rate, e.g. dimensionless input), smallest_krein_gap (the smallest gap between frequencies "
+        "of opposite Krein signature among the linearly_stable ones); null where no equilibrium has that margin. "
+        "Units as in the equilibria answers' `stability.margin`",
+    )
     probe: bool = Field(
         True,
         description="also solve at each rational root of a known bifurcation condition between grid neighbours "
@@ -176,8 +185,19 @@ class AtlasFigureRequest(AtlasRequest):
     """The atlas as a picture: a heat map of one count (one sweep: a step plot), bifurcation curves drawn."""
 
     format: Literal["svg", "png"] = Field("svg", description="the picture's format")
-    show: Literal["count", "stable", "linearly_stable", "unstable", "undetermined"] = Field(
-        "count", description="what the colour counts: all real isolated equilibria, or those of one verdict"
+    show: Literal[
+        "count",
+        "stable",
+        "linearly_stable",
+        "unstable",
+        "undetermined",
+        "smallest_stable_hessian_eigenvalue",
+        "largest_growth_rate",
+        "smallest_krein_gap",
+    ] = Field(
+        "count",
+        description="what the colour shows: the count of all real isolated equilibria or of one verdict, or a "
+        "margin (the midpoint of its certified interval; blank where no equilibrium has it; see `margins`)",
     )
 
 
@@ -231,7 +251,8 @@ class AtlasResponse(BaseModel):
     shape: list[int] = Field(description="grid size along each swept parameter")
     points: list[dict] = Field(
         description="one per grid point: the swept values under their names (numbers), `exact` (strings), `count`, "
-        "`complete`, `complex_count`, `degree`, `families`, `by_verdict`, `by_alignment`, `excluded`"
+        "`complete`, `complex_count`, `degree`, `families`, `by_verdict`, `by_alignment`, `excluded`; with "
+        "`margins: true` also `margins` (certified intervals, see the request's `margins`)"
     )
     boundaries: list[BoundaryOut]
     bifurcations: list[BifurcationOut]

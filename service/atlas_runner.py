@@ -22,10 +22,11 @@ from service.progress import check_cancelled
 
 
 class PointCounter:
-    """count_many over a store (may be None) and a Dask client (None: inline)."""
+    """count_many over a store (may be None) and a Dask client (None: inline); with `margins`, stored points without
+    margins are counted again."""
 
-    def __init__(self, model: str, store: PointStore | None = None, client=None):
-        self.model, self.store, self.client = model, store, client
+    def __init__(self, model: str, store: PointStore | None = None, client=None, margins: bool = False):
+        self.model, self.store, self.client, self.margins = model, store, client, margins
         self.computed = 0
         self.cached = 0
 
@@ -33,7 +34,7 @@ class PointCounter:
         self, batch: Sequence[Mapping[str, Fraction]], on_done: Callable[[int, int], None]
     ) -> list[PointCount]:
         out: list[PointCount | None] = (
-            self.store.get_many(self.model, batch) if self.store else [None] * len(batch)
+            self.store.get_many(self.model, batch, self.margins) if self.store else [None] * len(batch)
         )
         todo = [i for i, r in enumerate(out) if r is None]
         self.cached += len(batch) - len(todo)

@@ -57,7 +57,11 @@ class PointStore:
     def _db(self) -> AbstractContextManager[sqlite3.Connection]:
         return self._file.connect()
 
-    def get_many(self, model: str, points: Iterable[Mapping[str, Fraction]]) -> list[PointCount | None]:
+    def get_many(
+        self, model: str, points: Iterable[Mapping[str, Fraction]], margins: bool = False
+    ) -> list[PointCount | None]:
+        """The stored counts of these points (None where absent; with `margins`, also where a point was stored
+        without its margins, so that a margin atlas never reads a count-only point)."""
         keys = [point_key(model, p, self.version) for p in points]
         if not keys:
             return []
@@ -69,7 +73,8 @@ class PointStore:
                     f"SELECT key, result FROM atlas_points WHERE key IN ({','.join('?' * len(chunk))})", chunk
                 ).fetchall()
                 found.update({k: PointCount.from_dict(json.loads(r)) for k, r in rows})
-        return [found.get(k) for k in keys]
+        out = [found.get(k) for k in keys]
+        return [None if r is None or (margins and r.margins is None) else r for r in out]
 
     def put(self, model: str, params: Mapping[str, Fraction], result: PointCount) -> None:
         with self._db() as db:

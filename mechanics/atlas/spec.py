@@ -25,6 +25,12 @@ Params = Mapping[str, Fraction]
 
 VERDICTS = ("stable", "linearly_stable", "unstable", "undetermined")
 
+MARGINS = ("smallest_stable_hessian_eigenvalue", "largest_growth_rate", "smallest_krein_gap")
+"""What a margin atlas maps per point (certified intervals [lo, hi], or None where no equilibrium has the margin):
+the smallest Hessian eigenvalue among the `stable` equilibria (the energy test's margin), the largest growth rate
+among the `unstable` ones (None if one of them has no certified rate, e.g. without kinetic energy), the smallest gap
+between frequencies of opposite Krein signature among the `linearly_stable` ones."""
+
 
 @dataclass(frozen=True)
 class Sweep:
@@ -88,6 +94,8 @@ class PointCount:
     excluded: str | None = None
     """Why the model is not defined at this point (then every count is 0)."""
     seconds: float = 0.0
+    margins: Mapping[str, list[float] | None] | None = None
+    """`point_margins` of the point's verdicts; None for a point counted without them (an older stored point)."""
 
     @property
     def signature(self) -> tuple[int, int, int, bool]:
@@ -105,6 +113,7 @@ class PointCount:
             "by_alignment": dict(sorted(self.by_alignment.items())),
             "excluded": self.excluded,
             "seconds": round(self.seconds, 3),
+            "margins": None if self.margins is None else dict(self.margins),
         }
 
     @classmethod
@@ -119,17 +128,43 @@ class PointCount:
             by_alignment=dict(d.get("by_alignment", {})),
             excluded=d.get("excluded"),
             seconds=float(d.get("seconds", 0.0)),
+            margins=d.get("margins"),
         )
 
 
 def excluded(reason: str) -> PointCount:
-    return PointCount(count=0, complete=True, excluded=reason)
+    return PointCount(count=0, complete=True, excluded=reason, margins=dict.fromkeys(MARGINS))
 
 
-def point_count(answer, verdicts: Sequence[str], start: float) -> PointCount:
+def _extreme(intervals: list[list[float]], pick) -> list[float] | None:
+    """An enclosure of the min (pick=min) or max (pick=max) of the values enclosed by `intervals` [lo, hi]."""
+    if not intervals:
+        return None
+    return [pick(i[0] for i in intervals), pick(i[1] for i in intervals)]
+
+
+def point_margins(verdicts: Sequence) -> dict[str, list[float] | None]:
+    """The margins of MARGINS over a point's verdicts (StabilityVerdict, each with its `margin`: mechanics.core.margins)."""
+    stable = [v.margin["smallest_hessian_eigenvalue"] for v in verdicts if v.verdict == "stable"]
+    rates = [v.margin.get("growth_rate") if v.margin else None for v in verdicts if v.verdict == "unstable"]
+    gaps = [
+        v.margin["opposite_signature_gap"]
+        for v in verdicts
+        if v.verdict == "linearly_stable" and v.margin and v.margin.get("opposite_signature_gap") is not None
+    ]
+    return {
+        "smallest_stable_hessian_eigenvalue": _extreme(stable, min),
+        "largest_growth_rate": None if any(r is None for r in rates) else _extreme(rates, max),
+        "smallest_krein_gap": _extreme(gaps, min),
+    }
+
+
+def point_count(answer, verdicts: Sequence, start: float) -> PointCount:
     """A model's answer (its `equilibria`, each with an `alignment`, and the counts of the solve) and one verdict per
-    equilibrium, reduced to counts."""
-    by_verdict = Counter(verdicts)
+    equilibrium (StabilityVerdict: then the margins too; or the verdict's name), reduced to counts."""
+    names = [v if isinstance(v, str) else v.verdict for v in verdicts]
+    margins = None if any(isinstance(v, str) for v in verdicts) else point_margins(verdicts)
+    by_verdict = Counter(names)
     by_alignment = Counter(e.alignment.case for e in answer.equilibria)
     return PointCount(
         count=len(answer.equilibria),
@@ -140,6 +175,7 @@ def point_count(answer, verdicts: Sequence[str], start: float) -> PointCount:
         by_verdict=dict(by_verdict),
         by_alignment=dict(by_alignment),
         seconds=time.perf_counter() - start,
+        margins=margins,
     )
 
 

@@ -12,7 +12,7 @@ import sympy
 from matplotlib import patheffects
 
 from mechanics.atlas.grid import Atlas
-from mechanics.atlas.spec import PointCount
+from mechanics.atlas.spec import MARGINS, PointCount
 from mechanics.core.rationals import to_sympy
 from mechanics.models import MODELS
 
@@ -20,6 +20,9 @@ from mechanics.models import MODELS
 def _value(r: PointCount, show: str) -> float:
     if r.excluded is not None:
         return float("nan")
+    if show in MARGINS:
+        m = (r.margins or {}).get(show)
+        return float("nan") if m is None else (m[0] + m[1]) / 2
     return float(r.count if show == "count" else r.by_verdict.get(show, 0))
 
 
@@ -59,7 +62,8 @@ def _met_conditions(atlas: Atlas):
 def _title(atlas: Atlas, show: str) -> str:
     fixed = ", ".join(f"{k} = {v}" for k, v in atlas.spec.fixed.items())
     what = "real equilibria" if show == "count" else f"{show.replace('_', ' ')} equilibria"
-    return f"{atlas.spec.model}: number of {what}" + (f" ({fixed})" if fixed else "")
+    head = f"margin: {show.replace('_', ' ')} (midpoint)" if show in MARGINS else f"number of {what}"
+    return f"{atlas.spec.model}: {head}" + (f" ({fixed})" if fixed else "")
 
 
 def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
@@ -91,7 +95,7 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
             if not b.crossings:
                 ax.axvspan(float(b.interval[0]), float(b.interval[1]), color="#999", alpha=0.3)
         ax.set_xlabel(s.name)
-        ax.set_ylabel("number")
+        ax.set_ylabel(show.replace("_", " ") if show in MARGINS else "number")
         ax.legend(loc="best", fontsize=8)
     else:
         sx, sy = spec.sweeps

@@ -37,7 +37,7 @@ def count_rigid_body(p: Params) -> PointCount:
         return excluded("A = B = C: every orientation is an equilibrium")
     inertia = Inertia(A, B, C)
     answer = solve_rigid_body(inertia)
-    return point_count(answer, [v.verdict for v in rigid_body_verdicts(inertia, answer)], start)
+    return point_count(answer, rigid_body_verdicts(inertia, answer), start)
 
 
 @dataclass(frozen=True)

@@ -145,7 +145,7 @@ def count_physical(p: Params) -> PointCount:
     if isinstance(bodies, str):
         return excluded(bodies)
     answer = solve_two_body(two_body_coefficients(*bodies))
-    return point_count(answer, [v.verdict for v in two_body_verdicts(answer, bodies)], start)
+    return point_count(answer, two_body_verdicts(answer, bodies), start)
 
 
 def physical_point_seconds(p: Params) -> float:
@@ -166,7 +166,7 @@ def count_two_body(p: Params) -> PointCount:
         return excluded(f"{zero[0]} = 0 means an infinite D (K = 0 with finite D is the uncoupled limit)")
     c = dimensionless_coefficients(p["m1"], p["m2"], p["n1"], p["n2"], int(p.get("coupling_sign", 1)))
     answer = solve_two_body(c)
-    return point_count(answer, [v.verdict for v in two_body_verdicts(answer)], start)
+    return point_count(answer, two_body_verdicts(answer), start)
 
 
 @dataclass(frozen=True)

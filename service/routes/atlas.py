@@ -17,7 +17,7 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from mechanics.atlas.grid import Atlas, compute_atlas
-from mechanics.atlas.spec import VERDICTS, AtlasModel, AtlasSpec, PointCount, Sweep
+from mechanics.atlas.spec import MARGINS, VERDICTS, AtlasModel, AtlasSpec, PointCount, Sweep
 from mechanics.models import MODELS
 from mechanics.two_body.atlas import PHYSICAL, PHYSICAL_TWO_BODY_ATLAS, units
 from schemas.atlas import (
@@ -69,16 +69,21 @@ class _Uncached(Exception):
         self.missing = missing
 
 
-def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointStore) -> float:
-    """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
+def estimated_seconds(
+    spec: AtlasSpec, refine: int, probe: bool, store: PointStore, margins: bool = False
+) -> float:
+    """Seconds of solving still to do: missing grid points, then the refinement, walked through the store (with
+    `margins`, a point stored without margins is missing)."""
     ends = [v for s in spec.sweeps for v in (s.start, s.stop)]
     per_point = atlas_point_seconds(spec.model, [*spec.fixed.values(), *ends])
-    missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
+    missing = sum(
+        r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()], margins)
+    )
     if missing:
         return (missing + refine) * per_point
 
     def cached_only(batch, on_done) -> list[PointCount]:
-        found = store.get_many(spec.model, batch)
+        found = store.get_many(spec.model, batch, margins)
         absent = sum(r is None for r in found)
         if absent:
             raise _Uncached(absent)
@@ -91,13 +96,21 @@ def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointSto
     return 0.0
 
 
+def wants_margins(req: AtlasRequest) -> bool:
+    """The request maps margins (its `margins`, or a figure showing one): no point may then come without them."""
+    return req.margins or getattr(req, "show", None) in MARGINS
+
+
 def run(req: AtlasRequest, store: PointStore, budget: Budget) -> tuple[Atlas, PointCounter]:
     """The atlas of a request: budget checked, points from the store, the rest inline or (in a job) on Dask."""
     spec = spec_of(req)
-    budget.require(estimated_seconds(spec, req.refine, req.probe, store), f"an atlas of {spec.size} points")
+    margins = wants_margins(req)
+    budget.require(
+        estimated_seconds(spec, req.refine, req.probe, store, margins), f"an atlas of {spec.size} points"
+    )
     address = job_scheduler() if running_job() is not None else None
     with cluster_client(address) as client:
-        counter = PointCounter(spec.model, store, client)
+        counter = PointCounter(spec.model, store, client, margins)
         atlas = compute_atlas(
             model_of(spec), spec, counter, req.refine, progress=within(budget, spec), probe=req.probe
         )
@@ -127,11 +140,13 @@ def within(budget: Budget, spec: AtlasSpec):
     return progress
 
 
-def _point_out(spec: AtlasSpec, values, result: PointCount) -> dict:
+def _point_out(spec: AtlasSpec, values, result: PointCount, margins: bool = False) -> dict:
     d = {name: float(values[name]) for name in (s.name for s in spec.sweeps)}
     d["exact"] = {name: str(values[name]) for name in (s.name for s in spec.sweeps)}
     d.update(result.to_dict())
     d.pop("seconds")
+    if not margins:
+        d.pop("margins")
     return d
 
 
@@ -186,7 +201,7 @@ def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> Atlas
             for s in spec.sweeps
         ],
         shape=list(spec.shape),
-        points=[_point_out(spec, p.values, p.result) for p in atlas.points],
+        points=[_point_out(spec, p.values, p.result, req.margins) for p in atlas.points],
         boundaries=boundaries,
         bifurcations=list(bifurcations.values()),
         unexplained_boundaries=unexplained,
@@ -206,13 +221,23 @@ def atlas(
     return response_of(req, *run(req, store, budget))
 
 
-def csv_text(atlas: Atlas) -> str:
-    """One row per grid point: swept values (decimal and exact), the counts, verdicts, families, exclusion."""
+def _margin_cells(r: PointCount) -> list:
+    """lo, hi of each margin (empty where the point has none)."""
+    m = r.margins or {}
+    return [x for name in MARGINS for x in (m.get(name) or ["", ""])]
+
+
+def csv_text(atlas: Atlas, margins: bool = False) -> str:
+    """One row per grid point: swept values (decimal and exact), the counts, verdicts, families, exclusion; with
+    `margins` the lo and hi of each margin (MARGINS) after them."""
     names = [s.name for s in atlas.spec.sweeps]
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
+    extra = [f"{m}_{end}" for m in MARGINS for end in ("lo", "hi")] if margins else []
     w.writerow(
-        names + [f"{n}_exact" for n in names] + ["count", "complete", "families", *VERDICTS, "excluded"]
+        names
+        + [f"{n}_exact" for n in names]
+        + ["count", "complete", "families", *VERDICTS, "excluded", *extra]
     )
     for p in atlas.points:
         r = p.result
@@ -226,6 +251,7 @@ def csv_text(atlas: Atlas) -> str:
                 *(r.by_verdict.get(v, 0) for v in VERDICTS),
                 r.excluded or "",
             ]
+            + (_margin_cells(r) if margins else [])
         )
     return out.getvalue()
 
@@ -240,7 +266,7 @@ def atlas_csv(
     req: AtlasRequest, store: PointStore = Depends(get_point_store), budget: Budget = Depends(sync_budget)
 ) -> Response:
     atlas_, _ = run(req, store, budget)
-    return Response(content=csv_text(atlas_), media_type="text/csv")
+    return Response(content=csv_text(atlas_, req.margins), media_type="text/csv")
 
 
 @router.post(
