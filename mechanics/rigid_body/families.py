@@ -12,8 +12,14 @@ from __future__ import annotations
 from fractions import Fraction
 
 from groebner import Component
-from mechanics.core.families import FamilyJudgement, NotJudged, family_verdict
-from mechanics.core.members import rational_member
+from mechanics.core.families import (
+    NOT_A_SYMMETRY_FAMILY,
+    FamilyJudgement,
+    NotJudged,
+    family_verdict,
+    symmetry_axes,
+)
+from mechanics.core.members import rational_member, spin_generated
 from mechanics.core.parameters import Inertia
 from mechanics.core.potential import gradient, rigid_body_coefficients
 from mechanics.rigid_body.equilibria import VARIABLES, RigidBodyEquilibria
@@ -32,11 +38,14 @@ def family_member(inertia: Inertia, c: Component) -> list[list[Fraction]] | None
 def rigid_body_family_judgements(inertia: Inertia, answer: RigidBodyEquilibria) -> list[FamilyJudgement]:
     """Each family of `answer` with an exact member and its verdict on the normal space (family_verdict)."""
     chain = rigid_body_chain(inertia)
+    spins = [(0, a) for a in symmetry_axes(chain, 0)]
     out = []
     for c in answer.families:
         R = family_member(inertia, c)
         if R is None:
             out.append(FamilyJudgement(None, NotJudged(NO_MEMBER)))
-            continue
-        out.append(FamilyJudgement((R,), family_verdict(chain, [R])))
+        elif spins and not spin_generated(c, VARIABLES, [R], spins):
+            out.append(FamilyJudgement((R,), NotJudged(NOT_A_SYMMETRY_FAMILY)))
+        else:
+            out.append(FamilyJudgement((R,), family_verdict(chain, [R])))
     return out
