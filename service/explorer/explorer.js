@@ -308,7 +308,8 @@ function showEquilibria(model, request, answer) {
   list.replaceChildren(...(answer.families || []).map(f => {
     const li = document.createElement("li");
     const what = f.group ? `group ${f.group}, ` : "";
-    li.textContent = `${what}dimension ${f.dimension}: ${(f.equations || []).join("; ")}`;
+    const verdict = f.stability ? `, ${f.stability.verdict.replace("_", " ")}` : "";
+    li.textContent = `${what}dimension ${f.dimension}${verdict}: ${(f.equations || []).join("; ")}`;
     return li;
   }));
   $("#families-details").hidden = families === 0;
