@@ -28,6 +28,7 @@ from typing import Any
 
 from flint import arb_mat, fmpq_mat
 
+from groebner import Component
 from mechanics.core.intervals import is_exact, to_arb, to_fmpq
 from mechanics.core.linearization import (
     HingedChain,
@@ -36,7 +37,7 @@ from mechanics.core.linearization import (
     potential_coefficients,
 )
 from mechanics.core.pencil import Pencil
-from mechanics.core.potential import PotentialCoefficients, hessian
+from mechanics.core.potential import PotentialCoefficients, gradient, hessian
 from mechanics.core.rationals import to_fraction
 from mechanics.core.stability import StabilityVerdict, default_names, exact_or_given, judge, keep_coordinates
 
@@ -175,3 +176,35 @@ class FamilyJudgement:
 
     member: tuple[Any, ...] | None
     verdict: StabilityVerdict | NotJudged
+
+
+NO_RATIONAL_MEMBER = (
+    "a spin family listed by its equations (e.g. an axisymmetric body's x along the orbit normal Y, where the gauge "
+    "slice x23 = 0 does not cut it): no rational member was found (mechanics.core.members), so no certified member "
+    "is at hand and the family is not judged"
+)
+
+
+def component_judgement(
+    c: Component, variables: Sequence[str], chain: HingedChain | None, coeffs: PotentialCoefficients
+) -> FamilyJudgement:
+    """A family listed by its equations (a groebner Component over rows 2, 3 of each body, `variables`): judged at an
+    exact rational member when one exists and the spins of the chain's symmetric bodies provably generate it
+    (family_verdict; without `chain`, i.e. without kinetic energy, family_energy_verdict); else NotJudged, the
+    reason named. Any model of hinged bodies with these variables may call it (the two-body model does)."""
+    from mechanics.core.members import rational_member, spin_generated
+
+    cyclic = (
+        cyclic_coordinates(chain)
+        if chain is not None
+        else tuple(3 * i for i in range(coeffs.k) if coeffs.D3[i] == 0)
+    )
+    if not cyclic:
+        return FamilyJudgement(None, NotJudged(NOT_A_SYMMETRY_FAMILY))
+    Rs = rational_member(c, variables, lambda Rs: all(g == 0 for g in gradient(coeffs, Rs)))
+    if Rs is None:
+        return FamilyJudgement(None, NotJudged(NO_RATIONAL_MEMBER))
+    if not spin_generated(c, variables, Rs, [(i // 3, i % 3) for i in cyclic]):
+        return FamilyJudgement(tuple(Rs), NotJudged(NOT_A_SYMMETRY_FAMILY))
+    v = family_verdict(chain, Rs) if chain is not None else family_energy_verdict(coeffs, Rs, cyclic)
+    return FamilyJudgement(tuple(Rs), v)

@@ -12,19 +12,16 @@ symmetry generates, are NotJudged with the reason.
 
 from __future__ import annotations
 
-from groebner import Component
 from mechanics.core.families import (
-    NOT_A_SYMMETRY_FAMILY,
     FamilyJudgement,
-    NotJudged,
+    component_judgement,
     family_energy_verdict,
     family_verdict,
 )
-from mechanics.core.members import rational_member, spin_generated
 from mechanics.core.orbits import one_per_orbit
 from mechanics.core.orientation import ball_matrix
 from mechanics.core.parameters import HingedBody
-from mechanics.core.potential import gradient, two_body_potential_coefficients
+from mechanics.core.potential import two_body_potential_coefficients
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria
 from mechanics.two_body.verdicts import two_body_chain
 
@@ -45,28 +42,4 @@ def two_body_family_judgements(
 
     verdicts = one_per_orbit([e.point.orbit for e in members], judge)
     out = [FamilyJudgement((e.R1, e.R2), v) for e, v in zip(members, verdicts)]
-    return out + [
-        other_family(c, answer.coefficients, chain, cyclic) for c in answer.families[len(members) :]
-    ]
-
-
-NO_RATIONAL_MEMBER = (
-    "a spin family of an axisymmetric body that the gauge slice x23 = 0 does not cut (its axis x along the orbit "
-    "normal Y, where turning about x keeps x23): no rational member was found (mechanics.core.members), so no "
-    "certified member is at hand and the family is not judged"
-)
-
-
-def other_family(c: Component, coefficients, chain, cyclic: tuple[int, ...]) -> FamilyJudgement:
-    """A family the solver lists by its equations (not through a gauge member): judged when an exact rational member
-    exists and the axisymmetric spins generate it; else NotJudged with the reason."""
-    coeffs = two_body_potential_coefficients(coefficients)
-    if not cyclic:
-        return FamilyJudgement(None, NotJudged(NOT_A_SYMMETRY_FAMILY))
-    Rs = rational_member(c, VARIABLES, lambda Rs: all(g == 0 for g in gradient(coeffs, Rs)))
-    if Rs is None:
-        return FamilyJudgement(None, NotJudged(NO_RATIONAL_MEMBER))
-    if not spin_generated(c, VARIABLES, Rs, [(i // 3, 0) for i in cyclic]):
-        return FamilyJudgement(tuple(Rs), NotJudged(NOT_A_SYMMETRY_FAMILY))
-    v = family_verdict(chain, Rs) if chain is not None else family_energy_verdict(coeffs, Rs, cyclic)
-    return FamilyJudgement(tuple(Rs), v)
+    return out + [component_judgement(c, VARIABLES, chain, coeffs) for c in answer.families[len(members) :]]

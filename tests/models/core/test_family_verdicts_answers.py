@@ -197,3 +197,24 @@ def test_bifurcation_families_are_not_judged_and_say_why():
     assert all(
         j.verdict.verdict == "undetermined" and j.verdict.reason == NOT_A_SYMMETRY_FAMILY for j in judged
     )
+
+
+def test_component_judgement_serves_any_chain_of_hinged_bodies():
+    """The generic entry (for models that list families by their equations only, e.g. the chain): on the rigid
+    body's components with its one-body chain it gives the rigid body's own family verdicts; without a symmetric body
+    it judges nothing."""
+    from mechanics.core.families import component_judgement
+    from mechanics.rigid_body.verdicts import rigid_body_chain
+
+    inertia = Inertia(F(2), F(3), F(3))
+    answer = solve_rigid_body(inertia)
+    chain, coeffs = rigid_body_chain(inertia), rigid_body_coefficients(inertia)
+    own = rigid_body_family_judgements(inertia, answer)
+    generic = [component_judgement(c, VARIABLES, chain, coeffs) for c in answer.families]
+    assert [j.verdict.verdict for j in generic] == [j.verdict.verdict for j in own]
+    assert all(j.member is not None for j in generic)
+    lopsided = rigid_body_chain(Inertia(F(2), F(3), F(4)))
+    j = component_judgement(
+        answer.families[0], VARIABLES, lopsided, rigid_body_coefficients(Inertia(F(2), F(3), F(4)))
+    )
+    assert j.verdict.verdict == "undetermined" and j.verdict.reason == NOT_A_SYMMETRY_FAMILY
