@@ -218,3 +218,26 @@ def test_component_judgement_serves_any_chain_of_hinged_bodies():
         answer.families[0], VARIABLES, lopsided, rigid_body_coefficients(Inertia(F(2), F(3), F(4)))
     )
     assert j.verdict.verdict == "undetermined" and j.verdict.reason == NOT_A_SYMMETRY_FAMILY
+
+
+@settings(max_examples=4, deadline=None)
+@given(
+    st.fractions(min_value=F(1, 2), max_value=F(8), max_denominator=4),
+    st.fractions(min_value=F(1, 10), max_value=F(1), max_denominator=10),
+    st.sampled_from([F(-3), F(-2), F(-1, 2), F(3, 2)]),
+)
+def test_routh_is_never_weaker_than_the_energy_test_on_the_normal_space(B2, ratio, hinge):
+    """Random axisymmetric second bodies (B = C, A = ratio B): the Routh-reduced stiffness is K_rr + G_rx W G_rx^T >=
+    K_rr, so wherever V alone proves a family stable on its normal space, the physical verdict is stable too, and a
+    family the linearisation proves unstable is never energy-stable."""
+    body2 = HingedBody(F(10), Inertia(ratio * B2, B2, B2), hinge)
+    bodies = (BOOM[0], body2)
+    answer = solve_two_body(two_body_coefficients(*bodies))
+    physical = two_body_family_judgements(answer, bodies)
+    energy = two_body_family_judgements(answer, None)
+    assert len(physical) == len(energy) == len(answer.families) > 0
+    for p, e in zip(physical, energy):
+        if e.verdict.verdict == "stable":
+            assert p.verdict.verdict == "stable"
+        if p.verdict.verdict == "unstable":
+            assert e.verdict.verdict == "undetermined"
