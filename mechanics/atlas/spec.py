@@ -154,7 +154,9 @@ def point_margins(verdicts: Sequence) -> dict[str, list[float] | None]:
     ]
     return {
         "smallest_stable_hessian_eigenvalue": _extreme(stable, min),
-        "largest_growth_rate": None if any(r is None for r in rates) else _extreme(rates, max),
+        "largest_growth_rate": None
+        if any(r is None for r in rates)
+        else _extreme([r for r in rates if r], max),
         "smallest_krein_gap": _extreme(gaps, min),
     }
 

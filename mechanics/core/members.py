@@ -25,7 +25,7 @@ C, S = Fraction(3, 5), Fraction(4, 5)
 
 
 def _product(X: Matrix, Y: Matrix) -> Matrix:
-    return [[sum(X[i][m] * Y[m][j] for m in range(3)) for j in range(3)] for i in range(3)]
+    return [[sum((X[i][m] * Y[m][j] for m in range(3)), Fraction(0)) for j in range(3)] for i in range(3)]
 
 
 def turn(axis: int) -> Matrix:
@@ -149,8 +149,8 @@ def rational_member(
         if not fits:
             return None
         per_body.append(fits)
-    for Rs in itertools.islice(itertools.product(*per_body), MAX_PAIRS):
-        Rs = list(Rs)
+    for pick in itertools.islice(itertools.product(*per_body), MAX_PAIRS):
+        Rs = list(pick)
         if satisfies(c, values_of(variables, Rs)) and equilibrium(Rs):
             return Rs
     return None
