@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -54,10 +53,9 @@ CRITERION = (
     "'Local methods in nonlinear differential equations'): no resonance k . omega = 0 with 0 < |k|_1 <= 4, and the "
     "quartic normal form H4(I) = sum_{i<=j} c_ij I_i I_j sign-definite on the cone {I >= 0, I != 0, "
     "sum_j s_j omega_j I_j = 0} (s_j the Krein signs).  The cone is spanned by the rays r_ij = omega_j e_i + "
-    "omega_i e_j (s_i = +1, s_j = -1), so the test is strict copositivity of the Gram matrix G_ab = r_a^T C r_b "
-    "(C the symmetric matrix of H4) or of -G: one ray (2 degrees of freedom) is Arnold's D = H4(omega_2, omega_1) != 0; "
-    "two rays: G_aa of one strict sign s and s G_12 > -sqrt(G_11 G_22); more rays: decided when G or -G is entrywise "
-    "positive or positive definite, or when two rays carry opposite signs (then H4 changes sign on the cone).  "
+    "omega_i e_j (s_i = +1, s_j = -1): one ray (2 degrees of freedom) is Arnold's D = H4(omega_2, omega_1) != 0; "
+    "more rays: the extremum of s H4 on {I in the cone, sum I = 1} is a Lagrange critical point inside some face "
+    "of the orthant, and every face is solved in ball arithmetic (positive_on_cone).  "
     "Equal signs (H2 definite): the cone is empty and the criterion holds trivially"
 )
 
@@ -419,7 +417,8 @@ class Criterion:
 
     holds: bool | None
     rays: tuple[tuple[int, int], ...]
-    gram: tuple[tuple[arb, ...], ...]
+    on_rays: tuple[arb, ...]
+    """H4 at the rays r_ij = omega_j e_i + omega_i e_j (s_i = +1, s_j = -1) that span the cone"""
     reason: str
 
 
@@ -428,51 +427,77 @@ def _symmetric(c: Sequence[Sequence[arb]]) -> list[list[arb]]:
     return [[c[i][i] if i == j else c[min(i, j)][max(i, j)] / 2 for j in range(n)] for i in range(n)]
 
 
+def _quadratic(C: Sequence[Sequence[arb]], v: Sequence[arb]) -> arb:
+    n = len(v)
+    return sum((v[p] * C[p][q] * v[q] for p in range(n) for q in range(n)), arb(0))
+
+
 def criterion(omega: Sequence[arb], signs: Sequence[int], c: Sequence[Sequence[arb]]) -> Criterion:
     """The cone test of CRITERION, certified in ball arithmetic (undecided when a ball straddles a sign)."""
     n = len(omega)
-    P = [i for i in range(n) if signs[i] > 0]
-    Nn = [j for j in range(n) if signs[j] < 0]
-    rays = tuple((i, j) for i in P for j in Nn)
+    rays = tuple((i, j) for i in range(n) for j in range(n) if signs[i] > 0 > signs[j])
     if not rays:
         return Criterion(True, (), (), "H2 is definite: the cone is empty")
     C = _symmetric(c)
-    vec = []
+    on_rays = []
     for i, j in rays:
         r = [arb(0)] * n
         r[i], r[j] = omega[j], omega[i]
-        vec.append(r)
-    G = tuple(
-        tuple(
-            sum((vec[a][p] * C[p][q] * vec[b][q] for p in range(n) for q in range(n)), arb(0))
-            for b in range(len(rays))
+        on_rays.append(_quadratic(C, r))
+    on = tuple(on_rays)
+    if any(d > 0 for d in on) and any(d < 0 for d in on):
+        return Criterion(False, rays, on, "H4 takes both signs on rays of the cone")
+    if any(d.contains(0) for d in on):
+        return Criterion(None, rays, on, "H4 on a ray of the cone is not proven nonzero")
+    if len(rays) == 1:
+        return Criterion(True, rays, on, "Arnold's D = H4 on the only ray is nonzero")
+    s = 1 if on[0] > 0 else -1
+    held = positive_on_cone([[s * x for x in row] for row in C], [sg * w for sg, w in zip(signs, omega)])
+    if held is True:
+        return Criterion(
+            True, rays, on, f"H4 keeps one sign on the cone (every face solved, {len(rays)} rays)"
         )
-        for a in range(len(rays))
-    )
-    m = len(rays)
-    diag = [G[a][a] for a in range(m)]
-    if any(d > 0 for d in diag) and any(d < 0 for d in diag):
-        return Criterion(False, rays, G, "H4 takes both signs on rays of the cone")
-    if any(d.contains(0) for d in diag):
-        return Criterion(None, rays, G, "H4 on a ray of the cone is not proven nonzero")
-    s = 1 if diag[0] > 0 else -1
-    if m == 1:
-        return Criterion(True, rays, G, "Arnold's D = H4 on the ray is nonzero")
-    if m == 2:
-        v = s * G[0][1] + (G[0][0] * G[1][1]).sqrt()
-        if v > 0:
-            return Criterion(True, rays, G, "H4 keeps one sign on the two rays and between them")
-        if v < 0:
-            return Criterion(False, rays, G, "H4 changes sign between the two rays of the cone")
-        return Criterion(None, rays, G, "the sign of H4 between the two rays is not decided")
-    if all(s * G[a][b] > 0 for a in range(m) for b in range(m)):
-        return Criterion(True, rays, G, "the Gram matrix of H4 on the rays is entrywise of one sign")
-    from mechanics.core.inertia import eigenvalue_enclosures
+    if held is False:
+        return Criterion(False, rays, on, "H4 changes sign on the cone (a critical point inside a face)")
+    return Criterion(None, rays, on, "a face of the cone is not decided by the balls")
 
-    ev = eigenvalue_enclosures([[s * G[a][b] for b in range(m)] for a in range(m)])
-    if all(e.lo > 0 for e in ev):
-        return Criterion(True, rays, G, "the Gram matrix of H4 on the rays is definite")
-    return Criterion(None, rays, G, f"strict copositivity of the {m} x {m} Gram matrix is not decided")
+
+def positive_on_cone(C: Sequence[Sequence[arb]], a: Sequence[arb]) -> bool | None:
+    """I^T C I > 0 on K = {I >= 0, a . I = 0, sum I = 1}?  Certified; None when the balls do not decide.
+
+    The minimum over the polytope K lies in the relative interior of K on some face {I_i > 0 exactly for i in Z}
+    of the orthant, where (the two constraints' gradients being independent when a_Z has both signs) Lagrange
+    gives C_Z I = lambda 1 + mu a_Z, sum I = 1, a_Z . I = 0, and the value there is I^T C I = lambda.  Every such Z
+    is solved in ball arithmetic: a solution with I > 0 and lambda < 0 disproves, I > 0 and lambda > 0 is a
+    positive critical value, a certified negative I_i no critical point of that face."""
+    n = len(a)
+    undecided = False
+    for size in range(2, n + 1):
+        for Z in itertools.combinations(range(n), size):
+            if not (any(a[i] > 0 for i in Z) and any(a[i] < 0 for i in Z)):
+                continue
+            m = size + 2
+            B = [[arb(0)] * m for _ in range(m)]
+            for r, i in enumerate(Z):
+                for q, j in enumerate(Z):
+                    B[r][q] = C[i][j]
+                B[r][size], B[r][size + 1] = arb(-1), -a[i]
+                B[size][r], B[size + 1][r] = arb(1), a[i]
+            rhs = arb_mat([[0]] * size + [[1], [0]])
+            try:
+                x = arb_mat(B).solve(rhs)
+            except ZeroDivisionError:
+                undecided = True
+                continue
+            I = [x[r, 0] for r in range(size)]
+            lam = x[size, 0]
+            if any(v < 0 for v in I):
+                continue
+            if any(v.contains(0) for v in I) or lam.contains(0):
+                undecided = True
+            elif lam < 0:
+                return False
+    return None if undecided else True
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -537,7 +562,7 @@ STATEMENTS = {
 }
 
 
-def evidence(nf: NormalForm, names: Sequence[str], seconds: float) -> dict:
+def evidence(nf: NormalForm, names: Sequence[str]) -> dict:
     """JSON-ready `normal_form` evidence."""
     n = len(nf.omega)
     out: dict = {
@@ -557,12 +582,11 @@ def evidence(nf: NormalForm, names: Sequence[str], seconds: float) -> dict:
         "criterion": CRITERION,
         "method": "Taylor expansion of the Hamiltonian to degree 4 in (theta, p), eigenvectors of J S, Lie series "
         f"for the cubic terms, all in arb/acb balls at {PREC} bits (certified enclosures)",
-        "seconds": round(seconds, 4),
     }
     if nf.criterion is not None:
         out["cone"] = {
             "rays": [[i + 1, j + 1] for i, j in nf.criterion.rays],
-            "h4_on_rays": [[_iv(x) for x in row] for row in nf.criterion.gram],
+            "h4_on_rays": [_iv(x) for x in nf.criterion.on_rays],
             "holds": nf.criterion.holds,
             "reason": nf.criterion.reason,
         }
@@ -579,7 +603,6 @@ def chain_normal_form(chain: HingedChain, Rs: Sequence[Any]) -> dict | None:
     Never raises: what cannot be computed is reported with its reason."""
     if chain.k > MAX_BODIES:
         return None
-    start = time.perf_counter()
     names = coordinate_names(chain.k)
     if frozen_coordinates(chain):
         return {
@@ -593,7 +616,7 @@ def chain_normal_form(chain: HingedChain, Rs: Sequence[Any]) -> dict | None:
         nf = normal_form(H, 3 * chain.k)
     except (NormalFormError, ZeroDivisionError, ValueError) as err:
         return {"order": ORDER, "computed": False, "reason": str(err)}
-    return evidence(nf, names, time.perf_counter() - start)
+    return evidence(nf, names)
 
 
 __all__ = [

@@ -88,6 +88,8 @@ class StabilityVerdict:
     removed: tuple[str, ...] = ()
     coordinates: tuple[str, ...] = ()
     exact_equilibrium: bool = False
+    normal_form: dict | None = None
+    """linearly_stable chains of one or two bodies: the fourth-order Birkhoff normal form (mechanics.core.birkhoff)"""
 
     def to_dict(self) -> dict:
         """JSON-ready form (complex numbers as [re, im], intervals as [lo, hi])."""
@@ -112,6 +114,7 @@ class StabilityVerdict:
             "coordinates": list(self.coordinates),
             "exact_equilibrium": self.exact_equilibrium,
             "out_of_reach": list(self.out_of_reach),
+            **({"normal_form": self.normal_form} if self.normal_form is not None else {}),
         }
 
 
@@ -349,4 +352,8 @@ def hinged_chain_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerd
     Rs, exact = exact_or_given(coeffs, list(Rs))
     pencil = linearize_certified(chain, Rs)
     v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
+    if v.verdict == "linearly_stable":
+        from mechanics.core.birkhoff import chain_normal_form
+
+        v = replace(v, normal_form=chain_normal_form(chain, Rs))
     return _with_exactness(v, exact)
