@@ -230,6 +230,10 @@ def linear_modes(S: Sequence[Sequence[Any]], n: int) -> Modes:
         E, V = acb_mat(A).eig(right=True)
     except ValueError as err:
         raise NormalFormError(f"the eigenvalues of J S are not isolated at {PREC} bits: {err}") from err
+    if not all(z.real.contains(0) for z in E):
+        raise NormalFormError(
+            "an eigenvalue of J S is proven off the imaginary axis: not an elliptic equilibrium"
+        )
     up = [j for j, z in enumerate(E) if z.imag > 0]
     down = [j for j, z in enumerate(E) if z.imag < 0]
     if len(up) != n or len(down) != n:
