@@ -8,9 +8,11 @@
 
        H(theta, p) = 1/2 pi^T MM^-1 pi - pi . e - U,    pi_i = Jr(theta_i)^-T p_i,                      (H)
 
-   i.e. 1/2 Omega^T MM Omega + V (the Jacobi integral, V of mechanics.core.potential).  (H) is expanded to degree 4
-   in x = (theta, p) with ball coefficients (mechanics.core.series); its quadratic part reproduces the pencil
-   lambda^2 M + lambda G + K (tests/models/core/test_birkhoff.py).
+   i.e. 1/2 Omega^T MM Omega + V (the Jacobi integral, V of mechanics.core.potential).  At the equilibrium
+   p0 = MM(0) e(0) != 0, so p = p0 + P (a canonical translation) and every factor of (H) is expanded to the full
+   degree 4 in x = (theta, P) with ball coefficients (mechanics.core.series).  Its quadratic part reproduces the
+   pencil lambda^2 M + lambda G + K, and the polynomial differs from the Legendre transform of the sympy
+   Lagrangian by O(|x|^5) (tests/models/core/test_birkhoff.py).
 2. The linear normal form.  For each eigenvalue i omega_j (omega_j > 0) of J S (H2 = x^T S x / 2, J = [[0, I],
    [-I, 0]]) with eigenvector u = a + i b, sigma = a^T J b is real and nonzero; s_j = sign(sigma) is the Krein
    signature (the sign of the mode's energy) and the real columns a/sqrt|sigma|, s_j b/sqrt|sigma| give a real
@@ -81,7 +83,7 @@ def _ball_rows(R: Any) -> list[list[arb]]:
 
 
 def chain_hamiltonian(chain: HingedChain, Rs: Sequence[Any], deg: int = ORDER) -> Poly:
-    """Taylor polynomial of (H) to degree `deg` in x = (theta_1, ..., theta_k, p_1, ..., p_k), ball coefficients."""
+    """Taylor polynomial of (H) to degree `deg` in x = (theta_1, ..., theta_k, P_1, ..., P_k), P = p - p0, balls."""
     k = chain.k
     n = 3 * k
     nv = 2 * n
@@ -90,22 +92,20 @@ def chain_hamiltonian(chain: HingedChain, Rs: Sequence[Any], deg: int = ORDER) -
     mom = [[series.var(n + 3 * i + a, nv, one) for a in range(3)] for i in range(k)]
     R, e, Jinvs = [], [], []
     for i in range(k):
-        E = series.exp_hat(theta[i], deg, one)
+        E = series.exp_hat(theta[i], deg + 1, one)  # one degree more: Jr = vee(E^T dE) to degree deg
         Ri = series.mat_mul(series.constant_matrix(_ball_rows(Rs[i]), nv), E, deg)
         dE = [[[series.diff(x, 3 * i + a) for x in row] for row in E] for a in range(3)]
         ET = series.transpose(E)
-        Wa = [series.mat_mul(ET, dE[a], deg - 1) for a in range(3)]
+        Wa = [series.mat_mul(ET, dE[a], deg) for a in range(3)]
         Jr = [[Wa[a][2][1], Wa[a][0][2], Wa[a][1][0]] for a in range(3)]  # Jr[a] = column a
         X = [
             [series.sub(Jr[c][r], series.const(one, nv)) if r == c else Jr[c][r] for c in range(3)]
             for r in range(3)
         ]
-        Jinvs.append(
-            series.series_inverse([[series.truncate(x, deg - 1) for x in row] for row in X], deg - 1, one)
-        )
-        e.append([series.truncate(Ri[1][a], deg - 1) for a in range(3)])
+        Jinvs.append(series.series_inverse(X, deg, one))
+        e.append([Ri[1][a] for a in range(3)])
         R.append(Ri)
-    Minv, M0 = _inverse_mass(chain, R, nv, deg - 2)
+    Minv, M0 = _inverse_mass(chain, R, nv, deg)
     zero = (0,) * nv
     e0 = [x.get(zero, arb(0)) for v in e for x in v]
     p0 = [sum((M0[a][b] * e0[b] for b in range(n)), arb(0)) for a in range(n)]  # p at the equilibrium: MM e
@@ -115,7 +115,7 @@ def chain_hamiltonian(chain: HingedChain, Rs: Sequence[Any], deg: int = ORDER) -
         for i in range(k)
     ]
     P = [x for v in pi for x in v]
-    MP = [series.add(*(series.mul(Minv[a][b], P[b], deg - 1) for b in range(n))) for a in range(n)]
+    MP = [series.add(*(series.mul(Minv[a][b], P[b], deg) for b in range(n))) for a in range(n)]
     T = series.scale(series.add(*(series.mul(P[a], MP[a], deg) for a in range(n))), one / 2)
     pe = series.add(*(series.mul(P[3 * i + a], e[i][a], deg) for i in range(k) for a in range(3)))
     U = _force_function(chain, R, nv, deg)

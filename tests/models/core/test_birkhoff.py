@@ -412,3 +412,108 @@ def test_two_decoupled_bodies_are_two_rigid_bodies():
             else:
                 want = one[ba]["c"][min(ka, kb)][max(ka, kb)]
                 assert max(got[0], want[0]) <= min(got[1], want[1]) + 1e-12
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The whole Taylor polynomial: H3 and H4 against the Lagrangian of mechanics.core.lagrangian, evaluated exactly
+
+
+def _exact_hamiltonian(chain, Rs):
+    """(theta, Omega) -> (x = (theta, p - p0), H(x) - H(0)) from the sympy T and U of mechanics.core.lagrangian,
+    with R = R0 expm(theta^), p = Jr(theta)^T dT/dOmega and H = dT/dOmega . Omega - T - U (Legendre)."""
+    import numpy as np
+    import sympy as sp
+    from scipy.linalg import expm
+
+    from mechanics.core.lagrangian import force_function, kinetic_energy, parameter_symbols
+    from mechanics.core.symbolic import rotation_symbols
+
+    k = chain.k
+    Rsym = rotation_symbols(k)
+    Om = [sp.Matrix(sp.symbols(f"W{i + 1}_1:4")) for i in range(k)]
+    ps = parameter_symbols(k)
+    T = kinetic_energy(Rsym, Om, ps)
+    U = force_function(Rsym, ps)
+    W = [w for O in Om for w in O]
+    args = [x for R in Rsym for x in R] + W + ps.flat()
+    fT = sp.lambdify(args, T)
+    fdT = sp.lambdify(args, [sp.diff(T, w) for w in W])
+    fU = sp.lambdify(args, U)
+    par = [float(v) for v in list(chain.A) + list(chain.B) + list(chain.C) + list(chain.L)]
+    par += [float(chain.pair(i, j)) for i in range(k) for j in range(i + 1, k)]
+    R0 = [np.array(R, dtype=float) for R in Rs]
+
+    def hat(w):
+        return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+    def Jr(t):
+        a = np.linalg.norm(t)
+        if a == 0:
+            return np.eye(3)
+        X = hat(t)
+        return np.eye(3) - (1 - np.cos(a)) / a**2 * X + (a - np.sin(a)) / a**3 * X @ X
+
+    def at(theta, omega):
+        R = [R0[i] @ expm(hat(theta[3 * i : 3 * i + 3])) for i in range(k)]
+        a = [x for Ri in R for x in Ri.ravel()] + list(omega) + par
+        dT = np.array(fdT(*a), dtype=float)
+        p = np.concatenate([Jr(theta[3 * i : 3 * i + 3]).T @ dT[3 * i : 3 * i + 3] for i in range(k)])
+        return p, float(dT @ omega - fT(*a) - fU(*a))
+
+    p0, h0 = at(np.zeros(3 * k), np.zeros(3 * k))
+
+    def H(theta, omega):
+        p, h = at(theta, omega)
+        return np.concatenate([theta, p - p0]), h - h0
+
+    return H
+
+
+def _evaluate(H, x):
+    total = 0.0
+    for m, c in H.items():
+        term = float(c.mid())
+        for v, d in enumerate(m):
+            term *= x[v] ** d
+        total += term
+    return total
+
+
+@pytest.mark.parametrize(
+    "chain,Rs",
+    [
+        (rigid_body_chain(_inertia_from_k(-0.05, -0.6)), [I3]),
+        (rigid_body_chain(Inertia(F(3), F(4), F(5))), [[[0, 1, 0], [0, 0, 1], [1, 0, 0]]]),
+        (
+            HingedChain(
+                A=(F(30), F(3)),
+                B=(F(40), F(5)),
+                C=(F(50), F(4)),
+                L=(F(100, 7), F(57, 7)),
+                N=(((0, 1), F(-200, 7)),),
+            ),
+            [I3, I3],
+        ),
+    ],
+)
+def test_taylor_polynomial_matches_the_lagrangian_to_fifth_order(chain, Rs):
+    """|H_4(x) - H(x)| shrinks like |x|^5 along random directions (so every coefficient through degree 4 is right).
+
+    The two bodies carry a large sixth-order term: at |x| ~ 0.01 it can still mask the fifth, hence the small steps."""
+    import numpy as np
+
+    exact = _exact_hamiltonian(chain, Rs)
+    with precision(128):
+        poly = chain_hamiltonian(chain, Rs)
+    rng = np.random.default_rng(5)
+    n = 3 * chain.k
+    for _ in range(3):
+        d_theta, d_omega = rng.normal(size=n), rng.normal(size=n)
+        errs = []
+        for eps in (0.005, 0.00125):
+            x, h = exact(eps * d_theta, eps * d_omega)
+            errs.append(abs(_evaluate(poly, x) - h))
+        assert errs[0] / errs[1] > 400, (
+            errs
+        )  # 4^5 = 1024 for a fifth-order error; 4^4 = 256 for a quartic one
+        assert errs[1] < 1e-5 * abs(h)
