@@ -364,21 +364,29 @@ def _action_monomial(i: int, j: int, n: int) -> tuple[int, ...]:
     return tuple(m)
 
 
+def _pack(e: Sequence[int]) -> int:
+    """An exponent vector (entries < 8) as one integer, so that adding exponents is adding integers."""
+    return sum(x << (3 * v) for v, x in enumerate(e))
+
+
 def _bracket_targets(f: Poly, g: Poly, n: int, targets: set[tuple[int, ...]]) -> dict[tuple[int, ...], acb]:
     """The coefficients at `targets` of {f, g} = -i sum_k (f_xi g_eta - f_eta g_xi)."""
+    packed = {_pack(t): t for t in targets}
     out: dict[tuple[int, ...], acb] = {}
     minus_i = acb(0, -1)
     for k in range(n):
         for df, dg, sgn in (
-            (series.diff(f, k), series.diff(g, k + n), 1),
-            (series.diff(f, k + n), series.diff(g, k), -1),
+            (series.diff(f, k), series.diff(g, k + n), minus_i),
+            (series.diff(f, k + n), series.diff(g, k), -minus_i),
         ):
+            gb = {_pack(e): c for e, c in dg.items()}
             for ea, ca in df.items():
-                for eb, cb in dg.items():
-                    e = tuple(x + y for x, y in zip(ea, eb))
-                    if e in targets:
-                        v = ca * cb * (minus_i if sgn > 0 else -minus_i)
-                        out[e] = out[e] + v if e in out else v
+                pa = _pack(ea)
+                for pt, t in packed.items():
+                    cb = gb.get(pt - pa)
+                    if cb is not None and all(x <= y for x, y in zip(ea, t)):
+                        v = ca * cb * sgn
+                        out[t] = out[t] + v if t in out else v
     return out
 
 
@@ -386,7 +394,11 @@ def quartic_normal_form(H: Poly, modes: Modes, n: int) -> list[list[arb]]:
     """c_ij (i <= j; below the diagonal 0) of H4 = sum c_ij I_i I_j after removing the cubic terms (step 3)."""
     N = 2 * n
     h3 = _monomials(_transform(_tensor(series.homogeneous(H, 3), 3, N), 3, N, modes.T), 3, N)
-    t4 = _transform(_tensor(series.homogeneous(H, 4), 4, N), 4, N, modes.T)
+    # the quartic coefficients at xi_i eta_i xi_j eta_j only: t'[i, i+n, j, j+n] = (K^T M4 K)_ij with M4 the
+    # 4-tensor as an N^2 x N^2 matrix and K's column i the Kronecker product of the columns i and i + n of T
+    M4 = acb_mat(N * N, N * N, _tensor(series.homogeneous(H, 4), 4, N))
+    Kr = acb_mat([[modes.T[a // N, i] * modes.T[a % N, i + n] for i in range(n)] for a in range(N * N)])
+    Q = Kr.transpose() * M4 * Kr
     sw = [s * w for s, w in zip(modes.signs, modes.omega)]
     w3: Poly = {}
     for m, h in h3.items():
@@ -401,9 +413,7 @@ def quartic_normal_form(H: Poly, modes: Modes, n: int) -> list[list[arb]]:
         for j in range(i, n):
             m = _action_monomial(i, j, n)
             idx = sorted(v for v, x in enumerate(m) for _ in range(x))
-            coef4 = t4[sum(v * N ** (3 - r) for r, v in enumerate(idx))] * len(
-                set(itertools.permutations(idx))
-            )
+            coef4 = Q[i, j] * len(set(itertools.permutations(idx)))
             total = coef4 + br.get(m, acb(0)) / 2
             if not total.imag.contains(0):
                 raise NormalFormError("internal: a normal form coefficient is not real")
