@@ -517,3 +517,73 @@ def test_taylor_polynomial_matches_the_lagrangian_to_fifth_order(chain, Rs):
             errs
         )  # 4^5 = 1024 for a fifth-order error; 4^4 = 256 for a quartic one
         assert errs[1] < 1e-5 * abs(h)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The normal form against the full nonlinear flow (Hamel equations of mechanics.core.lagrangian)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("actions", [(5e-4, 5e-4, 5e-4), (2e-4, 1e-3, 4e-4)])
+def test_frequency_shifts_of_the_nonlinear_flow(actions):
+    """Start on the tori I = actions of the linear modes, integrate the full equations, and read each mode's
+    frequency off the phase of xi_j(t): it is dN/dI_j = s_j omega_j + 2 c_jj I_j + sum_k c_jk I_k to O(I^2).
+
+    DeBra-Delp point k1 = -0.01, k3 = -0.8: no resonance |k . omega| < 0.18 up to order 4 (near one the normal
+    form holds only on much smaller tori)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+    from scipy.linalg import expm
+    from scipy.spatial.transform import Rotation
+
+    from mechanics.core.linearization import equations_of_motion
+
+    inertia = _inertia_from_k(-0.01, -0.8)
+    chain = rigid_body_chain(inertia)
+    with precision(128):
+        nf = normal_form(chain_hamiltonian(chain, [I3]), 3)
+    T = np.array(
+        [[complex(float(z.real.mid()), float(z.imag.mid())) for z in row] for row in nf.modes.T.tolist()]
+    )
+    Ti = np.linalg.inv(T)
+    omega = [float(w.mid()) for w in nf.omega]
+    C = np.array([[float(nf.c[min(i, j)][max(i, j)].mid()) for j in range(3)] for i in range(3)])
+    MM = np.array([float(inertia.A), float(inertia.B), float(inertia.C)])
+    eY = np.array([0.0, 1.0, 0.0])
+    p0 = MM * eY
+
+    def hat(w):
+        return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+    def Jr(t):
+        a = np.linalg.norm(t)
+        X = hat(t)
+        return np.eye(3) - (1 - np.cos(a)) / a**2 * X + (a - np.sin(a)) / a**3 * X @ X
+
+    z = np.concatenate([np.sqrt(actions), np.sqrt(actions)]).astype(complex)
+    x0 = (T @ z).real
+    theta, P = x0[:3], x0[3:]
+    R = expm(hat(theta))
+    Omega = np.linalg.solve(Jr(theta).T, p0 + P) / MM - R.T @ eY
+    ts = np.linspace(0, 400.0, 8001)
+    sol = solve_ivp(
+        equations_of_motion(chain),
+        (0, ts[-1]),
+        np.concatenate([R.ravel(), Omega]),
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-13,
+        t_eval=ts,
+    )
+    xs = []
+    for k in range(len(ts)):
+        R, Om = sol.y[:9, k].reshape(3, 3), sol.y[9:, k]
+        th = Rotation.from_matrix(R).as_rotvec()
+        xs.append(np.concatenate([th, Jr(th).T @ (MM * (Om + R.T @ eY)) - p0]))
+    zs = Ti @ np.array(xs).T
+    I = np.mean(np.abs(zs[:3]) ** 2, axis=1)
+    for j in range(3):
+        measured = -np.polyfit(ts, np.unwrap(np.angle(zs[j])), 1)[0] - nf.signs[j] * omega[j]
+        terms = [2 * C[j, j] * I[j]] + [C[j, k] * I[k] for k in range(3) if k != j]
+        predicted = sum(terms)  # the terms can cancel: the tolerance is relative to their size
+        assert abs(measured - predicted) < 0.03 * sum(abs(t) for t in terms) + 2e-6, (j, measured, terms)
