@@ -110,7 +110,9 @@ class Stability(BaseModel):
     evidence: dict = Field(
         default_factory=dict,
         description="what decided the verdict: Hessian eigenvalues (certified intervals, per rad^2), pencil "
-        "eigenvalues (units of omega0), removed coordinates, exact equilibrium points, zero modes",
+        "eigenvalues (units of omega0), removed coordinates, exact equilibrium points, zero modes; for linearly_stable "
+        "equilibria of one or two bodies `normal_form`: the fourth-order Birkhoff normal form, its resonances and "
+        "formal stability to order 4 (never Lyapunov stability; README 'What each verdict proves')",
     )
 
 

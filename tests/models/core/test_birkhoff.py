@@ -330,6 +330,7 @@ def test_gyroscopic_region_normal_form_and_the_pitch_pendulum(k1, k3):
     assert nf is not None and nf["computed"], nf
     krein = sorted(m["krein"] for m in nf["modes"])
     assert krein == ["+", "+", "-"]
+    _agrees_with_margin(nf, v.margin)
     omega_pitch = (3 * (inertia.A - inertia.C) / inertia.B) ** 0.5
     j = min(range(3), key=lambda k: abs(sum(nf["modes"][k]["omega"]) / 2 - float(omega_pitch)))
     assert "body1 about y" in nf["modes"][j]["direction"] and nf["modes"][j]["krein"] == "+"
@@ -340,6 +341,15 @@ def test_gyroscopic_region_normal_form_and_the_pitch_pendulum(k1, k3):
         assert nf["verdict"] in ("formally_stable_to_order_4", "criterion_fails", "undetermined", "resonance")
     else:
         assert nf["verdict"] == "resonance" and any(r["order"] <= 3 for r in nf["resonances"])
+
+
+def _agrees_with_margin(nf, margin):
+    """Frequencies and Krein signs as mechanics.core.margins finds them (inertia of K - s^2 M + i s G between the
+    frequencies: another method on the pencil, not on the Hamiltonian)."""
+    assert len(nf["modes"]) == len(margin["frequencies"])
+    for mode, f in zip(nf["modes"], margin["frequencies"]):
+        assert mode["krein"] == f["krein"]
+        assert max(mode["omega"][0], f["omega"][0]) <= min(mode["omega"][1], f["omega"][1])
 
 
 def test_same_body_turned_gives_the_same_normal_form():
@@ -587,3 +597,35 @@ def test_frequency_shifts_of_the_nonlinear_flow(actions):
         terms = [2 * C[j, j] * I[j]] + [C[j, k] * I[k] for k in range(3) if k != j]
         predicted = sum(terms)  # the terms can cancel: the tolerance is relative to their size
         assert abs(measured - predicted) < 0.03 * sum(abs(t) for t in terms) + 2e-6, (j, measured, terms)
+
+
+@pytest.mark.slow
+def test_two_coupled_gyroscopic_bodies():
+    """Random pairs of DeBra-Delp bodies on a short hinge, at the identity pair, the first four that are linearly
+    stable (about one draw in ten): the normal form is computed (6 degrees of freedom), its frequencies and Krein
+    signs are the margin's, and the verdict is decided."""
+    from mechanics.core.parameters import HingedBody
+    from mechanics.two_body.verdicts import physical_verdict
+
+    rng = random.Random(11)
+
+    def body():
+        return _inertia_from_k(-rng.uniform(0.005, 0.3), -rng.uniform(0.05, 0.95))
+
+    seen = 0
+    for _ in range(200):
+        b1 = HingedBody(F(rng.randint(50, 200)), body(), F(1, 10))
+        b2 = HingedBody(F(rng.randint(1, 5)), body(), F(rng.choice([1, 2, -1]), 10))
+        v = physical_verdict(b1, b2, I3, I3)
+        if v.verdict != "linearly_stable":
+            continue
+        nf = v.normal_form
+        assert nf is not None and nf["computed"], nf
+        _agrees_with_margin(nf, v.margin)
+        assert nf["verdict"] in ("formally_stable_to_order_4", "criterion_fails", "resonance")
+        if nf["verdict"] != "resonance":
+            assert all(x[1] - x[0] < 1e-6 for row in nf["c"] for x in row if x is not None)
+        seen += 1
+        if seen == 4:
+            break
+    assert seen == 4
