@@ -62,9 +62,10 @@ CRITERION = (
 )
 
 MEANING = (
-    "a statement about the Taylor polynomial of H to order 4 in canonical coordinates: its normal form "
-    "H2 + H4 confines the actions near the equilibrium; terms of order >= 5 are not controlled, so this is not "
-    "Lyapunov stability (for 2 degrees of freedom Arnold-Moser would give it; our models have 3 or 6)"
+    "a statement about the Taylor polynomial of H to order 4 in canonical coordinates (its normal form H2 + H4 "
+    "meets the criterion); terms of order >= 5 are not controlled, so this is not Lyapunov stability (for 2 "
+    "degrees of freedom Arnold-Moser would conclude that; our models have 3 or 6, where conditions of this kind "
+    "lead at most to long-time stability estimates, which are not computed here)"
 )
 
 
