@@ -343,16 +343,19 @@ def _with_exactness(v: StabilityVerdict, exact: bool) -> StabilityVerdict:
     return replace(v, exact_equilibrium=exact)
 
 
-def hinged_chain_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
+def hinged_chain_verdict(
+    chain: HingedChain, Rs: Sequence[Any], beyond_linear: bool = True
+) -> StabilityVerdict:
     """Verdict for any chain of hinged bodies (mechanics.core.linearization.HingedChain), e.g. the three-body chain of seed 000.
 
     The pencil is formed in exact or ball arithmetic at the (exact, when possible) equilibrium; a rod's spin about its
-    own axis is removed first (mechanics.core.linearization.frozen_coordinates)."""
+    own axis is removed first (mechanics.core.linearization.frozen_coordinates). With `beyond_linear` a linearly
+    stable one also gets its normal form (mechanics.core.birkhoff; atlases, which only count verdicts, go without)."""
     coeffs = potential_coefficients(chain)
     Rs, exact = exact_or_given(coeffs, list(Rs))
     pencil = linearize_certified(chain, Rs)
     v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
-    if v.verdict == "linearly_stable":
+    if beyond_linear and v.verdict == "linearly_stable":
         from mechanics.core.birkhoff import chain_normal_form
 
         v = replace(v, normal_form=chain_normal_form(chain, Rs))

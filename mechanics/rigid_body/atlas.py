@@ -37,7 +37,7 @@ def count_rigid_body(p: Params) -> PointCount:
         return excluded("A = B = C: every orientation is an equilibrium")
     inertia = Inertia(A, B, C)
     answer = solve_rigid_body(inertia)
-    return point_count(answer, rigid_body_verdicts(inertia, answer), start)
+    return point_count(answer, rigid_body_verdicts(inertia, answer, beyond_linear=False), start)
 
 
 @dataclass(frozen=True)

@@ -17,12 +17,14 @@ def rigid_body_chain(inertia: Inertia) -> HingedChain:
     return HingedChain(A=(inertia.A,), B=(inertia.B,), C=(inertia.C,), L=(0,))
 
 
-def rigid_body_verdict(inertia: Inertia, R: Any) -> StabilityVerdict:
+def rigid_body_verdict(inertia: Inertia, R: Any, beyond_linear: bool = True) -> StabilityVerdict:
     """Verdict for one rigid body (moments A, B, C) at the equilibrium R (a matrix or its balls; SPEC.md)."""
-    return hinged_chain_verdict(rigid_body_chain(inertia), [R])
+    return hinged_chain_verdict(rigid_body_chain(inertia), [R], beyond_linear)
 
 
-def rigid_body_verdicts(inertia: Inertia, answer: RigidBodyEquilibria) -> list[StabilityVerdict]:
+def rigid_body_verdicts(
+    inertia: Inertia, answer: RigidBodyEquilibria, beyond_linear: bool = True
+) -> list[StabilityVerdict]:
     """One verdict per equilibrium of `answer`, judged once per orbit of the sign group, at its certified balls.
 
     >>> from collections import Counter
@@ -35,5 +37,5 @@ def rigid_body_verdicts(inertia: Inertia, answer: RigidBodyEquilibria) -> list[S
     eqs = answer.equilibria
     return one_per_orbit(
         [e.point.orbit for e in eqs],
-        lambda k: rigid_body_verdict(inertia, ball_matrix(eqs[k].R, eqs[k].radius)),
+        lambda k: rigid_body_verdict(inertia, ball_matrix(eqs[k].R, eqs[k].radius), beyond_linear),
     )

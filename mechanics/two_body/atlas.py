@@ -145,7 +145,7 @@ def count_physical(p: Params) -> PointCount:
     if isinstance(bodies, str):
         return excluded(bodies)
     answer = solve_two_body(two_body_coefficients(*bodies))
-    return point_count(answer, two_body_verdicts(answer, bodies), start)
+    return point_count(answer, two_body_verdicts(answer, bodies, beyond_linear=False), start)
 
 
 def physical_point_seconds(p: Params) -> float:

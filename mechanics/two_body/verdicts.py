@@ -27,9 +27,11 @@ def two_body_chain(body1: HingedBody, body2: HingedBody) -> HingedChain:
     )
 
 
-def physical_verdict(body1: HingedBody, body2: HingedBody, R1: Any, R2: Any) -> StabilityVerdict:
+def physical_verdict(
+    body1: HingedBody, body2: HingedBody, R1: Any, R2: Any, beyond_linear: bool = True
+) -> StabilityVerdict:
     """Verdict at (R1, R2) for physical bodies: energy test and gyroscopic linearisation (SPEC.md)."""
-    return hinged_chain_verdict(two_body_chain(body1, body2), [R1, R2])
+    return hinged_chain_verdict(two_body_chain(body1, body2), [R1, R2], beyond_linear)
 
 
 def dimensionless_verdict(c: TwoBodyCoefficients, R1: Any, R2: Any) -> StabilityVerdict:
@@ -39,7 +41,7 @@ def dimensionless_verdict(c: TwoBodyCoefficients, R1: Any, R2: Any) -> Stability
 
 
 def two_body_verdicts(
-    answer: TwoBodyEquilibria, bodies: tuple[HingedBody, HingedBody] | None = None
+    answer: TwoBodyEquilibria, bodies: tuple[HingedBody, HingedBody] | None = None, beyond_linear: bool = True
 ) -> list[StabilityVerdict]:
     """One verdict per equilibrium of `answer`, judged once per orbit of the sign group, at its certified balls;
     with `bodies` (physical input) by `physical_verdict`, else from the answer's coefficients.
@@ -63,6 +65,6 @@ def two_body_verdicts(
         R1, R2 = ball_matrix(eqs[k].R1, eqs[k].radius1), ball_matrix(eqs[k].R2, eqs[k].radius2)
         if bodies is None:
             return dimensionless_verdict(answer.coefficients, R1, R2)
-        return physical_verdict(*bodies, R1, R2)
+        return physical_verdict(*bodies, R1, R2, beyond_linear)
 
     return one_per_orbit([e.point.orbit for e in eqs], judge)
