@@ -98,25 +98,19 @@ class Quotient:
     """The quotient equations and the saturation t prod(y, z, r) = 1 (variables y, z, r, then t)."""
     base: System
     """The quotient equations alone, in y, z, r."""
-    nonzero: tuple[int, ...]
-    pivots: tuple[int, ...]
-    partners: tuple[tuple[int, int, int], ...]
-    """(q, index of its ratio among the ratios, pivot p): x_q = r x_p."""
-    basis_rows: tuple[tuple[int, ...], ...]
-    bound: tuple[int, ...]
-    free: tuple[int, ...]
+    layout: Layout
     nvars: int
 
     @property
     def squares(self) -> tuple[int, ...]:
         """Indices of the squares z among the quotient's variables."""
-        nb = len(self.bound)
-        return tuple(range(nb, nb + len(self.free)))
+        nb = len(self.layout.bound)
+        return tuple(range(nb, nb + len(self.layout.free)))
 
     @property
     def order(self) -> int:
         """|H| on the stratum: the number of solutions over each solution of the quotient system."""
-        return 1 << len(self.free)
+        return 1 << len(self.layout.free)
 
 
 def quotient(
@@ -135,22 +129,13 @@ def quotient(
         if terms:
             eqs.append(Polynomial(tuple(terms)))
     base = System(plan.names, tuple(eqs))
-    return Quotient(
-        system=saturated(base),
-        base=base,
-        nonzero=plan.nonzero,
-        pivots=plan.pivots,
-        partners=plan.partners,
-        basis_rows=plan.basis_rows,
-        bound=plan.bound,
-        free=plan.free,
-        nvars=system.nvars,
-    )
+    return Quotient(system=saturated(base), base=base, layout=plan, nvars=system.nvars)
 
 
 @dataclass(frozen=True)
-class _Plan:
-    """Where each term of a system with given supports goes in the quotient: the coefficients play no part."""
+class Layout:
+    """A stratum's invariant coordinates and where each term of a system with given supports goes in them: the
+    coefficients play no part, so it is computed once per supports and stratum (`_plan`)."""
 
     names: tuple[str, ...]
     equations: tuple[tuple[tuple[tuple[int, ...], tuple[tuple[int, int], ...]], ...], ...]
@@ -158,6 +143,7 @@ class _Plan:
     nonzero: tuple[int, ...]
     pivots: tuple[int, ...]
     partners: tuple[tuple[int, int, int], ...]
+    """(q, index of its ratio among the ratios, pivot p): x_q = r x_p."""
     basis_rows: tuple[tuple[int, ...], ...]
     bound: tuple[int, ...]
     free: tuple[int, ...]
@@ -170,7 +156,7 @@ def _plan(
     zero: tuple[int, ...],
     pairs: tuple[tuple[int, int], ...],
     group: tuple[F2Vector, ...],
-) -> _Plan:
+) -> Layout:
     """The quotient's monomial map for these supports (module docstring), computed once per supports and stratum."""
     zs = set(zero)
     nonzero = tuple(i for i in range(n) if i not in zs)
@@ -232,7 +218,7 @@ def _plan(
         + tuple(f"_z{j}" for j in range(len(free)))
         + tuple(f"_r{j}" for j in range(nr))
     )
-    return _Plan(
+    return Layout(
         names=names,
         equations=tuple(equations),
         nonzero=nonzero,
@@ -255,26 +241,27 @@ def _sqrt(v: flint.acb) -> flint.acb:
 
 def lift(Q: Quotient, point: ExactPoint) -> list[ExactPoint]:
     """The |H| solutions of the stratum over one solution (y, z, r) of the quotient system."""
-    nb, nf = len(Q.bound), len(Q.free)
-    y, z, r = point.values[:nb], point.values[nb : nb + nf], point.values[nb + nf : nb + nf + len(Q.partners)]
+    L = Q.layout
+    nb, nf = len(L.bound), len(L.free)
+    y, z, r = point.values[:nb], point.values[nb : nb + nf], point.values[nb + nf : nb + nf + len(L.partners)]
     roots = [_sqrt(v) for v in z]
     real = point.real and all(v.imag == 0 and v.real > 0 for v in z)
     out = []
     for signs in product((1, -1), repeat=nf):
-        piv = [flint.acb(0)] * len(Q.pivots)
-        for i, s, root in zip(Q.free, signs, roots):
+        piv = [flint.acb(0)] * len(L.pivots)
+        for i, s, root in zip(L.free, signs, roots):
             piv[i] = s * root
-        for j, b in enumerate(Q.bound):
+        for j, b in enumerate(L.bound):
             value = y[j]
-            for i in Q.free:
-                e = Q.basis_rows[j][i]
+            for i in L.free:
+                e = L.basis_rows[j][i]
                 if e:
                     value = value * piv[i] ** (-e)
             piv[b] = value
         x = [flint.acb(0)] * Q.nvars
-        for p, v in zip(Q.pivots, piv):
+        for p, v in zip(L.pivots, piv):
             x[p] = v
-        for q, ri, p in Q.partners:
+        for q, ri, p in L.partners:
             x[q] = r[ri] * x[p]
         if real:
             x = [flint.acb(v.real) for v in x]
