@@ -12,7 +12,7 @@ from __future__ import annotations
 from fractions import Fraction
 from itertools import combinations
 
-from pydantic import BaseModel, Field, StrictBool, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
 
 from schemas.common import (
     DIRECTION_COSINES,
@@ -35,6 +35,7 @@ from schemas.common import (
     positive_mass,
 )
 from schemas.exact import Exact
+from schemas.figures import WHICH_DESCRIPTION, DrawingOptions, Which
 
 MAX_BODIES = 6
 
@@ -233,3 +234,16 @@ class ChainResponse(BaseModel):
     symmetries: SymmetriesOut
     notes: list[str] = Field(description="what the answer does not settle, and why")
     seconds: float = Field(description="wall time of the computation on the server, s")
+
+
+class ChainFigureRequest(ChainRequest, DrawingOptions):
+    """A chain's equilibria (the /v1/chain/equilibria request) and the drawing options.
+
+    The default draws the equilibria that are not proven unstable: the candidates for a design.
+    """
+
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [{**WORKED_EXAMPLE, "which": "all"}]}
+    )
+
+    which: Which = Field("not-unstable", description=WHICH_DESCRIPTION)

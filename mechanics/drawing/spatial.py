@@ -48,6 +48,8 @@ class BoxBody:
     colour: int = 0
     axis_length: Vector = (0.0, 0.0, 0.0)
     """Half-length of each principal axis as drawn (longer than the box so that it shows)."""
+    arms: tuple[Vector, ...] | None = None
+    """The hinge points (orbital X, Y, Z) the body's arms reach; None: the panel's hinge (two bodies, one hinge)."""
 
 
 @dataclass(frozen=True)
@@ -361,9 +363,10 @@ def body_svg(b: BoxBody, to_px, hinge: Vector | None = None) -> str:
                     to_px(p), to_px(q), colour, 1.0 if visible else 0.7, not visible, 1.0 if visible else 0.55
                 )
             )
-    if hinge is not None:  # the arm from the centre to the hinge
+    arms = b.arms if b.arms is not None else (() if hinge is None else (hinge,))
+    for h in arms:  # the arms from the centre to the hinges
         out.append(
-            _line(to_px(d.centre), to_px(project(hinge)), colour, 1.4, False).replace(
+            _line(to_px(d.centre), to_px(project(h)), colour, 1.4, False).replace(
                 "<line", '<line class="arm"', 1
             )
         )
