@@ -193,6 +193,14 @@ class ChainEquilibriumOut(BaseModel):
     stability: Stability
 
 
+class ChainFamilyOut(FamilyOut):
+    """A family of equilibria of the chain, its member also as one direction-cosine matrix per body."""
+
+    direction_cosines: list[Matrix3] | None = Field(
+        None, description="the member given: one 3x3 matrix per body, in chain order: " + DIRECTION_COSINES
+    )
+
+
 class SymmetriesOut(BaseModel):
     order: int = Field(
         description="order of the group of sign symmetries of the system (found over GF(2), verified)"
@@ -221,6 +229,11 @@ class ChainResponse(BaseModel):
         description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
     )
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
+    isolated_complete: bool = Field(
+        description="true when it is proven that every real isolated equilibrium is listed; unlike `complete` it "
+        "can hold with families (a body symmetric about an axis through its hinge points turns freely: then no "
+        "equilibrium is isolated, and the families are listed)"
+    )
     complex_count: int = Field(description="certified complex solutions, real ones included")
     degree: int | None = Field(
         description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
@@ -230,7 +243,7 @@ class ChainResponse(BaseModel):
         description="the shapes `feasible` used and how many equilibria are feasible"
     )
     equilibria: list[ChainEquilibriumOut]
-    families: list[FamilyOut]
+    families: list[ChainFamilyOut]
     symmetries: SymmetriesOut
     notes: list[str] = Field(description="what the answer does not settle, and why")
     seconds: float = Field(description="wall time of the computation on the server, s")

@@ -332,11 +332,57 @@ def torque_polynomials(model: ChainModel) -> list[Polynomial]:
     return out
 
 
-def chain_system(model: ChainModel) -> System:
-    """The 6N (spatial) or 2N (planar) equations: per body its torques, then its orthonormality (seed 001 order)."""
+def symmetry_axis(body: ChainBody) -> int | None:
+    """k when the body is symmetric about its axis e_k with its hinge points on it: J e_k = lambda e_k, J a multiple
+    of the identity on the plane normal to e_k, prev and next along e_k. V is then unchanged by R -> R exp(theta e_k^)
+    (the torque about e_k vanishes identically): the body turns freely. None when no axis, or more than one, is such."""
+    J = body.inertia
+    found = []
+    for k in range(3):
+        a, b = (i for i in range(3) if i != k)
+        symmetric = J[k][a] == J[k][b] == J[a][b] == 0 and J[a][a] == J[b][b]
+        on_axis = all(v[a] == v[b] == 0 for v in (body.prev, body.next) if v is not None)
+        if symmetric and on_axis:
+            found.append(k)
+    return found[0] if len(found) == 1 else None
+
+
+def free_axes(model: ChainModel) -> tuple[int | None, ...]:
+    """Each body's free axis (`symmetry_axis`); planar chains turn only about y (the pitch), so only k = 1 counts."""
+    axes = tuple(symmetry_axis(b) for b in model.bodies)
+    return tuple(k if k == 1 else None for k in axes) if model.planar else axes
+
+
+SLICE_COLUMN = {0: 2, 1: 0, 2: 1}
+"""Body axis k free: the gauge slice sets R[Y][SLICE_COLUMN[k]] = 0 (k = x: x23 = 0, as for seed 001's B = C)."""
+
+
+def slice_variable(model: ChainModel, i: int, k: int) -> int:
+    """Index of the unknown the gauge slice of body i (free about e_k) sets to zero: s_i (planar) or row 2's entry."""
+    return 2 * i if model.planar else 6 * i + SLICE_COLUMN[k]
+
+
+def chain_system(model: ChainModel, gauge: bool = False) -> System:
+    """The 6N (spatial) or 2N (planar) equations: per body its torques, then its orthonormality (seed 001 order).
+
+    With gauge=True, each body that turns freely about e_k (`free_axes`) has its torque about e_k, identically zero,
+    replaced by the slice x = 0 of `slice_variable`: the turn moves R_i's row 2 in the plane normal to e_k, so every
+    circle of equilibria meets the slice (twice, a turn by pi apart), or lies in it when row 2 is along e_k.
+    """
     check_model(model)
     torques = torque_polynomials(model)
     per = 1 if model.planar else 3
+    nv = len(variables(model.n, model.planar))
+    if gauge:
+        for i, k in enumerate(free_axes(model)):
+            if k is None:
+                continue
+            t = per * i + (0 if model.planar else k)
+            if not torques[t].is_zero:
+                raise ArithmeticError(f"body {i + 1}: the torque about its free axis is not identically zero")
+            e = [0] * nv
+            e[slice_variable(model, i, k)] = 1
+            torques[t] = Polynomial.from_terms({tuple(e): ONE})
     unit = _unit(model.n, model.planar)
     eqs: list[Polynomial] = []
     for i in range(model.n):
@@ -375,6 +421,8 @@ class ChainEquilibria:
     families: tuple[Component, ...]
     symmetries: SignSymmetries
     notes: tuple[str, ...]
+    isolated_complete: bool | None = None
+    """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
 
 
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
@@ -400,8 +448,62 @@ def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
     return ChainEquilibrium(tuple(mats), tuple(rads), classify(zeros), p)
 
 
+AXIS_NAMES = "xyz"
+
+
+def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
+    """Bodies that turn freely about an axis: solve the gauge slice; each real solution is a member of a family.
+
+    Every equilibrium then lies on a torus of turns of the free bodies (none is isolated: the isolated ones are
+    complete, and empty); each family is listed once per meeting with the slice (twice per free body, the members
+    a turn by pi apart), its member as every body's direction-cosine matrix.
+    """
+    axes = free_axes(model)
+    free = [(i, k) for i, k in enumerate(axes) if k is not None]
+    system = chain_system(model, gauge=True)
+    sym = sign_symmetries(system)
+    result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
+    names = " and ".join(f"body {i + 1} about its {AXIS_NAMES[k]} axis" for i, k in free)
+    sliced = ", ".join(f"{system.variables[slice_variable(model, i, k)]} = 0" for i, k in free)
+    families = []
+    for p in result.real:
+        e = equilibrium_of(model, p)
+        families.append(
+            Component(
+                dimension=len(free),
+                equations=(f"turns of {names} through the member given",),
+                zero_variables=tuple(system.variables[i] for i in p.zeros),
+                real_sample=tuple(float(v) for R in e.matrices for v in np.asarray(R).ravel()),
+            )
+        )
+    notes = [
+        f"{names}: symmetric about that axis with its hinge points on it, so it turns freely and every equilibrium "
+        f"lies on a {len(free)}-parameter family (none is isolated); each family is listed once per meeting with "
+        f"the slice {sliced} (twice per free body, the members differing by a turn by pi)",
+        *result.notes,
+        sym.describe(),
+    ]
+    if not result.complete:
+        notes.append("the slice's solutions are not proven complete: some families may be missing")
+    return ChainEquilibria(
+        model=model,
+        system=system,
+        equilibria=(),
+        complete=False,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=tuple(families) + result.components,
+        symmetries=sym,
+        notes=tuple(notes),
+        isolated_complete=True,
+    )
+
+
 def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
     """Every real equilibrium of the chain, certified, completeness proven when it holds (groebner.solve)."""
+    check_model(model)
+    if any(k is not None for k in free_axes(model)):
+        return _solve_free(model, progress)
     system = chain_system(model)
     sym = sign_symmetries(system)
     result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
@@ -420,4 +522,5 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
         families=result.components,
         symmetries=sym,
         notes=tuple(notes),
+        isolated_complete=result.every_isolated_listed,
     )

@@ -19,6 +19,7 @@ from mechanics.core.orientation import angles
 from mechanics.drawing.spatial import VERDICT_TEXT, angles_text, chosen, member_panels, render_spatial_svg
 from schemas.chain import (
     ChainEquilibriumOut,
+    ChainFamilyOut,
     ChainFigureRequest,
     ChainRequest,
     ChainResponse,
@@ -86,6 +87,16 @@ def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
     return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
 
 
+def family_of(c, n: int) -> ChainFamilyOut:
+    """A family as the answer gives it: its member (9 numbers per body, rows X, Y, Z) also as matrices."""
+    out = P.family_out(c)
+    member = c.real_sample
+    mats = None
+    if member is not None and len(member) == 9 * n:
+        mats = [np.asarray(member[9 * i : 9 * i + 9], float).reshape(3, 3).tolist() for i in range(n)]
+    return ChainFamilyOut(**out.model_dump(), direction_cosines=mats)
+
+
 def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
     model = result.model
     eqs = result.equilibria
@@ -108,6 +119,8 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
     ]
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
+    fields = P.solution_fields(result, len(items), len(listed), req.select)
+    fields["families"] = [family_of(f, model.n) for f in result.families]
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,
@@ -120,7 +133,7 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
             generators=[sym.negated(g) for g in sym.generators],
             orbital_rotations=[sym.negated(g) for g in sym.orbital],
         ),
-        **P.solution_fields(result, len(items), len(listed), req.select),
+        **fields,
         seconds=round(seconds, 3),
     )
 
