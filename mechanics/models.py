@@ -9,10 +9,15 @@ from collections.abc import Mapping
 from fractions import Fraction
 
 from mechanics.atlas.spec import AtlasModel
+from mechanics.chain.atlas import CHAIN_ATLAS
 from mechanics.rigid_body.atlas import RIGID_BODY_ATLAS
 from mechanics.two_body.atlas import TWO_BODY_ATLAS
 
-MODELS: dict[str, AtlasModel] = {"two-body": TWO_BODY_ATLAS, "rigid-body": RIGID_BODY_ATLAS}
+MODELS: dict[str, AtlasModel] = {
+    "two-body": TWO_BODY_ATLAS,
+    "rigid-body": RIGID_BODY_ATLAS,
+    "chain": CHAIN_ATLAS,
+}
 
 
 def count_point(model: str, params: Mapping[str, str]) -> dict:

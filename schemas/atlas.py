@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
+from schemas.chain import ChainRequest, check_chain_sweep
 from schemas.common import HingedBodyIn, Strict
 from schemas.exact import Exact
 
@@ -93,7 +94,7 @@ class AtlasRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE, PHYSICAL_EXAMPLE]})
 
-    model: Literal["two-body", "rigid-body"] = Field(
+    model: Literal["two-body", "rigid-body", "chain"] = Field(
         description="two-body: seed 001's dimensionless m1, m2, n1, n2 (and coupling_sign); rigid-body: the "
         "principal moments A, B, C, kg m^2"
     )
@@ -107,6 +108,12 @@ class AtlasRequest(BaseModel):
         "sweep names body1.mass, body1.inertia.A|B|C, body1.hinge, the same for body2 (kg, kg m^2, m); the "
         "fields not swept keep their base values, verdicts are physical, bifurcation values are in the swept "
         "field's units (exact roots of seed 001's conditions composed with m_i = K/D1_i, n_i = K/D2_i)",
+    )
+    chain: ChainRequest | None = Field(
+        None,
+        description="model chain: the chain description of /v1/chain/equilibria whose numeric fields are swept by "
+        "path (bodies counted from 0): bodies[i].mass, bodies[i].inertia.A|B|C or bodies[i].inertia_tensor[a][b] "
+        "(a <= b), bodies[i].prev[k], bodies[i].next[k] (kg, kg m^2, m); the fields not swept keep their values",
     )
     sweep: list[SweepIn] = Field(min_length=1, max_length=2, description="one or two swept parameters")
     coupling_sign: StrictInt = Field(
@@ -122,6 +129,8 @@ class AtlasRequest(BaseModel):
     @model_validator(mode="after")
     def _parameters(self):
         swept = [s.name for s in self.sweep]
+        if self.model == "chain" or self.chain is not None:
+            return self._chain(swept)
         if self.base is not None:
             return self._physical(swept)
         names = MODEL_PARAMETERS[self.model]
@@ -152,6 +161,16 @@ class AtlasRequest(BaseModel):
         if size > MAX_POINTS:
             raise ValueError(f"{size} grid points: at most {MAX_POINTS}")
         return self
+
+    def _chain(self, swept: list[str]):
+        if self.model != "chain" or self.chain is None:
+            raise ValueError("chain (a chain description) and model chain go together")
+        if self.fixed or self.base is not None or self.coupling_sign != 1:
+            raise ValueError(
+                "with chain, give no fixed, base or coupling_sign: the description fixes every field"
+            )
+        check_chain_sweep(self.chain, swept)
+        return self._within_size()
 
     def _physical(self, swept: list[str]):
         if self.model != "two-body":

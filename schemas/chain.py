@@ -173,6 +173,43 @@ class ChainRequest(Strict):
                 )
         return self
 
+    def leaves(self) -> dict[str, Fraction]:
+        """Every numeric field by its path (what an atlas sweeps): bodies[i].mass, bodies[i].inertia.A|B|C or
+        bodies[i].inertia_tensor[a][b] (a <= b), bodies[i].prev[k], bodies[i].next[k]; and planar as 1 or 0."""
+        out = {"planar": Fraction(int(self.planar))}
+        for i, b in enumerate(self.bodies):
+            p = f"bodies[{i}]"
+            out[f"{p}.mass"] = b.mass
+            if b.inertia is not None:
+                out.update({f"{p}.inertia.{k}": getattr(b.inertia, k) for k in "ABC"})
+            else:
+                J = b.inertia_tensor
+                out.update({f"{p}.inertia_tensor[{a}][{c}]": J[a][c] for a in range(3) for c in range(a, 3)})
+            for name in ("prev", "next"):
+                v = getattr(b, name)
+                if v is not None:
+                    out.update({f"{p}.{name}[{k}]": v[k] for k in range(3)})
+        return out
+
+
+def check_chain_sweep(chain: ChainRequest, swept: list[str]) -> None:
+    """The fields an atlas of `chain` sweeps must be numeric fields of it, each once (ValueError otherwise)."""
+    fields = [k for k in chain.leaves() if k != "planar"]
+    for name in swept:
+        if name in fields:
+            continue
+        a, _, rest = name.partition(".inertia_tensor[")
+        if rest and rest[:1] > rest[3:4] and f"{a}.inertia_tensor[{rest[3]}][{rest[0]}]" in fields:
+            raise ValueError(
+                f"{name!r}: the tensor is symmetric, sweep {a}.inertia_tensor[{rest[3]}][{rest[0]}]"
+            )
+        raise ValueError(
+            f"{name!r} is not a numeric field of the chain (fields: {', '.join(fields[:12])}"
+            + (", ...)" if len(fields) > 12 else ")")
+        )
+    if len(set(swept)) != len(swept):
+        raise ValueError("a field is swept twice")
+
 
 class ChainEquilibriumOut(BaseModel):
     direction_cosines: list[Matrix3] = Field(

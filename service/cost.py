@@ -203,6 +203,10 @@ def spec_point_seconds(spec: AtlasSpec, speed: Speed | None = None) -> float:
 
 def atlas_spec(req: AtlasRequest) -> AtlasSpec:
     """The grid an atlas request sweeps."""
+    if req.chain is not None:  # every field of the chain not swept is fixed, by its path
+        swept = {s.name for s in req.sweep}
+        fixed = {k: v for k, v in req.chain.leaves().items() if k not in swept}
+        return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
     fixed = dict(req.fixed)
     if req.model == "two-body":
         fixed["coupling_sign"] = Fraction(req.coupling_sign)

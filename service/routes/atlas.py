@@ -18,6 +18,7 @@ from fastapi.responses import Response
 
 from mechanics.atlas.grid import Atlas, compute_atlas
 from mechanics.atlas.spec import VERDICTS, AtlasModel, AtlasSpec, PointCount, Sweep
+from mechanics.chain.atlas import units as chain_units
 from mechanics.models import MODELS
 from mechanics.two_body.atlas import PHYSICAL, PHYSICAL_TWO_BODY_ATLAS, units
 from schemas.atlas import (
@@ -32,7 +33,7 @@ from schemas.atlas import (
 from service.atlas_runner import PointCounter, cluster_client, job_scheduler
 from service.atlas_store import PointStore
 from service.budget import Budget, UseAJob
-from service.cost import atlas_point_seconds
+from service.cost import atlas_point_seconds, spec_point_seconds
 from service.deps import get_point_store, sync_budget
 from service.jobs import running_job
 from service.progress import current_progress
@@ -41,9 +42,10 @@ router = APIRouter(prefix="/v1/atlas", tags=["atlas"])
 
 
 def spec_of(req: AtlasRequest) -> AtlasSpec:
-    if req.base is not None:  # a physical atlas: every field of the base not swept is fixed, by its path
+    if req.base is not None or req.chain is not None:  # every field of the base (or chain) not swept is fixed
         swept = {s.name for s in req.sweep}
-        fixed = {k: v for k, v in req.base.leaves().items() if k not in swept}
+        source = req.base if req.base is not None else req.chain
+        fixed = {k: v for k, v in source.leaves().items() if k not in swept}
         return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
     fixed = dict(req.fixed)
     if req.model == "two-body":
@@ -61,6 +63,8 @@ def model_of(spec: AtlasSpec) -> AtlasModel:
 
 def units_of(model: str, name: str) -> str:
     """The units of a swept parameter: rigid-body moments kg m^2; two-body m_i, n_i dimensionless or physical fields."""
+    if model == "chain":
+        return chain_units(name)
     return "kg m^2" if model == "rigid-body" else units(name)
 
 
@@ -72,7 +76,11 @@ class _Uncached(Exception):
 def estimated_seconds(spec: AtlasSpec, refine: int, probe: bool, store: PointStore) -> float:
     """Seconds of solving still to do: missing grid points, then the refinement, walked through the store."""
     ends = [v for s in spec.sweeps for v in (s.start, s.stop)]
-    per_point = atlas_point_seconds(spec.model, [*spec.fixed.values(), *ends])
+    per_point = (  # a chain's cost depends on its structure: judged at its points
+        spec_point_seconds(spec)
+        if spec.model == "chain"
+        else atlas_point_seconds(spec.model, [*spec.fixed.values(), *ends])
+    )
     missing = sum(r is None for r in store.get_many(spec.model, [spec.params(i) for i in spec.indices()]))
     if missing:
         return (missing + refine) * per_point
