@@ -151,3 +151,17 @@ def test_out_of_budget_is_413_and_bad_options_422(client):
     assert r.status_code == 413 and r.json()["use"] == "/v1/jobs"
     assert client.post("/v1/chain/figure", json={**WORKED_EXAMPLE, "which": "some"}).status_code == 422
     assert client.post("/v1/chain/figure", json={**WORKED_EXAMPLE, "max_panels": 0}).status_code == 422
+
+
+def test_a_free_body_draws_its_family_members(client):
+    """One body with B = C: no isolated equilibrium; each family member the answer gives is drawn, the branch
+    without a member is said to be left out."""
+    body = {"bodies": [{"mass": 1, "inertia": {"A": 30, "B": 40, "C": 40}}]}
+    answer = client.post("/v1/chain/equilibria", json=body).json()
+    with_member = sum(f["member"] is not None for f in answer["families"])
+    assert answer["count"] == 0 and with_member == 8
+    r = client.post("/v1/chain/figure", json={**body, "which": "all", "merge": False})
+    drawn = panels(r.text)
+    assert len(drawn) == with_member
+    assert all(p.get("data-refs").startswith("families/") for p in drawn)
+    assert f"{len(answer['families']) - with_member} families are not drawn" in r.text
