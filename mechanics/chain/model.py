@@ -455,8 +455,8 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     """Bodies that turn freely about an axis: solve the gauge slice; each real solution is a member of a family.
 
     Every equilibrium then lies on a torus of turns of the free bodies (none is isolated: the isolated ones are
-    complete, and empty); each family is listed once per meeting with the slice (twice per free body, the members
-    a turn by pi apart), its member as every body's direction-cosine matrix.
+    complete, and empty); each family is listed once per meeting with the slice (2^k times for k free bodies, the
+    members differing by turns by pi), its member as every body's direction-cosine matrix.
     """
     axes = free_axes(model)
     free = [(i, k) for i, k in enumerate(axes) if k is not None]
@@ -479,7 +479,7 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     notes = [
         f"{names}: symmetric about that axis with its hinge points on it, so it turns freely and every equilibrium "
         f"lies on a {len(free)}-parameter family (none is isolated); each family is listed once per meeting with "
-        f"the slice {sliced} (twice per free body, the members differing by a turn by pi)",
+        f"the slice {sliced} ({2 ** len(free)} times, the members differing by turns by pi of the free bodies)",
         *result.notes,
         sym.describe(),
     ]

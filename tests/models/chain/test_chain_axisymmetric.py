@@ -80,7 +80,7 @@ def check_families(model: ChainModel, angle: float) -> int:
     answer = solve_chain(model)
     assert answer.equilibria == () and answer.isolated_complete and not answer.complete
     found = members(answer)
-    assert found and len(found) % 2 == 0  # each family meets the slice twice (a turn by pi apart)
+    assert found and len(found) % 2 == 0  # each family meets the slice 2^k times (turns by pi)
     free = [(i, k) for i, k in enumerate(free_axes(model)) if k is not None]
     for mats in found:
         assert residual(model, mats) < 1e-9
@@ -133,3 +133,14 @@ def test_what_is_free():
         (ChainBody(F(1), principal(1, 2, 2), None, x), ChainBody(F(1), principal(1, 2, 2), x, None)), True
     )
     assert free_axes(rod) == (None, None)  # planar chains turn only about y
+
+
+def test_two_free_bodies():
+    """Both bodies of a planar chain free (A = C, hinges on y): one 2-parameter family, met 4 times by the slice."""
+    y = (F(0), F(1), F(0))
+    body = principal(2, 1, 2)
+    model = ChainModel((ChainBody(F(1), body, None, y), ChainBody(F(3), body, y, None)), planar=True)
+    answer = solve_chain(model)
+    assert free_axes(model) == (1, 1)
+    assert [f.dimension for f in answer.families] == [2] * 4
+    assert check_families(model, 0.7) == 4
