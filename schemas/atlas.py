@@ -96,7 +96,7 @@ class AtlasRequest(BaseModel):
 
     model: Literal["two-body", "rigid-body", "chain"] = Field(
         description="two-body: seed 001's dimensionless m1, m2, n1, n2 (and coupling_sign); rigid-body: the "
-        "principal moments A, B, C, kg m^2"
+        "principal moments A, B, C, kg m^2; chain: the numeric fields of `chain`, by path"
     )
     fixed: dict[str, Exact] = Field(
         default_factory=dict,
