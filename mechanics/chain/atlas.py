@@ -5,8 +5,8 @@ Paths follow the request (schemas.chain.ChainRequest): `bodies[i].mass` (kg), `b
 `bodies[i].prev[k]`, `bodies[i].next[k]` (m), bodies counted from 0 in chain order; `planar` (1 or 0) is fixed by the
 description. A point is `solve_chain` with the chain's verdicts (kinetic energy of the chain), counted as
 mechanics.atlas.spec.point_count does; a point whose values are not a body (a mass <= 0, moments breaking the
-triangle inequalities) is excluded, not solved. No closed-form bifurcation conditions are known for chains: the atlas
-locates changes of count by bisection only.
+triangle inequalities) is excluded, not solved. The only closed-form conditions known for chains are a body's two
+equal moments (a free turn when its hinge points lie on that axis); other changes of count are located by bisection.
 """
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import combinations
+
+import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
 from mechanics.chain.cost import chain_cost
@@ -126,6 +128,27 @@ def point_seconds(p: Params) -> float:
     return UNMEASURED_POINT_SECONDS if math.isinf(seconds) else seconds
 
 
+def _equal_moments() -> tuple[Condition, ...]:
+    """Two equal principal moments of one body (bodies[i].inertia.*): with its hinge points on the axis between them
+    the body turns freely about it (families: mechanics.chain.model.symmetry_axis)."""
+    out = []
+    for i in range(MAX_BODIES):
+        s = {k: sympy.Symbol(f"bodies[{i}].inertia.{k}") for k in "ABC"}
+        for a, b, axis in (("B", "C", "x"), ("C", "A", "y"), ("A", "B", "z")):
+            out.append(
+                Condition(
+                    f"bodies[{i}].inertia.{a} = bodies[{i}].inertia.{b}",
+                    s[a] - s[b],
+                    f"two equal moments: with its hinge points on its {axis} axis the body turns freely about it "
+                    "(families)",
+                )
+            )
+    return tuple(out)
+
+
+CHAIN_CONDITIONS = _equal_moments()
+
+
 @dataclass(frozen=True)
 class ChainAtlas:
     """Chains as the atlas sweeps them (mechanics.atlas.spec.AtlasModel); the fields are the description's paths."""
@@ -134,7 +157,7 @@ class ChainAtlas:
     parameters: tuple[str, ...] = ()
     defaults: Mapping[str, Fraction] = field(default_factory=dict)
     seconds_per_point: Callable[[Params], float] = point_seconds
-    conditions: tuple[Condition, ...] = ()
+    conditions: tuple[Condition, ...] = CHAIN_CONDITIONS
 
     def count(self, p: Params) -> PointCount:
         return count_chain(p)

@@ -149,3 +149,19 @@ def test_a_grid_over_the_budget_is_413_then_a_job(client):
     assert state["state"] == "done", state
     direct = client.post("/v1/atlas", json=small).json()
     assert [p["count"] for p in state["result"]["points"]] == [p["count"] for p in direct["points"]]
+
+
+def test_equal_moments_are_probed_and_named(client):
+    """One body, B swept across C = 40 on a grid that misses it: the probe solves at B = C (families) and names it."""
+    body = {
+        "model": "chain",
+        "chain": {"bodies": [{"mass": 1, "inertia": {"A": 30, "B": 35, "C": 40}}]},
+        "sweep": [{"name": "bodies[0].inertia.B", "from": 35, "to": 45, "steps": 2}],
+        "refine": 0,
+    }
+    d = client.post("/v1/atlas", json=body).json()
+    assert [p["count"] for p in d["points"]] == [24, 24]
+    named = {b["name"]: b["values"] for b in d["bifurcations"]}
+    assert named.get("bodies[0].inertia.B = bodies[0].inertia.C") == ["40"], d["bifurcations"]
+    (point,) = [b for b in d["boundaries"] if b["kind"] == "point"]
+    assert point["interval"] == ["40", "40"] and point["counts"] == [0, 0] and min(point["families"]) > 0
