@@ -255,7 +255,11 @@ def figure_of(result: ChainResponse, g: ChainGeometry, opts: ChainFigureRequest)
         panels += drawn
         if missing:
             notes.append(f"{missing} families are not drawn (the answer gives no member); see 'families'")
-    if not result.complete:
+    if not result.complete and result.isolated_complete and result.families and result.count == 0:
+        notes.append(
+            "no equilibrium is isolated (proven): each lies on a family; see the JSON answer's notes"
+        )
+    elif not result.complete:
         notes.append("completeness is not proven for this input: see the JSON answer's notes")
     n_stable = sum(e.stability.verdict == "stable" for e in eqs)
     shown = sum(not p.family for p in panels)

@@ -165,3 +165,4 @@ def test_a_free_body_draws_its_family_members(client):
     assert len(drawn) == with_member
     assert all(p.get("data-refs").startswith("families/") for p in drawn)
     assert f"{len(answer['families']) - with_member} families are not drawn" in r.text
+    assert "no equilibrium is isolated (proven)" in r.text
