@@ -348,9 +348,21 @@ def symmetry_axis(body: ChainBody) -> int | None:
 
 
 def free_axes(model: ChainModel) -> tuple[int | None, ...]:
-    """Each body's free axis (`symmetry_axis`); planar chains turn only about y (the pitch), so only k = 1 counts."""
-    axes = tuple(symmetry_axis(b) for b in model.bodies)
-    return tuple(k if k == 1 else None for k in axes) if model.planar else axes
+    """Each body's free axis: k when its torque about e_k, and about no other axis, vanishes identically.
+
+    The torque is dV/dtheta along R_i -> R_i exp(theta e_k^) at every point, so V is then unchanged by that turn: the
+    body turns freely. `symmetry_axis` is the usual reason (equal moments, hinge points on the axis); the chain's
+    own moments can also make it so (planar: body 1's A equal to its C plus the hinge's M a^2, with body 2 free).
+    Planar chains have one torque per body, about y (the pitch): k = 1 or None.
+    """
+    torques = torque_polynomials(model)
+    if model.planar:
+        return tuple(1 if f.is_zero else None for f in torques)
+    out = []
+    for i in range(model.n):
+        zero = [k for k in range(3) if torques[3 * i + k].is_zero]
+        out.append(zero[0] if len(zero) == 1 else None)
+    return tuple(out)
 
 
 SLICE_COLUMN = {0: 2, 1: 0, 2: 1}
@@ -464,6 +476,13 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     sym = sign_symmetries(system)
     result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
     names = " and ".join(f"body {i + 1} about its {AXIS_NAMES[k]} axis" for i, k in free)
+    why = [
+        f"body {i + 1} is symmetric about its {AXIS_NAMES[k]} axis with its hinge points on it"
+        if symmetry_axis(model.bodies[i]) == k
+        else f"body {i + 1}'s torque about its {AXIS_NAMES[k]} axis vanishes identically (the chain's moments about "
+        "it are equal)"
+        for i, k in free
+    ]
     sliced = ", ".join(f"{system.variables[slice_variable(model, i, k)]} = 0" for i, k in free)
     families = []
     for p in result.real:
@@ -477,7 +496,7 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
             )
         )
     notes = [
-        f"{names}: symmetric about that axis with its hinge points on it, so it turns freely and every equilibrium "
+        f"{'; '.join(why)}: {names} turns freely, so every equilibrium "
         f"lies on a {len(free)}-parameter family (none is isolated); each family is listed once per meeting with "
         f"the slice {sliced} ({2 ** len(free)} times, the members differing by turns by pi of the free bodies)",
         *result.notes,

@@ -115,8 +115,24 @@ def test_planar_chain_with_a_free_body(A1, B1, C1, a1, a2, angle):
         ),
         planar=True,
     )
-    assert free_axes(model) == (None, 1)
+    M = F(2, 3)  # reduced mass: body 1 is free too when A1 = C1 + M a1^2 (its chain moments equal)
+    assert free_axes(model) == ((1 if A1 == C1 + M * a1**2 else None), 1)
     check_families(model, angle)
+
+
+def test_free_by_the_chain_moments():
+    """Body 1 of a planar chain with A1 = C1 + M a1^2 (M = 2/3 the reduced mass, hinge on x) and body 2 free: the
+    torque of body 1 vanishes too, so both turn: one 2-parameter family met 4 times (hypothesis found this case)."""
+    model = ChainModel(
+        (
+            ChainBody(F(2), principal(13, 5, F(23, 2)), None, (F(3, 2), F(0), F(0))),
+            ChainBody(F(1), principal(2, 1, 2), (F(0), F(1, 4), F(0)), None),
+        ),
+        planar=True,
+    )
+    assert free_axes(model) == (1, 1)
+    assert check_families(model, 0.4) == 4
+    assert "vanishes identically" in " ".join(solve_chain(model).notes)
 
 
 def test_what_is_free():
@@ -133,6 +149,9 @@ def test_what_is_free():
         (ChainBody(F(1), principal(1, 2, 2), None, x), ChainBody(F(1), principal(1, 2, 2), x, None)), True
     )
     assert free_axes(rod) == (None, None)  # planar chains turn only about y
+    assert free_axes(ChainModel((ChainBody(F(1), principal(2, 2, 2)),))) == (
+        None,
+    )  # every axis: not one turn
 
 
 def test_two_free_bodies():
