@@ -12,7 +12,7 @@ from __future__ import annotations
 from fractions import Fraction
 from itertools import combinations
 
-from pydantic import BaseModel, Field, StrictBool, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
 
 from schemas.common import (
     DIRECTION_COSINES,
@@ -35,6 +35,7 @@ from schemas.common import (
     positive_mass,
 )
 from schemas.exact import Exact
+from schemas.figures import WHICH_DESCRIPTION, DrawingOptions, Which
 
 MAX_BODIES = 6
 
@@ -172,6 +173,43 @@ class ChainRequest(Strict):
                 )
         return self
 
+    def leaves(self) -> dict[str, Fraction]:
+        """Every numeric field by its path (what an atlas sweeps): bodies[i].mass, bodies[i].inertia.A|B|C or
+        bodies[i].inertia_tensor[a][b] (a <= b), bodies[i].prev[k], bodies[i].next[k]; and planar as 1 or 0."""
+        out = {"planar": Fraction(int(self.planar))}
+        for i, b in enumerate(self.bodies):
+            p = f"bodies[{i}]"
+            out[f"{p}.mass"] = b.mass
+            if b.inertia is not None:
+                out.update({f"{p}.inertia.{k}": getattr(b.inertia, k) for k in "ABC"})
+            else:
+                J = b.inertia_tensor
+                out.update({f"{p}.inertia_tensor[{a}][{c}]": J[a][c] for a in range(3) for c in range(a, 3)})
+            for name in ("prev", "next"):
+                v = getattr(b, name)
+                if v is not None:
+                    out.update({f"{p}.{name}[{k}]": v[k] for k in range(3)})
+        return out
+
+
+def check_chain_sweep(chain: ChainRequest, swept: list[str]) -> None:
+    """The fields an atlas of `chain` sweeps must be numeric fields of it, each once (ValueError otherwise)."""
+    fields = [k for k in chain.leaves() if k != "planar"]
+    for name in swept:
+        if name in fields:
+            continue
+        a, _, rest = name.partition(".inertia_tensor[")
+        if rest and rest[:1] > rest[3:4] and f"{a}.inertia_tensor[{rest[3]}][{rest[0]}]" in fields:
+            raise ValueError(
+                f"{name!r}: the tensor is symmetric, sweep {a}.inertia_tensor[{rest[3]}][{rest[0]}]"
+            )
+        raise ValueError(
+            f"{name!r} is not a numeric field of the chain (fields: {', '.join(fields[:12])}"
+            + (", ...)" if len(fields) > 12 else ")")
+        )
+    if len(set(swept)) != len(swept):
+        raise ValueError("a field is swept twice")
+
 
 class ChainEquilibriumOut(BaseModel):
     direction_cosines: list[Matrix3] = Field(
@@ -190,6 +228,14 @@ class ChainEquilibriumOut(BaseModel):
         "about the orbit normal Y (R_i = [[cos a, 0, sin a], [0, 1, 0], [-sin a, 0, cos a]])",
     )
     stability: Stability
+
+
+class ChainFamilyOut(FamilyOut):
+    """A family of equilibria of the chain, its member also as one direction-cosine matrix per body."""
+
+    direction_cosines: list[Matrix3] | None = Field(
+        None, description="the member given: one 3x3 matrix per body, in chain order: " + DIRECTION_COSINES
+    )
 
 
 class SymmetriesOut(BaseModel):
@@ -220,6 +266,11 @@ class ChainResponse(BaseModel):
         description="number of equilibria in `equilibria`: those of the `count` that pass `select`"
     )
     complete: bool = Field(description="true only when it is proven that no equilibrium is missing")
+    isolated_complete: bool = Field(
+        description="true when it is proven that every real isolated equilibrium is listed; unlike `complete` it "
+        "can hold with families (a body symmetric about an axis through its hinge points turns freely: then no "
+        "equilibrium is isolated, and the families are listed)"
+    )
     complex_count: int = Field(description="certified complex solutions, real ones included")
     degree: int | None = Field(
         description="dimension of the quotient ring: complex solutions with multiplicity (null: families)"
@@ -229,7 +280,20 @@ class ChainResponse(BaseModel):
         description="the shapes `feasible` used and how many equilibria are feasible"
     )
     equilibria: list[ChainEquilibriumOut]
-    families: list[FamilyOut]
+    families: list[ChainFamilyOut]
     symmetries: SymmetriesOut
     notes: list[str] = Field(description="what the answer does not settle, and why")
     seconds: float = Field(description="wall time of the computation on the server, s")
+
+
+class ChainFigureRequest(ChainRequest, DrawingOptions):
+    """A chain's equilibria (the /v1/chain/equilibria request) and the drawing options.
+
+    The default draws the equilibria that are not proven unstable: the candidates for a design.
+    """
+
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [{**WORKED_EXAMPLE, "which": "all"}]}
+    )
+
+    which: Which = Field("not-unstable", description=WHICH_DESCRIPTION)
