@@ -23,7 +23,7 @@ import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
 from mechanics.chain.cost import chain_cost
-from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, solve_chain
+from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, Tensor, Vector, solve_chain
 from mechanics.chain.stability import chain_verdicts
 
 PATH = re.compile(
@@ -100,13 +100,26 @@ def chain_model(p: Params) -> ChainModel | str:
         f = fields[i]
         if f["mass"] <= 0:
             return f"bodies[{i}].mass = {f['mass']}: a mass must be positive"
-        J = tuple(tuple(f["J"].get((a, b), Fraction(0)) for b in range(3)) for a in range(3))
+        J = _tensor(f["J"])
         why = not_a_body(J)
         if why:
             return f"bodies[{i}]'s inertia {why}"
         vec = lambda v: None if v[0] is None else tuple(v)  # noqa: E731
         bodies.append(ChainBody(f["mass"], J, vec(f["prev"]), vec(f["next"])))
     return ChainModel(tuple(bodies), bool(p.get("planar", 0)))
+
+
+def _tensor(entries: dict[tuple[int, int], Fraction]) -> Tensor:
+    """The inertia tensor from its swept or fixed entries (a missing one is 0)."""
+
+    def row(a: int) -> Vector:
+        return (
+            entries.get((a, 0), Fraction(0)),
+            entries.get((a, 1), Fraction(0)),
+            entries.get((a, 2), Fraction(0)),
+        )
+
+    return (row(0), row(1), row(2))
 
 
 def count_chain(p: Params) -> PointCount:

@@ -35,11 +35,11 @@ class ChainGeometry:
 
 def principal_box(mass: float, J: Sequence[Sequence[float]]) -> tuple[Vector, np.ndarray]:
     """The equivalent uniform box of a body with inertia tensor J: half sizes and its axes (a proper frame)."""
-    J = np.asarray(J, float)
-    if np.allclose(J, np.diag(np.diag(J))):
-        A, B, C = np.diag(J)
+    Jf = np.asarray(J, float)
+    if np.allclose(Jf, np.diag(np.diag(Jf))):
+        A, B, C = np.diag(Jf)
         return box_half_sizes(mass, A, B, C), np.eye(3)
-    moments, axes = np.linalg.eigh(J)
+    moments, axes = np.linalg.eigh(Jf)
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
     return box_half_sizes(mass, *moments), axes
