@@ -435,6 +435,8 @@ class ChainEquilibria:
     notes: tuple[str, ...]
     isolated_complete: bool | None = None
     """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
+    family_members: tuple[ChainEquilibrium, ...] = ()
+    """The certified member of each of the first families (the gauge slice's solutions, in their order)."""
 
 
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
@@ -484,9 +486,10 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
         for i, k in free
     ]
     sliced = ", ".join(f"{system.variables[slice_variable(model, i, k)]} = 0" for i, k in free)
-    families = []
+    families, members = [], []
     for p in result.real:
         e = equilibrium_of(model, p)
+        members.append(e)
         families.append(
             Component(
                 dimension=len(free),
@@ -512,6 +515,7 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
         complex_count=result.complex_count,
         degree=result.degree,
         families=tuple(families) + result.components,
+        family_members=tuple(members),
         symmetries=sym,
         notes=tuple(notes),
         isolated_complete=True,

@@ -11,10 +11,12 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from mechanics.chain.cost import chain_cost
+from mechanics.chain.families import chain_family_judgements
 from mechanics.chain.figure import ChainGeometry, chain_panel, principal_box
 from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
 from mechanics.chain.stability import chain_verdicts
 from mechanics.core import feasibility as F
+from mechanics.core.families import FamilyJudgement
 from mechanics.core.orientation import angles
 from mechanics.drawing.spatial import VERDICT_TEXT, angles_text, chosen, member_panels, render_spatial_svg
 from schemas.chain import (
@@ -87,9 +89,9 @@ def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
     return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
 
 
-def family_of(c, n: int) -> ChainFamilyOut:
-    """A family as the answer gives it: its member (9 numbers per body, rows X, Y, Z) also as matrices."""
-    out = P.family_out(c)
+def family_of(c, n: int, judgement: FamilyJudgement | None = None) -> ChainFamilyOut:
+    """A family as the answer gives it: its member (9 numbers per body, rows X, Y, Z) also as matrices, its verdict."""
+    out = P.family_out(c, judgement)
     member = c.real_sample
     mats = None
     if member is not None and len(member) == 9 * n:
@@ -120,7 +122,8 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
     fields = P.solution_fields(result, len(items), len(listed), req.select)
-    fields["families"] = [family_of(f, model.n) for f in result.families]
+    judged = chain_family_judgements(result)
+    fields["families"] = [family_of(f, model.n, j) for f, j in zip(result.families, judged, strict=True)]
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,

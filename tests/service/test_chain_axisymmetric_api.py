@@ -35,9 +35,18 @@ def test_two_body_preset_with_b_equal_c(client):
     assert not ours["complete"] and not theirs["complete"]
     assert len(ours["families"]) == len(theirs["families"]) > 0
     key = lambda m: tuple(np.round(np.array(m, float), 7) + 0.0)  # noqa: E731
-    mine = {key(f["member"]) for f in ours["families"] if f["member"] is not None}
-    seed = {key(f["member"]) for f in theirs["families"] if f["member"] is not None}
-    assert mine == seed and len(mine) > 0
+    mine = {key(f["member"]): f["stability"] for f in ours["families"] if f["member"] is not None}
+    seed = {key(f["member"]): f["stability"] for f in theirs["families"] if f["member"] is not None}
+    # the two-body endpoint also finds exact members of spin families the slice does not cut (mechanics.core.members)
+    missing = sum(f["member"] is None for f in ours["families"])
+    assert set(mine) <= set(seed) and len(seed) - len(mine) <= missing and len(mine) > 0
+    # the same verdict at every member, from two linearisations written apart (mechanics.chain.stability and
+    # mechanics.core.linearization), both Routh-reduced about body 2's axis
+    assert all(mine[k]["verdict"] == seed[k]["verdict"] for k in mine)
+    assert {s["verdict"] for s in mine.values()} == {"stable", "unstable"}
+    assert all(
+        any("cyclic, Routh-reduced" in r for r in s["evidence"]["removed_coordinates"]) for s in mine.values()
+    )
     for f in ours["families"]:
         if f["member"] is not None:
             assert np.allclose(np.array(f["direction_cosines"]).ravel(), f["member"])
