@@ -10,10 +10,10 @@ X, Y, Z and columns x, y, z of the body. Seed 001's bodies are `next: [a1, 0, 0]
 from __future__ import annotations
 
 from fractions import Fraction
-from itertools import combinations
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
 
+from mechanics.core.parameters import determinant, is_a_body, second_moment
 from schemas.common import (
     DIRECTION_COSINES,
     FEASIBLE,
@@ -49,15 +49,6 @@ WORKED_EXAMPLE = {
 """Two equal rods hinged end to end along their x axes (README, "Chains of hinged bodies", checks it by hand)."""
 
 
-def _det(M: list[list[Fraction]]) -> Fraction:
-    if len(M) == 1:
-        return M[0][0]
-    return sum(
-        ((-1) ** j * M[0][j] * _det([row[:j] + row[j + 1 :] for row in M[1:]]) for j in range(len(M))),
-        Fraction(0),
-    )
-
-
 def physical_tensor(J: list[list[Fraction]]) -> str | None:
     """Why J is not the inertia tensor of a body, or None: symmetric, and tr(J)/2 I - J positive semidefinite.
 
@@ -66,21 +57,15 @@ def physical_tensor(J: list[list[Fraction]]) -> str | None:
     """
     if any(J[a][b] != J[b][a] for a in range(3) for b in range(3)):
         return "inertia_tensor must be symmetric"
-    half = (J[0][0] + J[1][1] + J[2][2]) / 2
-    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
-    for k in (1, 2, 3):
-        for idx in combinations(range(3), k):
-            if _det([[S[a][b] for b in idx] for a in idx]) < 0:
-                return "inertia_tensor is not physical: tr(J)/2 I - J (the second moment of mass) must be positive semidefinite"
+    if not is_a_body(J):
+        return "inertia_tensor is not physical: tr(J)/2 I - J (the second moment of mass) must be positive semidefinite"
     return None
 
 
 def has_equivalent_box(J: tuple[tuple[Fraction, ...], ...]) -> bool:
     """Is there a uniform box of nonzero sides with this inertia tensor? Its sides squared are 12 / mass times the
     eigenvalues of the second moment tr(J)/2 I - J (positive semidefinite), so exactly when that is invertible."""
-    half = (J[0][0] + J[1][1] + J[2][2]) / 2
-    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
-    return _det(S) != 0
+    return determinant(second_moment(J)) != 0
 
 
 class ChainBodyIn(Strict):

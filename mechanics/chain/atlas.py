@@ -17,7 +17,6 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
-from itertools import combinations
 
 import sympy
 
@@ -25,6 +24,7 @@ from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, Tensor, Vector, solve_chain
 from mechanics.chain.stability import chain_verdicts
+from mechanics.core.parameters import is_a_body
 
 PATH = re.compile(
     r"bodies\[(?P<i>\d)\]\.(?:(?P<mass>mass)|inertia\.(?P<moment>[ABC])|inertia_tensor\[(?P<a>\d)\]\[(?P<b>\d)\]"
@@ -52,25 +52,9 @@ def units(path: str) -> str:
     return next(UNITS[g] for g in ("mass", "moment", "a", "hinge") if m.group(g) is not None)
 
 
-def _det(M: list[list[Fraction]]) -> Fraction:
-    """Determinant by expansion along the first row (matrices up to 3 x 3)."""
-    if len(M) == 1:
-        return M[0][0]
-    return sum(
-        ((-1) ** j * M[0][j] * _det([row[:j] + row[j + 1 :] for row in M[1:]]) for j in range(len(M))),
-        Fraction(0),
-    )
-
-
 def not_a_body(J: tuple[tuple[Fraction, ...], ...]) -> str | None:
     """Why J is no body's inertia tensor: tr(J)/2 I - J (the second moment of mass) has a negative principal minor."""
-    half = (J[0][0] + J[1][1] + J[2][2]) / 2
-    S = [[(half if a == b else 0) - J[a][b] for b in range(3)] for a in range(3)]
-    for k in (1, 2, 3):
-        for idx in combinations(range(3), k):
-            if _det([[S[a][b] for b in idx] for a in idx]) < 0:
-                return "is not a body's (negative moments, or the triangle inequalities broken)"
-    return None
+    return None if is_a_body(J) else "is not a body's (negative moments, or the triangle inequalities broken)"
 
 
 def chain_model(p: Params) -> ChainModel | str:

@@ -10,14 +10,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
-
 from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes
-from mechanics.chain.stability import _mid, chain_hessian, chain_pencil, planar_indices
+from mechanics.chain.stability import chain_hessian, chain_pencil_certified, planar_indices
 from mechanics.core.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
 from mechanics.core.linearization import coordinate_names
 from mechanics.core.orientation import ball_matrix
-from mechanics.core.pencil import Pencil
 from mechanics.core.stability import StabilityVerdict, judge
 
 LISTED_BY_EQUATIONS = (
@@ -36,10 +33,9 @@ def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> Stabili
     """The verdict of the family through `member` (a certified gauge-slice solution), its spins Routh-reduced."""
     balls = [ball_matrix(R, r) for R, r in zip(member.matrices, member.radii)]
     H = chain_hessian(model, balls)
-    pencil = chain_pencil(model, member.matrices, np.array([[_mid(x) for x in row] for row in H]))
     cyclic = cyclic_indices(model)
     names = [coordinate_names(model.n)[j] for j in planar_indices(model)]
-    reduced = routh_reduce(Pencil(pencil.M, pencil.G, H), cyclic)
+    reduced = routh_reduce(chain_pencil_certified(model, balls, H), cyclic)
     v = judge(reduced.K, reduced, names=[n for j, n in enumerate(names) if j not in set(cyclic)])
     removed = tuple(f"{names[j]} (cyclic, Routh-reduced)" for j in cyclic)
     return replace(v, removed=removed, out_of_reach=(ROUTH_NOTE,))

@@ -18,7 +18,9 @@ to the system's centre of mass is r_i' + e_Y x r_i. So T = T2 + T1 + T0 with
 and V = Pi - T0 is the potential of mechanics.chain.model. With Omega = theta' - theta x theta'/2 + ..., the quadratic
 Lagrangian is 1/2 theta'^T M theta' + theta'^T F theta - 1/2 theta^T H theta with F = B - [b0]x/2, B = db/dtheta, so
 M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.linearization).
-B is taken by the complex step (b is a polynomial in the matrices: exact to rounding).
+The verdicts take M, G exactly or in ball arithmetic at the equilibrium's boxes (`chain_pencil_certified`: b is a
+polynomial of degree 2 in the matrices, so a central difference gives B exactly); `chain_pencil` is the float
+version (the complex step), kept as a cross-check.
 Planar chains keep the pitch coordinates only (index 3i + 1, rotations about body y).
 """
 
@@ -176,16 +178,121 @@ def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> 
     return Pencil(M=(M + M.T) / 2, G=G, K=(H + H.T) / 2)
 
 
+def exact_centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
+    """c[i][j] with r_i = sum_j R_j c_ij, exactly (the rationals `centre_offsets` rounds)."""
+    n = model.n
+    zero = (Fraction(0),) * 3
+    nxt = [b.next if b.next is not None else zero for b in model.bodies]
+    prv = [b.prev if b.prev is not None else zero for b in model.bodies]
+    d = [
+        [[(nxt[j][x] if j < i else 0) - (prv[j][x] if 0 < j <= i else 0) for x in range(3)] for j in range(n)]
+        for i in range(n)
+    ]
+    m = [b.mass for b in model.bodies]
+    total = sum(m, Fraction(0))
+    mean = [
+        [sum((m[k] * d[k][j][x] for k in range(n)), Fraction(0)) / total for x in range(3)] for j in range(n)
+    ]
+    return [[[Fraction(d[i][j][x]) - mean[j][x] for x in range(3)] for j in range(n)] for i in range(n)]
+
+
+def _mat(A: list[list[Any]], B: list[list[Any]]) -> list[list[Any]]:
+    return [
+        [sum((A[i][k] * B[k][j] for k in range(len(B))), A[0][0] * 0) for j in range(len(B[0]))]
+        for i in range(len(A))
+    ]
+
+
+def _vec(A: list[list[Any]], v: list[Any]) -> list[Any]:
+    return [sum((a * x for a, x in zip(row, v)), v[0] * 0) for row in A]
+
+
+def _kinetic_exact(model: ChainModel, Rs: list[list[list[Any]]], lift) -> tuple[list[list[Any]], list[Any]]:
+    """M(R) and b(R) of the module docstring in the number type of Rs (Fractions or balls; `lift` maps a Fraction)."""
+    n = model.n
+    c = [[[lift(x) for x in cij] for cij in ci] for ci in exact_centre_offsets(model)]
+    zero = lift(Fraction(0))
+    J = [[[lift(Fraction(x)) for x in row] for row in b.inertia] for b in model.bodies]
+    m = [lift(Fraction(b.mass)) for b in model.bodies]
+    eY = [zero, lift(Fraction(1)), zero]
+    P = [
+        [[[-x for x in row] for row in _mat(Rs[j], _cross_matrix(c[i][j]))] for j in range(n)]
+        for i in range(n)
+    ]
+    r = [
+        [sum((v[x] for v in (_vec(Rs[j], c[i][j]) for j in range(n))), zero) for x in range(3)]
+        for i in range(n)
+    ]
+    M = [[zero] * (3 * n) for _ in range(3 * n)]
+    b = [zero] * (3 * n)
+    for j in range(n):
+        Rt = [[Rs[j][a][k] for a in range(3)] for k in range(3)]
+        own = _vec(J[j], _vec(Rt, eY))
+        for a in range(3):
+            b[3 * j + a] += own[a]
+            for k in range(3):
+                M[3 * j + a][3 * j + k] += J[j][a][k]
+    for i in range(n):
+        Pi = [[P[i][j][a][k] for j in range(n) for k in range(3)] for a in range(3)]  # 3 x 3n
+        PiT = [[Pi[a][col] for a in range(3)] for col in range(3 * n)]
+        w = _vec(_cross_matrix(eY), r[i])
+        PtP, Ptw = _mat(PiT, Pi), _vec(PiT, w)
+        for a in range(3 * n):
+            b[a] += m[i] * Ptw[a]
+            for k in range(3 * n):
+                M[a][k] += m[i] * PtP[a][k]
+    return M, b
+
+
+def chain_pencil_certified(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], H: list[list]) -> Pencil:
+    """The pencil of `chain_pencil` at exact rotations or certified balls, exactly or in ball arithmetic.
+
+    b(R) is a polynomial of degree 2 in the matrices, so its derivative along R_l -> R_l exp(theta e_k^), i.e. in the
+    direction D = R_l [e_k]x, is (b(R_l + D) - b(R_l - D)) / 2 exactly: B needs no step size."""
+    balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
+    lift = (lambda q: arb(fmpq(q.numerator, q.denominator))) if balls else (lambda q: q)  # noqa: E731
+    R = [[[x if isinstance(x, arb) else lift(Fraction(x)) for x in row] for row in Ri] for Ri in Rs]
+    n = model.n
+    M, b0 = _kinetic_exact(model, R, lift)
+    B = [[b0[0] * 0] * (3 * n) for _ in range(3 * n)]
+    for l in range(n):
+        for k in range(3):
+            e = [lift(Fraction(int(a == k))) for a in range(3)]
+            D = _mat(R[l], _cross_matrix(e))
+            plus = [
+                Ri if i != l else [[x + y for x, y in zip(u, v)] for u, v in zip(Ri, D)]
+                for i, Ri in enumerate(R)
+            ]
+            minus = [
+                Ri if i != l else [[x - y for x, y in zip(u, v)] for u, v in zip(Ri, D)]
+                for i, Ri in enumerate(R)
+            ]
+            bp, bm = _kinetic_exact(model, plus, lift)[1], _kinetic_exact(model, minus, lift)[1]
+            for a in range(3 * n):
+                B[a][3 * l + k] = (bp[a] - bm[a]) / 2
+    G = [[B[a][k] - B[k][a] for k in range(3 * n)] for a in range(3 * n)]
+    for j in range(n):
+        X = _cross_matrix(b0[3 * j : 3 * j + 3])
+        for a in range(3):
+            for k in range(3):
+                G[3 * j + a][3 * j + k] -= X[a][k]
+    idx = planar_indices(model)
+    pick = lambda X: [[X[a][k] for k in idx] for a in idx]  # noqa: E731
+    Ms = pick(M)
+    return Pencil(
+        M=[[(Ms[a][k] + Ms[k][a]) / 2 for k in range(len(idx))] for a in range(len(idx))], G=pick(G), K=H
+    )
+
+
 def _mid(x: Any) -> float:
     return float(x.mid()) if isinstance(x, arb) else float(x)
 
 
 def chain_verdict(model: ChainModel, e: ChainEquilibrium) -> StabilityVerdict:
-    """The verdict of SPEC.md at a certified equilibrium: Hessian in ball arithmetic, the pencil in floats."""
+    """The verdict of SPEC.md at a certified equilibrium: the Hessian and the pencil in ball arithmetic at its boxes."""
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
     H = chain_hessian(model, balls)
-    Hf = np.array([[_mid(x) for x in row] for row in H])
-    return judge(H, chain_pencil(model, e.matrices, Hf))
+    return judge(H, chain_pencil_certified(model, balls, H))
 
 
 def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from itertools import combinations
 
 
 @dataclass(frozen=True)
@@ -66,3 +68,33 @@ def dimensionless_coefficients(
     D2 = (K / n1, K / n2)
     D3 = (-(D1[0] + D2[0]), -(D1[1] + D2[1]))
     return TwoBodyCoefficients(D1=D1, D2=D2, D3=D3, K=K)
+
+
+def second_moment(J: Sequence[Sequence[Fraction]]) -> list[list[Fraction]]:
+    """tr(J)/2 I - J: the second moment of mass sum m x x^T of a body whose inertia tensor is J."""
+    half = (J[0][0] + J[1][1] + J[2][2]) / 2
+    return [[(half if a == b else Fraction(0)) - J[a][b] for b in range(3)] for a in range(3)]
+
+
+def determinant(M: Sequence[Sequence[Fraction]]) -> Fraction:
+    """Determinant by expansion along the first row (exact; matrices up to 3 x 3)."""
+    if len(M) == 1:
+        return M[0][0]
+    return sum(
+        (
+            (-1) ** j * M[0][j] * determinant([list(row[:j]) + list(row[j + 1 :]) for row in M[1:]])
+            for j in range(len(M))
+        ),
+        Fraction(0),
+    )
+
+
+def is_a_body(J: Sequence[Sequence[Fraction]]) -> bool:
+    """J is some body's inertia tensor: its second moment is positive semidefinite, i.e. no principal minor is < 0
+    (which gives J >= 0 and the triangle inequalities of the principal moments)."""
+    S = second_moment(J)
+    return all(
+        determinant([[S[a][b] for b in idx] for a in idx]) >= 0
+        for k in (1, 2, 3)
+        for idx in combinations(range(3), k)
+    )

@@ -11,8 +11,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from mechanics.chain.model import ChainBody, ChainModel, principal, solve_chain
-from mechanics.chain.stability import chain_hessian, chain_pencil, chain_verdict
-from mechanics.core.linearization import linearize, potential_coefficients
+from mechanics.chain.stability import chain_hessian, chain_pencil, chain_pencil_certified, chain_verdict
+from mechanics.core.linearization import linearize, linearize_certified, potential_coefficients
 from mechanics.core.potential import hessian
 from mechanics.rigid_body.verdicts import rigid_body_chain
 from mechanics.two_body.verdicts import two_body_chain
@@ -48,6 +48,25 @@ def test_pencil_is_seed_001_linearisation(body1, body2, R1, R2):
     scale = 1 + np.abs(theirs.M).max() + np.abs(theirs.G).max()
     assert np.abs(ours.M - theirs.M).max() < 1e-10 * scale
     assert np.abs(ours.G - theirs.G).max() < 1e-10 * scale
+
+
+@SETTINGS
+@given(hinged, hinged, rotations, rotations)
+def test_certified_pencil_is_seed_001_certified_linearisation(body1, body2, R1, R2):
+    """At exact rotations the chain's certified pencil is mechanics.core.linearization's exactly; at balls around them
+    it encloses that (the verdicts' pencil: no floats, no step size)."""
+    from flint import arb
+
+    model = preset_two(body1, body2)
+    theirs = linearize_certified(two_body_chain(body1, body2), [R1, R2])
+    ours = chain_pencil_certified(model, [R1, R2], chain_hessian(model, [R1, R2]))
+    assert ours.M == [list(r) for r in theirs.M] and ours.G == [list(r) for r in theirs.G]
+    balls = [[[arb(float(x), 1e-12) for x in row] for row in R] for R in (R1, R2)]
+    wide = chain_pencil_certified(model, balls, chain_hessian(model, balls))
+    for X, Y in ((wide.M, ours.M), (wide.G, ours.G)):
+        for a in range(6):
+            for k in range(6):
+                assert X[a][k].overlaps(arb(float(Y[a][k]), 1e-15 * (1 + abs(float(Y[a][k])))))
 
 
 @SETTINGS
