@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -357,8 +358,14 @@ def test_dimensionless_input_draws_unit_cubes_with_hinges_at_one(two):
         assert all(math.dist(hinge, e) < 0.02 for e in ends)
 
 
-def test_two_body_figure_over_the_budget_is_413_like_the_json_answer(client):
-    """58-digit rationals: a solve estimated longer than the synchronous budget, for both paths."""
+def test_two_body_figure_over_the_budget_is_413_like_the_json_answer(tmp_path):
+    """58-digit rationals: a solve estimated longer than the synchronous budget, for both paths.
+
+    The estimate (about 32 s of the cost model, times this machine's calibrated factor) is compared with a 2 s budget,
+    so that it is over the budget on a fast machine too: answered from the estimate, never by running to the limit."""
+    settings = Settings(
+        db_path=tmp_path / "orbeq.sqlite3", store_results=False, run_jobs=False, sync_budget_seconds=2.0
+    )
     big = "123456789012345678901234567890123456789012345678901234567"
     body = {
         "dimensionless": {
@@ -369,9 +376,12 @@ def test_two_body_figure_over_the_budget_is_413_like_the_json_answer(client):
             "coupling_sign": 1,
         }
     }
-    for path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
-        r = client.post(path, json=body)
-        assert r.status_code == 413 and r.json()["use"] == "/v1/jobs", path
+    with TestClient(create_app(settings), raise_server_exceptions=False) as client:
+        for path in ("/v1/two-body/equilibria", "/v1/two-body/figure"):
+            start = time.monotonic()
+            r = client.post(path, json=body)
+            assert r.status_code == 413 and r.json()["use"] == "/v1/jobs", path
+            assert "estimated" in r.json()["detail"] or time.monotonic() - start < 10, r.text
 
 
 @pytest.mark.parametrize(

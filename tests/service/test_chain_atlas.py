@@ -121,9 +121,14 @@ def test_symmetric_tensor_field_named_once(client):
 
 
 def test_a_grid_over_the_budget_is_413_then_a_job(client):
-    """200 planar two-rod points (about 0.5 s each) pass the 60 s budget: 413; spatial three bodies (no measured
-    solve) are refused even as a job; a small grid as a job gives the synchronous answer."""
-    big = {**ATLAS, "sweep": [{"name": "bodies[1].mass", "from": 1, "to": 200, "steps": 200}]}
+    """2000 planar two-rod points pass the 60 s budget: 413 (the chain's cost model says about 0.5 s a point, times
+    the machine's calibrated speed factor, so the grid is large enough to be over it on a fast machine too); spatial
+    three bodies (no measured solve) are refused even as a job; a small grid as a job gives the synchronous answer."""
+    masses = [
+        {"name": "bodies[1].mass", "from": 1, "to": 50, "steps": 50},
+        {"name": "bodies[0].mass", "from": 1, "to": 40, "steps": 40},
+    ]
+    big = {**ATLAS, "sweep": masses}
     r = client.post("/v1/atlas", json=big)
     assert r.status_code == 413 and r.json()["use"] == "/v1/jobs", r.text
     rod = {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}}
