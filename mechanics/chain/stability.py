@@ -19,8 +19,8 @@ and V = Pi - T0 is the potential of mechanics.chain.model. With Omega = theta' -
 Lagrangian is 1/2 theta'^T M theta' + theta'^T F theta - 1/2 theta^T H theta with F = B - [b0]x/2, B = db/dtheta, so
 M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.linearization).
 The verdicts take M, G exactly or in ball arithmetic at the equilibrium's boxes (`chain_pencil_certified`: b is a
-polynomial of degree 2 in the matrices, so a central difference gives B exactly); `chain_pencil` is the float
-version (the complex step), kept as a cross-check.
+polynomial of degree 2 in the matrices, so a central difference gives B exactly); `chain_pencil` is the same route
+in floating point.
 Planar chains keep the pitch coordinates only (index 3i + 1, rotations about body y).
 """
 
@@ -107,79 +107,8 @@ def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> l
     return [[HY[a][b] - 3 * HZ[a][b] for b in idx] for a in idx]
 
 
-def centre_offsets(model: ChainModel) -> np.ndarray:
-    """c[i, j] (3-vectors, floats) with r_i = sum_j R_j c_ij (mechanics.chain.model.centre_vectors, numerically)."""
-    n = model.n
-    nxt = [np.array(b.next, float) if b.next is not None else np.zeros(3) for b in model.bodies]
-    prv = [np.array(b.prev, float) if b.prev is not None else np.zeros(3) for b in model.bodies]
-    d = np.zeros((n, n, 3))
-    for i in range(n):
-        for j in range(n):
-            d[i, j] = (nxt[j] if j < i else 0) - (prv[j] if 0 < j <= i else 0)
-    m = np.array([float(b.mass) for b in model.bodies])
-    return d - np.einsum("k,kjx->jx", m, d)[None, :, :] / m.sum()
-
-
-def _cross_np(v: np.ndarray) -> np.ndarray:
-    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]], dtype=v.dtype)
-
-
-def _kinetic_parts(model: ChainModel, Rs: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """M(R) and b(R) of T2 and T1 (module docstring); Rs may be complex (for the complex step)."""
-    n = model.n
-    c = centre_offsets(model)
-    eY = np.array([0.0, 1.0, 0.0])
-    J = [np.array(b.inertia, float) for b in model.bodies]
-    m = [float(b.mass) for b in model.bodies]
-    P = [[-Rs[j] @ _cross_np(c[i, j]) for j in range(n)] for i in range(n)]
-    r = [sum(Rs[j] @ c[i, j] for j in range(n)) for i in range(n)]
-    dtype = np.result_type(*[R.dtype for R in Rs])
-    M = np.zeros((3 * n, 3 * n), dtype=dtype)
-    b = np.zeros(3 * n, dtype=dtype)
-    for j in range(n):
-        M[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] += J[j]
-        b[3 * j : 3 * j + 3] += J[j] @ Rs[j].T @ eY
-    for i in range(n):
-        Pi = np.hstack(P[i])
-        M += m[i] * Pi.T @ Pi
-        b += m[i] * Pi.T @ np.cross(eY, r[i])
-    return M, b
-
-
-def _rotation(axis: int, angle: complex) -> np.ndarray:
-    """exp(angle e_axis^), valid for complex angles."""
-    c, s = np.cos(angle), np.sin(angle)
-    R = np.eye(3, dtype=complex)
-    a, b = [k for k in range(3) if k != axis]
-    R[a, a], R[a, b], R[b, a], R[b, b] = c, -s, s, c
-    if axis == 1:
-        R[a, b], R[b, a] = s, -s
-    return R
-
-
-def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> Pencil:
-    """M theta'' + G theta' + H theta = 0 at R_1..R_N (floats), restricted to the planar coordinates if planar."""
-    n = model.n
-    Rs = [np.asarray(R, float) for R in Rs]
-    M, b0 = _kinetic_parts(model, Rs)
-    B = np.zeros((3 * n, 3 * n))
-    h = 1e-20
-    for l in range(n):
-        for k in range(3):
-            moved = [R.astype(complex) for R in Rs]
-            moved[l] = moved[l] @ _rotation(k, 1j * h)
-            _, b = _kinetic_parts(model, moved)
-            B[:, 3 * l + k] = b.imag / h
-    G = B - B.T
-    for j in range(n):
-        G[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] -= _cross_np(b0[3 * j : 3 * j + 3].real)
-    idx = planar_indices(model)
-    M, G = M.real[np.ix_(idx, idx)], G[np.ix_(idx, idx)]
-    return Pencil(M=(M + M.T) / 2, G=G, K=(H + H.T) / 2)
-
-
-def exact_centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
-    """c[i][j] with r_i = sum_j R_j c_ij, exactly (the rationals `centre_offsets` rounds)."""
+def centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
+    """c[i][j] with r_i = sum_j R_j c_ij, exactly (mechanics.chain.model.centre_vectors at the matrices)."""
     n = model.n
     zero = (Fraction(0),) * 3
     nxt = [b.next if b.next is not None else zero for b in model.bodies]
@@ -210,7 +139,7 @@ def _vec(A: list[list[Any]], v: list[Any]) -> list[Any]:
 def _kinetic_exact(model: ChainModel, Rs: list[list[list[Any]]], lift) -> tuple[list[list[Any]], list[Any]]:
     """M(R) and b(R) of the module docstring in the number type of Rs (Fractions or balls; `lift` maps a Fraction)."""
     n = model.n
-    c = [[[lift(x) for x in cij] for cij in ci] for ci in exact_centre_offsets(model)]
+    c = [[[lift(x) for x in cij] for cij in ci] for ci in centre_offsets(model)]
     zero = lift(Fraction(0))
     J = [[[lift(Fraction(x)) for x in row] for row in b.inertia] for b in model.bodies]
     m = [lift(Fraction(b.mass)) for b in model.bodies]
@@ -245,13 +174,27 @@ def _kinetic_exact(model: ChainModel, Rs: list[list[list[Any]]], lift) -> tuple[
 
 
 def chain_pencil_certified(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], H: list[list]) -> Pencil:
-    """The pencil of `chain_pencil` at exact rotations or certified balls, exactly or in ball arithmetic.
+    """M theta'' + G theta' + H theta = 0 at exact rotations or certified balls, exactly or in ball arithmetic,
+    restricted to the planar coordinates if planar.
 
     b(R) is a polynomial of degree 2 in the matrices, so its derivative along R_l -> R_l exp(theta e_k^), i.e. in the
     direction D = R_l [e_k]x, is (b(R_l + D) - b(R_l - D)) / 2 exactly: B needs no step size."""
     balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
     lift = (lambda q: arb(fmpq(q.numerator, q.denominator))) if balls else (lambda q: q)  # noqa: E731
     R = [[[x if isinstance(x, arb) else lift(Fraction(x)) for x in row] for row in Ri] for Ri in Rs]
+    return _pencil(model, R, H, lift)
+
+
+def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> Pencil:
+    """The same pencil in floating point at float matrices (numpy arrays): a cross-check of the certified one."""
+    R = [[[float(x) for x in row] for row in np.asarray(Ri, float)] for Ri in Rs]
+    p = _pencil(model, R, [], float)
+    Hf = np.asarray(H, float)
+    return Pencil(M=np.array(p.M, float), G=np.array(p.G, float), K=(Hf + Hf.T) / 2)
+
+
+def _pencil(model: ChainModel, R: list[list[list[Any]]], H: Any, lift) -> Pencil:
+    """The pencil in the number type of R (`lift` maps a Fraction into it); K = H as given."""
     n = model.n
     M, b0 = _kinetic_exact(model, R, lift)
     B = [[b0[0] * 0] * (3 * n) for _ in range(3 * n)]

@@ -18,6 +18,7 @@ from functools import cache
 import sympy
 
 from groebner import Component
+from mechanics.core.parameters import determinant
 
 Matrix = list[list[Fraction]]
 
@@ -36,14 +37,6 @@ def turn(axis: int) -> Matrix:
     return E
 
 
-def _det(R: Matrix) -> Fraction:
-    return (
-        R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1])
-        - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
-        + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0])
-    )
-
-
 @cache
 def candidates() -> tuple[tuple[tuple[Fraction, ...], ...], ...]:
     """Rational rotations tried as members: the 24 signed permutation matrices of det 1, each alone and turned about
@@ -52,7 +45,7 @@ def candidates() -> tuple[tuple[tuple[Fraction, ...], ...], ...]:
     for p in itertools.permutations(range(3)):
         for signs in itertools.product((1, -1), repeat=3):
             P = [[Fraction(signs[i] if j == p[i] else 0) for j in range(3)] for i in range(3)]
-            if _det(P) == 1:
+            if determinant(P) == 1:
                 perms.append(P)
     turns = [seq for n in range(4) for seq in itertools.product(range(3), repeat=n)]
     out = []
