@@ -35,7 +35,7 @@ from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
 from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
-from groebner.exact import precision
+from groebner.exact import NotZeroDimensional, precision
 from groebner.invariants import InvariantViolated, check
 from groebner.parametric import ParameterPoint
 from groebner.symmetry import SignGroup, Signs
@@ -569,7 +569,8 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
         degree, complete = None, False
     elif unresolved:
         in_stratum = {orbit[i]: e.multiplicity for i, e in enumerate(exact)}
-        points, degree, complete, more = _multiplicities(system, points, unresolved, in_stratum)
+        local = _local_multiplicities(system, points, exact, unresolved)
+        points, degree, complete, more = local or _multiplicities(system, points, unresolved, in_stratum)
         notes += more
     progress(1.0)
     result = Solutions(
@@ -690,6 +691,49 @@ def _restricted(C, zero, keep: list[int]) -> System:
     """Equations in all variables restricted to a stratum (x_zero = 0), in stratum_system's variables (x_keep, t)."""
     out = tuple(g for g in (restricted(f, zero, keep) for f in C) if not g.is_zero)
     return System(tuple(f"x{j}" for j in keep), out).with_variable("_t")
+
+
+SERIES_ORDER = 8
+"""Highest multiplicity that _local_multiplicities proves (the order of its power series)."""
+
+
+def _local_multiplicities(
+    system, points, exact, unresolved
+) -> tuple[list[CertifiedPoint], int, bool, list[str]] | None:
+    """Every orbit's multiplicity exactly at one of its points (groebner.multiplicity: the implicit function theorem
+    in the point's number field; corank at most one), without the whole ideal's basis; None when one is not found.
+
+    The strata list every solution, so deg I = dim Q[x]/I is the sum of the multiplicities over them.
+    """
+    from groebner.multiplicity import multiplicity
+    from groebner.strata import stratum_system
+
+    members = {o: sum(1 for p in points if p.orbit == o) for o in unresolved}
+    mu: dict[int, int] = {}
+    for o in unresolved:
+        k = next(i for i, p in enumerate(points) if p.orbit == o)
+        zero = tuple(sorted(points[k].zeros))
+        keep = [c for c in range(system.nvars) if c not in zero]
+        try:
+            found = multiplicity(stratum_system(system, zero), keep, system, exact[k].values, SERIES_ORDER)
+        except (NotZeroDimensional, ArithmeticError):
+            return None
+        if found is None:
+            return None
+        mu[o] = found
+    n_simple = sum(1 for p in points if p.multiplicity == 1)
+    degree = n_simple + sum(members[o] * mu[o] for o in unresolved)
+    notes = [
+        f"{sum(members.values())} solutions in {len(unresolved)} orbit(s) are not proven simple by the Jacobian",
+        f"deg I = {degree}: multiplicities "
+        + ", ".join(f"{mu[o]} (orbit of {members[o]})" for o in unresolved)
+        + ", each exact at a point of its orbit (implicit function theorem in the point's number field)",
+    ]
+    points = [
+        CertifiedPoint(p.midpoint, p.radius, p.real, p.zeros, p.orbit, mu.get(p.orbit, p.multiplicity))
+        for p in points
+    ]
+    return points, degree, True, notes
 
 
 def _multiplicities(

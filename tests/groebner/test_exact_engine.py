@@ -296,21 +296,26 @@ def test_an_answer_that_fails_its_checks_is_a_clear_500(monkeypatch):
     [(F(36, 7), F(5, 3), F(1), F(-14)), (F(1), F(1, 2), F(31, 13), F(-7, 16))],
     ids=["n1=1", "m1=1"],
 )
-def test_clustered_orbits_get_the_same_multiplicities_from_partial_ideals_and_from_traces(monkeypatch, point):
+def test_clustered_orbits_get_the_same_multiplicities_from_three_proofs(monkeypatch, point):
     """|m1| = 1 or |n1| = 1: four orbits of 8 non-simple solutions; deg I alone cannot share 96 among them.
 
-    Two independent proofs must agree: the lower bounds of the ideals I + (x_T) for T inside an orbit's zero
-    pattern (groebner.solver._partial_lower_bounds) adding up to deg I, and the traces (Stickelberger) alone.
+    Three independent proofs must agree: each orbit's local ring at one point, in its number field
+    (groebner.multiplicity, the default; no whole-ideal basis); the lower bounds of the ideals I + (x_T) for T
+    inside an orbit's zero pattern (groebner.solver._partial_lower_bounds) adding up to deg I of the whole ideal's
+    basis; and the traces (Stickelberger) alone.
     """
     c = dimensionless_coefficients(*point)
     r = solve_two_body(c)
     assert r.complete and r.degree == 960 and r.complex_count == 896
-    assert any("multiplicities 3" in n for n in r.notes)
+    assert any("multiplicities 3" in n and "number field" in n for n in r.notes)
+    monkeypatch.setattr(groebner.solver, "SERIES_ORDER", 0)  # no local rings: the whole ideal's basis
+    by_partial = solve_two_body(c)
+    assert any("multiplicities 3" in n and "number field" not in n for n in by_partial.notes)
     calls = []
     monkeypatch.setattr(groebner.solver, "PARTIAL_BASES", 0)  # no partial ideals: the traces must decide
     traces = groebner.solver._trace_multiplicities
     monkeypatch.setattr(groebner.solver, "_trace_multiplicities", lambda *a: calls.append(1) or traces(*a))
     by_traces = solve_two_body(c)
-    assert calls and by_traces.degree == r.degree
+    assert calls and by_traces.degree == by_partial.degree == r.degree
     mult = lambda a: sorted((e.point.zeros, e.point.multiplicity) for e in a.equilibria)  # noqa: E731
-    assert mult(by_traces) == mult(r) and {m for _, m in mult(r) if m != 1} == {3}
+    assert mult(by_traces) == mult(by_partial) == mult(r) and {m for _, m in mult(r) if m != 1} == {3}
