@@ -44,9 +44,15 @@ def main() -> int:
             + ("  (on |m_i| = 1 or |n_i| = 1)" if on_line else ""),
             flush=True,
         )
+    generic = statistics.median(times)
     print(
-        f"median CPU, off the lines: {statistics.median(times):.3f} s over {len(times)} points"
-        + (f"; on them: {statistics.median(special):.3f} s over {len(special)}" if special else "")
+        f"median CPU, off the lines: {generic:.3f} s over {len(times)} points"
+        + (
+            f"; on them: {statistics.median(special):.3f} s over {len(special)} "
+            f"(ratio {statistics.median(special) / generic:.2f}, worst {max(special) / generic:.2f})"
+            if special
+            else ""
+        )
     )
     return 0
 
