@@ -1,16 +1,17 @@
-"""The multiplicity of a solution of corank at most one, exactly, from the implicit function theorem.
+"""The multiplicity of a solution, exactly, from the implicit function theorem and a truncated local ring.
 
-Let p solve a square system f = 0 in C^n, and let the Jacobian of f at p without row i and column j be
-invertible (so rank Df(p) >= n - 1). By the analytic implicit function theorem the other n - 1 equations
-define the other coordinates near p as power series of t = x_j - p_j, x(t) = p + t e_j + phi(t), and they
-generate the ideal (x_l - x_l(t))_{l != j} of the local ring; hence
+Let p solve a square system f = 0 in C^n whose Jacobian has corank c there, and let the minor without the
+equations E and the coordinates T (|E| = |T| = c) be invertible. By the analytic implicit function theorem the
+other n - c equations define the other coordinates near p as power series of t = x_T - p_T,
+x(t) = p + (t on T) + phi(t), and they generate the ideal (x_l - x_l(t))_{l not in T} of the local ring; hence
 
-    C{x} / (f)  =  C{t} / (psi),    psi(t) = f_i(x(t)),
+    C{x} / (f)  =  C{t} / (psi),    psi(t) = f_E(x(t)),
 
-and the multiplicity of p (the dimension of the local ring of Q[x]/I at p) is ord_t psi: a curve cut by one
-more equation (Dayton, Li and Zeng, Math. Comp. 80 (2011), the breadth-one case of the dual space). The
-coefficients are found order by order: at order k the unknown phi_k enters the t^k coefficient of the other
-equations only through the invertible minor, phi_k = -minor^(-1) [t^k] f'(x(t)).
+and the multiplicity of p (the dimension of the local ring of Q[x]/I at p) is mu = dim C{t}/(psi) (for c = 1,
+ord_t psi: the breadth-one case of Dayton, Li and Zeng, Math. Comp. 80 (2011)). The series are found order by
+order: at order k the unknown phi_k enters the degree-k part of the other equations only through the invertible
+minor, phi_k = -minor^(-1) [deg k] f'(x(t)). With A = C{t}/(psi) and m its maximal ideal, dim A/m^(N+1) =
+dim C[t]/(psi_{<=N} + m^(N+1)) grows strictly with N until it reaches mu (Nakayama), so a value <= N is mu.
 
 The arithmetic is exact, in the number field Q(theta) = Q[s]/(g) of the point: its stratum's rational
 univariate representation (groebner.exact) writes every coordinate as r_k(theta), theta a root of an irreducible
@@ -46,43 +47,47 @@ class NumberField:
         return s % self.g
 
 
-Series = list
-"""A power series in t truncated after t^K: its K + 1 coefficients (field elements)."""
+Series = dict
+"""A power series in t_1..t_c truncated after total degree N: exponent tuple -> coefficient (a field element)."""
 
 
-def _product(F: NumberField, a: Series, b: Series) -> Series:
-    """a b, truncated at the length of a."""
-    K = len(a)
-    out = [flint.fmpq_poly(0)] * K
-    for i, ai in enumerate(a):
-        if ai.is_zero():
-            continue
-        for j in range(K - i):
-            if not b[j].is_zero():
-                out[i + j] = out[i + j] + F.mul(ai, b[j])
-    return out
+def _monomials(c: int, k: int) -> list[tuple[int, ...]]:
+    """The exponents of total degree k in c variables."""
+    if c == 1:
+        return [(k,)]
+    return [(a,) + rest for a in range(k, -1, -1) for rest in _monomials(c - 1, k - a)]
 
 
-def compose(F: NumberField, f: Polynomial, x: Sequence[Series]) -> Series:
-    """f(x(t)) truncated at the series' length: each monomial a product of powers of the coordinate series."""
-    K = len(x[0])
+def _product(F: NumberField, a: Series, b: Series, N: int) -> Series:
+    """a b, truncated after total degree N."""
+    out: Series = {}
+    for alpha, u in a.items():
+        for beta, v in b.items():
+            gamma = tuple(i + j for i, j in zip(alpha, beta))
+            if sum(gamma) <= N:
+                out[gamma] = out.get(gamma, flint.fmpq_poly(0)) + F.mul(u, v)
+    return {g: v for g, v in out.items() if not v.is_zero()}
+
+
+def compose(F: NumberField, f: Polynomial, x: Sequence[Series], c: int, N: int) -> Series:
+    """f(x(t)) truncated after total degree N: each monomial a product of powers of the coordinate series."""
     powers: dict[tuple[int, int], Series] = {}
 
     def power(var: int, e: int) -> Series:
         if (var, e) not in powers:
-            powers[(var, e)] = x[var] if e == 1 else _product(F, power(var, e - 1), x[var])
+            powers[(var, e)] = x[var] if e == 1 else _product(F, power(var, e - 1), x[var], N)
         return powers[(var, e)]
 
-    total = [flint.fmpq_poly(0)] * K
-    for m, c in f.terms:
-        term: Series = [flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator)])] + [flint.fmpq_poly(0)] * (
-            K - 1
-        )
+    one = (0,) * c
+    total: Series = {}
+    for m, coeff in f.terms:
+        term: Series = {one: flint.fmpq_poly([flint.fmpq(coeff.numerator, coeff.denominator)])}
         for var, e in enumerate(m):
             if e:
-                term = _product(F, term, power(var, e))
-        total = [s + v for s, v in zip(total, term)]
-    return total
+                term = _product(F, term, power(var, e), N)
+        for g, v in term.items():
+            total[g] = total.get(g, flint.fmpq_poly(0)) + v
+    return {g: v for g, v in total.items() if not v.is_zero()}
 
 
 def _inverse_matrix(F: NumberField, A: list[list[flint.fmpq_poly]]) -> list[list[flint.fmpq_poly]] | None:
@@ -103,49 +108,109 @@ def _inverse_matrix(F: NumberField, A: list[list[flint.fmpq_poly]]) -> list[list
     return [row[n:] for row in M]
 
 
-def _pivots(J: np.ndarray) -> tuple[int, int]:
-    """Row i and column j whose removal leaves the best-conditioned minor of a matrix of corank (about) one.
+def _pivots(J: np.ndarray, tol: float = 1e-8) -> tuple[list[int], list[int]]:
+    """Rows and columns of a nearly singular matrix that leave its best-conditioned minor of full numerical rank.
 
-    With J ~ sigma u v^* + ..., the cofactor of (i, j) is about u_i v_j times the product of the other singular
-    values: the largest entries of the left and right singular vectors of the smallest singular value.
+    Of the c nearly null singular directions (singular values below tol times the largest), the rows where the
+    left ones are largest (column-pivoted QR of their span) and the columns where the right ones are.
     """
-    U, _, Vh = np.linalg.svd(J)
-    return int(np.argmax(np.abs(U[:, -1]))), int(np.argmax(np.abs(Vh[-1, :])))
+    from scipy.linalg import qr
+
+    U, sv, Vh = np.linalg.svd(J)
+    c = max(1, int(np.sum(sv <= tol * sv[0])))
+    _, _, rows = qr(U[:, -c:].conj().T, pivoting=True)
+    _, _, cols = qr(Vh[-c:, :], pivoting=True)
+    return sorted(int(r) for r in rows[:c]), sorted(int(k) for k in cols[:c])
 
 
 def local_order(
-    system: System, point: Sequence[flint.fmpq_poly], F: NumberField, pivots: tuple[int, int], most: int
+    system: System,
+    point: Sequence[flint.fmpq_poly],
+    F: NumberField,
+    pivots: tuple[list[int], list[int]],
+    most: int,
 ) -> int | None:
-    """ord_t psi at the point of Q(theta) with these coordinates (mu <= most), or None (minor singular, or higher).
+    """mu at the point of Q(theta) with these coordinates (mu <= most), or None (minor singular, or higher).
 
-    Raises ArithmeticError when the point does not solve the system exactly (a wrong field or representation).
+    `pivots` = (E, T): equations E and coordinates T of the c = |T| that the minor leaves out. The others define
+    x(t), t = x_T - p_T (implicit function theorem), and mu = dim C{t}/(psi), psi = f_E(x(t)). Its truncation
+    D_N = dim K[t]/(psi_{<=N} + m^(N+1)) = dim A/m^(N+1) of the local ring A grows strictly until it reaches mu
+    (Nakayama), so D_N <= N proves mu = D_N; it is the basis of (g(theta), psi_{<=N}, m^(N+1)) over Q that counts
+    deg g D_N. Raises ArithmeticError when the point does not solve the system exactly.
     """
     n = system.nvars
-    i, j = pivots
-    x: list[Series] = [[point[c]] + [flint.fmpq_poly(0)] * most for c in range(n)]
-    x[j][1] = flint.fmpq_poly(1)
-    rows = [r for r in range(n) if r != i]
-    cols = [c for c in range(n) if c != j]
+    E, T = pivots
+    c = len(T)
+    rows = [r for r in range(n) if r not in E]
+    cols = [k for k in range(n) if k not in T]
     others = [system.equations[r] for r in rows]
-    minor = [[_linear_part(F, g, x, c) for c in cols] for g in others]
+    constant = [{(0,) * c: v} if not v.is_zero() else {} for v in point]
+    minor = [[_value(F, derivative(g, k), constant, c) for k in cols] for g in others]
     inverse = _inverse_matrix(F, minor)
     if inverse is None:
         return None
-    for k in range(1, most + 1):
-        residual = [compose(F, g, x) for g in others]
-        if any(not r[0].is_zero() for r in residual):
+    for N in sorted({min(3, most), min(8, most), most}):
+        x = [dict(s) for s in constant]
+        for a, k in enumerate(T):
+            x[k][tuple(int(b == a) for b in range(c))] = flint.fmpq_poly(1)
+        for k in range(1, N + 1):
+            residual = [compose(F, g, x, c, k) for g in others]
+            if any((0,) * c in r for r in residual):
+                raise ArithmeticError("the point does not solve the system")
+            for alpha in _monomials(c, k):
+                for row, col in enumerate(cols):
+                    v = -sum(
+                        (
+                            F.mul(inverse[row][s], residual[s].get(alpha, flint.fmpq_poly(0)))
+                            for s in range(n - c)
+                        ),
+                        flint.fmpq_poly(0),
+                    )
+                    if not v.is_zero():
+                        x[col][alpha] = v
+        psi = [compose(F, system.equations[e], x, c, N) for e in E]
+        if any((0,) * c in p for p in psi):
             raise ArithmeticError("the point does not solve the system")
-        for row, c in enumerate(cols):
-            x[c][k] = -sum((F.mul(inverse[row][s], residual[s][k]) for s in range(n - 1)), flint.fmpq_poly(0))
-    psi = compose(F, system.equations[i], x)
-    if not psi[0].is_zero():
-        raise ArithmeticError("the point does not solve the system")
-    return next((k for k in range(1, most + 1) if not psi[k].is_zero()), None)
+        D = _truncated_length(F, psi, c, N)
+        if D <= N:
+            return D
+    return None
 
 
-def _linear_part(F: NumberField, f: Polynomial, x: Sequence[Series], c: int) -> flint.fmpq_poly:
-    """d f / d x_c at the point (the constant terms of the series x)."""
-    return compose(F, derivative(f, c), [[v[0]] for v in x])[0]
+def _value(F: NumberField, f: Polynomial, constant: Sequence[Series], c: int) -> flint.fmpq_poly:
+    """f at the point (constant series)."""
+    return compose(F, f, constant, c, 0).get((0,) * c, flint.fmpq_poly(0))
+
+
+def _truncated_length(F: NumberField, psi: Sequence[Series], c: int, N: int) -> int:
+    """dim_K K[t]/(psi + m^(N+1)) = #monomials of degree <= N - rank_K of the rows t^beta psi_l mod m^(N+1).
+
+    The rank over K = Q[s]/(g) is 1/deg g of the rank over Q of the same matrix with each entry a written as the
+    deg g x deg g matrix of multiplication by a (a ring map from K to matrices, injective: the ranks correspond).
+    """
+    columns = [alpha for k in range(N + 1) for alpha in _monomials(c, k)]
+    index = {alpha: i for i, alpha in enumerate(columns)}
+    d = F.g.degree()
+    rows: list[dict[int, flint.fmpq_poly]] = []
+    for p in psi:
+        for beta in columns:
+            row = {}
+            for alpha, v in p.items():
+                gamma = tuple(i + j for i, j in zip(alpha, beta))
+                if sum(gamma) <= N:
+                    row[index[gamma]] = v
+            if row:
+                rows.append(row)
+    if not rows:
+        return len(columns)
+    M = flint.fmpq_mat(len(rows) * d, len(columns) * d)
+    for r, row in enumerate(rows):
+        for col, v in row.items():
+            for i in range(d):  # column i of the block: a s^i mod g in the basis 1, s, ..., s^(d-1)
+                image = F.mul(v, flint.fmpq_poly([0] * i + [1])).coeffs()
+                for k, q in enumerate(image):
+                    M[r * d + k, col * d + i] = q
+    return len(columns) - M.rank() // d
 
 
 def multiplicity(

@@ -693,15 +693,15 @@ def _restricted(C, zero, keep: list[int]) -> System:
     return System(tuple(f"x{j}" for j in keep), out).with_variable("_t")
 
 
-SERIES_ORDER = 8
-"""Highest multiplicity that _local_multiplicities proves (the order of its power series)."""
+SERIES_ORDER = 16
+"""Highest multiplicity that _local_multiplicities proves (the order of its power series; corank 2 met 9)."""
 
 
 def _local_multiplicities(
     system, points, exact, unresolved
 ) -> tuple[list[CertifiedPoint], int, bool, list[str]] | None:
     """Every orbit's multiplicity exactly at one of its points (groebner.multiplicity: the implicit function theorem
-    in the point's number field; corank at most one), without the whole ideal's basis; None when one is not found.
+    in the point's number field), without the whole ideal's basis; None when one is not found.
 
     The strata list every solution, so deg I = dim Q[x]/I is the sum of the multiplicities over them.
     """

@@ -15,6 +15,7 @@ from msolve_oracle import msolve_binary, real_solutions
 
 import groebner.solver
 from groebner import System, solve
+from groebner.basis import groebner_basis
 from groebner.certify import CertifiedPoint, krawczyk, pairwise_disjoint
 from groebner.evaluate import CompiledSystem
 from groebner.exact import solve_zero_dimensional
@@ -319,3 +320,19 @@ def test_clustered_orbits_get_the_same_multiplicities_from_three_proofs(monkeypa
     assert calls and by_traces.degree == by_partial.degree == r.degree
     mult = lambda a: sorted((e.point.zeros, e.point.multiplicity) for e in a.equilibria)  # noqa: E731
     assert mult(by_traces) == mult(by_partial) == mult(r) and {m for _, m in mult(r) if m != 1} == {3}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("m1, n", [(F(5, 2), (F(1), F(7, 3))), (F(-3, 4), (F(1), F(9, 5)))])
+def test_where_two_bifurcations_cross_the_local_multiplicities_add_up_to_the_basis_count(m1, n):
+    """On (2 m1 m2 - 4)^2 = (m1 + m2)^2 and |n1| = 1 at once, an orbit's Jacobian has corank 2 (multiplicity 9 where
+    the others have 3). Its local ring's length, in two variables (groebner.multiplicity), and the simple solutions
+    must add up to dim Q[x]/I of the whole ideal's reduced basis, an independent count."""
+    m2 = (4 + m1) / (2 * m1 - 1)
+    assert (2 * m1 * m2 - 4) ** 2 == (m1 + m2) ** 2
+    c = dimensionless_coefficients(m1, m2, *n)
+    r = solve_two_body(c)
+    assert r.complete and any("number field" in note for note in r.notes)
+    whole = groebner_basis(two_body_system(c))
+    assert r.degree == len(whole.standard_monomials())
+    assert any("multiplicities" in note and " 9 (orbit of" in note for note in r.notes)

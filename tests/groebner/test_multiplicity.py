@@ -7,7 +7,7 @@ from fractions import Fraction
 
 import flint
 import sympy
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from groebner.basis import groebner_basis
@@ -46,11 +46,48 @@ def test_a_single_solution_of_known_multiplicity_in_mixed_coordinates(m, q, A, P
     assert degree(system) == m
     Q = NumberField(flint.fmpq_poly([0, 1]))  # Q itself: Q[s]/(s)
     point = [flint.fmpq_poly([flint.fmpq(Fraction(v).numerator, Fraction(v).denominator)]) for v in p]
-    orders = {local_order(system, point, Q, (i, j), 8) for i in range(3) for j in range(3)}
+    orders = {local_order(system, point, Q, ([i], [j]), 8) for i in range(3) for j in range(3)}
     assert m in orders and orders <= {
         m,
         None,
     }  # a pivot whose minor is singular says nothing, none says otherwise
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    a=st.integers(1, 4),
+    b=st.integers(1, 4),
+    crossed=st.booleans(),
+    q=st.lists(small, min_size=3, max_size=3),
+    A=st.lists(st.lists(small, min_size=3, max_size=3), min_size=3, max_size=3).filter(invertible),
+    P=st.lists(st.lists(small, min_size=3, max_size=3), min_size=3, max_size=3).filter(invertible),
+    p=st.lists(st.fractions(-3, 3, max_denominator=4), min_size=3, max_size=3),
+)
+def test_corank_two(a, b, crossed, q, A, P, p):
+    """(y1^a, y2^b, y3 - q(y1, y2)) has one solution of multiplicity a b, (y1 y2, y1^a + y2^b, ...) one of
+    multiplicity a + b (a, b >= 2 in the second); in mixed coordinates at x = p, where the Jacobian's corank is
+    up to 2, the multiplicity found must be the basis's count, with the pivots chosen from the Jacobian."""
+    import numpy as np
+
+    from groebner.multiplicity import _pivots
+
+    y1, y2, y3 = sympy.Matrix(A) * sympy.Matrix([X[i] - sympy.Rational(p[i]) for i in range(3)])
+    if crossed:
+        a, b = max(a, 2), max(b, 2)
+        head = [y1 * y2, y1**a + y2**b]
+    else:
+        head = [y1**a, y2**b]
+    f = head + [y3 - q[0] * y1 - q[1] * y2 - q[2] * y1 * y2]
+    F = [sympy.expand(e) for e in sympy.Matrix(P) * sympy.Matrix(f)]
+    system = System.from_sympy(F, X)
+    expected = a + b if crossed else a * b
+    assume(expected <= 8)  # the order the solver asks for
+    assert degree(system) == expected
+    Q = NumberField(flint.fmpq_poly([0, 1]))
+    point = [flint.fmpq_poly([flint.fmpq(Fraction(v).numerator, Fraction(v).denominator)]) for v in p]
+    at = {X[i]: sympy.Rational(p[i]) for i in range(3)}
+    J = np.array(sympy.Matrix(F).jacobian(X).subs(at), dtype=float)
+    assert local_order(system, point, Q, _pivots(J), 8) == expected
 
 
 @settings(max_examples=15, deadline=None)
