@@ -105,6 +105,11 @@ def _exact(x: Any) -> Any:
     return to_fraction(x) if isinstance(x, fmpq) else x
 
 
+def _halves(x: Any, d: int) -> Any:
+    """x / d exact (a Fraction) for FLINT's rationals and Fractions, divided in FLINT first; else in x's type."""
+    return to_fraction(x / d) if isinstance(x, fmpq) else quotient(x, d)
+
+
 def _check(coeffs: PotentialCoefficients, Rs: Sequence) -> None:
     if len(Rs) != coeffs.k:
         raise ValueError(f"{coeffs.k} bodies need {coeffs.k} rotation matrices, got {len(Rs)}")
@@ -119,14 +124,14 @@ def potential(coeffs: PotentialCoefficients, Rs: Sequence) -> Any:
 def gradient(coeffs: PotentialCoefficients, Rs: Sequence) -> list:
     """dV/dtheta_i at theta = 0, body i turned about its x, y, z axes: the multiplied-out equations of SPEC.md (2.1)."""
     _check(coeffs, Rs)
-    return [quotient(_exact(g), 2) for g in compiled_potential(coeffs.k).gradient(*_args(coeffs, Rs))]
+    return [_halves(g, 2) for g in compiled_potential(coeffs.k).gradient(*_args(coeffs, Rs))]
 
 
 def hessian(coeffs: PotentialCoefficients, Rs: Sequence) -> list[list]:
     """3k x 3k matrix d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0 (tangent-space Hessian), as nested lists."""
     _check(coeffs, Rs)
     H = compiled_potential(coeffs.k).hessian(*_args(coeffs, Rs))
-    return [[quotient(_exact(h), 4) for h in row] for row in H]
+    return [[_halves(h, 4) for h in row] for row in H]
 
 
 def as_fraction_matrix(R) -> list[list[Fraction]]:

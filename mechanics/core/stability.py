@@ -283,6 +283,8 @@ MAX_DENOMINATOR = 10**6
 def _simple_rational(x: Any) -> Fraction | None:
     """The exact value of an int / Fraction / float; for a ball, the simplest nearby rational inside it (or None)."""
     if isinstance(x, arb):
+        if x.is_exact() and x.is_integer():
+            return fraction_of_arb(x)  # an exact integer ball is its own simplest rational
         q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
         return q if x.contains(arb(to_fmpq(q))) else None
     if isinstance(x, Rational):
@@ -300,10 +302,13 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
     for R in Rs:
         E: list[list[Fraction]] = []
         for row in _exactify(R):
-            qs = [_simple_rational(x) for x in row]
-            if any(q is None for q in qs):
-                return None
-            E.append([q for q in qs if q is not None])
+            qs = []
+            for x in row:
+                q = _simple_rational(x)
+                if q is None:
+                    return None
+                qs.append(q)
+            E.append(qs)
         RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
         det = (
             E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1])
