@@ -309,13 +309,8 @@ def exact_equilibrium(coeffs: PotentialCoefficients, Rs: Sequence[Any]) -> list[
                     return None
                 qs.append(q)
             E.append(qs)
-        RRt = [[sum(E[i][m] * E[j][m] for m in range(3)) for j in range(3)] for i in range(3)]
-        det = (
-            E[0][0] * (E[1][1] * E[2][2] - E[1][2] * E[2][1])
-            - E[0][1] * (E[1][0] * E[2][2] - E[1][2] * E[2][0])
-            + E[0][2] * (E[1][0] * E[2][1] - E[1][1] * E[2][0])
-        )
-        if RRt != [[int(i == j) for j in range(3)] for i in range(3)] or det != 1:
+        M = fmpq_mat([[to_fmpq(q) for q in row] for row in E])  # R R^T and det R in FLINT's rationals
+        if M * M.transpose() != fmpq_mat(3, 3, [1, 0, 0, 0, 1, 0, 0, 0, 1]) or M.det() != 1:
             return None
         out.append(E)
     exact_coeffs = all(is_exact(x) for x in list(coeffs.D1) + list(coeffs.D3) + [n for _, n in coeffs.N])
