@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cached_property
 
 import flint
 import numpy as np
@@ -21,16 +22,38 @@ def derivative(f: Polynomial, i: int) -> Polynomial:
     return Polynomial.from_terms(terms)
 
 
-def ball_value(f: Polynomial, x, zero):
-    """f at the balls x (arb or acb; `zero` of the same type), in ball arithmetic: the result holds every value."""
+BallTerms = tuple[tuple[flint.fmpq, tuple[int, ...]], ...]
+"""A polynomial ready for ball evaluation: per term its coefficient and its monomial's factors (i repeated e times)."""
+
+
+def ball_terms(f: Polynomial) -> BallTerms:
+    """The terms of f as (c, factors): c x^m = c x_i1 x_i2 ... x_id with i1 <= i2 <= ... (x_i^e is e factors x_i).
+
+    >>> f = Polynomial.from_terms({(2, 1): Fraction(3, 2), (0, 0): Fraction(-1)})  # 3/2 x^2 y - 1
+    >>> [(str(c), i) for c, i in ball_terms(f)]
+    [('-1', ()), ('3/2', (0, 0, 1))]
+    """
+    return tuple(
+        (flint.fmpq(c.numerator, c.denominator), tuple(i for i, e in enumerate(m) for _ in range(e)))
+        for m, c in f.terms
+    )
+
+
+def terms_value(terms: BallTerms, x, zero):
+    """sum_terms c x_i1 x_i2 ... at the balls x, multiplied left to right and added in order, starting from `zero`:
+    every operation a ball operation, so the result holds every value of the polynomial on the balls."""
     total = zero
-    for m, c in f.terms:
-        t = flint.fmpq(c.numerator, c.denominator)
-        for xi, e in zip(x, m):
-            for _ in range(e):
-                t = t * xi
+    for c, factors in terms:
+        t = c
+        for i in factors:
+            t = t * x[i]
         total = total + t
     return total
+
+
+def ball_value(f: Polynomial, x, zero):
+    """f at the balls x (arb or acb; `zero` of the same type), in ball arithmetic: the result holds every value."""
+    return terms_value(ball_terms(f), x, zero)
 
 
 @dataclass(frozen=True)
@@ -64,13 +87,19 @@ class CompiledSystem:
         return np.array([[self._eval_float(d, x) for d in row] for row in self.jacobian])
 
     # balls -------------------------------------------------------------------
-    _eval_ball = staticmethod(lambda f, x, zero: ball_value(f, x, zero))
+    @cached_property
+    def _value_terms(self) -> tuple[BallTerms, ...]:
+        return tuple(ball_terms(f) for f in self.system.equations)
+
+    @cached_property
+    def _jacobian_terms(self) -> tuple[tuple[BallTerms, ...], ...]:
+        return tuple(tuple(ball_terms(d) for d in row) for row in self.jacobian)
 
     def value_ball(self, x: list, zero) -> list:
-        return [self._eval_ball(f, x, zero) for f in self.system.equations]
+        return [terms_value(f, x, zero) for f in self._value_terms]
 
     def jacobian_ball(self, x: list, zero) -> list[list]:
-        return [[self._eval_ball(d, x, zero) for d in row] for row in self.jacobian]
+        return [[terms_value(d, x, zero) for d in row] for row in self._jacobian_terms]
 
 
 def newton(compiled: CompiledSystem, x: np.ndarray, steps: int = 8, tol: float = 1e-15) -> np.ndarray:

@@ -93,8 +93,9 @@ def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimina
     n = system.nvars
     if not z:
         return None
-    EZ = [f for f in system.equations if any(m[i] for m, _ in f.terms for i in z)]
-    E0 = [f for f in system.equations if f not in EZ]
+    affine = [any(m[i] for m, _ in f.terms for i in z) for f in system.equations]
+    EZ = [f for f, a in zip(system.equations, affine) if a]
+    E0 = [f for f, a in zip(system.equations, affine) if not a]
     k, m = len(z), len(EZ)
     if m < k:
         return None

@@ -19,6 +19,7 @@ from functools import lru_cache
 
 import flint
 
+from groebner.basis import groebner_basis
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
@@ -130,15 +131,32 @@ def quotient_points(
         earlier: list[Polynomial] = []
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
-            sol = solve_zero_dimensional(
-                saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True, target=target
-            )
-            points += list(sol.points)
-            degree += sol.degree
+            if not inconsistent(base.add(f)):
+                sol = solve_zero_dimensional(
+                    saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True, target=target
+                )
+                points += list(sol.points)
+                degree += sol.degree
             earlier.append(f)
     except NotZeroDimensional:
         return _plain(Q, rng, target)
     return points, degree
+
+
+def inconsistent(system: System) -> bool:
+    """True when 1 is in the ideal of the equations: they have no common solution, zero or not.
+
+    A singular case Delta = 0 of an elimination is the quotient system with phi = 0 added and saturated by t prod
+    (coordinates) prod (earlier factors); its ideal contains the one of base + phi, so 1 in the smaller ideal proves
+    the case empty, and its basis is cheaper (no t, no product of all the coordinates: about 20 % at the atlas'
+    points, where every singular case is empty).
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> inconsistent(System.from_sympy([x * y - 1, x], [x, y])), inconsistent(System.from_sympy([x * y - 1], [x, y]))
+    (True, False)
+    """
+    return groebner_basis(system).is_unit
 
 
 def _plain(Q: Quotient, rng: random.Random, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:

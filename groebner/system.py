@@ -20,7 +20,13 @@ class Polynomial:
 
     @staticmethod
     def from_terms(terms: Terms) -> Polynomial:
-        return Polynomial(tuple(sorted((tuple(m), Fraction(c)) for m, c in terms.items() if c != 0)))
+        return Polynomial(
+            tuple(
+                sorted(
+                    (tuple(m), c if type(c) is Fraction else Fraction(c)) for m, c in terms.items() if c != 0
+                )
+            )
+        )
 
     @property
     def is_zero(self) -> bool:

@@ -1,0 +1,79 @@
+"""groebner.evaluate's ball evaluation (precompiled terms) and groebner.strata.inconsistent."""
+
+from __future__ import annotations
+
+from fractions import Fraction as F
+
+import flint
+import hypothesis.strategies as st
+import sympy
+from hypothesis import given, settings
+
+from groebner.evaluate import CompiledSystem, ball_terms, derivative, terms_value
+from groebner.strata import inconsistent
+from groebner.system import Polynomial, System
+
+NVARS = 3
+rationals = st.builds(
+    lambda n, k: F(n, 2**k), st.integers(-40, 40), st.integers(0, 3)
+)  # dyadic: exact as balls
+monomials = st.tuples(*[st.integers(0, 3)] * NVARS)
+polynomials = st.dictionaries(monomials, rationals.filter(lambda c: c != 0), max_size=6).map(
+    Polynomial.from_terms
+)
+points = st.tuples(*[rationals] * NVARS)
+
+
+def _exact(f: Polynomial, x) -> F:
+    total = F(0)
+    for m, c in f.terms:
+        t = c
+        for xi, e in zip(x, m):
+            t *= xi**e
+        total += t
+    return total
+
+
+def _acb(q: F, radius: float) -> flint.acb:
+    return flint.acb(flint.arb(flint.fmpq(q.numerator, q.denominator), radius))
+
+
+@settings(max_examples=150, deadline=None)
+@given(polynomials, points, st.sampled_from([0.0, 1e-20, 1e-3]))
+def test_terms_value_holds_the_exact_value(f, x, radius):
+    """At balls around a rational point the value's ball holds the exact value; at exact balls it is that value."""
+    value = terms_value(ball_terms(f), [_acb(q, radius) for q in x], flint.acb(0))
+    exact = _exact(f, x)
+    assert value.contains(flint.fmpq(exact.numerator, exact.denominator))
+    if radius == 0:
+        assert value == flint.acb(flint.fmpq(exact.numerator, exact.denominator))
+
+
+def test_ball_terms_factors_repeat_the_exponents():
+    f = Polynomial.from_terms({(2, 0, 1): F(3, 2), (0, 1, 0): F(-1)})
+    assert [(c, i) for c, i in ball_terms(f)] == [(flint.fmpq(-1), (1,)), (flint.fmpq(3, 2), (0, 0, 2))]
+    assert ball_terms(Polynomial.from_terms({})) == ()
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(polynomials, min_size=1, max_size=3), points)
+def test_compiled_jacobian_ball_is_the_derivatives_value(fs, x):
+    """jacobian_ball (precompiled, cached on the CompiledSystem) agrees with the exact derivatives, twice."""
+    compiled = CompiledSystem.of(System(("x", "y", "z"), tuple(fs)))
+    balls = [_acb(q, 0.0) for q in x]
+    for _ in range(2):
+        J = compiled.jacobian_ball(balls, flint.acb(0))
+        V = compiled.value_ball(balls, flint.acb(0))
+        for f, row, v in zip(fs, J, V):
+            assert v == flint.acb(flint.fmpq(_exact(f, x).numerator, _exact(f, x).denominator))
+            for i, entry in enumerate(row):
+                d = _exact(derivative(f, i), x)
+                assert entry == flint.acb(flint.fmpq(d.numerator, d.denominator))
+
+
+def test_inconsistent_is_one_in_the_ideal():
+    x, y = sympy.symbols("x y")
+    assert inconsistent(System.from_sympy([x * y - 1, x**2 - y, x], [x, y]))
+    assert inconsistent(System.from_sympy([x - 1, x - 2], [x, y]))
+    assert not inconsistent(System.from_sympy([x * y - 1, x**2 - y], [x, y]))  # x^3 = 1
+    assert not inconsistent(System.from_sympy([x**2 * y], [x, y]))  # solutions with a zero coordinate count
