@@ -13,7 +13,6 @@ from fractions import Fraction
 from itertools import combinations
 
 import flint
-import numpy as np
 
 from groebner.system import Monomial, System, flint_context, integer_primitive
 
@@ -58,27 +57,31 @@ class GroebnerBasis:
         return 0
 
     def standard_monomials(self, limit: int = 50_000) -> list[Monomial]:
-        """The monomials outside the leading-term ideal: a basis of Q[x]/I (CLO 5.3, Prop. 4); zero-dimensional ideals only."""
+        """The monomials outside the leading-term ideal: a basis of Q[x]/I (CLO 5.3, Prop. 4); zero-dimensional ideals only.
+
+        Found degree by degree: every divisor of a standard monomial is standard, so each one is x_i times a
+        standard monomial s; then a leading monomial dividing x_i s but not s has exponent (x_i s)_i in x_i, and
+        only those are tested (`_leading_by_exponent`). Sorted by degree, then exponents.
+        """
         n = len(self.variables)
-        lms = np.array(self.leading_monomials, dtype=np.int64).reshape(-1, n)
+        by_exponent = _leading_by_exponent(self.leading_monomials)
 
-        def standard(cands: np.ndarray) -> np.ndarray:
-            if len(lms) == 0:
-                return np.ones(len(cands), dtype=bool)
-            divisible = np.all(lms[None, :, :] <= cands[:, None, :], axis=2)
-            return ~divisible.any(axis=1)
+        def standard(m: Monomial, i: int) -> bool:
+            return not any(all(a <= b for a, b in zip(lm, m)) for lm in by_exponent.get((i, m[i]), ()))
 
-        frontier = np.zeros((1, n), dtype=np.int64)
-        frontier = frontier[standard(frontier)]
-        found = []
-        while len(frontier):
-            found.append(frontier)
-            if sum(len(f) for f in found) > limit:
+        zero = (0,) * n
+        if any(not any(lm) for lm in self.leading_monomials):
+            return []
+        frontier = [zero]
+        found = 0
+        std: list[Monomial] = []
+        while frontier:
+            std += frontier
+            found += len(frontier)
+            if found > limit:
                 raise QuotientTooLarge(f"more than {limit} standard monomials")
-            shifted = (frontier[:, None, :] + np.eye(n, dtype=np.int64)[None, :, :]).reshape(-1, n)
-            shifted = np.unique(shifted, axis=0)
-            frontier = shifted[standard(shifted)]
-        std = [tuple(int(e) for e in m) for m in np.concatenate(found)]
+            layer = {m[:i] + (m[i] + 1,) + m[i + 1 :]: i for m in frontier for i in range(n)}
+            frontier = [m for m, i in layer.items() if standard(m, i)]
         return sorted(std, key=lambda m: (sum(m), m))
 
     def normal_form(self, monomial: Monomial) -> dict[Monomial, Fraction]:
@@ -101,6 +104,16 @@ class GroebnerBasis:
         if scale is None:
             raise ArithmeticError("normal form lost its marker")
         return out, scale
+
+
+def _leading_by_exponent(lms: tuple[Monomial, ...]) -> dict[tuple[int, int], list[Monomial]]:
+    """The leading monomials by (variable i, their exponent in x_i), for every i they contain."""
+    out: dict[tuple[int, int], list[Monomial]] = {}
+    for lm in lms:
+        for i, e in enumerate(lm):
+            if e:
+                out.setdefault((i, e), []).append(lm)
+    return out
 
 
 def groebner_basis(system: System) -> GroebnerBasis:

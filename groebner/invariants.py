@@ -62,15 +62,26 @@ def check(result, group, tight: bool = True) -> None:
     for p in points:
         if p.orbit >= 0:
             sizes[p.orbit] = sizes.get(p.orbit, 0) + 1
+    negated = [frozenset(np.nonzero(np.asarray(s) < 0)[0].tolist()) for s in group.elements]
+    stabilizers: dict[frozenset[int], int] = {}
     seen = set()
     for p in points:
         if p.orbit < 0 or p.orbit in seen:
             continue
         seen.add(p.orbit)
-        zero = set(p.zeros)
-        stabilizer = sum(
-            1 for s in group.elements if all(i in zero for i in np.nonzero(np.asarray(s) < 0)[0])
-        )
-        expected = group.order // stabilizer
+        zero = frozenset(p.zeros)
+        if zero not in stabilizers:
+            stabilizers[zero] = stabilizer_order(negated, zero)
+        expected = group.order // stabilizers[zero]
         if sizes[p.orbit] != expected:
             _fail(f"an orbit has {sizes[p.orbit]} members where its stabilizer gives {expected}")
+
+
+def stabilizer_order(negated: list[frozenset[int]], zero: frozenset[int]) -> int:
+    """|{g : g negates only coordinates in `zero`}|, g given by the coordinates it negates: the elements that fix a
+    point whose zero coordinates are exactly `zero` (a sign change fixes x iff it negates only zeros of x).
+
+    >>> stabilizer_order([frozenset(), frozenset({0}), frozenset({1}), frozenset({0, 1})], frozenset({0}))
+    2
+    """
+    return sum(1 for n in negated if n <= zero)

@@ -418,7 +418,18 @@ def _solve_by_branches(system, compiled, group, rng, progress, budget, seconds) 
 
 
 def _ordered(points: list[CertifiedPoint]) -> list[CertifiedPoint]:
-    return sorted(points, key=lambda p: (not p.real, tuple(round(v.real, 12) + 0.0 for v in p.midpoint)))
+    """Real points first, then by the real parts of the coordinates rounded to 12 decimals (-0.0 as 0.0).
+
+    Each distinct value is rounded once: an orbit's points share their coordinates up to sign (and zeros)."""
+    rounded: dict[float, float] = {}
+
+    def r12(x: float) -> float:
+        v = rounded.get(x)
+        if v is None:
+            v = rounded[x] = round(x, 12) + 0.0
+        return v
+
+    return sorted(points, key=lambda p: (not p.real, tuple([r12(v.real) for v in p.midpoint])))
 
 
 def _jacobian_simple(compiled: CompiledSystem, values, bits: int = 256) -> bool:

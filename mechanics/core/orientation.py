@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,7 +20,11 @@ def pitch_matrix(s: Any, c: Any) -> list[list[Any]]:
     return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
 
 
-def complete_rotation(row2: np.ndarray, row3: np.ndarray) -> np.ndarray:
+Vector3 = Sequence[float] | np.ndarray
+"""Three floats: a numpy row or a plain tuple (its entries are read with float())."""
+
+
+def complete_rotation(row2: Vector3, row3: Vector3) -> np.ndarray:
     """The 3x3 matrix with rows (row2 x row3, row2, row3): rows X, Y, Z of the orbital frame, det +1."""
     (a, b, c), (d, e, f) = (float(x) for x in row2), (float(x) for x in row3)
     return np.array([[b * f - c * e, c * d - a * f, a * e - b * d], [a, b, c], [d, e, f]])
@@ -32,7 +37,7 @@ def ball_matrix(R: np.ndarray, radius: np.ndarray) -> list[list]:
     return [[flint.arb(float(v), float(r)) for v, r in zip(row, rrow)] for row, rrow in zip(R, radius)]
 
 
-def cross_radius(row2: np.ndarray, row3: np.ndarray, r2: np.ndarray, r3: np.ndarray) -> np.ndarray:
+def cross_radius(row2: Vector3, row3: Vector3, r2: Vector3, r3: Vector3) -> np.ndarray:
     """A bound on the error of row 1 = row2 x row3 given coordinate radii r2, r3: first order, product term, and
     the rounding of the two products and their difference in double precision (3 ulp of each product, bounded)."""
     a, b = [abs(float(x)) for x in row2], [abs(float(x)) for x in row3]

@@ -76,14 +76,13 @@ def _alignment(zeros: tuple[int, ...]) -> Alignment:
 
 def _equilibrium(p: CertifiedPoint) -> TwoBodyEquilibrium:
     """Rows 2, 3 -> full matrices (row 1 = row 2 x row 3), their radii, angles (1.1), alignment."""
-    v = np.array(p.values)
-    r = np.array(p.radius)
+    v, r = p.values, p.radius  # plain floats: sliced per body without numpy
     mats, rads = [], []
     for body in (0, 1):
         row2, row3 = v[6 * body : 6 * body + 3], v[6 * body + 3 : 6 * body + 6]
         r2, r3 = r[6 * body : 6 * body + 3], r[6 * body + 3 : 6 * body + 6]
         mats.append(complete_rotation(row2, row3))
-        rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
+        rads.append(np.array([cross_radius(row2, row3, r2, r3), r2, r3]))
     return TwoBodyEquilibrium(
         R1=mats[0],
         R2=mats[1],

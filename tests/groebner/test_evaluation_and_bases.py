@@ -1,4 +1,5 @@
-"""groebner.evaluate's ball evaluation (precompiled terms) and groebner.strata.inconsistent."""
+"""Engine pieces made cheaper for the atlas: ball evaluation from precompiled terms, standard monomials degree by degree,
+groebner.strata.inconsistent."""
 
 from __future__ import annotations
 
@@ -6,9 +7,11 @@ from fractions import Fraction as F
 
 import flint
 import hypothesis.strategies as st
+import pytest
 import sympy
 from hypothesis import given, settings
 
+from groebner.basis import QuotientTooLarge
 from groebner.evaluate import CompiledSystem, ball_terms, derivative, terms_value
 from groebner.strata import inconsistent
 from groebner.system import Polynomial, System
@@ -77,3 +80,38 @@ def test_inconsistent_is_one_in_the_ideal():
     assert inconsistent(System.from_sympy([x - 1, x - 2], [x, y]))
     assert not inconsistent(System.from_sympy([x * y - 1, x**2 - y], [x, y]))  # x^3 = 1
     assert not inconsistent(System.from_sympy([x**2 * y], [x, y]))  # solutions with a zero coordinate count
+
+
+@settings(max_examples=120, deadline=None)
+@given(
+    st.lists(st.integers(1, 4), min_size=1, max_size=3),
+    st.lists(st.lists(st.integers(0, 3), min_size=3, max_size=3), max_size=5),
+)
+def test_standard_monomials_are_those_no_leading_monomial_divides(powers, others):
+    """A monomial ideal (x_i^a_i, and some other monomials): the standard monomials found degree by degree are
+    exactly the monomials (below the pure powers) that no generator divides, sorted by degree then exponents."""
+    from itertools import product
+
+    from groebner.basis import _SLACK, GroebnerBasis
+    from groebner.system import flint_context
+
+    n = len(powers)
+    names = tuple(f"x{i}" for i in range(n))
+    ctx = flint_context(names + (_SLACK,))
+    gens = [tuple(a if j == i else 0 for j in range(n)) for i, a in enumerate(powers)]
+    gens += [tuple(m[:n]) for m in others if any(m[:n])]
+    gb = GroebnerBasis(names, tuple(ctx.from_dict({g + (0,): 1}) for g in gens), ctx)
+    divides = lambda g, m: all(a <= b for a, b in zip(g, m))  # noqa: E731
+    expected = [m for m in product(*[range(a) for a in powers]) if not any(divides(g, m) for g in gens)]
+    assert gb.standard_monomials() == sorted(expected, key=lambda m: (sum(m), m))
+    assert len(gb.standard_monomials(limit=len(expected))) == len(expected)
+    if len(expected) > 1:
+        with pytest.raises(QuotientTooLarge):
+            gb.standard_monomials(limit=0)
+
+
+def test_standard_monomials_of_the_unit_ideal_are_none():
+    x, y = sympy.symbols("x y")
+    from groebner.basis import groebner_basis
+
+    assert groebner_basis(System.from_sympy([x - 1, x - 2], [x, y])).standard_monomials() == []
