@@ -88,14 +88,26 @@ def bareiss_det(M: list[list[flint.fmpq_mpoly]]) -> flint.fmpq_mpoly:
     return M[n - 1][n - 1] * sign
 
 
-def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimination | None:
-    """Cramer elimination of the affine variables z (None when they do not form a full-rank affine block)."""
+@dataclass(frozen=True)
+class AffineBlock:
+    """The equations E_Z that hold the affine variables z, as A(w) z = b(w) over fmpq_mpoly in w; E_0 the others."""
+
+    z: tuple[int, ...]
+    A: tuple[tuple[flint.fmpq_mpoly, ...], ...]
+    b: tuple[flint.fmpq_mpoly, ...]
+    E0: tuple[Polynomial, ...]
+    keep: tuple[int, ...]
+    ctx: flint.fmpq_mpoly_ctx
+
+
+def affine_block(system: System, z: tuple[int, ...]) -> AffineBlock | None:
+    """The affine block of the variables z (None when there are fewer equations holding them than variables)."""
     n = system.nvars
     if not z:
         return None
     affine = [any(m[i] for m, _ in f.terms for i in z) for f in system.equations]
     EZ = [f for f, a in zip(system.equations, affine) if a]
-    E0 = [f for f, a in zip(system.equations, affine) if not a]
+    E0 = tuple(f for f, a in zip(system.equations, affine) if not a)
     k, m = len(z), len(EZ)
     if m < k:
         return None
@@ -117,9 +129,34 @@ def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimina
                 b[r] = -p
             else:
                 A[r][col] = p
-    rows = _independent_rows(A, k, rng)
-    if rows is None:
-        return None
+    return AffineBlock(z, tuple(tuple(row) for row in A), tuple(b), E0, keep, ctx)
+
+
+def cramer_rows(block: AffineBlock, rng: random.Random) -> tuple[int, ...] | None:
+    """k rows of A whose determinant is not the zero polynomial (independent at a random rational point), or None:
+    the only random choice of an elimination."""
+    rows = _independent_rows([list(row) for row in block.A], len(block.z), rng)
+    return None if rows is None else tuple(rows)
+
+
+def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimination | None:
+    """Cramer elimination of the affine variables z (None when they do not form a full-rank affine block)."""
+    block = affine_block(system, z)
+    rows = None if block is None else cramer_rows(block, rng)
+    return None if block is None or rows is None else eliminate_rows(system, block, rows)
+
+
+def eliminate_rows(system: System, block: AffineBlock, rows: tuple[int, ...]) -> Elimination:
+    """Cramer elimination of the block's z with the rows A_0 = A[rows] (their determinant not the zero polynomial)."""
+    A, b, E0, keep, ctx, z = (
+        [list(row) for row in block.A],
+        list(block.b),
+        block.E0,
+        block.keep,
+        block.ctx,
+        block.z,
+    )
+    m = len(A)
     A0 = [A[r] for r in rows]
     b0 = [b[r] for r in rows]
     delta = bareiss_det(A0)

@@ -13,6 +13,8 @@ assumption is involved.
 from __future__ import annotations
 
 import random
+import threading
+from collections import OrderedDict
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -22,7 +24,15 @@ import flint
 from groebner.basis import groebner_basis
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
-from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
+from groebner.linear import (
+    AffineBlock,
+    affine_block,
+    affine_variables,
+    cramer_rows,
+    eliminate_rows,
+    from_mpoly_in,
+    substitute_back,
+)
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System, restricted, saturated
 
@@ -107,23 +117,37 @@ def quotient_points(
 ) -> tuple[list[ExactPoint], int] | int:
     """The solutions of the quotient system (in y, z, r) and its degree (its dimension if not finite); squares z
     eliminated where they occur affinely."""
+    return _points_by_rows(Q, *_elimination(Q, rng), target)
+
+
+def _elimination(Q: Quotient, rng: random.Random) -> tuple[AffineBlock | None, tuple[int, ...] | None]:
+    """The affine block of the squares and the rows Cramer's rule takes: the only random choice in solving a stratum
+    (everything after it is a function of the quotient system, these rows and the target)."""
+    block = affine_block(Q.base, affine_variables(Q.base.equations, Q.squares))
+    return block, None if block is None else cramer_rows(block, rng)
+
+
+def _points_by_rows(
+    Q: Quotient, block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
+) -> tuple[list[ExactPoint], int] | int:
+    """quotient_points once the rows are chosen (none: no elimination)."""
     base = Q.base
-    E = eliminate(base, affine_variables(base.equations, Q.squares), rng)
-    if E is None:
-        return _plain(Q, rng, target)
+    if block is None or rows is None:
+        return _plain(Q, target)
+    E = eliminate_rows(base, block, rows)
     try:
-        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng, nonzero=True, target=target)
+        main = solve_zero_dimensional(E.system, nvars=len(E.keep), nonzero=True, target=target)
         points = []
         for p in main.points:
             with precision(max(WORKING_BITS, 2 * main.bits)):
                 values = substitute_back(E, list(p.values), base.nvars)
             if values is None:
-                return _plain(Q, rng, target)
+                return _plain(Q, target)
             z = [values[i] for i in E.eliminated]
             if any(v.contains(0) for v in z):
                 if all(v.real == 0 and v.imag == 0 for v in z if v.contains(0)):
                     continue  # exactly outside the stratum (cannot happen with balls; kept for clarity)
-                return _plain(Q, rng, target)  # z_i = 0 not decided: solve without elimination
+                return _plain(Q, target)  # z_i = 0 not decided: solve without elimination
             if p.real:
                 values = [flint.acb(v.real) for v in values]
             points.append(ExactPoint(tuple(values), p.multiplicity, p.real))
@@ -133,13 +157,13 @@ def quotient_points(
             f = from_mpoly_in(phi, E.keep, base.nvars)
             if not inconsistent(base.add(f)):
                 sol = solve_zero_dimensional(
-                    saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True, target=target
+                    saturated(base, [f], earlier), nvars=base.nvars, nonzero=True, target=target
                 )
                 points += list(sol.points)
                 degree += sol.degree
             earlier.append(f)
     except NotZeroDimensional:
-        return _plain(Q, rng, target)
+        return _plain(Q, target)
     return points, degree
 
 
@@ -159,10 +183,10 @@ def inconsistent(system: System) -> bool:
     return groebner_basis(system).is_unit
 
 
-def _plain(Q: Quotient, rng: random.Random, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
+def _plain(Q: Quotient, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
     """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
     try:
-        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng, nonzero=True, target=target)
+        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, nonzero=True, target=target)
     except NotZeroDimensional as exc:
         return exc.dimension
     return list(sol.points), sol.degree
@@ -191,11 +215,46 @@ def solve_stratum(
 ) -> Stratum:
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
-    found = quotient_points(Q, rng, target)
+    block, rows = _elimination(Q, rng)
+    key = (Q.base, Q.layout, rows, target, flint.ctx.prec)
+    found = _kept(key, lambda: _immutable(_points_by_rows(Q, block, rows, target)))
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
     qpoints, degree = found
     return Stratum(zero, _lifted(Q, qpoints), degree * Q.order)
+
+
+KEPT_STRATA = 2048
+"""Finite strata kept per process, by their exact quotient system: an atlas meets the same one again wherever the
+parameters it depends on repeat (a stratum with a22 = a32 = 0 does not see n1, so a sweep over (m1, n1) solves it once
+per value of m1)."""
+
+Found = tuple[tuple[ExactPoint, ...], int] | int
+"""A finite stratum's quotient points and degree, or the dimension of one that is not finite."""
+
+_KEPT: OrderedDict[tuple, Found] = OrderedDict()
+_KEPT_LOCK = threading.Lock()
+
+
+def _immutable(found: tuple[list[ExactPoint], int] | int) -> Found:
+    return found if isinstance(found, int) else (tuple(found[0]), found[1])
+
+
+def _kept(key: tuple, solve: Callable[[], Found]) -> Found:
+    """solve(), or what it returned for the same key before (the KEPT_STRATA latest keys, least recently used
+    dropped). The key must determine the answer: here the quotient system (exact coefficients and the lift's
+    layout), the rows, the target and FLINT's precision, every input of the deterministic rest of a stratum's solve.
+    The quotient's points are kept, not their |H| lifts (a few times less memory; the lift is cheap)."""
+    with _KEPT_LOCK:
+        if key in _KEPT:
+            _KEPT.move_to_end(key)
+            return _KEPT[key]
+    value = solve()
+    with _KEPT_LOCK:
+        _KEPT[key] = value
+        while len(_KEPT) > KEPT_STRATA:
+            _KEPT.popitem(last=False)
+    return value
 
 
 def _lifted(Q: Quotient, qpoints: Sequence[ExactPoint]) -> tuple[ExactPoint, ...]:

@@ -1,0 +1,62 @@
+"""groebner.strata keeps finite strata by their exact quotient system: a stratum met again is the same stratum, and
+the random choices of the solves around it are the same as if it had been solved again."""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction as F
+
+import hypothesis.strategies as st
+from hypothesis import given, settings
+
+import groebner.strata as strata
+from groebner.quotient import sign_symmetries
+from groebner.strata import solve_stratum, zero_patterns
+from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.two_body.system import COLUMN_PAIRS, two_body_system
+
+
+def _text(stratum) -> tuple:
+    return (
+        stratum.zero,
+        stratum.degree,
+        stratum.dimension,
+        tuple(tuple(str(v) for v in p.values) + (p.multiplicity, p.real) for p in stratum.points),
+    )
+
+
+def _solved(system, zero, seed):
+    rng = random.Random(seed)
+    stratum = solve_stratum(system, zero, rng, COLUMN_PAIRS, sign_symmetries(system, COLUMN_PAIRS))
+    return _text(stratum), rng.getstate()
+
+
+values = st.sampled_from([F(-49, 20) + F(k, 10) for k in range(0, 50, 7)])
+
+
+@settings(max_examples=6, deadline=None)
+@given(values, values, st.sampled_from([(1, 4), (2, 5), (1, 4, 7, 10), (0,), ()]))
+def test_a_kept_stratum_is_the_stratum_solved_afresh(m1, n1, zero):
+    """Solved fresh (nothing kept), then again (kept), then fresh again at another seed's state: same stratum, same
+    rng state afterwards. A stratum with a22 = a32 = 0 does not depend on n1: the same one is kept for both."""
+    system = two_body_system(dimensionless_coefficients(m1, F(-7, 10), n1, F(17, 10)))
+    strata._KEPT.clear()
+    fresh = _solved(system, zero, 1)
+    assert strata._KEPT, "a finite stratum is kept"
+    assert _solved(system, zero, 1) == fresh
+    strata._KEPT.clear()
+    assert _solved(system, zero, 1) == fresh
+    if zero == (1, 4):
+        other = two_body_system(dimensionless_coefficients(m1, F(-7, 10), n1 + 1, F(17, 10)))
+        kept = len(strata._KEPT)
+        assert _solved(other, zero, 1)[0] == fresh[0]
+        assert len(strata._KEPT) == kept  # met again: nothing new kept
+
+
+def test_the_kept_strata_are_bounded(monkeypatch):
+    monkeypatch.setattr(strata, "KEPT_STRATA", 3)
+    strata._KEPT.clear()
+    system = two_body_system(dimensionless_coefficients(F(3, 10), F(-7, 10), F(1, 2), F(17, 10)))
+    for zero in list(zero_patterns(system))[:6]:
+        _solved(system, zero, 2)
+    assert len(strata._KEPT) == 3
