@@ -492,7 +492,7 @@ def _collected(strata):
     where: list[tuple[int, int]] = []
     for s, st in enumerate(strata):
         for k, p in enumerate(st.points):
-            points.append(from_ball(p.values, st.zero, p.real, p.multiplicity))
+            points.append(st.boxes[k] if st.boxes else from_ball(p.values, st.zero, p.real, p.multiplicity))
             exact.append(p)
             doubt.append(bool(st.undecided and st.undecided[k]))
             where.append((s, k))

@@ -22,6 +22,7 @@ from functools import lru_cache
 import flint
 
 from groebner.basis import groebner_basis
+from groebner.certify import Boxes, CertifiedPoint, from_ball
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import (
@@ -110,6 +111,8 @@ class Stratum:
     dimension: int = 0
     undecided: tuple[bool, ...] = ()
     separated: bool = True
+    boxes: tuple[CertifiedPoint, ...] | None = None
+    """The points' certified boxes (from_ball), when known: kept with a finite stratum."""
 
 
 def quotient_points(
@@ -216,12 +219,25 @@ def solve_stratum(
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
     block, rows = _elimination(Q, rng)
-    key = (Q.base, Q.layout, rows, target, flint.ctx.prec)
-    found = _kept(key, lambda: _immutable(_points_by_rows(Q, block, rows, target)))
+    key = (Q.base, Q.layout, Q.nvars, zero, rows, target, flint.ctx.prec)
+    found = _kept(key, lambda: _finite(Q, zero, block, rows, target))
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
+    qpoints, degree, boxes = found
+    return Stratum(zero, _lifted(Q, qpoints), degree, boxes=boxes.points())
+
+
+def _finite(
+    Q: Quotient, zero: tuple[int, ...], block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
+) -> Found:
+    """A stratum once its elimination's rows are chosen: its quotient points, degree and its points' certified boxes
+    (groebner.certify.from_ball of the lifted points); the dimension if it is not finite."""
+    found = _points_by_rows(Q, block, rows, target)
+    if isinstance(found, int):
+        return found
     qpoints, degree = found
-    return Stratum(zero, _lifted(Q, qpoints), degree * Q.order)
+    boxes = Boxes.of([from_ball(p.values, zero, p.real, p.multiplicity) for p in _lifted(Q, qpoints)])
+    return tuple(qpoints), degree * Q.order, boxes
 
 
 KEPT_STRATA = 2048
@@ -229,22 +245,19 @@ KEPT_STRATA = 2048
 parameters it depends on repeat (a stratum with a22 = a32 = 0 does not see n1, so a sweep over (m1, n1) solves it once
 per value of m1)."""
 
-Found = tuple[tuple[ExactPoint, ...], int] | int
-"""A finite stratum's quotient points and degree, or the dimension of one that is not finite."""
+Found = tuple[tuple[ExactPoint, ...], int, Boxes] | int
+"""A finite stratum's quotient points, degree and boxes, or the dimension of one that is not finite."""
 
 _KEPT: OrderedDict[tuple, Found] = OrderedDict()
 _KEPT_LOCK = threading.Lock()
-
-
-def _immutable(found: tuple[list[ExactPoint], int] | int) -> Found:
-    return found if isinstance(found, int) else (tuple(found[0]), found[1])
 
 
 def _kept(key: tuple, solve: Callable[[], Found]) -> Found:
     """solve(), or what it returned for the same key before (the KEPT_STRATA latest keys, least recently used
     dropped). The key must determine the answer: here the quotient system (exact coefficients and the lift's
     layout), the rows, the target and FLINT's precision, every input of the deterministic rest of a stratum's solve.
-    The quotient's points are kept, not their |H| lifts (a few times less memory; the lift is cheap)."""
+    The quotient's points are kept, not their |H| lifts (a few times less memory; the lift is cheap), and the lifts'
+    boxes (floats: the conversion costs more than the lift)."""
     with _KEPT_LOCK:
         if key in _KEPT:
             _KEPT.move_to_end(key)
