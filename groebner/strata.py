@@ -13,15 +13,27 @@ assumption is involved.
 from __future__ import annotations
 
 import random
+import threading
+from collections import OrderedDict
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
 import flint
 
+from groebner.basis import groebner_basis
+from groebner.certify import Boxes, CertifiedPoint, from_ball
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
-from groebner.linear import affine_variables, eliminate, from_mpoly_in, substitute_back
+from groebner.linear import (
+    AffineBlock,
+    affine_block,
+    affine_variables,
+    cramer_rows,
+    eliminate_rows,
+    from_mpoly_in,
+    substitute_back,
+)
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
 from groebner.system import Polynomial, System, restricted, saturated
 
@@ -99,6 +111,8 @@ class Stratum:
     dimension: int = 0
     undecided: tuple[bool, ...] = ()
     separated: bool = True
+    boxes: tuple[CertifiedPoint, ...] | None = None
+    """The points' certified boxes (from_ball), when known: kept with a finite stratum."""
 
 
 def quotient_points(
@@ -106,23 +120,37 @@ def quotient_points(
 ) -> tuple[list[ExactPoint], int] | int:
     """The solutions of the quotient system (in y, z, r) and its degree (its dimension if not finite); squares z
     eliminated where they occur affinely."""
+    return _points_by_rows(Q, *_elimination(Q, rng), target)
+
+
+def _elimination(Q: Quotient, rng: random.Random) -> tuple[AffineBlock | None, tuple[int, ...] | None]:
+    """The affine block of the squares and the rows Cramer's rule takes: the only random choice in solving a stratum
+    (everything after it is a function of the quotient system, these rows and the target)."""
+    block = affine_block(Q.base, affine_variables(Q.base.equations, Q.squares))
+    return block, None if block is None else cramer_rows(block, rng)
+
+
+def _points_by_rows(
+    Q: Quotient, block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
+) -> tuple[list[ExactPoint], int] | int:
+    """quotient_points once the rows are chosen (none: no elimination)."""
     base = Q.base
-    E = eliminate(base, affine_variables(base.equations, Q.squares), rng)
-    if E is None:
-        return _plain(Q, rng, target)
+    if block is None or rows is None:
+        return _plain(Q, target)
+    E = eliminate_rows(base, block, rows)
     try:
-        main = solve_zero_dimensional(E.system, nvars=len(E.keep), rng=rng, nonzero=True, target=target)
+        main = solve_zero_dimensional(E.system, nvars=len(E.keep), nonzero=True, target=target)
         points = []
         for p in main.points:
             with precision(max(WORKING_BITS, 2 * main.bits)):
                 values = substitute_back(E, list(p.values), base.nvars)
             if values is None:
-                return _plain(Q, rng, target)
+                return _plain(Q, target)
             z = [values[i] for i in E.eliminated]
             if any(v.contains(0) for v in z):
                 if all(v.real == 0 and v.imag == 0 for v in z if v.contains(0)):
                     continue  # exactly outside the stratum (cannot happen with balls; kept for clarity)
-                return _plain(Q, rng, target)  # z_i = 0 not decided: solve without elimination
+                return _plain(Q, target)  # z_i = 0 not decided: solve without elimination
             if p.real:
                 values = [flint.acb(v.real) for v in values]
             points.append(ExactPoint(tuple(values), p.multiplicity, p.real))
@@ -130,21 +158,38 @@ def quotient_points(
         earlier: list[Polynomial] = []
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
-            sol = solve_zero_dimensional(
-                saturated(base, [f], earlier), nvars=base.nvars, rng=rng, nonzero=True, target=target
-            )
-            points += list(sol.points)
-            degree += sol.degree
+            if not inconsistent(base.add(f)):
+                sol = solve_zero_dimensional(
+                    saturated(base, [f], earlier), nvars=base.nvars, nonzero=True, target=target
+                )
+                points += list(sol.points)
+                degree += sol.degree
             earlier.append(f)
     except NotZeroDimensional:
-        return _plain(Q, rng, target)
+        return _plain(Q, target)
     return points, degree
 
 
-def _plain(Q: Quotient, rng: random.Random, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
+def inconsistent(system: System) -> bool:
+    """True when 1 is in the ideal of the equations: they have no common solution, zero or not.
+
+    A singular case Delta = 0 of an elimination is the quotient system with phi = 0 added and saturated by t prod
+    (coordinates) prod (earlier factors); its ideal contains the one of base + phi, so 1 in the smaller ideal proves
+    the case empty, and its basis is cheaper (no t, no product of all the coordinates: about 20 % at the atlas'
+    points, where every singular case is empty).
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> inconsistent(System.from_sympy([x * y - 1, x], [x, y])), inconsistent(System.from_sympy([x * y - 1], [x, y]))
+    (True, False)
+    """
+    return groebner_basis(system).is_unit
+
+
+def _plain(Q: Quotient, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
     """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
     try:
-        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, rng=rng, nonzero=True, target=target)
+        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, nonzero=True, target=target)
     except NotZeroDimensional as exc:
         return exc.dimension
     return list(sol.points), sol.degree
@@ -173,11 +218,56 @@ def solve_stratum(
 ) -> Stratum:
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
-    found = quotient_points(Q, rng, target)
+    block, rows = _elimination(Q, rng)
+    key = (Q.base, Q.layout, Q.nvars, zero, rows, target, flint.ctx.prec)
+    found = _kept(key, lambda: _finite(Q, zero, block, rows, target))
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
+    qpoints, degree, boxes = found
+    return Stratum(zero, _lifted(Q, qpoints), degree, boxes=boxes.points())
+
+
+def _finite(
+    Q: Quotient, zero: tuple[int, ...], block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
+) -> Found:
+    """A stratum once its elimination's rows are chosen: its quotient points, degree and its points' certified boxes
+    (groebner.certify.from_ball of the lifted points); the dimension if it is not finite."""
+    found = _points_by_rows(Q, block, rows, target)
+    if isinstance(found, int):
+        return found
     qpoints, degree = found
-    return Stratum(zero, _lifted(Q, qpoints), degree * Q.order)
+    boxes = Boxes.of([from_ball(p.values, zero, p.real, p.multiplicity) for p in _lifted(Q, qpoints)])
+    return tuple(qpoints), degree * Q.order, boxes
+
+
+KEPT_STRATA = 2048
+"""Finite strata kept per process, by their exact quotient system: an atlas meets the same one again wherever the
+parameters it depends on repeat (a stratum with a22 = a32 = 0 does not see n1, so a sweep over (m1, n1) solves it once
+per value of m1)."""
+
+Found = tuple[tuple[ExactPoint, ...], int, Boxes] | int
+"""A finite stratum's quotient points, degree and boxes, or the dimension of one that is not finite."""
+
+_KEPT: OrderedDict[tuple, Found] = OrderedDict()
+_KEPT_LOCK = threading.Lock()
+
+
+def _kept(key: tuple, solve: Callable[[], Found]) -> Found:
+    """solve(), or what it returned for the same key before (the KEPT_STRATA latest keys, least recently used
+    dropped). The key must determine the answer: here the quotient system (exact coefficients and the lift's
+    layout), the rows, the target and FLINT's precision, every input of the deterministic rest of a stratum's solve.
+    The quotient's points are kept, not their |H| lifts (a few times less memory; the lift is cheap), and the lifts'
+    boxes (floats: the conversion costs more than the lift)."""
+    with _KEPT_LOCK:
+        if key in _KEPT:
+            _KEPT.move_to_end(key)
+            return _KEPT[key]
+    value = solve()
+    with _KEPT_LOCK:
+        _KEPT[key] = value
+        while len(_KEPT) > KEPT_STRATA:
+            _KEPT.popitem(last=False)
+    return value
 
 
 def _lifted(Q: Quotient, qpoints: Sequence[ExactPoint]) -> tuple[ExactPoint, ...]:
