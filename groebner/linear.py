@@ -139,13 +139,6 @@ def cramer_rows(block: AffineBlock, rng: random.Random) -> tuple[int, ...] | Non
     return None if rows is None else tuple(rows)
 
 
-def eliminate(system: System, z: tuple[int, ...], rng: random.Random) -> Elimination | None:
-    """Cramer elimination of the affine variables z (None when they do not form a full-rank affine block)."""
-    block = affine_block(system, z)
-    rows = None if block is None else cramer_rows(block, rng)
-    return None if block is None or rows is None else eliminate_rows(system, block, rows)
-
-
 def eliminate_rows(system: System, block: AffineBlock, rows: tuple[int, ...]) -> Elimination:
     """Cramer elimination of the block's z with the rows A_0 = A[rows] (their determinant not the zero polynomial)."""
     A, b, E0, keep, ctx, z = (

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import flint
 import numpy as np
 
-from groebner.evaluate import derivative
+from groebner.evaluate import CompiledSystem
 from groebner.exact import Representation, _horner, precision, representation
 from groebner.system import Polynomial, System
 
@@ -123,8 +123,12 @@ def _pivots(J: np.ndarray, tol: float = 1e-8) -> tuple[list[int], list[int]]:
     return sorted(int(r) for r in rows[:c]), sorted(int(k) for k in cols[:c])
 
 
+CHECKPOINTS = (3, 8)
+"""Orders N at which D_N is tried before `most` (most multiplicities are small; higher orders cost more)."""
+
+
 def local_order(
-    system: System,
+    compiled: CompiledSystem,
     point: Sequence[flint.fmpq_poly],
     F: NumberField,
     pivots: tuple[list[int], list[int]],
@@ -135,39 +139,40 @@ def local_order(
     `pivots` = (E, T): equations E and coordinates T of the c = |T| that the minor leaves out. The others define
     x(t), t = x_T - p_T (implicit function theorem), and mu = dim C{t}/(psi), psi = f_E(x(t)). Its truncation
     D_N = dim K[t]/(psi_{<=N} + m^(N+1)) = dim A/m^(N+1) of the local ring A grows strictly until it reaches mu
-    (Nakayama), so D_N <= N proves mu = D_N; it is the basis of (g(theta), psi_{<=N}, m^(N+1)) over Q that counts
-    deg g D_N. Raises ArithmeticError when the point does not solve the system exactly.
+    (Nakayama), so D_N <= N proves mu = D_N (_truncated_length). The series grow one order at a time and D_N is
+    tried at the CHECKPOINTS and at `most`. Raises ArithmeticError when the point does not solve the system exactly.
     """
+    system = compiled.system
     n = system.nvars
     E, T = pivots
     c = len(T)
     rows = [r for r in range(n) if r not in E]
     cols = [k for k in range(n) if k not in T]
     others = [system.equations[r] for r in rows]
-    constant = [{(0,) * c: v} if not v.is_zero() else {} for v in point]
-    minor = [[_value(F, derivative(g, k), constant, c) for k in cols] for g in others]
+    x: list[Series] = [{(0,) * c: v} if not v.is_zero() else {} for v in point]
+    minor = [[_value(F, compiled.jacobian[r][k], x, c) for k in cols] for r in rows]
     inverse = _inverse_matrix(F, minor)
     if inverse is None:
         return None
-    for N in sorted({min(3, most), min(8, most), most}):
-        x = [dict(s) for s in constant]
-        for a, k in enumerate(T):
-            x[k][tuple(int(b == a) for b in range(c))] = flint.fmpq_poly(1)
-        for k in range(1, N + 1):
-            residual = [compose(F, g, x, c, k) for g in others]
-            if any((0,) * c in r for r in residual):
-                raise ArithmeticError("the point does not solve the system")
-            for alpha in _monomials(c, k):
-                for row, col in enumerate(cols):
-                    v = -sum(
-                        (
-                            F.mul(inverse[row][s], residual[s].get(alpha, flint.fmpq_poly(0)))
-                            for s in range(n - c)
-                        ),
-                        flint.fmpq_poly(0),
-                    )
-                    if not v.is_zero():
-                        x[col][alpha] = v
+    for a, k in enumerate(T):
+        x[k][tuple(int(b == a) for b in range(c))] = flint.fmpq_poly(1)
+    for N in range(1, most + 1):
+        residual = [compose(F, g, x, c, N) for g in others]  # phi_N not yet in x: [deg N] is -minor phi_N
+        if any((0,) * c in r for r in residual):
+            raise ArithmeticError("the point does not solve the system")
+        for alpha in _monomials(c, N):
+            for row, col in enumerate(cols):
+                v = -sum(
+                    (
+                        F.mul(inverse[row][s], residual[s].get(alpha, flint.fmpq_poly(0)))
+                        for s in range(n - c)
+                    ),
+                    flint.fmpq_poly(0),
+                )
+                if not v.is_zero():
+                    x[col][alpha] = v
+        if N not in CHECKPOINTS and N != most:
+            continue
         psi = [compose(F, system.equations[e], x, c, N) for e in E]
         if any((0,) * c in p for p in psi):
             raise ArithmeticError("the point does not solve the system")
@@ -177,9 +182,9 @@ def local_order(
     return None
 
 
-def _value(F: NumberField, f: Polynomial, constant: Sequence[Series], c: int) -> flint.fmpq_poly:
-    """f at the point (constant series)."""
-    return compose(F, f, constant, c, 0).get((0,) * c, flint.fmpq_poly(0))
+def _value(F: NumberField, f: Polynomial, x: Sequence[Series], c: int) -> flint.fmpq_poly:
+    """f at the point: the constant term of f(x(t))."""
+    return compose(F, f, x, c, 0).get((0,) * c, flint.fmpq_poly(0))
 
 
 def _truncated_length(F: NumberField, psi: Sequence[Series], c: int, N: int) -> int:
@@ -214,9 +219,9 @@ def _truncated_length(F: NumberField, psi: Sequence[Series], c: int, N: int) -> 
 
 
 def multiplicity(
-    stratum: System, keep: Sequence[int], system: System, ball: Sequence[flint.acb], most: int = 8
+    stratum: System, keep: Sequence[int], compiled: CompiledSystem, ball: Sequence[flint.acb], most: int = 8
 ) -> int | None:
-    """The multiplicity in `system` of the solution held by `ball`, a point of the stratum whose nonzero
+    """The multiplicity in `compiled.system` of the solution held by `ball`, a point of the stratum whose nonzero
     coordinates are `keep` (`stratum` is groebner.strata.stratum_system of it); None when not decided.
 
     The point is found among the stratum's representation's roots: the one root whose coordinates meet the ball
@@ -231,26 +236,11 @@ def multiplicity(
     if found is None:
         return None
     F = found
-    point = [flint.fmpq_poly(0)] * system.nvars
+    point = [flint.fmpq_poly(0)] * compiled.system.nvars
     for k, c in enumerate(keep):
         point[c] = flint.fmpq_poly(list(rep.rur[k])) % F.g
-    J = np.array(
-        [[complex(_derivative_at(f, ball, c)) for c in range(system.nvars)] for f in system.equations]
-    )
-    return local_order(system, point, F, _pivots(J), most)
-
-
-def _derivative_at(f: Polynomial, ball: Sequence[flint.acb], c: int) -> complex:
-    """d f / d x_c at the ball's midpoint, in floating point (it only chooses the minor)."""
-    mid = [complex(float(v.real.mid()), float(v.imag.mid())) for v in ball]
-    total = 0j
-    for m, coeff in f.terms:
-        if m[c]:
-            term = complex(float(coeff) * m[c])
-            for k, e in enumerate(m):
-                term *= mid[k] ** (e - (k == c))
-            total += term
-    return total
+    mid = np.array([complex(float(v.real.mid()), float(v.imag.mid())) for v in ball])
+    return local_order(compiled, point, F, _pivots(compiled.jacobian_value(mid)), most)
 
 
 def _field_of(rep: Representation, keep: Sequence[int], ball: Sequence[flint.acb]) -> NumberField | None:

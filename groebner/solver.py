@@ -580,7 +580,7 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
         degree, complete = None, False
     elif unresolved:
         in_stratum = {orbit[i]: e.multiplicity for i, e in enumerate(exact)}
-        local = _local_multiplicities(system, points, exact, unresolved)
+        local = _local_multiplicities(compiled, points, exact, unresolved)
         points, degree, complete, more = local or _multiplicities(system, points, unresolved, in_stratum)
         notes += more
     progress(1.0)
@@ -709,7 +709,7 @@ SERIES_ORDER = 16
 
 
 def _local_multiplicities(
-    system, points, exact, unresolved
+    compiled, points, exact, unresolved
 ) -> tuple[list[CertifiedPoint], int, bool, list[str]] | None:
     """Every orbit's multiplicity exactly at one of its points (groebner.multiplicity: the implicit function theorem
     in the point's number field), without the whole ideal's basis; None when one is not found.
@@ -719,6 +719,7 @@ def _local_multiplicities(
     from groebner.multiplicity import multiplicity
     from groebner.strata import stratum_system
 
+    system = compiled.system
     members = {o: sum(1 for p in points if p.orbit == o) for o in unresolved}
     mu: dict[int, int] = {}
     for o in unresolved:
@@ -726,7 +727,7 @@ def _local_multiplicities(
         zero = tuple(sorted(points[k].zeros))
         keep = [c for c in range(system.nvars) if c not in zero]
         try:
-            found = multiplicity(stratum_system(system, zero), keep, system, exact[k].values, SERIES_ORDER)
+            found = multiplicity(stratum_system(system, zero), keep, compiled, exact[k].values, SERIES_ORDER)
         except (NotZeroDimensional, ArithmeticError):
             return None
         if found is None:
@@ -735,7 +736,7 @@ def _local_multiplicities(
     n_simple = sum(1 for p in points if p.multiplicity == 1)
     degree = n_simple + sum(members[o] * mu[o] for o in unresolved)
     notes = [
-        f"{sum(members.values())} solutions in {len(unresolved)} orbit(s) are not proven simple by the Jacobian",
+        _not_simple(members),
         f"deg I = {degree}: multiplicities "
         + ", ".join(f"{mu[o]} (orbit of {members[o]})" for o in unresolved)
         + ", each exact at a point of its orbit (implicit function theorem in the point's number field)",
@@ -745,6 +746,13 @@ def _local_multiplicities(
         for p in points
     ]
     return points, degree, True, notes
+
+
+def _not_simple(members: dict[int, int]) -> str:
+    """The note on the orbits (orbit -> number of points) that the Jacobian does not prove simple."""
+    return (
+        f"{sum(members.values())} solutions in {len(members)} orbit(s) are not proven simple by the Jacobian"
+    )
 
 
 def _multiplicities(
@@ -765,9 +773,7 @@ def _multiplicities(
         std, degree = [], None
     n_simple = sum(1 for p in points if p.multiplicity == 1)
     members = {o: sum(1 for p in points if p.orbit == o) for o in unresolved}
-    notes = [
-        f"{sum(members.values())} solutions in {len(unresolved)} orbit(s) are not proven simple by the Jacobian"
-    ]
+    notes = [_not_simple(members)]
     lower = {o: max(2, in_stratum[o]) for o in unresolved}
     if degree is not None:
         extra = degree - n_simple

@@ -11,6 +11,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from groebner.basis import groebner_basis
+from groebner.evaluate import CompiledSystem
 from groebner.exact import precision
 from groebner.multiplicity import NumberField, local_order, multiplicity
 from groebner.strata import stratum_system
@@ -46,7 +47,8 @@ def test_a_single_solution_of_known_multiplicity_in_mixed_coordinates(m, q, A, P
     assert degree(system) == m
     Q = NumberField(flint.fmpq_poly([0, 1]))  # Q itself: Q[s]/(s)
     point = [flint.fmpq_poly([flint.fmpq(Fraction(v).numerator, Fraction(v).denominator)]) for v in p]
-    orders = {local_order(system, point, Q, ([i], [j]), 8) for i in range(3) for j in range(3)}
+    compiled = CompiledSystem.of(system)
+    orders = {local_order(compiled, point, Q, ([i], [j]), 8) for i in range(3) for j in range(3)}
     assert m in orders and orders <= {
         m,
         None,
@@ -87,7 +89,7 @@ def test_corank_two(a, b, crossed, q, A, P, p):
     point = [flint.fmpq_poly([flint.fmpq(Fraction(v).numerator, Fraction(v).denominator)]) for v in p]
     at = {X[i]: sympy.Rational(p[i]) for i in range(3)}
     J = np.array(sympy.Matrix(F).jacobian(X).subs(at), dtype=float)
-    assert local_order(system, point, Q, _pivots(J), 8) == expected
+    assert local_order(CompiledSystem.of(system), point, Q, _pivots(J), 8) == expected
 
 
 @settings(max_examples=15, deadline=None)
@@ -111,7 +113,7 @@ def test_a_point_in_a_quadratic_field(d, m, r, s):
         ball = [flint.acb(root), flint.acb(r * root + s * (1 + root))]
         if ball[1].contains(0):
             return  # the stratum with no zero coordinate does not hold this point
-        assert multiplicity(stratum_system(system, ()), [0, 1], system, ball) == m
+        assert multiplicity(stratum_system(system, ()), [0, 1], CompiledSystem.of(system), ball) == m
 
 
 def test_a_ball_that_holds_no_solution_is_not_decided():
@@ -120,4 +122,4 @@ def test_a_ball_that_holds_no_solution_is_not_decided():
     system = System.from_sympy([x**2 - 2, (y - x) ** 2], [x, y])
     with precision(256):
         ball = [flint.acb(flint.arb(2).sqrt()), flint.acb(3)]
-        assert multiplicity(stratum_system(system, ()), [0, 1], system, ball) is None
+        assert multiplicity(stratum_system(system, ()), [0, 1], CompiledSystem.of(system), ball) is None
