@@ -13,6 +13,7 @@ from hypothesis import given, settings
 
 from groebner.basis import QuotientTooLarge
 from groebner.evaluate import CompiledSystem, ball_terms, derivative, terms_value
+from groebner.exact import precision
 from groebner.strata import inconsistent
 from groebner.system import Polynomial, System
 
@@ -25,6 +26,8 @@ polynomials = st.dictionaries(monomials, rationals.filter(lambda c: c != 0), max
     Polynomial.from_terms
 )
 points = st.tuples(*[rationals] * NVARS)
+EXACT_BITS = 256
+"""Enough for every value here to be exact (|value| < 2^80, denominators 2^27): balls at exact points stay points."""
 
 
 def _exact(f: Polynomial, x) -> F:
@@ -45,11 +48,12 @@ def _acb(q: F, radius: float) -> flint.acb:
 @given(polynomials, points, st.sampled_from([0.0, 1e-20, 1e-3]))
 def test_terms_value_holds_the_exact_value(f, x, radius):
     """At balls around a rational point the value's ball holds the exact value; at exact balls it is that value."""
-    value = terms_value(ball_terms(f), [_acb(q, radius) for q in x], flint.acb(0))
-    exact = _exact(f, x)
-    assert value.contains(flint.fmpq(exact.numerator, exact.denominator))
-    if radius == 0:
-        assert value == flint.acb(flint.fmpq(exact.numerator, exact.denominator))
+    with precision(EXACT_BITS):
+        value = terms_value(ball_terms(f), [_acb(q, radius) for q in x], flint.acb(0))
+        exact = _exact(f, x)
+        assert value.contains(flint.fmpq(exact.numerator, exact.denominator))
+        if radius == 0:
+            assert value == flint.acb(flint.fmpq(exact.numerator, exact.denominator))
 
 
 def test_ball_terms_factors_repeat_the_exponents():
@@ -63,15 +67,16 @@ def test_ball_terms_factors_repeat_the_exponents():
 def test_compiled_jacobian_ball_is_the_derivatives_value(fs, x):
     """jacobian_ball (precompiled, cached on the CompiledSystem) agrees with the exact derivatives, twice."""
     compiled = CompiledSystem.of(System(("x", "y", "z"), tuple(fs)))
-    balls = [_acb(q, 0.0) for q in x]
-    for _ in range(2):
-        J = compiled.jacobian_ball(balls, flint.acb(0))
-        V = compiled.value_ball(balls, flint.acb(0))
-        for f, row, v in zip(fs, J, V):
-            assert v == flint.acb(flint.fmpq(_exact(f, x).numerator, _exact(f, x).denominator))
-            for i, entry in enumerate(row):
-                d = _exact(derivative(f, i), x)
-                assert entry == flint.acb(flint.fmpq(d.numerator, d.denominator))
+    with precision(EXACT_BITS):
+        balls = [_acb(q, 0.0) for q in x]
+        for _ in range(2):
+            J = compiled.jacobian_ball(balls, flint.acb(0))
+            V = compiled.value_ball(balls, flint.acb(0))
+            for f, row, v in zip(fs, J, V):
+                assert v == flint.acb(flint.fmpq(_exact(f, x).numerator, _exact(f, x).denominator))
+                for i, entry in enumerate(row):
+                    d = _exact(derivative(f, i), x)
+                    assert entry == flint.acb(flint.fmpq(d.numerator, d.denominator))
 
 
 def test_inconsistent_is_one_in_the_ideal():

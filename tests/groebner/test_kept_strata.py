@@ -38,7 +38,8 @@ values = st.sampled_from([F(-49, 20) + F(k, 10) for k in range(0, 50, 7)])
 @given(values, values, st.sampled_from([(1, 4), (2, 5), (1, 4, 7, 10), (0,), ()]))
 def test_a_kept_stratum_is_the_stratum_solved_afresh(m1, n1, zero):
     """Solved fresh (nothing kept), then again (kept), then fresh again at another seed's state: same stratum, same
-    rng state afterwards. A stratum with a22 = a32 = 0 does not depend on n1: the same one is kept for both."""
+    rng state afterwards. A stratum with a22 = a32 = 0 does not depend on n1: the same one is kept for both (unless
+    one of them has B = C for body 1, where the system itself changes)."""
     system = two_body_system(dimensionless_coefficients(m1, F(-7, 10), n1, F(17, 10)))
     strata._KEPT.clear()
     fresh = _solved(system, zero, 1)
@@ -46,7 +47,10 @@ def test_a_kept_stratum_is_the_stratum_solved_afresh(m1, n1, zero):
     assert _solved(system, zero, 1) == fresh
     strata._KEPT.clear()
     assert _solved(system, zero, 1) == fresh
-    if zero == (1, 4):
+    if zero == (1, 4) and 0 not in (
+        m1 + n1,
+        m1 + n1 + 1,
+    ):  # m1 + n1 = 0: D3 = 0, an equation less (not (2.1))
         other = two_body_system(dimensionless_coefficients(m1, F(-7, 10), n1 + 1, F(17, 10)))
         kept = len(strata._KEPT)
         assert _solved(other, zero, 1)[0] == fresh[0]
