@@ -10,7 +10,6 @@ coordinate holds a non-real solution.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -162,36 +161,6 @@ def from_ball(
         mids.append(complex(re, im))
         rads.append(r * (1 + 2**-50) + 5e-324 if r else 0.0)
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
-
-
-@dataclass(frozen=True)
-class Boxes:
-    """Certified points with orbit -1 kept compactly: midpoints and radii as arrays (a quarter of the memory of the
-    points' tuples of Python floats), read back exactly (float64 and complex128 hold Python's floats as they are)."""
-
-    midpoints: np.ndarray
-    radii: np.ndarray
-    real: tuple[bool, ...]
-    zeros: tuple[tuple[int, ...], ...]
-    multiplicity: tuple[int | None, ...]
-
-    @staticmethod
-    def of(points: Sequence[CertifiedPoint]) -> Boxes:
-        return Boxes(
-            np.array([p.midpoint for p in points], dtype=complex),
-            np.array([p.radius for p in points], dtype=float),
-            tuple(p.real for p in points),
-            tuple(p.zeros for p in points),
-            tuple(p.multiplicity for p in points),
-        )
-
-    def points(self) -> tuple[CertifiedPoint, ...]:
-        return tuple(
-            CertifiedPoint(tuple(m), tuple(r), real, zeros, -1, mult)
-            for m, r, real, zeros, mult in zip(
-                self.midpoints.tolist(), self.radii.tolist(), self.real, self.zeros, self.multiplicity
-            )
-        )
 
 
 def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:

@@ -22,7 +22,7 @@ from functools import lru_cache
 import flint
 
 from groebner.basis import groebner_basis
-from groebner.certify import Boxes, CertifiedPoint, from_ball
+from groebner.certify import CertifiedPoint, from_ball
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import (
@@ -223,21 +223,22 @@ def solve_stratum(
     found = _kept(key, lambda: _finite(Q, zero, block, rows, target))
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
-    qpoints, degree, boxes = found
-    return Stratum(zero, _lifted(Q, qpoints), degree, boxes=boxes.points())
+    points, degree, boxes = found
+    return Stratum(zero, points, degree, boxes=boxes)
 
 
 def _finite(
     Q: Quotient, zero: tuple[int, ...], block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
 ) -> Found:
-    """A stratum once its elimination's rows are chosen: its quotient points, degree and its points' certified boxes
-    (groebner.certify.from_ball of the lifted points); the dimension if it is not finite."""
+    """A stratum once its elimination's rows are chosen: its points (the quotient's lifted), degree and the points'
+    certified boxes (groebner.certify.from_ball); the dimension if it is not finite."""
     found = _points_by_rows(Q, block, rows, target)
     if isinstance(found, int):
         return found
     qpoints, degree = found
-    boxes = Boxes.of([from_ball(p.values, zero, p.real, p.multiplicity) for p in _lifted(Q, qpoints)])
-    return tuple(qpoints), degree * Q.order, boxes
+    points = _lifted(Q, qpoints)
+    boxes = tuple(from_ball(p.values, zero, p.real, p.multiplicity) for p in points)
+    return points, degree * Q.order, boxes
 
 
 KEPT_STRATA = 2048
@@ -245,8 +246,8 @@ KEPT_STRATA = 2048
 parameters it depends on repeat (a stratum with a22 = a32 = 0 does not see n1, so a sweep over (m1, n1) solves it once
 per value of m1)."""
 
-Found = tuple[tuple[ExactPoint, ...], int, Boxes] | int
-"""A finite stratum's quotient points, degree and boxes, or the dimension of one that is not finite."""
+Found = tuple[tuple[ExactPoint, ...], int, tuple[CertifiedPoint, ...]] | int
+"""A finite stratum's points, degree and boxes, or the dimension of one that is not finite."""
 
 _KEPT: OrderedDict[tuple, Found] = OrderedDict()
 _KEPT_LOCK = threading.Lock()
@@ -256,8 +257,9 @@ def _kept(key: tuple, solve: Callable[[], Found]) -> Found:
     """solve(), or what it returned for the same key before (the KEPT_STRATA latest keys, least recently used
     dropped). The key must determine the answer: here the quotient system (exact coefficients and the lift's
     layout), the rows, the target and FLINT's precision, every input of the deterministic rest of a stratum's solve.
-    The quotient's points are kept, not their |H| lifts (a few times less memory; the lift is cheap), and the lifts'
-    boxes (floats: the conversion costs more than the lift)."""
+    The stratum's points are kept lifted, with their certified boxes: a hit then costs a dictionary lookup (keeping the
+    quotient's points alone and lifting them again, as before, cost 12 % of an atlas point; with all 2048 entries held
+    a worker process's resident memory is about 250 MB against 130 MB)."""
     with _KEPT_LOCK:
         if key in _KEPT:
             _KEPT.move_to_end(key)

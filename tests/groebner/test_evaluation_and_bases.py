@@ -120,30 +120,3 @@ def test_standard_monomials_of_the_unit_ideal_are_none():
     from groebner.basis import groebner_basis
 
     assert groebner_basis(System.from_sympy([x - 1, x - 2], [x, y])).standard_monomials() == []
-
-
-floats = st.floats(allow_nan=False, allow_infinity=True, width=64)
-
-
-@settings(max_examples=80, deadline=None)
-@given(
-    st.lists(
-        st.tuples(
-            st.lists(st.builds(complex, floats, floats), min_size=3, max_size=3),
-            st.lists(st.floats(min_value=0, allow_nan=False), min_size=3, max_size=3),
-            st.booleans(),
-            st.sampled_from([1, 2, None]),
-        ),
-        max_size=5,
-    ),
-    st.sampled_from([(), (0,), (1, 2)]),
-)
-def test_boxes_read_back_the_points_exactly(rows, zeros):
-    """Boxes (the compact form kept with a stratum) give back equal points, bit for bit (-0.0 stays -0.0)."""
-    from groebner.certify import Boxes, CertifiedPoint
-
-    points = [CertifiedPoint(tuple(m), tuple(r), real, zeros, -1, mult) for m, r, real, mult in rows]
-    back = Boxes.of(points).points()
-    assert list(back) == points
-    for p, q in zip(points, back):
-        assert [repr(v) for v in p.midpoint + p.radius] == [repr(v) for v in q.midpoint + q.radius]
