@@ -5,7 +5,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import gc
+import threading
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from fractions import Fraction
 
 from mechanics.atlas.spec import AtlasModel
@@ -22,4 +25,37 @@ MODELS: dict[str, AtlasModel] = {
 
 def count_point(model: str, params: Mapping[str, str]) -> dict:
     """Count one point given exact parameters as strings; the unit of work sent to a Dask worker."""
-    return MODELS[model].count({k: Fraction(v) for k, v in params.items()}).to_dict()
+    with collector_paused():
+        return MODELS[model].count({k: Fraction(v) for k, v in params.items()}).to_dict()
+
+
+class _CollectorPause:
+    """Python's cycle collector off while any point is counted (nested, or in several threads), back as it was after.
+
+    A count makes no reference cycles (refcounting frees all it allocates; tests/atlas checks it), yet the collector
+    would walk its young objects hundreds of times a point (about 2 % of an atlas point). Cycles made elsewhere meanwhile
+    (a Dask worker's own threads) are collected once no count runs.
+    """
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.depth = 0
+        self.was_enabled = True
+
+    @contextmanager
+    def __call__(self) -> Iterator[None]:
+        with self.lock:
+            if self.depth == 0:
+                self.was_enabled = gc.isenabled()
+                gc.disable()
+            self.depth += 1
+        try:
+            yield
+        finally:
+            with self.lock:
+                self.depth -= 1
+                if self.depth == 0 and self.was_enabled:
+                    gc.enable()
+
+
+collector_paused = _CollectorPause()

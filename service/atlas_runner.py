@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from fractions import Fraction
 
 from mechanics.atlas.spec import PointCount
-from mechanics.models import MODELS, count_point
+from mechanics.models import MODELS, collector_paused, count_point
 from service.atlas_store import PointStore
 from service.progress import check_cancelled
 
@@ -52,7 +52,9 @@ class PointCounter:
 
         if self.client is None or len(todo) <= 1:
             for i in todo:
-                record(i, MODELS[self.model].count(batch[i]))
+                with collector_paused():
+                    result = MODELS[self.model].count(batch[i])
+                record(i, result)
         else:
             self._on_dask(batch, todo, record)
         return out  # type: ignore[return-value]

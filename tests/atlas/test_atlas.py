@@ -349,3 +349,38 @@ def test_a_route_inside_a_dask_task_finds_the_worker_scheduler_and_outside_none(
         assert (
             client.submit(_route_sees_scheduler, pure=False).result(timeout=60) == cluster.scheduler_address
         )
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.sampled_from(["two-body", "rigid-body"]),
+    st.integers(-24, 24).filter(lambda k: abs(k) != 10),
+    st.integers(-24, 24).filter(lambda k: abs(k) != 10),
+)
+def test_a_count_makes_no_reference_cycles_and_leaves_the_collector_as_it_was(model, a, b):
+    """The collector is paused while a point is counted (mechanics.models.collector_paused): that is safe only if a
+    count leaves no cyclic garbage behind, which the collector would then never see."""
+    import gc
+
+    from mechanics.models import collector_paused, count_point
+
+    params = (
+        {"m1": f"{a}/10", "m2": "-7/10", "n1": f"{b}/10", "n2": "17/10", "coupling_sign": "1"}
+        if model == "two-body"
+        else {"A": "3", "B": f"{30 + abs(a)}/10", "C": f"{80 + abs(b)}/20"}
+    )
+    count_point(model, params)  # first use: imports and caches, not garbage
+    gc.collect()
+    for enabled in (True, False):
+        (gc.enable if enabled else gc.disable)()
+        try:
+            with collector_paused():
+                assert not gc.isenabled()
+                with collector_paused():  # nested, as a count inside a count
+                    count_point(model, params)
+                assert not gc.isenabled()
+            assert gc.isenabled() == enabled
+        finally:
+            gc.enable()
+    assert gc.collect() == 0
+
