@@ -9,11 +9,13 @@ A boundary that no known condition explains is reported as such, with its interv
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from functools import lru_cache
+from typing import Any, cast
 
+import flint
 import sympy
 
 from mechanics.atlas.spec import AtlasPoint, AtlasSpec, Condition, CountMany, PointCount
@@ -62,6 +64,82 @@ def edges(spec: AtlasSpec, points: Sequence[AtlasPoint]) -> list[tuple[int, Atla
     return out
 
 
+Terms = tuple[tuple[tuple[int, ...], Fraction], ...]
+
+
+@lru_cache(maxsize=256)
+def _parts(condition: sympy.Expr) -> tuple[tuple[str, ...], Terms, Terms] | None:
+    """A condition as numerator and denominator over its symbols (exact terms), None if it is not rational in them."""
+    num, den = sympy.fraction(sympy.together(condition))
+    names = tuple(sorted(str(v) for v in condition.free_symbols))
+    gens = [sympy.Symbol(n) for n in names]
+    try:
+        polys = [sympy.Poly(e, *gens, domain="QQ") for e in (num, den)] if gens else None
+    except sympy.PolynomialError:
+        return None
+    if polys is None:
+        return None
+    terms = [tuple((m, to_fraction(c)) for m, c in p.terms()) for p in polys]
+    return names, terms[0], terms[1]
+
+
+def _restricted(
+    names: tuple[str, ...], terms: Terms, params: Mapping[str, Fraction], axis: str
+) -> flint.fmpq_poly:
+    """The polynomial in `axis` alone, every other symbol at its value in params (exact)."""
+    coefficients: dict[int, Fraction] = {}
+    for monomial, c in terms:
+        k = 0
+        for name, e in zip(names, monomial):
+            if name == axis:
+                k = e
+            elif e:
+                c *= params[name] ** e
+        coefficients[k] = coefficients.get(k, Fraction(0)) + c
+    top = max(coefficients)
+    return flint.fmpq_poly([_fmpq(coefficients.get(k, Fraction(0))) for k in range(top + 1)])
+
+
+def _fmpq(q: Fraction) -> flint.fmpq:
+    return flint.fmpq(q.numerator, q.denominator)
+
+
+def segment_roots(
+    condition: sympy.Expr, params: Mapping[str, Fraction], axis: str, lo: Fraction, hi: Fraction
+) -> list[sympy.Expr]:
+    """The exact real roots in [lo, hi] of a condition with every symbol but `axis` fixed at params: `_roots_in` of
+    the restricted condition, found without sympy's symbolic substitution.
+
+    Restricted to the segment, the condition is N / D (its numerator and denominator over all its symbols); in lowest
+    terms its numerator is N / gcd(N, D) up to a constant, whose roots sympy then gives exactly. Most segments have
+    none: FLINT's certified complex roots prove it first (no ball possibly real and in [lo, hi]). Anything not
+    decided this way (a symbol not in params, N or D identically zero there) goes to `_roots_in` as it is.
+    """
+    t = sympy.Symbol(axis)
+    parts = _parts(condition)
+    if parts is None or any(n != axis and n not in params for n in parts[0]):
+        return _roots_in(_substituted(condition, params, axis), t, lo, hi)
+    names, numerator, denominator = parts
+    N = _restricted(names, numerator, params, axis)
+    D = _restricted(names, denominator, params, axis)
+    if N.is_zero() or D.is_zero():
+        return _roots_in(_substituted(condition, params, axis), t, lo, hi)
+    P = N // N.gcd(D)
+    if P.degree() < 1:
+        return []
+    segment = flint.arb(_fmpq((lo + hi) / 2), _fmpq((hi - lo) / 2))
+    roots = cast(list[tuple[flint.acb, int]], P.complex_roots())  # (root, multiplicity); the stubs say acb
+    if not any(r.imag.contains(0) and r.real.overlaps(segment) for r, _ in roots):
+        return []
+    coefficients = [sympy.Rational(int(c.p), int(c.q)) for c in reversed(P.coeffs())]
+    L, H = to_sympy(lo), to_sympy(hi)
+    return [r for r in sympy.Poly(coefficients, t).real_roots() if L <= r <= H]
+
+
+def _substituted(condition: sympy.Expr, params: Mapping[str, Fraction], axis: str) -> sympy.Expr:
+    return condition.subs({sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != axis})
+
+
 def _roots_in(poly: sympy.Expr, t: sympy.Symbol, lo: Fraction, hi: Fraction) -> list[sympy.Expr]:
     """Exact real roots in [lo, hi] of a univariate polynomial, or of the numerator of a rational function (a
     condition composed with a rational map, in lowest terms: no root where only a denominator vanishes)."""
@@ -79,12 +157,9 @@ def crossings(
     conditions: Sequence[Condition], params: dict[str, Fraction], axis: str, lo: Fraction, hi: Fraction
 ) -> list[Crossing]:
     """The conditions vanishing on the segment where `axis` runs over [lo, hi], the rest fixed at params."""
-    t = sympy.Symbol(axis)
-    subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != axis}
     found = []
     for c in conditions:
-        restricted = c.polynomial.subs(subs)
-        for r in _roots_in(restricted, t, lo, hi):
+        for r in segment_roots(c.polynomial, params, axis, lo, hi):
             found.append(Crossing(c.name, c.source, str(r), float(r)))
     return found
 
@@ -108,14 +183,12 @@ def probe_conditions(
     for axis, sweep in enumerate(spec.sweeps):
         if sweep.steps < 2:
             continue
-        t = sympy.Symbol(sweep.name)
         lo, hi = min(sweep.start, sweep.stop), max(sweep.start, sweep.stop)
         lines = {tuple(0 if k == axis else j for k, j in enumerate(p.index)) for p in points}
         for line in sorted(lines):
             params = spec.params(line)
-            subs = {sympy.Symbol(k): to_sympy(v) for k, v in params.items() if k != sweep.name}
             for c in conditions:
-                for r in _roots_in(c.polynomial.subs(subs), t, lo, hi):
+                for r in segment_roots(c.polynomial, params, sweep.name, lo, hi):
                     if not r.is_Rational:
                         continue
                     root = to_fraction(r)

@@ -384,3 +384,43 @@ def test_a_count_makes_no_reference_cycles_and_leaves_the_collector_as_it_was(mo
             gc.enable()
     assert gc.collect() == 0
 
+
+small = st.fractions(min_value=-5, max_value=5, max_denominator=12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.sampled_from(["dimensionless", "physical"]),
+    st.data(),
+    small,
+    st.fractions(min_value=0, max_value=3, max_denominator=8),
+)
+def test_segment_roots_are_sympys_roots_of_the_substituted_condition(kind, data, lo, width):
+    """mechanics.atlas.bifurcation.segment_roots (FLINT restriction, certified exclusion, sympy only for the roots)
+    against sympy's symbolic route (`_roots_in` of condition.subs): the same exact roots, as the same text."""
+    from mechanics.atlas.bifurcation import _roots_in, segment_roots
+    from mechanics.rigid_body.atlas import RIGID_BODY_ATLAS
+    from mechanics.two_body.atlas import PHYSICAL_TWO_BODY_ATLAS, TWO_BODY_CONDITIONS
+
+    conditions = TWO_BODY_CONDITIONS if kind == "dimensionless" else PHYSICAL_TWO_BODY_ATLAS.conditions
+    conditions = conditions + RIGID_BODY_ATLAS.conditions
+    condition = data.draw(st.sampled_from(conditions)).polynomial
+    names = sorted(str(s) for s in condition.free_symbols)
+    axis = data.draw(st.sampled_from(names))
+    positive = st.fractions(min_value=Fraction(1, 10), max_value=40, max_denominator=10)
+    params = {
+        n: data.draw(positive if ("mass" in n or "inertia" in n) else small) for n in names if n != axis
+    }
+    if width == 0 and data.draw(
+        st.booleans()
+    ):  # an exact root at the end: lo itself a root, where one is rational
+        roots = _roots_in(
+            condition.subs({sympy.Symbol(k): v for k, v in params.items()}), sympy.Symbol(axis), -9, 9
+        )
+        rational = [r for r in roots if r.is_Rational]
+        if rational:
+            lo = Fraction(int(rational[0].p), int(rational[0].q))
+    hi = lo + width
+    subs = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items()}
+    expected = _roots_in(condition.subs(subs), sympy.Symbol(axis), lo, hi)
+    assert [str(r) for r in segment_roots(condition, params, axis, lo, hi)] == [str(r) for r in expected]
