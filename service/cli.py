@@ -15,6 +15,7 @@ Exit status: 0 on success (2xx, job done, job cancelled by `cancel`), 1 otherwis
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import sys
@@ -291,6 +292,9 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "call":
+        # one request and the process ends: Python's cycle collector would only walk what the imports and the answer
+        # allocate (about 0.1 s of imports and 5 % of a two-body answer), and there is no garbage cycle to reclaim
+        gc.disable()
         return call(args.path, args.file)
     if args.command == "serve":
         return serve(args.host, args.port)

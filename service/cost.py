@@ -22,7 +22,7 @@ import threading
 from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from mechanics.atlas.spec import AtlasSpec, Sweep
 from mechanics.core.parameters import TwoBodyCoefficients
@@ -35,9 +35,13 @@ from mechanics.two_body.cost import (
     ratio_bits,
     solve_cost,
 )
-from schemas.atlas import AtlasFigureRequest, AtlasRequest
 from schemas.two_body import TwoBodyRequest
 from service.inputs import coefficients_of
+
+if (
+    TYPE_CHECKING
+):  # the atlas's request models load only with an atlas request (`orbeq call` of one solve skips them)
+    from schemas.atlas import AtlasRequest
 
 __all__ = [
     "BASELINE_BITS",
@@ -231,6 +235,8 @@ def request_estimate(path: str, request: Any, speed: Speed | None = None) -> Est
             cost.seconds,
         )
     if path in ATLAS_PATHS:
+        from schemas.atlas import AtlasFigureRequest, AtlasRequest
+
         req = (AtlasFigureRequest if path == "/v1/atlas/figure" else AtlasRequest).model_validate(request)
         spec = atlas_spec(req)
         edges = spec.size * len(req.sweep)

@@ -7,10 +7,11 @@ text of the deriving files and sympy's version.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 import os
+import re
 from collections.abc import Callable
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +19,14 @@ SYMBOLIC = Path(__file__).with_name("symbolic.py")
 
 
 def _sympy_version() -> str:
+    """sympy's version, from its release.py: neither sympy nor importlib.metadata imported (40 ms at every start)."""
+    spec = importlib.util.find_spec("sympy")
     try:
-        return version("sympy")
-    except PackageNotFoundError:
-        return "unknown"
+        text = Path(spec.origin).with_name("release.py").read_text() if spec and spec.origin else ""
+    except OSError:
+        text = ""
+    found = re.search(r"""__version__\s*=\s*["']([^"']+)["']""", text)
+    return found.group(1) if found else "unknown"
 
 
 def _cache_dir() -> Path:
