@@ -166,11 +166,33 @@ def from_ball(
 def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:
     """True when no two certified boxes meet, so they hold distinct solutions.
 
-    Boxes are sorted by a projection p(x) = w . x; two boxes can meet only if their projections are
-    within the sum of their reaches |w| . r, so each box is compared with a short window only.
+    Boxes are sorted by a projection p(x) = w . x; two boxes can meet only if their projections are within the sum
+    of their reaches |w| . r, widened by the rounding of the floating projections (at most gamma_m |w| . |x| each,
+    m terms: Higham, Accuracy and Stability of Numerical Algorithms, 3.1). Each box's window of possible partners is
+    found by one binary search for all boxes at once; only boxes with a partner in it are compared.
     """
     if len(points) < 2:
         return True
+    mids = np.array([p.midpoint for p in points])
+    rads = np.array([p.radius for p in points]) + 1e-300
+    flat = np.concatenate([mids.real, mids.imag], axis=1)
+    w = np.random.default_rng(7).uniform(0.5, 1.5, flat.shape[1])
+    proj = flat @ w
+    reach = np.concatenate([rads, rads], axis=1) @ w
+    m = flat.shape[1] + 2
+    gamma = m * 2.0**-53 / (1 - m * 2.0**-53)
+    slack = 2 * gamma * (np.abs(flat) @ w + reach) + 2.0**-52 * np.abs(proj) + 1e-300
+    order = np.argsort(proj)
+    proj, reach, slack, mids, rads = proj[order], reach[order], slack[order], mids[order], rads[order]
+    window = (reach + float(reach.max()) + slack + float(slack.max())) * (1 + 2.0**-40)
+    ends = np.searchsorted(proj, proj + window, side="right")
+    for i in np.nonzero(ends > np.arange(1, len(points) + 1))[0]:
+        for j in range(i + 1, int(ends[i])):
+            d_re = np.abs(mids[j].real - mids[i].real)
+            d_im = np.abs(mids[j].imag - mids[i].imag)
+            if not np.any((d_re > rads[i] + rads[j]) | (d_im > rads[i] + rads[j])):
+                return False
+    return True
     mids = np.array([p.midpoint for p in points])
     rads = np.array([p.radius for p in points]) + 1e-300
     flat = np.concatenate([mids.real, mids.imag], axis=1)

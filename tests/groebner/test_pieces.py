@@ -94,6 +94,34 @@ def test_pairwise_disjoint():
     assert pairwise_disjoint([a, b]) and not pairwise_disjoint([a, c])
 
 
+def _meet(p: CertifiedPoint, q: CertifiedPoint) -> bool:
+    return all(
+        abs(a.real - b.real) <= r + s and abs(a.imag - b.imag) <= r + s
+        for a, b, r, s in zip(p.midpoint, q.midpoint, p.radius, q.radius)
+    )
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)), min_size=1, max_size=4),
+    st.lists(
+        st.tuples(st.integers(0, 3), st.floats(-1e-6, 1e-6), st.floats(0, 1e-6), st.booleans()),
+        min_size=2,
+        max_size=30,
+    ),
+)
+def test_pairwise_disjoint_is_every_pair_compared(centres, members):
+    """The windowed search (one binary search per box) against comparing every pair: clusters of boxes around a few
+    centres, up to 1e6 in size, moved and sized by up to 1e-6, so that some meet and the floating projections round."""
+    points = []
+    for k, shift, radius, conj in members:
+        x, y = centres[k % len(centres)]
+        z = complex(x + shift, y - shift if conj else y + shift)
+        points.append(CertifiedPoint((z, complex(y, x)), (radius, radius), False))
+    brute = not any(_meet(p, q) for i, p in enumerate(points) for q in points[i + 1 :])
+    assert pairwise_disjoint(points) == brute
+
+
 # zero patterns, sign groups, quotients ---------------------------------------------------------
 
 
