@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import combinations
+from typing import cast
 
 import flint
 
@@ -137,3 +138,29 @@ def groebner_basis(system: System) -> GroebnerBasis:
     if any(all(e == 0 for e in p.monoms()[0][:n]) for p in polys):
         polys = [ctx.from_dict({(0,) * (n + 1): 1})]
     return GroebnerBasis(variables, tuple(polys), ctx)
+
+
+def unit_within(system: System, limits: tuple[int, int, int]) -> bool:
+    """True when Buchberger's algorithm, stopped at `limits` (basis length, polynomial length, coefficient bits),
+    has put a nonzero constant among the generators: then 1 is in the ideal and the system has no solution.
+
+    A run stopped early still generates the same ideal (FLINT's buchberger_naive with limits), so a constant among
+    its generators proves 1 in I; False proves nothing. The limits bound the work and depend on the input only.
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> unit_within(System.from_sympy([x * y - 1, x], [x, y]), (10, 10, 64))
+    True
+    >>> unit_within(System.from_sympy([x * y - 1], [x, y]), (10, 10, 64))
+    False
+    """
+    ctx = flint_context(system.variables)
+    gens = [ctx.from_dict(integer_primitive(f)) for f in system.equations]
+    gens = [g for g in gens if not g.is_zero()]
+    if any(g.is_constant() for g in gens):
+        return True
+    if not gens:
+        return False
+    run = flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive(limits=limits)
+    found, _ = cast(tuple[flint.fmpz_mpoly_vec, bool], run)  # (basis so far, completed); the stubs omit limits
+    return any(p.is_constant() and not p.is_zero() for p in found)

@@ -21,7 +21,7 @@ from functools import lru_cache
 
 import flint
 
-from groebner.basis import groebner_basis
+from groebner.basis import groebner_basis, unit_within
 from groebner.certify import CertifiedPoint, from_ball
 from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
@@ -231,7 +231,10 @@ def _finite(
     Q: Quotient, zero: tuple[int, ...], block: AffineBlock | None, rows: tuple[int, ...] | None, target: float
 ) -> Found:
     """A stratum once its elimination's rows are chosen: its points (the quotient's lifted), degree and the points'
-    certified boxes (groebner.certify.from_ball); the dimension if it is not finite."""
+    certified boxes (groebner.certify.from_ball); the dimension if it is not finite. Empty when a short Buchberger
+    run on the saturated quotient system finds 1 in its ideal (EMPTY_TRIAL)."""
+    if unit_within(Q.system, EMPTY_TRIAL):
+        return (), 0, ()
     found = _points_by_rows(Q, block, rows, target)
     if isinstance(found, int):
         return found
@@ -240,6 +243,13 @@ def _finite(
     boxes = tuple(from_ball(p.values, zero, p.real, p.multiplicity) for p in points)
     return points, degree * Q.order, boxes
 
+
+EMPTY_TRIAL = (60, 200, 1000)
+"""Limits of the first, short Buchberger run on a stratum's saturated quotient system (basis length, polynomial
+length, coefficient bits): within them the strata that are empty at a generic two-body point without an eliminant
+(groebner.parametric) find 1 in their ideal, at 0.3-2.4 ms each instead of 3-8 ms for the elimination route, its
+eliminated system and its singular cases; a stratum with solutions stops at the limits after 2-5 ms. About 6 % of an
+atlas point (measured at three points on the misses of a sweep in m1, n1)."""
 
 KEPT_STRATA = 2048
 """Finite strata kept per process, by their exact quotient system: an atlas meets the same one again wherever the
