@@ -5,7 +5,8 @@
 The atlas sweeps (m1, n1) over [-49/20, 49/20]^2 (50 steps: values -2.45, -2.35, ..., 2.45, a step of 1/10, off 0
 where the model is not defined, and small denominators: exact Groebner bases slow down as coefficients grow) with
 m2 = -7/10, n2 = 17/10, coupling_sign 1, without refinement or probing (grid points only), through
-the same `compute_atlas` / `PointCounter` the service runs in a job. Each worker warms up first (imports, sympy
+the same `compute_atlas` / `PointCounter` the service runs in a job, on a cluster with the service's Dask settings
+(`service.runner.QUIET_DASK`: no statistical profiler in the workers). Each worker warms up first (imports, sympy
 derivation of the verdict's Hessian) on a point outside the grid. Prints, per worker count: the wall time (median
 over runs), points per second, the median seconds per point, and the speed-up over the first worker count; then
 msolve on the first grid point(s) (same system, single-threaded) against our median per point.
@@ -47,9 +48,13 @@ def spec(steps: int) -> AtlasSpec:
 
 
 def run_atlas(workers: int, steps: int, store=None):
+    import dask
     from distributed import Client, LocalCluster
 
+    from service.runner import QUIET_DASK
+
     with (
+        dask.config.set(QUIET_DASK),
         LocalCluster(
             n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, memory_limit=0
         ) as cluster,

@@ -1,10 +1,11 @@
 """Counting atlas points: from the point store first, the rest inline or on the Dask cluster, each stored at once.
 
-`PointCounter` is the `count_many` of `mechanics.atlas.grid.compute_atlas`. With a Dask client every missing point is
-one task (`mechanics.atlas.grid.count_point`, exact parameters as strings), collected as they finish; without one they
-are counted in this thread. After each point the progress callback runs, and while points run `check_cancelled` every 0.1 s:
-inside a job they raise `service.progress.Cancelled` when the job was cancelled (or ran out of time), and then
-the outstanding tasks are cancelled too. A point is stored before that check, so every finished point is kept.
+`PointCounter` is the `count_many` of `mechanics.atlas.grid.compute_atlas`. With a Dask client the missing points are
+cut into runs of grid neighbours, one task each (`mechanics.models.count_points`, exact parameters as strings),
+collected as they finish; without one they are counted in this thread. After each point the progress callback runs,
+and while points run `check_cancelled` every 0.1 s: inside a job they raise `service.progress.Cancelled` when the job
+was cancelled (or ran out of time), and then the outstanding tasks are cancelled too. A point is stored before that
+check, so every finished point (every finished run's, on Dask) is kept.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from contextlib import contextmanager
 from fractions import Fraction
 
 from mechanics.atlas.spec import PointCount
-from mechanics.models import MODELS, collector_paused, count_point
+from mechanics.models import MODELS, collector_paused, count_points
 from service.atlas_store import PointStore
 from service.progress import check_cancelled
 
@@ -62,9 +63,10 @@ class PointCounter:
     def _on_dask(self, batch, todo: list[int], record: Callable[[int, PointCount], None]) -> None:
         from distributed import as_completed
 
-        texts = [{k: str(v) for k, v in batch[i].items()} for i in todo]
-        futures = self.client.map(count_point, [self.model] * len(todo), texts, pure=False)
-        position = {f.key: i for f, i in zip(futures, todo)}
+        runs = runs_of(todo)
+        texts = [[{k: str(v) for k, v in batch[i].items()} for i in run] for run in runs]
+        futures = self.client.map(count_points, [self.model] * len(runs), texts, pure=False)
+        position = {f.key: run for f, run in zip(futures, runs)}
         finished = as_completed(futures, loop=self.client.loop)
         try:
             while not finished.is_empty():
@@ -73,10 +75,23 @@ class PointCounter:
                     time.sleep(0.1)
                     continue
                 for future in finished.next_batch(block=False):
-                    record(position[future.key], PointCount.from_dict(future.result()))
+                    for i, result in zip(position[future.key], future.result()):
+                        record(i, PointCount.from_dict(result))
         except BaseException:
             self.client.cancel(futures)
             raise
+
+
+POINTS_PER_TASK = 8
+"""At most this many grid neighbours make one Dask task: the scheduler's and client's share per point falls (about 12 ms
+of the driver's CPU per task, competing with the workers for the cores), and neighbours meet each other's kept strata
+in the same worker; with few points, tasks shrink to keep every worker busy."""
+
+
+def runs_of(todo: Sequence[int]) -> list[list[int]]:
+    """The points in order, cut into runs of up to POINTS_PER_TASK, at least 16 runs while there are 16 points."""
+    size = max(1, min(POINTS_PER_TASK, len(todo) // 16))
+    return [list(todo[k : k + size]) for k in range(0, len(todo), size)]
 
 
 _job_scheduler: contextvars.ContextVar[str | None] = contextvars.ContextVar(

@@ -38,6 +38,17 @@ log = logging.getLogger("orbeq.runner")
 PRIVATE_DASK = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
 """The in-process cluster serves no HTTP routes (no dashboard, no call stacks, no logs), on 127.0.0.1 only."""
 
+QUIET_DASK = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
+"""Dask's bookkeeping turned down where points are counted: by default a worker samples its task thread's stack every
+10 ms (the statistical profiler a dashboard shows), and its event loop wakes every 20 ms to time itself and every 0.5 s
+to sample the machine, each time taking the interpreter from the solve. About 10 % of a 50 x 50 atlas (bench/atlas.py,
+whose cluster takes the same settings; workers of a scheduler at ORBEQ_DASK_SCHEDULER take them from their own
+environment, e.g. DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False)."""
+
 
 @dataclass(frozen=True)
 class RunnerStatus:
@@ -210,7 +221,7 @@ class JobRunner:
         if self.settings.dask_scheduler:
             client = Client(self.settings.dask_scheduler, timeout="5s", set_as_default=False)
         else:
-            with dask.config.set(PRIVATE_DASK):
+            with dask.config.set({**PRIVATE_DASK, **QUIET_DASK}):
                 self._cluster = LocalCluster(
                     n_workers=1,
                     threads_per_worker=max(self.settings.max_running, self.settings.dask_threads, 1),

@@ -351,38 +351,72 @@ def test_a_route_inside_a_dask_task_finds_the_worker_scheduler_and_outside_none(
         )
 
 
-@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(
-    st.sampled_from(["two-body", "rigid-body"]),
-    st.integers(-24, 24).filter(lambda k: abs(k) != 10),
-    st.integers(-24, 24).filter(lambda k: abs(k) != 10),
-)
-def test_a_count_makes_no_reference_cycles_and_leaves_the_collector_as_it_was(model, a, b):
-    """The collector is paused while a point is counted (mechanics.models.collector_paused): that is safe only if a
-    count leaves no cyclic garbage behind, which the collector would then never see."""
-    import gc
-
-    from mechanics.models import collector_paused, count_point
-
-    params = (
-        {"m1": f"{a}/10", "m2": "-7/10", "n1": f"{b}/10", "n2": "17/10", "coupling_sign": "1"}
-        if model == "two-body"
-        else {"A": "3", "B": f"{30 + abs(a)}/10", "C": f"{80 + abs(b)}/20"}
-    )
+_CYCLES_SCRIPT = """
+import gc, json, sys
+from mechanics.models import collector_paused, count_point
+out = []
+for model, params in json.loads(sys.argv[1]):
     count_point(model, params)  # first use: imports and caches, not garbage
     gc.collect()
+    states = []
     for enabled in (True, False):
         (gc.enable if enabled else gc.disable)()
-        try:
-            with collector_paused():
-                assert not gc.isenabled()
-                with collector_paused():  # nested, as a count inside a count
-                    count_point(model, params)
-                assert not gc.isenabled()
-            assert gc.isenabled() == enabled
-        finally:
-            gc.enable()
-    assert gc.collect() == 0
+        with collector_paused():
+            inside = not gc.isenabled()
+            with collector_paused():  # nested, as a count inside a count
+                count_point(model, params)
+            inside = inside and not gc.isenabled()
+        states.append((inside, gc.isenabled() == enabled))
+        gc.enable()
+    out.append([states, gc.collect(), len(gc.garbage)])
+print(json.dumps(out))
+"""
+
+
+@settings(max_examples=2, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["two-body", "rigid-body"]),
+            st.integers(-24, 24).filter(lambda k: k != 0 and abs(k) != 10),
+            st.integers(-24, 24).filter(lambda k: k != 0 and abs(k) != 10),
+        ),
+        min_size=2,
+        max_size=3,
+    )
+)
+def test_a_count_makes_no_reference_cycles_and_leaves_the_collector_as_it_was(points):
+    """The collector is paused while a point is counted (mechanics.models.collector_paused): it costs nothing only if
+    a count at a generic point leaves no cyclic garbage behind (a point the model excludes, m1 = 0, raises inside
+    and leaves its traceback's cycles: collected once the collector is back), and it is safe only if the collector's
+    state comes back after the count. In a process of its own: this one's other threads (test clients, clusters)
+    make garbage of their own meanwhile."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    requests = [
+        (
+            model,
+            {"m1": f"{a}/10", "m2": "-7/10", "n1": f"{b}/10", "n2": "17/10", "coupling_sign": "1"}
+            if model == "two-body"
+            else {"A": "3", "B": f"{30 + abs(a)}/10", "C": f"{80 + abs(b)}/20"},
+        )
+        for model, a, b in points
+    ]
+    root = Path(__file__).resolve().parents[2]
+    run = subprocess.run(
+        [sys.executable, "-c", _CYCLES_SCRIPT, json.dumps(requests)],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    for states, collected, uncollectable in json.loads(run.stdout):
+        assert states == [[True, True], [True, True]]
+        assert collected == 0 and uncollectable == 0
 
 
 small = st.fractions(min_value=-5, max_value=5, max_denominator=12)
@@ -424,3 +458,33 @@ def test_segment_roots_are_sympys_roots_of_the_substituted_condition(kind, data,
     subs = {sympy.Symbol(k): sympy.Rational(v.numerator, v.denominator) for k, v in params.items()}
     expected = _roots_in(condition.subs(subs), sympy.Symbol(axis), lo, hi)
     assert [str(r) for r in segment_roots(condition, params, axis, lo, hi)] == [str(r) for r in expected]
+
+
+@given(st.lists(st.integers(0, 10_000), unique=True, max_size=300))
+def test_runs_of_keep_the_points_in_order_and_every_worker_busy(todo):
+    from service.atlas_runner import POINTS_PER_TASK, runs_of
+
+    runs = runs_of(todo)
+    assert [i for run in runs for i in run] == todo
+    assert all(1 <= len(run) <= POINTS_PER_TASK for run in runs)
+    assert len(runs) >= min(16, len(todo))
+
+
+def test_points_counted_in_runs_on_dask_are_the_points_counted_inline():
+    """PointCounter on a cluster (runs of neighbours, one task each) gives every point's count in its place, with
+    progress after each point, as counting them in this thread does."""
+    from distributed import Client, LocalCluster
+
+    from service.atlas_runner import PointCounter
+
+    batch = [{"A": Fraction(3), "B": Fraction(30 + k, 10), "C": Fraction(80 + 3 * k, 20)} for k in range(40)]
+    inline = PointCounter("rigid-body")(batch, lambda done, total: None)
+    seen: list[tuple[int, int]] = []
+    with (
+        LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
+        counter = PointCounter("rigid-body", client=client)
+        spread = counter(batch, lambda done, total: seen.append((done, total)))
+    assert [p.to_dict() | {"seconds": 0} for p in spread] == [p.to_dict() | {"seconds": 0} for p in inline]
+    assert counter.computed == len(batch) and [d for d, _ in seen] == list(range(len(batch) + 1))
