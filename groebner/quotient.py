@@ -21,7 +21,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from itertools import product
 
 import flint
@@ -94,12 +94,16 @@ def sign_symmetries(system: System, pairs: Sequence[tuple[int, int]] = ()) -> li
 class Quotient:
     """A stratum in invariant coordinates (y, r) plus t, and what is needed to lift its solutions back."""
 
-    system: System
-    """The quotient equations and the saturation t prod(y, z, r) = 1 (variables y, z, r, then t)."""
     base: System
     """The quotient equations alone, in y, z, r."""
     layout: Layout
     nvars: int
+
+    @cached_property
+    def system(self) -> System:
+        """The quotient equations and the saturation t prod(y, z, r) = 1 (variables y, z, r, then t): built when a
+        stratum is solved, not when a kept one is looked up."""
+        return saturated(self.base)
 
     @property
     def squares(self) -> tuple[int, ...]:
@@ -129,7 +133,7 @@ def quotient(
         if terms:
             eqs.append(Polynomial(tuple(terms)))
     base = System(plan.names, tuple(eqs))
-    return Quotient(system=saturated(base), base=base, layout=plan, nvars=system.nvars)
+    return Quotient(base=base, layout=plan, nvars=system.nvars)
 
 
 @dataclass(frozen=True)

@@ -218,13 +218,62 @@ def solve_stratum(
 ) -> Stratum:
     """The points of one stratum, exactly: its quotient system solved, each solution lifted to its orbit."""
     Q = quotient(system, zero, pairs, group)
-    block, rows = _elimination(Q, rng)
-    key = (Q.base, Q.layout, Q.nvars, zero, rows, target, flint.ctx.prec)
+    stratum = _Key(Q.base, Q.layout, Q.nvars, zero)
+    block, rows = _eliminated(stratum, Q, rng)
+    key = _Key(stratum, rows, target, flint.ctx.prec)
     found = _kept(key, lambda: _finite(Q, zero, block, rows, target))
     if isinstance(found, int):
         return _family_stratum(Q, zero, found, rng)
     points, degree, boxes = found
     return Stratum(zero, points, degree, boxes=boxes)
+
+
+class _Key:
+    """A key of the kept strata whose hash is computed once: hashing the exact quotient system (its Fractions) is what
+    a lookup costs, and each lookup hashes its key more than once."""
+
+    __slots__ = ("parts", "_hash")
+
+    def __init__(self, *parts: object) -> None:
+        self.parts = parts
+        self._hash = hash(parts)
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Key) and self._hash == other._hash and self.parts == other.parts
+
+
+def _eliminated(
+    stratum: _Key, Q: Quotient, rng: random.Random
+) -> tuple[AffineBlock | None, tuple[int, ...] | None]:
+    """_elimination(Q, rng), or what it gave before for the same quotient system and the same state of rng, which is
+    then left as that call left it: the rows and every later random choice are those a fresh elimination gives. The
+    states are interned (at a generic point each stratum meets the same state, point after point)."""
+    key = (stratum, _state(rng))
+    with _KEPT_LOCK:
+        if key in _ELIMINATIONS:
+            _ELIMINATIONS.move_to_end(key)
+            block, rows, after = _ELIMINATIONS[key]
+            rng.setstate(after)
+            return block, rows
+    block, rows = _elimination(Q, rng)
+    after = _state(rng)
+    with _KEPT_LOCK:
+        _ELIMINATIONS[key] = (block, rows, after)
+        while len(_ELIMINATIONS) > KEPT_STRATA:
+            _ELIMINATIONS.popitem(last=False)
+    return block, rows
+
+
+def _state(rng: random.Random) -> tuple:
+    """rng's state, the same tuple as for an equal state met before (interning only saves memory)."""
+    state = rng.getstate()
+    with _KEPT_LOCK:
+        if len(_STATES) > 4 * KEPT_STRATA:
+            _STATES.clear()
+        return _STATES.setdefault(state, state)
 
 
 def _finite(
@@ -259,11 +308,15 @@ per value of m1)."""
 Found = tuple[tuple[ExactPoint, ...], int, tuple[CertifiedPoint, ...]] | int
 """A finite stratum's points, degree and boxes, or the dimension of one that is not finite."""
 
-_KEPT: OrderedDict[tuple, Found] = OrderedDict()
+_KEPT: OrderedDict[_Key, Found] = OrderedDict()
 _KEPT_LOCK = threading.Lock()
+_ELIMINATIONS: OrderedDict[tuple[_Key, tuple], tuple[AffineBlock | None, tuple[int, ...] | None, tuple]] = (
+    OrderedDict()
+)
+_STATES: dict[tuple, tuple] = {}
 
 
-def _kept(key: tuple, solve: Callable[[], Found]) -> Found:
+def _kept(key: _Key, solve: Callable[[], Found]) -> Found:
     """solve(), or what it returned for the same key before (the KEPT_STRATA latest keys, least recently used
     dropped). The key must determine the answer: here the quotient system (exact coefficients and the lift's
     layout), the rows, the target and FLINT's precision, every input of the deterministic rest of a stratum's solve.
