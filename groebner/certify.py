@@ -163,18 +163,21 @@ def from_ball(
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
 
 
-def pairwise_disjoint(points: list[CertifiedPoint]) -> bool:
+def pairwise_disjoint(
+    points: list[CertifiedPoint], mids: np.ndarray | None = None, rads: np.ndarray | None = None
+) -> bool:
     """True when no two certified boxes meet, so they hold distinct solutions.
 
     Boxes are sorted by a projection p(x) = w . x; two boxes can meet only if their projections are within the sum
     of their reaches |w| . r, widened by the rounding of the floating projections (at most gamma_m |w| . |x| each,
     m terms: Higham, Accuracy and Stability of Numerical Algorithms, 3.1). Each box's window of possible partners is
-    found by one binary search for all boxes at once; only boxes with a partner in it are compared.
+    found by one binary search for all boxes at once; only boxes with a partner in it are compared. `mids` and `rads`:
+    the points' midpoints and radii as arrays, when the caller has them.
     """
     if len(points) < 2:
         return True
-    mids = np.array([p.midpoint for p in points])
-    rads = np.array([p.radius for p in points]) + 1e-300
+    mids = np.array([p.midpoint for p in points], dtype=complex) if mids is None else mids
+    rads = (np.array([p.radius for p in points], dtype=float) if rads is None else rads) + 1e-300
     flat = np.concatenate([mids.real, mids.imag], axis=1)
     w = np.random.default_rng(7).uniform(0.5, 1.5, flat.shape[1])
     proj = flat @ w

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import logging
+from collections import Counter
 
 import numpy as np
 
@@ -39,14 +40,14 @@ def check(result, group, tight: bool = True) -> None:
     rads = np.array([p.radius for p in points], dtype=float)
     if not (np.all(np.isfinite(mids)) and np.all(np.isfinite(rads))):
         _fail("a certified box is not finite (a ball lost its precision)")
-    if not pairwise_disjoint(points):
+    if not pairwise_disjoint(points, mids, rads):
         _fail("two certified boxes meet: a solution would be listed twice")
     known = sum(p.multiplicity or 1 for p in points)
     if result.degree is not None and known > result.degree:
         _fail(f"{known} solutions counted with multiplicity exceed deg I = {result.degree}")
     proven_zero = np.zeros(mids.shape, dtype=bool)
-    for k, p in enumerate(points):
-        proven_zero[k, list(p.zeros)] = True
+    rows = [k for k, p in enumerate(points) for _ in p.zeros]
+    proven_zero[rows, [i for p in points for i in p.zeros]] = True
     if np.any(proven_zero & ((mids != 0) | ((rads != 0) if tight else False))):
         _fail("a coordinate proven zero is not exactly zero")
     real = np.array([p.real for p in points])
@@ -58,10 +59,7 @@ def check(result, group, tight: bool = True) -> None:
             _fail(f"a radius of {worst:.1e} (relative) exceeds {TIGHT:.0e}")
     if group is None:
         return
-    sizes: dict[int, int] = {}
-    for p in points:
-        if p.orbit >= 0:
-            sizes[p.orbit] = sizes.get(p.orbit, 0) + 1
+    sizes = Counter(p.orbit for p in points if p.orbit >= 0)
     negated = [frozenset(np.nonzero(np.asarray(s) < 0)[0].tolist()) for s in group.elements]
     stabilizers: dict[frozenset[int], int] = {}
     seen = set()
