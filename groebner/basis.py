@@ -162,5 +162,6 @@ def unit_within(system: System, limits: tuple[int, int, int]) -> bool:
     if not gens:
         return False
     run = flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive(limits=limits)
-    found, _ = cast(tuple[flint.fmpz_mpoly_vec, bool], run)  # (basis so far, completed); the stubs omit limits
+    # (the basis so far, whether it is complete): the type stubs do not know the limits
+    found, _ = cast(tuple[flint.fmpz_mpoly_vec, bool], run)
     return any(p.is_constant() and not p.is_zero() for p in found)
