@@ -297,9 +297,9 @@ EMPTY_TRIAL = (60, 30, 300)
 """Limits of the first, short Buchberger run on a stratum's saturated quotient system (basis length, polynomial
 length, coefficient bits): within them the strata that are empty at a generic two-body point without an eliminant
 (groebner.parametric) find 1 in their ideal, at 0.3-2.4 ms each instead of 3-8 ms for the elimination route, its
-eliminated system and its singular cases; a stratum with solutions stops at the limits after 1-3 ms. About 10 % of
-an atlas point (measured on the strata a sweep in m1, n1 solves afresh, at five points; (60, 200, 1000) saved a
-fifth less, basis length 40 or 50 let some empty strata through)."""
+eliminated system and its singular cases; a stratum with solutions stops at the limits after 1-3 ms. On the strata a
+sweep in m1, n1 solves afresh that saves 20-30 ms a point (five points). Basis length 40 or 50 lets some empty strata
+through; (60, 200, 1000) saves a little less there, and whole points do not tell the two apart (4 interleaved pairs)."""
 
 KEPT_STRATA = 2048
 """Finite strata kept per process, by their exact quotient system: an atlas meets the same one again wherever the
