@@ -15,9 +15,10 @@ from __future__ import annotations
 import random
 import threading
 from collections import OrderedDict
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Hashable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TypeVar
 
 import flint
 
@@ -251,19 +252,13 @@ def _eliminated(
     """_elimination(Q, rng), or what it gave before for the same quotient system and the same state of rng, which is
     then left as that call left it: the rows and every later random choice are those a fresh elimination gives. The
     states are interned (at a generic point each stratum meets the same state, point after point)."""
-    key = (stratum, _state(rng))
-    with _KEPT_LOCK:
-        if key in _ELIMINATIONS:
-            _ELIMINATIONS.move_to_end(key)
-            block, rows, after = _ELIMINATIONS[key]
-            rng.setstate(after)
-            return block, rows
-    block, rows = _elimination(Q, rng)
-    after = _state(rng)
-    with _KEPT_LOCK:
-        _ELIMINATIONS[key] = (block, rows, after)
-        while len(_ELIMINATIONS) > KEPT_STRATA:
-            _ELIMINATIONS.popitem(last=False)
+
+    def fresh() -> tuple[AffineBlock | None, tuple[int, ...] | None, tuple]:
+        block, rows = _elimination(Q, rng)
+        return block, rows, _state(rng)
+
+    block, rows, after = _recalled(_ELIMINATIONS, (stratum, _state(rng)), fresh)
+    rng.setstate(after)
     return block, rows
 
 
@@ -315,6 +310,7 @@ _ELIMINATIONS: OrderedDict[tuple[_Key, tuple], tuple[AffineBlock | None, tuple[i
     OrderedDict()
 )
 _STATES: dict[tuple, tuple] = {}
+V = TypeVar("V")
 
 
 def _kept(key: _Key, solve: Callable[[], Found]) -> Found:
@@ -324,15 +320,21 @@ def _kept(key: _Key, solve: Callable[[], Found]) -> Found:
     The stratum's points are kept lifted, with their certified boxes: a hit then costs a dictionary lookup (keeping the
     quotient's points alone and lifting them again, as before, cost 12 % of an atlas point; with all 2048 entries held
     a worker process's resident memory is about 250 MB against 130 MB)."""
+    return _recalled(_KEPT, key, solve)
+
+
+def _recalled(kept: OrderedDict, key: Hashable, compute: Callable[[], V]) -> V:
+    """compute(), or what it returned for the same key before: `kept` holds the KEPT_STRATA latest keys, the least
+    recently used dropped first."""
     with _KEPT_LOCK:
-        if key in _KEPT:
-            _KEPT.move_to_end(key)
-            return _KEPT[key]
-    value = solve()
+        if key in kept:
+            kept.move_to_end(key)
+            return kept[key]
+    value = compute()
     with _KEPT_LOCK:
-        _KEPT[key] = value
-        while len(_KEPT) > KEPT_STRATA:
-            _KEPT.popitem(last=False)
+        kept[key] = value
+        while len(kept) > KEPT_STRATA:
+            kept.popitem(last=False)
     return value
 
 

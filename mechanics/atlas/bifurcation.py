@@ -70,14 +70,13 @@ Terms = tuple[tuple[tuple[int, ...], Fraction], ...]
 @lru_cache(maxsize=256)
 def _parts(condition: sympy.Expr) -> tuple[tuple[str, ...], Terms, Terms] | None:
     """A condition as numerator and denominator over its symbols (exact terms), None if it is not rational in them."""
-    num, den = sympy.fraction(sympy.together(condition))
     names = tuple(sorted(str(v) for v in condition.free_symbols))
+    if not names:
+        return None
     gens = [sympy.Symbol(n) for n in names]
     try:
-        polys = [sympy.Poly(e, *gens, domain="QQ") for e in (num, den)] if gens else None
+        polys = [sympy.Poly(e, *gens, domain="QQ") for e in sympy.fraction(sympy.together(condition))]
     except sympy.PolynomialError:
-        return None
-    if polys is None:
         return None
     terms = [tuple((m, to_fraction(c)) for m, c in p.terms()) for p in polys]
     return names, terms[0], terms[1]
