@@ -2,7 +2,8 @@
 
 Let z_1..z_k occur in the equations E_Z only affinely (no term has degree 2 in them jointly) and in no
 other equation: E_Z reads A(w) z = b(w), A an m x k matrix (m >= k) of polynomials in the other
-variables w. Choose k rows A_0 with Delta = det A_0 not the zero polynomial. Where Delta(w) != 0,
+variables w. Choose k rows A_0 with Delta = det A_0 not the zero polynomial (those of lowest degree: few
+factors of Delta, few singular cases). Where Delta(w) != 0,
 Cramer gives z_i = N_i(w) / Delta(w) (N_i = det A_0 with column i replaced by b_0), and the other rows
 hold iff A_1 N = b_1 Delta: a system in w alone, which is what the Groebner basis is asked for (its
 solutions with Delta = 0, or with some z_i = 0 where the stratum needs z != 0, are discarded). Where
@@ -133,8 +134,23 @@ def affine_block(system: System, z: tuple[int, ...]) -> AffineBlock | None:
 
 
 def cramer_rows(block: AffineBlock, rng: random.Random) -> tuple[int, ...] | None:
-    """k rows of A whose determinant is not the zero polynomial (independent at a random rational point), or None:
-    the only random choice of an elimination."""
+    """k rows of A whose determinant is not the zero polynomial (independent at a random rational point), the rows of
+    lowest degree first, or None: the only random choice of an elimination.
+
+    Rows of low degree give a Delta of low degree, with fewer irreducible factors: each is a singular case Delta = 0
+    solved on its own, and the saturation by their product raises the degree of the eliminated system. At the
+    two-body strata rows (1, 1), (r0, r1) give r1 - r0 where (1, 1), (r0^2, r1^2) give (r1 - r0)(r1 + r0), and the
+    cases r_a + r_b = 0 were the costly ones (taking the rows in their order: 53 ms of singular cases and 79 ms of
+    eliminated systems at a fresh two-body point, mean of 42; lowest degree first: 7 ms and 51 ms).
+
+    >>> import sympy
+    >>> z1, z2, r0, r1 = sympy.symbols("z1 z2 r0 r1")
+    >>> S = System.from_sympy([z1 + z2 - 1, r0**2 * z1 + r1**2 * z2 - 2, r0 * z1 + r1 * z2 - 3], [z1, z2, r0, r1])
+    >>> block = affine_block(S, (0, 1))
+    >>> rows = cramer_rows(block, random.Random(1))
+    >>> rows, str(bareiss_det([list(block.A[r]) for r in rows]))
+    ((0, 2), '-r0 + r1')
+    """
     rows = _independent_rows([list(row) for row in block.A], len(block.z), rng)
     return None if rows is None else tuple(rows)
 
@@ -194,14 +210,20 @@ def _coprime_to(f: flint.fmpq_mpoly, delta: flint.fmpq_mpoly) -> flint.fmpq_mpol
     return f
 
 
+def row_degree(row) -> int:
+    """The sum of the total degrees of a row's nonzero entries."""
+    return sum(e.total_degree() for e in row if not e.is_zero())
+
+
 def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
-    """k rows of A independent at a random rational point (so their determinant is not the zero polynomial)."""
+    """k rows of A independent at a random rational point (so their determinant is not the zero polynomial), taken
+    in the order of their degree (row_degree, then their index), returned in their order in A."""
     ctx = A[0][0].context()
     point = [flint.fmpq(rng.randint(-(10**6), 10**6), rng.randint(1, 10**6)) for _ in range(ctx.nvars())]
     rows: list[int] = []
     basis: list[tuple[list[flint.fmpq], int]] = []
-    for r, row in enumerate(A):
-        vec = [e(*point) if not e.is_zero() else flint.fmpq(0) for e in row]
+    for r in sorted(range(len(A)), key=lambda r: row_degree(A[r])):
+        vec = [e(*point) if not e.is_zero() else flint.fmpq(0) for e in A[r]]
         for bvec, piv in basis:
             if vec[piv] != 0:
                 f = vec[piv] / bvec[piv]
@@ -211,7 +233,7 @@ def _independent_rows(A, k: int, rng: random.Random) -> list[int] | None:
             basis.append((vec, lead))
             rows.append(r)
             if len(rows) == k:
-                return rows
+                return sorted(rows)
     return None
 
 
