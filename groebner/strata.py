@@ -276,13 +276,21 @@ def _finite(
 ) -> Found:
     """A stratum once its elimination's rows are chosen: its points (the quotient's lifted), degree and the points'
     certified boxes (groebner.certify.from_ball); the dimension if it is not finite. Empty when a short Buchberger
-    run on the saturated quotient system finds 1 in its ideal (EMPTY_TRIAL)."""
-    if unit_within(Q.system, EMPTY_TRIAL):
-        return (), 0, ()
+    run on the saturated quotient system finds 1 in its ideal (EMPTY_TRIAL), unless that run found none the last time
+    this stratum was solved (_TRIAL_FAILED)."""
+    kind = (zero, Q.layout, Q.base.variables)
+    if not _TRIAL_FAILED.get(kind):
+        if unit_within(Q.system, EMPTY_TRIAL):
+            return (), 0, ()
+        if len(_TRIAL_FAILED) > KEPT_STRATA:
+            _TRIAL_FAILED.clear()
+        _TRIAL_FAILED[kind] = True
     found = _points_by_rows(Q, block, rows, target)
     if isinstance(found, int):
         return found
     qpoints, degree = found
+    if not qpoints:
+        _TRIAL_FAILED[kind] = False  # empty after all: the trial may prove it so next time
     points = _lifted(Q, qpoints)
     boxes = tuple(from_ball(p.values, zero, p.real, p.multiplicity) for p in points)
     return points, degree * Q.order, boxes
@@ -295,6 +303,13 @@ length, coefficient bits): within them the strata that are empty at a generic tw
 eliminated system and its singular cases; a stratum with solutions stops at the limits after 1-3 ms. On the strata a
 sweep in m1, n1 solves afresh that saves 20-30 ms a point (five points). Basis length 40 or 50 lets some empty strata
 through; (60, 200, 1000) saves a little less there, and whole points do not tell the two apart (4 interleaved pairs)."""
+
+_TRIAL_FAILED: dict[tuple, bool] = {}
+"""Strata (zero pattern, lift layout, variables) whose last EMPTY_TRIAL found no 1 and that then had solutions: the
+next one of the same kind goes to the elimination route at once. At a sweep's next point a stratum with solutions
+has them again, and its trial costs 0.1-5 ms for nothing (15 ms a two-body point, about 7 %); one found empty on
+the elimination route is tried again next time. Only the route depends on it, never the answer: an empty stratum
+gives no points and degree 0 on either route."""
 
 KEPT_STRATA = 2048
 """Finite strata kept per process, by their exact quotient system: an atlas meets the same one again wherever the

@@ -64,3 +64,32 @@ def test_the_kept_strata_are_bounded(monkeypatch):
     for zero in list(zero_patterns(system))[:6]:
         _solved(system, zero, 2)
     assert len(strata._KEPT) == 3
+
+
+class _Failed(dict):
+    """_TRIAL_FAILED as if every stratum's last trial had failed."""
+
+    def get(self, kind, default=None):
+        return super().get(kind, True)
+
+
+@settings(max_examples=5, deadline=None)
+@given(values, values)
+def test_every_stratum_is_the_same_with_or_without_its_unit_trial(m1, n1):
+    """The unit trial (EMPTY_TRIAL) is skipped where it failed the last time (_TRIAL_FAILED): every stratum of a
+    two-body point, the empty ones included, is then the one the trial route gives, with the same rng state after,
+    and one found empty is tried again next time."""
+    system = two_body_system(dimensionless_coefficients(m1, F(-7, 10), n1, F(17, 10)))
+    zeros = list(zero_patterns(system))
+    kept = strata._TRIAL_FAILED
+    try:
+        strata._KEPT.clear()
+        strata._TRIAL_FAILED = {}
+        tried = [_solved(system, zero, 2) for zero in zeros]
+        strata._KEPT.clear()
+        strata._TRIAL_FAILED = _Failed()
+        assert [_solved(system, zero, 2) for zero in zeros] == tried
+        empty = [zero for (zero, _, _), failed in strata._TRIAL_FAILED.items() if not failed]
+        assert empty and all(not _solved(system, zero, 2)[0][1] for zero in empty)
+    finally:
+        strata._TRIAL_FAILED = kept
