@@ -22,6 +22,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import combinations
+from typing import Any
 
 import numpy as np
 
@@ -106,12 +107,21 @@ def _shrunk(box: Box, t: float) -> np.ndarray | None:
 
 def boxes_overlap(Ra: np.ndarray, ha: np.ndarray, Rb: np.ndarray, hb: np.ndarray, d: np.ndarray) -> bool:
     """Separating-axis test: do the open boxes (axes = columns of R, half sizes h) with centres 0 and d overlap?"""
-    cross = np.cross(Ra.T[:, None, :], Rb.T[None, :, :]).reshape(9, 3)
-    axes = np.vstack(
-        [Ra.T, Rb.T, cross[np.einsum("ij,ij->i", cross, cross) >= 1e-24]]
-    )  # parallel edges: no axis
+    return bool(boxes_overlap_many(Ra[None], ha, Rb[None], hb, d[None])[0])
+
+
+def boxes_overlap_many(
+    Ra: np.ndarray, ha: np.ndarray, Rb: np.ndarray, hb: np.ndarray, d: np.ndarray
+) -> np.ndarray:
+    """boxes_overlap for N pairs at once (Ra, Rb: N x 3 x 3, d: N x 3; the half sizes the same for all)."""
+    A, B = Ra.transpose(0, 2, 1), Rb.transpose(0, 2, 1)  # rows: the boxes' axes
+    cross = np.cross(A[:, :, None, :], B[:, None, :, :]).reshape(-1, 9, 3)
+    axes = np.concatenate([A, B, cross], axis=1)
+    parallel = np.zeros(axes.shape[:2], bool)
+    parallel[:, 6:] = (cross * cross).sum(axis=2) < 1e-24  # parallel edges: no axis
     reach = np.abs(axes @ Ra) @ ha + np.abs(axes @ Rb) @ hb
-    return not bool(np.any(np.abs(axes @ d) >= reach))
+    separated = (np.abs(np.einsum("nij,nj->ni", axes, d)) >= reach) & ~parallel
+    return ~separated.any(axis=1)
 
 
 def _box_about(p: Placed, inscribed: bool) -> Placed:
@@ -196,8 +206,33 @@ def hinged_pair(
     """Two bodies joined at a hinge: body 1's hinge point p1 (its body axes) is body 2's p2, so the centres differ
     by c2 - c1 = R1 p1 - R2 p2 (seed 001: p_i = (a_i, 0, 0))."""
     R1, R2 = np.asarray(R1, float), np.asarray(R2, float)
-    d = R1 @ np.asarray(hinges[0], float) - R2 @ np.asarray(hinges[1], float)
-    return Placed(shapes[0], R1, np.zeros(3)), Placed(shapes[1], R2, d)
+    return Placed(shapes[0], R1, np.zeros(3)), Placed(shapes[1], R2, _centre_offset(R1, R2, hinges))
+
+
+def _centre_offset(
+    R1: np.ndarray, R2: np.ndarray, hinges: tuple[Sequence[float], Sequence[float]]
+) -> np.ndarray:
+    """c2 - c1 = R1 p1 - R2 p2, for one pair of orientations (3 x 3) or N of them (N x 3 x 3)."""
+    return R1 @ np.asarray(hinges[0], float) - R2 @ np.asarray(hinges[1], float)
+
+
+def hinged_pairs_feasible(
+    shapes: tuple[Shape, Shape],
+    R1s: Sequence[Any],
+    R2s: Sequence[Any],
+    hinges: tuple[Sequence[float], Sequence[float]],
+) -> list[bool]:
+    """feasible(hinged_pair(shapes, R1, R2, hinges)) for every pair of orientations: two boxes in one batch of
+    separating-axis tests (a two-body answer has up to 960 equilibria), other shapes pair by pair."""
+    a, b = shapes
+    if not (isinstance(a, Box) and isinstance(b, Box)) or not len(R1s):
+        return [feasible(hinged_pair(shapes, R1, R2, hinges)) for R1, R2 in zip(R1s, R2s)]
+    t = tolerance(a, b)
+    ha, hb = _shrunk(a, t), _shrunk(b, t)
+    if ha is None or hb is None:
+        return [True] * len(R1s)
+    R1, R2 = (np.asarray(Rs, float).reshape(-1, 3, 3) for Rs in (R1s, R2s))
+    return [not bool(x) for x in boxes_overlap_many(R1, ha, R2, hb, _centre_offset(R1, R2, hinges))]
 
 
 def chain_placed(

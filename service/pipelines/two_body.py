@@ -55,7 +55,7 @@ def feasible_of(req: TwoBodyRequest, shapes, equilibria) -> list[bool | None]:
         return [None] * len(equilibria)
     pair = (shapes[0][0], shapes[1][0])
     hinges = ((float(req.body1.hinge), 0.0, 0.0), (float(req.body2.hinge), 0.0, 0.0))
-    return [F.feasible(F.hinged_pair(pair, e.R1, e.R2, hinges)) for e in equilibria]
+    return F.hinged_pairs_feasible(pair, [e.R1 for e in equilibria], [e.R2 for e in equilibria], hinges)
 
 
 def _ratio(K: Fraction, D: Fraction) -> Fraction | None:

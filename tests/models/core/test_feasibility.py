@@ -25,6 +25,7 @@ from mechanics.core.feasibility import (
     equivalent_box,
     feasible,
     hinged_pair,
+    hinged_pairs_feasible,
     interpenetrate,
     tolerance,
 )
@@ -124,6 +125,24 @@ def test_boxes_agree_with_the_linear_programme_and_sampled_points(qa, qb, ha, hb
     if sampled_deepest(a, b, n=4000) > t + 1e-9:
         assert verdict
     assert interpenetrate(b, a) == verdict
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(quaternions, quaternions), min_size=1, max_size=12),
+    halves,
+    halves,
+    offsets,
+    offsets,
+)
+def test_a_batch_of_hinged_boxes_is_each_pair_on_its_own(pairs, ha, hb, p1, p2):
+    """hinged_pairs_feasible's one batch of separating-axis tests against feasible() pair by pair: integer
+    quaternions give axis-aligned turns too (parallel edges, faces that touch at the hinge)."""
+    shapes = (Box(ha), Box(hb))
+    R1s = [quaternion_rotation(*q1) for q1, _ in pairs]
+    R2s = [quaternion_rotation(*q2) for _, q2 in pairs]
+    one_by_one = [feasible(hinged_pair(shapes, R1, R2, (p1, p2))) for R1, R2 in zip(R1s, R2s)]
+    assert hinged_pairs_feasible(shapes, R1s, R2s, (p1, p2)) == one_by_one
 
 
 @settings(max_examples=40, deadline=None)
