@@ -114,13 +114,29 @@ def _pivots(J: np.ndarray, tol: float = 1e-8) -> tuple[list[int], list[int]]:
     Of the c nearly null singular directions (singular values below tol times the largest), the rows where the
     left ones are largest (column-pivoted QR of their span) and the columns where the right ones are.
     """
-    from scipy.linalg import qr
-
     U, sv, Vh = np.linalg.svd(J)
     c = max(1, int(np.sum(sv <= tol * sv[0])))
-    _, _, rows = qr(U[:, -c:].conj().T, pivoting=True)
-    _, _, cols = qr(Vh[-c:, :], pivoting=True)
-    return sorted(int(r) for r in rows[:c]), sorted(int(k) for k in cols[:c])
+    return sorted(pivoted_columns(U[:, -c:].conj().T, c)), sorted(pivoted_columns(Vh[-c:, :], c))
+
+
+def pivoted_columns(X: np.ndarray, k: int) -> list[int]:
+    """The first k column pivots of X's QR factorisation with column pivoting (Businger and Golub 1965, LAPACK's
+    geqp3): each the column of largest norm once the columns chosen before are projected out (the first on a tie).
+
+    >>> pivoted_columns(np.array([[1.0, 0.0, 3.0], [0.0, 2.0, 0.0]]), 2)
+    [2, 1]
+    """
+    R = np.array(X, dtype=complex)
+    chosen: list[int] = []
+    for _ in range(min(k, *R.shape)):
+        norms = np.linalg.norm(R, axis=0)
+        norms[chosen] = -1.0
+        j = int(np.argmax(norms))
+        chosen.append(j)
+        if norms[j] > 0:
+            q = R[:, j] / norms[j]
+            R = R - np.outer(q, q.conj() @ R)
+    return chosen
 
 
 CHECKPOINTS = (3, 8)

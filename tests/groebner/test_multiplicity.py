@@ -6,6 +6,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 import flint
+import numpy as np
 import sympy
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 from groebner.basis import groebner_basis
 from groebner.evaluate import CompiledSystem
 from groebner.exact import precision
-from groebner.multiplicity import NumberField, local_order, multiplicity
+from groebner.multiplicity import NumberField, local_order, multiplicity, pivoted_columns
 from groebner.strata import stratum_system
 from groebner.system import System
 
@@ -123,3 +124,25 @@ def test_a_ball_that_holds_no_solution_is_not_decided():
     with precision(256):
         ball = [flint.acb(flint.arb(2).sqrt()), flint.acb(3)]
         assert multiplicity(stratum_system(system, ()), [0, 1], CompiledSystem.of(system), ball) is None
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.integers(1, 3),
+    st.integers(0, 10),
+    st.integers(0, 2**32 - 1),
+    st.booleans(),
+    st.lists(st.integers(0, 12), max_size=3),
+)
+def test_pivoted_columns_are_lapacks(c, extra, seed, complex_entries, zero_columns):
+    """pivoted_columns against scipy's QR with column pivoting (LAPACK geqp3) on random c x n matrices, real and
+    complex, some columns zero: the same first c pivots."""
+    from scipy.linalg import qr
+
+    rng = np.random.default_rng(seed)
+    n = c + extra
+    X = rng.normal(size=(c, n)) + (1j * rng.normal(size=(c, n)) if complex_entries else 0)
+    for k in zero_columns:
+        X[:, k % n] = 0
+    _, _, lapack = qr(X, pivoting=True)
+    assert sorted(pivoted_columns(X, c)) == sorted(int(k) for k in lapack[:c])
