@@ -121,22 +121,23 @@ def _pivots(J: np.ndarray, tol: float = 1e-8) -> tuple[list[int], list[int]]:
 
 def pivoted_columns(X: np.ndarray, k: int) -> list[int]:
     """The first k column pivots of X's QR factorisation with column pivoting (Businger and Golub 1965, LAPACK's
-    geqp3): each the column of largest norm once the columns chosen before are projected out (the first on a tie).
+    geqp3): each the column of largest norm once the columns chosen before are projected out, the pivot swapped
+    with the first column not yet chosen (so a tie goes to the first in that order, as in geqp3).
 
     >>> pivoted_columns(np.array([[1.0, 0.0, 3.0], [0.0, 2.0, 0.0]]), 2)
     [2, 1]
     """
     R = np.array(X, dtype=complex)
-    chosen: list[int] = []
-    for _ in range(min(k, *R.shape)):
-        norms = np.linalg.norm(R, axis=0)
-        norms[chosen] = -1.0
-        j = int(np.argmax(norms))
-        chosen.append(j)
-        if norms[j] > 0:
-            q = R[:, j] / norms[j]
+    order = list(range(R.shape[1]))
+    for i in range(min(k, *R.shape)):
+        norms = np.linalg.norm(R[:, order[i:]], axis=0)
+        j = i + int(np.argmax(norms))
+        order[i], order[j] = order[j], order[i]
+        top = norms[j - i]
+        if top > 0:
+            q = R[:, order[i]] / top
             R = R - np.outer(q, q.conj() @ R)
-    return chosen
+    return order[: min(k, *R.shape)]
 
 
 CHECKPOINTS = (3, 8)
