@@ -21,6 +21,7 @@ sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).res
 
 from msolve_oracle import real_solutions  # noqa: E402
 
+from groebner.strata import forget  # noqa: E402
 from mechanics.core.parameters import dimensionless_coefficients  # noqa: E402
 from mechanics.two_body.equilibria import solve_two_body, two_body_system  # noqa: E402
 
@@ -50,6 +51,7 @@ def main() -> int:
         c = dimensionless_coefficients(*p)
         times, result = [], None
         for _ in range(args.runs):
+            forget()  # each run a fresh solve: no stratum kept from the run before (groebner.strata)
             t = time.perf_counter()
             result = solve_two_body(c)
             times.append(time.perf_counter() - t)

@@ -24,7 +24,7 @@ import flint
 
 from groebner.basis import groebner_basis, unit_within
 from groebner.certify import CertifiedPoint, from_ball
-from groebner.exact import ExactPoint, NotZeroDimensional, precision, solve_zero_dimensional
+from groebner.exact import ExactPoint, NotZeroDimensional, precision, representation, solve_zero_dimensional
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import (
     AffineBlock,
@@ -326,6 +326,17 @@ _ELIMINATIONS: OrderedDict[tuple[_Key, tuple], tuple[AffineBlock | None, tuple[i
 )
 _STATES: dict[tuple, tuple] = {}
 V = TypeVar("V")
+
+
+def forget() -> None:
+    """Drop every kept stratum, elimination, trial outcome and kept representation: the next solve is a fresh one
+    (for benchmarks that time a first solve, and tests)."""
+    with _KEPT_LOCK:
+        _KEPT.clear()
+        _ELIMINATIONS.clear()
+        _STATES.clear()
+        _TRIAL_FAILED.clear()
+    representation.cache_clear()
 
 
 def _kept(key: _Key, solve: Callable[[], Found]) -> Found:

@@ -93,3 +93,15 @@ def test_every_stratum_is_the_same_with_or_without_its_unit_trial(m1, n1):
         assert empty and all(not _solved(system, zero, 2)[0][1] for zero in empty)
     finally:
         strata._TRIAL_FAILED = kept
+
+
+def test_forget_drops_what_is_kept():
+    """After forget() nothing is kept (the benchmarks time a fresh solve with it), and the stratum solved again is
+    the same."""
+    system = two_body_system(dimensionless_coefficients(F(3, 10), F(-7, 10), F(1, 2), F(17, 10)))
+    first = _solved(system, (1, 4), 3)
+    assert strata._KEPT and strata._ELIMINATIONS
+    strata.forget()
+    assert not (strata._KEPT or strata._ELIMINATIONS or strata._TRIAL_FAILED)
+    assert strata.representation.cache_info().currsize == 0
+    assert _solved(system, (1, 4), 3) == first
