@@ -110,14 +110,15 @@ SIGNED_PERMUTATIONS = [
 
 @SETTINGS
 @given(
-    st.fractions(F(1, 10), 10, max_denominator=50),
-    st.fractions(F(1, 10), 10, max_denominator=50),
-    st.fractions(F(1, 10), 10, max_denominator=50),
+    st.fractions(F(1, 20), 5, max_denominator=50),
+    st.fractions(F(1, 20), 5, max_denominator=50),
+    st.fractions(F(1, 20), 5, max_denominator=50),
     st.sampled_from(SIGNED_PERMUTATIONS),
 )
-def test_h2_of_one_body_is_the_pencil(a, b, c, R):
-    assume(a + b > c and b + c > a and a + c > b)
-    _assert_pencil(rigid_body_chain(Inertia(a, b, c)), [R])
+def test_h2_of_one_body_is_the_pencil(x, y, z, R):
+    """Moments from second moments of mass x, y, z > 0 (A = y + z, B = x + z, C = x + y): every strict triangle
+    of moments, none filtered out (assume() on the triangle inequality failed hypothesis' health check in CI)."""
+    _assert_pencil(rigid_body_chain(Inertia(y + z, x + z, x + y)), [R])
 
 
 def test_h2_of_two_coupled_bodies_is_the_pencil():
