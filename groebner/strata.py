@@ -279,18 +279,15 @@ def _finite(
     run on the saturated quotient system finds 1 in its ideal (EMPTY_TRIAL), unless that run found none the last time
     this stratum was solved (_TRIAL_FAILED)."""
     kind = (zero, Q.layout, Q.base.variables)
-    if not _TRIAL_FAILED.get(kind):
-        if unit_within(Q.system, EMPTY_TRIAL):
-            return (), 0, ()
-        if len(_TRIAL_FAILED) > KEPT_STRATA:
-            _TRIAL_FAILED.clear()
-        _TRIAL_FAILED[kind] = True
+    if not _TRIAL_FAILED.get(kind) and unit_within(Q.system, EMPTY_TRIAL):
+        return (), 0, ()
     found = _points_by_rows(Q, block, rows, target)
+    if len(_TRIAL_FAILED) > KEPT_STRATA:
+        _TRIAL_FAILED.clear()
+    _TRIAL_FAILED[kind] = isinstance(found, int) or bool(found[0])  # solutions: no trial next time
     if isinstance(found, int):
         return found
     qpoints, degree = found
-    if not qpoints:
-        _TRIAL_FAILED[kind] = False  # empty after all: the trial may prove it so next time
     points = _lifted(Q, qpoints)
     boxes = tuple(from_ball(p.values, zero, p.real, p.multiplicity) for p in points)
     return points, degree * Q.order, boxes

@@ -105,15 +105,11 @@ def _shrunk(box: Box, t: float) -> np.ndarray | None:
     return None if np.any(h <= 0) else h
 
 
-def boxes_overlap(Ra: np.ndarray, ha: np.ndarray, Rb: np.ndarray, hb: np.ndarray, d: np.ndarray) -> bool:
-    """Separating-axis test: do the open boxes (axes = columns of R, half sizes h) with centres 0 and d overlap?"""
-    return bool(boxes_overlap_many(Ra[None], ha, Rb[None], hb, d[None])[0])
-
-
 def boxes_overlap_many(
     Ra: np.ndarray, ha: np.ndarray, Rb: np.ndarray, hb: np.ndarray, d: np.ndarray
 ) -> np.ndarray:
-    """boxes_overlap for N pairs at once (Ra, Rb: N x 3 x 3, d: N x 3; the half sizes the same for all)."""
+    """Separating-axis test for N pairs at once: do the open boxes (axes = columns of R, half sizes h) with centres 0
+    and d overlap? (Ra, Rb: N x 3 x 3, d: N x 3; the half sizes the same for all.)"""
     A, B = Ra.transpose(0, 2, 1), Rb.transpose(0, 2, 1)  # rows: the boxes' axes
     cross = np.cross(A[:, :, None, :], B[:, None, :, :]).reshape(-1, 9, 3)
     axes = np.concatenate([A, B, cross], axis=1)
@@ -135,11 +131,20 @@ def _box_about(p: Placed, inscribed: bool) -> Placed:
 
 
 def _boxes_interpenetrate(a: Placed, b: Placed, t: float) -> bool:
-    ha, hb = _shrunk(a.shape, t), _shrunk(b.shape, t)  # type: ignore[arg-type]
-    if ha is None or hb is None:
-        return False
     d = np.asarray(b.centre, float) - np.asarray(a.centre, float)
-    return boxes_overlap(np.asarray(a.R, float), ha, np.asarray(b.R, float), hb, d)
+    Ra, Rb = np.asarray(a.R, float), np.asarray(b.R, float)
+    return bool(_shrunk_boxes_overlap(a.shape, b.shape, t, Ra[None], Rb[None], d[None])[0])  # type: ignore[arg-type]
+
+
+def _shrunk_boxes_overlap(
+    a: Box, b: Box, t: float, Ra: np.ndarray, Rb: np.ndarray, d: np.ndarray
+) -> np.ndarray:
+    """Do boxes a and b, shrunk by t on every side, overlap in each of N placements (boxes_overlap_many)? None does
+    where a side shrinks to nothing."""
+    ha, hb = _shrunk(a, t), _shrunk(b, t)
+    if ha is None or hb is None:
+        return np.zeros(len(d), bool)
+    return boxes_overlap_many(Ra, ha, Rb, hb, d)
 
 
 def _halfspaces(p: Placed, sides: int, inscribed: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -227,12 +232,9 @@ def hinged_pairs_feasible(
     a, b = shapes
     if not (isinstance(a, Box) and isinstance(b, Box)) or not len(R1s):
         return [feasible(hinged_pair(shapes, R1, R2, hinges)) for R1, R2 in zip(R1s, R2s)]
-    t = tolerance(a, b)
-    ha, hb = _shrunk(a, t), _shrunk(b, t)
-    if ha is None or hb is None:
-        return [True] * len(R1s)
     R1, R2 = (np.asarray(Rs, float).reshape(-1, 3, 3) for Rs in (R1s, R2s))
-    return [not bool(x) for x in boxes_overlap_many(R1, ha, R2, hb, _centre_offset(R1, R2, hinges))]
+    overlap = _shrunk_boxes_overlap(a, b, tolerance(a, b), R1, R2, _centre_offset(R1, R2, hinges))
+    return [not bool(x) for x in overlap]
 
 
 def chain_placed(
