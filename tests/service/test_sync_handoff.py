@@ -1,6 +1,7 @@
 """Honest budgets (issue 18): a synchronous solve that runs past its wait goes on as a job, answered 202 + Location.
 
-Real `orbeq serve` processes. With ORBEQ_SYNC_SECONDS shrunk below a generic two-body solve (about a second), the
+Real `orbeq serve` processes. With ORBEQ_SYNC_SECONDS shrunk to 0.3 s, well below the solve of a point with
+20-digit rationals (about 3 s on this 2-core machine; a generic point with small rationals takes 0.3 s now), the
 request is admitted (its estimate is within the budget), runs past the wait and is answered 202 with the job's URL;
 the job finishes with exactly the answer a synchronous run gives, after one solve only (the metrics count the child
 processes by purpose), and the Python client follows the 202 by itself. A cancel kills the handed-off solve.
@@ -19,7 +20,16 @@ from servers import poll_job, running_server, server_env
 from orbeq.client import Client
 
 PATH = "/v1/two-body/equilibria"
-GENERIC = {"dimensionless": {"m1": "27/10", "m2": "3/7", "n1": "2/9", "n2": "8/5"}}
+DIGITS = "12345678901234567890"
+GENERIC = {
+    "dimensionless": {
+        "m1": f"{DIGITS}7/{DIGITS}1",
+        "m2": f"{DIGITS}3/{DIGITS}9",
+        "n1": f"{DIGITS}1/{DIGITS}3",
+        "n2": "5/7",
+    }
+}
+"""A generic point whose solve (about 3 s, its rationals' 20 digits) runs well past the shrunk wait of 0.3 s."""
 
 
 def timeless(answer: dict) -> dict:
@@ -36,7 +46,7 @@ def children_started(url: str) -> dict[str, float]:
 
 @pytest.fixture(scope="module")
 def synchronous_answer(tmp_path_factory):
-    """The generic point answered synchronously by a server with the default wait."""
+    """The point answered synchronously by a server with the default wait."""
     folder = tmp_path_factory.mktemp("sync")
     env = server_env(folder / "orbeq.sqlite3", ORBEQ_STORE_RESULTS="0", ORBEQ_CALIBRATE="0")
     with running_server(env, folder / "server.log") as (_proc, url):
