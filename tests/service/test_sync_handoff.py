@@ -1,8 +1,8 @@
 """Honest budgets (issue 18): a synchronous solve that runs past its wait goes on as a job, answered 202 + Location.
 
-Real `orbeq serve` processes. With ORBEQ_SYNC_SECONDS shrunk to 0.3 s, well below the solve of a point with
-20-digit rationals (about 3 s on this 2-core machine; a generic point with small rationals takes 0.3 s now), the
-request is admitted (its estimate is within the budget), runs past the wait and is answered 202 with the job's URL;
+Real `orbeq serve` processes. With ORBEQ_SYNC_SECONDS shrunk to 0.05 s, well below the solve of a point with 60-digit
+rationals close to two bifurcations (about 1.2 s on this 2-core machine), the request is admitted (its estimate is
+within the budget, raised for it), runs past the wait and is answered 202 with the job's URL;
 the job finishes with exactly the answer a synchronous run gives, after one solve only (the metrics count the child
 processes by purpose), and the Python client follows the 202 by itself. A cancel kills the handed-off solve.
 """
@@ -20,8 +20,10 @@ from servers import poll_job, running_server, server_env
 from orbeq.client import Client
 
 PATH = "/v1/two-body/equilibria"
-DIGITS = "12345678901234567890"
-GENERIC = {
+
+
+DIGITS = ("1234567890" * 6)[:59]
+SLOW_POINT = {
     "dimensionless": {
         "m1": f"{DIGITS}7/{DIGITS}1",
         "m2": f"{DIGITS}3/{DIGITS}9",
@@ -29,7 +31,13 @@ GENERIC = {
         "n2": "5/7",
     }
 }
-"""A generic point whose solve (about 3 s, its rationals' 20 digits) runs well past the shrunk wait of 0.3 s."""
+"""About the slowest point the schema admits: 60-digit rationals (schemas.exact.MAX_DIGITS) within 1e-59 of the
+bifurcations m1 = 1 and n1 = 1, where the balls need 1e-240 before the Jacobian proves each point simple. Its solve
+takes about 1.2 s here, 25 times WAIT."""
+WAIT = "0.05"
+"""ORBEQ_SYNC_SECONDS of the servers that hand off: a fresh solve of any point takes longer (0.15 s of CPU at least)."""
+BUDGET = "100000"
+"""ORBEQ_SYNC_BUDGET: the estimate of a solve with 60-digit rationals passes the default budget."""
 
 
 def timeless(answer: dict) -> dict:
@@ -48,9 +56,11 @@ def children_started(url: str) -> dict[str, float]:
 def synchronous_answer(tmp_path_factory):
     """The point answered synchronously by a server with the default wait."""
     folder = tmp_path_factory.mktemp("sync")
-    env = server_env(folder / "orbeq.sqlite3", ORBEQ_STORE_RESULTS="0", ORBEQ_CALIBRATE="0")
+    env = server_env(
+        folder / "orbeq.sqlite3", ORBEQ_STORE_RESULTS="0", ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET=BUDGET
+    )
     with running_server(env, folder / "server.log") as (_proc, url):
-        answer = httpx.post(url + PATH, json=GENERIC, timeout=120)
+        answer = httpx.post(url + PATH, json=SLOW_POINT, timeout=120)
         assert answer.status_code == 200, answer.text
         return timeless(answer.json())
 
@@ -58,11 +68,13 @@ def synchronous_answer(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_a_solve_past_the_wait_becomes_a_job_with_the_same_answer_and_one_solve(tmp_path, synchronous_answer):
-    env = server_env(tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0")
+    env = server_env(
+        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS=WAIT, ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET=BUDGET
+    )
     with running_server(env, tmp_path / "server.log") as (_proc, url):
         before = children_started(url)
         start = time.perf_counter()
-        answer = httpx.post(url + PATH, json=GENERIC, timeout=60)
+        answer = httpx.post(url + PATH, json=SLOW_POINT, timeout=60)
         waited = time.perf_counter() - start
         assert answer.status_code == 202, answer.text
         assert waited < 5, waited
@@ -77,10 +89,10 @@ def test_a_solve_past_the_wait_becomes_a_job_with_the_same_answer_and_one_solve(
         assert after["request"] - before.get("request", 0) == 1, (before, after)
         assert after["job"] == before.get("job", 0), "the job ran the solve a second time"
         # the same request again: the job's answer is served from the store, and as a job it is that job
-        again = httpx.post(url + PATH, json=GENERIC, timeout=60)
+        again = httpx.post(url + PATH, json=SLOW_POINT, timeout=60)
         assert again.status_code == 200 and again.headers.get("x-orbeq-stored") == "true"
         assert again.json() == done["result"]
-        submitted = httpx.post(url + "/v1/jobs", json={"path": PATH, "request": GENERIC}, timeout=30)
+        submitted = httpx.post(url + "/v1/jobs", json={"path": PATH, "request": SLOW_POINT}, timeout=30)
         assert submitted.json()["id"] == job_id
         assert children_started(url)["request"] == after["request"]
 
@@ -89,11 +101,15 @@ def test_a_solve_past_the_wait_becomes_a_job_with_the_same_answer_and_one_solve(
 @pytest.mark.timeout(300)
 def test_the_client_follows_the_202_to_the_answer(tmp_path, synchronous_answer):
     env = server_env(
-        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0", ORBEQ_STORE_RESULTS="0"
+        tmp_path / "orbeq.sqlite3",
+        ORBEQ_SYNC_SECONDS=WAIT,
+        ORBEQ_CALIBRATE="0",
+        ORBEQ_STORE_RESULTS="0",
+        ORBEQ_SYNC_BUDGET=BUDGET,
     )
     with running_server(env, tmp_path / "server.log") as (_proc, url):
         orbeq = Client(url, poll=0.2)
-        assert timeless(orbeq.post(PATH, GENERIC, progress=False)) == synchronous_answer
+        assert timeless(orbeq.post(PATH, SLOW_POINT, progress=False)) == synchronous_answer
         started = children_started(url)
         assert started["request"] == 1 and started["job"] == 0, started
 
@@ -101,15 +117,11 @@ def test_the_client_follows_the_202_to_the_answer(tmp_path, synchronous_answer):
 @pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_cancelling_a_handed_off_job_kills_its_solve(tmp_path):
-    big = "1234567890123456789012345678901234567"  # a slower solve: 37-digit rationals
-    hostile = {
-        "dimensionless": {"m1": f"{big}7/{big}1", "m2": f"{big}3/{big}9", "n1": f"{big}1/{big}3", "n2": "5/7"}
-    }
     env = server_env(
-        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS="0.3", ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET="100000"
+        tmp_path / "orbeq.sqlite3", ORBEQ_SYNC_SECONDS=WAIT, ORBEQ_CALIBRATE="0", ORBEQ_SYNC_BUDGET=BUDGET
     )
     with running_server(env, tmp_path / "server.log") as (proc, url):
-        answer = httpx.post(url + PATH, json=hostile, timeout=60)
+        answer = httpx.post(url + PATH, json=SLOW_POINT, timeout=60)
         assert answer.status_code == 202, answer.text
         job_id = answer.json()["id"]
         server = psutil.Process(proc.pid)
