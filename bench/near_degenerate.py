@@ -48,8 +48,15 @@ PHYSICAL = {
     ),
     "twin bodies": (HingedBody(F(500), BUS, F(1)), HingedBody(F(500), BUS, F(-1))),
 }
+DIGITS = ("1234567890" * 6)[:59]
 DIMENSIONLESS = {
     "m1 = 1 exactly": ("1", "-7/10", "1/2", "17/10"),
+    "m1, m2, n1 within 1e-59 of 1": (
+        f"{DIGITS}7/{DIGITS}1",
+        f"{DIGITS}3/{DIGITS}9",
+        f"{DIGITS}1/{DIGITS}3",
+        "5/7",
+    ),
     "m1 m2 = 4 exactly": ("8/3", "3/2", "2/5", "-7/3"),
     "n1 m2 = -1 exactly": ("1/2", "5/3", "-3/5", "7/4"),
     "m1 m2 = 1, n1 = -m1 (D3 = 0)": ("3/5", "5/3", "-3/5", "7/4"),

@@ -28,6 +28,7 @@ from groebner.exact import ExactPoint, NotZeroDimensional, precision, representa
 from groebner.isolated import TooManyPieces, separate
 from groebner.linear import (
     AffineBlock,
+    Elimination,
     affine_block,
     affine_variables,
     cramer_rows,
@@ -140,22 +141,10 @@ def _points_by_rows(
         return _plain(Q, target)
     E = eliminate_rows(base, block, rows)
     try:
-        main = solve_zero_dimensional(E.system, nvars=len(E.keep), nonzero=True, target=target)
-        points = []
-        for p in main.points:
-            with precision(max(WORKING_BITS, 2 * main.bits)):
-                values = substitute_back(E, list(p.values), base.nvars)
-            if values is None:
-                return _plain(Q, target)
-            z = [values[i] for i in E.eliminated]
-            if any(v.contains(0) for v in z):
-                if all(v.real == 0 and v.imag == 0 for v in z if v.contains(0)):
-                    continue  # exactly outside the stratum (cannot happen with balls; kept for clarity)
-                return _plain(Q, target)  # z_i = 0 not decided: solve without elimination
-            if p.real:
-                values = [flint.acb(v.real) for v in values]
-            points.append(ExactPoint(tuple(values), p.multiplicity, p.real))
-        degree = sum(p.multiplicity for p in points)
+        substituted = _substituted(E, base.nvars, target)
+        if substituted is None:
+            return _plain(Q, target)
+        points, degree = substituted
         earlier: list[Polynomial] = []
         for phi in E.factors:
             f = from_mpoly_in(phi, E.keep, base.nvars)
@@ -169,6 +158,42 @@ def _points_by_rows(
     except NotZeroDimensional:
         return _plain(Q, target)
     return points, degree
+
+
+def _substituted(E: Elimination, n: int, target: float) -> tuple[list[ExactPoint], int] | None:
+    """The eliminated system's points with z = A_0(w)^-1 b_0(w) substituted back and proven nonzero, and their degree;
+    None when that is not decided (A_0(w) not proven invertible, or a z_i whose ball holds 0) at the precision of
+    `target` squared REFINEMENTS times, where only the route without elimination decides (a z_i exactly 0)."""
+    for _ in range(REFINEMENTS + 1):
+        main = solve_zero_dimensional(E.system, nvars=len(E.keep), nonzero=True, target=target)
+        backs = [_back(E, n, p, main.bits) for p in main.points]
+        if all(b is not None for b in backs):
+            points = [q for b in backs if b is not None for q in b]
+            return points, sum(q.multiplicity for q in points)
+        target *= target
+    return None
+
+
+REFINEMENTS = 3
+"""How often an eliminated system's points are refined (their target squared: 1e-60, 1e-120, 1e-240) when ball
+arithmetic loses z or A_0(w)'s invertibility to cancellation: w of 20-digit rationals near a bifurcation gives
+|z| ~ 1e19 and radii ~ 1e4 at 1e-30, and the route without elimination took 2.2 s there where refining takes ms.
+The representation is kept (groebner.exact), so a refinement costs only the roots' isolation."""
+
+
+def _back(E: Elimination, n: int, p: ExactPoint, bits: int) -> tuple[ExactPoint, ...] | None:
+    """One point of the eliminated system with its z substituted back: (point,) with z proven nonzero, () with a z
+    exactly 0 (outside the stratum), None when not decided."""
+    with precision(max(WORKING_BITS, 2 * bits)):
+        values = substitute_back(E, list(p.values), n)
+    if values is None:
+        return None
+    z = [values[i] for i in E.eliminated if values[i].contains(0)]
+    if z:
+        return () if all(v.real == 0 and v.imag == 0 for v in z) else None
+    if p.real:
+        values = [flint.acb(v.real) for v in values]
+    return (ExactPoint(tuple(values), p.multiplicity, p.real),)
 
 
 def inconsistent(system: System) -> bool:
