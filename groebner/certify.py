@@ -190,27 +190,10 @@ def pairwise_disjoint(
     window = (reach + float(reach.max()) + slack + float(slack.max())) * (1 + 2.0**-40)
     ends = np.searchsorted(proj, proj + window, side="right")
     for i in np.nonzero(ends > np.arange(1, len(points) + 1))[0]:
-        for j in range(i + 1, int(ends[i])):
-            d_re = np.abs(mids[j].real - mids[i].real)
-            d_im = np.abs(mids[j].imag - mids[i].imag)
-            if not np.any((d_re > rads[i] + rads[j]) | (d_im > rads[i] + rads[j])):
-                return False
-    return True
-    mids = np.array([p.midpoint for p in points])
-    rads = np.array([p.radius for p in points]) + 1e-300
-    flat = np.concatenate([mids.real, mids.imag], axis=1)
-    w = np.random.default_rng(7).uniform(0.5, 1.5, flat.shape[1])
-    proj = flat @ w
-    reach = np.concatenate([rads, rads], axis=1) @ w
-    order = np.argsort(proj)
-    proj, reach, mids, rads = proj[order], reach[order], mids[order], rads[order]
-    top = float(reach.max())
-    for i in range(len(points)):
-        j = i + 1
-        while j < len(points) and proj[j] - proj[i] <= reach[i] + top:
-            d_re = np.abs(mids[j].real - mids[i].real)
-            d_im = np.abs(mids[j].imag - mids[i].imag)
-            if not np.any((d_re > rads[i] + rads[j]) | (d_im > rads[i] + rads[j])):
-                return False
-            j += 1
+        partners = slice(i + 1, int(ends[i]))  # every box of i's window at once
+        d_re = np.abs(mids[partners].real - mids[i].real)
+        d_im = np.abs(mids[partners].imag - mids[i].imag)
+        reach_sum = rads[partners] + rads[i]
+        if not np.all(np.any((d_re > reach_sum) | (d_im > reach_sum), axis=1)):
+            return False
     return True
