@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import cast
 
 import flint
 
@@ -59,8 +60,15 @@ def _power_product(values: Sequence[Fraction], exponents: Sequence[int]) -> Frac
     return out
 
 
-def eliminants(ps: ParametricSystem, zero: Pattern) -> tuple[Polynomial, ...]:
+def eliminants(
+    ps: ParametricSystem, zero: Pattern, limits: tuple[int, int, int] | None = None
+) -> tuple[Polynomial, ...]:
     """Generators of J_S ∩ Q[p] for the zero pattern S (polynomials in the parameters), from a lex basis of J_S.
+
+    With `limits` (basis length, polynomial length, coefficient bits) Buchberger's algorithm stops where FLINT's
+    buchberger_naive does with them: the generators so far still generate J_S, so those in the parameters alone are
+    still in J_S ∩ Q[p] (each proves the stratum empty where it is not 0), though maybe not all of them. The limits
+    bound the work by the input alone, where a time limit would make the result depend on the machine's load.
 
     >>> f = Polynomial.from_terms({(1, 1): Fraction(1), (0, 0): Fraction(-1)})  # p x - 1: x = 0 needs -1 = 0
     >>> eliminants(ParametricSystem(("x",), ("p",), (f,)), (0,))[0].terms
@@ -79,7 +87,11 @@ def eliminants(ps: ParametricSystem, zero: Pattern) -> tuple[Polynomial, ...]:
         if j not in zero:
             sat *= gens[j]
     polys.append(sat - 1)
-    basis = flint.fmpz_mpoly_vec(polys, ctx).buchberger_naive()
+    vec = flint.fmpz_mpoly_vec(polys, ctx)
+    if limits is None:
+        basis = vec.buchberger_naive()
+    else:  # (the generators so far, whether they are a basis): the type stubs do not know the limits
+        basis, _ = cast(tuple[flint.fmpz_mpoly_vec, bool], vec.buchberger_naive(limits=limits))
     out = []
     for g in basis:
         monoms = g.monoms()

@@ -60,7 +60,7 @@ def two_body_family() -> ParametricSystem:
 
 
 def _learned() -> dict:
-    """The eliminants of the strata empty at every LEARNING_POINTS (a few seconds, once per machine)."""
+    """The eliminants of the strata empty at every LEARNING_POINTS (about 30 s of CPU, once per machine)."""
     empty: list[tuple[int, ...]] | None = None
     for point in LEARNING_POINTS:
         system = two_body_system(dimensionless_coefficients(*point))
@@ -72,17 +72,25 @@ def _learned() -> dict:
     return Emptiness(family, tuple((z, g) for z, g in found if g)).to_dict()
 
 
-ELIMINANT_SECONDS = 2.0
-"""A pattern whose lex basis takes longer is left to be solved at each point (e.g. a22 = a32 = b21 = 0)."""
+ELIMINANT_LIMITS = (2000, 300, 2000)
+"""Where a pattern's lex basis stops (basis length, polynomial length, coefficient bits; groebner.parametric): the
+eliminants learned are a function of the family alone. Within them 44 of the 51 patterns empty at LEARNING_POINTS
+find eliminants (2 of them complete bases, 1.1-1.7 s; the stopped ones 0.5-3.7 s), 27 s of CPU in all. A time
+limit of 2 s decided before: (0, 6) takes 1.7-2.1 s, and whether it was learned (36 or 37 strata ruled out at a
+point, in the answer's notes) depended on how busy the machine was while it learned."""
+
+ELIMINANT_SECONDS = 60.0
+"""A guard only, against a machine far slower than this one: within ELIMINANT_LIMITS every pattern stops in 4 s."""
 
 
 def _eliminants_within(family: ParametricSystem, zero: tuple[int, ...], seconds: float) -> tuple:
-    """`eliminants(family, zero)` in a forked child (FLINT cannot be interrupted), () if it takes over `seconds`."""
+    """`eliminants(family, zero, ELIMINANT_LIMITS)` in a forked child (FLINT cannot be interrupted), () if it takes
+    over `seconds`."""
     import multiprocessing
 
     ctx = multiprocessing.get_context("fork")
     receive, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=lambda: send.send(eliminants(family, zero)), daemon=True)
+    child = ctx.Process(target=lambda: send.send(eliminants(family, zero, ELIMINANT_LIMITS)), daemon=True)
     child.start()
     try:
         return receive.recv() if receive.poll(seconds) else ()

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import random
 from fractions import Fraction as F
+from functools import cache
 
+import sympy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from groebner import solve
+from groebner.parametric import eliminants
 from groebner.strata import sign_symmetries, solve_stratum
 from mechanics.core.parameters import dimensionless_coefficients
 from mechanics.two_body.family import emptiness, family_point, parameter_values, two_body_family
@@ -55,3 +58,38 @@ def test_answers_are_the_same_without_the_eliminants():
         key = lambda p: [(v.real, v.imag) for v in p.midpoint]  # noqa: E731
         assert sorted(map(key, a.points)) == sorted(map(key, b.points))
         assert (a.complete, a.degree, a.complex_count) == (b.complete, b.degree, b.complex_count)
+
+
+@cache
+def _complete_eliminants(zero: tuple[int, ...]) -> tuple:
+    """The parameters' part of a complete lex basis of J_S, as sympy polynomials: a Groebner basis of J_S ∩ Q[p]."""
+    return tuple(_as_sympy(g) for g in eliminants(two_body_family(), zero))
+
+
+def _as_sympy(g):
+    p = sympy.symbols(two_body_family().parameters)
+    return sum(
+        sympy.Rational(c.numerator, c.denominator) * sympy.Mul(*(s**e for s, e in zip(p, m)))
+        for m, c in g.terms
+    )
+
+
+@given(st.integers(250, 1200), st.integers(30, 500), st.integers(200, 2000))
+@settings(max_examples=10, deadline=None)
+def test_a_stopped_basis_gives_eliminants_of_the_ideal(ideal, length, bits):
+    """eliminants stopped at limits (groebner.parametric, as the family learns them) give polynomials of J_S ∩ Q[p]:
+    each reduces to 0 by the complete lex basis' part in the parameters (the Elimination Theorem). For the pattern
+    (3, 9) the complete basis takes 0.7 s, and runs stopped at these limits find 2 or 3 eliminants."""
+    complete = _complete_eliminants((3, 9))
+    found = eliminants(two_body_family(), (3, 9), (ideal, length, bits))
+    for g in found:
+        _, remainder = sympy.reduced(
+            _as_sympy(g), complete, *sympy.symbols(two_body_family().parameters), order="lex"
+        )
+        assert remainder == 0, g
+
+
+def test_stopped_bases_find_eliminants():
+    """The test above is not empty: a run stopped early still finds eliminants, and none is a mere multiple of 1."""
+    found = eliminants(two_body_family(), (3, 9), (300, 50, 500))
+    assert found and all(g.terms and any(any(m) for m, _ in g.terms) for g in found)
