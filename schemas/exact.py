@@ -26,8 +26,13 @@ def parse_exact(value: Any) -> Fraction:
         result = Fraction(repr(value))
     elif isinstance(value, str):
         text = value.strip()
-        if not text or len(text) > 2 * MAX_DIGITS + 8:
+        if not text:
             raise ValueError("expected a rational such as '3/10' or a decimal such as '0.3'")
+        if len(text) > 2 * MAX_DIGITS + 8:
+            raise ValueError(
+                f"too long ({len(text)} characters): a rational has at most {MAX_DIGITS} digits in numerator and "
+                "denominator"
+            )
         exponent = re.search(r"[eE]\s*([-+]?\d+)", text)
         if exponent and abs(int(exponent.group(1))) > MAX_DIGITS:
             raise ValueError(f"exponent too large: at most {MAX_DIGITS}")

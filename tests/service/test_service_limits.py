@@ -239,6 +239,14 @@ def test_bodies_over_the_limit_are_refused_before_reading(db):
         assert jobs.status_code == 413
 
 
+@pytest.mark.parametrize("q", ["1" * 61, "1/" + "3" * 61, "1" * 60 + "/" + "7" * 70, "0." + "1" * 200])
+def test_a_rational_of_too_many_digits_is_refused_saying_the_limit(db, q):
+    settings = settings_for(db, run_jobs=False)
+    with TestClient(build_app(settings), raise_server_exceptions=False) as c:
+        answer = c.post("/v1/test/echo", json={"q": q})
+    assert answer.status_code == 422 and "at most 60 digits" in answer.text, answer.text
+
+
 def test_errors_quote_a_short_prefix_of_the_input(db):
     settings = settings_for(db, run_jobs=False)
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
