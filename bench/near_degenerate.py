@@ -17,6 +17,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from groebner import solve  # noqa: E402
+from groebner.certify import TooClose  # noqa: E402
 from mechanics.core.parameters import (  # noqa: E402
     HingedBody,
     Inertia,
@@ -51,6 +52,8 @@ PHYSICAL = {
 DIGITS = ("1234567890" * 6)[:59]
 DIMENSIONLESS = {
     "m1 = 1 exactly": ("1", "-7/10", "1/2", "17/10"),
+    "m1 m2 = 4 + 1e-20, n = (2/5, -7/3)": ("2", f"{2 * 10**20 + 1}/{10**20}", "2/5", "-7/3"),
+    "m1 m2 = 4 + 1e-40 (refused)": ("2", f"{2 * 10**40 + 1}/{10**40}", "2/5", "-7/3"),
     "m1, m2, n1 within 1e-59 of 1": (
         f"{DIGITS}7/{DIGITS}1",
         f"{DIGITS}3/{DIGITS}9",
@@ -70,7 +73,14 @@ def main() -> int:
     designs |= {name: dimensionless_coefficients(*(F(v) for v in m)) for name, m in DIMENSIONLESS.items()}
     for name, c in designs.items():
         start = time.process_time()
-        r = solve_two_body(c)
+        try:
+            r = solve_two_body(c)
+        except TooClose as exc:
+            print(
+                f"{name:32s} {time.process_time() - start:6.2f} s CPU  refused: {str(exc)[:90]}...",
+                flush=True,
+            )
+            continue
         seconds = time.process_time() - start
         line = (
             f"{name:32s} {seconds:6.2f} s CPU  real {len(r.equilibria):4d}  complete {r.complete}  "

@@ -10,7 +10,9 @@ coordinate holds a non-real solution.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
+from itertools import islice
 from typing import Any
 
 import flint
@@ -163,19 +165,57 @@ def from_ball(
     return CertifiedPoint(tuple(mids), tuple(rads), real, zeros, -1, multiplicity)
 
 
+class TooClose(ValueError):
+    """Distinct solutions whose boxes in doubles still meet: closer than a double tells apart (about 1e-16 relative),
+    so that as doubles they would be listed twice. An honest limit of the answer's form, not a wrong answer."""
+
+
+def refuse_if_too_close(points: list[CertifiedPoint], balls: list[tuple[flint.acb, ...]]) -> None:
+    """TooClose when some boxes meet and the balls (in working precision) of every such pair are disjoint: the
+    solutions are distinct, and only their doubles coincide. A pair whose balls meet too is left to the checks
+    (groebner.invariants), as the contradiction it is."""
+    pairs = list(islice(meeting_pairs(points), 1000))
+    if not pairs or not all(_balls_apart(balls[i], balls[j]) for i, j in pairs):
+        return
+    gap = min(_relative_gap(balls[i], balls[j]) for i, j in pairs)
+    raise TooClose(
+        f"{len(pairs)} pair(s) of distinct solutions agree to double precision (the closest {gap:.1e} apart, "
+        "relative), so that in doubles they would be listed twice: the parameters lie very near a bifurcation, where "
+        "solutions merge (within about the square of that distance). Solve at the bifurcation itself, with its exact "
+        "values, or farther from it"
+    )
+
+
+def _balls_apart(a: tuple[flint.acb, ...], b: tuple[flint.acb, ...]) -> bool:
+    return any(not u.overlaps(v) for u, v in zip(a, b))
+
+
+def _relative_gap(a: tuple[flint.acb, ...], b: tuple[flint.acb, ...]) -> float:
+    return max(float(abs(u - v).mid()) / (1 + float(abs(u).mid())) for u, v in zip(a, b))
+
+
 def pairwise_disjoint(
     points: list[CertifiedPoint], mids: np.ndarray | None = None, rads: np.ndarray | None = None
 ) -> bool:
-    """True when no two certified boxes meet, so they hold distinct solutions.
+    """True when no two certified boxes meet, so they hold distinct solutions (`meeting_pairs` finds none).
+
+    `mids` and `rads`: the points' midpoints and radii as arrays, when the caller has them.
+    """
+    return next(meeting_pairs(points, mids, rads), None) is None
+
+
+def meeting_pairs(
+    points: list[CertifiedPoint], mids: np.ndarray | None = None, rads: np.ndarray | None = None
+) -> Iterator[tuple[int, int]]:
+    """The pairs (i, j) of points whose certified boxes meet, lazily.
 
     Boxes are sorted by a projection p(x) = w . x; two boxes can meet only if their projections are within the sum
     of their reaches |w| . r, widened by the rounding of the floating projections (at most gamma_m |w| . |x| each,
     m terms: Higham, Accuracy and Stability of Numerical Algorithms, 3.1). Each box's window of possible partners is
-    found by one binary search for all boxes at once; only boxes with a partner in it are compared. `mids` and `rads`:
-    the points' midpoints and radii as arrays, when the caller has them.
+    found by one binary search for all boxes at once, and compared with the box in one step.
     """
     if len(points) < 2:
-        return True
+        return
     mids = np.array([p.midpoint for p in points], dtype=complex) if mids is None else mids
     rads = (np.array([p.radius for p in points], dtype=float) if rads is None else rads) + 1e-300
     flat = np.concatenate([mids.real, mids.imag], axis=1)
@@ -194,6 +234,6 @@ def pairwise_disjoint(
         d_re = np.abs(mids[partners].real - mids[i].real)
         d_im = np.abs(mids[partners].imag - mids[i].imag)
         reach_sum = rads[partners] + rads[i]
-        if not np.all(np.any((d_re > reach_sum) | (d_im > reach_sum), axis=1)):
-            return False
-    return True
+        apart = np.any((d_re > reach_sum) | (d_im > reach_sum), axis=1)
+        for j in np.nonzero(~apart)[0]:
+            yield int(order[i]), int(order[i + 1 + j])

@@ -32,7 +32,7 @@ import flint
 import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
-from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint
+from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint, refuse_if_too_close
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.exact import NotZeroDimensional, precision
@@ -555,6 +555,7 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
         points, exact, doubt, where = _collected(strata)
         orbit = _orbits(points, group)
         simple = _simple_orbits(compiled, exact, orbit, target)
+    refuse_if_too_close(points, [e.values for e in exact])
     notes: list[str] = [
         f"exact: {len(strata)} strata by zero pattern, each solved by a rational univariate representation"
     ]

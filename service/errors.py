@@ -25,6 +25,7 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 
+from groebner.certify import TooClose
 from service.budget import UseAJob
 from service.jobs import JOBS_PATH
 
@@ -82,6 +83,10 @@ def install_error_handlers(app: FastAPI) -> None:
                 }
             ),
         )
+
+    @app.exception_handler(TooClose)
+    async def _too_close(request: Request, exc: TooClose) -> JSONResponse:
+        return JSONResponse(status_code=422, content={"detail": f"no answer at these parameters: {exc}"})
 
     @app.exception_handler(Exception)
     async def _bug(request: Request, exc: Exception) -> JSONResponse:

@@ -15,7 +15,7 @@ import sympy
 from hypothesis import given, settings
 
 from groebner.basis import groebner_basis
-from groebner.certify import CertifiedPoint, krawczyk, pairwise_disjoint
+from groebner.certify import CertifiedPoint, krawczyk, meeting_pairs, pairwise_disjoint
 from groebner.decompose import split
 from groebner.evaluate import CompiledSystem, derivative
 from groebner.exact import multiplication_matrix, solve_zero_dimensional
@@ -118,8 +118,9 @@ def test_pairwise_disjoint_is_every_pair_compared(centres, members):
         x, y = centres[k % len(centres)]
         z = complex(x + shift, y - shift if conj else y + shift)
         points.append(CertifiedPoint((z, complex(y, x)), (radius, radius), False))
-    brute = not any(_meet(p, q) for i, p in enumerate(points) for q in points[i + 1 :])
-    assert pairwise_disjoint(points) == brute
+    pairs = {(i, j) for i, p in enumerate(points) for j, q in enumerate(points) if i < j and _meet(p, q)}
+    assert pairwise_disjoint(points) == (not pairs)
+    assert {tuple(sorted(ij)) for ij in meeting_pairs(points)} == pairs
 
 
 # zero patterns, sign groups, quotients ---------------------------------------------------------
