@@ -172,7 +172,9 @@ def zero_modes(H: Sequence[Sequence[Any]], ev: HessianEvidence, names: Sequence[
         X, nullity = num.nullspace()
         out = []
         for c in range(nullity):
-            v = np.array([float(int(X[i, c])) for i in range(n)])
+            column = [int(X[i, c]) for i in range(n)]
+            top = max(abs(x) for x in column) or 1
+            v = np.array([x / top for x in column])  # exact integers scaled first: they may pass the doubles' range
             out.append({"exact": True, "direction": labelled(v, names)})
         return tuple(out)
     Hf = np.array([[mid(x) for x in row] for row in H])

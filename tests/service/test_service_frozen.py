@@ -1,4 +1,4 @@
-"""A hostile solve cannot freeze the server: a real `orbeq serve`, a two-body request with 59-digit rationals.
+"""A hostile solve cannot freeze the server: a real `orbeq serve`, a chain request with 60-digit rationals.
 
 Such a solve holds the GIL inside FLINT for minutes. Computed in a child process, it leaves the server free:
 `/healthz` answers within 1 s all along; the synchronous request is killed at its limit (413); as a job it
@@ -19,17 +19,30 @@ import psutil
 import pytest
 from servers import poll_job, running_server, server_env
 
-BIG = "12345678901234567890123456789012345678901234567890123456789"
+BIG = "12345678901234567890123456789012345678901234567890123456"
+
+
+def big(a: int) -> str:
+    """A rational of 60 digits over 57 near the integer a."""
+    return f"{a}{BIG}/{BIG}1"
+
+
+PATH = "/v1/chain/equilibria"
 HOSTILE = {
-    "dimensionless": {
-        "m1": f"{BIG}7/{BIG}1",
-        "m2": f"{BIG}3/{BIG}9",
-        "n1": f"{BIG}1/{BIG}3",
-        "n2": f"{BIG}9/{BIG}7",
-    }
+    "bodies": [
+        {"mass": big(100), "inertia": {"A": big(30), "B": big(40), "C": big(50)}, "next": [big(1), 0, 0]},
+        {
+            "mass": big(60),
+            "inertia": {"A": big(20), "B": big(35), "C": big(45)},
+            "prev": ["-" + big(2), 0, 0],
+        },
+    ]
 }
-for _k, _v in HOSTILE["dimensionless"].items():  # 60 digits each side: the schema's largest
-    assert all(len(p) == 60 for p in _v.split("/"))
+"""Two spatial bodies of seed 001's geometry as a chain, every number of 60 digits (the schema's largest): the
+chain's Groebner basis runs for over 5 minutes (3.5-4.6 s with small numbers). The same bodies through
+/v1/two-body are solved stratum by stratum in seconds, and the two-body engine has no such input left."""
+for _body in HOSTILE["bodies"]:
+    assert all(len(p) <= 60 for v in _body["inertia"].values() for p in v.split("/"))
 
 
 def healthz_seconds(url: str) -> float:
@@ -73,7 +86,7 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
 
         def hostile() -> None:
             start = time.perf_counter()
-            r = httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=60)
+            r = httpx.post(url + PATH, json=HOSTILE, timeout=60)
             answer.update(status=r.status_code, body=r.json(), seconds=time.perf_counter() - start)
 
         thread = threading.Thread(target=hostile)
@@ -88,12 +101,10 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
         with pytest.raises(
             httpx.ReadTimeout
         ):  # a client that gives up: its solve is killed, not left running
-            httpx.post(url + "/v1/two-body/equilibria", json=HOSTILE, timeout=1.5)
+            httpx.post(url + PATH, json=HOSTILE, timeout=1.5)
         wait_until(lambda: not children(proc.pid), 3, "the child of a disconnected client killed")
 
-        job = httpx.post(
-            url + "/v1/jobs", json={"path": "/v1/two-body/equilibria", "request": HOSTILE}, timeout=10
-        ).json()
+        job = httpx.post(url + "/v1/jobs", json={"path": PATH, "request": HOSTILE}, timeout=10).json()
         poll_job(url, job["id"], lambda b: b["state"] == "running", timeout=30)
         wait_until(lambda: children(proc.pid), 10, "the job computing in a child")
         assert worst_healthz(url, 3.0) < 1.0
@@ -115,3 +126,30 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
         assert cancelled["state"] == "cancelled"
         wait_until(lambda: not children(proc.pid), 3, "the cancelled job's child killed")
         assert healthz_seconds(url) < 1.0
+
+
+def test_the_two_body_request_that_froze_the_server_is_answered(tmp_path):
+    """Rationals of 60 digits within 1e-59 of m1 = m2 = n1 = n2 = 1 (this test's hostile input until the strata
+    refined their eliminated systems): answered in seconds, verdicts included (their exact zero modes have integers
+    past the doubles' range)."""
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.settings import Settings
+
+    digits = BIG + "789"
+    body = {
+        "dimensionless": {
+            "m1": f"{digits}7/{digits}1",
+            "m2": f"{digits}3/{digits}9",
+            "n1": f"{digits}1/{digits}3",
+            "n2": f"{digits}9/{digits}7",
+        }
+    }
+    settings = Settings.from_env().with_(
+        db_path=tmp_path / "jobs.sqlite3", store_results=False, sync_budget_seconds=1000.0
+    )  # its estimate (mechanics.two_body.cost, 34 s for 787-bit coefficients) is far above the solve's time now
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
+        answer = c.post("/v1/two-body/equilibria", json=body)
+    assert answer.status_code == 200, answer.text
+    assert answer.json()["complete"] and answer.json()["count"] > 0

@@ -9,6 +9,8 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 from flint import arb
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from rotations import signed_permutation_rotations
 
 from mechanics.core.linearization import potential_coefficients
@@ -302,3 +304,18 @@ def test_three_rods_have_no_energy_stable_equilibrium():
     assert len(eqs) == 56
     coeffs = potential_coefficients(chain)
     assert all(potential_verdict(coeffs, [planar(x) for x in al]).verdict != "stable" for al in eqs)
+
+
+@given(st.integers(300, 2000), st.integers(1, 9))
+@settings(max_examples=20, deadline=None)
+def test_zero_modes_of_huge_exact_kernels_are_unit_directions(digits, a):
+    """An exact kernel vector (N, 1) with N of hundreds of digits (rationals of 60 digits near a bifurcation give
+    such H) is a finite unit direction: its integers are scaled before they become doubles."""
+    from fractions import Fraction
+
+    from mechanics.core.stability import zero_modes
+
+    N = a * 10**digits + 1
+    H = [[Fraction(1), Fraction(-N)], [Fraction(-N), Fraction(N * N)]]  # rank 1, kernel (N, 1)
+    (mode,) = zero_modes(H, None, ("q1", "q2"))  # type: ignore[arg-type]
+    assert mode["exact"] and mode["direction"] == {"q1": 1.0}
