@@ -172,9 +172,10 @@ def zero_modes(H: Sequence[Sequence[Any]], ev: HessianEvidence, names: Sequence[
         X, nullity = num.nullspace()
         out = []
         for c in range(nullity):
+            # exact integers, maybe past the doubles' range: scaled first
             column = [int(X[i, c]) for i in range(n)]
             top = max(abs(x) for x in column) or 1
-            v = np.array([x / top for x in column])  # exact integers scaled first: they may pass the doubles' range
+            v = np.array([x / top for x in column])
             out.append({"exact": True, "direction": labelled(v, names)})
         return tuple(out)
     Hf = np.array([[mid(x) for x in row] for row in H])
