@@ -32,7 +32,14 @@ import flint
 import numpy as np
 
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
-from groebner.certify import CertifiedPoint, certify, from_ball, pairwise_disjoint, refuse_if_too_close
+from groebner.certify import (
+    CertifiedPoint,
+    certify,
+    from_ball,
+    meeting_pairs,
+    pairwise_disjoint,
+    refuse_if_too_close,
+)
 from groebner.decompose import describe, split
 from groebner.evaluate import CompiledSystem, newton
 from groebner.exact import NotZeroDimensional, precision
@@ -214,12 +221,18 @@ def _disjoint(compiled: CompiledSystem, points: list[CertifiedPoint]) -> list[Ce
     box holding both (the same solution twice); when it cannot, neither is listed (the answer is then incomplete)."""
     from groebner.certify import krawczyk
 
+    meets: dict[int, set[int]] = {}
+    for i, j in meeting_pairs(points):
+        meets.setdefault(i, set()).add(j)
+        meets.setdefault(j, set()).add(i)
     kept: list[CertifiedPoint] = []
+    at: list[int] = []  # the index in `points` of each kept box
     dropped: set[int] = set()
-    for p in points:
-        clash = [k for k, q in enumerate(kept) if k not in dropped and not pairwise_disjoint([p, q])]
+    for i, p in enumerate(points):
+        clash = [k for k, j in enumerate(at) if k not in dropped and j in meets.get(i, ())]
         if not clash:
             kept.append(p)
+            at.append(i)
             continue
         for k in clash:
             q = kept[k]
