@@ -237,3 +237,17 @@ def meeting_pairs(
         apart = np.any((d_re > reach_sum) | (d_im > reach_sum), axis=1)
         for j in np.nonzero(~apart)[0]:
             yield int(order[i]), int(order[i + 1 + j])
+
+
+@dataclass(frozen=True)
+class Completeness:
+    """How the answer's completeness was settled: the bound N on isolated solutions (with multiplicity), how N is
+    known, how many distinct solutions are certified, and whether that is a proof (certified == N, N proven)."""
+
+    method: str
+    """'groebner' (the degree of the ideal over Q), 'bezout' (the product of the degrees), 'generic-count' (N
+    from a generic member of the family, by monodromy: evidence, not a proof)."""
+    bound: int | None
+    certified: int
+    proven: bool
+    evidence: str

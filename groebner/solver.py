@@ -34,6 +34,7 @@ import numpy as np
 from groebner.basis import GroebnerBasis, QuotientTooLarge, groebner_basis
 from groebner.certify import (
     CertifiedPoint,
+    Completeness,
     certify,
     from_ball,
     meeting_pairs,
@@ -76,6 +77,8 @@ class Solutions:
     """'strata' (exact, by zero pattern and rational univariate representation) or 'basis' (whole ideal, Krawczyk)."""
     isolated_complete: bool | None = None
     """Every isolated solution is listed (proven); with families, `complete` is False (no deg I) but this may hold."""
+    completeness: Completeness | None = None
+    """How completeness was settled (the homotopy engine's record; None: by the degree of the ideal)."""
 
     @property
     def every_isolated_listed(self) -> bool:

@@ -1,0 +1,134 @@
+"""Krawczyk's test for a batch of approximate solutions of an exact quadratic system, in acb ball arithmetic.
+
+For F over Q, a box X = m + [-r, r]^n (real and imaginary parts) and Y close to J(m)^-1, the Krawczyk operator
+K(X) = m - Y F(m) + (I - Y J(X)) (X - m) inside the interior of X proves that X holds exactly one solution of
+F = 0 (Krawczyk 1969; Moore 1977; Breiding-Rose-Timme 2020 for its use on homotopy endpoints). F is quadratic, so
+J(X) = L + H X is evaluated exactly in ball arithmetic from one product per batch. A box whose midpoint is real is
+its own complex conjugate; F has real coefficients, so the unique solution in it equals its conjugate: it is real.
+Each box is tried at the radii of `RADII` (relative to 1 + |m|) until one holds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import flint
+import numpy as np
+
+from groebner.certify import SHRINK, CertifiedPoint
+from groebner.system import System
+
+RADII = (1e-11, 1e-9, 1e-7)
+REAL_TOLERANCE = 1e-9
+"""An endpoint whose imaginary parts are below this (relative) is tried as a real box first."""
+
+
+def _arb(c: Fraction) -> flint.arb:
+    return flint.arb(flint.fmpq(c.numerator, c.denominator))
+
+
+@dataclass(frozen=True)
+class ExactQuadratic:
+    """A square system of degree <= 2 as ball matrices: F = Mu(x) C, J(x) = [1, x] A (row vectors, flattened)."""
+
+    system: System
+    monomials: tuple[tuple[int, ...], ...]  # () for 1, (i,) for x_i, (i, j) for x_i x_j (i <= j)
+    C: flint.arb_mat  # (len(monomials), m)
+    A: flint.arb_mat  # (n + 1, m n): J_ej = A[0, e n + j] + sum_k A[1 + k, e n + j] x_k
+
+    @staticmethod
+    def of(system: System) -> ExactQuadratic:
+        n, m = system.nvars, len(system.equations)
+        monos: list[tuple[int, ...]] = [()] + [(i,) for i in range(n)]
+        monos += [(i, j) for i in range(n) for j in range(i, n)]
+        index = {mo: k for k, mo in enumerate(monos)}
+        C = [[Fraction(0)] * m for _ in monos]
+        A = [[Fraction(0)] * (m * n) for _ in range(n + 1)]
+        for e, f in enumerate(system.equations):
+            for mono, c in f.terms:
+                idx = tuple(i for i, k in enumerate(mono) for _ in range(k))
+                if len(idx) > 2:
+                    raise ValueError("Krawczyk's batch takes systems of degree at most 2")
+                C[index[idx]][e] += c
+                if len(idx) == 1:
+                    A[0][e * n + idx[0]] += c
+                elif len(idx) == 2:
+                    i, j = idx
+                    A[1 + j][e * n + i] += c
+                    A[1 + i][e * n + j] += c
+        to = flint.arb_mat
+        return ExactQuadratic(
+            system,
+            tuple(monos),
+            to([[_arb(c) for c in row] for row in C]),
+            to([[_arb(c) for c in row] for row in A]),
+        )
+
+
+def _acb(z: complex, r: float = 0.0) -> flint.acb:
+    return flint.acb(flint.arb(z.real, r), flint.arb(z.imag, r))
+
+
+def krawczyk_batch(q: ExactQuadratic, mids: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """For each row m of mids (B, n) and radius r: True when K(X) lies inside X = m + [-r, r]^n (re and im)."""
+    B, n = mids.shape
+    if B == 0:
+        return np.zeros(0, bool)
+    m_eq = len(q.system.equations)
+    M = [[_acb(complex(v)) for v in row] for row in mids]
+    mu = flint.acb_mat(
+        [[flint.acb(1)] + row + [row[i] * row[j] for i in range(n) for j in range(i, n)] for row in M]
+    )
+    F = (mu * q.C).tolist()
+    X = [[_acb(complex(v), float(r)) for v in row] for row, r in zip(mids, radii)]
+    JX = (flint.acb_mat([[flint.acb(1)] + row for row in X]) * q.A).tolist()
+    Jm = np.asarray(_float_jacobian(q, mids))
+    ok = np.zeros(B, bool)
+    ident = flint.acb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    for b in range(B):
+        try:
+            Yf = np.linalg.inv(Jm[b])
+        except np.linalg.LinAlgError:
+            continue
+        if not np.all(np.isfinite(Yf)):
+            continue
+        Y = flint.acb_mat([[complex(v) for v in row] for row in Yf])
+        Fb = flint.acb_mat([[F[b][e]] for e in range(m_eq)])
+        Jb = flint.acb_mat([[JX[b][e * n + j] for j in range(n)] for e in range(m_eq)])
+        r = float(radii[b])
+        dX = flint.acb_mat([[_acb(0j, r)] for _ in range(n)])
+        K = -(Y * Fb) + (ident - Y * Jb) * dX  # K(X) - m
+        inner = _acb(0j, r * SHRINK)
+        ok[b] = all(inner.contains(K[i, 0]) for i in range(n))
+    return ok
+
+
+def _float_jacobian(q: ExactQuadratic, x: np.ndarray) -> np.ndarray:
+    """J at each row of x in doubles, from the same coefficients (only the preconditioner Y comes from it)."""
+    A = np.array([[complex(float(v.mid()) if hasattr(v, "mid") else v) for v in row] for row in q.A.tolist()])
+    B, n = x.shape
+    m = len(q.system.equations)
+    rows = np.hstack([np.ones((B, 1)), x]) @ A
+    return rows.reshape(B, m, n)
+
+
+def certify_points(q: ExactQuadratic, x: np.ndarray) -> list[CertifiedPoint | None]:
+    """Certified boxes for the rows of x (approximate solutions of q.system), real ones proven real, or None."""
+    B, n = x.shape
+    out: list[CertifiedPoint | None] = [None] * B
+    scale = 1.0 + np.max(np.abs(x), axis=1) if B else np.zeros(0)
+    near_real = np.max(np.abs(x.imag), axis=1) <= REAL_TOLERANCE * scale if B else np.zeros(0, bool)
+    for real_first in (True, False):
+        for rel in RADII:
+            todo = np.array([b for b in range(B) if out[b] is None and (near_real[b] or not real_first)], int)
+            if not len(todo):
+                continue
+            mids = x[todo].real.astype(complex) if real_first else x[todo]
+            radii = rel * scale[todo]
+            for b, good, mid, r in zip(todo, krawczyk_batch(q, mids, radii), mids, radii):
+                if good:
+                    out[b] = CertifiedPoint(
+                        midpoint=tuple(complex(v) for v in mid), radius=(float(r),) * n, real=real_first
+                    )
+    return out

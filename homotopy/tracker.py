@@ -1,0 +1,69 @@
+"""A batch of paths tracked from t = 0 to t = 1 by the compiled predictor-corrector of `homotopy.kernel`.
+
+Every path x(t) of H(x, t) = 0 solves dx/dt = -H_x^-1 H_t (Davidenko's equation); see `homotopy.kernel` for the
+rule. A path that needs a step below `MIN_STEP` fails; one whose |x| passes `LARGE` is diverging (in affine
+coordinates: a solution at infinity). Failed paths are not guessed at: the solver tries them again, and
+completeness is decided by certified counts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from homotopy.homotopies import Homotopy
+from homotopy.kernel import DIVERGED, DONE, FAILED, track_all
+
+MIN_STEP = 1e-9
+LARGE = 1e8
+MAX_STEPS = 20000
+CHUNK = 512
+"""Paths per call of the compiled loop: progress is told between calls."""
+
+__all__ = ["CAREFUL", "DEFAULT", "DIVERGED", "DONE", "FAILED", "Settings", "Tracked", "track"]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The corrector's tolerance (relative to 1 + |x|) and the longest step in t."""
+
+    tol: float = 1e-8
+    max_step: float = 0.1
+
+
+DEFAULT = Settings()
+CAREFUL = Settings(tol=1e-8, max_step=0.02)
+"""The second try of a path: shorter steps (path jumping needs a long step). A tighter tolerance than the
+default does not help: doubles do not give Newton corrections much below 1e-10 at moderately ill-conditioned points,
+and paths are then lost to rejected steps (measured: 717 of 960 ends at 1e-12 where 1e-8 gives all 960)."""
+
+
+@dataclass(frozen=True)
+class Tracked:
+    """Ends of a batch of paths: x at t = 1 where DONE, the status and steps of each path."""
+
+    x: np.ndarray
+    status: np.ndarray
+    steps: np.ndarray
+
+
+def track(
+    h: Homotopy,
+    start: np.ndarray,
+    settings: Settings = DEFAULT,
+    progress: Callable[[float], None] | None = None,
+) -> Tracked:
+    """Track every row of `start` (solutions of H(x, 0) = 0) from t = 0 to t = 1."""
+    eq, a, b, coef = h.terms
+    x = np.array(start, complex, order="C").reshape(len(start), -1)
+    status = np.zeros(len(x), np.int64)
+    steps = np.zeros(len(x), np.int64)
+    for lo in range(0, len(x), CHUNK):
+        block = np.ascontiguousarray(x[lo : lo + CHUNK])
+        s, k = track_all(eq, a, b, coef, block, settings.tol, settings.max_step, MIN_STEP, MAX_STEPS, LARGE)
+        x[lo : lo + CHUNK], status[lo : lo + CHUNK], steps[lo : lo + CHUNK] = block, s, k
+        if progress is not None:
+            progress(min(1.0, (lo + CHUNK) / len(x)))
+    return Tracked(x, status, steps)
