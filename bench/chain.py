@@ -3,12 +3,15 @@
     python bench/chain.py --case planar --bodies 4 --seeds 1,2 --engine ours     # our exact, certified pipeline
     python bench/chain.py --case planar --bodies 5 --seeds 1,2 --engine msolve   # msolve over Q: real roots, degree
     python bench/chain.py --case spatial --bodies 3 --seeds 1 --engine modp      # degree of the ideal modulo a prime
+    python bench/chain.py --case spatial --bodies 2 --seeds 1,2 --engine both    # ours (median of --runs) vs msolve
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
 `spatial-axes` (seed 001's geometry). Descriptions are drawn from a seeded generator, printed with the figures.
 
-Engines: `ours` is the product (Groebner basis over Q on FLINT, Krawczyk certificates, proof of completeness);
+Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
+two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
+ours and msolve on the same input in the same run and prints the ratio;
 `msolve` is msolve 0.10.1 over Q (tests/msolve_oracle.py), an independent exact solver whose real roots are isolated
 exactly, used here only as a measuring instrument where our engine does not reach; `modp` is the dimension of
 F_p[x]/I from msolve's leading ideal modulo p = 1073741827: equal to the degree over Q for all but finitely many p,
@@ -118,7 +121,7 @@ def degree_mod_p(system, timeout: float) -> tuple[int, float]:
     return _standard_count(monos, len(xs)), seconds
 
 
-def run(case: str, n: int, seed: int, engine: str, timeout: float) -> dict:
+def run(case: str, n: int, seed: int, engine: str, timeout: float, runs: int = 3, threads: int = 1) -> dict:
     model = random_chain(case, n, seed)
     system = chain_system(model)
     out = {
@@ -147,10 +150,50 @@ def run(case: str, n: int, seed: int, engine: str, timeout: float) -> dict:
         out.update(real=len(boxes), seconds=round(seconds, 2))
         deg, s2 = degree_mod_p(system, timeout)
         out.update(degree_mod_p=deg, seconds_mod_p=round(s2, 2))
+    elif engine == "both":
+        out.update(both(model, system, runs, timeout, threads))
     else:
         deg, seconds = degree_mod_p(system, timeout)
         out.update(degree_mod_p=deg, prime=PRIME, seconds=round(seconds, 2))
     return out
+
+
+def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1) -> dict:
+    """Ours (median wall time of `runs` solves in this process, after one untimed warm-up) and msolve's real
+    roots on the same system in the same run, both on `threads` threads: the ratio, and whether every real root
+    msolve isolates is one of ours (one to one)."""
+    import numba
+    from msolve_oracle import real_solutions
+
+    numba.set_num_threads(threads)
+
+    solve_chain(model)  # warm-up: the compiled tracker and the derivations, not the solve being timed
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        res = solve_chain(model)
+        times.append(time.perf_counter() - start)
+    ours = float(np.median(times))
+    boxes, theirs = real_solutions(system, threads=threads, timeout=timeout)
+    points = np.array([e.point.values for e in res.equilibria]).reshape(-1, system.nvars)
+    matched = sum(
+        int(np.sum(np.max(np.abs(points - [(lo + hi) / 2 for lo, hi in box]), axis=1) < 1e-6) == 1)
+        for box in boxes
+    )
+    c = res.completeness
+    return dict(
+        real=len(res.equilibria),
+        msolve_real=len(boxes),
+        msolve_roots_matched=matched,
+        complex=res.complex_count,
+        complete=res.complete,
+        completeness=None if c is None else f"{c.method}: {c.certified} of {c.bound}, proven {c.proven}",
+        seconds=round(ours, 3),
+        seconds_each=[round(t, 3) for t in times],
+        msolve_seconds=round(theirs, 2),
+        ratio=round(theirs / ours, 1),
+        threads=threads,
+    )
 
 
 def main() -> None:
@@ -158,11 +201,13 @@ def main() -> None:
     ap.add_argument("--case", default="planar", choices=["planar", "planar-axes", "spatial", "spatial-axes"])
     ap.add_argument("--bodies", type=int, default=4)
     ap.add_argument("--seeds", default="1")
-    ap.add_argument("--engine", default="ours", choices=["ours", "msolve", "modp"])
+    ap.add_argument("--engine", default="ours", choices=["ours", "msolve", "modp", "both"])
     ap.add_argument("--timeout", type=float, default=3600)
+    ap.add_argument("--runs", type=int, default=3, help="timed solves of ours with --engine both (median)")
+    ap.add_argument("--threads", type=int, default=1, help="threads of both engines with --engine both")
     a = ap.parse_args()
     for seed in (int(s) for s in a.seeds.split(",")):
-        print(json.dumps(run(a.case, a.bodies, seed, a.engine, a.timeout)), flush=True)
+        print(json.dumps(run(a.case, a.bodies, seed, a.engine, a.timeout, a.runs, a.threads)), flush=True)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Derive once, at install: the code of V and the linearisation, and the two-body family's eliminants.
+"""Derive once, at install: the code of V and the linearisation, the two-body family's eliminants, the chains' torque
+equations and the compiled path tracker.
 
 `python -m mechanics.warm` fills the cache of mechanics.core.generated (ORBEQ_CACHE, else ~/.cache/orbeq) so that
 no request derives anything: without it the first request on a machine pays for it (about half a minute).
@@ -11,18 +12,40 @@ import time
 
 def warm() -> list[tuple[str, float]]:
     """Build (or load) every cached derivation; the seconds each took."""
+    from mechanics.chain.model import torque_template
     from mechanics.core.linearization import certified_blocks
     from mechanics.core.potential import compiled_potential
     from mechanics.two_body.family import emptiness
 
     steps = [(f"potential of {k} bodies", lambda k=k: compiled_potential(k)) for k in (1, 2, 3)]
     steps += [("linearisation blocks", certified_blocks), ("two-body eliminants", emptiness)]
+    steps += [
+        (
+            f"chain torques, {k} bodies{' planar' if planar else ''}",
+            lambda k=k, planar=planar: torque_template(k, planar),
+        )
+        for k in range(1, 7)
+        for planar in (True, False)
+        if planar or k <= 3
+    ]
+    steps += [("the compiled path tracker (numba)", _compile_tracker)]
     out = []
     for name, step in steps:
         start = time.perf_counter()
         step()
         out.append((name, time.perf_counter() - start))
     return out
+
+
+def _compile_tracker() -> None:
+    """Track one path of x^2 = 1 so that numba compiles the tracker and keeps it in its cache."""
+    import sympy as sp
+
+    from groebner.system import System
+    from homotopy import solve_total_degree
+
+    x = sp.Symbol("x")
+    solve_total_degree(System.from_sympy([x**2 - 4], [x]))
 
 
 if __name__ == "__main__":

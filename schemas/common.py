@@ -177,13 +177,35 @@ class FamilyOut(BaseModel):
     stability: Stability = Field(description=FAMILY_STABILITY)
 
 
+class CompletenessOut(BaseModel):
+    """How completeness was settled: a bound N on the isolated solutions, how N is known, how many are certified."""
+
+    method: str = Field(
+        description="'bezout' (N is the product of the equations' degrees: a proof), 'generic-count' (N is the "
+        "number of solutions of a random member of the system's family, found by continuation and monodromy: "
+        "evidence, not a proof)"
+    )
+    bound: int | None = Field(
+        description="N: no input of this structure has more isolated solutions, counted with multiplicity "
+        "(Morgan-Sommese), if N is right"
+    )
+    certified: int = Field(description="distinct solutions certified (pairwise disjoint Krawczyk boxes)")
+    proven: bool = Field(description="certified == N and N is proven: then no solution is missing")
+    evidence: str = Field(description="how N and the certified count were established")
+
+
 class Certificate(BaseModel):
     """What is proven about the answer, and how."""
 
     method: str = Field(
-        description="how the answer was computed (exact Groebner bases over Q, certified balls)"
+        description="how the answer was computed (exact Groebner bases over Q, or certified homotopy continuation; "
+        "certified balls)"
     )
     statement: str = Field(description="what is proven, in words: e.g. that no equilibrium is missing")
+    completeness: CompletenessOut | None = Field(
+        None,
+        description="the homotopy engine's record of how completeness was settled (absent: by the degree)",
+    )
 
 
 Quaternion = list[float]

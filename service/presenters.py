@@ -18,6 +18,7 @@ from schemas.common import (
     AlignmentOut,
     AnglesOut,
     Certificate,
+    CompletenessOut,
     FamilyOut,
     FeasibilityOut,
     ShapeOut,
@@ -80,9 +81,41 @@ def family_out(c: Component, judgement: FamilyJudgement | None = None) -> Family
     )
 
 
+HOMOTOPY_METHOD = (
+    "certified homotopy continuation: every path's end refined and proven by Krawczyk's test in acb ball arithmetic "
+    "on the exact system over Q (a box holding exactly one solution; a conjugation-symmetric box a real one)"
+)
+
+
 def certificate(
-    complete: bool, count: int, complex_count: int, degree: int | None, method: str = "basis"
+    complete: bool,
+    count: int,
+    complex_count: int,
+    degree: int | None,
+    method: str = "basis",
+    completeness=None,
 ) -> Certificate:
+    if method == "homotopy" and completeness is not None:
+        record = CompletenessOut(
+            method=completeness.method,
+            bound=completeness.bound,
+            certified=completeness.certified,
+            proven=completeness.proven,
+            evidence=completeness.evidence,
+        )
+        if completeness.proven:
+            statement = (
+                f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution, and no input of "
+                f"this structure has more than {completeness.bound} ({completeness.method}): no solution is missing; "
+                f"{count} boxes are real"
+            )
+        else:
+            statement = (
+                f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution ({count} real): "
+                f"every listed equilibrium is certified; completeness is not proven ({completeness.certified} of "
+                f"N = {completeness.bound}, N by {completeness.method})"
+            )
+        return Certificate(method=HOMOTOPY_METHOD, statement=statement, completeness=record)
     if method == "strata" and complete:
         statement = (
             f"every stratum solved exactly: {complex_count} distinct solutions, each in a ball that provably holds it, "
@@ -188,7 +221,12 @@ def solution_fields(
         complex_count=result.complex_count,
         degree=result.degree,
         certificate=certificate(
-            result.complete, count, result.complex_count, result.degree, getattr(result, "method", "basis")
+            result.complete,
+            count,
+            result.complex_count,
+            result.degree,
+            getattr(result, "method", "basis"),
+            getattr(result, "completeness", None),
         ),
         families=[
             family_out(f, j)

@@ -1,19 +1,15 @@
-"""How long a chain solve takes, told from its structure (number of bodies, planar or not, seed geometry or not).
+"""How long a chain solve takes, told from the engine its structure calls for (mechanics.chain.engines).
 
-Our engine's Groebner basis is FLINT's Buchberger: fast on the sparse systems of the seed geometries (hinges on the
-principal x axes), slow on dense ones (hinge points off the axes, products of inertia). Measured with bench/chain.py
-and solve_chain on the 2-core build machine under the other engineers' load (load average 2-7):
+Measured on the 2-core build machine under other work (load average 2-3), warm process, solve and verdicts:
 
-| structure | unknowns | degree | measured |
-|---|---|---|---|
-| one body | 6 | 24 | 0.05 s |
-| planar, N = 2 / 3, any geometry | 4 / 6 | 16 / 64 | 0.3 s / 0.4-1.3 s |
-| planar, N = 4, seed 000 geometry | 8 | 256 | 2.9 s |
-| planar, N = 4, general position | 8 | 256 (mod p) | Buchberger not done after 300 s |
-| planar, N = 5, seed 000 geometry | 10 | 1024 (mod p) | not done after 600 s |
-| two bodies, seed 001 geometry | 12 | 960 | 5-9 s (104 s with a body's axes relabelled) |
-| two bodies, general position | 12 | 960 (mod p) | Buchberger not done after 10 min |
-| three or more spatial bodies | 18+ | see README | out of reach |
+| structure | engine | unknowns | solutions | measured |
+|---|---|---|---|---|
+| one body | whole ideal | 6 | 24 | 0.05 s |
+| planar, N = 2 / 3 / 4, seed 000 geometry | whole ideal | 4 / 6 / 8 | 16 / 64 / 256 | 0.3 / 1.3 / 2.9 s |
+| planar, N = 4 / 5 / 6, general position | total degree | 8 / 10 / 12 | 4^N, proven | 0.25 / 1.2 / 8 s |
+| two bodies, seed 001 geometry (axes relabelled or not) | two-body strata | 12 | 960 | 0.1-1 s |
+| two bodies, general position | parameter homotopy | 12 | 960 of N = 960 | 1-2.5 s |
+| three spatial bodies, general position | parameter homotopy | 18 | see README | a job |
 """
 
 from __future__ import annotations
@@ -23,8 +19,13 @@ from dataclasses import dataclass
 from mechanics.chain.model import ChainModel
 
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 6.0}
-PLANAR_GENERAL_SECONDS = {1: 0.1, 2: 0.5, 3: 2.0}
-SPATIAL_TWO_PRESET_SECONDS = 9.0
+"""The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes)."""
+HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
+"""The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
+HOMOTOPY_SPATIAL_SECONDS = {2: 3.0, 3: 600.0}
+"""The homotopy engine from the kept generic start (960 paths for two bodies), with the verdicts."""
+STRATA_TWO_SECONDS = 2.0
+"""A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")
 
 
@@ -36,33 +37,50 @@ class ChainCost:
     case: str
 
 
-def _on_x_axes(model: ChainModel) -> bool:
-    """Seed 001's geometry: principal axes and every hinge point on the body's x axis."""
-    for b in model.bodies:
-        J = b.inertia
-        if any(J[a][c] != 0 for a in range(3) for c in range(3) if a != c):
-            return False
-        for v in (b.prev, b.next):
-            if v is not None and (v[1] != 0 or v[2] != 0):
-                return False
-    return True
-
-
 def chain_cost(model: ChainModel) -> ChainCost:
-    """The estimate the synchronous budget (413 rule) is checked against; inf where no measured solve finished."""
+    """The estimate the synchronous budget (413 rule) is checked against, by the engine the chain is routed to
+    (mechanics.chain.engines); inf where no engine answers in reach."""
+    from mechanics.chain.engines import engine_for, on_x_axes
+
     n = model.n
-    axes = _on_x_axes(model)
-    if model.planar:
-        table = PLANAR_AXES_SECONDS if axes else PLANAR_GENERAL_SECONDS
-        where = "with seed 000's geometry" if axes else "in general position"
+    engine = engine_for(model)
+    if engine == "strata":
+        return _strata_cost(model)
+    if engine == "homotopy" and model.planar:
         return ChainCost(
-            table.get(n, OUT_OF_REACH_SECONDS), f"a planar chain of {n} bodies {where} ({2 * n} unknowns)"
+            HOMOTOPY_PLANAR_SECONDS.get(n, OUT_OF_REACH_SECONDS),
+            f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)",
+        )
+    if engine == "homotopy":
+        return ChainCost(
+            HOMOTOPY_SPATIAL_SECONDS.get(n, OUT_OF_REACH_SECONDS),
+            f"a chain of {n} bodies in space in general position ({6 * n} unknowns, by continuation)",
         )
     if n == 1:
         return ChainCost(0.1, "one rigid body (6 unknowns)")
-    if n == 2 and axes:
+    if model.planar and on_x_axes(model):
         return ChainCost(
-            SPATIAL_TWO_PRESET_SECONDS, "two bodies with hinges on their principal x axes (12 unknowns)"
+            PLANAR_AXES_SECONDS.get(n, OUT_OF_REACH_SECONDS),
+            f"a planar chain of {n} bodies with seed 000's geometry ({2 * n} unknowns)",
         )
-    where = "with hinges off the axes or turned axes" if n == 2 else "in space"
-    return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies {where} ({6 * n} unknowns)")
+    if engine == "none":
+        return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies in space ({6 * n} unknowns)")
+    unknowns = 2 * n if model.planar else 6 * n
+    return ChainCost(
+        OUT_OF_REACH_SECONDS, f"a chain of {n} bodies with a body that turns freely ({unknowns} unknowns)"
+    )
+
+
+def _strata_cost(model: ChainModel) -> ChainCost:
+    """The two-body engine's own estimate where the chain is seed 001's geometry as it stands."""
+    from mechanics.chain.seed import seed_two_body
+    from mechanics.core.parameters import two_body_coefficients
+    from mechanics.two_body.cost import solve_cost
+
+    bodies = seed_two_body(model)
+    if bodies is None:
+        return ChainCost(
+            STRATA_TWO_SECONDS, "two bodies with hinges on principal axes, axes relabelled (12 unknowns)"
+        )
+    cost = solve_cost(two_body_coefficients(*bodies))
+    return ChainCost(cost.seconds, f"two bodies with hinges on their principal x axes: {cost.case}")

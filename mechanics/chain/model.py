@@ -11,9 +11,9 @@ Every centre is linear in the columns of the matrices, r_i = sum_j R_j c_ij with
 
     2V = Y^T Q Y - 3 Z^T Q Z,    Q_jk = sum_i m_i c_ij c_ik^T - delta_jk J_j     (3N x 3N, symmetric)
 
-with Y = (y_1, ..., y_N), Z = (z_1, ..., z_N). Q is derived by sympy from the symbols of the description once per
-number of bodies (`_q_function`, cached), the torque equations once per structure (N, planar) in the symbols of Q
-(`_torque_template`, cached); a request only evaluates them at its exact rationals.
+with Y = (y_1, ..., y_N), Z = (z_1, ..., z_N). Q is evaluated in Fractions by the formula sympy derives
+(`q_matrix`, `q_expression`), the torque equations derived once per structure (N, planar) in the symbols of Q and
+kept on disk (`torque_template`, mechanics.core.generated); a request only evaluates them at its exact rationals.
 
 Torque of body i about its axis e_k (R_i -> R_i exp(theta e_k^), so y_i -> y_i + theta y_i x e_k):
 
@@ -30,14 +30,18 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy as sp
 
 from groebner import CertifiedPoint, Component, Polynomial, System, solve
+from groebner.certify import Completeness
 from mechanics.chain.symmetry import SignSymmetries, sign_symmetries
 from mechanics.core.alignment import Alignment, classify
 from mechanics.core.orientation import complete_rotation, cross_radius, pitch_matrix
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 Vector = tuple[Fraction, Fraction, Fraction]
 Tensor = tuple[Vector, Vector, Vector]
@@ -109,6 +113,8 @@ def check_model(model: ChainModel) -> None:
 
 def description_symbols(n: int) -> dict[str, list]:
     """Symbols of a description of n bodies: masses, tensor entries (row-major, symmetric), hinge components."""
+    import sympy as sp
+
     m = [sp.Symbol(f"m{i + 1}", positive=True) for i in range(n)]
     J = []
     for i in range(n):
@@ -144,6 +150,8 @@ def description_values(model: ChainModel) -> list[Fraction]:
 
 def centre_vectors(n: int, m: Sequence, prev: Sequence, nxt: Sequence) -> list[list]:
     """c_ij with r_i = sum_j R_j c_ij: p_i = sum_(j<i) R_j next_j - sum_(2<=j<=i) R_j prev_j, minus the mean."""
+    import sympy as sp
+
     zero = sp.zeros(3, 1)
     d = [
         [(nxt[j] if j < i else zero) - (prev[j] if 0 < j <= i else zero) for j in range(n)] for i in range(n)
@@ -156,6 +164,8 @@ def centre_vectors(n: int, m: Sequence, prev: Sequence, nxt: Sequence) -> list[l
 
 def q_expression(n: int, syms: dict[str, list]) -> sp.Matrix:
     """Q = (sum_i m_i c_ij c_ik^T - delta_jk J_j)_jk as a 3n x 3n sympy matrix in the description's symbols."""
+    import sympy as sp
+
     m = syms["m"]
     c = centre_vectors(n, m, syms["prev"], syms["next"])
     Q = sp.zeros(3 * n, 3 * n)
@@ -170,6 +180,8 @@ def q_expression(n: int, syms: dict[str, list]) -> sp.Matrix:
 
 def spec_potential(n: int, syms: dict[str, list], Rs: Sequence[sp.Matrix]) -> sp.Expr:
     """2V exactly as SPEC.md writes it (centres by the recursion, r_i relative to the centre of mass)."""
+    import sympy as sp
+
     m, J = syms["m"], syms["J"]
     p = [sp.zeros(3, 1)]
     for i in range(n - 1):
@@ -183,44 +195,38 @@ def spec_potential(n: int, syms: dict[str, list], Rs: Sequence[sp.Matrix]) -> sp
     return V
 
 
-def _exact_printer():
-    """A lambdify printer that keeps rationals exact (Fraction) instead of Python floats."""
-    from sympy.printing.pycode import PythonCodePrinter
-
-    class Exact(PythonCodePrinter):
-        def _print_Rational(self, expr):
-            return f"Fraction({expr.p}, {expr.q})"
-
-        def _print_Half(self, expr):
-            return "Fraction(1, 2)"
-
-    return Exact({"fully_qualified_modules": False})
-
-
-@cache
-def _q_function(n: int) -> Callable:
-    """Q of `q_expression` lambdified in `parameter_list` (derived once per number of bodies)."""
-    syms = description_symbols(n)
-    Q = q_expression(n, syms)
-    flat = [Q[a, b] for a in range(3 * n) for b in range(a, 3 * n)]
-    f = sp.lambdify(
-        parameter_list(syms),
-        flat,
-        modules=[{"Fraction": Fraction}, "math"],
-        printer=_exact_printer(),
-        cse=True,
-    )
-    return f
-
-
 def q_matrix(model: ChainModel) -> list[list[Fraction]]:
-    """The exact 3N x 3N matrix Q of the chain (2V = Y^T Q Y - 3 Z^T Q Z)."""
-    n = 3 * model.n
-    flat = iter(Fraction(v) for v in _q_function(model.n)(*description_values(model)))
-    Q = [[Fraction(0)] * n for _ in range(n)]
-    for a in range(n):
-        for b in range(a, n):
-            Q[a][b] = Q[b][a] = next(flat)
+    """The exact 3N x 3N matrix Q of the chain (2V = Y^T Q Y - 3 Z^T Q Z): `q_expression`'s formula in Fractions.
+
+    c_ij = d_ij - sum_k mu_k d_kj with d_ij = [j < i] next_j - [0 < j <= i] prev_j and mu_k = m_k / sum m, and
+    Q_jk = sum_i m_i c_ij c_ik^T - delta_jk J_j (the tests check it against the sympy derivation).
+    """
+    n = model.n
+    m = [b.mass for b in model.bodies]
+    total = sum(m, Fraction(0))
+    zero = (Fraction(0),) * 3
+
+    def d(i: int, j: int) -> tuple[Fraction, ...]:
+        nxt, prev = model.bodies[j].next, model.bodies[j].prev
+        a = nxt if j < i and nxt is not None else zero
+        b = prev if 0 < j <= i and prev is not None else zero
+        return tuple(x - y for x, y in zip(a, b))
+
+    mean = [
+        tuple(sum((m[k] * d(k, j)[r] for k in range(n)), Fraction(0)) / total for r in range(3))
+        for j in range(n)
+    ]
+    c = [[tuple(x - y for x, y in zip(d(i, j), mean[j])) for j in range(n)] for i in range(n)]
+    N = 3 * n
+    Q = [[Fraction(0)] * N for _ in range(N)]
+    for j in range(n):
+        for k in range(j, n):
+            for a in range(3):
+                for b in range(3):
+                    v = sum((m[i] * c[i][j][a] * c[i][k][b] for i in range(n)), Fraction(0))
+                    if j == k:
+                        v -= model.bodies[j].inertia[a][b]
+                    Q[3 * j + a][3 * k + b] = Q[3 * k + b][3 * j + a] = v
     return Q
 
 
@@ -233,6 +239,8 @@ def variables(n: int, planar: bool) -> tuple[str, ...]:
 
 def q_symbols(n: int) -> sp.Matrix:
     """A symmetric matrix of symbols q_a_b (a <= b), the structure-level stand-in for Q."""
+    import sympy as sp
+
     N = 3 * n
     s = {(a, b): sp.Symbol(f"q{min(a, b)}_{max(a, b)}") for a in range(N) for b in range(N)}
     return sp.Matrix(N, N, lambda a, b: s[(a, b)])
@@ -240,6 +248,8 @@ def q_symbols(n: int) -> sp.Matrix:
 
 def rows_of(n: int, planar: bool) -> tuple[list[sp.Matrix], list[sp.Matrix], list[sp.Symbol]]:
     """Symbolic rows y_i, z_i (column vectors) of each body and the unknowns they use."""
+    import sympy as sp
+
     xs = sp.symbols(variables(n, planar))
     ys, zs = [], []
     for i in range(n):
@@ -255,6 +265,8 @@ def rows_of(n: int, planar: bool) -> tuple[list[sp.Matrix], list[sp.Matrix], lis
 
 def torque_expressions(Q: sp.Matrix, ys: list, zs: list, axes: Sequence[int]) -> list[sp.Expr]:
     """e_k . (u_i x y_i - 3 w_i x z_i) for each body i and each axis k in `axes` (SPEC.md torque equations)."""
+    import sympy as sp
+
     n = len(ys)
     out = []
     for i in range(n):
@@ -270,8 +282,25 @@ Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[tuple[int, int], int],
 
 
 @cache
-def _torque_template(n: int, planar: bool) -> Template:
+def torque_template(n: int, planar: bool) -> Template:
+    """The torque equations of the structure as integer linear forms in Q (`derive_torque_template`), kept on disk
+    by mechanics.core.generated so that no request derives them."""
+    from mechanics.core.generated import cached_data
+
+    data = cached_data(
+        f"chain_torques_{n}_{'planar' if planar else 'spatial'}",
+        (__file__,),
+        lambda: derive_torque_template(n, planar),
+    )
+    return tuple(
+        tuple((tuple(mono), tuple((tuple(ab), k) for ab, k in lin)) for mono, lin in eq) for eq in data
+    )
+
+
+def derive_torque_template(n: int, planar: bool) -> Template:
     """The torque equations of the structure, derived by sympy with symbolic Q, as integer linear forms in Q."""
+    import sympy as sp
+
     Q = q_symbols(n)
     ys, zs, xs = rows_of(n, planar)
     N = 3 * n
@@ -322,7 +351,7 @@ def torque_polynomials(model: ChainModel) -> list[Polynomial]:
     """The torque equations of the chain with its exact Q (one per body and axis)."""
     Q = q_matrix(model)
     out = []
-    for eq in _torque_template(model.n, model.planar):
+    for eq in torque_template(model.n, model.planar):
         terms: dict[tuple[int, ...], Fraction] = {}
         for mono, lin in eq:
             c = sum((k * Q[a][b] for (a, b), k in lin), Fraction(0))
@@ -437,6 +466,13 @@ class ChainEquilibria:
     """Every real isolated equilibrium is listed (proven), families or not; None: as `complete`."""
     family_members: tuple[ChainEquilibrium, ...] = ()
     """The certified member of each of the first families (the gauge slice's solutions, in their order)."""
+    method: str = "basis"
+    """The engine that solved it: 'strata' (two-body, exact), 'basis' (whole ideal), 'homotopy' (continuation)."""
+    completeness: Completeness | None = None
+    """The homotopy engine's record of how completeness was settled (None: by the degree of the ideal)."""
+    judged: Callable[[], list] | None = field(default=None, repr=False, compare=False)
+    """The verdicts of `equilibria` from the engine that solved it, when it has its own (the two-body engine's for
+    seed 001's geometry: one satellite, one answer); None: mechanics.chain.stability judges them."""
 
 
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
@@ -523,8 +559,25 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
 
 
 def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
-    """Every real equilibrium of the chain, certified, completeness proven when it holds (groebner.solve)."""
+    """Every real equilibrium of the chain, certified, completeness proven when it holds, by the engine its structure
+    calls for (mechanics.chain.engines.engine_for)."""
+    from mechanics.chain.engines import engine_for
+    from mechanics.chain.general import solve_general
+    from mechanics.chain.seed import solve_seed_chain
+
     check_model(model)
+    engine = engine_for(model)
+    if engine == "strata":
+        seeded = solve_seed_chain(model, progress)
+        if seeded is not None:
+            return seeded
+    if engine == "homotopy":
+        return solve_general(model, progress)
+    return solve_by_basis(model, progress)
+
+
+def solve_by_basis(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
+    """The whole-ideal route (groebner.solve): free bodies on their gauge slice, else the chain's system."""
     if any(k is not None for k in free_axes(model)):
         return _solve_free(model, progress)
     system = chain_system(model)

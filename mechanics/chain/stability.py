@@ -255,5 +255,7 @@ def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
     >>> sorted(Counter(v.verdict for v in chain_verdicts(answer)).items())
     [('stable', 4), ('unstable', 12)]
     """
+    if answer.judged is not None:
+        return answer.judged()
     eqs = answer.equilibria
     return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(answer.model, eqs[k]))

@@ -12,6 +12,7 @@ from types import ModuleType
 PIPELINES = {
     "/v1/two-body/equilibria": "service.pipelines.two_body",
     "/v1/rigid-body/equilibria": "service.pipelines.rigid_body",
+    "/v1/chain/equilibria": "service.pipelines.chain",
 }
 
 

@@ -95,7 +95,9 @@ def test_spatial_three_bodies_ask_for_a_job(client):
     )
 
 
-def test_two_bodies_off_the_axes_ask_for_a_job(client):
+def test_two_bodies_off_the_axes_are_answered_at_once(client):
+    """Hinge points off the axes: the homotopy engine answers synchronously, every equilibrium certified, and the
+    answer says how completeness stands (evidence: the family's generic count, not a proof)."""
     body = {
         "bodies": [
             {"mass": 1, "inertia": {"A": 1, "B": 2, "C": "5/2"}, "next": [1, "1/2", 0]},
@@ -103,7 +105,15 @@ def test_two_bodies_off_the_axes_ask_for_a_job(client):
         ]
     }
     r = client.post(PATH, json=body)
-    assert r.status_code == 413 and r.json()["use"] == "/v1/jobs"
+    assert r.status_code == 200, r.text
+    d = r.json()
+    c = d["certificate"]["completeness"]
+    assert c["method"] == "generic-count" and c["bound"] == 960 and not c["proven"]
+    assert not d["complete"] and d["complex_count"] == c["certified"] <= 960 and d["count"] > 0
+    assert any("evidence, not a proof" in n for n in d["notes"])
+    for e in d["equilibria"]:
+        for R in e["direction_cosines"]:
+            assert np.allclose(np.array(R) @ np.array(R).T, np.eye(3), atol=1e-9)
 
 
 ROD = {"A": 1, "B": 2, "C": 2}

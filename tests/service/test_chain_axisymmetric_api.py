@@ -50,5 +50,8 @@ def test_two_body_preset_with_b_equal_c(client):
     for f in ours["families"]:
         if f["member"] is not None:
             assert np.allclose(np.array(f["direction_cosines"]).ravel(), f["member"])
-            assert "body 2 about its x axis" in f["equations"][0]
+            text = f["equations"][
+                0
+            ]  # the two-body engine's words (the chain goes to it: seed 001's geometry)
+            assert "body 2" in text and ("x axis" in text or "x-axes" in text)
     assert any("turns freely" in n for n in ours["notes"])

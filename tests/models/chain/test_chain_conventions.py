@@ -10,18 +10,23 @@ from __future__ import annotations
 from fractions import Fraction as F
 
 import numpy as np
-import pytest
 import sympy as sp
 from chain_strategies import cayley, hinged, preset_two
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, solve_chain
+from mechanics.chain.model import ChainBody, ChainModel, Tensor, chain_system, principal, solve_chain
 from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.two_body.equilibria import solve_two_body
 
 P_SWAP = ((0, 1, 0), (-1, 0, 0), (0, 0, 1))
 """A proper rotation with P e_y = e_x: the hinge moves to the y axis, moments A, B swap."""
+
+
+def _tensor(rows: list[list[F]]) -> Tensor:
+    """A 3 x 3 list of rationals as the model's Tensor."""
+    r = [(row[0], row[1], row[2]) for row in rows]
+    return (r[0], r[1], r[2])
 
 
 def relabelled(body1: HingedBody, body2: HingedBody, P) -> ChainModel:
@@ -37,8 +42,8 @@ def relabelled(body1: HingedBody, body2: HingedBody, P) -> ChainModel:
             ChainBody(body1.mass, principal(i1.A, i1.B, i1.C), None, (body1.hinge, F(0), F(0))),
             ChainBody(
                 body2.mass,
-                tuple(tuple(q(J[a, b]) for b in range(3)) for a in range(3)),
-                tuple(q(v) for v in prev),
+                _tensor([[q(J[a, b]) for b in range(3)] for a in range(3)]),
+                (q(prev[0]), q(prev[1]), q(prev[2])),
                 None,
             ),
         )
@@ -77,14 +82,18 @@ def test_relabelled_system_is_seed_001_rotated(body1, body2, abc):
         assert sp.expand(n[k] - o[k]) == 0
 
 
-@pytest.mark.slow
 def test_relabelled_answer_is_seed_001_with_columns_moved():
-    """Solved both ways: body 2's matrices are R2 P (columns -y, x, z of seed 001's), body 1's unchanged."""
+    """Solved both ways: body 2's matrices are R2 P (columns -y, x, z of seed 001's), body 1's unchanged. The chain
+    is routed to the two-body engine (mechanics.chain.seed relabels body 2's axes back to seed 001's): well under
+    a second, where the whole ideal took minutes."""
     body1 = HingedBody(F(100), Inertia(F(30), F(40), F(50)), F(1))
     body2 = HingedBody(F(60), Inertia(F(20), F(35), F(45)), F(-2))
     theirs = solve_two_body(two_body_coefficients(body1, body2))
-    ours = solve_chain(relabelled(body1, body2, P_SWAP))
+    model = relabelled(body1, body2, P_SWAP)
+    ours = solve_chain(model)
+    assert ours.method == "strata" and ours.system == chain_system(model)
     assert ours.complete and theirs.complete and len(ours.equilibria) == len(theirs.equilibria)
+    assert (ours.complex_count, ours.degree) == (theirs.complex_count, theirs.degree)
     P = np.array(P_SWAP, float)
     key = lambda R1, R2: tuple(np.round(np.concatenate([R1.ravel(), R2.ravel()]), 7) + 0.0)  # noqa: E731
     assert {key(*e.matrices) for e in ours.equilibria} == {key(e.R1, e.R2 @ P) for e in theirs.equilibria}

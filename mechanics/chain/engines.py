@@ -1,0 +1,56 @@
+"""Which engine serves a chain, told from its structure alone (issue 27: route each chain to the engine that serves it).
+
+| structure | engine |
+|---|---|
+| two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis) | 'strata': the two-body engine, exact (else 'basis') |
+| one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
+| planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
+| spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
+| spatial chains of other sizes | 'none': no engine answers in reach |
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from mechanics.chain.model import ChainModel, free_axes
+from mechanics.chain.starts import has_start
+
+Engine = Literal["strata", "basis", "homotopy", "none"]
+
+
+def on_x_axes(model: ChainModel) -> bool:
+    """The seeds' geometry: principal axes (diagonal tensors) and every hinge point on the body's x axis."""
+    for b in model.bodies:
+        J = b.inertia
+        if any(J[a][c] != 0 for a in range(3) for c in range(3) if a != c):
+            return False
+        for v in (b.prev, b.next):
+            if v is not None and (v[1] != 0 or v[2] != 0):
+                return False
+    return True
+
+
+def on_principal_axes(model: ChainModel) -> bool:
+    """Seed 001's geometry up to relabelling each body's axes: diagonal tensors, each hinge point on one axis."""
+    for b in model.bodies:
+        J = b.inertia
+        if any(J[a][c] != 0 for a in range(3) for c in range(3) if a != c):
+            return False
+        for v in (b.prev, b.next):
+            if v is not None and sum(1 for c in v if c != 0) != 1:
+                return False
+    return True
+
+
+def engine_for(model: ChainModel) -> Engine:
+    """The engine of the table above."""
+    if model.n == 2 and not model.planar and on_principal_axes(model):
+        return "strata"
+    if model.n == 1 or any(k is not None for k in free_axes(model)):
+        return "basis"
+    if model.planar and on_x_axes(model):
+        return "basis"
+    if model.planar:
+        return "homotopy"
+    return "homotopy" if has_start(model.n) else "none"

@@ -1,0 +1,149 @@
+"""Chains in general position by certified homotopy continuation (issue 27): hinge points anywhere, full tensors.
+
+Planar chains: the 2N quadrics in (s_i, c_i) by a total-degree homotopy; Bezout's bound 4^N is reached in general
+position, so 4^N certified distinct solutions are a proof of completeness (homotopy.solve_total_degree).
+Spatial chains: a coefficient-parameter homotopy (Sommese-Wampler 2005, ch. 7) from the kept generic member of
+mechanics.chain.family (mechanics.chain.starts) to the chain's own parameters, tracked in projective space, every
+end certified by Krawczyk's test on the chain's exact system. The generic count N is evidence (a total-degree run and
+monodromy loops at a random complex member), so a spatial answer is never `complete`: it says how many of N are
+certified, and what would prove N.
+Both use the turns by pi about the orbital axes (sign vectors under which every member of the family is equivariant):
+one path per orbit is tracked, its certified end's images are the others.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from groebner.certify import Completeness
+from groebner.solver import Solutions
+from homotopy.homotopies import Chart
+from homotopy.solve import Found, checked, solve_total_degree, track_and_certify
+from mechanics.chain.family import parameters_of, random_between, segment
+from mechanics.chain.model import ChainEquilibria, ChainModel, chain_system, equilibrium_of
+from mechanics.chain.starts import start_of
+from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
+
+Progress = Callable[[float], None] | None
+
+SEED = 20261223
+RETRIES = 2
+"""Tries of the paths that gave nothing, after the first: on new charts, the last by a detour."""
+
+WHAT_PROVES = (
+    "what would prove it: the generic root count N of the family proven (an exact degree over Q of the generic "
+    "member, or a root bound of a formulation that reaches N), or the exact degree of this chain's own ideal"
+)
+
+
+def solve_spatial(model: ChainModel, progress: Progress = None) -> Solutions:
+    """Every isolated equilibrium the parameter homotopy from the generic start reaches, certified."""
+    system = chain_system(model)
+    start = start_of(model.n)
+    rng = np.random.default_rng(SEED)
+    p1 = parameters_of(model)
+    symmetries = orbital_rotations(system.variables)
+    chart = Chart.random(system.nvars, rng)
+    found, again = track_and_certify(
+        system,
+        segment(model.n, start.p0, p1),
+        start.x0,
+        Found(),
+        progress=progress,
+        chart=chart,
+        symmetries=symmetries,
+    )
+    tries = [len(start.x0) // 4]
+    for attempt in range(RETRIES + 1):
+        if not len(again):
+            break
+        # the paths that gave nothing again: carefully, on another chart, and at the last try by a detour through
+        # a random complex member of the family
+        tries.append(len(again))
+        chart = Chart.random(system.nvars, rng)
+        starts, p_from = start.x0[again], start.p0
+        if attempt == RETRIES:
+            p_from = random_between(start.p0, p1, rng)
+            starts = track_and_certify_to(model, start.p0, p_from, starts, chart)
+        found, again = track_and_certify(
+            system,
+            segment(model.n, p_from, p1),
+            starts,
+            found,
+            careful=True,
+            chart=chart,
+            symmetries=symmetries,
+        )
+    N = len(start.x0)
+    count = len(found.points)
+    evidence = (
+        f"{count} certified distinct solutions (Krawczyk boxes in acb, pairwise disjoint) of the generic count; "
+        f"{start.evidence}; paths tracked: {' + '.join(map(str, tries))} (one per orbit of the turns by pi about "
+        "the orbital axes)"
+    )
+    notes = [
+        f"completeness is evidence, not a proof: {count} of the family's N = {N} solutions are certified (by "
+        "Morgan-Sommese's theorem no chain has more than N isolated ones, so if N is right the list is complete "
+        f"when all {N} are certified); {WHAT_PROVES}"
+    ]
+    if count < N:
+        notes.append(
+            f"{N - count} paths did not end at a certified solution: at this chain some solutions may be singular "
+            "or at infinity, or a path was lost"
+        )
+    result = Solutions(
+        variables=system.variables,
+        points=tuple(found.points),
+        degree=None,
+        complete=False,
+        notes=tuple(notes),
+        method="homotopy",
+        isolated_complete=False,
+        completeness=Completeness("generic-count", N, count, False, evidence),
+    )
+    return checked(result, system, symmetries)
+
+
+def track_and_certify_to(
+    model: ChainModel, p0: np.ndarray, p1: np.ndarray, x0: np.ndarray, chart: Chart
+) -> np.ndarray:
+    """The ends at the complex member p1 of the paths from x0 at p0 (uncertified: only starts for the next leg)."""
+    from homotopy.homotopies import projective
+    from homotopy.solve import refine
+    from homotopy.tracker import CAREFUL, DONE, track
+    from mechanics.chain.family import Layout, system_at
+
+    ends = track(projective(segment(model.n, p0, p1), chart), chart.lift(x0), CAREFUL)
+    x = Chart.drop(ends.x[ends.status == DONE])
+    return refine(system_at(model.n, Layout(model.n).q(p1)), x)
+
+
+def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
+    """The chain's equilibria by the homotopy engine, in the chain's answer."""
+    system = chain_system(model)
+    sym = sign_symmetries(system)
+    if model.planar:
+        result = solve_total_degree(system, progress=progress, symmetries=orbital_rotations(system.variables))
+    else:
+        result = solve_spatial(model, progress)
+    notes = list(result.notes) + [sym.describe()]
+    if model.planar:
+        notes.append(
+            "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
+        )
+    return ChainEquilibria(
+        model=model,
+        system=system,
+        equilibria=tuple(equilibrium_of(model, p) for p in result.real),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=(),
+        symmetries=sym,
+        notes=tuple(notes),
+        isolated_complete=result.every_isolated_listed,
+        method="homotopy",
+        completeness=result.completeness,
+    )

@@ -1,0 +1,151 @@
+"""The chain pipeline: the request checked against the budget of the engine its structure calls for, solved, judged,
+answered (POST /v1/chain/equilibria). Free of the web framework, so that the CLI (`orbeq call`) runs it as the route
+does.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from mechanics.chain.cost import chain_cost
+from mechanics.chain.families import chain_family_judgements
+from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
+from mechanics.chain.stability import chain_verdicts
+from mechanics.core import feasibility as F
+from mechanics.core.families import FamilyJudgement
+from schemas.chain import (
+    ChainEquilibriumOut,
+    ChainFamilyOut,
+    ChainRequest,
+    ChainResponse,
+    SymmetriesOut,
+    has_equivalent_box,
+)
+from schemas.common import ShapeOut
+from service import presenters as P
+from service.budget import Budget, UseAJob
+from service.progress import current_progress
+
+Request = ChainRequest
+"""The request this pipeline answers."""
+
+ANSWER_OPTIONS = {"select", "feasible_only"}
+"""Request fields that choose what the answer lists, not what is solved: not part of `input`."""
+
+
+def model_of(req: ChainRequest) -> ChainModel:
+    """The request as the library's exact description."""
+    return ChainModel(
+        tuple(
+            ChainBody(
+                mass=b.mass,
+                inertia=b.tensor(),
+                prev=tuple(b.prev) if b.prev is not None else None,
+                next=tuple(b.next) if b.next is not None else None,
+            )
+            for b in req.bodies
+        ),
+        planar=req.planar,
+    )
+
+
+def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, object, np.ndarray]]:
+    """Each body's shape (given, or the equivalent box of its principal moments), how the answer reports it, and
+    the frame of the shape's axes in the body's (the identity, or the principal axes of a full inertia tensor)."""
+    out = []
+    for b in req.bodies:
+        if b.inertia is not None or b.shape is not None:
+            i = b.inertia
+            moments = (i.A, i.B, i.C) if i is not None else (0, 0, 0)
+            out.append((*P.shape_of(b.shape, b.mass, *moments), np.eye(3)))
+            continue
+        if not has_equivalent_box(b.tensor()):
+            out.append((None, ShapeOut(kind=None, note=P.NO_BOX), np.eye(3)))
+            continue
+        J = np.array([[float(v) for v in row] for row in b.inertia_tensor], float)
+        moments, axes = np.linalg.eigh(J)
+        if np.linalg.det(axes) < 0:
+            axes[:, 2] = -axes[:, 2]
+        out.append((*P.shape_of(None, float(b.mass), *moments, principal_axes=axes), axes))
+    return out
+
+
+def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
+    """`feasible` of each equilibrium: every pair of bodies, placed by the hinge points from the first body on."""
+    if any(s is None for s, _, _ in shapes):
+        return [None] * len(equilibria)
+    prev = [b.prev for b in req.bodies]
+    nxt = [b.next for b in req.bodies]
+    shape_list, frames = [s for s, _, _ in shapes], [E for _, _, E in shapes]
+    return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
+
+
+def family_of(c, n: int, judgement: FamilyJudgement | None = None) -> ChainFamilyOut:
+    """A family as the answer gives it: its member (9 numbers per body, rows X, Y, Z) also as matrices, its verdict."""
+    out = P.family_out(c, judgement)
+    member = c.real_sample
+    mats = None
+    if member is not None and len(member) == 9 * n:
+        mats = [np.asarray(member[9 * i : 9 * i + 9], float).reshape(3, 3).tolist() for i in range(n)]
+    return ChainFamilyOut(**out.model_dump(), direction_cosines=mats)
+
+
+def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
+    model = result.model
+    eqs = result.equilibria
+    verdicts = P.stabilities(chain_verdicts(result))
+    shapes = shapes_of(req)
+    feasible = feasible_of(req, shapes, eqs)
+    names = result.system.variables
+    items = [
+        ChainEquilibriumOut(
+            direction_cosines=[P.matrix(R) for R in e.matrices],
+            radius=[P.matrix(r) for r in e.radii],
+            exact_zeros=[names[i] for i in e.point.zeros],
+            quaternion=[P.quaternion_out(R) for R in e.matrices],
+            alignment=P.alignment_out(e.alignment),
+            pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
+            stability=v,
+            feasible=f,
+        )
+        for e, v, f in zip(eqs, verdicts, feasible)
+    ]
+    listed = P.chosen(items, req.select, req.feasible_only)
+    sym = result.symmetries
+    fields = P.solution_fields(result, len(items), len(listed), req.select)
+    judged = chain_family_judgements(result)
+    fields["families"] = [family_of(f, model.n, j) for f, j in zip(result.families, judged, strict=True)]
+    return ChainResponse(
+        bodies=model.n,
+        planar=model.planar,
+        unknowns=list(names),
+        input=req.model_dump(mode="json", exclude_none=True, exclude=ANSWER_OPTIONS),
+        feasibility=P.feasibility_out([o for _, o, _ in shapes], feasible, req.feasible_only),
+        equilibria=listed,
+        symmetries=SymmetriesOut(
+            order=sym.order,
+            generators=[sym.negated(g) for g in sym.generators],
+            orbital_rotations=[sym.negated(g) for g in sym.orbital],
+        ),
+        **fields,
+        seconds=round(seconds, 3),
+    )
+
+
+def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
+    """The answer of /v1/chain/equilibria: the budget checked against the chain's cost, then one solve."""
+    model = model_of(req)
+    cost = chain_cost(model)
+    if math.isinf(cost.seconds) and not budget.unlimited:
+        raise UseAJob(
+            f"{cost.case} is out of reach of a synchronous answer (no measured solve of this size has finished)",
+            None,
+            budget.seconds,
+        )
+    budget.require(cost.seconds, cost.case)
+    start = time.perf_counter()
+    result = solve_chain(model, progress=current_progress())
+    return response_of(req, result, time.perf_counter() - start)

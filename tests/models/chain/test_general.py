@@ -1,0 +1,228 @@
+"""Chains in general position (hinge points off the axes, products of inertia) by the homotopy engine: against
+msolve's real roots, a potential derived separately, the uncoupled limit (24 x 24), and the routing by structure."""
+
+from __future__ import annotations
+
+from fractions import Fraction as F
+from functools import cache
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from msolve_oracle import msolve_binary, real_solutions
+
+from mechanics.chain.engines import engine_for
+from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, solve_chain, spec_potential
+from mechanics.chain.starts import start_of
+from mechanics.chain.symmetry import orbital_rotations
+
+FEW = settings(max_examples=5, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+fractions = st.fractions(min_value=-3, max_value=3, max_denominator=7)
+
+
+@st.composite
+def tensors(draw):
+    """A physical tensor in general position: distinct moments 20..60 and nonzero products of inertia."""
+    d = [draw(st.fractions(min_value=20, max_value=60, max_denominator=3)) for _ in range(3)]
+    off = [draw(st.fractions(min_value=-3, max_value=3, max_denominator=5).filter(bool)) for _ in range(3)]
+    return ((d[0], off[0], off[1]), (off[0], d[1], off[2]), (off[1], off[2], d[2]))
+
+
+vectors = st.tuples(fractions, fractions, fractions).filter(lambda v: sum(1 for c in v if c) >= 2)
+
+
+@st.composite
+def chains(draw, n: int, planar: bool):
+    bodies = []
+    for i in range(n):
+        prev = draw(vectors) if i else None
+        nxt = draw(vectors) if i < n - 1 else None
+        if planar:  # hinge points in the orbital plane's x, z
+            prev = None if prev is None else (prev[0], F(0), prev[2] or F(1))
+            nxt = None if nxt is None else (nxt[0] or F(1), F(0), nxt[2])
+        bodies.append(
+            ChainBody(
+                draw(st.fractions(min_value=1, max_value=20, max_denominator=3)), draw(tensors()), prev, nxt
+            )
+        )
+    return ChainModel(tuple(bodies), planar=planar)
+
+
+@cache
+def _potential_gradient(n: int):
+    """dV/dtheta_ik along R_i -> R_i exp(theta e_k^) of SPEC.md's V, as a function of the full matrices: derived
+    here with sympy from spec_potential, independently of the torque template."""
+    from mechanics.chain.model import description_symbols, parameter_list
+
+    syms = description_symbols(n)
+    Rs = [sp.Matrix(3, 3, sp.symbols(f"R{i}_0:9")) for i in range(n)]
+    V = spec_potential(n, syms, Rs) / 2
+    grads = []
+    for R in Rs:
+        for k in range(3):
+            E = sp.zeros(3, 3)
+            a, b = [j for j in range(3) if j != k]
+            E[a, b], E[b, a] = (
+                -1,
+                1,
+            )  # [e_k]_x up to sign convention: any basis of so(3) spans the same torques
+            dR = R * E
+            grads.append(sum(sp.diff(V, R[m, c]) * dR[m, c] for m in range(3) for c in range(3)))
+    args = parameter_list(syms) + [x for R in Rs for x in R]
+    return sp.lambdify(args, grads, "numpy")
+
+
+def assert_critical(model: ChainModel, matrices, tol: float = 1e-7) -> None:
+    from mechanics.chain.model import description_values
+
+    f = _potential_gradient(model.n)
+    values = [float(v) for v in description_values(model)]
+    for R in matrices:
+        assert np.allclose(R[0] @ R[0].T, np.eye(3), atol=1e-9) and abs(np.linalg.det(R[0]) - 1) < 1e-9
+        g = np.array(f(*values, *[x for M in R for x in np.asarray(M).ravel()]), float)
+        if model.planar:  # cylindrical hinges normal to the orbital plane: only the torques about y vanish
+            g = g[1::3]
+        scale = 1 + max(abs(v) for v in values)
+        assert np.max(np.abs(g)) < tol * scale**3, g
+
+
+@FEW
+@given(chains(3, planar=True))
+def test_planar_three_complete_and_msolves_real_roots(model):
+    """A planar chain of three in general position: 64 certified solutions (Bezout: proven complete), and the real
+    ones are msolve's real roots, one to one."""
+    assert engine_for(model) == "homotopy"
+    r = solve_chain(model)
+    assert r.complete and r.completeness is not None and r.completeness.method == "bezout"
+    assert r.complex_count == 64 == r.degree
+    assert_critical(model, [e.matrices for e in r.equilibria])
+    if msolve_binary() is None:
+        pytest.skip("msolve not installed")
+    boxes, _ = real_solutions(chain_system(model))
+    assert len(boxes) == len(r.equilibria)
+    ours = np.array([e.point.values for e in r.equilibria])
+    for box in boxes:
+        mid = np.array([(lo + hi) / 2 for lo, hi in box])
+        assert np.sum(np.max(np.abs(ours - mid), axis=1) < 1e-6) == 1
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(msolve_binary() is None, reason="msolve not installed")
+def test_planar_four_is_msolves():
+    """A planar chain of four in general position (msolve about 12 s): 256 certified, proven, msolve's real roots."""
+    bodies = (
+        ChainBody(
+            F(3),
+            ((F(40), F(1, 2), F(-1)), (F(1, 2), F(55), F(2, 3)), (F(-1), F(2, 3), F(31))),
+            None,
+            (F(2), F(0), F(1, 3)),
+        ),
+        ChainBody(
+            F(7),
+            ((F(25), F(-2), F(1)), (F(-2), F(44), F(1, 5)), (F(1), F(1, 5), F(38))),
+            (F(-1), F(0), F(1, 2)),
+            (F(3, 2), F(0), F(-1)),
+        ),
+        ChainBody(
+            F(2),
+            ((F(33), F(1), F(0)), (F(1), F(21), F(-1, 2)), (F(0), F(-1, 2), F(50))),
+            (F(-2), F(0), F(1)),
+            (F(1), F(0), F(2, 5)),
+        ),
+        ChainBody(
+            F(5),
+            ((F(28), F(-1, 3), F(1, 4)), (F(-1, 3), F(36), F(1)), (F(1, 4), F(1), F(45))),
+            (F(-5, 2), F(0), F(-1, 3)),
+            None,
+        ),
+    )
+    model = ChainModel(bodies, planar=True)
+    r = solve_chain(model)
+    assert r.complete and r.complex_count == 256
+    boxes, _ = real_solutions(chain_system(model))
+    assert len(boxes) == len(r.equilibria)
+
+
+@FEW
+@given(chains(2, planar=False))
+def test_off_axis_two_bodies_are_critical_points(model):
+    """Two bodies with hinge points off the axes and products of inertia: every certified equilibrium is a critical
+    point of SPEC.md's V (derived separately), all ends certified and distinct, no more than the family's N, and the
+    answer says completeness is evidence, not a proof."""
+    assert engine_for(model) == "homotopy"
+    r = solve_chain(model)
+    c = r.completeness
+    assert c is not None and c.method == "generic-count" and not c.proven and not r.complete
+    assert c.bound == 960 and r.complex_count == c.certified <= 960
+    assert_critical(model, [e.matrices for e in r.equilibria])
+    assert r.complex_count == 960  # general position: every path ends at a certified solution
+
+
+def test_hinges_at_the_centres_are_two_rigid_bodies():
+    """Hinge points at the centres of mass: no coupling, each body alone has 24 equilibria (its principal axes
+    along the orbital axes), so 24 x 24 = 576; the family's other paths end at infinity at this member."""
+    J1 = ((F(30), F(2), F(-1)), (F(2), F(40), F(1, 2)), (F(-1), F(1, 2), F(50)))
+    J2 = ((F(12), F(-1), F(0)), (F(-1), F(2), F(1, 3)), (F(0), F(1, 3), F(13)))
+    zero = (F(0), F(0), F(0))
+    model = ChainModel((ChainBody(F(100), J1, None, zero), ChainBody(F(10), J2, zero, None)))
+    r = solve_chain(model)
+    assert len(r.equilibria) == 576
+    for J, k in ((J1, 0), (J2, 1)):
+        _, axes = np.linalg.eigh(np.array(J, float))
+        for e in r.equilibria:
+            # the body's principal axes (columns of R^T) are orbital axes up to sign: R axes is a signed permutation
+            P = e.matrices[k] @ axes
+            assert np.allclose(np.sort(np.abs(P), axis=1), [[0, 0, 1]] * 3, atol=1e-8)
+
+
+def test_engines_by_structure():
+    """Seed 001's geometry (relabelled or not) to the two-body engine, seed 000's planar one to the whole ideal,
+    general position to the homotopy engine."""
+    on_x = ChainModel(
+        (
+            ChainBody(F(1), principal(3, 4, 5), None, (F(1), F(0), F(0))),
+            ChainBody(F(2), principal(1, 2, 2), (F(-1), F(0), F(0)), None),
+        )
+    )
+    on_y = ChainModel(
+        (
+            ChainBody(F(1), principal(3, 4, 5), None, (F(0), F(1), F(0))),
+            ChainBody(F(2), principal(1, 2, 3), (F(-1), F(0), F(0)), None),
+        )
+    )
+    off = ChainModel(
+        (
+            ChainBody(F(1), principal(3, 4, 5), None, (F(1), F(1), F(0))),
+            ChainBody(F(2), principal(1, 2, 3), (F(-1), F(0), F(0)), None),
+        )
+    )
+    assert engine_for(on_x) == engine_for(on_y) == "strata"
+    assert engine_for(off) == "homotopy"
+    assert engine_for(ChainModel(on_x.bodies, planar=True)) == "basis"
+    assert engine_for(ChainModel(off.bodies, planar=True)) == "homotopy"
+    assert engine_for(ChainModel((ChainBody(F(1), principal(3, 4, 5)),))) == "basis"
+
+
+def test_kept_start_is_the_generic_members_solution_set():
+    """The kept start of two bodies: 960 distinct solutions of the family's member p0, closed under the turns by pi
+    about the orbital axes (each orbit of 4 present whole)."""
+    s = start_of(2)
+    x = s.x0
+    assert len(x) == 960
+    d = np.max(np.abs(x[:, None, :] - x[None, :, :]), axis=2) + np.eye(len(x))
+    assert d.min() > 1e-6
+    for g in orbital_rotations(chain_system(_any_two()).variables):
+        images = x * np.array(g)
+        assert np.all(np.min(np.max(np.abs(images[:, None, :] - x[None, :, :]), axis=2), axis=1) < 1e-7)
+
+
+def _any_two() -> ChainModel:
+    return ChainModel(
+        (
+            ChainBody(F(1), principal(3, 4, 5), None, (F(1), F(1), F(0))),
+            ChainBody(F(2), principal(1, 2, 3), (F(-1), F(0), F(0)), None),
+        )
+    )
