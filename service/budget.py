@@ -36,9 +36,13 @@ class Budget:
     def require(self, estimated_seconds: float, what: str = "this request") -> None:
         """Raise `UseAJob` when `estimated_seconds` exceeds the budget."""
         if not self.allows(estimated_seconds):
-            raise UseAJob(
-                f"{what} would take about {estimated_seconds:.3g} s, more than the synchronous budget of "
-                f"{self.seconds:.3g} s",
-                estimated_seconds,
-                self.seconds,
-            )
+            raise self.refusal(estimated_seconds, what)
+
+    def refusal(self, estimated_seconds: float, what: str = "this request") -> UseAJob:
+        """The `UseAJob` of `what`, estimated at `estimated_seconds`: why it does not fit the budget."""
+        return UseAJob(
+            f"{what} would take about {estimated_seconds:.3g} s, more than the synchronous budget of "
+            f"{self.seconds:.3g} s",
+            estimated_seconds,
+            self.seconds,
+        )

@@ -4,11 +4,21 @@ One cost model per solve, in the model's seconds: `mechanics.two_body.cost.solve
 and the bit size of their rationals) for a two-body request and for every point of a two-body atlas (the atlas
 model's `seconds_per_point` is the same function), `seconds_per_point` of the other atlas models.
 
-`SPEED` turns the model's seconds into this machine's: per model, the median of measured / estimated over its last
-solves (`Speed.WINDOW`), recorded by the server around each synchronous solve (`service.gate`) and once at start
-from a fixed small solve (`calibrate`); a model not measured yet takes the median of all models (the machine), and
-with nothing measured the factor is 1. The synchronous budget and the job time limit are compared with these
-calibrated estimates.
+A `Speed` turns the model's seconds into this machine's, and no client can move the machine's part of it:
+
+- the machine's factor (per model) is the median measured / estimated of the fixed small solve timed at start
+  (`calibrate`), which no request chooses; with nothing calibrated it is 1 (the model's seconds);
+- a synchronous solve (`service.gate`) re-estimates only its own cost class (the case of its parameters): the
+  median of the class's recent ratios with `Speed.PRIOR` votes for the machine's factor, so that a few slow requests
+  of a class change nothing; the ratios decay (`Speed.MAX_AGE`), and a class stays within `Speed.CLASS_RANGE` of
+  the machine.
+
+The synchronous budget and the job time limit are compared with these calibrated estimates.
+
+One source of truth: each application has its own `Speed` (`app.state.speed`); its gate estimates with it, and it
+is the one in use (`serving`, `current_speed`) while the application serves a request, so that the route's estimate
+is the gate's, in the server and in its forked children alike. Outside a request (`orbeq call`, a test) the estimates
+use `SPEED`, a neutral speed nothing records into (factor 1).
 
 `request_estimate` gives the cost of a request on a path that has an estimate (two-body, atlas): the gate refuses
 work over the budget before it runs, and a job submission beyond the job time limit before it is queued.
@@ -16,10 +26,14 @@ work over the budget before it runs, and a job submission beyond the job time li
 
 from __future__ import annotations
 
+import contextvars
 import itertools
 import statistics
 import threading
+import time
 from collections import deque
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -34,6 +48,7 @@ from mechanics.two_body.cost import (
     coefficient_bits,
     ratio_bits,
     solve_cost,
+    two_body_cost,
 )
 from schemas.two_body import TwoBodyRequest
 from service.inputs import coefficients_of
@@ -51,64 +66,147 @@ __all__ = [
     "atlas_point_seconds",
     "bit_factor",
     "coefficient_bits",
+    "current_speed",
     "ratio_bits",
     "request_estimate",
+    "serving",
     "two_body_estimate",
 ]
 
 
+Ratio = tuple[float, float]
+"""(when recorded, measured / estimated) of one solve of a cost class."""
+
+
 class Speed:
-    """This machine's seconds per model second, per model: the median ratio measured / estimated of recent solves."""
+    """This machine's seconds per model second: the machine's factor per model (its calibration), and per cost class
+    (the case of a solve's parameters) the same re-estimated by that class's own recent solves, within bounds."""
 
     WINDOW = 15
-    """Solves per model the median is taken over."""
+    """Ratios the medians are taken over: per model for the machine, per cost class for a class."""
 
     BOUNDS = (0.02, 50.0)
     """A ratio is clipped to these (a solve answered from a cache, a machine stalled by a debugger)."""
 
-    def __init__(self, window: int = WINDOW):
-        self.window = window
-        self._ratios: dict[str, deque[float]] = {}
+    PRIOR = 3
+    """Votes for the machine's factor in a class's median: fewer of the class's own solves than these leave it where
+    it is, so one or two slow requests move nothing."""
+
+    CLASS_RANGE = (0.25, 20.0)
+    """A class's factor stays within these multiples of the machine's."""
+
+    MAX_AGE = 900.0
+    """Seconds a class's ratio counts: a class that looked slow (or fast) is forgotten after that."""
+
+    MAX_CLASSES = 64
+    """Classes remembered; the one measured longest ago is forgotten first."""
+
+    def __init__(self, window: int = WINDOW, clock: Callable[[], float] = time.monotonic):
+        self.window, self._clock = window, clock
+        self._machine: dict[str, deque[float]] = {}
+        self._classes: dict[tuple[str, str], deque[Ratio]] = {}
         self._lock = threading.Lock()
 
-    def record(self, model: str, estimated: float, measured: float) -> None:
-        """One solve of `model`: estimated in the model's seconds, measured in wall seconds."""
-        if not (estimated > 0 and measured >= 0):
+    def record(self, model: str, estimated: float, measured: float, case: str | None = None) -> None:
+        """One solve of `model`: estimated in the model's seconds, measured in wall seconds. Without `case` it measures
+        the machine (the calibration's fixed solve, never a client's); with one, that cost class only."""
+        ratio = clipped_ratio(estimated, measured)
+        if ratio is None:
             return
-        low, high = self.BOUNDS
-        ratio = min(high, max(low, measured / estimated))
         with self._lock:
-            self._ratios.setdefault(model, deque(maxlen=self.window)).append(ratio)
+            if case is None:
+                self._machine.setdefault(model, deque(maxlen=self.window)).append(ratio)
+                return
+            key = (model, case)
+            kept = self._classes.pop(key, None) or deque(maxlen=self.window)
+            kept.append((self._clock(), ratio))
+            self._classes[key] = kept  # the most recently measured class last
+            while len(self._classes) > self.MAX_CLASSES:
+                del self._classes[next(iter(self._classes))]
 
-    def factor(self, model: str) -> float:
-        """Wall seconds per model second of `model`: its median, else the median of every model's, else 1."""
+    def factor(self, model: str, case: str | None = None) -> float:
+        """Wall seconds per model second of `model` (the machine's factor), or of its cost class `case`."""
         with self._lock:
-            own = list(self._ratios.get(model, ()))
-            every = [r for ratios in self._ratios.values() for r in ratios]
-        if own:
-            return statistics.median(own)
-        return statistics.median(every) if every else 1.0
+            machine = self._machine_factor(model)
+            recent = [] if case is None else self._recent(model, case)
+        return machine if case is None else class_factor(machine, recent, self.PRIOR, self.CLASS_RANGE)
 
-    def snapshot(self) -> dict[str, dict[str, float]]:
-        """Per model: the factor and how many solves it is the median of."""
+    def _machine_factor(self, model: str) -> float:
+        """The median of the model's calibrations, else of every model's, else 1 (under the lock)."""
+        own = list(self._machine.get(model, ()))
+        every = [r for ratios in self._machine.values() for r in ratios]
+        return statistics.median(own or every) if own or every else 1.0
+
+    def _recent(self, model: str, case: str) -> list[float]:
+        """The class's ratios younger than `MAX_AGE` (under the lock)."""
+        oldest = self._clock() - self.MAX_AGE
+        return [r for when, r in self._classes.get((model, case), ()) if when >= oldest]
+
+    def snapshot(self) -> dict[str, dict[str, Any]]:
+        """Per model: the machine's factor, how many calibrations it is the median of, and each class's factor."""
         with self._lock:
-            models = {m: len(r) for m, r in self._ratios.items()}
-        return {m: {"factor": self.factor(m), "solves": n} for m, n in models.items()}
+            counts = {m: len(r) for m, r in self._machine.items()}
+            cases = list(self._classes)
+        models = sorted({*counts, *(m for m, _ in cases)})
+        return {
+            m: {
+                "factor": self.factor(m),
+                "solves": counts.get(m, 0),
+                "classes": {c: self.factor(m, c) for model, c in cases if model == m},
+            }
+            for m in models
+        }
 
     def clear(self) -> None:
         with self._lock:
-            self._ratios.clear()
+            self._machine.clear()
+            self._classes.clear()
 
 
-SPEED = Speed()
-"""The speed estimates use when no other is given: factor 1 (the model's seconds) until `use` names the serving
-application's (`create_app` gives each application its own `Speed`; its forked children compute with a copy)."""
+def clipped_ratio(estimated: float, measured: float) -> float | None:
+    """measured / estimated within `Speed.BOUNDS`; None when there is nothing to learn (no estimate)."""
+    if not (estimated > 0 and measured >= 0):
+        return None
+    low, high = Speed.BOUNDS
+    return min(high, max(low, measured / estimated))
 
 
-def use(speed: Speed) -> None:
-    """Make `speed` the one estimates use in this process (a child computing for an application does this)."""
-    global SPEED
-    SPEED = speed
+def class_factor(machine: float, recent: list[float], prior: int, bounds: tuple[float, float]) -> float:
+    """A class's factor: the median of its recent ratios with `prior` votes for the machine's, within `bounds` of it."""
+    if not recent:
+        return machine
+    median = statistics.median([machine] * prior + recent)
+    low, high = bounds
+    return min(machine * high, max(machine * low, median))
+
+
+class _Neutral(Speed):
+    """A speed nothing moves: factor 1 for every model and class."""
+
+    def record(self, model: str, estimated: float, measured: float, case: str | None = None) -> None:
+        return None
+
+
+SPEED: Speed = _Neutral()
+"""The neutral speed (factor 1, the model's seconds): what estimates use outside a request of an application (`orbeq
+call`, a test). Nothing records into it; each application has its own (`create_app`)."""
+
+_serving: contextvars.ContextVar[Speed | None] = contextvars.ContextVar("orbeq_speed", default=None)
+
+
+def current_speed() -> Speed:
+    """The speed of the application serving this request (`serving`), else the neutral `SPEED`."""
+    return _serving.get() or SPEED
+
+
+@contextmanager
+def serving(speed: Speed | None) -> Iterator[None]:
+    """Make `speed` the one every estimate made in this context uses (the gate does this for each request)."""
+    token = _serving.set(speed)
+    try:
+        yield
+    finally:
+        _serving.reset(token)
 
 
 CALIBRATION = (
@@ -121,7 +219,6 @@ CALIBRATION = (
 def calibrate(app: Any, speed: Speed, seconds: float = 120.0) -> float | None:
     """Time `CALIBRATION` in a child process of `app` and record it in `speed`; the factor, None if it failed."""
     import json
-    import time
 
     from service.gate import answer_in_child
     from service.isolation import Stopped, run_isolated
@@ -140,29 +237,39 @@ def calibrate(app: Any, speed: Speed, seconds: float = 120.0) -> float | None:
         return None
     if status != 200 or estimate is None:
         return None
-    speed.record(estimate.model, estimate.model_seconds, time.monotonic() - start)
+    speed.record(estimate.model, estimate.model_seconds, time.monotonic() - start)  # the machine's, no class
     return speed.factor(estimate.model)
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """The cost of a request: `seconds` on this machine, `model_seconds` in its cost model, of `model`."""
+    """The cost of a request: `seconds` on this machine, `model_seconds` in its cost model, of `model`; `case` is its
+    cost class (None: the machine's factor applies, e.g. an atlas)."""
 
     seconds: float
     what: str
     model: str = ""
     model_seconds: float = 0.0
+    case: str | None = None
 
 
-def calibrated(model: str, model_seconds: float, speed: Speed | None = None) -> float:
-    """The model's seconds as this machine's."""
-    return model_seconds * (speed or SPEED).factor(model)
+def calibrated(
+    model: str, model_seconds: float, speed: Speed | None = None, case: str | None = None
+) -> float:
+    """The model's seconds as this machine's (for the cost class `case`, when given)."""
+    return model_seconds * (speed or current_speed()).factor(model, case)
+
+
+def two_body_class(c: TwoBodyCoefficients) -> str:
+    """The cost class of a two-body solve: the case of its parameters, whatever the size of their numbers."""
+    return two_body_cost(c).case
 
 
 def two_body_estimate(c: TwoBodyCoefficients, speed: Speed | None = None) -> SolveCost:
-    """The seconds a two-body solve at `c` takes on this machine: `mechanics.two_body.cost.solve_cost`, calibrated."""
+    """The seconds a two-body solve at `c` takes on this machine: `mechanics.two_body.cost.solve_cost`, calibrated
+    for its class."""
     cost = solve_cost(c)
-    return SolveCost(calibrated("two-body", cost.seconds, speed), cost.case)
+    return SolveCost(calibrated("two-body", cost.seconds, speed, two_body_class(c)), cost.case)
 
 
 def parameters_factor(values: list[Fraction]) -> float:
@@ -223,16 +330,18 @@ ATLAS_PATHS = ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure")
 
 def request_estimate(path: str, request: Any, speed: Speed | None = None) -> Estimate | None:
     """The estimated seconds of a request on `path` (already validated), None for paths without an estimate."""
-    speed = speed or SPEED
+    speed = speed or current_speed()
     if path in TWO_BODY_PATHS:
         fields = TwoBodyRequest.model_fields
         physics = {k: v for k, v in request.items() if k in fields}  # a figure request adds drawing options
-        cost = solve_cost(coefficients_of(TwoBodyRequest.model_validate(physics)))
+        c = coefficients_of(TwoBodyRequest.model_validate(physics))
+        cost, case = solve_cost(c), two_body_class(c)
         return Estimate(
-            calibrated("two-body", cost.seconds, speed),
+            calibrated("two-body", cost.seconds, speed, case),
             f"a two-body solve at {cost.case}",
             "two-body",
             cost.seconds,
+            case,
         )
     if path in ATLAS_PATHS:
         from schemas.atlas import AtlasFigureRequest, AtlasRequest

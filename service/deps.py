@@ -1,5 +1,5 @@
-"""What a route may ask for (FastAPI `Depends`): the settings, the job store and runner, the atlas point store and
-the request's time budget, all from the application that serves the request (`create_app` puts them on its state).
+"""What a route may ask for (FastAPI `Depends`): the settings, the job store and runner, the atlas point store, the
+measured speed and the request's time budget, all from the application that serves the request (`create_app` puts them on its state).
 
 Routes take these as parameters instead of reaching into `request.app.state`, so each route reads as its inputs.
 """
@@ -14,6 +14,7 @@ from fastapi import Request
 
 from service.atlas_store import PointStore
 from service.budget import Budget
+from service.cost import Speed
 from service.jobs import answer_key, running_job
 from service.runner import JobRunner
 from service.settings import Settings
@@ -33,6 +34,11 @@ def get_store(request: Request) -> Store:
 def get_runner(request: Request) -> JobRunner:
     """The job runner (Dask) of the application."""
     return request.app.state.runner
+
+
+def get_speed(request: Request) -> Speed:
+    """This machine's seconds per cost-model second as the application measures them (`service.cost`)."""
+    return request.app.state.speed
 
 
 def get_point_store(request: Request) -> PointStore:

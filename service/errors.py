@@ -4,6 +4,7 @@
 |---|---|---|
 | 422 | the body does not validate (wrong type, missing or unknown field, bad JSON) | `{"detail": [{"loc", "msg", "type"}], "message"}` |
 | 413 | the request is valid but would run longer than the synchronous budget (`ORBEQ_SYNC_BUDGET`) | `{"detail", "use": "/v1/jobs", "job": {"path"}, "estimated_seconds", "budget_seconds"}` |
+| 413, 429 | a job over the job time limit, or the queue full (`service.jobs.limits.OverLimit`; 429 with Retry-After) | `{"detail"}` |
 | 500 | a bug; the body says so without a traceback | `{"detail"}` |
 
 A model route that can foresee long work takes the budget as a dependency and raises
@@ -28,6 +29,7 @@ from fastapi.responses import JSONResponse
 from groebner.certify import TooClose
 from service.budget import UseAJob
 from service.jobs import JOBS_PATH
+from service.jobs.limits import OverLimit
 
 log = logging.getLogger("orbeq.errors")
 
@@ -62,6 +64,21 @@ def validation_body(errors: list[dict]) -> dict:
     return {"detail": items, "message": f"invalid request: {summary}" if summary else "invalid request"}
 
 
+def use_a_job_body(path: str, exc: UseAJob) -> dict[str, Any]:
+    """The 413 body of a request over the synchronous budget on `path`: why, and the job to submit instead."""
+    job: dict[str, Any] = {"path": path}
+    return jsonable_encoder(
+        {
+            "detail": f"{exc.reason}. Submit it as a job: POST {JOBS_PATH} with "
+            f'{{"path": "{path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
+            "use": JOBS_PATH,
+            "job": job,
+            "estimated_seconds": exc.estimated_seconds,
+            "budget_seconds": exc.budget_seconds,
+        }
+    )
+
+
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -69,20 +86,11 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(UseAJob)
     async def _use_a_job(request: Request, exc: UseAJob) -> JSONResponse:
-        job: dict[str, Any] = {"path": request.url.path}
-        return JSONResponse(
-            status_code=exc.status_code,
-            content=jsonable_encoder(
-                {
-                    "detail": f"{exc.reason}. Submit it as a job: POST {JOBS_PATH} with "
-                    f'{{"path": "{request.url.path}", "request": <this body>}}, then GET {JOBS_PATH}/{{id}}.',
-                    "use": JOBS_PATH,
-                    "job": job,
-                    "estimated_seconds": exc.estimated_seconds,
-                    "budget_seconds": exc.budget_seconds,
-                }
-            ),
-        )
+        return JSONResponse(status_code=exc.status_code, content=use_a_job_body(request.url.path, exc))
+
+    @app.exception_handler(OverLimit)
+    async def _over_limit(request: Request, exc: OverLimit) -> JSONResponse:
+        return JSONResponse(status_code=exc.status_code, content={"detail": exc.detail}, headers=exc.headers)
 
     @app.exception_handler(TooClose)
     async def _too_close(request: Request, exc: TooClose) -> JSONResponse:

@@ -7,11 +7,18 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
 2. A JSON body under /v1/ whose numbers have more significant digits than a float keeps (over 15) is rewritten
    with those numbers as strings of their exact decimal text, so that no JSON number is rounded through a float
    (`schemas.exact` reads strings exactly). Parsing happens in a worker thread, never on the event loop.
-3. A POST to a model path is computed in a forked child process (`service.isolation`), unless the route answers
-   it at once (its model refuses the body: 422; a two-body estimate over the budget: 413). At most
+3. A POST to a model path is computed in a forked child process (`service.isolation`), unless it is refused at
+   once without computing: its model refuses the body (the route's validation answers 422, the endpoint never
+   runs) or a two-body estimate is over the budget (the gate answers the route's 413 itself). At most
    `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After), killed
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
-   server (413), or when the client disconnects. The event loop only moves bytes.
+   server (413), or when the client disconnects. A solve still running after `ORBEQ_SYNC_SECONDS` goes on as a job
+   within the jobs' limits (`service.jobs.handoff`). The event loop only moves bytes.
+
+Nothing computes in the server process: on its side of a request `service.progress.no_computing` holds, so a route
+that would start a solve there is refused (500, a bug) rather than run without a child. The application's measured
+speed (`app.state.speed`) is the one every estimate of the request uses (`service.cost.serving`): the gate's screen
+and the route's own check, in the server and in the child, read the same factors.
 """
 
 from __future__ import annotations
@@ -23,6 +30,8 @@ import logging
 import threading
 import time
 from collections.abc import Callable
+from contextlib import AbstractContextManager, nullcontext
+from dataclasses import dataclass
 from decimal import Decimal
 from typing import TYPE_CHECKING, Any
 
@@ -30,9 +39,13 @@ from fastapi import FastAPI
 from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.budget import Budget
+from service.cost import serving
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
 from service.jobs import JOBS_PATH, PostRoutes, is_model_path
 from service.jobs.handoff import Flight, Watch, hand_off
+from service.jobs.limits import OverLimit
+from service.progress import no_computing
 from service.settings import Settings
 
 if TYPE_CHECKING:
@@ -158,14 +171,8 @@ def _replaying(body: bytes, receive: Receive) -> Receive:
 
 def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> tuple[int, list, bytes]:
     """Run in the child: POST `body` to `path` of `app` in process; (status, headers, bytes). Estimates in the child
-    use the application's measured speed (`service.cost.use`)."""
+    use the application's measured speed, as the gate's did (`Isolated` makes it the one `serving`)."""
     import httpx
-
-    from service import cost
-
-    speed = getattr(app.state, "speed", None)
-    if speed is not None:
-        cost.use(speed)
 
     async def post() -> tuple[int, list, bytes]:
         transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
@@ -202,33 +209,57 @@ def refused(route, body: bytes) -> bool:
 
 
 PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure")
-"""Paths whose routes check the budget with exactly `service.cost.request_estimate`, before any solve."""
+"""Paths whose routes check the budget with exactly `service.cost.request_estimate`, before any solve: the gate
+answers their 413 itself."""
 
 
-def screened(
-    route, path: str, body: bytes, budget_seconds: float, speed: Speed | None = None
-) -> tuple[bool, Estimate | None]:
-    """(answered at once, the estimate): True when the route answers without computing: its model refuses the body
-    (422), or (on the paths that estimate it the same way) the estimate is over the budget (413). Those need neither
-    a slot nor a child. A large body is not read here (in the server) at all: the child reads it and answers, 422 as
-    the case may be. The estimate (this machine's seconds) is None on paths without one."""
+@dataclass(frozen=True)
+class Screened:
+    """What the gate knows of a request before any work: `refused` by its route's model (422 without computing),
+    its `estimate` (this machine's seconds; None on paths without one) and `over_budget` (a 413 the gate answers)."""
+
+    refused: bool = False
+    estimate: Estimate | None = None
+    over_budget: bool = False
+
+
+def screened(route, path: str, body: bytes, budget_seconds: float, speed: Speed | None = None) -> Screened:
+    """The screen of a request: its model refuses the body, or (on the paths that estimate it the same way as their
+    route) its estimate is over the budget. Neither needs a slot nor a child. A large body is not read here (in the
+    server) at all: the child reads it and answers, 422 as the case may be."""
     if len(body) > LARGE_BODY:
-        return False, None
+        return Screened()
     if refused(route, body):
-        return True, None
+        return Screened(refused=True)
     from service.cost import request_estimate
 
     try:
         estimate = request_estimate(path, json.loads(body), speed)
     except Exception:  # noqa: BLE001 - no estimate: the child computes and the route decides
-        return False, None
+        return Screened()
     over = estimate is not None and path in PRECHECKED and estimate.seconds > budget_seconds
-    return over, estimate
+    return Screened(estimate=estimate, over_budget=over)
 
 
 def answered_at_once(route, path: str, body: bytes, budget_seconds: float) -> bool:
-    """True when the route answers without computing (`screened`)."""
-    return screened(route, path, body, budget_seconds)[0]
+    """True when the request is refused without computing (`screened`)."""
+    screen = screened(route, path, body, budget_seconds)
+    return screen.refused or screen.over_budget
+
+
+def over_budget_answer(path: str, estimate: Estimate, budget_seconds: float) -> tuple[int, list, bytes]:
+    """The route's 413 for a request whose estimate is over the budget, answered by the gate (no route runs)."""
+    from service.errors import use_a_job_body
+
+    exc = Budget(budget_seconds).refusal(estimate.seconds, estimate.what)
+    return json_response(exc.status_code, use_a_job_body(path, exc))
+
+
+def refusal(exc: OverLimit) -> tuple[int, list, bytes]:
+    """The answer of a job the limits refuse (413, 429 with Retry-After)."""
+    return json_response(
+        exc.status_code, {"detail": exc.detail}, {k.lower(): v for k, v in exc.headers.items()}
+    )
 
 
 MEASURED = ("/v1/two-body/equilibria",)
@@ -238,15 +269,16 @@ MEASURED = ("/v1/two-body/equilibria",)
 def recorder(
     speed: Speed | None, path: str, estimate: Estimate | None, flight: Flight
 ) -> Callable[[concurrent.futures.Future], None]:
-    """A done-callback of `flight`: a 200 answer's wall time against its estimate goes to the application's speed."""
+    """A done-callback of `flight`: a 200 answer's wall time against its estimate re-estimates its cost class in the
+    application's speed (never the machine's factor: only the calibration measures that)."""
 
     def record(future: concurrent.futures.Future) -> None:
         if speed is None or estimate is None or path not in MEASURED or not estimate.model:
             return
-        if future.cancelled() or future.exception() is not None:
+        if estimate.case is None or future.cancelled() or future.exception() is not None:
             return
         if future.result()[0] == 200 and flight.seconds is not None:
-            speed.record(estimate.model, estimate.model_seconds, flight.seconds)
+            speed.record(estimate.model, estimate.model_seconds, flight.seconds, estimate.case)
 
     return record
 
@@ -289,7 +321,8 @@ class BodyLimit:
 
 
 class Isolated:
-    """Pure ASGI middleware: a POST to a model path is computed in a killable child process."""
+    """Pure ASGI middleware: a POST to a model path is computed in a killable child process; every request is served
+    with the application's speed (`serving`) and, in the server process, with nothing computing (`no_computing`)."""
 
     def __init__(self, app: ASGIApp, api: FastAPI, settings: Settings):
         self.app, self.api, self.settings = app, api, settings
@@ -301,6 +334,15 @@ class Isolated:
         return getattr(self.api.state, "speed", None)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        with serving(self._speed), self._server_side():
+            await self._gate(scope, receive, send)
+
+    @staticmethod
+    def _server_side() -> AbstractContextManager:
+        """In the server process nothing computes (`no_computing`); in a child, the route does."""
+        return nullcontext() if in_child() else no_computing("in the server process, outside a child")
+
+    async def _gate(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")
         if scope["type"] != "http" or scope.get("method") != "POST" or not is_model_path(path) or in_child():
             await self.app(scope, receive, send)
@@ -310,19 +352,22 @@ class Isolated:
             await self.app(scope, receive, send)
             return
         body = await read_body(receive, max(self.settings.max_body_bytes, 1) * 4)
-        at_once, estimate = await run_in_threadpool(
-            screened, route, path, body, self.settings.sync_budget_seconds, self._speed
-        )
-        if at_once:
-            await self.app(scope, _replaying(body, receive), send)  # 422 or 413 at once: no solve, no child
+        budget = self.settings.sync_budget_seconds
+        screen = await run_in_threadpool(screened, route, path, body, budget, self._speed)
+        if screen.refused:  # 422 from the route's validation: the endpoint, and any solve, never runs
+            await self.app(scope, _replaying(body, receive), send)
             return
         scope["route"] = route  # the metrics label this request by its route template
+        if screen.over_budget and screen.estimate is not None:
+            await send_answer(send, *over_budget_answer(path, screen.estimate, budget))  # no route, no child
+            return
         headers = {k.lower(): v for k, v in scope.get("headers", [])}
         content_type = headers.get(b"content-type", b"application/json").decode("latin-1")
         query = scope.get("query_string", b"").decode("latin-1")
         target = f"{path}?{query}" if query else path
         await send_answer(
-            send, *await self._isolated(route, target, body, content_type, receive, estimate, not query)
+            send,
+            *await self._isolated(route, target, body, content_type, receive, screen.estimate, not query),
         )
 
     async def _take_slot(self, wait: float) -> bool:
@@ -376,7 +421,10 @@ class Isolated:
         flight.future.add_done_callback(recorder(self._speed, path, estimate, flight))
         try:
             if not await flight.wait(hand_off_at):
-                job = await run_in_threadpool(hand_off, self.api, route, path, body, flight)
+                try:
+                    job = await run_in_threadpool(hand_off, self.api, route, path, body, flight, estimate)
+                except OverLimit as exc:  # a job the limits refuse: its flight is stopped
+                    return refusal(exc)
                 if job is not None:
                     return accepted(job, wait_for)
                 await flight.wait(None)  # no job to hand it to: the synchronous limit still holds

@@ -112,12 +112,20 @@ class _ProcessCollector:
         yield children
         speed = GaugeMetricFamily(
             "orbeq_speed_factor",
-            "This machine's seconds per second of the cost model, by model (median of recent solves).",
+            "This machine's seconds per second of the cost model, by model (median of its calibrations).",
             labels=["model"],
+        )
+        classes = GaugeMetricFamily(
+            "orbeq_class_speed_factor",
+            "The same re-estimated for a cost class by its own recent solves (bounded; clients move no other).",
+            labels=["model", "case"],
         )
         for model, seen in (self.speed.snapshot() if self.speed is not None else {}).items():
             speed.add_metric([model], seen["factor"])
+            for case, factor in seen.get("classes", {}).items():
+                classes.add_metric([model, case], factor)
         yield speed
+        yield classes
 
 
 def route_template(scope: Scope) -> str:

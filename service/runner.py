@@ -16,8 +16,9 @@ taken over at once by the next server on this machine that sees the owning proce
 Cancelling and the time limit go through the store, not through Dask: a task whose job was
 cancelled before it began does nothing; a running one computes in a child process
 (`service.isolation`) that is killed within a second of the cancel, or when the job's runs pass
-`ORBEQ_JOB_SECONDS`. At most `ORBEQ_MAX_RUNNING` jobs are handed to Dask at once; the rest wait,
-`queued`. The in-process cluster listens on 127.0.0.1 only and serves no HTTP routes.
+`ORBEQ_JOB_SECONDS`. At most `ORBEQ_MAX_RUNNING` jobs run at once, counting the solves handed over by
+synchronous requests (`adopt`): a dispatch reserves its places under the same lock as an adoption, and the rest
+wait, `queued`. The in-process cluster listens on 127.0.0.1 only and serves no HTTP routes.
 """
 
 from __future__ import annotations
@@ -29,10 +30,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from service.jobs import execute_job
+from service.jobs.limits import submit_within_limits
 from service.settings import Settings
 from service.store import Job, Store, owner_id
 
 log = logging.getLogger("orbeq.runner")
+
+RESERVED = object()
+"""The future of a job being dispatched: its place among the running ones is taken before Dask is asked."""
 
 
 PRIVATE_DASK = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
@@ -113,7 +118,7 @@ class JobRunner:
         else:
             state = "idle"
         with self._lock:
-            running = len(self._futures) + len(self._adopted)
+            running = self._running()
         return RunnerStatus(
             state, self.settings.dask_scheduler or "in-process LocalCluster", running, self._error
         )
@@ -123,13 +128,18 @@ class JobRunner:
     def adopt(self, key: str, path: str, request: Any, answer_key: str | None) -> tuple[Job, str | None]:
         """A synchronous solve already running in this server becomes the job of its request: (job, run token).
 
-        The job is created (or queued anew) and begun at once under this runner's lock, held by this server, and never
-        handed to Dask: the solve that runs is its run (`adopted_ended` when it ends). The token is None when nothing was
-        adopted: the request already has a job (queued, running or done), which the caller should point to instead.
+        The job is created (or queued anew) within the queue limit (`OverLimit`, 429, when it is full) and, when fewer
+        than `ORBEQ_MAX_RUNNING` jobs run here, begun at once under this runner's lock, held by this server, and never
+        handed to Dask: the solve that runs is its run (`adopted_ended` when it ends). The token is None when nothing
+        was adopted: the request had a job already (queued, running or done), or no place is free and its job waits,
+        queued; the caller points to that job and stops the solve.
         """
         with self._lock:
-            job, fresh = self.store.submit(key, path, request, answer_key=answer_key)
+            job, fresh = submit_within_limits(self.store, self.settings, key, path, request, answer_key)
             if not fresh:
+                return job, None
+            if self._running() >= self.settings.max_running:
+                self._wake.set()  # it waits for a place like any submitted job
                 return job, None
             begun = self.store.begin(job.id, self.settings.max_attempts, self.settings.job_seconds)
             if begun is None:
@@ -137,6 +147,10 @@ class JobRunner:
             self._adopted.add(job.id)
             self.store.claim(self.owner, self.settings.lease_seconds)  # held by this server from now on
         return begun, begun.run
+
+    def _running(self) -> int:
+        """Jobs running here: dispatched (or being dispatched) and adopted (under the lock)."""
+        return len(self._futures) + len(self._adopted)
 
     def adopted_ended(self, job_id: str) -> None:
         """The adopted solve of `job_id` has ended (its answer is recorded)."""
@@ -163,12 +177,31 @@ class JobRunner:
 
     def _dispatch(self) -> None:
         held = self.store.claim(self.owner, self.settings.lease_seconds)
+        todo = self._reserve(held)
+        try:
+            if todo:
+                self._submit(self._connect(), todo)
+        finally:
+            self._release_reserved(todo)
+
+    def _reserve(self, held: list[Job]) -> list[Job]:
+        """The held jobs to dispatch now, their places among the running ones taken (`RESERVED`)."""
         with self._lock:
-            room = max(0, self.settings.max_running - len(self._futures) - len(self._adopted))
+            room = max(0, self.settings.max_running - self._running())
             todo = [job for job in held if job.id not in self._futures and job.id not in self._adopted][:room]
-        if not todo:
-            return
-        client = self._connect()
+            for job in todo:
+                self._futures[job.id] = RESERVED
+        return todo
+
+    def _release_reserved(self, jobs: list[Job]) -> None:
+        """Give back the places of `jobs` that were never handed to Dask."""
+        with self._lock:
+            for job in jobs:
+                if self._futures.get(job.id) is RESERVED:
+                    del self._futures[job.id]
+
+    def _submit(self, client, todo: list[Job]) -> None:
+        """Hand each job of `todo` (reserved) to Dask."""
         for job in todo:
             if self._stop.is_set():
                 return

@@ -17,12 +17,12 @@
 | `ORBEQ_MEMORY_MB` | `2048` | memory a synchronous request or a job may map beyond the server's own (RLIMIT_AS) |
 | `ORBEQ_SYNC_WORKERS` | number of cores | synchronous requests computed at once; the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 |
 | `ORBEQ_SYNC_WAIT` | `10` | seconds a synchronous request waits for a free slot before 429 |
-| `ORBEQ_MAX_RUNNING` | number of cores | jobs this server runs at once |
-| `ORBEQ_MAX_QUEUED` | `100` | waiting jobs beyond which a new one is refused (429 with Retry-After) |
+| `ORBEQ_MAX_RUNNING` | number of cores | jobs this server runs at once, synchronous requests handed off to a job included |
+| `ORBEQ_MAX_QUEUED` | `100` | waiting jobs beyond which a new one is refused (429 with Retry-After), a handed-off request too |
 | `ORBEQ_MAX_BODY` | `1048576` | bytes of a request body; longer bodies are refused (413) before they are read |
 | `ORBEQ_STORE_MB` | `512` | megabytes of stored answers; the least recently stored are evicted beyond it |
 | `ORBEQ_DB_BUSY` | `2` | seconds to wait for a locked SQLite file before answering 503 |
-| `ORBEQ_CALIBRATE` | `1` | `0`: no timed solve at start (the speed is then learnt from the first solves only) |
+| `ORBEQ_CALIBRATE` | `1` | `0`: no timed solve at start (the machine's factor stays 1; each cost class is still re-estimated by its own solves) |
 
 Every model request, synchronous or a job, is computed in a forked child process
 (`service.isolation`), killed at its wall-clock limit, on cancel and when its client disconnects.

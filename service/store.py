@@ -125,6 +125,14 @@ class StoredAnswer:
         return json.loads(self.body)
 
 
+class QueueFull(Exception):
+    """`Store.submit` refused to queue a job: `max_queued` jobs are waiting already."""
+
+    def __init__(self, max_queued: int):
+        super().__init__(f"{max_queued} jobs are already waiting")
+        self.max_queued = max_queued
+
+
 def _loads(text: str | None) -> Any:
     return None if text is None else json.loads(text)
 
@@ -236,10 +244,14 @@ class Store:
 
     # --- the API side -------------------------------------------------------------------
 
-    def submit(self, key: str, path: str, request: Any, answer_key: str | None = None) -> tuple[Job, bool]:
+    def submit(
+        self, key: str, path: str, request: Any, answer_key: str | None = None, max_queued: int | None = None
+    ) -> tuple[Job, bool]:
         """The job for `key`, created if new or anew if the last one failed or was cancelled; True when (re)queued.
 
-        When `answer_key` names a stored JSON answer, a new job is done at once with it (nothing is queued).
+        When `answer_key` names a stored JSON answer, a new job is done at once with it (nothing is queued). With
+        `max_queued`, a job that would wait beside that many queued ones is refused (`QueueFull`): the count and the
+        insert are one transaction, so concurrent submissions never pass the limit.
         """
         now = self._clock()
         with self._db() as db:
@@ -252,6 +264,8 @@ class Store:
                     stored = _answer(db, answer_key) if answer_key else None
                     result = _dumps(stored.json()) if stored is not None and stored.is_json else None
                     state = "queued" if result is None else "done"
+                    if state == "queued" and max_queued is not None and _queued(db) >= max_queued:
+                        raise QueueFull(max_queued)
                     finished = None if result is None else now
                     status_code = None if result is None else 200
                     progress = 0 if result is None else 100
@@ -320,7 +334,7 @@ class Store:
     def queued(self) -> int:
         """Jobs waiting to run."""
         with self._db() as db:
-            return db.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()[0]
+            return _queued(db)
 
     def counts(self) -> dict[str, int]:
         """Number of jobs in each state."""
@@ -519,6 +533,11 @@ class Store:
     def answers_count(self) -> int:
         with self._db() as db:
             return db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+
+
+def _queued(db: sqlite3.Connection) -> int:
+    """Jobs waiting to run, read on `db` (inside its transaction, if one is open)."""
+    return db.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()[0]
 
 
 def _evict(db: sqlite3.Connection, cap: int) -> None:

@@ -8,6 +8,10 @@ runs it, and the child keeps running, now watched as that job: a cancel kills it
 `ORBEQ_JOB_SECONDS` (counted from the child's start) limits it. Its answer becomes the job's result and a stored
 answer. The client gets 202 with the job's URL in `Location`. Nothing is computed twice: the job's run is the solve
 that was already running; when the request already had a job, the flight is stopped and that job is pointed to.
+
+A handed-off request is a job like any other and obeys the same limits (`service.jobs.limits`): over the job time
+limit it is refused (413), with `ORBEQ_MAX_QUEUED` jobs waiting it is refused (429, Retry-After), and with
+`ORBEQ_MAX_RUNNING` jobs running it waits, queued (202), its flight stopped: the runner runs it when a place frees.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import logging
 import threading
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
@@ -28,8 +32,12 @@ from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, r
 from service.jobs.execution import _Supervisor
 from service.jobs.identity import answer_key, answer_version, canonical_request, request_key
 from service.jobs.in_process import Answer
+from service.jobs.limits import OverLimit, check_estimate
 from service.jobs.progress_writer import time_limit_message
 from service.store import JSON_MEDIA_TYPE, Job
+
+if TYPE_CHECKING:
+    from service.cost import Estimate
 
 log = logging.getLogger("orbeq.handoff")
 
@@ -82,6 +90,10 @@ class Flight:
         self.seconds = time.monotonic() - self.started
         self.future.set_result(value)
 
+    def stop(self, reason: str) -> None:
+        """Kill the flight's child (within `run_isolated`'s check, a quarter of a second), saying why."""
+        self.watch.job = lambda: reason
+
     async def wait(self, timeout: float | None) -> bool:
         """True when the flight ended within `timeout` seconds (None: however long it takes)."""
         waited = asyncio.wrap_future(self.future)
@@ -110,11 +122,15 @@ def _identity(app: FastAPI, route: APIRoute, path: str, body: bytes) -> tuple[An
     return request, request_key(path, canonical, answer_version(app))
 
 
-def hand_off(app: FastAPI, route: APIRoute, path: str, body: bytes, flight: Flight) -> Job | None:
+def hand_off(
+    app: FastAPI, route: APIRoute, path: str, body: bytes, flight: Flight, estimate: Estimate | None = None
+) -> Job | None:
     """Make `flight` the run of its request's job; the job (to point the client to), None when there is none.
 
-    Runs in a worker thread. Nothing is handed off (None) when the body is not a request the route takes, the store
-    cannot be written, or this server runs no jobs (`ORBEQ_RUN_JOBS=0`: another server would run it again)."""
+    Runs in a worker thread. The job's limits hold (`OverLimit`, the flight stopped: 413 over the job time limit,
+    429 with the queue full); with every running place taken the job waits, queued, and the flight is stopped.
+    Nothing is handed off (None) when the body is not a request the route takes, the store cannot be written, or
+    this server runs no jobs (`ORBEQ_RUN_JOBS=0`: another server would run it again)."""
     settings, store, runner = app.state.settings, app.state.store, app.state.runner
     if not settings.run_jobs:
         return None
@@ -124,12 +140,16 @@ def hand_off(app: FastAPI, route: APIRoute, path: str, body: bytes, flight: Flig
             return None
         request, key = identity
         stored = answer_key(app, path, request) if settings.store_results else None
+        check_estimate(estimate, settings)
         job, run = runner.adopt(key, path, request, stored)
+    except OverLimit as exc:
+        flight.stop(f"refused as a job: {exc.detail}")
+        raise
     except Exception as exc:  # noqa: BLE001 - no job: the request keeps waiting for its answer
         log.warning("could not hand POST %s over to a job: %s", path, exc)
         return None
-    if run is None:  # the request has a job already (queued, running or done): that one answers
-        flight.watch.job = lambda: f"the request's job {job.id} computes it"
+    if run is None:  # the request's job is another run: done, running or waiting for a place
+        flight.stop(f"the request's job {job.id} ({job.state}) computes it")
         return job
     flight.watch.job = _Supervisor(store, job.id, run)
     finished = _Finisher(app, job.id, run, path, stored, settings.job_seconds)

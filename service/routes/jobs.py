@@ -15,8 +15,8 @@ from starlette.concurrency import run_in_threadpool
 from starlette.responses import Response
 
 from schemas.jobs import JobStatus, JobSubmission
-from service.cost import request_estimate
-from service.deps import get_runner, get_store
+from service.cost import Estimate, Speed, request_estimate
+from service.deps import get_runner, get_settings, get_speed, get_store
 from service.errors import shorten
 from service.isolation import Stopped, run_isolated
 from service.jobs import (
@@ -28,7 +28,9 @@ from service.jobs import (
     request_key,
     validation_errors,
 )
+from service.jobs.limits import check_estimate, submit_within_limits
 from service.runner import JobRunner
+from service.settings import Settings
 from service.store import Job, Store
 
 
@@ -206,50 +208,33 @@ def submit_job(
     submission: JobSubmission = Depends(checked_submission),
     store: Store = Depends(get_store),
     runner: JobRunner = Depends(get_runner),
+    settings: Settings = Depends(get_settings),
+    speed: Speed = Depends(get_speed),
 ) -> JobStatus:
     """Answers 202 with the job's `id`. The same request again gives the same job (and, once done, its stored result).
 
     After `failed` or `cancelled` the same request runs anew. A request whose answer is already stored
-    (asked synchronously before) gives a job that is `done` at once.
+    (asked synchronously before) gives a job that is `done` at once. 413 when its estimate passes the job time
+    limit, 429 (Retry-After) when `ORBEQ_MAX_QUEUED` jobs wait already (`service.jobs.limits`).
     """
     route = find_post_route(request.app, submission.path)
     canonical = canonical_request(route, submission.request)
     canonical = submission.request if canonical is None else canonical
     key = request_key(submission.path, canonical, answer_version(request.app))
-    stored = answer_key(request.app, submission.path, submission.request)
-    settings = getattr(request.app.state, "settings", None)
-    if settings is not None and not settings.store_results:
-        stored = None
-    if settings is not None:
-        _check_quota(store, settings, submission, key, getattr(request.app.state, "speed", None))
-    job, fresh = store.submit(key, submission.path, submission.request, answer_key=stored)
+    stored = answer_key(request.app, submission.path, submission.request) if settings.store_results else None
+    check_estimate(_estimate(submission, speed), settings)
+    job, fresh = submit_within_limits(store, settings, key, submission.path, submission.request, stored)
     if fresh:
         runner.wake()
     return job_status(job)
 
 
-def _check_quota(store: Store, settings, submission: JobSubmission, key: str, speed=None) -> None:
-    """413 when the estimate (this machine's seconds) passes the job time limit; 429 (Retry-After) when the queue
-    is full."""
+def _estimate(submission: JobSubmission, speed: Speed) -> Estimate | None:
+    """The estimate of a submitted request (this machine's seconds), None for paths without one."""
     try:
-        estimate = request_estimate(submission.path, submission.request, speed)
+        return request_estimate(submission.path, submission.request, speed)
     except Exception:  # noqa: BLE001 - no estimate (the request validated already): the job's limit still holds
-        estimate = None
-    if estimate is not None and estimate.seconds > settings.job_seconds:
-        raise HTTPException(
-            status_code=413,
-            detail=f"{estimate.what} would take about {estimate.seconds:.3g} s, more than the job time limit of "
-            f"{settings.job_seconds:g} s (ORBEQ_JOB_SECONDS): split it into smaller requests",
-        )
-    if store.queued() >= settings.max_queued and not store.has_job(key):
-        raise HTTPException(
-            status_code=429,
-            detail=f"{settings.max_queued} jobs are already waiting (ORBEQ_MAX_QUEUED); submit again later",
-            headers={"Retry-After": str(RETRY_AFTER_SECONDS)},
-        )
-
-
-RETRY_AFTER_SECONDS = 30
+        return None
 
 
 @router.get(
