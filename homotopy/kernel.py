@@ -2,8 +2,8 @@
 
 A homotopy here is a list of terms c(t) x_a x_b of equation e, where a or b may be absent (-1) and c(t) is a
 polynomial in t: every homotopy of `homotopy.homotopies` is one. Per path and step: four stages of the classical
-Runge-Kutta rule on dx/dt = -H_x^-1 H_t (Davidenko), then at most three Newton corrections at t + h, each solve an LU
-factorisation with partial pivoting. The step is accepted when the corrections converge (each at most half the one
+Runge-Kutta rule on dx/dt = -H_x^-1 H_t (Davidenko), then Newton corrections at t + h, each solve an LU
+factorisation with partial pivoting (at most NEWTON corrections). The step is accepted when the corrections converge (each at most half the one
 before, the last below tol (1 + |x|)); after three accepted steps in a row it is doubled (up to max_step), after a
 rejected one halved. Status: 1 done (t = 1 reached), 2 failed (the step fell below min_step, or max_steps taken),
 3 diverging (|x| above `large`).
@@ -11,10 +11,14 @@ rejected one halved. Status: 1 done (t = 1 reached), 2 failed (the step fell bel
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from numba import njit, prange
 
 DONE, FAILED, DIVERGED = 1, 2, 3
+NEWTON = 5
+"""Newton corrections at most per step (3 lost 60 of 960 paths near a body with nearly equal moments, 5 lost 44)."""
 
 
 @njit(cache=True, inline="always")
@@ -141,7 +145,7 @@ def _track_one(eq, a, b, coef, x, tol, max_step, min_step, max_steps, large):
                 xs[i] = x[i] + hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             previous = np.inf
             converged = False
-            for _ in range(3):
+            for _ in range(NEWTON):
                 _evaluate(eq, a, b, coef, xs, tn, H, J, Ht)
                 if not _solve(J, H, dx):
                     break
@@ -178,7 +182,7 @@ def _track_one(eq, a, b, coef, x, tol, max_step, min_step, max_steps, large):
 
 @njit(cache=True, parallel=True)
 def track_all(eq, a, b, coef, starts, tol, max_step, min_step, max_steps, large):
-    """Track every row of `starts` (overwritten with the ends); status and steps per path."""
+    """Track every row of `starts` (overwritten with the ends) on numba's threads; status and steps per path."""
     B = starts.shape[0]
     status = np.zeros(B, np.int64)
     steps = np.zeros(B, np.int64)
@@ -187,3 +191,31 @@ def track_all(eq, a, b, coef, starts, tol, max_step, min_step, max_steps, large)
         status[p] = s
         steps[p] = k
     return status, steps
+
+
+@njit(cache=True)
+def track_all_serial(eq, a, b, coef, starts, tol, max_step, min_step, max_steps, large):
+    """`track_all` on the calling thread alone: for a process forked after its parent started numba's threads
+    (numba's threading layers are not fork-safe: GNU OpenMP, the one here, terminates such a child, "fork() called
+    from a process already using GNU OpenMP"; the workqueue would wait for threads the child does not have)."""
+    B = starts.shape[0]
+    status = np.zeros(B, np.int64)
+    steps = np.zeros(B, np.int64)
+    for p in range(B):
+        s, k = _track_one(eq, a, b, coef, starts[p], tol, max_step, min_step, max_steps, large)
+        status[p] = s
+        steps[p] = k
+    return status, steps
+
+
+_threads_of: int | None = None
+"""The process that started numba's threads (None: none has, in this process or the one it was forked from)."""
+
+
+def tracker():
+    """The parallel loop where this process may start or use numba's threads, else the serial one: a process forked
+    from one that started them inherits this module's state, and with it the process id that is not its own."""
+    global _threads_of
+    if _threads_of is None:
+        _threads_of = os.getpid()
+    return track_all if _threads_of == os.getpid() else track_all_serial

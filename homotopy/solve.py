@@ -32,6 +32,8 @@ class Found:
     """Certified distinct solutions found so far, and which start rows have been accounted for."""
 
     points: list[CertifiedPoint] = field(default_factory=list)
+    owners: list[int] = field(default_factory=list)
+    """The start row whose path gave each point (its orbit's images share it)."""
     clashes: int = 0
     orbits: int = 0
 
@@ -39,10 +41,11 @@ class Found:
         self.orbits += 1
         return self.orbits - 1
 
-    def add(self, q: ExactQuadratic, new: list[CertifiedPoint]) -> list[bool]:
-        """Add the new points that are not already found; True for each new point that was a duplicate."""
-        duplicate = [False] * len(new)
-        merged = self.points + new
+    def add(self, q: ExactQuadratic, new: list[CertifiedPoint], owners: list[int]) -> set[int]:
+        """Add the new points that are not already found. Returns the start rows to track again: those whose point
+        was a duplicate, and those whose point it duplicated, since either path may be the one that jumped."""
+        suspects: set[int] = set()
+        merged, owner = self.points + new, self.owners + owners
         drop: set[int] = set()
         for i, j in meeting_pairs(merged):
             if i in drop or j in drop:
@@ -50,13 +53,15 @@ class Found:
             keep, other = (i, j) if i < j else (j, i)
             if _same_solution(q, merged[keep], merged[other]):
                 drop.add(other)
-                if other >= len(self.points):
-                    duplicate[other - len(self.points)] = True
+                if owner[keep] != owner[other]:  # one path's own orbit images meeting is not a jump
+                    suspects.update((owner[keep], owner[other]))
             else:
                 drop.update((keep, other))
+                suspects.update((owner[keep], owner[other]))
                 self.clashes += 1
         self.points = [p for k, p in enumerate(merged) if k not in drop]
-        return duplicate
+        self.owners = [o for k, o in enumerate(owner) if k not in drop]
+        return suspects
 
 
 def _same_solution(q: ExactQuadratic, a: CertifiedPoint, b: CertifiedPoint) -> bool:
@@ -169,13 +174,14 @@ def track_and_certify(
     done, x = done[finite], x[finite]
     boxes = certify_points(exact, x)
     new: list[CertifiedPoint] = []
-    owner: list[int] = []
+    owners: list[int] = []
     for r, b in zip(done, boxes):
         if b is not None:
-            owner.append(int(reps[r]))
-            new += orbit_of(b, group, found.next_orbit())
-    duplicate = found.add(exact, new)
-    accounted = {o for k, o in enumerate(owner) if not duplicate[k * len(group)]}
+            images = orbit_of(b, group, found.next_orbit())
+            new += images
+            owners += [int(reps[r])] * len(images)
+    suspects = found.add(exact, new, owners)
+    accounted = set(owners) - suspects
     again = np.array([i for i in reps if int(i) not in accounted], int)
     return found, again
 
@@ -225,7 +231,7 @@ def solve_total_degree(
         if len(found.points) >= bound:
             break
     count = len(found.points)
-    proven = count == bound and not found.clashes
+    proven = count == bound  # the boxes are pairwise disjoint (checked): bound-many distinct solutions
     evidence = (
         f"{count} certified distinct solutions (Krawczyk boxes in acb, pairwise disjoint) of at most {bound} "
         f"(Bezout: {n} quadrics in {n} unknowns); paths tracked: {' + '.join(map(str, tries))}"

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from homotopy.homotopies import Homotopy
-from homotopy.kernel import DIVERGED, DONE, FAILED, track_all
+from homotopy.kernel import DIVERGED, DONE, FAILED, tracker
 
 MIN_STEP = 1e-9
 LARGE = 1e8
@@ -30,11 +30,11 @@ class Settings:
     """The corrector's tolerance (relative to 1 + |x|) and the longest step in t."""
 
     tol: float = 1e-8
-    max_step: float = 0.1
+    max_step: float = 0.05
 
 
 DEFAULT = Settings()
-CAREFUL = Settings(tol=1e-8, max_step=0.02)
+CAREFUL = Settings(tol=1e-8, max_step=0.01)
 """The second try of a path: shorter steps (path jumping needs a long step). A tighter tolerance than the
 default does not help: doubles do not give Newton corrections much below 1e-10 at moderately ill-conditioned points,
 and paths are then lost to rejected steps (measured: 717 of 960 ends at 1e-12 where 1e-8 gives all 960)."""
@@ -62,7 +62,7 @@ def track(
     steps = np.zeros(len(x), np.int64)
     for lo in range(0, len(x), CHUNK):
         block = np.ascontiguousarray(x[lo : lo + CHUNK])
-        s, k = track_all(eq, a, b, coef, block, settings.tol, settings.max_step, MIN_STEP, MAX_STEPS, LARGE)
+        s, k = tracker()(eq, a, b, coef, block, settings.tol, settings.max_step, MIN_STEP, MAX_STEPS, LARGE)
         x[lo : lo + CHUNK], status[lo : lo + CHUNK], steps[lo : lo + CHUNK] = block, s, k
         if progress is not None:
             progress(min(1.0, (lo + CHUNK) / len(x)))

@@ -9,7 +9,7 @@ Measured on the 2-core build machine under other work (load average 2-3), warm p
 | planar, N = 4 / 5 / 6, general position | total degree | 8 / 10 / 12 | 4^N, proven | 0.25 / 1.2 / 8 s |
 | two bodies, seed 001 geometry (axes relabelled or not) | two-body strata | 12 | 960 | 0.1-1 s |
 | two bodies, general position | parameter homotopy | 12 | 960 of N = 960 | 1-2.5 s |
-| three spatial bodies, general position | parameter homotopy | 18 | see README | a job |
+| three spatial bodies, general position | parameter homotopy | 18 | 38 196 of N = 38 912 | 101 s + verdicts: a job |
 """
 
 from __future__ import annotations
@@ -23,7 +23,9 @@ PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 6.0}
 HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
 """The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
 HOMOTOPY_SPATIAL_SECONDS = {2: 3.0, 3: 600.0}
-"""The homotopy engine from the kept generic start (960 paths for two bodies), with the verdicts."""
+"""The homotopy engine from the kept generic start, with the verdicts: two bodies 960 solutions (240 paths), about 1
+s; three bodies 38 912 (9 728 paths), 101 s of solve (bench/chain.py seed 1: 38 196 certified, 2 068 real) and
+the verdicts of some 500 orbits: a job."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")
@@ -54,7 +56,7 @@ def chain_cost(model: ChainModel) -> ChainCost:
     if engine == "homotopy":
         return ChainCost(
             HOMOTOPY_SPATIAL_SECONDS.get(n, OUT_OF_REACH_SECONDS),
-            f"a chain of {n} bodies in space in general position ({6 * n} unknowns, by continuation)",
+            f"a chain of {n} bodies in space ({6 * n} unknowns, by continuation from the family's generic member)",
         )
     if n == 1:
         return ChainCost(0.1, "one rigid body (6 unknowns)")

@@ -22,15 +22,15 @@ from groebner.solver import Solutions
 from homotopy.homotopies import Chart
 from homotopy.solve import Found, checked, solve_total_degree, track_and_certify
 from mechanics.chain.family import parameters_of, random_between, segment
-from mechanics.chain.model import ChainEquilibria, ChainModel, chain_system, equilibrium_of
+from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system
 from mechanics.chain.starts import start_of
 from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 
 Progress = Callable[[float], None] | None
 
 SEED = 20261223
-RETRIES = 2
-"""Tries of the paths that gave nothing, after the first: on new charts, the last by a detour."""
+RETRIES = 4
+"""Tries of the paths that gave nothing, after the first: on a new chart, then by detours."""
 
 WHAT_PROVES = (
     "what would prove it: the generic root count N of the family proven (an exact degree over Q of the generic "
@@ -59,22 +59,16 @@ def solve_spatial(model: ChainModel, progress: Progress = None) -> Solutions:
     for attempt in range(RETRIES + 1):
         if not len(again):
             break
-        # the paths that gave nothing again: carefully, on another chart, and at the last try by a detour through
-        # a random complex member of the family
+        # the paths that gave nothing again: on another chart, then by detours through random complex members of
+        # the family (other paths to the same ends; shorter steps do not help where they fail: measured)
         tries.append(len(again))
         chart = Chart.random(system.nvars, rng)
         starts, p_from = start.x0[again], start.p0
-        if attempt == RETRIES:
+        if attempt > 0:
             p_from = random_between(start.p0, p1, rng)
             starts = track_and_certify_to(model, start.p0, p_from, starts, chart)
         found, again = track_and_certify(
-            system,
-            segment(model.n, p_from, p1),
-            starts,
-            found,
-            careful=True,
-            chart=chart,
-            symmetries=symmetries,
+            system, segment(model.n, p_from, p1), starts, found, chart=chart, symmetries=symmetries
         )
     N = len(start.x0)
     count = len(found.points)
@@ -112,10 +106,10 @@ def track_and_certify_to(
     """The ends at the complex member p1 of the paths from x0 at p0 (uncertified: only starts for the next leg)."""
     from homotopy.homotopies import projective
     from homotopy.solve import refine
-    from homotopy.tracker import CAREFUL, DONE, track
+    from homotopy.tracker import DONE, track
     from mechanics.chain.family import Layout, system_at
 
-    ends = track(projective(segment(model.n, p0, p1), chart), chart.lift(x0), CAREFUL)
+    ends = track(projective(segment(model.n, p0, p1), chart), chart.lift(x0))
     x = Chart.drop(ends.x[ends.status == DONE])
     return refine(system_at(model.n, Layout(model.n).q(p1)), x)
 
@@ -128,22 +122,4 @@ def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibr
         result = solve_total_degree(system, progress=progress, symmetries=orbital_rotations(system.variables))
     else:
         result = solve_spatial(model, progress)
-    notes = list(result.notes) + [sym.describe()]
-    if model.planar:
-        notes.append(
-            "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
-        )
-    return ChainEquilibria(
-        model=model,
-        system=system,
-        equilibria=tuple(equilibrium_of(model, p) for p in result.real),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        families=(),
-        symmetries=sym,
-        notes=tuple(notes),
-        isolated_complete=result.every_isolated_listed,
-        method="homotopy",
-        completeness=result.completeness,
-    )
+    return answer_of(model, system, sym, result)

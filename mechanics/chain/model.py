@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from groebner import CertifiedPoint, Component, Polynomial, System, solve
+from groebner import CertifiedPoint, Component, Polynomial, Solutions, System, solve
 from groebner.certify import Completeness
 from mechanics.chain.symmetry import SignSymmetries, sign_symmetries
 from mechanics.core.alignment import Alignment, classify
@@ -573,6 +573,12 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
             return seeded
     if engine == "homotopy":
         return solve_general(model, progress)
+    if engine == "none":
+        raise ValueError(
+            f"no engine here reaches a spatial chain of {model.n} bodies: the homotopy engine keeps generic starts "
+            "for two and three (mechanics/chain/starts), and the whole ideal over Q is out of reach (no Groebner "
+            "basis of a spatial chain of three finished)"
+        )
     return solve_by_basis(model, progress)
 
 
@@ -583,11 +589,16 @@ def solve_by_basis(model: ChainModel, progress: Callable[[float], None] | None =
     system = chain_system(model)
     sym = sign_symmetries(system)
     result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
-    notes = list(result.notes) + [sym.describe()]
-    if model.planar:
-        notes.append(
-            "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
-        )
+    return answer_of(model, system, sym, result)
+
+
+PLANAR_NOTE = "planar chain: cylindrical hinges normal to the orbital plane, every y axis on the orbit normal"
+
+
+def answer_of(model: ChainModel, system: System, sym: SignSymmetries, result: Solutions) -> ChainEquilibria:
+    """An engine's Solutions of the chain's system as the chain's answer: its real points as equilibria, its
+    components as families, its proof, notes and (homotopy) completeness record."""
+    notes = list(result.notes) + [sym.describe()] + ([PLANAR_NOTE] if model.planar else [])
     return ChainEquilibria(
         model=model,
         system=system,
@@ -599,4 +610,6 @@ def solve_by_basis(model: ChainModel, progress: Callable[[float], None] | None =
         symmetries=sym,
         notes=tuple(notes),
         isolated_complete=result.every_isolated_listed,
+        method=result.method,
+        completeness=result.completeness,
     )

@@ -149,3 +149,34 @@ def test_certify_points_rejects_non_solutions():
     q = ExactQuadratic.of(System.from_sympy([x**2 - 1, y**2 - 4], [x, y]))
     boxes = certify_points(q, np.array([[1, 2], [1.1, 2], [-1, -2]], complex))
     assert boxes[0] is not None and boxes[1] is None and boxes[2] is not None and boxes[0].real
+
+
+def test_a_process_forked_after_the_threads_started_still_tracks():
+    """numba's workqueue is not fork-safe: a child forked after its parent ran the parallel loop would wait for
+    threads it does not have (the service forks a child per request). The child uses the serial loop and answers."""
+    import os
+    import signal
+    import time
+
+    x, y = sp.symbols("x y")
+    s = System.from_sympy([x**2 + 3 * x * y - y**2 - 2, 2 * x**2 - x * y + F(1, 2)], [x, y])
+    assert solve_total_degree(s).complete  # the parent has started numba's threads
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: answer through the pipe, then leave without running the parent's atexit work
+        try:
+            os.write(write, str(len(solve_total_degree(s).points)).encode())
+        finally:
+            os._exit(0)
+    os.close(write)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        raise AssertionError("the forked child hung in the path tracker")
+    assert os.read(read, 16) == b"4"

@@ -1,6 +1,6 @@
-"""A hostile solve cannot freeze the server: a real `orbeq serve`, a chain request with 60-digit rationals.
+"""A hostile solve cannot freeze the server: a real `orbeq serve`, the slowest two-body request we know.
 
-Such a solve holds the GIL inside FLINT for minutes. Computed in a child process, it leaves the server free:
+Such a solve holds the GIL inside FLINT for half a minute. Computed in a child process, it leaves the server free:
 `/healthz` answers within 1 s all along; the synchronous request is killed at its limit (413); as a job it
 survives `kill -9` of the server only as a job row (its child dies with the server), runs again after the
 restart without freezing the new server, and is killed at once when cancelled. A client that disconnects
@@ -22,27 +22,13 @@ from servers import poll_job, running_server, server_env
 BIG = "12345678901234567890123456789012345678901234567890123456"
 
 
-def big(a: int) -> str:
-    """A rational of 60 digits over 57 near the integer a."""
-    return f"{a}{BIG}/{BIG}1"
-
-
-PATH = "/v1/chain/equilibria"
-HOSTILE = {
-    "bodies": [
-        {"mass": big(100), "inertia": {"A": big(30), "B": big(40), "C": big(50)}, "next": [big(1), 0, 0]},
-        {
-            "mass": big(60),
-            "inertia": {"A": big(20), "B": big(35), "C": big(45)},
-            "prev": ["-" + big(2), 0, 0],
-        },
-    ]
-}
-"""Two spatial bodies of seed 001's geometry as a chain, every number of 60 digits (the schema's largest): the
-chain's Groebner basis runs for over 5 minutes (3.5-4.6 s with small numbers). The same bodies through
-/v1/two-body are solved stratum by stratum in seconds, and the two-body engine has no such input left."""
-for _body in HOSTILE["bodies"]:
-    assert all(len(p) <= 60 for v in _body["inertia"].values() for p in v.split("/"))
+PATH = "/v1/two-body/equilibria"
+HOSTILE = {"dimensionless": {"m1": "2", "m2": "1/2", "n1": "-1/2", "n2": "-2", "coupling_sign": 1}}
+"""m1 m2 = 1 and n1 n2 = 1 at once, with m1 = -n2 (the two bodies mirror each other): 25 s of CPU, 35 s wall here,
+against 0.2-0.5 s for a generic point (issue 29's slow class; its cost model says 3 s, so it is admitted). Until
+this session the hostile input was two seed-001 bodies as a chain with 60-digit rationals, whose whole-ideal basis
+ran for minutes; chains of that geometry now go to the two-body engine and are answered in a second. When this
+class is made fast too, the test needs the next slowest admitted input."""
 
 
 def healthz_seconds(url: str) -> float:
