@@ -123,7 +123,8 @@ def test_symmetric_tensor_field_named_once(client):
 def test_a_grid_over_the_budget_is_413_then_a_job(client):
     """2000 planar two-rod points pass the 60 s budget: 413 (the chain's cost model says about 0.5 s a point, times
     the machine's calibrated speed factor, so the grid is large enough to be over it on a fast machine too); spatial
-    three bodies (no measured solve) are refused even as a job; a small grid as a job gives the synchronous answer."""
+    four bodies (no engine reaches them) are refused even as a job; a small grid as a job gives the synchronous
+    answer."""
     masses = [
         {"name": "bodies[1].mass", "from": 1, "to": 50, "steps": 50},
         {"name": "bodies[0].mass", "from": 1, "to": 40, "steps": 40},
@@ -135,6 +136,7 @@ def test_a_grid_over_the_budget_is_413_then_a_job(client):
     spatial = {
         "bodies": [
             {**rod, "next": [1, 0, 0]},
+            {**rod, "prev": [-1, 0, 0], "next": [1, 0, 0]},
             {**rod, "prev": [-1, 0, 0], "next": [1, 0, 0]},
             {**rod, "prev": [-1, 0, 0]},
         ]
