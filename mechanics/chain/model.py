@@ -562,16 +562,18 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
     """Every real equilibrium of the chain, certified, completeness proven when it holds, by the engine its structure
     calls for (mechanics.chain.engines.engine_for)."""
     from mechanics.chain.engines import engine_for
-    from mechanics.chain.general import solve_general
-    from mechanics.chain.seed import solve_seed_chain
 
     check_model(model)
     engine = engine_for(model)
-    if engine == "strata":
+    if engine == "strata":  # each engine imported where it is used: numba alone is 0.3 s of a cold start
+        from mechanics.chain.seed import solve_seed_chain
+
         seeded = solve_seed_chain(model, progress)
         if seeded is not None:
             return seeded
     if engine == "homotopy":
+        from mechanics.chain.general import solve_general
+
         return solve_general(model, progress)
     if engine == "none":
         raise ValueError(
