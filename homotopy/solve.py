@@ -197,6 +197,29 @@ def checked(result: Solutions, system: System, symmetries: Sequence[Signs]) -> S
     return result
 
 
+def answer(
+    system: System,
+    found: Found,
+    completeness: Completeness,
+    notes: Sequence[str],
+    symmetries: Sequence[Signs],
+) -> Solutions:
+    """The certified points found as the engine's Solutions, complete (and of known degree) only when the
+    completeness record is a proof, after the invariants (`checked`)."""
+    proven = completeness.proven
+    result = Solutions(
+        variables=system.variables,
+        points=tuple(found.points),
+        degree=len(found.points) if proven else None,
+        complete=proven,
+        notes=tuple(notes),
+        method="homotopy",
+        isolated_complete=proven,
+        completeness=completeness,
+    )
+    return checked(result, system, symmetries)
+
+
 def _stage(progress: Progress, lo: float, hi: float) -> Progress:
     return None if progress is None else (lambda f: progress(lo + (hi - lo) * f))
 
@@ -244,14 +267,4 @@ def solve_total_degree(
             "(solutions at infinity), meet at singular points, or failed: the input is not in general position"
         ]
     )
-    result = Solutions(
-        variables=system.variables,
-        points=tuple(found.points),
-        degree=count if proven else None,
-        complete=proven,
-        notes=tuple(notes),
-        method="homotopy",
-        isolated_complete=proven,
-        completeness=Completeness("bezout", bound, count, proven, evidence),
-    )
-    return checked(result, system, symmetries)
+    return answer(system, found, Completeness("bezout", bound, count, proven, evidence), notes, symmetries)

@@ -19,8 +19,9 @@ import numpy as np
 
 from groebner.certify import Completeness
 from groebner.solver import Solutions
+from groebner.system import System
 from homotopy.homotopies import Chart
-from homotopy.solve import Found, checked, solve_total_degree, track_and_certify
+from homotopy.solve import Found, answer, solve_total_degree, track_and_certify
 from mechanics.chain.family import parameters_of, random_between, segment
 from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system
 from mechanics.chain.starts import start_of
@@ -38,9 +39,9 @@ WHAT_PROVES = (
 )
 
 
-def solve_spatial(model: ChainModel, progress: Progress = None) -> Solutions:
-    """Every isolated equilibrium the parameter homotopy from the generic start reaches, certified."""
-    system = chain_system(model)
+def solve_spatial(model: ChainModel, system: System, progress: Progress = None) -> Solutions:
+    """Every isolated equilibrium of the chain's system the parameter homotopy from the generic start reaches,
+    certified."""
     start = start_of(model.n)
     rng = np.random.default_rng(SEED)
     p1 = parameters_of(model)
@@ -87,17 +88,7 @@ def solve_spatial(model: ChainModel, progress: Progress = None) -> Solutions:
             f"{N - count} paths did not end at a certified solution: at this chain some solutions may be singular "
             "or at infinity, or a path was lost"
         )
-    result = Solutions(
-        variables=system.variables,
-        points=tuple(found.points),
-        degree=None,
-        complete=False,
-        notes=tuple(notes),
-        method="homotopy",
-        isolated_complete=False,
-        completeness=Completeness("generic-count", N, count, False, evidence),
-    )
-    return checked(result, system, symmetries)
+    return answer(system, found, Completeness("generic-count", N, count, False, evidence), notes, symmetries)
 
 
 def track_and_certify_to(
@@ -121,5 +112,5 @@ def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibr
     if model.planar:
         result = solve_total_degree(system, progress=progress, symmetries=orbital_rotations(system.variables))
     else:
-        result = solve_spatial(model, progress)
+        result = solve_spatial(model, system, progress)
     return answer_of(model, system, sym, result)

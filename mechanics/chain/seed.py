@@ -121,14 +121,22 @@ def hinged_body(body: ChainBody, hinge: Vector | None) -> HingedBody | None:
     return HingedBody(Fraction(body.mass), moments, a)
 
 
-def seed_two_body(model: ChainModel) -> tuple[HingedBody, HingedBody] | None:
-    """Seed 001's bodies of a chain in its geometry: a1 = next_1's x, a2 = prev_2's x (no sign; module docstring)."""
+def hinge_pair(model: ChainModel) -> tuple[ChainBody, Vector, ChainBody, Vector] | None:
+    """(body 1, next_1, body 2, prev_2) of a spatial chain of two bodies, else None (seed 001's shape)."""
     if model.n != 2 or model.planar:
         return None
     first, second = model.bodies
-    if first.prev is not None or second.next is not None:
+    if first.prev is not None or second.next is not None or first.next is None or second.prev is None:
         return None
-    body1, body2 = hinged_body(first, first.next), hinged_body(second, second.prev)
+    return first, first.next, second, second.prev
+
+
+def seed_two_body(model: ChainModel) -> tuple[HingedBody, HingedBody] | None:
+    """Seed 001's bodies of a chain in its geometry: a1 = next_1's x, a2 = prev_2's x (no sign; module docstring)."""
+    pair = hinge_pair(model)
+    if pair is None:
+        return None
+    body1, body2 = hinged_body(pair[0], pair[1]), hinged_body(pair[2], pair[3])
     if body1 is None or body2 is None:
         return None
     return body1, body2
@@ -221,12 +229,10 @@ def seed_relabelling(model: ChainModel) -> tuple[Relabelling, Relabelling] | Non
     body 1 without prev and body 2 without next, both tensors diagonal, next_1 and prev_2 each with exactly one
     nonzero coordinate (on one axis of its body, any axis, any sign). (IDENTITY, IDENTITY): `seed_two_body`'s
     geometry, both hinge points on the x axes."""
-    if model.n != 2 or model.planar:
+    pair = hinge_pair(model)
+    if pair is None:
         return None
-    first, second = model.bodies
-    if first.prev is not None or second.next is not None:
-        return None
-    P1, P2 = body_relabelling(first, first.next), body_relabelling(second, second.prev)
+    P1, P2 = body_relabelling(pair[0], pair[1]), body_relabelling(pair[2], pair[3])
     if P1 is None or P2 is None:
         return None
     return P1, P2
