@@ -54,5 +54,11 @@ class JobStatus(BaseModel):
         default=None, description="HTTP status the path answered (none when it did not)."
     )
     attempts: int = Field(description="Runs started so far (a run cut short by a restart is run again).")
+    estimate_seconds: float | None = Field(
+        default=None,
+        description="In the answer to POST /v1/jobs: the request's estimated seconds on this machine, on the paths "
+        "that have an estimate (two-body, chain, atlas). A request over the job time limit, or out of every "
+        "engine's reach, is refused at submit (413) with the reason.",
+    )
     created: float = Field(description="Unix time of submission.")
     updated: float = Field(description="Unix time of the last change.")

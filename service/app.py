@@ -53,14 +53,12 @@ Jobs and answers are kept in SQLite, so a restart loses nothing, and the same re
 (same path, same JSON, same code) is answered from the store, marked `X-Orbeq-Stored: true`.
 A synchronous request that would run longer than the budget is answered **413** with a message
 naming `/v1/jobs`, and so is one whose process outran the synchronous limit or its memory; bad
-input is answered **422** with one message per field; a body over 1 MiB **413**; a full queue
+input is answered **422** with one message per field; a body over 1 MiB **413**; a body not sent
+as JSON (`Content-Type: application/json`, missing included) **415**, on every POST; a full queue
 **429** and a locked store **503**, both with `Retry-After`.
 """
 
 log = logging.getLogger("orbeq.app")
-
-MAX_STORED_BYTES = 32 * 1024 * 1024
-"""Answers larger than this are served but not stored."""
 
 STORED_HEADER = "x-orbeq-stored"
 STORE_STATE_HEADER = "x-orbeq-store"
@@ -71,10 +69,9 @@ class StoredAnswers:
 
     Key: `service.jobs.request_key(path, JSON body, version)`, the version being the app's plus a
     fingerprint of the code and the FLINT and numpy versions: key order does not matter, and a
-    changed solver never serves the old one's answers. Any 200 answer is kept (JSON, SVG or PNG:
-    its media type with its bytes, up to MAX_STORED_BYTES); other status codes never are. Inside
-    a job this does nothing: the job reads and writes the answers of its own store
-    (`service.jobs.execute_job`).
+    changed solver never serves the old one's answers. Any 200 answer is kept (JSON, SVG or PNG: its media type with
+    its bytes, up to `Store.answer_limit_bytes`, within the store's cap); other status codes never are. Inside a job
+    this does nothing: the job reads and writes the answers of its own store (`service.jobs.execute_job`).
     """
 
     def __init__(self, app: ASGIApp, api: FastAPI, store: Store, metrics: Metrics):
@@ -143,7 +140,7 @@ class StoredAnswers:
             headers = {k.lower(): v for k, v in start.get("headers", [])}
             media_type = headers.get(b"content-type", b"application/json").decode("latin-1")
             problem = fault
-            if problem is None and len(content) <= MAX_STORED_BYTES:
+            if problem is None:
                 try:
                     await run_in_threadpool(self.store.save_answer, key, path, media_type, content)
                 except Exception as exc:  # noqa: BLE001 - the answer is sent; not keeping it costs a recomputation
@@ -270,7 +267,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     store = Store(
         settings.db_path,
         busy_seconds=settings.db_busy_seconds,
-        max_answer_bytes=int(settings.store_mb * 2**20),
+        cap_bytes=settings.store_bytes,
     )
     metrics = Metrics()
     runner = JobRunner(store, settings)

@@ -20,8 +20,9 @@ is the one in use (`serving`, `current_speed`) while the application serves a re
 is the gate's, in the server and in its forked children alike. Outside a request (`orbeq call`, a test) the estimates
 use `SPEED`, a neutral speed nothing records into (factor 1).
 
-`request_estimate` gives the cost of a request on a path that has an estimate (two-body, atlas): the gate refuses
-work over the budget before it runs, and a job submission beyond the job time limit before it is queued.
+`request_estimate` gives the cost of a request on a path that has an estimate (two-body, chain, atlas): the gate
+refuses work over the budget before it runs, and a job submission beyond the job time limit (or out of every engine's
+reach) before it is queued.
 """
 
 from __future__ import annotations
@@ -220,7 +221,7 @@ def calibrate(app: Any, speed: Speed, seconds: float = 120.0) -> float | None:
     """Time `CALIBRATION` in a child process of `app` and record it in `speed`; the factor, None if it failed."""
     import json
 
-    from service.gate import answer_in_child
+    from service.child_request import answer_in_child
     from service.isolation import Stopped, run_isolated
 
     path, request = CALIBRATION
@@ -326,6 +327,24 @@ def atlas_spec(req: AtlasRequest) -> AtlasSpec:
 
 TWO_BODY_PATHS = ("/v1/two-body/equilibria", "/v1/two-body/figure")
 ATLAS_PATHS = ("/v1/atlas", "/v1/atlas/csv", "/v1/atlas/figure")
+CHAIN_PATHS = ("/v1/chain/equilibria", "/v1/chain/figure")
+
+
+def chain_estimate(request: Any, speed: Speed | None = None) -> Estimate:
+    """A chain request's seconds: the cost of the engine its structure calls for (`mechanics.chain.cost`), times the
+    bit factor of its numbers (the two-body engine's own cost has it already); inf where no engine reaches it."""
+    from mechanics.chain.cost import chain_cost
+    from mechanics.chain.engines import engine_for
+    from schemas.chain import ChainRequest
+    from service.pipelines.chain import model_of
+
+    fields = ChainRequest.model_fields
+    req = ChainRequest.model_validate({k: v for k, v in request.items() if k in fields})
+    model = model_of(req)
+    cost = chain_cost(model)
+    scale = 1.0 if engine_for(model) == "strata" else parameters_factor(list(req.leaves().values()))
+    seconds = cost.seconds * scale
+    return Estimate(calibrated("chain", seconds, speed), cost.case, "chain", seconds)
 
 
 def request_estimate(path: str, request: Any, speed: Speed | None = None) -> Estimate | None:
@@ -343,6 +362,8 @@ def request_estimate(path: str, request: Any, speed: Speed | None = None) -> Est
             cost.seconds,
             case,
         )
+    if path in CHAIN_PATHS:
+        return chain_estimate(request, speed)
     if path in ATLAS_PATHS:
         from schemas.atlas import AtlasFigureRequest, AtlasRequest
 

@@ -3,7 +3,9 @@
 Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isolated` just before the routes (3).
 
 1. A body longer than `ORBEQ_MAX_BODY` bytes (default 1 MiB) is answered 413, from its Content-Length before a
-   byte is read, or as soon as the bytes read pass the limit.
+   byte is read, or as soon as the bytes read pass the limit; one that takes longer than `ORBEQ_BODY_SECONDS` to
+   arrive is answered 408 (a slow request head is `service.http_server`'s). A body under /v1/ that is not declared
+   JSON is answered 415 (`service.media`: one rule for every POST, before the store or a route sees it).
 2. A JSON body under /v1/ whose numbers have more significant digits than a float keeps (over 15) is rewritten
    with those numbers as strings of their exact decimal text, so that no JSON number is rounded through a float
    (`schemas.exact` reads strings exactly). Parsing happens in a worker thread, never on the event loop.
@@ -13,7 +15,8 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
    `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After), killed
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
    server (413), or when the client disconnects. A solve still running after `ORBEQ_SYNC_SECONDS` goes on as a job
-   within the jobs' limits (`service.jobs.handoff`). The event loop only moves bytes.
+   within the jobs' limits (`service.jobs.handoff`). Identical concurrent requests share one child and its answer
+   (`service.shared`). The event loop only moves bytes.
 
 Nothing computes in the server process: on its side of a request `service.progress.no_computing` holds, so a route
 that would start a solve there is refused (500, a bug) rather than run without a child. The application's measured
@@ -29,7 +32,7 @@ import json
 import logging
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
 from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
 from decimal import Decimal
@@ -40,13 +43,16 @@ from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.budget import Budget
+from service.child_request import answer_in_child
 from service.cost import serving
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
 from service.jobs import JOBS_PATH, PostRoutes, is_model_path
 from service.jobs.handoff import Flight, Watch, hand_off
 from service.jobs.limits import OverLimit
+from service.media import unsupported_media
 from service.progress import no_computing
 from service.settings import Settings
+from service.shared import Audience, InFlight, request_fingerprint
 
 if TYPE_CHECKING:
     from service.cost import Estimate, Speed
@@ -169,27 +175,6 @@ def _replaying(body: bytes, receive: Receive) -> Receive:
     return replay
 
 
-def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> tuple[int, list, bytes]:
-    """Run in the child: POST `body` to `path` of `app` in process; (status, headers, bytes). Estimates in the child
-    use the application's measured speed, as the gate's did (`Isolated` makes it the one `serving`)."""
-    import httpx
-
-    async def post() -> tuple[int, list, bytes]:
-        transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
-        async with httpx.AsyncClient(
-            transport=transport, base_url="http://orbeq.child", timeout=None
-        ) as client:
-            response = await client.post(path, content=body, headers={"content-type": content_type})
-        headers = [
-            (k.encode("latin-1"), v.encode("latin-1"))
-            for k, v in response.headers.multi_items()
-            if k.lower() not in ("transfer-encoding",)
-        ]
-        return response.status_code, headers, response.content
-
-    return asyncio.run(post())
-
-
 def refused(route, body: bytes) -> bool:
     """True when the route's body model refuses `body` (not JSON, or invalid): it answers 422 without computing.
 
@@ -283,8 +268,17 @@ def recorder(
     return record
 
 
+def body_too_slow(seconds: float) -> tuple[int, list, bytes]:
+    """The 408 of a body that did not arrive within `seconds` (the connection is closed: a slowloris gains nothing)."""
+    return json_response(
+        408,
+        {"detail": f"the request body did not arrive within {seconds:g} s (ORBEQ_BODY_SECONDS)"},
+        {"connection": "close"},
+    )
+
+
 class BodyLimit:
-    """Pure ASGI middleware: bodies bounded before they are read, long JSON numbers kept exact."""
+    """Pure ASGI middleware: bodies bounded in size and in time before they are read, long JSON numbers kept exact."""
 
     def __init__(self, app: ASGIApp, settings: Settings):
         self.app, self.settings = app, settings
@@ -302,7 +296,10 @@ class BodyLimit:
         try:
             if declared > limit:
                 raise BodyTooLarge()
-            body = await read_body(receive, limit)
+            body = await asyncio.wait_for(read_body(receive, limit), self.settings.body_seconds)
+        except TimeoutError:
+            await send_answer(send, *body_too_slow(self.settings.body_seconds))
+            return
         except BodyTooLarge:
             await send_answer(
                 send,
@@ -316,6 +313,10 @@ class BodyLimit:
             )
             return
         if scope.get("path", "").startswith("/v1/") and body:
+            wrong = unsupported_media(headers.get(b"content-type", b"").decode("latin-1"), body)
+            if wrong is not None:
+                await send_answer(send, *json_response(415, {"detail": wrong}))
+                return
             body = await run_in_threadpool(exact_numbers_apart, body, self.settings.memory_bytes)
         await self.app(scope, _replaying(body, receive), send)
 
@@ -328,6 +329,7 @@ class Isolated:
         self.app, self.api, self.settings = app, api, settings
         self._route = PostRoutes(api)
         self._slots = threading.BoundedSemaphore(settings.sync_workers)
+        self._in_flight: InFlight[tuple[int, list, bytes]] = InFlight()
 
     @property
     def _speed(self) -> Speed | None:
@@ -389,6 +391,25 @@ class Isolated:
         estimate: Estimate | None = None,
         may_hand_off: bool = True,
     ) -> tuple[int, list, bytes]:
+        """The answer of a model request computed in a child; identical concurrent ones share it (`service.shared`)."""
+        key = request_fingerprint(path, content_type, body)
+
+        def compute(audience: Audience) -> Awaitable[tuple[int, list, bytes]]:
+            return self._computed(route, path, body, content_type, audience, estimate, may_hand_off)
+
+        return await self._in_flight.answer(key, receive, compute)
+
+    async def _computed(
+        self,
+        route,
+        path: str,
+        body: bytes,
+        content_type: str,
+        audience: Audience,
+        estimate: Estimate | None,
+        may_hand_off: bool,
+    ) -> tuple[int, list, bytes]:
+        """A slot, a child, and its answer (or the job it became); stopped once every waiting client has gone."""
         wait = self.settings.sync_wait_seconds
         if not await self._take_slot(wait):
             return json_response(
@@ -399,16 +420,6 @@ class Isolated:
                 },
                 {"retry-after": str(max(1, round(wait)))},
             )
-        gone = threading.Event()
-
-        async def watch() -> None:
-            while True:
-                message = await receive()
-                if message["type"] == "http.disconnect":
-                    gone.set()
-                    return
-
-        watcher = asyncio.ensure_future(watch())
         limit, wait_for = self.settings.sync_limit, self.settings.hand_off_seconds
         hand_off_at = wait_for if may_hand_off and self.settings.run_jobs and wait_for < limit else None
         flight = Flight(
@@ -416,7 +427,7 @@ class Isolated:
             (self.api, path, body, content_type),
             seconds=self.settings.job_seconds if hand_off_at is not None else limit,
             memory_bytes=self.settings.memory_bytes,
-            watch=Watch(gone, limit),
+            watch=Watch(audience.gone, limit),
         )
         flight.future.add_done_callback(recorder(self._speed, path, estimate, flight))
         try:
@@ -430,7 +441,6 @@ class Isolated:
                 await flight.wait(None)  # no job to hand it to: the synchronous limit still holds
             return self._answer(flight, path, limit)
         finally:
-            watcher.cancel()
             self._slots.release()
 
     def _answer(self, flight: Flight, path: str, limit: float) -> tuple[int, list, bytes]:
@@ -463,7 +473,7 @@ class Isolated:
 def accepted(job, waited: float) -> tuple[int, list, bytes]:
     """202: the request ran past the `waited` seconds of a synchronous answer and goes on as `job`; its URL in
     Location."""
-    from service.routes.jobs import job_status
+    from service.jobs.status import job_status
 
     location = f"{JOBS_PATH}/{job.id}"
     return json_response(

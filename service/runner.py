@@ -18,7 +18,8 @@ cancelled before it began does nothing; a running one computes in a child proces
 (`service.isolation`) that is killed within a second of the cancel, or when the job's runs pass
 `ORBEQ_JOB_SECONDS`. At most `ORBEQ_MAX_RUNNING` jobs run at once, counting the solves handed over by
 synchronous requests (`adopt`): a dispatch reserves its places under the same lock as an adoption, and the rest
-wait, `queued`. The in-process cluster listens on 127.0.0.1 only and serves no HTTP routes.
+wait, `queued`. The in-process cluster (`service.local_cluster`) answers no HTTP unless ORBEQ_DASK_DASHBOARD names
+an address for its dashboard.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ from typing import Any
 
 from service.jobs import execute_job
 from service.jobs.limits import submit_within_limits
+from service.local_cluster import QUIET_DASK as QUIET_DASK  # bench/atlas.py reads it here
+from service.local_cluster import start_local_cluster
 from service.settings import Settings
 from service.store import Job, Store, owner_id
 
@@ -38,21 +41,6 @@ log = logging.getLogger("orbeq.runner")
 
 RESERVED = object()
 """The future of a job being dispatched: its place among the running ones is taken before Dask is asked."""
-
-
-PRIVATE_DASK = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
-"""The in-process cluster serves no HTTP routes (no dashboard, no call stacks, no logs), on 127.0.0.1 only."""
-
-QUIET_DASK = {
-    "distributed.worker.profile.enabled": False,
-    "distributed.admin.tick.interval": "1s",
-    "distributed.admin.system-monitor.interval": "5s",
-}
-"""Dask's bookkeeping turned down where points are counted: by default a worker samples its task thread's stack every
-10 ms (the statistical profiler a dashboard shows), and its event loop wakes every 20 ms to time itself and every 0.5 s
-to sample the machine, each time taking the interpreter from the solve. About 10 % of a 50 x 50 atlas (bench/atlas.py,
-whose cluster takes the same settings; workers of a scheduler at ORBEQ_DASK_SCHEDULER take them from their own
-environment, e.g. DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False)."""
 
 
 @dataclass(frozen=True)
@@ -165,6 +153,7 @@ class JobRunner:
         while not self._stop.is_set():
             try:
                 self._dispatch()
+                self._error = None
                 backoff = self.settings.poll_seconds
             except Exception as exc:
                 self._error = f"{type(exc).__name__}: {exc}"
@@ -176,6 +165,7 @@ class JobRunner:
             self._wake.clear()
 
     def _dispatch(self) -> None:
+        """One pass: claim, reserve, submit; a pass that completes clears the last error (the present state)."""
         held = self.store.claim(self.owner, self.settings.lease_seconds)
         todo = self._reserve(held)
         try:
@@ -214,6 +204,7 @@ class JobRunner:
                 self.settings.job_seconds,
                 self.settings.memory_bytes,
                 bool(self.settings.dask_scheduler),
+                self.settings.store_bytes,
                 key=f"orbeq-job-{job.id}-{time.time_ns()}",
                 pure=False,
             )
@@ -248,21 +239,13 @@ class JobRunner:
     def _connect(self):
         if self._client is not None:
             return self._client
-        import dask
-        from distributed import Client, LocalCluster
+        from distributed import Client
 
         if self.settings.dask_scheduler:
             client = Client(self.settings.dask_scheduler, timeout="5s", set_as_default=False)
         else:
-            with dask.config.set({**PRIVATE_DASK, **QUIET_DASK}):
-                self._cluster = LocalCluster(
-                    n_workers=1,
-                    threads_per_worker=max(self.settings.max_running, self.settings.dask_threads, 1),
-                    processes=False,
-                    dashboard_address="127.0.0.1:0",
-                    worker_dashboard_address="127.0.0.1:0",
-                    memory_limit=0,
-                )
+            threads = max(self.settings.max_running, self.settings.dask_threads)
+            self._cluster = start_local_cluster(threads, self.settings.dask_dashboard)
             client = Client(self._cluster, set_as_default=False)
         self._client, self._error = client, None
         return client

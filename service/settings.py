@@ -5,6 +5,7 @@
 | `ORBEQ_DB` | `$XDG_STATE_HOME/orbeq/orbeq.sqlite3` (`~/.local/state/...`) | SQLite file holding jobs and results |
 | `ORBEQ_DASK_SCHEDULER` | unset: an in-process `LocalCluster` | address of a running `dask scheduler`, e.g. `tcp://127.0.0.1:8786` |
 | `ORBEQ_DASK_THREADS` | `2` | worker threads of the in-process cluster |
+| `ORBEQ_DASK_DASHBOARD` | unset: no Dask HTTP at all | `host:port` where the in-process cluster serves Dask's dashboard routes |
 | `ORBEQ_SYNC_BUDGET` | `10` | estimated seconds (this machine's) a synchronous request may take; more is 413 (use `/v1/jobs`) |
 | `ORBEQ_SYNC_SECONDS` | the budget, at least 5 | wall seconds a synchronous request is waited for; a solve still running goes on as a job (202) |
 | `ORBEQ_RUN_JOBS` | `1` | `0`: store submitted jobs but leave running them to another server on the same store |
@@ -20,8 +21,10 @@
 | `ORBEQ_MAX_RUNNING` | number of cores | jobs this server runs at once, synchronous requests handed off to a job included |
 | `ORBEQ_MAX_QUEUED` | `100` | waiting jobs beyond which a new one is refused (429 with Retry-After), a handed-off request too |
 | `ORBEQ_MAX_BODY` | `1048576` | bytes of a request body; longer bodies are refused (413) before they are read |
-| `ORBEQ_STORE_MB` | `512` | megabytes of stored answers; the least recently stored are evicted beyond it |
+| `ORBEQ_STORE_MB` | `512` | megabytes of stored answers and jobs in the file; the oldest answers and finished jobs are deleted beyond it |
 | `ORBEQ_DB_BUSY` | `2` | seconds to wait for a locked SQLite file before answering 503 |
+| `ORBEQ_HEADER_SECONDS` | `10` | seconds a connection has to send its request headers (`service.http_server`); slower ones are closed |
+| `ORBEQ_BODY_SECONDS` | `60` | seconds a request has to send its body; a slower one is answered 408 and its connection closed |
 | `ORBEQ_CALIBRATE` | `1` | `0`: no timed solve at start (the machine's factor stays 1; each cost class is still re-estimated by its own solves) |
 
 Every model request, synchronous or a job, is computed in a forked child process
@@ -63,6 +66,7 @@ class Settings:
     db_path: Path
     dask_scheduler: str | None = None
     dask_threads: int = 2
+    dask_dashboard: str | None = None
     sync_budget_seconds: float = 10.0
     run_jobs: bool = True
     app_ref: str = "service.app:app"
@@ -82,6 +86,8 @@ class Settings:
     db_busy_seconds: float = 2.0
     calibrate: bool = True
     sync_seconds: float | None = None
+    header_seconds: float = 10.0
+    body_seconds: float = 60.0
 
     def __post_init__(self) -> None:
         if not self.job_seconds > 0:
@@ -92,7 +98,14 @@ class Settings:
             raise ValueError(f"ORBEQ_SYNC_SECONDS must be positive, not {self.sync_seconds!r}")
         if self.sync_limit_seconds is not None and not self.sync_limit_seconds > 0:
             raise ValueError(f"ORBEQ_SYNC_LIMIT must be positive, not {self.sync_limit_seconds!r}")
-        for name in ("memory_mb", "sync_wait_seconds", "store_mb", "db_busy_seconds"):
+        for name in (
+            "memory_mb",
+            "sync_wait_seconds",
+            "store_mb",
+            "db_busy_seconds",
+            "header_seconds",
+            "body_seconds",
+        ):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, not {getattr(self, name)!r}")
         for name in ("sync_workers", "max_running", "max_queued", "max_body_bytes"):
@@ -124,6 +137,11 @@ class Settings:
     def memory_bytes(self) -> int:
         return int(self.memory_mb * 2**20)
 
+    @property
+    def store_bytes(self) -> int:
+        """The store's cap in bytes (`ORBEQ_STORE_MB`): what every `Store` opened on the file keeps at most."""
+        return int(self.store_mb * 2**20)
+
     @classmethod
     def from_env(cls, env: Mapping[str, str] = os.environ) -> Settings:
         """Settings from `ORBEQ_*` variables, defaults for the rest."""
@@ -131,6 +149,7 @@ class Settings:
             db_path=Path(env["ORBEQ_DB"]) if env.get("ORBEQ_DB") else default_db_path(env),
             dask_scheduler=env.get("ORBEQ_DASK_SCHEDULER") or None,
             dask_threads=int(env.get("ORBEQ_DASK_THREADS", "2")),
+            dask_dashboard=env.get("ORBEQ_DASK_DASHBOARD") or None,
             sync_budget_seconds=float(env.get("ORBEQ_SYNC_BUDGET", "10")),
             run_jobs=_flag(env.get("ORBEQ_RUN_JOBS", "1")),
             app_ref=env.get("ORBEQ_APP") or "service.app:app",
@@ -149,6 +168,8 @@ class Settings:
             db_busy_seconds=float(env.get("ORBEQ_DB_BUSY", "2")),
             calibrate=_flag(env.get("ORBEQ_CALIBRATE", "1")),
             sync_seconds=float(env["ORBEQ_SYNC_SECONDS"]) if env.get("ORBEQ_SYNC_SECONDS") else None,
+            header_seconds=float(env.get("ORBEQ_HEADER_SECONDS", "10")),
+            body_seconds=float(env.get("ORBEQ_BODY_SECONDS", "60")),
         )
 
     def with_(self, **changes) -> Settings:

@@ -14,6 +14,11 @@ a newer one, can neither overwrite nor resurrect the job.
 
 The `results` table holds the answers of synchronous requests (and of finished jobs), keyed
 by `service.jobs.request_key`, so that the same request again is answered from the file.
+
+The cap (`cap_bytes`, `ORBEQ_STORE_MB`) bounds what the file keeps, whoever writes it: stored answers and jobs
+(their requests, results and errors, counted in `jobs.size`) together. Every write that adds to them makes room by
+deleting the oldest stored answers and finished jobs first; a job's result larger than the cap fails the job, saying
+so. One stored answer is at most `answer_limit_bytes` (32 MiB by default): a larger one is served, not kept.
 """
 
 from __future__ import annotations
@@ -57,7 +62,8 @@ CREATE TABLE IF NOT EXISTS jobs (
     started     REAL,
     finished    REAL,
     run         TEXT,
-    spent       REAL NOT NULL DEFAULT 0
+    spent       REAL NOT NULL DEFAULT 0,
+    size        INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state);
 CREATE TABLE IF NOT EXISTS results (
@@ -74,6 +80,9 @@ CREATE TABLE IF NOT EXISTS health (
 """
 
 JSON_MEDIA_TYPE = "application/json"
+
+MAX_STORED_BYTES = 32 * 1024 * 1024
+"""Stored answers larger than this are served but not kept (`Store.answer_limit_bytes`)."""
 
 
 def is_json_media(media_type: str) -> bool:
@@ -197,10 +206,19 @@ def _is_zombie(pid: int) -> bool:
         return False
 
 
+_ADDED_COLUMNS = (
+    ("run", "TEXT"),
+    ("spent", "REAL NOT NULL DEFAULT 0"),
+    ("size", "INTEGER NOT NULL DEFAULT 0"),
+)
+"""Columns of `jobs` that files of older versions lack (their `size` reads 0 until the job is written again)."""
+
+
 def _add_missing_columns(conn: sqlite3.Connection) -> None:
-    """Files written by an older version lack `jobs.run`: add it (another process may race us to it)."""
+    """Files written by an older version lack the `_ADDED_COLUMNS`: add them (another process may race us to it),
+    then the index the cap reads sizes from."""
     columns = {row[1] for row in conn.execute("PRAGMA table_info(jobs)")}
-    for name, declaration in (("run", "TEXT"), ("spent", "REAL NOT NULL DEFAULT 0")):
+    for name, declaration in _ADDED_COLUMNS:
         if name in columns:
             continue
         try:
@@ -208,6 +226,13 @@ def _add_missing_columns(conn: sqlite3.Connection) -> None:
         except sqlite3.OperationalError as exc:
             if "duplicate column" not in str(exc).lower():
                 raise
+    # covering: the sizes and the pruning order are read without touching the rows (their large texts)
+    conn.execute("CREATE INDEX IF NOT EXISTS jobs_kept ON jobs(finished, state, size, id)")
+
+
+def _text_bytes(*texts: str | None) -> int:
+    """Bytes of these texts in UTF-8 (None counts 0): what a job's row holds, its `size`."""
+    return sum(len(text.encode("utf-8")) for text in texts if text is not None)
 
 
 class Store:
@@ -218,11 +243,13 @@ class Store:
         path: Path | str,
         clock: Callable[[], float] = time.time,
         busy_seconds: float | None = None,
-        max_answer_bytes: int | None = None,
+        cap_bytes: int | None = None,
+        answer_limit_bytes: int | None = MAX_STORED_BYTES,
     ):
         self.path = Path(path)
         self._clock = clock
-        self.max_answer_bytes = max_answer_bytes
+        self.cap_bytes = cap_bytes
+        self.answer_limit_bytes = answer_limit_bytes
         self._file = SqliteFile(self.path, _SCHEMA, _add_missing_columns, busy_seconds=busy_seconds)
 
     def _db(self) -> AbstractContextManager[sqlite3.Connection]:
@@ -251,7 +278,7 @@ class Store:
 
         When `answer_key` names a stored JSON answer, a new job is done at once with it (nothing is queued). With
         `max_queued`, a job that would wait beside that many queued ones is refused (`QueueFull`): the count and the
-        insert are one transaction, so concurrent submissions never pass the limit.
+        insert are one transaction, so concurrent submissions never pass the limit. The cap holds (`_prune`).
         """
         now = self._clock()
         with self._db() as db:
@@ -263,22 +290,26 @@ class Store:
                 else:
                     stored = _answer(db, answer_key) if answer_key else None
                     result = _dumps(stored.json()) if stored is not None and stored.is_json else None
+                    if result is not None and self._over_cap(_text_bytes(result)):
+                        result = None  # more than the file keeps: the job computes it, and fails saying so
                     state = "queued" if result is None else "done"
                     if state == "queued" and max_queued is not None and _queued(db) >= max_queued:
                         raise QueueFull(max_queued)
                     finished = None if result is None else now
                     status_code = None if result is None else 200
                     progress = 0 if result is None else 100
+                    request_text = _dumps(request) if row is None else row["request"]
+                    size = _text_bytes(request_text, result)
                     if row is None:
                         job_id = os.urandom(12).hex()
                         db.execute(
                             "INSERT INTO jobs (id, key, path, request, state, progress, status_code, result,"
-                            " created, updated, finished) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                            " created, updated, finished, size) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                             (
                                 job_id,
                                 key,
                                 path,
-                                _dumps(request),
+                                request_text,
                                 state,
                                 progress,
                                 status_code,
@@ -286,6 +317,7 @@ class Store:
                                 now,
                                 now,
                                 finished,
+                                size,
                             ),
                         )
                     else:
@@ -293,15 +325,25 @@ class Store:
                         db.execute(
                             "UPDATE jobs SET state = ?, progress = ?, status_code = ?, result = ?, error = NULL,"
                             " attempts = 0, owner = NULL, lease_until = NULL, started = NULL, finished = ?,"
-                            " run = NULL, spent = 0, updated = ? WHERE id = ?",
-                            (state, progress, status_code, result, finished, now, job_id),
+                            " run = NULL, spent = 0, updated = ?, size = ? WHERE id = ?",
+                            (state, progress, status_code, result, finished, now, size, job_id),
                         )
                     fresh = result is None
+                    self._prune(db, keep=job_id)
                 db.execute("COMMIT")
             except BaseException:
                 db.execute("ROLLBACK")
                 raise
             return _job(db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()), fresh
+
+    def _over_cap(self, size: int) -> bool:
+        """True when `size` bytes alone pass the cap."""
+        return self.cap_bytes is not None and size > self.cap_bytes
+
+    def _prune(self, db: sqlite3.Connection, keep: str | None = None) -> None:
+        """Within the cap (if any): `prune` on `db`, sparing the job `keep`."""
+        if self.cap_bytes is not None:
+            prune(db, self.cap_bytes, keep)
 
     def get(self, job_id: str) -> Job | None:
         with self._db() as db:
@@ -348,30 +390,26 @@ class Store:
     def claim(self, owner: str, lease_seconds: float, limit: int = 100) -> list[Job]:
         """Take the unfinished jobs nobody holds (free, lease run out, owner gone); renew ours.
 
-        Returns every unfinished job `owner` holds afterwards, oldest first.
+        The jobs are picked inside the write transaction, and each is taken only while its owner is still the one
+        seen: two servers claiming at once never both hold a job. Returns every unfinished job `owner` holds
+        afterwards, oldest first.
         """
         now = self._clock()
         with self._db() as db:
-            rows = db.execute(
-                "SELECT id, owner, lease_until FROM jobs WHERE state IN ('queued', 'running')"
-                " ORDER BY created LIMIT ?",
-                (limit,),
-            ).fetchall()
-            takeable = [
-                row["id"]
-                for row in rows
-                if row["owner"] in (None, owner)
-                or (row["lease_until"] or 0) < now
-                or owner_is_gone(row["owner"])
-            ]
             db.execute("BEGIN IMMEDIATE")
             try:
-                for job_id in takeable:
-                    db.execute(
-                        "UPDATE jobs SET owner = ?, lease_until = ? WHERE id = ?"
-                        " AND state IN ('queued', 'running')",
-                        (owner, now + lease_seconds, job_id),
-                    )
+                rows = db.execute(
+                    "SELECT id, owner, lease_until FROM jobs WHERE state IN ('queued', 'running')"
+                    " ORDER BY created LIMIT ?",
+                    (limit,),
+                ).fetchall()
+                for row in rows:
+                    if _takeable(row, owner, now):
+                        db.execute(
+                            "UPDATE jobs SET owner = ?, lease_until = ? WHERE id = ? AND owner IS ?"
+                            " AND state IN ('queued', 'running')",
+                            (owner, now + lease_seconds, row["id"], row["owner"]),
+                        )
                 db.execute("COMMIT")
             except BaseException:
                 db.execute("ROLLBACK")
@@ -481,44 +519,71 @@ class Store:
         """Record the answer of the path: done on 2xx (the body is the result), failed otherwise.
 
         `status_code` None: the run ended without an answer of the path (e.g. its time limit); `body` is the error.
-        With `run`, only that run may finish the job; a finished job stays as it is.
+        With `run`, only that run may finish the job; a finished job stays as it is. A result larger than the cap
+        fails the job, saying so; room for the rest is made by pruning the oldest (`prune`).
         """
         now = self._clock()
         ok = status_code is not None and 200 <= status_code < 300
+        result = _dumps(body) if ok else None
+        error = None if ok else _dumps(body)
+        if result is not None and self._over_cap(_text_bytes(result)):
+            error = _dumps({"detail": too_large(_text_bytes(result), self.cap_bytes)})
+            ok, result = False, None
         with self._db() as db:
-            db.execute(
-                "UPDATE jobs SET state = ?, progress = CASE WHEN ? THEN 100 ELSE progress END,"
-                " status_code = ?, result = ?, error = ?, finished = ?, updated = ?, owner = NULL,"
-                " lease_until = NULL WHERE id = ? AND state IN ('queued', 'running') AND (? IS NULL OR run = ?)",
-                (
-                    "done" if ok else "failed",
-                    ok,
-                    status_code,
-                    _dumps(body) if ok else None,
-                    None if ok else _dumps(body),
-                    now,
-                    now,
-                    job_id,
-                    run,
-                    run,
-                ),
-            )
+            db.execute("BEGIN IMMEDIATE")
+            try:
+                db.execute(
+                    "UPDATE jobs SET state = ?, progress = CASE WHEN ? THEN 100 ELSE progress END,"
+                    " status_code = ?, result = ?, error = ?, finished = ?, updated = ?, owner = NULL,"
+                    " lease_until = NULL, size = length(CAST(request AS BLOB)) + ?"
+                    " WHERE id = ? AND state IN ('queued', 'running') AND (? IS NULL OR run = ?)",
+                    (
+                        "done" if ok else "failed",
+                        ok,
+                        status_code,
+                        result,
+                        error,
+                        now,
+                        now,
+                        _text_bytes(result, error),
+                        job_id,
+                        run,
+                        run,
+                    ),
+                )
+                self._prune(db, keep=job_id)
+                db.execute("COMMIT")
+            except BaseException:
+                db.execute("ROLLBACK")
+                raise
         return self.get(job_id)
 
     # --- stored answers -----------------------------------------------------------------
 
-    def save_answer(self, key: str, path: str, media_type: str, body: bytes) -> None:
-        """Keep a 200 answer for `key` (the first one stays: answers to one key are the same)."""
-        cap = self.max_answer_bytes
-        if cap is not None and len(body) > cap:
-            return
+    def save_answer(self, key: str, path: str, media_type: str, body: bytes) -> bool:
+        """Keep a 200 answer for `key` (the first one stays: answers to one key are the same); False when it is too
+        large to keep (over `answer_limit_bytes` or the cap). Room is made by pruning the oldest (`prune`)."""
+        limit = self.answer_limit_bytes
+        if (limit is not None and len(body) > limit) or self._over_cap(len(body)):
+            return False
         with self._db() as db:
-            db.execute(
-                "INSERT OR IGNORE INTO results (key, path, media_type, body, created) VALUES (?, ?, ?, ?, ?)",
-                (key, path, media_type, sqlite3.Binary(body), self._clock()),
-            )
-            if cap is not None:
-                _evict(db, cap)
+            db.execute("BEGIN IMMEDIATE")
+            try:
+                db.execute(
+                    "INSERT OR IGNORE INTO results (key, path, media_type, body, created) VALUES (?, ?, ?, ?, ?)",
+                    (key, path, media_type, sqlite3.Binary(body), self._clock()),
+                )
+                self._prune(db)
+                db.execute("COMMIT")
+            except BaseException:
+                db.execute("ROLLBACK")
+                raise
+        return True
+
+    def stored_bytes(self) -> int:
+        """Bytes the cap counts: stored answers' bodies and jobs' sizes."""
+        with self._db() as db:
+            return _stored_bytes(db)
 
     def answers_bytes(self) -> int:
         """Bytes of the stored answers' bodies."""
@@ -535,25 +600,57 @@ class Store:
             return db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
 
 
+def _takeable(row: sqlite3.Row, owner: str, now: float) -> bool:
+    """A job `owner` may claim: free or its own, its lease run out, or its owner's process gone."""
+    return row["owner"] in (None, owner) or (row["lease_until"] or 0) < now or owner_is_gone(row["owner"])
+
+
 def _queued(db: sqlite3.Connection) -> int:
     """Jobs waiting to run, read on `db` (inside its transaction, if one is open)."""
     return db.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()[0]
 
 
-def _evict(db: sqlite3.Connection, cap: int) -> None:
-    """Delete the oldest stored answers until their bodies take at most `cap` bytes."""
-    total = db.execute("SELECT COALESCE(SUM(length(body)), 0) FROM results").fetchone()[0]
+def too_large(size: int, cap: int | None) -> str:
+    """Why a job's result of `size` bytes is not kept: it is larger than the store's cap."""
+    return (
+        f"the answer is {size} bytes, more than the store keeps ({cap} bytes, ORBEQ_STORE_MB): "
+        "split the request into smaller ones or raise ORBEQ_STORE_MB"
+    )
+
+
+def _stored_bytes(db: sqlite3.Connection) -> int:
+    """Bytes of the stored answers' bodies and of the jobs' rows (their `size`), read on `db`."""
+    answers = db.execute("SELECT COALESCE(SUM(length(body)), 0) FROM results").fetchone()[0]
+    jobs = db.execute("SELECT COALESCE(SUM(size), 0) FROM jobs INDEXED BY jobs_kept").fetchone()[0]
+    return int(answers) + int(jobs)
+
+
+_PRUNABLE = (
+    "SELECT 0 AS kind, key AS id, length(body) AS size, created AS at FROM results"
+    " UNION ALL SELECT 1, id, size, finished FROM jobs INDEXED BY jobs_kept"
+    " WHERE finished IS NOT NULL AND state IN ('done', 'failed', 'cancelled') AND id IS NOT ?"
+    " ORDER BY at, kind, id"
+)
+"""Stored answers and finished jobs, oldest first: what `prune` deletes."""
+
+
+def prune(db: sqlite3.Connection, cap: int, keep: str | None = None) -> None:
+    """Delete the oldest stored answers and finished jobs (not the job `keep`) until `_stored_bytes` is at most `cap`.
+
+    Unfinished jobs are never deleted: their requests count, but only finished work makes room."""
+    total = _stored_bytes(db)
     if total <= cap:
         return
-    doomed = []
-    for row in db.execute("SELECT key, length(body) AS size FROM results ORDER BY created, key"):
+    doomed: tuple[list[str], list[str]] = ([], [])
+    for kind, name, size, _ in db.execute(_PRUNABLE, (keep,)):
         if total <= cap:
             break
-        doomed.append(row[0])
-        total -= row[1]
-    for i in range(0, len(doomed), 500):
-        chunk = doomed[i : i + 500]
-        db.execute(f"DELETE FROM results WHERE key IN ({','.join('?' * len(chunk))})", chunk)
+        doomed[kind].append(name)
+        total -= size
+    for table, column, names in (("results", "key", doomed[0]), ("jobs", "id", doomed[1])):
+        for i in range(0, len(names), 500):
+            chunk = names[i : i + 500]
+            db.execute(f"DELETE FROM {table} WHERE {column} IN ({','.join('?' * len(chunk))})", chunk)
 
 
 def _run_seconds(row: sqlite3.Row) -> float:

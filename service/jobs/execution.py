@@ -124,6 +124,7 @@ def execute_job(
     job_seconds: float = math.inf,
     memory_bytes: int | None = None,
     fan_out: bool = True,
+    cap_bytes: int | None = None,
 ) -> str:
     """The Dask task: run the job in a child process and record its answer in the store. Returns the final state.
 
@@ -131,9 +132,10 @@ def execute_job(
     The child is killed when the job is cancelled or superseded (nothing is recorded: the store already says what
     the job is), and when the job's runs pass `job_seconds` or its memory `memory_bytes`: the job fails, saying so.
     With `fan_out`, an atlas inside the job spreads its points over this worker's Dask scheduler; without (the
-    in-process cluster, whose workers are threads of the server), it counts them in its own process.
+    in-process cluster, whose workers are threads of the server), it counts them in its own process. The store is
+    opened with the server's cap `cap_bytes` (`ORBEQ_STORE_MB`): the job's result and its stored answer keep within it.
     """
-    store = Store(db_path)
+    store = Store(db_path, cap_bytes=cap_bytes)
     job = store.begin(job_id, max_attempts, job_seconds)
     if job is None:
         current = store.get(job_id)

@@ -1,6 +1,7 @@
 """The limits every job obeys, however it is made: submitted (POST /v1/jobs) or a synchronous request handed off.
 
-- Its estimate (this machine's seconds) beyond the job time limit (`ORBEQ_JOB_SECONDS`) is refused: 413.
+- Its estimate (this machine's seconds) beyond the job time limit (`ORBEQ_JOB_SECONDS`) is refused: 413, and so is
+  one no engine reaches (an infinite estimate: a chain of six spatial bodies), saying so.
 - A job that would wait beside `ORBEQ_MAX_QUEUED` queued ones is refused: 429 with Retry-After. The count and the
   insert are one transaction (`Store.submit`), so concurrent submissions never pass the limit.
 - At most `ORBEQ_MAX_RUNNING` run at once on a server: the runner dispatches within it, and a handed-off solve
@@ -9,6 +10,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 from service.settings import Settings
@@ -30,7 +32,13 @@ class OverLimit(Exception):
 
 
 def check_estimate(estimate: Estimate | None, settings: Settings) -> None:
-    """`OverLimit` (413) when the estimate passes the job time limit."""
+    """`OverLimit` (413) when the estimate passes the job time limit, or is infinite (no engine reaches it)."""
+    if estimate is not None and math.isinf(estimate.seconds):
+        raise OverLimit(
+            413,
+            f"{estimate.what} is out of reach of every engine (no measured solve of this size has finished): "
+            f"it is not run, as a job either",
+        )
     if estimate is not None and estimate.seconds > settings.job_seconds:
         raise OverLimit(
             413,

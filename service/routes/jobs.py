@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import email.message
 import json
 from collections.abc import Callable, Coroutine
 from typing import Any
@@ -29,22 +28,11 @@ from service.jobs import (
     validation_errors,
 )
 from service.jobs.limits import check_estimate, submit_within_limits
+from service.jobs.status import job_status
+from service.media import is_json_content
 from service.runner import JobRunner
 from service.settings import Settings
 from service.store import Job, Store
-
-
-def is_json_content(content_type: str | None) -> bool:
-    """What FastAPI parses as JSON: application/json or application/*+json (no content type: not JSON, strict)."""
-    if not content_type:
-        return False
-    message = email.message.Message()
-    message["content-type"] = content_type
-    subtype = message.get_content_subtype()
-    return message.get_content_maintype() == "application" and (
-        subtype == "json" or subtype.endswith("+json")
-    )
-
 
 LARGE_BODY = 64 * 1024
 """Bodies over this many bytes are read in a forked child (`service.isolation`), smaller ones in a worker thread."""
@@ -163,21 +151,6 @@ class BodyOffTheLoop(APIRoute):
 router = APIRouter(tags=["jobs"], route_class=BodyOffTheLoop)
 
 
-def job_status(job: Job) -> JobStatus:
-    return JobStatus(
-        id=job.id,
-        path=job.path,
-        state=job.state,
-        progress=round(job.progress, 2),
-        result=job.result if job.state == "done" else None,
-        error=job.error if job.state in ("failed", "cancelled") else None,
-        status_code=job.status_code,
-        attempts=job.attempts,
-        created=job.created,
-        updated=job.updated,
-    )
-
-
 def checked_submission(submission: JobSubmission, request: Request) -> JobSubmission:
     """422 unless the path is a POST route of this API and the request validates against it."""
     return checked_submission_of(request.app, submission)
@@ -214,19 +187,21 @@ def submit_job(
     """Answers 202 with the job's `id`. The same request again gives the same job (and, once done, its stored result).
 
     After `failed` or `cancelled` the same request runs anew. A request whose answer is already stored
-    (asked synchronously before) gives a job that is `done` at once. 413 when its estimate passes the job time
-    limit, 429 (Retry-After) when `ORBEQ_MAX_QUEUED` jobs wait already (`service.jobs.limits`).
+    (asked synchronously before) gives a job that is `done` at once. The answer has the request's estimate
+    (`estimate_seconds`) where its path has one; 413 when the estimate passes the job time limit or no engine reaches
+    the request, 429 (Retry-After) when `ORBEQ_MAX_QUEUED` jobs wait already (`service.jobs.limits`).
     """
     route = find_post_route(request.app, submission.path)
     canonical = canonical_request(route, submission.request)
     canonical = submission.request if canonical is None else canonical
     key = request_key(submission.path, canonical, answer_version(request.app))
     stored = answer_key(request.app, submission.path, submission.request) if settings.store_results else None
-    check_estimate(_estimate(submission, speed), settings)
+    estimate = _estimate(submission, speed)
+    check_estimate(estimate, settings)
     job, fresh = submit_within_limits(store, settings, key, submission.path, submission.request, stored)
     if fresh:
         runner.wake()
-    return job_status(job)
+    return job_status(job, estimate)
 
 
 def _estimate(submission: JobSubmission, speed: Speed) -> Estimate | None:
@@ -250,8 +225,16 @@ def get_job(job_id: str, store: Store = Depends(get_store)) -> JobStatus:
 def _existing(store: Store, job_id: str) -> Job:
     job = store.get(job_id) if len(job_id) <= 64 else None
     if job is None:
-        raise HTTPException(status_code=404, detail=f"no job {job_id[:64]!r}")
+        raise HTTPException(status_code=404, detail=no_such_job(job_id))
     return job
+
+
+def no_such_job(job_id: str) -> str:
+    """The 404 message: no job of that id, perhaps pruned (finished jobs go, oldest first, beyond the store's cap)."""
+    return (
+        f"no job {job_id[:64]!r}: never submitted, or finished and pruned (the oldest finished jobs are deleted "
+        "beyond the store's cap, ORBEQ_STORE_MB); submitting its request again answers it anew"
+    )
 
 
 def already_finished(job: Job) -> str:

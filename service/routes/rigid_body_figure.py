@@ -18,7 +18,7 @@ from mechanics.drawing.spatial import (
 )
 from schemas.figures import RigidBodyFigureRequest, equilibria_request
 from schemas.rigid_body import RigidBodyRequest, RigidBodyResponse
-from service.routes.rigid_body import equilibria as rigid_body_equilibria
+from service.pipelines.rigid_body import answer as rigid_body_answer
 
 router = APIRouter(prefix="/v1/rigid-body", tags=["rigid body"])
 
@@ -73,7 +73,7 @@ def family_panels(answer: RigidBodyResponse, half: Vector) -> tuple[list[Spatial
 
 def figure_svg(req: RigidBodyFigureRequest) -> str:
     """The SVG page of the rigid body's equilibria, exactly those of the JSON answer to the same request."""
-    answer = rigid_body_equilibria(equilibria_request(req, RigidBodyRequest))
+    answer = rigid_body_answer(equilibria_request(req, RigidBodyRequest))
     i = req.inertia
     half = box_half_sizes(1.0, float(i.A), float(i.B), float(i.C))
     panels = equilibrium_panels(answer, half, req.which)

@@ -100,9 +100,13 @@ CONTENT_TYPES = st.sampled_from(["application/json", "application/merge-patch+js
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(body=BODIES, content_type=CONTENT_TYPES)
 def test_bad_bodies_are_answered_as_fastapi_answers_them(client, body, content_type):
-    """Every body the submission model refuses gets FastAPI's own status and error locations, types and messages."""
+    """Every JSON body the submission model refuses gets FastAPI's own status and error locations, types and
+    messages; a body not declared JSON is 415, as on every POST."""
     headers = {"content-type": content_type} if content_type else {}
     ours = client.post("/v1/jobs", content=body, headers=headers)
+    if body and content_type in ("text/plain", None):  # one rule for every POST (service.media): 415, not 422
+        assert ours.status_code == 415 and "Content-Type: application/json" in ours.json()["detail"]
+        return
     with TestClient(reference_app()) as ref_client:
         theirs = ref_client.post("/v1/jobs", content=body, headers=headers)
     if theirs.status_code == 200:  # the submission model accepts it: our route goes on to check the path

@@ -211,7 +211,10 @@ def test_the_cost_of_a_two_body_solve_grows_with_the_bit_size():
 
 
 def test_nothing_listens_on_all_interfaces(db):
-    settings = settings_for(db)
+    from servers import free_port
+
+    # a dashboard asked for on loopback: the one listener, and not on all interfaces
+    settings = settings_for(db, dask_dashboard=f"127.0.0.1:{free_port()}")
     with TestClient(build_app(settings), raise_server_exceptions=False) as c:
         job = c.post("/v1/jobs", json={"path": "/v1/test/nap", "request": {"seconds": 0.1}}).json()
         final, _ = wait_for(c, job["id"])
@@ -219,7 +222,7 @@ def test_nothing_listens_on_all_interfaces(db):
         listening = [
             s.laddr for s in psutil.Process().net_connections(kind="inet") if s.status == psutil.CONN_LISTEN
         ]
-    assert listening, "the in-process cluster's (routeless) HTTP servers should be found listening"
+    assert listening, "the dashboard asked for should be found listening"
     assert all(addr.ip in ("127.0.0.1", "::1") for addr in listening), listening
 
 
@@ -301,7 +304,7 @@ def test_the_same_rational_in_any_spelling_is_one_stored_answer_and_invalid_bodi
 
 
 def test_the_answer_store_has_a_size_cap(db):
-    store = Store(db, max_answer_bytes=10_000)
+    store = Store(db, cap_bytes=10_000)
     for i in range(30):
         store.save_answer(f"k{i}", "/v1/x", "application/json", b"x" * 1000)
     assert store.answers_bytes() <= 10_000 and store.answer("k29") is not None and store.answer("k0") is None

@@ -239,7 +239,7 @@ def test_the_code_fingerprint_sees_every_source_file(tmp_path):
 
 
 def test_answers_over_the_size_limit_are_served_but_not_stored(client, monkeypatch):
-    monkeypatch.setattr("service.app.MAX_STORED_BYTES", 100)
+    monkeypatch.setattr(client.app.state.store, "answer_limit_bytes", 100)
     before = calls()
     answers = [post(client, {"x": 12, "format": "png"}) for _ in range(2)]  # 270 bytes each
     assert [a.status_code for a in answers] == [200, 200] and answers[0].content == answers[1].content
