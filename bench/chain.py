@@ -34,7 +34,8 @@ sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).res
 
 import numpy as np  # noqa: E402
 
-from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, solve_chain  # noqa: E402
+from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal  # noqa: E402
+from mechanics.chain.solve import solve_chain  # noqa: E402
 from mechanics.chain.symmetry import sign_symmetries  # noqa: E402
 
 PRIME = 1073741827

@@ -46,7 +46,7 @@ WORKED_EXAMPLE = {
     ],
     "planar": True,
 }
-"""Two equal rods hinged end to end along their x axes (README, "Chains of hinged bodies", checks it by hand)."""
+"""Two equal rods hinged end to end along their x axes (docs/models.md, "Chains of hinged bodies", checks it by hand)."""
 
 
 def physical_tensor(J: list[list[Fraction]]) -> str | None:
@@ -212,7 +212,16 @@ class ChainEquilibriumOut(BaseModel):
         description="planar chains: pitch angles alpha_i = atan2(s_i, c_i), radians: body i turned by alpha_i "
         "about the orbit normal Y (R_i = [[cos a, 0, sin a], [0, 1, 0], [-sin a, 0, cos a]])",
     )
-    stability: Stability
+    stability: Stability = Field(
+        description="the verdict; for a planar chain the spatial test (every body's three angles, spherical hinges: "
+        "perturbations out of the orbital plane included) whenever its planar equilibria are spatial ones; "
+        "`stability.scope` says which"
+    )
+    in_plane_stability: Stability | None = Field(
+        None,
+        description="planar chains judged in space: the in-plane verdict beside it (the N pitch angles only, "
+        "cylindrical hinges), a statement about motion in the orbital plane and none about leaving it",
+    )
 
 
 class ChainFamilyOut(FamilyOut):

@@ -91,13 +91,36 @@ PENCIL_UNITS = (
 Verdict = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
 
+class ScopeOut(BaseModel):
+    """What a verdict judges: the motion, the hinge model and the coordinates (docs/verdicts.md)."""
+
+    motion: Literal["spatial", "in-plane"] = Field(
+        description="spatial: every body free to turn in space, perturbations out of the orbital plane included; "
+        "in-plane: the pitch angles only (a statement about motion in the orbital plane, none about leaving it)"
+    )
+    hinges: Literal["spherical", "cylindrical", "none"] = Field(
+        description="the hinge model judged: spherical (each body turns freely about its hinge), cylindrical "
+        "(axes normal to the orbital plane) or none (one rigid body)"
+    )
+    coordinates: list[str] = Field(
+        description="the small rotations the Hessian and the pencil are over, e.g. 'body2 about y' "
+        "(empty for a family that was not judged)"
+    )
+    removed: list[str] = Field(
+        description="coordinates taken out before the test: a rod's spin about its own axis, a free body's "
+        "cyclic turn (Routh-reduced)"
+    )
+    statement: str = Field(description="the scope in one sentence")
+
+
 class Stability(BaseModel):
     """A verdict and the evidence that decided it (SPEC.md, 'What a stability verdict means')."""
 
     verdict: Verdict = Field(
-        description="stable (energy test), unstable (a growing mode), linearly_stable (all modes on the imaginary axis) or undetermined; README 'What each verdict proves'"
+        description="stable (energy test), unstable (a growing mode), linearly_stable (all modes on the imaginary axis) or undetermined; docs/verdicts.md"
     )
     rule: str = Field(description="the rule that decided the verdict")
+    scope: ScopeOut = Field(description="what the verdict judges: motion, hinge model, coordinates")
     margin: dict | None = Field(
         None,
         description="how far the verdict is from changing: stable -> smallest Hessian eigenvalue and its mode; "
@@ -112,7 +135,7 @@ class Stability(BaseModel):
         description="what decided the verdict: Hessian eigenvalues (certified intervals, per rad^2), pencil "
         "eigenvalues (units of omega0), removed coordinates, exact equilibrium points, zero modes; for linearly_stable "
         "equilibria of one or two bodies `normal_form`: the fourth-order Birkhoff normal form, its resonances and "
-        "formal stability to order 4 (never Lyapunov stability; README 'What each verdict proves')",
+        "formal stability to order 4 (never Lyapunov stability; docs/verdicts.md)",
     )
 
 
@@ -152,7 +175,7 @@ FAMILY_STABILITY = (
     "the family's verdict, judged on the directions normal to it: where a symmetry generates the family (a body "
     "turning freely about its axis of symmetry, B = C) the spin is Routh-reduced and `stable` means stable modulo "
     "that spin (every motion starting near the family stays near the family, not near one member); `undetermined` "
-    "with evidence.reason where the family is not judged (e.g. a bifurcation family). README 'What each verdict proves'"
+    "with evidence.reason where the family is not judged (e.g. a bifurcation family). docs/verdicts.md"
 )
 
 

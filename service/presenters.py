@@ -14,6 +14,7 @@ from mechanics.core.families import FamilyJudgement, NotJudged
 from mechanics.core.intervals import mid
 from mechanics.core.orientation import Angles
 from mechanics.core.quaternion import quaternion
+from mechanics.core.scope import Scope
 from schemas.common import (
     AlignmentOut,
     AnglesOut,
@@ -21,6 +22,7 @@ from schemas.common import (
     CompletenessOut,
     FamilyOut,
     FeasibilityOut,
+    ScopeOut,
     ShapeOut,
     Stability,
     equivalent_sides,
@@ -66,7 +68,7 @@ def _member_floats(member) -> dict[str, list[list[float]]]:
     return {f"body{i}": [[float(mid(x)) + 0.0 for x in row] for row in R] for i, R in enumerate(member, 1)}
 
 
-def family_out(c: Component, judgement: FamilyJudgement | None = None) -> FamilyOut:
+def family_out(c: Component, scope: Scope, judgement: FamilyJudgement | None = None) -> FamilyOut:
     """A family as answered: its equations, a labelled member and its verdict (NotJudged when none was given)."""
     j = judgement if judgement is not None else FamilyJudgement(None, NOT_JUDGED)
     mats = _member_floats(j.member) if j.member is not None else None
@@ -77,7 +79,7 @@ def family_out(c: Component, judgement: FamilyJudgement | None = None) -> Family
         zero_coordinates=list(c.zero_variables),
         member=flat if flat is not None else (list(c.real_sample) if c.real_sample is not None else None),
         member_direction_cosines=mats,
-        stability=stability_out(j.verdict),
+        stability=stability_out(j.verdict, scope),
     )
 
 
@@ -206,11 +208,24 @@ def feasibility_out(
 
 
 def solution_fields(
-    result, count: int, listed: int | None = None, select: str = "all", judgements=None
+    result, scope: Scope, count: int, listed: int | None = None, select: str = "all", judgements=None
 ) -> dict:
     """The fields every equilibria answer shares: counts (`count` of the whole set, `listed` of the answer's list),
-    the proof, families (with `judgements`, one FamilyJudgement per family, else each NotJudged) and notes."""
-    return dict(
+    the proof, families (with `judgements`, one FamilyJudgement per family, else each NotJudged, judged in `scope`)
+    and notes; checked against FIELD_RULES before they leave (`check_fields`).
+
+    With families the solution set is not finite: `degree` (of a zero-dimensional ideal) is then null, and the degree
+    of the system the engine solved (a gauge slice, or an ideal with positive-dimensional components) is a note."""
+    notes = list(result.notes)
+    degree = result.degree
+    if result.families and degree is not None:
+        notes.append(
+            f"the system solved has degree {degree} (a gauge slice or the isolated part of an ideal with families): "
+            "not a count of the equilibria, so `degree` is null"
+        )
+        degree = None
+    completeness = getattr(result, "completeness", None)
+    fields = dict(
         count=count,
         listed=count if listed is None else listed,
         select=select,
@@ -219,36 +234,87 @@ def solution_fields(
         if getattr(result, "isolated_complete", None) is None
         else result.isolated_complete,
         complex_count=result.complex_count,
-        degree=result.degree,
+        degree=degree,
         certificate=certificate(
             result.complete,
             count,
             result.complex_count,
-            result.degree,
+            degree,
             getattr(result, "method", "basis"),
-            getattr(result, "completeness", None),
+            completeness,
         ),
         families=[
-            family_out(f, j)
+            family_out(f, scope, j)
             for f, j in zip(result.families, judgements or [None] * len(result.families), strict=True)
         ],
-        notes=list(result.notes),
+        notes=notes,
     )
+    check_fields(fields)
+    return fields
+
+
+FIELD_RULES = (
+    "listed <= count <= complex_count",
+    "families -> degree is null and complete is false (the solution set is not finite)",
+    "degree not null -> complex_count <= degree (distinct solutions against their count with multiplicity)",
+    "complete -> isolated_complete",
+    "complete without a completeness record -> degree not null (proven by the degree of the ideal)",
+    "completeness record -> certified = complex_count and proven = complete",
+)
+"""The written rules that the counts, the proof flags and the families of every equilibria answer obey."""
+
+
+class InconsistentAnswer(ArithmeticError):
+    """An answer whose fields contradict each other (FIELD_RULES): a bug, never sent."""
+
+
+def field_violations(fields: dict) -> list[str]:
+    """The FIELD_RULES that `fields` (the shared fields of an answer) break; empty when it obeys them all."""
+    count, listed, cc, degree = fields["count"], fields["listed"], fields["complex_count"], fields["degree"]
+    complete, families, record = fields["complete"], fields["families"], fields["certificate"].completeness
+    broken = []
+    if not listed <= count <= cc:
+        broken.append(FIELD_RULES[0])
+    if families and (degree is not None or complete):
+        broken.append(FIELD_RULES[1])
+    if degree is not None and cc > degree:
+        broken.append(FIELD_RULES[2])
+    if complete and not fields["isolated_complete"]:
+        broken.append(FIELD_RULES[3])
+    if complete and record is None and degree is None:
+        broken.append(FIELD_RULES[4])
+    if record is not None and (record.certified != cc or record.proven != complete):
+        broken.append(FIELD_RULES[5])
+    return broken
+
+
+def check_fields(fields: dict) -> None:
+    """Raise InconsistentAnswer when the answer's fields break a rule of FIELD_RULES."""
+    broken = field_violations(fields)
+    if broken:
+        raise InconsistentAnswer("the answer's fields contradict each other: " + "; ".join(broken))
 
 
 def exact_text(v: Fraction | None) -> str | None:
     return None if v is None else str(v)
 
 
-def stability_out(v) -> Stability:
+def scope_out(scope: Scope, coordinates, removed=()) -> ScopeOut:
+    """What a verdict judges, over the coordinates its Hessian and pencil were formed in."""
+    return ScopeOut(**scope.to_dict(list(coordinates), list(removed)))
+
+
+def stability_out(v, scope: Scope) -> Stability:
+    """A verdict as answered, with its scope (a NotJudged family verdict judges no coordinates)."""
     d = v.to_dict()
     rule = d.pop("rule")
     verdict = d.pop("verdict")
     margin = d.pop("margin", None)
-    return Stability(verdict=verdict, rule=rule, margin=margin, evidence=d)
+    judged = scope_out(scope, d.get("coordinates", ()), d.get("removed_coordinates", ()))
+    return Stability(verdict=verdict, rule=rule, scope=judged, margin=margin, evidence=d)
 
 
-def stabilities(verdicts) -> list[Stability]:
+def stabilities(verdicts, scope: Scope) -> list[Stability]:
     """The response model of each verdict (a model's `verdicts`: one per equilibrium, shared within an orbit)."""
     out: dict[int, Stability] = {}
-    return [out.setdefault(id(v), stability_out(v)) for v in verdicts]
+    return [out.setdefault(id(v), stability_out(v, scope)) for v in verdicts]

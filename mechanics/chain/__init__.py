@@ -11,8 +11,9 @@ equilibrium, judged once per orbit of the chain's sign symmetries) and `Answer`.
 (4, 16)
 """
 
-from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, chain_system, principal, solve_chain
+from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, chain_system, principal
 from mechanics.chain.model import ChainModel as Parameters
+from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import chain_verdict, chain_verdicts
 
 system = chain_system

@@ -22,7 +22,8 @@ import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
 from mechanics.chain.cost import chain_cost
-from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, Tensor, Vector, solve_chain
+from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, Tensor, Vector
+from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import chain_verdicts
 from mechanics.core.parameters import is_a_body
 

@@ -3,6 +3,7 @@
 | structure | engine |
 |---|---|
 | two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis) | 'strata': the two-body engine, exact (else 'basis') |
+| one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
@@ -16,7 +17,7 @@ from typing import Literal
 from mechanics.chain.model import ChainModel, free_axes
 from mechanics.chain.starts import has_start
 
-Engine = Literal["strata", "basis", "homotopy", "none"]
+Engine = Literal["strata", "rigid", "basis", "homotopy", "none"]
 
 
 def on_x_axes(model: ChainModel) -> bool:
@@ -47,6 +48,8 @@ def engine_for(model: ChainModel) -> Engine:
     """The engine of the table above."""
     if model.n == 2 and not model.planar and on_principal_axes(model):
         return "strata"
+    if model.n == 1 and not model.planar and on_principal_axes(model):
+        return "rigid"
     if model.n == 1 or any(k is not None for k in free_axes(model)):
         return "basis"
     if model.planar and on_x_axes(model):

@@ -473,6 +473,9 @@ class ChainEquilibria:
     judged: Callable[[], list] | None = field(default=None, repr=False, compare=False)
     """The verdicts of `equilibria` from the engine that solved it, when it has its own (the two-body engine's for
     seed 001's geometry: one satellite, one answer); None: mechanics.chain.stability judges them."""
+    judged_families: Callable[[], list] | None = field(default=None, repr=False, compare=False)
+    """The FamilyJudgement of each family from the engine that solved it, when it has its own (the rigid body's for
+    a chain of one body); None: mechanics.chain.families judges them."""
 
 
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
@@ -556,32 +559,6 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
         notes=tuple(notes),
         isolated_complete=True,
     )
-
-
-def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
-    """Every real equilibrium of the chain, certified, completeness proven when it holds, by the engine its structure
-    calls for (mechanics.chain.engines.engine_for)."""
-    from mechanics.chain.engines import engine_for
-
-    check_model(model)
-    engine = engine_for(model)
-    if engine == "strata":  # each engine imported where it is used: numba alone is 0.3 s of a cold start
-        from mechanics.chain.seed import solve_seed_chain
-
-        seeded = solve_seed_chain(model, progress)
-        if seeded is not None:
-            return seeded
-    if engine == "homotopy":
-        from mechanics.chain.general import solve_general
-
-        return solve_general(model, progress)
-    if engine == "none":
-        raise ValueError(
-            f"no engine here reaches a spatial chain of {model.n} bodies: the homotopy engine keeps generic starts "
-            "for two and three (mechanics/chain/starts), and the whole ideal over Q is out of reach (no Groebner "
-            "basis of a spatial chain of three finished)"
-        )
-    return solve_by_basis(model, progress)
 
 
 def solve_by_basis(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:

@@ -2,7 +2,7 @@
 
 Seed 001's geometry as a chain: two bodies, spatial, principal axes (diagonal tensors), body 1's `next` = (a1, 0, 0)
 and body 2's `prev` = (a2', 0, 0) on their x axes, a1, a2' nonzero. The chain's whole-ideal Groebner route
-(mechanics.chain.model.solve_chain) runs out of memory there, while the strata engine of the same 12 quadrics answers
+(mechanics.chain.model.solve_by_basis) runs out of memory there, while the strata engine of the same 12 quadrics answers
 in well under a second; `solve_seed_chain` is that engine's answer in the chain's dataclasses.
 
 Which a_i is which (sign conventions). Write x_i = R_i e_x for body i's x axis in orbital axes, so (x_i)_Y = x21 and
@@ -41,7 +41,7 @@ chain's own (a free body, B = C about its hinge axis, is free about that axis). 
 relabelled chain and maps every point (midpoint, radius, zeros), matrix, radius and family sample back, on the
 chain's own system, each mapped point checked against it (`verify`).
 
-README's example satellite as a chain:
+The example satellite of README.md as a chain:
 
 >>> from fractions import Fraction as F
 >>> from mechanics.chain.model import principal
@@ -162,6 +162,19 @@ def _verdicts_of(seed: ChainModel, result: TwoBodyEquilibria) -> Callable[[], li
     return lambda: two_body_verdicts(result, seed_two_body(seed))
 
 
+def _family_judgements_of(seed: ChainModel, result: TwoBodyEquilibria, members: bool) -> Callable[[], list]:
+    """The two-body engine's family verdicts, judged when asked (the same families get the same verdicts as from
+    /v1/two-body); without `members` (axes relabelled) each member given is the chain's own mapped sample."""
+    from mechanics.core.families import FamilyJudgement
+    from mechanics.two_body.family_verdicts import two_body_family_judgements
+
+    def judged() -> list:
+        out = two_body_family_judgements(result, seed_two_body(seed))
+        return out if members else [FamilyJudgement(None, j.verdict) for j in out]
+
+    return judged
+
+
 def chain_answer(model: ChainModel, system: System, result: TwoBodyEquilibria) -> ChainEquilibria:
     """The two-body engine's answer to (2.1)-(2.2) as the chain's: its points mapped one to one (same unknowns)."""
     sym = sign_symmetries(system)
@@ -179,6 +192,7 @@ def chain_answer(model: ChainModel, system: System, result: TwoBodyEquilibria) -
         family_members=tuple(equilibrium_of(model, e.point) for e in result.family_members),
         method=result.method,
         judged=_verdicts_of(model, result),
+        judged_families=_family_judgements_of(model, result, members=True),
     )
 
 
@@ -486,6 +500,7 @@ def relabelled_answer(
         family_members=members,
         method=result.method,
         judged=_verdicts_of(seed, result),
+        judged_families=_family_judgements_of(seed, result, members=False),
     )
 
 

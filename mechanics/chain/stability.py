@@ -21,23 +21,32 @@ M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the conve
 The verdicts take M, G exactly or in ball arithmetic at the equilibrium's boxes (`chain_pencil_certified`: b is a
 polynomial of degree 2 in the matrices, so a central difference gives B exactly); `chain_pencil` is the same route
 in floating point.
-Planar chains keep the pitch coordinates only (index 3i + 1, rotations about body y).
+Planar equilibria are judged in space (SPEC.md): every body's three angles, spherical hinges, when the data are even
+in the body y axes (no J_xy, J_yz, no hinge point off the x-z plane), so that the reflection Y -> -Y fixes every
+planar configuration and its out-of-plane torques vanish; a body that then turns freely about an axis in space (equal
+moments, hinge points on the axis) is Routh-reduced, or removed if its moment about it is zero (a rod). The in-plane
+verdict (the N pitch coordinates, index 3i + 1, cylindrical hinges) is given beside it, labelled as such; it is the
+only one when the data are not even in y (then a planar equilibrium need not be one in space).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from flint import arb, fmpq
+from flint import arb, arb_mat, fmpq
 
-from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, q_matrix
+from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes, q_matrix
+from mechanics.core.families import reduced_verdict
+from mechanics.core.linearization import coordinate_names
 from mechanics.core.orbits import one_per_orbit
 from mechanics.core.orientation import ball_matrix
 from mechanics.core.pencil import Pencil
-from mechanics.core.stability import StabilityVerdict, judge
+from mechanics.core.scope import RIGID_BODY, Scope, in_plane, spherical
+from mechanics.core.stability import StabilityVerdict, in_plane_instability, judge
 
 
 def _cross_matrix(v: Sequence) -> list[list]:
@@ -80,13 +89,51 @@ def _part(Q: list[list], rows: list[list]) -> list[list]:
     return H
 
 
-def planar_indices(model: ChainModel) -> list[int]:
-    """Tangent coordinates kept: all 3N, or the N pitch rotations of a planar chain."""
-    return [3 * i + 1 for i in range(model.n)] if model.planar else list(range(3 * model.n))
+def even_in_y(model: ChainModel) -> bool:
+    """No J_xy, J_yz and no hinge point off the body x-z plane: Y -> -Y fixes every planar configuration."""
+    return all(
+        b.inertia[0][1] == 0
+        and b.inertia[1][2] == 0
+        and all(v is None or v[1] == 0 for v in (b.prev, b.next))
+        for b in model.bodies
+    )
 
 
-def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> list[list]:
-    """d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0, entries in the number type of Rs (Fraction or arb)."""
+def judged_in_space(model: ChainModel) -> bool:
+    """The default verdict's motion: spatial chains, and planar ones whose planar equilibria are spatial ones."""
+    return not model.planar or even_in_y(model)
+
+
+def planar_indices(model: ChainModel, spatial: bool | None = None) -> list[int]:
+    """Tangent coordinates judged: all 3N, or the N pitch rotations (in-plane; the default for planar chains whose
+    data are not even in y)."""
+    spatial = judged_in_space(model) if spatial is None else spatial
+    return list(range(3 * model.n)) if spatial else [3 * i + 1 for i in range(model.n)]
+
+
+def verdict_scope(model: ChainModel, spatial: bool | None = None) -> Scope:
+    """What a chain verdict judges: in space with spherical hinges, or the pitch angles with cylindrical ones."""
+    spatial = judged_in_space(model) if spatial is None else spatial
+    if not spatial:
+        return in_plane(model.n)
+    return RIGID_BODY if model.n == 1 else spherical(model.n)
+
+
+@lru_cache(maxsize=64)
+def spatial_spins(model: ChainModel) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """A planar chain judged in space: the coordinates 3i + k of the bodies that turn freely about e_k in space,
+    as (frozen: zero moment about e_k, a rod's spin; cyclic: Routh-reduced)."""
+    free = free_axes(ChainModel(model.bodies, planar=False))
+    turns = [(i, k) for i, k in enumerate(free) if k is not None]
+    frozen = tuple(3 * i + k for i, k in turns if model.bodies[i].inertia[k][k] == 0)
+    return frozen, tuple(3 * i + k for i, k in turns if model.bodies[i].inertia[k][k] != 0)
+
+
+def chain_hessian(
+    model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], spatial: bool | None = None
+) -> list[list]:
+    """d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0, entries in the number type of Rs (Fraction or arb), over
+    the coordinates of `planar_indices`."""
     Q: list[list[Any]] = q_matrix(model)
     balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
     if balls:
@@ -103,10 +150,11 @@ def chain_hessian(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]]) -> l
         ]
     HY = _part(Q, [list(R[1]) for R in Rs])
     HZ = _part(Q, [list(R[2]) for R in Rs])
-    idx = planar_indices(model)
+    idx = planar_indices(model, spatial)
     return [[HY[a][b] - 3 * HZ[a][b] for b in idx] for a in idx]
 
 
+@lru_cache(maxsize=64)
 def centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
     """c[i][j] with r_i = sum_j R_j c_ij, exactly (mechanics.chain.model.centre_vectors at the matrices)."""
     n = model.n
@@ -126,6 +174,10 @@ def centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
 
 
 def _mat(A: list[list[Any]], B: list[list[Any]]) -> list[list[Any]]:
+    """A B in the entries' number type (balls through FLINT's arb_mat: the same enclosure, in C)."""
+    if isinstance(A[0][0], arb) and isinstance(B[0][0], arb):
+        C = arb_mat(A) * arb_mat(B)
+        return [[C[i, j] for j in range(C.ncols())] for i in range(C.nrows())]
     return [
         [sum((A[i][k] * B[k][j] for k in range(len(B))), A[0][0] * 0) for j in range(len(B[0]))]
         for i in range(len(A))
@@ -173,7 +225,9 @@ def _kinetic_exact(model: ChainModel, Rs: list[list[list[Any]]], lift) -> tuple[
     return M, b
 
 
-def chain_pencil_certified(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], H: list[list]) -> Pencil:
+def chain_pencil_certified(
+    model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], H: list[list], spatial: bool | None = None
+) -> Pencil:
     """M theta'' + G theta' + H theta = 0 at exact rotations or certified balls, exactly or in ball arithmetic,
     restricted to the planar coordinates if planar.
 
@@ -182,18 +236,20 @@ def chain_pencil_certified(model: ChainModel, Rs: Sequence[Sequence[Sequence[Any
     balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
     lift = (lambda q: arb(fmpq(q.numerator, q.denominator))) if balls else (lambda q: q)  # noqa: E731
     R = [[[x if isinstance(x, arb) else lift(Fraction(x)) for x in row] for row in Ri] for Ri in Rs]
-    return _pencil(model, R, H, lift)
+    return _pencil(model, R, H, lift, spatial)
 
 
-def chain_pencil(model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray) -> Pencil:
+def chain_pencil(
+    model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray, spatial: bool | None = None
+) -> Pencil:
     """The same pencil in floating point at float matrices (numpy arrays): a cross-check of the certified one."""
     R = [[[float(x) for x in row] for row in np.asarray(Ri, float)] for Ri in Rs]
-    p = _pencil(model, R, [], float)
+    p = _pencil(model, R, [], float, spatial)
     Hf = np.asarray(H, float)
     return Pencil(M=np.array(p.M, float), G=np.array(p.G, float), K=(Hf + Hf.T) / 2)
 
 
-def _pencil(model: ChainModel, R: list[list[list[Any]]], H: Any, lift) -> Pencil:
+def _pencil(model: ChainModel, R: list[list[list[Any]]], H: Any, lift, spatial: bool | None) -> Pencil:
     """The pencil in the number type of R (`lift` maps a Fraction into it); K = H as given."""
     n = model.n
     M, b0 = _kinetic_exact(model, R, lift)
@@ -219,7 +275,7 @@ def _pencil(model: ChainModel, R: list[list[list[Any]]], H: Any, lift) -> Pencil
         for a in range(3):
             for k in range(3):
                 G[3 * j + a][3 * j + k] -= X[a][k]
-    idx = planar_indices(model)
+    idx = planar_indices(model, spatial)
     pick = lambda X: [[X[a][k] for k in idx] for a in idx]  # noqa: E731
     Ms = pick(M)
     return Pencil(
@@ -231,21 +287,41 @@ def _mid(x: Any) -> float:
     return float(x.mid()) if isinstance(x, arb) else float(x)
 
 
-def chain_verdict(model: ChainModel, e: ChainEquilibrium) -> StabilityVerdict:
-    """The verdict of SPEC.md at a certified equilibrium: the Hessian and the pencil in ball arithmetic at its boxes."""
+def chain_verdict(model: ChainModel, e: ChainEquilibrium, spatial: bool | None = None) -> StabilityVerdict:
+    """The verdict of SPEC.md at a certified equilibrium: the Hessian and the pencil in ball arithmetic at its boxes,
+    over the coordinates of `planar_indices` (a planar equilibrium judged in space: free spins reduced first)."""
+    spatial = judged_in_space(model) if spatial is None else spatial
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
-    H = chain_hessian(model, balls)
-    return judge(H, chain_pencil_certified(model, balls, H))
+    H = chain_hessian(model, balls, spatial)
+    pencil = chain_pencil_certified(model, balls, H, spatial)
+    names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
+    if not (model.planar and spatial):
+        return judge(H, pencil, names=names)
+    frozen, cyclic = spatial_spins(model)
+    v = (
+        reduced_verdict(pencil, coordinate_names(model.n), frozen, cyclic)
+        if frozen or cyclic
+        else judge(H, pencil, names=names)
+    )
+    return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
+
+
+def orbits_hold_in_space(answer: ChainEquilibria) -> bool:
+    """Whether the answer's orbits are orbits of symmetries in space: a planar system's sign symmetries need not be,
+    unless every one is a rotation by pi about an orbital axis (a symmetry of the spatial problem too)."""
+    sym = answer.symmetries
+    return not answer.model.planar or sym.rank == len(sym.orbital)
 
 
 def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
     """One verdict per equilibrium of `answer`, judged once per orbit of the chain's sign symmetries.
 
-    README's worked example, two equal rods hinged end to end in the orbital plane: 16 equilibria, 4 stable.
+    The worked example of docs/models.md, two equal rods hinged end to end in the orbital plane: 16 equilibria, 4 stable.
 
     >>> from collections import Counter
     >>> from fractions import Fraction as F
-    >>> from mechanics.chain.model import ChainBody, principal, solve_chain
+    >>> from mechanics.chain.model import ChainBody, principal
+    >>> from mechanics.chain.solve import solve_chain
     >>> rod = principal(F(1), F(2), F(2))
     >>> x = (F(1), F(0), F(0))
     >>> model = ChainModel((ChainBody(F(1), rod, None, x), ChainBody(F(1), rod, tuple(-v for v in x), None)), True)
@@ -257,5 +333,17 @@ def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
     """
     if answer.judged is not None:
         return answer.judged()
+    eqs, model = answer.equilibria, answer.model
+    if model.planar and judged_in_space(model) and not orbits_hold_in_space(answer):
+        return [chain_verdict(model, e) for e in eqs]
+    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k]))
+
+
+def in_plane_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict] | None:
+    """A planar chain judged in space also gets its in-plane verdicts (the pitch angles only), labelled as such;
+    None for spatial chains and for planar ones whose default verdict is already the in-plane one."""
+    model = answer.model
+    if not (model.planar and judged_in_space(model)):
+        return None
     eqs = answer.equilibria
-    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(answer.model, eqs[k]))
+    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k], spatial=False))

@@ -95,14 +95,10 @@ def routh_reduce(p: Pencil, cyclic: Sequence[int]) -> Pencil:
     return Pencil(_back(M, exact), _back(G, exact), _back(K, exact))
 
 
-def family_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
-    """The verdict of the family through the member R_1..R_k: rods' spins removed, axisymmetric spins Routh-reduced."""
-    coeffs = potential_coefficients(chain)
-    Rs, exact = exact_or_given(coeffs, list(Rs))
-    pencil = linearize_certified(chain, Rs)
-    frozen = frozen_coordinates(chain)
-    cyclic = cyclic_coordinates(chain)
-    names = default_names(len(pencil.M))
+def reduced_verdict(
+    pencil: Pencil, names: Sequence[str], frozen: Sequence[int], cyclic: Sequence[int]
+) -> StabilityVerdict:
+    """The verdict rules on `pencil` with the `frozen` coordinates removed and the `cyclic` ones Routh-reduced."""
     keep = [i for i in range(len(names)) if i not in set(frozen)]
     reduced = Pencil(*(keep_coordinates(X, frozen) for X in (pencil.M, pencil.G, pencil.K)))
     local = [keep.index(i) for i in cyclic]
@@ -111,7 +107,18 @@ def family_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
     kept = [names[i] for i in keep if i not in set(cyclic)]
     v = judge(reduced.K, reduced, names=kept)
     removed = tuple(names[i] for i in frozen) + tuple(f"{names[i]} (cyclic, Routh-reduced)" for i in cyclic)
-    return replace(v, removed=removed, exact_equilibrium=exact, out_of_reach=(ROUTH_NOTE,) if cyclic else ())
+    return replace(v, removed=removed, out_of_reach=(ROUTH_NOTE,) if cyclic else ())
+
+
+def family_verdict(chain: HingedChain, Rs: Sequence[Any]) -> StabilityVerdict:
+    """The verdict of the family through the member R_1..R_k: rods' spins removed, axisymmetric spins Routh-reduced."""
+    coeffs = potential_coefficients(chain)
+    Rs, exact = exact_or_given(coeffs, list(Rs))
+    pencil = linearize_certified(chain, Rs)
+    v = reduced_verdict(
+        pencil, default_names(len(pencil.M)), frozen_coordinates(chain), cyclic_coordinates(chain)
+    )
+    return replace(v, exact_equilibrium=exact)
 
 
 RULE_ENERGY_ONLY_NEGATIVE = (

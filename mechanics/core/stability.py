@@ -363,3 +363,20 @@ def hinged_chain_verdict(
 
         v = replace(v, normal_form=chain_normal_form(chain, Rs))
     return _with_exactness(v, exact)
+
+
+RULE_IN_PLANE_UNSTABLE = (
+    "in-plane instability: the orbital plane is invariant (the data are even in y), so the growing mode of the "
+    "in-plane verdict (the pitch angles alone) is a growing mode in space"
+)
+
+
+def in_plane_instability(v: StabilityVerdict, pencil: Pencil, pitch: Sequence[int]) -> StabilityVerdict:
+    """A planar equilibrium judged in space whose plane is an invariant manifold: an `undetermined` verdict becomes
+    `unstable` when the in-plane pencil (the `pitch` coordinates alone) has a growing mode; else it is kept."""
+    if v.verdict != "undetermined":
+        return v
+    plane = judge(pencil.K, pencil, frozen=[i for i in range(len(pencil.M)) if i not in set(pitch)])
+    if plane.verdict != "unstable":
+        return v
+    return replace(v, verdict="unstable", rule=RULE_IN_PLANE_UNSTABLE, margin=plane.margin)

@@ -8,8 +8,12 @@ from mechanics.core.linearization import HingedChain
 from mechanics.core.orbits import one_per_orbit
 from mechanics.core.orientation import ball_matrix
 from mechanics.core.parameters import Inertia
+from mechanics.core.scope import RIGID_BODY
 from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict
 from mechanics.rigid_body.equilibria import RigidBodyEquilibria
+
+SCOPE = RIGID_BODY
+"""One rigid body, judged over its three small rotations."""
 
 
 def rigid_body_chain(inertia: Inertia) -> HingedChain:

@@ -6,13 +6,21 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from mechanics.core.families import cyclic_coordinates, family_verdict
 from mechanics.core.intervals import to_arb
-from mechanics.core.linearization import HingedChain
+from mechanics.core.linearization import HingedChain, linearize_certified
 from mechanics.core.orientation import pitch_matrix
 from mechanics.core.parameters import Inertia
 from mechanics.core.rationals import quotient
-from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict
+from mechanics.core.scope import spherical
+from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict, in_plane_instability
 from mechanics.three_body.planar import PlanarEquilibrium, PlanarSolution, ThreeBodyChain
+
+PITCH = (1, 4, 7)
+"""The pitch coordinates (each body about its y axis) among the nine."""
+
+SCOPE = spherical(3)
+"""Seed 000 (24): planar equilibria judged in space, over alpha_i, beta_i, gamma_i of all three bodies."""
 
 
 def three_body_chain(masses: Sequence, inertias: Sequence[Inertia], a1, a2, s1, s2) -> HingedChain:
@@ -54,8 +62,15 @@ def pitch_balls(e: PlanarEquilibrium) -> list[list[list[Any]]]:
 
 
 def planar_verdict(chain: ThreeBodyChain, e: PlanarEquilibrium) -> StabilityVerdict:
-    """The verdict of seed 000's chain at a planar equilibrium (in space: all three bodies free to turn)."""
-    return hinged_chain_verdict(hinged_chain(chain), pitch_balls(e))
+    """The verdict of seed 000's chain at a planar equilibrium (in space: all three bodies free to turn).
+
+    A body symmetric about its x axis (B = C, A > 0) spins freely about it in space: the planar equilibrium is then a
+    member of a family of spatial equilibria, judged modulo that spin (mechanics.core.families)."""
+    hinged, Rs = hinged_chain(chain), pitch_balls(e)
+    v = family_verdict(hinged, Rs) if cyclic_coordinates(hinged) else hinged_chain_verdict(hinged, Rs)
+    if v.verdict != "undetermined":
+        return v
+    return in_plane_instability(v, linearize_certified(hinged, Rs), PITCH)
 
 
 def planar_verdicts(chain: ThreeBodyChain, solution: PlanarSolution) -> list[StabilityVerdict]:

@@ -10,6 +10,7 @@ from mechanics.core.orbits import one_per_orbit
 from mechanics.core.orientation import ball_matrix
 from mechanics.core.parameters import HingedBody, TwoBodyCoefficients, reduced_mass
 from mechanics.core.potential import two_body_potential_coefficients
+from mechanics.core.scope import spherical
 from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict, potential_verdict
 from mechanics.two_body.equilibria import TwoBodyEquilibria
 
@@ -38,6 +39,10 @@ def dimensionless_verdict(c: TwoBodyCoefficients, R1: Any, R2: Any) -> Stability
     """Verdict at (R1, R2) from the coefficients of V alone (e.g. dimensionless_coefficients(m1, m2, n1, n2, sign)):
     the energy test; linearly_stable and unstable-by-linearisation are reported out of reach."""
     return potential_verdict(two_body_potential_coefficients(c), [R1, R2], None, dimensionless=True)
+
+
+SCOPE = spherical(2)
+"""Seed 001: two bodies on a spherical hinge, judged in space (the 6 x 6 Hessian over both bodies' angles)."""
 
 
 def two_body_verdicts(

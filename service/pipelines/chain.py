@@ -11,9 +11,10 @@ import time
 import numpy as np
 
 from mechanics.chain.cost import chain_cost
-from mechanics.chain.families import chain_family_judgements
-from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel, solve_chain
-from mechanics.chain.stability import chain_verdicts
+from mechanics.chain.families import chain_family_judgements, family_scope
+from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel
+from mechanics.chain.solve import solve_chain
+from mechanics.chain.stability import chain_verdicts, in_plane_verdicts, verdict_scope
 from mechanics.core import feasibility as F
 from mechanics.core.families import FamilyJudgement
 from schemas.chain import (
@@ -83,10 +84,11 @@ def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
     return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
 
 
-def family_of(c, n: int, judgement: FamilyJudgement | None = None) -> ChainFamilyOut:
+def family_of(c, model: ChainModel, judgement: FamilyJudgement | None = None) -> ChainFamilyOut:
     """A family as the answer gives it: its member (9 numbers per body, rows X, Y, Z) also as matrices, its verdict."""
-    out = P.family_out(c, judgement)
-    member = c.real_sample
+    n = model.n
+    out = P.family_out(c, family_scope(model), judgement)
+    member = out.member
     mats = None
     if member is not None and len(member) == 9 * n:
         mats = [np.asarray(member[9 * i : 9 * i + 9], float).reshape(3, 3).tolist() for i in range(n)]
@@ -96,7 +98,9 @@ def family_of(c, n: int, judgement: FamilyJudgement | None = None) -> ChainFamil
 def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
     model = result.model
     eqs = result.equilibria
-    verdicts = P.stabilities(chain_verdicts(result))
+    verdicts = P.stabilities(chain_verdicts(result), verdict_scope(model))
+    beside = in_plane_verdicts(result)
+    in_plane = P.stabilities(beside, verdict_scope(model, spatial=False)) if beside is not None else None
     shapes = shapes_of(req)
     feasible = feasible_of(req, shapes, eqs)
     names = result.system.variables
@@ -109,15 +113,16 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
             alignment=P.alignment_out(e.alignment),
             pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
             stability=v,
+            in_plane_stability=in_plane[k] if in_plane is not None else None,
             feasible=f,
         )
-        for e, v, f in zip(eqs, verdicts, feasible)
+        for k, (e, v, f) in enumerate(zip(eqs, verdicts, feasible))
     ]
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
-    fields = P.solution_fields(result, len(items), len(listed), req.select)
+    fields = P.solution_fields(result, family_scope(model), len(items), len(listed), req.select)
     judged = chain_family_judgements(result)
-    fields["families"] = [family_of(f, model.n, j) for f, j in zip(result.families, judged, strict=True)]
+    fields["families"] = [family_of(f, model, j) for f, j in zip(result.families, judged, strict=True)]
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,

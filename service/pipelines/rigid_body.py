@@ -7,7 +7,7 @@ import time
 from mechanics.core.parameters import Inertia
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
 from mechanics.rigid_body.families import rigid_body_family_judgements
-from mechanics.rigid_body.verdicts import rigid_body_verdicts
+from mechanics.rigid_body.verdicts import SCOPE, rigid_body_verdicts
 from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
 from service import presenters as P
 from service.budget import Budget
@@ -22,7 +22,7 @@ def answer(req: RigidBodyRequest, budget: Budget | None = None) -> RigidBodyResp
     start = time.perf_counter()
     inertia = Inertia(req.inertia.A, req.inertia.B, req.inertia.C)
     result = solve_rigid_body(inertia, progress=current_progress())
-    verdicts = P.stabilities(rigid_body_verdicts(inertia, result))
+    verdicts = P.stabilities(rigid_body_verdicts(inertia, result), SCOPE)
     items = [
         RigidBodyEquilibriumOut(
             direction_cosines=BodyMatrix(body1=P.matrix(e.R)),
@@ -40,7 +40,7 @@ def answer(req: RigidBodyRequest, budget: Budget | None = None) -> RigidBodyResp
         parameters={"A": str(inertia.A), "B": str(inertia.B), "C": str(inertia.C)},
         equilibria=listed,
         **P.solution_fields(
-            result, len(items), len(listed), req.select, rigid_body_family_judgements(inertia, result)
+            result, SCOPE, len(items), len(listed), req.select, rigid_body_family_judgements(inertia, result)
         ),
         seconds=round(time.perf_counter() - start, 3),
     )

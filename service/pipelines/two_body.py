@@ -11,7 +11,7 @@ from fractions import Fraction
 from mechanics.core import feasibility as F
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
 from mechanics.two_body.family_verdicts import two_body_family_judgements
-from mechanics.two_body.verdicts import two_body_verdicts
+from mechanics.two_body.verdicts import SCOPE, two_body_verdicts
 from schemas.two_body import (
     DirectionCosines,
     ParametersOut,
@@ -75,7 +75,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     )
     bodies = two_bodies(req)
     eqs = result.equilibria
-    verdicts = P.stabilities(two_body_verdicts(result, bodies))
+    verdicts = P.stabilities(two_body_verdicts(result, bodies), SCOPE)
     shapes = shapes_of(req) if req.dimensionless is None else None
     feasible = feasible_of(req, shapes, eqs)
     items = [
@@ -100,7 +100,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
         else P.feasibility_out([o for _, o in shapes], feasible, req.feasible_only),
         equilibria=listed,
         **P.solution_fields(
-            result, len(items), len(listed), req.select, two_body_family_judgements(result, bodies)
+            result, SCOPE, len(items), len(listed), req.select, two_body_family_judgements(result, bodies)
         ),
         seconds=round(seconds, 3),
     )

@@ -38,7 +38,7 @@ def equilibria(req: ChainRequest, budget: Budget = Depends(sync_budget)) -> Chai
     Bodies in chain order; `prev`/`next` are the hinge points shared with the neighbours, from the body's centre of
     mass in its own axes (the first body has no `prev`, the last no `next`). Answer matrices: rows X (velocity),
     Y (orbit normal), Z (radius vector); columns the body's x, y, z. Example (two rods end to end, planar): the
-    README section "Chains of hinged bodies" checks its answer by hand. Each chain goes to the engine its structure
+    docs/models.md, section "Chains of hinged bodies", checks its answer by hand. Each chain goes to the engine its structure
     calls for: seed 001's geometry to the exact two-body engine, general position to certified homotopy continuation
     (planar chains proven complete by Bezout's count; spatial ones certified, completeness as evidence), chains of
     three spatial bodies to /v1/jobs (413).

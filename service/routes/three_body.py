@@ -21,7 +21,7 @@ from mechanics.three_body.planar import (
     direction_cosines,
     planar_equilibria,
 )
-from mechanics.three_body.verdicts import planar_verdicts
+from mechanics.three_body.verdicts import SCOPE, planar_verdicts
 from schemas.common import selected
 from schemas.three_body import (
     ChainEquilibriumOut,
@@ -79,7 +79,7 @@ def response_of(
             direction_cosines=_dcm(e.alpha, e.sin, e.cos),
             quaternion=_quaternions(e.alpha, e.sin, e.cos),
             certified_radius=e.radius,
-            stability=P.stability_out(v),
+            stability=P.stability_out(v, SCOPE),
         )
         for e, v in zip(sol.equilibria, planar_verdicts(chain, sol))
     ]
@@ -93,7 +93,7 @@ def response_of(
             cos_signs=list(f.cos_sign),
             sample=list(f.sample()),
             sample_direction_cosines=_dcm(f.sample()),
-            stability=P.stability_out(NotJudged(PLANAR_FAMILY)),
+            stability=P.stability_out(NotJudged(PLANAR_FAMILY), SCOPE),
         )
         for f in sol.families
     ]

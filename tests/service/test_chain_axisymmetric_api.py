@@ -19,7 +19,9 @@ def client(tmp_path_factory):
 
 
 def test_two_body_preset_with_b_equal_c(client):
-    """No isolated equilibrium (proven), the same families with the same members as the two-body endpoint."""
+    """No isolated equilibrium (proven), the same families with the same members and verdicts as the two-body
+    endpoint (one satellite, one answer); the chain's own linearisation, written apart, agrees at every member of
+    its gauge slice."""
     b1 = {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}}
     b2 = {"mass": 60, "inertia": {"A": 20, "B": 40, "C": 40}}
     theirs = client.post(
@@ -35,23 +37,34 @@ def test_two_body_preset_with_b_equal_c(client):
     assert not ours["complete"] and not theirs["complete"]
     assert len(ours["families"]) == len(theirs["families"]) > 0
     key = lambda m: tuple(np.round(np.array(m, float), 7) + 0.0)  # noqa: E731
-    mine = {key(f["member"]): f["stability"] for f in ours["families"] if f["member"] is not None}
-    seed = {key(f["member"]): f["stability"] for f in theirs["families"] if f["member"] is not None}
-    # the two-body endpoint also finds exact members of spin families the slice does not cut (mechanics.core.members)
-    missing = sum(f["member"] is None for f in ours["families"])
-    assert set(mine) <= set(seed) and len(seed) - len(mine) <= missing and len(mine) > 0
-    # the same verdict at every member, from two linearisations written apart (mechanics.chain.stability and
-    # mechanics.core.linearization), both Routh-reduced about body 2's axis
-    assert all(mine[k]["verdict"] == seed[k]["verdict"] for k in mine)
-    assert {s["verdict"] for s in mine.values()} == {"stable", "unstable"}
-    assert all(
-        any("cyclic, Routh-reduced" in r for r in s["evidence"]["removed_coordinates"]) for s in mine.values()
+    mine = {key(f["member"]): f for f in ours["families"] if f["member"] is not None}
+    seed = {key(f["member"]): f for f in theirs["families"] if f["member"] is not None}
+    assert set(mine) == set(seed) and mine
+    for k, f in mine.items():
+        assert f["stability"]["verdict"] == seed[k]["stability"]["verdict"]
+        assert f["equations"] == seed[k]["equations"]
+        assert np.allclose(np.array(f["direction_cosines"]).ravel(), f["member"])
+    assert {f["stability"]["verdict"] for f in mine.values()} == {"stable", "unstable"}
+
+    # two linearisations written apart (mechanics.chain.stability and mechanics.core.linearization), both
+    # Routh-reduced about body 2's axis: the chain's own verdict at each gauge-slice member is the answer's
+    from fractions import Fraction as F
+
+    from mechanics.chain.families import chain_family_verdict
+    from mechanics.chain.model import ChainBody, ChainModel, principal
+    from mechanics.chain.solve import solve_chain
+
+    model = ChainModel(
+        (
+            ChainBody(F(100), principal(30, 40, 50), None, (F(1), F(0), F(0))),
+            ChainBody(F(60), principal(20, 40, 40), (F(-2), F(0), F(0)), None),
+        )
     )
-    for f in ours["families"]:
-        if f["member"] is not None:
-            assert np.allclose(np.array(f["direction_cosines"]).ravel(), f["member"])
-            text = f["equations"][
-                0
-            ]  # the two-body engine's words (the chain goes to it: seed 001's geometry)
-            assert "body 2" in text and ("x axis" in text or "x-axes" in text)
+    answer = solve_chain(model)
+    assert answer.family_members
+    for e in answer.family_members:
+        v = chain_family_verdict(model, e)
+        flat = key(np.vstack(e.matrices).ravel())
+        assert flat in mine and v.verdict == mine[flat]["stability"]["verdict"]
+        assert any("cyclic, Routh-reduced" in r for r in v.removed)
     assert any("turns freely" in n for n in ours["notes"])

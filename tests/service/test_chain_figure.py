@@ -154,13 +154,18 @@ def test_out_of_budget_is_413_and_bad_options_422(client):
 
 
 def test_a_free_body_draws_its_family_members(client):
-    """One body with B = C: no isolated equilibrium; each family member the answer gives is drawn, the branch
-    without a member is said to be left out."""
-    body = {"bodies": [{"mass": 1, "inertia": {"A": 30, "B": 40, "C": 40}}]}
+    """A chain whose body 2 has B = C about its hinge axis (seed 001's D3 = 0): no isolated equilibrium; each family
+    member the answer gives is drawn, the families without a member are said to be left out."""
+    body = {
+        "bodies": [
+            {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "next": [1, 0, 0]},
+            {"mass": 60, "inertia": {"A": 20, "B": 40, "C": 40}, "prev": [-2, 0, 0]},
+        ]
+    }
     answer = client.post("/v1/chain/equilibria", json=body).json()
     with_member = sum(f["member"] is not None for f in answer["families"])
-    assert answer["count"] == 0 and with_member == 8
-    r = client.post("/v1/chain/figure", json={**body, "which": "all", "merge": False})
+    assert answer["count"] == 0 and 0 < with_member < len(answer["families"])
+    r = client.post("/v1/chain/figure", json={**body, "which": "all", "merge": False, "max_panels": 600})
     drawn = panels(r.text)
     assert len(drawn) == with_member
     assert all(p.get("data-refs").startswith("families/") for p in drawn)

@@ -20,11 +20,11 @@ from mechanics.chain.model import (
     principal,
     q_matrix,
     rows_of,
-    solve_chain,
     spec_potential,
     torque_polynomials,
     variables,
 )
+from mechanics.chain.solve import solve_chain
 from mechanics.chain.symmetry import sign_symmetries, verified
 from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.core.potential import two_body_potential_coefficients

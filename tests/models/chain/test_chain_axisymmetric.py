@@ -17,9 +17,10 @@ from mechanics.chain.model import (
     chain_system,
     free_axes,
     principal,
-    solve_chain,
+    solve_by_basis,
     symmetry_axis,
 )
+from mechanics.chain.solve import solve_chain
 
 FAST = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -76,8 +77,9 @@ def members(answer) -> list[list[np.ndarray]]:
 
 
 def check_families(model: ChainModel, angle: float) -> int:
-    """Every member is an equilibrium, and stays one turned by `angle` about each free body's axis."""
-    answer = solve_chain(model)
+    """Every member is an equilibrium, and stays one turned by `angle` about each free body's axis (the whole-ideal
+    route with its gauge slice: a chain of one body is answered by the rigid body's engine, this checks it apart)."""
+    answer = solve_by_basis(model)
     assert answer.equilibria == () and answer.isolated_complete and not answer.complete
     found = members(answer)
     assert found and len(found) % 2 == 0  # each family meets the slice 2^k times (turns by pi)

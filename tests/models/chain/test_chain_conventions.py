@@ -15,7 +15,8 @@ from chain_strategies import cayley, hinged, preset_two
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mechanics.chain.model import ChainBody, ChainModel, Tensor, chain_system, principal, solve_chain
+from mechanics.chain.model import ChainBody, ChainModel, Tensor, chain_system, principal
+from mechanics.chain.solve import solve_chain
 from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.two_body.equilibria import solve_two_body
 

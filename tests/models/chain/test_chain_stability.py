@@ -10,7 +10,8 @@ from chain_strategies import cayley, hinged, masses, moments, preset_two
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mechanics.chain.model import ChainBody, ChainModel, principal, solve_chain
+from mechanics.chain.model import ChainBody, ChainModel, principal
+from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import chain_hessian, chain_pencil, chain_pencil_certified, chain_verdict
 from mechanics.core.linearization import linearize, linearize_certified, potential_coefficients
 from mechanics.core.potential import hessian
@@ -119,4 +120,7 @@ def test_planar_verdicts_of_the_worked_example():
     assert by_pitch[(0.0, 0.0)] == "unstable"  # the chain along the velocity
     assert list(by_pitch.values()).count("stable") == 4
     vertical = [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]
-    assert chain_hessian(model, [vertical, vertical]) == [[6, 0], [0, 6]]  # README's hand computation
+    assert chain_hessian(model, [vertical, vertical], spatial=False) == [
+        [6, 0],
+        [0, 6],
+    ]  # README's hand computation

@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 from msolve_oracle import msolve_binary, real_solutions
 
 from mechanics.chain.engines import engine_for
-from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, solve_chain, spec_potential
+from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal, spec_potential
+from mechanics.chain.solve import solve_chain
 from mechanics.chain.starts import start_of
 from mechanics.chain.symmetry import orbital_rotations
 
@@ -243,7 +244,7 @@ def test_engines_by_structure():
     assert engine_for(off) == "homotopy"
     assert engine_for(ChainModel(on_x.bodies, planar=True)) == "basis"
     assert engine_for(ChainModel(off.bodies, planar=True)) == "homotopy"
-    assert engine_for(ChainModel((ChainBody(F(1), principal(3, 4, 5)),))) == "basis"
+    assert engine_for(ChainModel((ChainBody(F(1), principal(3, 4, 5)),))) == "rigid"
 
 
 def test_kept_start_is_the_generic_members_solution_set():
