@@ -17,6 +17,11 @@ client submits it to POST /v1/jobs and waits for it (GET /v1/jobs/{id}); when it
 header, the client follows that job the same way. While waiting it draws a progress bar (tqdm) on standard error
 if that is a terminal, unless `progress=False`. 429 and 503 answers are retried after their Retry-After.
 
+The typed helpers (`two_body_equilibria`, `chain_equilibria`, `atlas`, the figures, ...) take every field of their
+endpoint's request as an argument (`select`, `feasible_only`, `which`, `margins`, ...); an argument left None is
+not sent, so the service's default applies. `body`, `chain_body`, `middle_body`, `box`, `cylinder` and `sweep`
+build the nested parts, e.g. `body(100, 30, 40, 50, hinge=1, shape=box(2, 1, 1))`.
+
 Exact rationals in and out: a `Fraction` anywhere in a body is sent as the string "p/q" (the service reads it
 exactly); `fraction()` turns the exact strings of an answer ("3/10", "-2") back into `Fraction`s. Errors raise
 `OrbeqError` (with `status` and the server's `message`), `JobFailed` or `JobCancelled`.
@@ -260,10 +265,15 @@ class Client:
         raise JobFailed(state)
 
     # --- typed helpers, one per endpoint ----------------------------------------------------------------------
+    # Every field of each endpoint's request model is an argument; an argument left None is not sent (the
+    # service's default applies). `tests/service/test_client.py` checks the bodies against the request models.
 
-    def rigid_body_equilibria(self, A: Any, B: Any, C: Any) -> dict:
-        """POST /v1/rigid-body/equilibria: the 24 equilibria of one body with principal moments A, B, C (kg m^2)."""
-        return self.post("/v1/rigid-body/equilibria", {"inertia": {"A": A, "B": B, "C": C}})
+    def rigid_body_equilibria(self, A: Any, B: Any, C: Any, *, select: str | None = None) -> dict:
+        """POST /v1/rigid-body/equilibria: the 24 equilibria of one body with principal moments A, B, C (kg m^2).
+
+        `select`: "all" (default), "stable" or "not-unstable" (only the list shrinks; `count` is the whole set's).
+        """
+        return self.post("/v1/rigid-body/equilibria", _given(inertia={"A": A, "B": B, "C": C}, select=select))
 
     def two_body_equilibria(
         self,
@@ -271,19 +281,47 @@ class Client:
         body2: Mapping[str, Any] | None = None,
         *,
         dimensionless: Mapping[str, Any] | None = None,
+        select: str | None = None,
+        feasible_only: bool | None = None,
     ) -> dict:
-        """POST /v1/two-body/equilibria: physical bodies (`body(mass, A, B, C, hinge)`) or seed 001's m1, m2, n1, n2."""
-        return self.post("/v1/two-body/equilibria", _two_body(body1, body2, dimensionless))
+        """POST /v1/two-body/equilibria: physical bodies (`body(mass, A, B, C, hinge, shape=...)`) or seed 001's
+        m1, m2, n1, n2 (`dimensionless`). `select` as for every equilibria request; `feasible_only`: list only the
+        equilibria where the bodies do not interpenetrate (physical input only)."""
+        return self.post(
+            "/v1/two-body/equilibria",
+            {**_two_body(body1, body2, dimensionless), **_given(select=select, feasible_only=feasible_only)},
+        )
 
     def three_body_planar_equilibria(
-        self, body1: Mapping[str, Any], body2: Mapping[str, Any], body3: Mapping[str, Any]
+        self,
+        body1: Mapping[str, Any],
+        body2: Mapping[str, Any],
+        body3: Mapping[str, Any],
+        *,
+        select: str | None = None,
     ) -> dict:
-        """POST /v1/three-body-planar/equilibria: bodies 1, 2 hung on body 3 (`body3` has `hinges` [s1, s2])."""
-        return self.post("/v1/three-body-planar/equilibria", {"body1": body1, "body2": body2, "body3": body3})
+        """POST /v1/three-body-planar/equilibria: bodies 1, 2 hung on body 3 (`middle_body(..., hinges=[s1, s2])`)."""
+        return self.post(
+            "/v1/three-body-planar/equilibria",
+            {"body1": dict(body1), "body2": dict(body2), "body3": dict(body3), **_given(select=select)},
+        )
 
-    def chain_equilibria(self, bodies: Sequence[Mapping[str, Any]], planar: bool = False) -> dict:
-        """POST /v1/chain/equilibria: a chain of 1..6 hinged bodies (each: mass, inertia, prev/next hinge points)."""
-        return self.post("/v1/chain/equilibria", {"bodies": list(bodies), "planar": planar})
+    def chain_equilibria(
+        self,
+        bodies: Sequence[Mapping[str, Any]],
+        planar: bool = False,
+        *,
+        select: str | None = None,
+        feasible_only: bool | None = None,
+    ) -> dict:
+        """POST /v1/chain/equilibria: a chain of 1..6 hinged bodies (`chain_body(mass, inertia=..., prev=..., next=...,
+        shape=...)`). Over the synchronous budget (413) it runs as a job, and a solve handed off to a job (202) is
+        followed, both waited for with the job's progress on a terminal, as `post` does for every path."""
+        return self.post(
+            "/v1/chain/equilibria",
+            {"bodies": [dict(b) for b in bodies], "planar": planar}
+            | _given(select=select, feasible_only=feasible_only),
+        )
 
     def precession_stability(self, alpha: Any, eccentricity: Any, beta: Any = -1) -> dict:
         """POST /v1/cylindrical-precession/stability: seed 002 at alpha = C/A, eccentricity e, beta = r0/omega0."""
@@ -292,46 +330,182 @@ class Client:
             {"alpha": alpha, "eccentricity": eccentricity, "beta": beta},
         )
 
-    def precession_chart(self, **options: Any) -> Any:
-        """POST /v1/cylindrical-precession/chart (e_min, e_max, alpha_min, alpha_max, e_points, ..., format)."""
-        return self.post("/v1/cylindrical-precession/chart", options)
+    def precession_chart(
+        self,
+        *,
+        e_min: Any = None,
+        e_max: Any = None,
+        alpha_min: Any = None,
+        alpha_max: Any = None,
+        beta: Any = None,
+        e_points: int | None = None,
+        alpha_points: int | None = None,
+        steps: int | None = None,
+        format: str | None = None,
+        resonance_curves: bool | None = None,
+    ) -> Any:
+        """POST /v1/cylindrical-precession/chart: the stability chart over e_min..e_max x alpha_min..alpha_max;
+        `format` "json" (a dict, default), "svg" (text) or "png" (bytes)."""
+        return self.post(
+            "/v1/cylindrical-precession/chart",
+            _given(
+                e_min=e_min,
+                e_max=e_max,
+                alpha_min=alpha_min,
+                alpha_max=alpha_max,
+                beta=beta,
+                e_points=e_points,
+                alpha_points=alpha_points,
+                steps=steps,
+                format=format,
+                resonance_curves=resonance_curves,
+            ),
+        )
 
     def atlas(
         self,
         model: str,
         sweep: Sequence[Mapping[str, Any]],
         fixed: Mapping[str, Any] | None = None,
-        **options: Any,
+        *,
+        base: Mapping[str, Any] | None = None,
+        chain: Mapping[str, Any] | None = None,
+        coupling_sign: int | None = None,
+        refine: int | None = None,
+        margins: bool | None = None,
+        probe: bool | None = None,
     ) -> dict:
-        """POST /v1/atlas: counts over a grid; `sweep` items {name, from, to, steps} (see `sweep()`)."""
+        """POST /v1/atlas: counts over a grid; `sweep` items {name, from, to, steps} (see `sweep()`).
+
+        `base`: a physical two-body request whose fields are swept by path; `chain`: the chain description of a
+        "chain" atlas; `margins`: certified margins per point; `refine`, `probe`: how boundaries are found."""
         return self.post(
-            "/v1/atlas", {"model": model, "fixed": dict(fixed or {}), "sweep": list(sweep), **options}
+            "/v1/atlas", _atlas(model, sweep, fixed, base, chain, coupling_sign, refine, margins, probe)
         )
 
-    def atlas_csv(self, model: str, sweep: Sequence[Mapping[str, Any]], fixed=None, **options: Any) -> str:
-        """POST /v1/atlas/csv: the atlas as CSV text."""
+    def atlas_csv(
+        self,
+        model: str,
+        sweep: Sequence[Mapping[str, Any]],
+        fixed: Mapping[str, Any] | None = None,
+        *,
+        base: Mapping[str, Any] | None = None,
+        chain: Mapping[str, Any] | None = None,
+        coupling_sign: int | None = None,
+        refine: int | None = None,
+        margins: bool | None = None,
+        probe: bool | None = None,
+    ) -> str:
+        """POST /v1/atlas/csv: the atlas (the arguments of `atlas`) as CSV text."""
         return self.post(
-            "/v1/atlas/csv", {"model": model, "fixed": dict(fixed or {}), "sweep": list(sweep), **options}
+            "/v1/atlas/csv", _atlas(model, sweep, fixed, base, chain, coupling_sign, refine, margins, probe)
         )
 
-    def atlas_figure(self, model: str, sweep: Sequence[Mapping[str, Any]], fixed=None, **options: Any) -> Any:
-        """POST /v1/atlas/figure: the heat map, SVG text (or PNG bytes with format="png")."""
+    def atlas_figure(
+        self,
+        model: str,
+        sweep: Sequence[Mapping[str, Any]],
+        fixed: Mapping[str, Any] | None = None,
+        *,
+        base: Mapping[str, Any] | None = None,
+        chain: Mapping[str, Any] | None = None,
+        coupling_sign: int | None = None,
+        refine: int | None = None,
+        margins: bool | None = None,
+        probe: bool | None = None,
+        format: str | None = None,
+        show: str | None = None,
+    ) -> Any:
+        """POST /v1/atlas/figure: the heat map, SVG text (or PNG bytes with format="png"); `show`: what the colour
+        shows ("count", a verdict, or a margin's name)."""
         return self.post(
-            "/v1/atlas/figure", {"model": model, "fixed": dict(fixed or {}), "sweep": list(sweep), **options}
+            "/v1/atlas/figure",
+            _atlas(model, sweep, fixed, base, chain, coupling_sign, refine, margins, probe)
+            | _given(format=format, show=show),
         )
 
-    def rigid_body_figure(self, A: Any, B: Any, C: Any, **options: Any) -> str:
-        """POST /v1/rigid-body/figure: the equilibria drawn (SVG text); options: which, columns, max_panels, ..."""
-        return self.post("/v1/rigid-body/figure", {"inertia": {"A": A, "B": B, "C": C}, **options})
+    def rigid_body_figure(
+        self,
+        A: Any,
+        B: Any,
+        C: Any,
+        *,
+        select: str | None = None,
+        which: str | None = None,
+        columns: int | None = None,
+        merge: bool | None = None,
+        max_panels: int | None = None,
+        families: bool | None = None,
+    ) -> str:
+        """POST /v1/rigid-body/figure: the equilibria drawn (SVG text); `which`: "all" (default), "stable",
+        "not-unstable"; `columns`, `merge`, `max_panels`, `families`: the layout."""
+        return self.post(
+            "/v1/rigid-body/figure",
+            _given(inertia={"A": A, "B": B, "C": C}, select=select, which=which)
+            | _drawing(columns, merge, max_panels, families),
+        )
 
-    def two_body_figure(self, body1=None, body2=None, *, dimensionless=None, **options: Any) -> str:
-        """POST /v1/two-body/figure: the two hinged bodies' equilibria drawn (SVG text)."""
-        return self.post("/v1/two-body/figure", {**_two_body(body1, body2, dimensionless), **options})
+    def two_body_figure(
+        self,
+        body1: Mapping[str, Any] | None = None,
+        body2: Mapping[str, Any] | None = None,
+        *,
+        dimensionless: Mapping[str, Any] | None = None,
+        select: str | None = None,
+        feasible_only: bool | None = None,
+        which: str | None = None,
+        columns: int | None = None,
+        merge: bool | None = None,
+        max_panels: int | None = None,
+        families: bool | None = None,
+    ) -> str:
+        """POST /v1/two-body/figure: the two hinged bodies' equilibria drawn (SVG text); `which` defaults to
+        "not-unstable"."""
+        return self.post(
+            "/v1/two-body/figure",
+            _two_body(body1, body2, dimensionless)
+            | _given(select=select, feasible_only=feasible_only, which=which)
+            | _drawing(columns, merge, max_panels, families),
+        )
 
-    def three_body_planar_figure(self, body1, body2, body3, **options: Any) -> str:
+    def three_body_planar_figure(
+        self,
+        body1: Mapping[str, Any],
+        body2: Mapping[str, Any],
+        body3: Mapping[str, Any],
+        *,
+        select: str | None = None,
+        columns: int | None = None,
+        merge: bool | None = None,
+        families: bool | None = None,
+    ) -> str:
         """POST /v1/three-body-planar/figure: the chain's planar equilibria drawn (SVG text)."""
         return self.post(
-            "/v1/three-body-planar/figure", {"body1": body1, "body2": body2, "body3": body3, **options}
+            "/v1/three-body-planar/figure",
+            {"body1": dict(body1), "body2": dict(body2), "body3": dict(body3)}
+            | _given(select=select, columns=columns, merge=merge, families=families),
+        )
+
+    def chain_figure(
+        self,
+        bodies: Sequence[Mapping[str, Any]],
+        planar: bool = False,
+        *,
+        select: str | None = None,
+        feasible_only: bool | None = None,
+        which: str | None = None,
+        columns: int | None = None,
+        merge: bool | None = None,
+        max_panels: int | None = None,
+        families: bool | None = None,
+    ) -> str:
+        """POST /v1/chain/figure: the chain's equilibria drawn as hinged boxes (SVG text); 413 and 202 as for
+        `chain_equilibria`."""
+        return self.post(
+            "/v1/chain/figure",
+            {"bodies": [dict(b) for b in bodies], "planar": planar}
+            | _given(select=select, feasible_only=feasible_only, which=which)
+            | _drawing(columns, merge, max_panels, families),
         )
 
     # --- plumbing -------------------------------------------------------------------------------------------
@@ -380,7 +554,8 @@ class Client:
             desc=f"job {str(state.get('id', ''))[:8]}",
             unit="%",
             file=sys.stderr,
-            bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}",
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix} [{elapsed}]",
+            postfix=str(state.get("state", "")),
         )
 
 
@@ -391,14 +566,83 @@ def _retry_after(response: httpx.Response) -> float:
         return 1.0
 
 
-def body(mass: Any, A: Any, B: Any, C: Any, hinge: Any) -> dict:
-    """A hinged body of the two-body and three-body models: mass (kg), moments (kg m^2), hinge at (hinge, 0, 0) m."""
-    return {"mass": mass, "inertia": {"A": A, "B": B, "C": C}, "hinge": hinge}
+def body(mass: Any, A: Any, B: Any, C: Any, hinge: Any, *, shape: Mapping[str, Any] | None = None) -> dict:
+    """A hinged body of the two-body and three-body models: mass (kg), moments (kg m^2), hinge at (hinge, 0, 0) m.
+
+    `shape` (two-body only): its outer shape for the feasibility test, `box(a, b, c)` or `cylinder(r, l, axis)`;
+    without one the body's equivalent box is used."""
+    return {"mass": mass, "inertia": {"A": A, "B": B, "C": C}, "hinge": hinge} | _given(
+        shape=None if shape is None else dict(shape)
+    )
+
+
+def middle_body(mass: Any, A: Any, B: Any, C: Any, hinges: Sequence[Any]) -> dict:
+    """Body 3 of /v1/three-body-planar: mass (kg), moments (kg m^2), hinges [s1, s2] on its x axis (m)."""
+    s1, s2 = hinges
+    return {"mass": mass, "inertia": {"A": A, "B": B, "C": C}, "hinges": [s1, s2]}
+
+
+def chain_body(
+    mass: Any,
+    *,
+    inertia: Sequence[Any] | Mapping[str, Any] | None = None,
+    inertia_tensor: Sequence[Sequence[Any]] | None = None,
+    prev: Sequence[Any] | None = None,
+    next: Sequence[Any] | None = None,
+    shape: Mapping[str, Any] | None = None,
+) -> dict:
+    """A body of /v1/chain: mass (kg); principal moments `inertia` (A, B, C) or a full `inertia_tensor` (3x3),
+    kg m^2; hinge points `prev` (shared with the body before) and `next` (with the body after), m, from its centre
+    in its own axes; `shape` its outer shape (`box`, `cylinder`) for the feasibility test."""
+    if isinstance(inertia, Mapping):
+        moments: dict | None = dict(inertia)
+    elif inertia is not None:
+        A, B, C = inertia
+        moments = {"A": A, "B": B, "C": C}
+    else:
+        moments = None
+    return {"mass": mass} | _given(
+        inertia=moments,
+        inertia_tensor=None if inertia_tensor is None else [list(row) for row in inertia_tensor],
+        prev=None if prev is None else list(prev),
+        next=None if next is None else list(next),
+        shape=None if shape is None else dict(shape),
+    )
+
+
+def box(a: Any, b: Any, c: Any) -> dict:
+    """An outer shape: a box with sides a, b, c (m) along the body's x, y, z axes, centred on its centre of mass."""
+    return {"box": [a, b, c]}
+
+
+def cylinder(radius: Any, length: Any, axis: str = "x") -> dict:
+    """An outer shape: a cylinder of `radius` and `length` (m) along the body axis `axis` ("x", "y" or "z")."""
+    return {"cylinder": {"radius": radius, "length": length, "axis": axis}}
 
 
 def sweep(name: str, start: Any, stop: Any, steps: int) -> dict:
     """One swept parameter of an atlas: `steps` values from `start` to `stop`, both included."""
     return {"name": name, "from": start, "to": stop, "steps": steps}
+
+
+def _given(**fields: Any) -> dict:
+    """The fields that were given: None means "not sent", so the service's default applies."""
+    return {k: v for k, v in fields.items() if v is not None}
+
+
+def _drawing(columns: Any, merge: Any, max_panels: Any, families: Any) -> dict:
+    return _given(columns=columns, merge=merge, max_panels=max_panels, families=families)
+
+
+def _atlas(model, sweep, fixed, base, chain, coupling_sign, refine, margins, probe) -> dict:
+    return {"model": model, "fixed": dict(fixed or {}), "sweep": [dict(s) for s in sweep]} | _given(
+        base=None if base is None else dict(base),
+        chain=None if chain is None else dict(chain),
+        coupling_sign=coupling_sign,
+        refine=refine,
+        margins=margins,
+        probe=probe,
+    )
 
 
 def _two_body(body1, body2, dimensionless) -> dict:

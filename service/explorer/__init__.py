@@ -1,5 +1,10 @@
 """The explorer: a page at / that drives the API from a browser (forms, results table, figures, jobs).
 
+Forms for every equilibria route, the chain (/v1/chain/equilibria, 1 to 6 bodies, presets of seed 000 and 001),
+precession and the atlas; a results table with verdicts, margins and `feasible` (and why not); a 3-D view of the
+selected equilibrium drawn on a canvas by the page itself (drag to turn, wheel to zoom) and a gallery of the stable
+ones; the atlas's grid points as computed. Each answer says where it came from (computed now, the store, a job).
+
 Plain HTML, CSS and JavaScript files of this folder, served by `router` (no CDN, no build step, nothing fetched
 from elsewhere: it works air-gapped). The page only calls the public endpoints (/v1/..., /v1/jobs), as any client.
 """

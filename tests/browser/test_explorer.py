@@ -298,10 +298,15 @@ def test_forms_fill_the_table_with_the_apis_answer_which_sorts_and_filters(tmp_p
         atlas = browser.run(
             "(async () => { document.querySelector('#tabs button[data-tab=atlas]').click();"
             " document.querySelector('#form-atlas').requestSubmit();"
-            " const img = await until(() => document.querySelector('#atlas-figure img'), 110000);"
-            " await until(() => img.complete && img.naturalWidth > 0, 10000);"
+            " const svg = await until(() => document.querySelector('#atlas-figure svg#atlas-plot'), 110000);"
+            " const all = s => [...svg.querySelectorAll(s)];"
             " return {bifurcations: [...document.querySelectorAll('#bifurcations tbody tr')].map(tr => tr.cells[0].textContent),"
-            " points: [...document.querySelectorAll('#atlas-points tbody tr')].map(tr => [...tr.cells].map(td => td.textContent))}; })()"
+            " points: [...document.querySelectorAll('#atlas-points tbody tr')].map(tr => [...tr.cells].map(td => td.textContent)),"
+            " markers: all('.point').map(m => [Number(m.dataset.value), Number(m.dataset.y), Number(m.getAttribute('cx'))]),"
+            " families: all('.family').map(m => [Number(m.dataset.value), Number(m.dataset.families)]),"
+            " boundaries: all('.boundary').map(m => [Number(m.dataset.lo), Number(m.dataset.hi)]),"
+            " lines: all('.bifurcation').map(m => [m.dataset.name, Number(m.dataset.value)]),"
+            " other: all('rect, polygon, polyline').length}; })()"
         )
         answer = httpx.post(
             url + "/v1/atlas",
@@ -317,6 +322,16 @@ def test_forms_fill_the_table_with_the_apis_answer_which_sorts_and_filters(tmp_p
         assert [(p[0], int(p[1]), int(p[4])) for p in atlas["points"]] == [
             (p["exact"]["B"], p["count"], p["by_verdict"].get("stable", 0)) for p in answer["points"]
         ]
+        # the plot draws what was computed: one marker per grid point, at its value, its count; nothing else
+        assert [(v, y) for v, y, _ in atlas["markers"]] == [(p["B"], p["count"]) for p in answer["points"]]
+        (v0, _, x0), (v1, _, x1) = atlas["markers"][0], atlas["markers"][-1]
+        for v, _, x in atlas["markers"]:  # on one linear axis: the markers sit at the grid values
+            assert x == pytest.approx(x0 + (v - v0) * (x1 - x0) / (v1 - v0), abs=0.01)
+        assert atlas["families"] == [[p["B"], p["families"]] for p in answer["points"] if p["families"]]
+        assert atlas["families"] == [[30.0, 3], [50.0, 3]]  # families only where a point found them
+        assert atlas["boundaries"] == [b["interval_approx"] for b in answer["boundaries"]]
+        assert sorted(atlas["lines"]) == [["A = B", 30.0], ["B = C", 50.0]]
+        assert atlas["other"] == 0  # no band, no filled area
         outcome = browser.run("solved('form-three-body', {})")  # the form's defaults: three rods
         rods = json.loads((REPO / "examples" / "three-body-planar-equilibria.json").read_text())
         answer = httpx.post(url + "/v1/three-body-planar/equilibria", json=rods, timeout=60).json()

@@ -72,7 +72,7 @@ def test_job_submit_wait_and_status(server, tmp_path, capsys):
     assert main(["job", "--url", server, "wait", job["id"], "--timeout", "30"]) == 0
     captured = capsys.readouterr()
     assert json.loads(captured.out) == {"slept": 0.6, "steps": 6}
-    assert "100%" in captured.err  # the tqdm bar
+    assert captured.err == ""  # stderr is not a terminal here: no bar (a terminal's: test_job_wait_draws_...)
     assert main(["job", "--url", server, "status", job["id"]]) == 0
     assert json.loads(capsys.readouterr().out)["state"] == "done"
 
@@ -160,3 +160,151 @@ def test_call_refers_a_refused_body_to_the_service(tmp_path, monkeypatch):
     out = io.StringIO()
     assert call("/v1/rigid-body/equilibria", str(f), out) == 1
     assert "detail" in json.loads(out.getvalue())
+
+
+# --- standard error: no warnings, a progress bar on a terminal only, --quiet (issue 30) -----------------------
+
+import os  # noqa: E402
+import subprocess  # noqa: E402
+import threading  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from servers import orbeq_command  # noqa: E402
+
+from service.cli import _parser  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+ATLAS_CSV = {
+    "model": "rigid-body",
+    "fixed": {"B": "3/2", "C": 2},
+    "sweep": [{"name": "A", "from": 1, "to": 2, "steps": 3}],
+    "refine": 0,
+}
+"""A request `orbeq call` sends through the application itself (no pipeline of its own): the path that printed a
+StarletteDeprecationWarning on every call."""
+
+
+def _cli_env(db: Path) -> dict[str, str]:
+    """The user's environment with its own database, and DeprecationWarnings shown wherever they are raised
+    (Python hides those raised inside libraries by default: here any of them would land on stderr)."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ORBEQ_")}
+    env.update(ORBEQ_DB=str(db), PYTHONWARNINGS="default::DeprecationWarning")
+    return env
+
+
+def _run(args: list[str], env: dict[str, str], stderr: str, tmp: Path) -> tuple[int, str, str]:
+    """Run `orbeq ARGS`; (exit status, stdout, stderr) with stderr written to a file or to a terminal (a pty)."""
+    out = tmp / "stdout.txt"
+    if stderr == "file":
+        err = tmp / "stderr.txt"
+        with open(out, "wb") as o, open(err, "wb") as e:
+            rc = subprocess.run(
+                orbeq_command() + args, env=env, cwd=REPO, stdout=o, stderr=e, timeout=300
+            ).returncode
+        return rc, out.read_text(), err.read_text()
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    # a terminal of 24 x 120, as a real one has a size (tqdm draws nothing on a 0-row one)
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 120, 0, 0))
+    chunks: list[bytes] = []
+
+    def drain() -> None:
+        while True:
+            try:
+                data = os.read(master, 4096)
+            except OSError:  # EIO: the terminal's last writer is gone
+                return
+            if not data:
+                return
+            chunks.append(data)
+
+    reader = threading.Thread(target=drain, daemon=True)
+    reader.start()
+    try:
+        with open(out, "wb") as o:
+            proc = subprocess.Popen(orbeq_command() + args, env=env, cwd=REPO, stdout=o, stderr=slave)
+        os.close(slave)
+        rc = proc.wait(timeout=300)
+        reader.join(10)
+    finally:
+        os.close(master)
+    return rc, out.read_text(), b"".join(chunks).decode("utf-8", "replace")
+
+
+def test_call_through_the_application_writes_nothing_on_stderr(tmp_path):
+    """The StarletteDeprecationWarning came from running the app under Starlette's TestClient (a test tool that
+    deprecates the httpx installed beside it): `orbeq call` now posts through httpx's ASGI transport."""
+    env = _cli_env(tmp_path / "call.sqlite3")
+    request = tmp_path / "atlas.json"
+    request.write_text(json.dumps(ATLAS_CSV))
+    rc, out, err = _run(["call", "/v1/atlas/csv", str(request)], env, "file", tmp_path)
+    assert rc == 0, err
+    assert out.splitlines()[1].split(",")[2] == "24"  # the answer itself
+    assert err == ""
+    refused = tmp_path / "refused.json"  # a body the pipeline refuses goes through the app too: its 422
+    refused.write_text(json.dumps({"inertia": {"A": 3, "B": 4, "C": 99}}))
+    rc, out, err = _run(["call", "/v1/rigid-body/equilibria", str(refused)], env, "file", tmp_path)
+    assert rc == 1 and "triangle" in json.loads(out)["message"]
+    assert err == ""
+
+
+def test_call_draws_its_progress_bar_on_a_terminal_only(tmp_path):
+    env = _cli_env(tmp_path / "call.sqlite3")
+    request = tmp_path / "rigid.json"
+    request.write_text(json.dumps({"inertia": {"A": 3, "B": "41/10", "C": 5}}))
+    args = ["call", "/v1/rigid-body/equilibria", str(request)]
+    rc, out, err = _run(args, env, "file", tmp_path)
+    assert rc == 0 and json.loads(out)["count"] == 24
+    assert err == ""
+    rc, out, err = _run(args, env, "terminal", tmp_path)
+    assert rc == 0 and json.loads(out)["count"] == 24
+    assert "%|" in err, repr(err)  # tqdm's bar, drawn (and cleared: leave=False) on the terminal
+    for quiet in (["-q", *args], [args[0], "--quiet", *args[1:]]):
+        rc, out, err = _run(quiet, env, "terminal", tmp_path)
+        assert rc == 0 and json.loads(out)["count"] == 24
+        assert err == "", repr(err)
+
+
+def test_job_wait_draws_its_bar_on_a_terminal_only_and_not_with_quiet(server, tmp_path):
+    env = _cli_env(tmp_path / "unused.sqlite3")
+    request = tmp_path / "nap.json"
+    request.write_text(json.dumps({"seconds": 0.5, "steps": 5}))
+    submit = ["job", "--url", server, "submit", "/v1/test/nap", str(request), "--wait", "--timeout", "60"]
+    rc, out, err = _run(submit, env, "file", tmp_path)
+    assert rc == 0 and json.loads(out) == {"slept": 0.5, "steps": 5}
+    assert err == ""
+    request.write_text(json.dumps({"seconds": 0.8, "steps": 4}))  # another job, waited for on a terminal
+    submitted = subprocess.check_output(orbeq_command() + submit[:-3], env=env, cwd=REPO)
+    job_id = json.loads(submitted)["id"]
+    wait = ["job", "--url", server, "wait", job_id, "--timeout", "60"]
+    rc, out, err = _run(wait, env, "terminal", tmp_path)
+    assert rc == 0 and json.loads(out)["slept"] == 0.8
+    assert f"job {job_id[:8]}" in err and "100%" in err and "done" in err, repr(err)
+    rc, out, err = _run(wait, env, "file", tmp_path)  # the same job, done: its result, no bar into a file
+    assert rc == 0 and json.loads(out)["slept"] == 0.8
+    assert err == ""
+    for quiet in (["job", "-q", *wait[1:]], [*wait, "--quiet"], ["--quiet", *wait]):
+        rc, out, err = _run(quiet, env, "terminal", tmp_path)
+        assert rc == 0 and json.loads(out)["slept"] == 0.8
+        assert err == "", (quiet, repr(err))
+
+
+@pytest.mark.parametrize(
+    "argv, quiet",
+    [
+        (["call", "/p", "f"], False),
+        (["-q", "call", "/p", "f"], True),
+        (["call", "--quiet", "/p", "f"], True),
+        (["job", "wait", "ID"], False),
+        (["--quiet", "job", "wait", "ID"], True),
+        (["job", "-q", "wait", "ID"], True),
+        (["job", "wait", "ID", "-q"], True),
+        (["job", "status", "ID", "--quiet"], True),
+    ],
+)
+def test_quiet_is_read_before_or_after_the_command(argv, quiet):
+    assert _parser().parse_args(argv).quiet is quiet

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import ast
 import io
+import json
 import os
 import re
+import sys
 import textwrap
 import time
 from contextlib import contextmanager, redirect_stdout
@@ -27,7 +29,19 @@ from hypothesis import strategies as st
 from servers import free_port, running_server
 
 import orbeq.client as client_module
-from orbeq.client import Client, JobCancelled, OrbeqError, body, exact, fraction, sweep
+from orbeq.client import (
+    Client,
+    JobCancelled,
+    OrbeqError,
+    body,
+    box,
+    chain_body,
+    cylinder,
+    exact,
+    fraction,
+    middle_body,
+    sweep,
+)
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -235,3 +249,267 @@ def test_exact_and_fraction_are_inverse_on_rationals(value):
             assert wire == original
 
     check(value, sent)
+
+
+# --- every request field on the typed helpers (issue 30) ----------------------------------------------------
+
+SATELLITE = body(100, 30, 40, 50, hinge=1, shape=box(3, 2, 2))
+BOOM = body(10, 2, 12, 13, hinge=-2, shape=cylinder("1/5", 4, "x"))
+ROD = {"A": 0, "B": 1, "C": 1}
+CHAIN = [
+    chain_body(1, inertia=(1, 2, 2), next=[1, 0, 0], shape=box(2, "1/2", "1/2")),
+    chain_body(1, inertia_tensor=[[1, 0, 0], [0, 2, 0], [0, 0, 2]], prev=[-1, 0, 0]),
+]
+DRAWING = {"columns": 3, "merge": False, "max_panels": 12, "families": False}
+TWO_BODY_SWEEP = [sweep("m1", "17/10", "23/10", 2)]
+
+
+def every_helper_call(orbeq: Client) -> None:
+    """Each typed helper called with every argument it has (some twice: fields one request cannot hold together)."""
+    orbeq.rigid_body_equilibria(30, 40, 50, select="stable")
+    orbeq.two_body_equilibria(SATELLITE, BOOM, select="not-unstable", feasible_only=True)
+    orbeq.two_body_equilibria(dimensionless={"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10"})
+    ends = (body(1, **ROD, hinge=1), body(1, **ROD, hinge=-1))
+    orbeq.three_body_planar_equilibria(*ends, middle_body(1, **ROD, hinges=[-1, 1]), select="stable")
+    orbeq.chain_equilibria(CHAIN, planar=True, select="stable", feasible_only=True)
+    orbeq.precession_stability(alpha="4/3", eccentricity="1/10", beta=-1)
+    orbeq.precession_chart(
+        e_min=0,
+        e_max="3/10",
+        alpha_min="4/5",
+        alpha_max=2,
+        beta=-1,
+        e_points=8,
+        alpha_points=8,
+        steps=64,
+        format="svg",
+        resonance_curves=False,
+    )
+    physical = {"body1": body(100, 30, 40, 50, hinge=1), "body2": body(10, 2, 12, 13, hinge=-2)}
+    for helper, extra in (
+        (orbeq.atlas, {}),
+        (orbeq.atlas_csv, {}),
+        (orbeq.atlas_figure, {"format": "png", "show": "stable"}),
+    ):
+        fixed = {"m2": "1/2", "n1": "1/3", "n2": "5/7"}
+        helper(
+            "two-body", TWO_BODY_SWEEP, fixed, coupling_sign=-1, refine=0, margins=True, probe=False, **extra
+        )
+        helper("two-body", [sweep("body2.hinge", -3, -1, 3)], base=physical)
+        helper("chain", [sweep("bodies[1].mass", "1/2", 3, 3)], chain={"bodies": CHAIN})
+    orbeq.rigid_body_figure(30, 40, 50, select="all", which="stable", **DRAWING)
+    orbeq.two_body_figure(SATELLITE, BOOM, select="all", feasible_only=False, which="all", **DRAWING)
+    orbeq.two_body_figure(dimensionless={"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10"})
+    orbeq.three_body_planar_figure(
+        *ends, middle_body(1, **ROD, hinges=[-1, 1]), select="all", columns=2, merge=False, families=False
+    )
+    orbeq.chain_figure(CHAIN, planar=True, select="all", feasible_only=True, which="all", **DRAWING)
+
+
+def _aliases(model) -> set[str]:
+    return {field.alias or name for name, field in model.model_fields.items()}
+
+
+def test_every_request_field_is_an_argument_of_its_typed_helper(tmp_path):
+    """The bodies the helpers send, read by each route's own request model: every field of it is sent by some
+    call, and every body validates. A field added to a request model and not to its helper fails here."""
+    from service.app import create_app
+    from service.jobs.introspection import body_model, find_post_route
+    from service.settings import Settings
+
+    sent: list[tuple[str, dict]] = []
+
+    def answer(request: httpx.Request) -> httpx.Response:
+        sent.append((request.url.path, json.loads(request.content)))
+        return httpx.Response(200, json={})
+
+    orbeq = Client("http://orbeq.test", progress=False)
+    orbeq._http = httpx.Client(base_url="http://orbeq.test", transport=httpx.MockTransport(answer))
+    every_helper_call(orbeq)
+    app = create_app(Settings(db_path=tmp_path / "unused.sqlite3", calibrate=False))
+    fields: dict[str, set[str]] = {}
+    for path, request in sent:
+        route = find_post_route(app, path)
+        assert route is not None, path
+        model = body_model(route)
+        model.model_validate(request)  # a body the service takes
+        fields.setdefault(path, set()).update(request)
+        assert set(request) <= _aliases(model), (path, set(request) - _aliases(model))
+    helpers = {
+        "/v1/rigid-body/equilibria",
+        "/v1/two-body/equilibria",
+        "/v1/three-body-planar/equilibria",
+        "/v1/chain/equilibria",
+        "/v1/cylindrical-precession/stability",
+        "/v1/cylindrical-precession/chart",
+        "/v1/atlas",
+        "/v1/atlas/csv",
+        "/v1/atlas/figure",
+        "/v1/rigid-body/figure",
+        "/v1/two-body/figure",
+        "/v1/three-body-planar/figure",
+        "/v1/chain/figure",
+    }
+    assert set(fields) == helpers
+    for path in helpers:
+        missing = _aliases(body_model(find_post_route(app, path))) - fields[path]
+        assert not missing, f"{path}: no helper argument sends {sorted(missing)}"
+    # the nested parts: a chain body's fields and a two-body body's shape, from chain_body() and body()
+    from schemas.chain import ChainBodyIn
+    from schemas.two_body import TwoBodyBodyIn
+
+    chain_fields = set().union(*(b.keys() for _, r in sent if "bodies" in r for b in r["bodies"]))
+    assert chain_fields == _aliases(ChainBodyIn)
+    assert set(SATELLITE) == _aliases(TwoBodyBodyIn)
+
+
+def test_an_argument_left_out_is_not_sent_and_the_services_default_applies(url):
+    with Client(url, progress=False) as orbeq:
+        answer = orbeq.two_body_equilibria(
+            body(100, 30, 40, 50, hinge=1), body(10, 2, 12, 13, hinge=-2), select="stable", feasible_only=True
+        )
+        everything = orbeq.two_body_equilibria(body(100, 30, 40, 50, hinge=1), body(10, 2, 12, 13, hinge=-2))
+    assert answer["select"] == "stable" and answer["feasibility"]["feasible_only"] is True
+    assert everything["select"] == "all" and everything["feasibility"]["feasible_only"] is False
+    assert answer["count"] == everything["count"]  # only the list shrinks
+    listed = [
+        e for e in everything["equilibria"] if e["stability"]["verdict"] == "stable" and e["feasible"] is True
+    ]
+    assert answer["listed"] == len(listed) == len(answer["equilibria"])
+
+
+def test_a_shape_given_to_body_is_the_one_the_feasibility_test_uses(url):
+    with Client(url, progress=False) as orbeq:
+        answer = orbeq.two_body_equilibria(
+            body(100, 30, 40, 50, hinge=1, shape=box("1/2", "1/2", "1/2")),
+            body(10, 2, 12, 13, hinge=-2, shape=cylinder("1/10", 1, "x")),
+            select="stable",
+        )
+    shapes = answer["feasibility"]["shapes"]
+    assert [s["kind"] for s in shapes] == ["box", "cylinder"]
+    assert shapes[0]["box"] == [0.5, 0.5, 0.5] and shapes[1]["cylinder"]["axis"] == "x"
+
+
+# --- chain_equilibria: 413 and 202 like the other helpers, and a job's progress on a terminal ------------------
+
+GENERAL_CHAIN = [
+    chain_body(3, inertia_tensor=[[4, "1/3", 0], ["1/3", 5, "1/5"], [0, "1/5", 6]], next=[1, "1/3", "1/5"]),
+    chain_body(2, inertia=(2, 3, 4), prev=[-1, "1/7", "2/9"]),
+]
+"""Two spatial bodies in general position (hinge points off the axes, products of inertia): the homotopy engine,
+about a second of solving, far past a 0.05 s wait."""
+
+
+@pytest.fixture(scope="module")
+def handoff_url(tmp_path_factory):
+    """A server that waits 0.05 s for a synchronous answer before it hands the running solve to a job (202)."""
+    with server(
+        tmp_path_factory.mktemp("client-handoff"), ORBEQ_SYNC_SECONDS="0.05", ORBEQ_SYNC_BUDGET="100"
+    ) as u:
+        yield u
+
+
+def _without_seconds(answer: dict) -> dict:
+    return {k: v for k, v in answer.items() if k != "seconds"}
+
+
+def _exchanges(orbeq: Client) -> list[tuple[str, str, int]]:
+    """(method, path, status) of every exchange the client makes from now on."""
+    seen: list[tuple[str, str, int]] = []
+    orbeq._http.event_hooks["response"].append(
+        lambda response: seen.append(
+            (response.request.method, response.request.url.path, response.status_code)
+        )
+    )
+    return seen
+
+
+def test_chain_equilibria_over_the_budget_runs_as_a_job(jobs_url, url, capsys):
+    request = {"bodies": CHAIN, "planar": True}
+    with Client(jobs_url, progress=True, poll=0.1) as orbeq:
+        seen = _exchanges(orbeq)
+        answer = orbeq.chain_equilibria(CHAIN, planar=True)
+    assert seen[0] == ("POST", "/v1/chain/equilibria", 413)
+    assert ("POST", "/v1/jobs", 202) in seen
+    direct = httpx.post(url + "/v1/chain/equilibria", json=exact(request), timeout=120).json()
+    assert _without_seconds(answer) == _without_seconds(direct)
+    assert answer["count"] == 16
+    assert "job " in capsys.readouterr().err  # progress=True: the bar, whatever stderr is
+
+
+def test_chain_equilibria_follows_a_202_to_the_jobs_result(handoff_url):
+    with Client(handoff_url, progress=False, poll=0.1) as orbeq:
+        seen = _exchanges(orbeq)
+        answer = orbeq.chain_equilibria(GENERAL_CHAIN)
+        again = orbeq.chain_equilibria(GENERAL_CHAIN)  # now stored: answered at once
+    assert seen[0] == ("POST", "/v1/chain/equilibria", 202), seen
+    assert any(method == "GET" and path.startswith("/v1/jobs/") for method, path, _ in seen)
+    assert seen[-1] == ("POST", "/v1/chain/equilibria", 200)
+    assert answer["bodies"] == 2 and answer["planar"] is False and answer["complex_count"] > 0
+    assert _without_seconds(again) == _without_seconds(answer)
+
+
+WAITING_SCRIPT = """
+import sys
+from orbeq.client import Client
+with Client(sys.argv[1], poll=0.1) as orbeq:
+    answer = orbeq.chain_equilibria(
+        [{"mass": 1, "inertia": {"A": 1, "B": 2, "C": 2}, "next": [1, 0, 0]},
+         {"mass": 2, "inertia": {"A": 1, "B": 2, "C": 2}, "prev": [-1, 0, 0]}],
+        planar=True,
+    )
+print(answer["count"])
+"""
+
+
+def _run_script(url: str, stderr: str, tmp: Path) -> tuple[int, str, str]:
+    """Run WAITING_SCRIPT against `url` with progress left to the client (None): stderr to a file or a terminal."""
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ORBEQ_")}
+    env["PYTHONPATH"] = str(REPO)
+    command = [sys.executable, "-c", WAITING_SCRIPT, url]
+    if stderr == "file":
+        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
+        return done.returncode, done.stdout, done.stderr
+    import fcntl
+    import pty
+    import struct
+    import termios
+    import threading
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 120, 0, 0))  # a terminal has a size
+    chunks: list[bytes] = []
+
+    def drain() -> None:
+        while True:
+            try:
+                data = os.read(master, 4096)
+            except OSError:
+                return
+            if not data:
+                return
+            chunks.append(data)
+
+    reader = threading.Thread(target=drain, daemon=True)
+    reader.start()
+    try:
+        proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=slave, text=True)
+        os.close(slave)
+        out, _ = proc.communicate(timeout=300)
+        reader.join(10)
+    finally:
+        os.close(master)
+    return proc.returncode, out, b"".join(chunks).decode("utf-8", "replace")
+
+
+def test_a_waiting_client_shows_the_jobs_progress_on_a_terminal_only(jobs_url, tmp_path):
+    """Client(progress=None), the default: over the budget the chain becomes a job, and while it is waited for a
+    bar with the job's id, percentage and state is drawn on a terminal's stderr; into a file nothing is written."""
+    rc, out, err = _run_script(jobs_url, "terminal", tmp_path)
+    assert rc == 0 and out.strip() == "16", err
+    assert re.search(r"job [0-9a-f]{8}: +\d+%\|", err) and "100%" in err and "done" in err, repr(err)
+    rc, out, err = _run_script(jobs_url, "file", tmp_path)
+    assert rc == 0 and out.strip() == "16"
+    assert err == ""
