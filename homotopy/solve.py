@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from groebner.certify import CertifiedPoint, Completeness, meeting_pairs
-from groebner.solver import Solutions
+from groebner.solutions import Solutions
 from groebner.system import System
 from homotopy.certification import ExactQuadratic, certify_points, krawczyk_batch
 from homotopy.homotopies import Chart, Homotopy, projective, random_gamma, total_degree

@@ -18,7 +18,7 @@ from collections.abc import Callable
 import numpy as np
 
 from groebner.certify import Completeness
-from groebner.solver import Solutions
+from groebner.solutions import Solutions
 from groebner.system import System
 from homotopy.homotopies import Chart
 from homotopy.solve import Found, answer, solve_total_degree, track_and_certify

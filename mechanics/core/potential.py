@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
+from itertools import combinations
 from typing import Any
 
 from flint import arb, fmpq
@@ -59,8 +60,9 @@ def two_body_potential_coefficients(c: TwoBodyCoefficients) -> PotentialCoeffici
 
 
 def body_pairs(k: int) -> list[tuple[int, int]]:
-    """The pairs (i, j), i < j, of k bodies (0-based): the index set of the couplings N_ij."""
-    return [(i, j) for i in range(k) for j in range(i + 1, k)]
+    """The pairs (i, j), i < j, of k bodies (0-based): the index set of the couplings N_ij, in the order of
+    combinations (that of the N_ij arguments of the derived code, mechanics.core.symbolic)."""
+    return list(combinations(range(k), 2))
 
 
 @dataclass(frozen=True)

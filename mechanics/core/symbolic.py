@@ -7,11 +7,10 @@ here and kept on disk by mechanics.core.generated.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import combinations
 
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
-
-from mechanics.core.potential import body_pairs
 
 LETTERS = "abcdefgh"  # a_mn for body 1, b_mn for body 2, c_mn for body 3 (seed 001 naming, extended)
 
@@ -22,10 +21,10 @@ def rotation_symbols(k: int) -> list[sp.Matrix]:
 
 
 def coefficient_symbols(k: int) -> tuple[list[sp.Symbol], list[sp.Symbol], list[sp.Symbol]]:
-    """Symbols D1_i, D3_i (i = 1..k) and N_ij (i < j, 1-based names)."""
+    """Symbols D1_i, D3_i (i = 1..k) and N_ij (i < j, 1-based names, pairs in the order of combinations)."""
     D1 = [sp.Symbol(f"D1_{i + 1}") for i in range(k)]
     D3 = [sp.Symbol(f"D3_{i + 1}") for i in range(k)]
-    N = [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in body_pairs(k)]
+    N = [sp.Symbol(f"N_{i + 1}{j + 1}") for i, j in combinations(range(k), 2)]
     return D1, D3, N
 
 
@@ -39,7 +38,7 @@ def potential_expr(Rs: Sequence[sp.Matrix], D1: Sequence, D3: Sequence, N: Seque
             + 3 * d1 / 2 * R[2, 0] ** 2
             - 3 * d3 / 2 * R[2, 1] ** 2
         )
-    for (i, j), n in zip(body_pairs(len(Rs)), N):
+    for (i, j), n in zip(combinations(range(len(Rs)), 2), N):
         V += n * (Rs[i][1, 0] * Rs[j][1, 0] - 3 * Rs[i][2, 0] * Rs[j][2, 0])
     return V
 

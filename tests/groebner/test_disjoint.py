@@ -1,4 +1,4 @@
-"""groebner.solver._disjoint (the numerical route's clash resolution) finds its clashes by meeting_pairs: the same
+"""groebner.clashes.disjoint (the numerical route's clash resolution) finds its clashes by meeting_pairs: the same
 boxes kept as comparing every new box with every kept one, whatever Krawczyk decides."""
 
 from __future__ import annotations
@@ -9,11 +9,11 @@ from hypothesis import strategies as st
 
 import groebner.certify
 from groebner.certify import CertifiedPoint, pairwise_disjoint
-from groebner.solver import _disjoint
+from groebner.clashes import disjoint
 
 
 def _pair_by_pair(points, proven):
-    """The clash resolution comparing each box with every kept box (as _disjoint did before meeting_pairs)."""
+    """The clash resolution comparing each box with every kept box (as disjoint did before meeting_pairs)."""
     kept, dropped = [], set()
     for p in points:
         clash = [k for k, q in enumerate(kept) if k not in dropped and not pairwise_disjoint([p, q])]
@@ -45,7 +45,7 @@ def test_the_same_boxes_are_kept_as_pair_by_pair(members):
     original = groebner.certify.krawczyk
     try:
         groebner.certify.krawczyk = lambda compiled, x, r: proven(x)
-        ours = _disjoint(None, points)  # type: ignore[arg-type]
+        ours = disjoint(None, points)  # type: ignore[arg-type]
     finally:
         groebner.certify.krawczyk = original
     assert ours == _pair_by_pair(points, proven)

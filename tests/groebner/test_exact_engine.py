@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from interval_check import residual_contains_zero
 from msolve_oracle import msolve_binary, real_solutions
 
-import groebner.solver
+import groebner.multiplicities
 from groebner import System, solve
 from groebner.basis import groebner_basis
 from groebner.certify import CertifiedPoint, krawczyk, pairwise_disjoint
@@ -110,7 +110,7 @@ def test_stratum_system_agrees_with_the_quotient():
 
 def test_invariants_catch_a_listed_twice_answer():
     """The same box twice is not an answer: check() raises."""
-    from groebner.solver import Solutions
+    from groebner.solutions import Solutions
 
     p = CertifiedPoint((1.0 + 0j, 0j), (1e-15, 0.0), True, (1,), -1)
     with pytest.raises(InvariantViolated):
@@ -278,13 +278,13 @@ def test_an_answer_that_fails_its_checks_is_a_clear_500(monkeypatch):
     """groebner.invariants refuses a self-contradicting answer; the service says so instead of listing it."""
     from fastapi.testclient import TestClient
 
-    import groebner.solver
+    import groebner.stratified
     from service.app import create_app
 
     def broken(result, group, tight=True):
         raise InvariantViolated("two certified boxes meet: a solution would be listed twice")
 
-    monkeypatch.setattr(groebner.solver, "check", broken)
+    monkeypatch.setattr(groebner.stratified, "check", broken)
     monkeypatch.setenv("ORBEQ_STORE_RESULTS", "0")
     with TestClient(create_app(), raise_server_exceptions=False) as client:
         r = client.post("/v1/rigid-body/equilibria", json={"inertia": {"A": 3, "B": 4, "C": 5}})
@@ -302,20 +302,22 @@ def test_clustered_orbits_get_the_same_multiplicities_from_three_proofs(monkeypa
 
     Three independent proofs must agree: each orbit's local ring at one point, in its number field
     (groebner.multiplicity, the default; no whole-ideal basis); the lower bounds of the ideals I + (x_T) for T
-    inside an orbit's zero pattern (groebner.solver._partial_lower_bounds) adding up to deg I of the whole ideal's
+    inside an orbit's zero pattern (groebner.multiplicities._partial_lower_bounds) adding up to deg I of the whole ideal's
     basis; and the traces (Stickelberger) alone.
     """
     c = dimensionless_coefficients(*point)
     r = solve_two_body(c)
     assert r.complete and r.degree == 960 and r.complex_count == 896
     assert any("multiplicities 3" in n and "number field" in n for n in r.notes)
-    monkeypatch.setattr(groebner.solver, "SERIES_ORDER", 0)  # no local rings: the whole ideal's basis
+    monkeypatch.setattr(groebner.multiplicities, "SERIES_ORDER", 0)  # no local rings: the whole ideal's basis
     by_partial = solve_two_body(c)
     assert any("multiplicities 3" in n and "number field" not in n for n in by_partial.notes)
     calls = []
-    monkeypatch.setattr(groebner.solver, "PARTIAL_BASES", 0)  # no partial ideals: the traces must decide
-    traces = groebner.solver._trace_multiplicities
-    monkeypatch.setattr(groebner.solver, "_trace_multiplicities", lambda *a: calls.append(1) or traces(*a))
+    # no partial ideals: the traces must decide
+    monkeypatch.setattr(groebner.multiplicities, "PARTIAL_BASES", 0)
+    traces = groebner.multiplicities.trace_multiplicities
+    counted = lambda *a: calls.append(1) or traces(*a)  # noqa: E731
+    monkeypatch.setattr(groebner.multiplicities, "trace_multiplicities", counted)
     by_traces = solve_two_body(c)
     assert calls and by_traces.degree == by_partial.degree == r.degree
     mult = lambda a: sorted((e.point.zeros, e.point.multiplicity) for e in a.equilibria)  # noqa: E731
