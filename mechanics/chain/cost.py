@@ -18,8 +18,13 @@ from dataclasses import dataclass
 
 from mechanics.chain.model import ChainModel
 
-PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 6.0}
-"""The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes)."""
+PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 3.0, 4: 12.0}
+"""The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space
+(seed 000's three bodies: 44 equilibria judged in space and in the plane in 1.6-2.2 s)."""
+HOMOTOPY_PLANAR_IN_SPACE_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 6.0, 5: 30.0, 6: 150.0}
+"""Planar chains in general position whose data are even in y: the solve, then every real equilibrium judged in
+space (a 3N x 3N certified pencil spectrum each, 0.1-0.15 s at N = 5) and in the plane: N = 4, 80 real, 4.3 s;
+N = 5, 224 real, 21-30 s (bench machine under load)."""
 HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
 """The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
 HOMOTOPY_SPATIAL_SECONDS = {2: 3.0, 3: 600.0}
@@ -49,9 +54,13 @@ def chain_cost(model: ChainModel) -> ChainCost:
     if engine == "strata":
         return _strata_cost(model)
     if engine == "homotopy" and model.planar:
+        from mechanics.chain.stability import judged_in_space
+
+        table = HOMOTOPY_PLANAR_IN_SPACE_SECONDS if judged_in_space(model) else HOMOTOPY_PLANAR_SECONDS
         return ChainCost(
-            HOMOTOPY_PLANAR_SECONDS.get(n, OUT_OF_REACH_SECONDS),
-            f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)",
+            table.get(n, OUT_OF_REACH_SECONDS),
+            f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)"
+            + (", judged in space" if judged_in_space(model) else ""),
         )
     if engine == "homotopy":
         return ChainCost(

@@ -32,6 +32,7 @@ only one when the data are not even in y (then a planar equilibrium need not be 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from fractions import Fraction
 from functools import lru_cache
 from typing import Any
@@ -291,19 +292,32 @@ def chain_verdict(model: ChainModel, e: ChainEquilibrium, spatial: bool | None =
     """The verdict of SPEC.md at a certified equilibrium: the Hessian and the pencil in ball arithmetic at its boxes,
     over the coordinates of `planar_indices` (a planar equilibrium judged in space: free spins reduced first)."""
     spatial = judged_in_space(model) if spatial is None else spatial
+    if model.planar and spatial:
+        return in_space_and_in_plane(model, e)[0]
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
     H = chain_hessian(model, balls, spatial)
-    pencil = chain_pencil_certified(model, balls, H, spatial)
     names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
-    if not (model.planar and spatial):
-        return judge(H, pencil, names=names)
-    frozen, cyclic = spatial_spins(model)
-    v = (
-        reduced_verdict(pencil, coordinate_names(model.n), frozen, cyclic)
-        if frozen or cyclic
-        else judge(H, pencil, names=names)
+    return judge(H, chain_pencil_certified(model, balls, H, spatial), names=names)
+
+
+def in_space_and_in_plane(
+    model: ChainModel, e: ChainEquilibrium
+) -> tuple[StabilityVerdict, StabilityVerdict]:
+    """A planar equilibrium judged in space (free spins reduced, in-plane instability carried over) and in the plane,
+    from one pencil: the in-plane pencil is the spatial one's block of the pitch coordinates (the pencil built on
+    the pitch coordinates alone is that block, entry by entry)."""
+    balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
+    H = chain_hessian(model, balls, True)
+    pencil = chain_pencil_certified(model, balls, H, True)
+    names = coordinate_names(model.n)
+    pitch = planar_indices(model, spatial=False)
+    plane = judge(
+        pencil.K, pencil, names=names, frozen=[i for i in range(3 * model.n) if i not in set(pitch)]
     )
-    return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
+    plane = replace(plane, removed=())
+    frozen, cyclic = spatial_spins(model)
+    v = reduced_verdict(pencil, names, frozen, cyclic) if frozen or cyclic else judge(H, pencil, names=names)
+    return in_plane_instability(v, pencil, pitch, plane), plane
 
 
 def orbits_hold_in_space(answer: ChainEquilibria) -> bool:
@@ -339,11 +353,17 @@ def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
     return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k]))
 
 
-def in_plane_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict] | None:
-    """A planar chain judged in space also gets its in-plane verdicts (the pitch angles only), labelled as such;
-    None for spatial chains and for planar ones whose default verdict is already the in-plane one."""
+def verdicts_with_in_plane(
+    answer: ChainEquilibria,
+) -> tuple[list[StabilityVerdict], list[StabilityVerdict] | None]:
+    """The verdicts of `chain_verdicts` and, for a planar chain judged in space, its in-plane verdicts beside them
+    (the pitch angles only, labelled as such; None otherwise), both from one pencil per equilibrium."""
     model = answer.model
-    if not (model.planar and judged_in_space(model)):
-        return None
+    if answer.judged is not None or not (model.planar and judged_in_space(model)):
+        return chain_verdicts(answer), None
     eqs = answer.equilibria
-    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k], spatial=False))
+    if orbits_hold_in_space(answer):
+        pairs = one_per_orbit([e.orbit for e in eqs], lambda k: in_space_and_in_plane(model, eqs[k]))
+    else:
+        pairs = [in_space_and_in_plane(model, e) for e in eqs]
+    return [p[0] for p in pairs], [p[1] for p in pairs]

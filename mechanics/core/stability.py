@@ -371,12 +371,16 @@ RULE_IN_PLANE_UNSTABLE = (
 )
 
 
-def in_plane_instability(v: StabilityVerdict, pencil: Pencil, pitch: Sequence[int]) -> StabilityVerdict:
+def in_plane_instability(
+    v: StabilityVerdict, pencil: Pencil, pitch: Sequence[int], plane: StabilityVerdict | None = None
+) -> StabilityVerdict:
     """A planar equilibrium judged in space whose plane is an invariant manifold: an `undetermined` verdict becomes
-    `unstable` when the in-plane pencil (the `pitch` coordinates alone) has a growing mode; else it is kept."""
+    `unstable` when the in-plane pencil (the `pitch` coordinates alone; `plane` its verdict when already judged) has
+    a growing mode; else it is kept."""
     if v.verdict != "undetermined":
         return v
-    plane = judge(pencil.K, pencil, frozen=[i for i in range(len(pencil.M)) if i not in set(pitch)])
+    if plane is None:
+        plane = judge(pencil.K, pencil, frozen=[i for i in range(len(pencil.M)) if i not in set(pitch)])
     if plane.verdict != "unstable":
         return v
     return replace(v, verdict="unstable", rule=RULE_IN_PLANE_UNSTABLE, margin=plane.margin)

@@ -14,7 +14,7 @@ from mechanics.chain.cost import chain_cost
 from mechanics.chain.families import chain_family_judgements, family_scope
 from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel
 from mechanics.chain.solve import solve_chain
-from mechanics.chain.stability import chain_verdicts, in_plane_verdicts, verdict_scope
+from mechanics.chain.stability import verdict_scope, verdicts_with_in_plane
 from mechanics.core import feasibility as F
 from mechanics.core.families import FamilyJudgement
 from schemas.chain import (
@@ -98,8 +98,8 @@ def family_of(c, model: ChainModel, judgement: FamilyJudgement | None = None) ->
 def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
     model = result.model
     eqs = result.equilibria
-    verdicts = P.stabilities(chain_verdicts(result), verdict_scope(model))
-    beside = in_plane_verdicts(result)
+    judged, beside = verdicts_with_in_plane(result)
+    verdicts = P.stabilities(judged, verdict_scope(model))
     in_plane = P.stabilities(beside, verdict_scope(model, spatial=False)) if beside is not None else None
     shapes = shapes_of(req)
     feasible = feasible_of(req, shapes, eqs)
