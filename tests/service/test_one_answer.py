@@ -23,6 +23,13 @@ from hypothesis import strategies as st
 from service.app import create_app
 from service.settings import Settings
 
+HEAVY = settings(
+    max_examples=4,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+"""Two-body and three-body pairs: two solves of 0.3-3 s each per example."""
 PAIRS = settings(
     max_examples=6,
     deadline=None,
@@ -168,7 +175,7 @@ hinge = st.fractions(min_value=F(1, 4), max_value=3, max_denominator=4)
 mass = st.fractions(min_value=1, max_value=100, max_denominator=2)
 
 
-@PAIRS
+@HEAVY
 @given(mass, moments(equal=False), hinge, mass, moments(), hinge, st.booleans())
 def test_two_bodies_are_a_chain_and_a_dimensionless_point(client, M1, m1, a1, M2, m2, a2, ends):
     """/v1/two-body (physical and dimensionless) and /v1/chain with seed 001's geometry: one answer."""
@@ -217,7 +224,7 @@ def test_two_bodies_are_a_chain_and_a_dimensionless_point(client, M1, m1, a1, M2
             assert a["verdict"] == b["verdict"]
 
 
-@PAIRS
+@HEAVY
 @given(
     st.lists(mass, min_size=3, max_size=3),
     st.lists(moments(), min_size=3, max_size=3),
