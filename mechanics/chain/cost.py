@@ -21,10 +21,11 @@ from mechanics.chain.model import ChainModel
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 3.0, 4: 12.0}
 """The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space
 (seed 000's three bodies: 44 equilibria judged in space and in the plane in 1.6-2.2 s)."""
-HOMOTOPY_PLANAR_IN_SPACE_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 6.0, 5: 30.0, 6: 150.0}
+HOMOTOPY_PLANAR_IN_SPACE_SECONDS = {1: 0.1, 2: 0.5, 3: 3.0, 4: 20.0, 5: 60.0, 6: 300.0}
 """Planar chains in general position whose data are even in y: the solve, then every real equilibrium judged in
-space (a 3N x 3N certified pencil spectrum each, 0.1-0.15 s at N = 5) and in the plane: N = 4, 80 real, 4.3 s;
-N = 5, 224 real, 21-30 s (bench machine under load)."""
+space (a 3N x 3N certified pencil spectrum each, 0.05-0.15 s) and in the plane: N = 4, 80 real, 4.3 s, and 232
+real, 14.3 s on an idle machine; N = 5, 224 real, 21-30 s under load (the real count is not known before the
+solve: the figure is for the many)."""
 HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
 """The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
 HOMOTOPY_SPATIAL_SECONDS = {2: 3.0, 3: 600.0}
