@@ -30,7 +30,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -558,6 +558,35 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
         symmetries=sym,
         notes=tuple(notes),
         isolated_complete=True,
+    )
+
+
+def adopted_answer(
+    model: ChainModel,
+    system: System,
+    result: Any,
+    notes: tuple[str, ...],
+    judged: Callable[[], list],
+    judged_families: Callable[[], list],
+) -> ChainEquilibria:
+    """Another engine's answer to the chain's own system (same unknowns, equations checked equal by the caller) as
+    the chain's: its certified points mapped one to one, its proof and families, its own verdicts when asked."""
+    sym = sign_symmetries(system)
+    return ChainEquilibria(
+        model=model,
+        system=system,
+        equilibria=tuple(equilibrium_of(model, e.point) for e in result.equilibria),
+        complete=result.complete,
+        complex_count=result.complex_count,
+        degree=result.degree,
+        families=result.families,
+        symmetries=sym,
+        notes=(*result.notes, *notes, sym.describe()),
+        isolated_complete=result.isolated_complete,
+        family_members=tuple(equilibrium_of(model, e.point) for e in getattr(result, "family_members", ())),
+        method=result.method,
+        judged=judged,
+        judged_families=judged_families,
     )
 
 

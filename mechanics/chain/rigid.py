@@ -13,8 +13,7 @@ from collections import Counter
 from fractions import Fraction
 
 from groebner.system import Polynomial, System, integer_primitive
-from mechanics.chain.model import ChainEquilibria, ChainModel, chain_system, equilibrium_of
-from mechanics.chain.symmetry import sign_symmetries
+from mechanics.chain.model import ChainEquilibria, ChainModel, adopted_answer, chain_system
 from mechanics.core.parameters import Inertia
 
 RIGID_NOTE = "a chain of one body with principal axes: solved and judged as the rigid body (/v1/rigid-body)"
@@ -57,19 +56,11 @@ def solve_one_body(model: ChainModel, progress=None) -> ChainEquilibria | None:
     if not same_equations(system, rigid_body_system(inertia)):
         return None
     result = solve_rigid_body(inertia, progress)
-    sym = sign_symmetries(system)
-    return ChainEquilibria(
-        model=model,
-        system=system,
-        equilibria=tuple(equilibrium_of(model, e.point) for e in result.equilibria),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        families=result.families,
-        symmetries=sym,
-        notes=(*result.notes, RIGID_NOTE, sym.describe()),
-        isolated_complete=result.isolated_complete,
-        method=result.method,
+    return adopted_answer(
+        model,
+        system,
+        result,
+        (RIGID_NOTE,),
         judged=lambda: rigid_body_verdicts(inertia, result),
         judged_families=lambda: rigid_body_family_judgements(inertia, result),
     )

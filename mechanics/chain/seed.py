@@ -81,6 +81,7 @@ from mechanics.chain.model import (
     ChainModel,
     Tensor,
     Vector,
+    adopted_answer,
     chain_system,
     check_model,
     equilibrium_of,
@@ -177,20 +178,11 @@ def _family_judgements_of(seed: ChainModel, result: TwoBodyEquilibria, members: 
 
 def chain_answer(model: ChainModel, system: System, result: TwoBodyEquilibria) -> ChainEquilibria:
     """The two-body engine's answer to (2.1)-(2.2) as the chain's: its points mapped one to one (same unknowns)."""
-    sym = sign_symmetries(system)
-    return ChainEquilibria(
-        model=model,
-        system=system,
-        equilibria=tuple(equilibrium_of(model, e.point) for e in result.equilibria),
-        complete=result.complete,
-        complex_count=result.complex_count,
-        degree=result.degree,
-        families=result.families,
-        symmetries=sym,
-        notes=(*result.notes, SEED_NOTE, sym.describe()),
-        isolated_complete=result.isolated_complete,
-        family_members=tuple(equilibrium_of(model, e.point) for e in result.family_members),
-        method=result.method,
+    return adopted_answer(
+        model,
+        system,
+        result,
+        (SEED_NOTE,),
         judged=_verdicts_of(model, result),
         judged_families=_family_judgements_of(model, result, members=True),
     )

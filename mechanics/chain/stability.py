@@ -293,30 +293,35 @@ def chain_verdict(model: ChainModel, e: ChainEquilibrium, spatial: bool | None =
     over the coordinates of `planar_indices` (a planar equilibrium judged in space: free spins reduced first)."""
     spatial = judged_in_space(model) if spatial is None else spatial
     if model.planar and spatial:
-        return in_space_and_in_plane(model, e)[0]
+        v, pencil = _in_space(model, e)
+        return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
     H = chain_hessian(model, balls, spatial)
     names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
     return judge(H, chain_pencil_certified(model, balls, H, spatial), names=names)
 
 
-def in_space_and_in_plane(
-    model: ChainModel, e: ChainEquilibrium
-) -> tuple[StabilityVerdict, StabilityVerdict]:
-    """A planar equilibrium judged in space (free spins reduced, in-plane instability carried over) and in the plane,
-    from one pencil: the in-plane pencil is the spatial one's block of the pitch coordinates (the pencil built on
-    the pitch coordinates alone is that block, entry by entry)."""
+def _in_space(model: ChainModel, e: ChainEquilibrium) -> tuple[StabilityVerdict, Pencil]:
+    """A planar equilibrium's spatial verdict before the in-plane rule (free spins reduced), and its 3N pencil."""
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
     H = chain_hessian(model, balls, True)
     pencil = chain_pencil_certified(model, balls, H, True)
     names = coordinate_names(model.n)
-    pitch = planar_indices(model, spatial=False)
-    plane = judge(
-        pencil.K, pencil, names=names, frozen=[i for i in range(3 * model.n) if i not in set(pitch)]
-    )
-    plane = replace(plane, removed=())
     frozen, cyclic = spatial_spins(model)
     v = reduced_verdict(pencil, names, frozen, cyclic) if frozen or cyclic else judge(H, pencil, names=names)
+    return v, pencil
+
+
+def in_space_and_in_plane(
+    model: ChainModel, e: ChainEquilibrium
+) -> tuple[StabilityVerdict, StabilityVerdict]:
+    """A planar equilibrium judged in space and in the plane from one pencil: the in-plane pencil is the spatial
+    one's block of the pitch coordinates (the pencil built on the pitch coordinates alone is that block, entry by
+    entry), and its verdict is the one the in-plane rule reads."""
+    v, pencil = _in_space(model, e)
+    pitch = planar_indices(model, spatial=False)
+    others = [i for i in range(3 * model.n) if i not in set(pitch)]
+    plane = replace(judge(pencil.K, pencil, names=coordinate_names(model.n), frozen=others), removed=())
     return in_plane_instability(v, pencil, pitch, plane), plane
 
 
