@@ -1,6 +1,7 @@
-"""The atlas as a picture: a heat map of one count over two swept parameters (a step plot over one), with the
-known bifurcation curves that the boundaries met drawn as the zero sets of their polynomials, and the refined
-boundary intervals marked."""
+"""The atlas as a picture of what was computed, and nothing between: over one swept parameter, a marker at each
+value solved (the grid, and the ends of each refined boundary interval or its exact point); over two, a coloured
+square at each grid point, with the bifurcation curves the boundaries met drawn as the zero sets of their
+polynomials and the refined boundaries marked. Points on families are crossed (issue 30, item 3)."""
 
 from __future__ import annotations
 
@@ -44,6 +45,25 @@ _FAMILY_MARK = {
 }
 
 
+def computed_1d(atlas: Atlas) -> list[tuple[float, PointCount]]:
+    """Every value of the one swept parameter that was solved, with its counts, in order: the grid points, each
+    boundary's exact point, and the ends of each narrowed interval."""
+    name = atlas.spec.sweeps[0].name
+    seen = {float(p.values[name]): p.result for p in atlas.points}
+    for b in atlas.boundaries:
+        seen.setdefault(float(b.interval[0]), b.counts[0])
+        seen.setdefault(float(b.interval[1]), b.counts[1])
+    return sorted(seen.items(), key=lambda item: item[0])
+
+
+def _square_points(ax, fig, nx: int, ny: int) -> float:
+    """The side, in points, of a square marker filling about 70% of a grid cell: gaps between cells say that no
+    point between grid values was computed."""
+    box = ax.get_position()
+    w, h = fig.get_size_inches()
+    return 0.7 * 72 * min(box.width * w / max(nx, 1), box.height * h / max(ny, 1))
+
+
 def _on_families(r: PointCount) -> bool:
     return r.excluded is None and r.families > 0
 
@@ -68,6 +88,17 @@ def _title(atlas: Atlas, show: str) -> str:
 
 def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
     """PNG or SVG bytes of the atlas."""
+    import matplotlib.pyplot as plt
+
+    fig = figure(atlas, show)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def figure(atlas: Atlas, show: str = "count"):
+    """The matplotlib figure of the atlas (the caller closes it)."""
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -76,24 +107,24 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
     met = _met_conditions(atlas)
     if len(spec.sweeps) == 1:
         s = spec.sweeps[0]
-        x = np.array([float(v) for v in s.values()])
-        y = np.array([_value(p.result, show) for p in atlas.points])
-        ax.step(x, y, where="mid", color="#1f77b4", label=show)
-        ax.plot(x, y, "o", color="#1f77b4", ms=3)
-        fam = [_on_families(p.result) for p in atlas.points]
-        if any(fam):
+        solved = computed_1d(atlas)
+        x = np.array([v for v, _ in solved])
+        y = np.array([_value(r, show) for _, r in solved])
+        ax.plot(x, y, "o", color="#1f77b4", ms=4, ls="", label=show)
+        fam = np.array([_on_families(r) for _, r in solved])
+        if fam.any():
             ax.plot(x[fam], y[fam], ms=7, **_FAMILY_MARK)
         if show == "count":
-            ys = np.array([_value(p.result, "stable") for p in atlas.points])
-            ax.step(x, ys, where="mid", color="#2ca02c", label="stable")
+            ys = np.array([_value(r, "stable") for _, r in solved])
+            ax.plot(x, ys, "s", color="#2ca02c", ms=3, ls="", label="stable")
         for b in atlas.boundaries:
             for c in b.crossings:
                 ax.axvline(c.approx, color="#d62728", ls="--", lw=0.8)
                 ax.annotate(
                     c.name, (c.approx, ax.get_ylim()[1]), rotation=90, fontsize=7, va="top", ha="right"
                 )
-            if not b.crossings:
-                ax.axvspan(float(b.interval[0]), float(b.interval[1]), color="#999", alpha=0.3)
+            if not b.crossings and b.interval[0] != b.interval[1]:
+                ax.axvspan(float(b.interval[0]), float(b.interval[1]), color="#999", alpha=0.3, lw=0)
         ax.set_xlabel(s.name)
         ax.set_ylabel(show.replace("_", " ") if show in MARGINS else "number")
         ax.legend(loc="best", fontsize=8)
@@ -102,7 +133,12 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         x = np.array([float(v) for v in sx.values()])
         y = np.array([float(v) for v in sy.values()])
         z = np.array(atlas.grid(lambda r: _value(r, show)), dtype=float)  # z[i][j]: x_i, y_j
-        mesh = ax.pcolormesh(_edges(x), _edges(y), np.ma.masked_invalid(z.T), cmap="viridis", shading="flat")
+        gx, gy = np.meshgrid(x, y, indexing="ij")
+        known = ~np.isnan(z)
+        side = _square_points(ax, fig, len(x), len(y))
+        mesh = ax.scatter(gx[known], gy[known], c=z[known], s=side**2, marker="s", cmap="viridis", lw=0)
+        ax.set_xlim(_edges(x)[[0, -1]])
+        ax.set_ylim(_edges(y)[[0, -1]])
         fig.colorbar(mesh, ax=ax, label=show)
         X, Y = np.meshgrid(np.linspace(x.min(), x.max(), 400), np.linspace(y.min(), y.max(), 400))
         fixed = {sympy.Symbol(k): to_sympy(v) for k, v in spec.fixed.items()}
@@ -112,6 +148,12 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
             (float(p.values[sx.name]), float(p.values[sy.name]))
             for p in atlas.points
             if _on_families(p.result)
+        ] + [
+            (float(b.interval[0]), float(b.at[sy.name]))
+            if b.axis == sx.name
+            else (float(b.at[sx.name]), float(b.interval[0]))
+            for b in atlas.boundaries
+            if b.kind == "point" and _on_families(b.counts[0])
         ]
         if on_families:
             fx, fy = zip(*on_families)
@@ -146,7 +188,4 @@ def render(atlas: Atlas, show: str = "count", fmt: str = "svg") -> bytes:
         ax.set_xlabel(sx.name)
         ax.set_ylabel(sy.name)
     ax.set_title(_title(atlas, show), fontsize=10)
-    buf = io.BytesIO()
-    fig.savefig(buf, format=fmt, bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
+    return fig
