@@ -4,6 +4,12 @@ A free body's turn angle is a cyclic coordinate (neither T nor V depends on it: 
 identically), so each family listed by the gauge slice is judged at its certified member as two bodies' families are
 (mechanics.core.families): the chain's linearisation (mechanics.chain.stability) with the cyclic spins Routh-reduced,
 then the verdict rules on the reduced pencil. `stable` is stability modulo the symmetry (Routh), not of one member.
+
+A planar chain's families are judged in space, as its equilibria are (mechanics.chain.stability), when its data are
+even in y and each body's free turn in the plane is a free turn in space too (`families_in_space`): the family is
+then an orbit of a symmetry of the spatial problem, and its spatial pencil is Routh-reduced about every spatial spin.
+A free turn that exists in the plane only (the chain's moments making a pitch torque vanish) is no symmetry in space:
+such a family is judged in the plane, and its scope says so.
 """
 
 from __future__ import annotations
@@ -11,12 +17,20 @@ from __future__ import annotations
 from dataclasses import replace
 
 from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes
-from mechanics.chain.stability import chain_hessian, chain_pencil_certified, planar_indices, verdict_scope
+from mechanics.chain.stability import (
+    _in_space,
+    chain_hessian,
+    chain_pencil_certified,
+    even_in_y,
+    planar_indices,
+    spatial_spins,
+    verdict_scope,
+)
 from mechanics.core.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
 from mechanics.core.linearization import coordinate_names
 from mechanics.core.orientation import ball_matrix
 from mechanics.core.scope import Scope
-from mechanics.core.stability import StabilityVerdict, judge
+from mechanics.core.stability import StabilityVerdict, in_plane_instability, judge
 
 LISTED_BY_EQUATIONS = (
     "a family the solver lists by its equations, not a free body's turn through a gauge-slice member: no symmetry is "
@@ -24,10 +38,20 @@ LISTED_BY_EQUATIONS = (
 )
 
 
+def families_in_space(model: ChainModel) -> bool:
+    """Whether the families are judged in space: a spatial chain's always; a planar chain's when its data are even in
+    y and every free turn in the plane (the pitch 3i + 1) is a spin in space (`spatial_spins`)."""
+    if not model.planar:
+        return True
+    if not even_in_y(model):
+        return False
+    frozen, cyclic = spatial_spins(model)
+    return {3 * i + 1 for i, k in enumerate(free_axes(model)) if k is not None} <= set(frozen) | set(cyclic)
+
+
 def family_scope(model: ChainModel) -> Scope:
-    """Families are judged in the chain's own motion: a planar chain's in the plane (its free turn is cyclic there,
-    not necessarily in space), a spatial chain's in space."""
-    return verdict_scope(model, spatial=not model.planar)
+    """The motion the families are judged in: in space when `families_in_space`, else in the plane."""
+    return verdict_scope(model, spatial=families_in_space(model))
 
 
 def cyclic_indices(model: ChainModel) -> list[int]:
@@ -37,7 +61,12 @@ def cyclic_indices(model: ChainModel) -> list[int]:
 
 
 def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> StabilityVerdict:
-    """The verdict of the family through `member` (a certified gauge-slice solution), its spins Routh-reduced."""
+    """The verdict of the family through `member` (a certified gauge-slice solution), its spins Routh-reduced; a
+    planar chain's in space when `families_in_space` (an in-plane growing mode is one in space: the plane is
+    invariant)."""
+    if model.planar and families_in_space(model):
+        v, pencil = _in_space(model, member)
+        return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
     balls = [ball_matrix(R, r) for R, r in zip(member.matrices, member.radii)]
     spatial = not model.planar
     H = chain_hessian(model, balls, spatial)

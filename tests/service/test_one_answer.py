@@ -17,7 +17,7 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from service.app import create_app
@@ -308,3 +308,46 @@ def test_a_planar_verdict_says_it_is_in_plane_only(client):
         assert e["stability"]["scope"]["motion"] == "in-plane"
         assert "nothing of perturbations out of the plane" in e["stability"]["scope"]["statement"]
         assert e["in_plane_stability"] is None
+
+
+@settings(HEAVY, max_examples=2)
+@given(mass, moments(equal=False), hinge, mass, moment, st.fractions(min_value=F(1, 10), max_value=F(19, 10)))
+@example(M1=F(10), m1=(F(1), F(3), F(5, 2)), a=F(1), M2=F(2), A2=F(2), ratio=F(3, 2))  # both stable somewhere
+def test_a_planar_chain_with_a_disk_at_its_hinge_is_two_rigid_bodies_in_space(
+    client, M1, m1, a, M2, A2, ratio
+):
+    """A body hinged at its centre of mass is decoupled: L = L1(R1) + L2(R2), body 1 a rigid body carrying the
+    reduced mass M = M1 M2 / (M1 + M2) at the hinge (inertia J1 + M (|a|^2 I - a a^T)), body 2 a free rigid body.
+    Body 2 a disk about its y axis (A = C): the planar chain's families, judged in space, are unstable when either
+    rigid body is unstable at that configuration and stable when both are (Routh-reduced about body 2's spin)."""
+    B2 = A2 * ratio
+    disk = {"A": text(A2), "B": text(B2), "C": text(A2)}
+    chain = {
+        "bodies": [
+            {"mass": text(M1), "inertia": inertia_json(m1), "next": [text(a), 0, 0]},
+            {"mass": text(M2), "inertia": disk, "prev": [0, 0, 0]},
+        ],
+        "planar": True,
+    }
+    ours = post(client, "/v1/chain/equilibria", chain)
+    assert ours["count"] == 0 and ours["families"]
+    M = M1 * M2 / (M1 + M2)
+    carried = (m1[0], m1[1] + M * a * a, m1[2] + M * a * a)
+    one = post(client, "/v1/rigid-body/equilibria", {"inertia": inertia_json(carried)})
+    two = post(client, "/v1/rigid-body/equilibria", {"inertia": disk})
+    (spin,) = [f for f in two["families"] if abs(abs(f["member"][4]) - 1) < 1e-9]  # its y axis on the normal
+    body1 = [(np.array(e["direction_cosines"]["body1"]), e["stability"]) for e in one["equilibria"]]
+    checked = 0
+    for f in ours["families"]:
+        s = f["stability"]
+        assert s["scope"]["motion"] == "spatial" and len(s["scope"]["coordinates"]) == 5
+        R1 = np.array(f["member"][:9], float).reshape(3, 3)
+        (v1,) = [v for R, v in body1 if np.max(np.abs(R - R1)) <= 1e-9]
+        verdicts = {v1["verdict"], spin["stability"]["verdict"]}
+        if "unstable" in verdicts:
+            assert s["verdict"] == "unstable"
+            checked += 1
+        elif verdicts == {"stable"}:
+            assert s["verdict"] == "stable"
+            checked += 1
+    assert checked
