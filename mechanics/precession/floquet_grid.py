@@ -1,10 +1,11 @@
-"""lambda_1, lambda_2 continued from e = 0 (Table 2) for many (alpha, e) at once, by the winding of Floquet solutions.
+"""lambda_1, lambda_2 continued from e = 0 (Table 2) for many (alpha, e) at once, by the winding of det Z.
 
-The rule of `precession_lambdas.floquet_modes`, vectorised over points: each Krein-positive eigenvector u of
-X(2 pi) gives the Floquet solution x(nu) = X(nu) u; in the e = 0 normal coordinates y = N0^-1 x of (4)-(5) its
-component z_m = y_m - i y_(2+m) that stays farthest from zero winds 2 pi lambda times over the orbit, and the
-larger of the two lambdas is lambda_1.  One more RK4 pass integrates X(nu) U for the matrix U of the
-eigenvectors' real and imaginary parts and accumulates the windings step by step.
+The rule of `precession.lambdas.floquet_modes`, vectorised over points: the Krein-positive eigenvectors u_1, u_2
+of X(2 pi) give the Floquet solutions x_k(nu) = X(nu) u_k; in the e = 0 normal coordinates y = N0^-1 x of
+(4)-(5) their components z_m = y_m - i y_(2+m) form a matrix Z(nu) that is never singular, and det Z winds
+2 pi (lambda_1 + lambda_2) times over the orbit; with the band of lambda_1 - lambda_2 that fixes both
+(`precession.lifts`).  One more RK4 pass integrates X(nu) U for the matrix U of the eigenvectors' real and
+imaginary parts and accumulates the winding step by step.
 """
 
 from __future__ import annotations
@@ -13,8 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mechanics.precession.circular import circular_frequencies
 from mechanics.precession.hamiltonian import J4, PrecessionParameters
-from mechanics.precession.lambdas import circular_modes
+from mechanics.precession.lambdas import MAX_WINDING_STEP, circular_modes
+from mechanics.precession.lifts import difference_band, lifted_lambdas
 from mechanics.precession.monodromy import monodromy_grid, rk4_flow
 
 
@@ -30,7 +33,7 @@ def krein_positive_vectors(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     """For X of shape (N, 4, 4): the two eigenvalues with Im > 0 and their eigenvectors scaled so Re u^T J Im u = 1.
 
     Returns (values (N, 2), vectors (N, 4, 2), elliptic (N,)): a value whose vector has Re u^T J Im u < 0 is
-    replaced by its conjugate (and the vector by its conjugate), as in `precession_lambdas._symplectic_pairs`.
+    replaced by its conjugate (and the vector by its conjugate), as in `lambdas._symplectic_pairs`.
     """
     finite = np.isfinite(X).all(axis=(1, 2))
     values, vectors = np.linalg.eig(np.where(finite[:, None, None], X, np.eye(4)))
@@ -81,31 +84,39 @@ def lambda_grid(alpha, e, X: np.ndarray, beta: float = -1.0, steps: int = 256) -
     Ni = Ninv[idx]
     U = np.concatenate([u.real, u.imag], axis=2)  # columns Re u_1, Re u_2, Im u_1, Im u_2
 
-    def modal(Xs):
+    def det_z(Xs):
         x = Xs[:, :, :2] + 1j * Xs[:, :, 2:]  # (M, 4, 2): the two complex Floquet solutions
         y = np.einsum("nij,njk->nik", Ni, x)
-        return y[:, :2, :] - 1j * y[:, 2:, :]  # z[n, m, k]: mode m of solution k
+        z = y[:, :2, :] - 1j * y[:, 2:, :]  # Z[n, m, k]: mode m of solution k
+        return z[:, 0, 0] * z[:, 1, 1] - z[:, 0, 1] * z[:, 1, 0]
 
-    z0 = modal(U)
-    state = {"z": z0, "turn": np.zeros(z0.shape), "low": np.abs(z0)}
+    state = {"det": det_z(U), "turn": np.zeros(idx.size), "step": np.zeros(idx.size)}
 
     def observe(_, Xt):
-        z = modal(np.moveaxis(Xt, 2, 0))
+        d = det_z(np.moveaxis(Xt, 2, 0))
         with np.errstate(invalid="ignore", divide="ignore"):
-            state["turn"] += np.angle(z / state["z"])
-        state["low"] = np.minimum(state["low"], np.abs(z))
-        state["z"] = z
+            step = np.angle(d / state["det"])
+        state["turn"] += step
+        state["step"] = np.maximum(state["step"], np.abs(step))
+        state["det"] = d
 
     rk4_flow(alpha[idx], e[idx], np.full(idx.size, beta), steps, np.moveaxis(U, 0, 2), observer=observe)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        strength = state["low"] / np.abs(z0).max(axis=1, keepdims=True)
-    mode = np.argmax(strength, axis=1)  # (M, 2): the steadiest component of each solution
-    fraction = np.angle(values[idx]) / (2 * np.pi)  # (M, 2)
-    winding = np.take_along_axis(state["turn"], mode[:, None, :], axis=1)[:, 0, :] / (2 * np.pi)
-    whole = fraction + np.round(winding - fraction)
-    lam[0, idx] = whole.max(axis=1)
-    lam[1, idx] = whole.min(axis=1)
+    total = np.where(state["step"] <= MAX_WINDING_STEP, state["turn"] / (2 * np.pi), np.nan)
+    fractions = np.angle(values[idx]) / (2 * np.pi)  # (M, 2)
+    whole, _ = lifted_lambdas(fractions, total, _bands(alpha[idx], beta))
+    lam[0, idx] = whole[:, 0]
+    lam[1, idx] = whole[:, 1]
     return LambdaGrid(lam[0], lam[1])
+
+
+def _bands(alpha: np.ndarray, beta: float) -> np.ndarray:
+    """floor(omega_1 + omega_2) at e = 0 for each alpha (`lifts.difference_band`); NaN off the e = 0 interval."""
+    out = np.full(alpha.size, np.nan)
+    for i, a in enumerate(alpha):
+        w = circular_frequencies(float(a), beta)
+        if w is not None:
+            out[i] = difference_band(*w)
+    return out
 
 
 def lambdas_at(alpha, e, beta: float = -1.0, steps: int = 512) -> LambdaGrid:

@@ -1,11 +1,11 @@
 """lambda_1, lambda_2 of the normal form H2 = lambda_1 r_1 + lambda_2 r_2 (section 2.3, before Table 2).
 
 The monodromy matrix fixes lambda_k only modulo 1.  The paper fixes the integers by continuity in e from
-lambda_1 = omega_1, lambda_2 = -omega_2 at e = 0 (5).  We compute that continuation directly: the Floquet
-solution x(nu) = X(nu) u of each Krein-positive multiplier, written in the e = 0 normal coordinates of (4)-(5),
-has rotating components q' - i p'; the one that stays farthest from zero winds 2 pi lambda times over the orbit
-(exactly lambda = omega at e = 0).  lambda_1 is the larger of the two (see `precession_regions`: they never meet).
-Table 2 and the regions of Figure 1 are in `precession_regions`.
+lambda_1 = omega_1, lambda_2 = -omega_2 at e = 0 (5).  Two invariants of the Floquet solutions do it at one point
+(`precession.lifts`): the winding of det Z, Z the components q' - i p' of the two Krein-positive Floquet solutions
+in the e = 0 normal coordinates of (4)-(5), is 2 pi (lambda_1 + lambda_2); lambda_1 - lambda_2 stays in the unit
+interval omega_1 + omega_2 has at e = 0.  lambda_1 is the larger of the two.
+Table 2 and the regions of Figure 1 are in `precession.regions`.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mechanics.precession.hamiltonian import J4, PrecessionParameters, h2_matrix
+from mechanics.precession.lifts import difference_band, lifted_lambdas, winding
 from mechanics.precession.monodromy import FundamentalSolution
 
 
@@ -77,8 +78,12 @@ class FloquetModes:
     lambdas: tuple[float, float]
 
 
+MAX_WINDING_STEP = 1.0
+"""The largest turn of det Z between two samples (radians) for its winding to be counted; pi would be ambiguous."""
+
+
 def floquet_modes(solution: FundamentalSolution, params: PrecessionParameters) -> FloquetModes | None:
-    """lambda_k by the winding of the Floquet solutions in the e = 0 normal coordinates; None if not elliptic."""
+    """lambda_k from the winding of det Z and the band of lambda_1 - lambda_2 (`lifts`); None if not elliptic."""
     base = circular_modes(params)
     if base is None:
         return None
@@ -86,16 +91,16 @@ def floquet_modes(solution: FundamentalSolution, params: PrecessionParameters) -
     values, vectors = np.linalg.eig(M)
     if np.max(np.abs(np.abs(values) - 1.0)) > 1e-6 or np.min(np.abs(values.imag)) < 1e-9:
         return None
-    Ninv = np.linalg.inv(base.N)
-    found = []
-    for value, u in _symplectic_pairs(vectors, values):
-        y = np.einsum("ij,tjk,k->ti", Ninv, solution.X, u)  # modal coordinates along the orbit
-        z = max((y[:, m] - 1j * y[:, 2 + m] for m in range(2)), key=lambda c: float(np.min(np.abs(c))))
-        winding = float(np.sum(np.angle(z[1:] / z[:-1]))) / (2 * np.pi)
-        fraction = float(np.angle(value)) / (2 * np.pi)
-        found.append((fraction + round(winding - fraction), u))
-    found.sort(key=lambda item: -item[0])
+    pairs = _symplectic_pairs(vectors, values)
+    U = np.stack([u for _, u in pairs], axis=1)  # (4, 2): the Krein-positive eigenvectors
+    y = np.einsum("ij,tjk,kl->til", np.linalg.inv(base.N), solution.X, U)  # modal coordinates along the orbit
+    Z = y[:, :2, :] - 1j * y[:, 2:, :]
+    total, step = winding(np.linalg.det(Z))
+    if step > MAX_WINDING_STEP:
+        raise ValueError(f"det Z turns {step:.2f} rad between samples: sample the orbit more finely")
+    fractions = np.array([np.angle(v) / (2 * np.pi) for v, _ in pairs])
+    lam, first = lifted_lambdas(fractions, total, difference_band(base.lambdas[0], -base.lambdas[1]))
     N = np.empty((4, 4))
-    for m, (_, u) in enumerate(found):
-        N[:, m], N[:, 2 + m] = u.real, u.imag
-    return FloquetModes(N=N, lambdas=(found[0][0], found[1][0]))
+    for m, k in enumerate((int(first), 1 - int(first))):
+        N[:, m], N[:, 2 + m] = U[:, k].real, U[:, k].imag
+    return FloquetModes(N=N, lambdas=(float(lam[0]), float(lam[1])))

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize
 
@@ -198,6 +198,11 @@ def _fractions_along(a0, e0, a1, e1, samples=33):
     return f
 
 
+FAILING_MOVE = dict(alpha=1.5, e=0.8984375, da=0.00390625, de=0.0)
+"""A move inside VII near its corner with X, where one entry of Z of lambda_1's solution loses two turns (the old
+rule read lambda_1 = 1.067 at alpha = 1.5 and 1.873 at 1.5039; both points are VII, lambda_1 = 3.067, 3.086)."""
+
+
 @settings(max_examples=25, deadline=None)
 @given(
     alpha=st.floats(0.872, 1.999),
@@ -205,13 +210,48 @@ def _fractions_along(a0, e0, a1, e1, samples=33):
     da=st.floats(-0.004, 0.004),
     de=st.floats(-0.004, 0.004),
 )
+@example(**FAILING_MOVE)
 def test_region_is_constant_along_moves_that_cross_no_boundary(alpha, e, da, de):
-    """Along a segment that stays stable and meets no second-order resonance value, the region does not change."""
+    """Along a segment that stays stable and meets no second-order resonance value, the region does not change, and
+    each lambda moves by exactly what its multiplier's argument moved along the segment (no integer jump, no swap)."""
     e1 = min(max(e + de, 0.0), 0.93)
-    assume(_fractions_along(alpha, e, alpha + da, e1) is not None)
+    f = _fractions_along(alpha, e, alpha + da, e1)
+    assume(f is not None)
     start, end = _lambdas(alpha, e), _lambdas(alpha + da, e1)
     assert start is not None and end is not None
     assert start.region is not None and start.region == end.region, (alpha, e, da, de, start, end)
+    first = int(np.argmin([abs(np.angle(np.exp(2j * np.pi * (start.lambda1 - x)))) for x in f[0]]))
+    moved = f[-1] - f[0]  # the fractions stay away from 1/2 along the segment: no wrap
+    expected = (start.lambda1 + moved[first], start.lambda2 + moved[1 - first])
+    assert (end.lambda1, end.lambda2) == pytest.approx(expected, abs=1e-4), (alpha, e, da, de, start, end)
+
+
+@settings(max_examples=25, deadline=None)
+@given(alpha=st.floats(0.872, 1.999), e=st.floats(0.0, 0.93))
+@example(alpha=FAILING_MOVE["alpha"], e=FAILING_MOVE["e"])
+@example(alpha=FAILING_MOVE["alpha"] + FAILING_MOVE["da"], e=FAILING_MOVE["e"])
+def test_every_stable_point_has_a_row_of_table_2(alpha, e):
+    """Each point stable in the first approximation lies in one of the regions I..X, and that row's formulas of
+    Table 2 give its lambdas; the old rule left (1.5, 0.898) with lambda_1 = 1.067, which no row fits."""
+    lam = _lambdas(alpha, e)
+    assume(lam is not None and min(lam.z1 - lam.z2, 1 - lam.z1, lam.z2 + 1) > 1e-4)
+    assert lam.region is not None, (alpha, e, lam)
+    row = ROW["VI" if lam.region == "X" else lam.region]
+    assert row.lambdas(lam.z1, lam.z2) == pytest.approx((lam.lambda1, lam.lambda2), abs=1e-5), (alpha, e, lam)
+
+
+def test_vii_continues_across_its_stable_interval_near_the_corner_with_x():
+    """At e = 0.8984 the stable interval between tongue 9 (alpha ~ 1.4777) and the combination tongue
+    lambda_1 + lambda_2 = 3 (~ 1.5048) is one piece of VII: on a fine path in alpha the lambdas move continuously,
+    lambda_1 from 3 upwards, and every point reads VII."""
+    e = FAILING_MOVE["e"]
+    alpha = np.linspace(1.4785, 1.5045, 105)
+    X = monodromy_grid(alpha, np.full_like(alpha, e), steps=1024)
+    assert (stability_margin(*characteristic_coefficients(X)) > 0).all()
+    lam = lambdas_at(alpha, np.full_like(alpha, e), steps=1024)
+    assert np.abs(np.diff(lam.lambda1)).max() < 0.003 and np.abs(np.diff(lam.lambda2)).max() < 0.01
+    assert 3 < lam.lambda1.min() and lam.lambda1.max() < 3.1
+    assert {table2_row(a, b).region for a, b in zip(lam.lambda1, lam.lambda2)} == {"VII"}
 
 
 def test_chart_regions_agree_with_one_point_regions():
