@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import time
 from fractions import Fraction as F
 
 import numpy as np
@@ -125,14 +124,26 @@ def test_debra_delp_point_is_linearly_stable_not_energy_stable():
     assert max(abs(z.real) for z in v.pencil_eigenvalues) < 1e-9
 
 
-def test_a_verdict_costs_milliseconds():
-    """Symbolic derivation cached: after warm-up a two-body verdict takes well under 20 ms."""
-    a, b = _f(quaternion_rotation(1, 2, 3, 4)), _f(quaternion_rotation(2, 0, -1, 1))
-    physical_verdict(BODY1, BODY2, a, b)
-    t = time.perf_counter()
-    for _ in range(20):
-        physical_verdict(BODY1, BODY2, a, b)
-    assert (time.perf_counter() - t) / 20 < 0.02
+def test_a_verdict_derives_nothing_after_the_first():
+    """Symbolic derivation cached: after warm-up a two-body verdict at new rotations and new bodies derives nothing
+    (no miss in the caches of the sympy derivations; the time it saves is measured in bench/, not here)."""
+    from mechanics.core import lagrangian, linearization, potential
+
+    caches = [
+        lagrangian._body_symbolic,
+        lagrangian._pair_symbolic,
+        lagrangian.body_block,
+        lagrangian.pair_block,
+        linearization.certified_blocks,
+        lagrangian.hamel_equations,
+        potential.compiled_potential,
+    ]
+    physical_verdict(BODY1, BODY2, _f(quaternion_rotation(1, 2, 3, 4)), _f(quaternion_rotation(2, 0, -1, 1)))
+    before = [c.cache_info().misses for c in caches]
+    assert sum(c.cache_info().currsize for c in caches) > 0
+    for q in ((3, 1, 4, 1), (5, -9, 2, 6), (0, 1, 1, 2)):
+        physical_verdict(BODY2, BODY1, _f(quaternion_rotation(*q)), _f(quaternion_rotation(2, 7, 1, 8)))
+    assert [c.cache_info().misses for c in caches] == before
 
 
 pos = st.fractions(min_value=F(1, 2), max_value=20, max_denominator=8)
