@@ -290,9 +290,9 @@ def test_readme_example_as_a_chain_is_the_two_body_answer():
     two_json, chain_json = readme_requests()
     req = ChainRequest.model_validate(chain_json)
     emptiness()  # the learned eliminants, read from the machine's cache (README: learned once at install)
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: the machine's other load does not count (its wall time is bench/'s)
     answer = solve_seed_chain(model_of(req))
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     assert answer is not None and seconds < 5.0
     ours = response_of(req, answer, seconds)
     theirs = two_body.answer(TwoBodyRequest.model_validate(two_json), Budget(float("inf")))
