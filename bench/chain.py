@@ -4,6 +4,7 @@
     python bench/chain.py --case planar --bodies 5 --seeds 1,2 --engine msolve   # msolve over Q: real roots, degree
     python bench/chain.py --case spatial --bodies 3 --seeds 1 --engine modp      # degree of the ideal modulo a prime
     python bench/chain.py --case spatial --bodies 2 --seeds 1,2 --engine both    # ours (median of --runs) vs msolve
+    python bench/chain.py --case spatial --bodies 2 --seeds 1-10 --fill-up off   # ours without the loops at the target
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
@@ -16,6 +17,10 @@ ours and msolve on the same input in the same run and prints the ratio;
 exactly, used here only as a measuring instrument where our engine does not reach; `modp` is the dimension of
 F_p[x]/I from msolve's leading ideal modulo p = 1073741827: equal to the degree over Q for all but finitely many p,
 so it is evidence, NOT a proof.
+
+`--fill-up off` runs ours without the monodromy loops at the target (homotopy.monodromy.fill_up: the loops that look
+for what the paths missed), to measure what they add; `ours` prints the certified count of the bound and the loops'
+record.
 """
 
 from __future__ import annotations
@@ -136,6 +141,7 @@ def run(case: str, n: int, seed: int, engine: str, timeout: float, runs: int = 3
     if engine == "ours":
         start = time.perf_counter()
         res = solve_chain(model)
+        c = res.completeness
         out.update(
             real=len(res.equilibria),
             complex=res.complex_count,
@@ -143,6 +149,10 @@ def run(case: str, n: int, seed: int, engine: str, timeout: float, runs: int = 3
             complete=res.complete,
             families=len(res.families),
             seconds=round(time.perf_counter() - start, 2),
+            completeness=None if c is None else f"{c.method}: {c.certified} of {c.bound}, proven {c.proven}",
+            fill_up=None
+            if c is None
+            else next((e for e in c.evidence.split("; ") if "at the target" in e), None),
         )
     elif engine == "msolve":
         from msolve_oracle import real_solutions
@@ -197,6 +207,25 @@ def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1)
     )
 
 
+def without_fill_up() -> None:
+    """No monodromy loop at the target in either homotopy route (the caps at zero loops)."""
+    import homotopy.solve
+    import mechanics.chain.general
+    from homotopy.monodromy import Caps
+
+    homotopy.solve.FILL_UP = Caps(loops=0)
+    mechanics.chain.general.FILL_UP = {n: Caps(loops=0) for n in range(1, 9)}
+
+
+def seeds_of(text: str) -> list[int]:
+    """'1,2,5' or '1-10' (or both, comma separated)."""
+    out: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        out += list(range(int(lo), int(hi or lo) + 1))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--case", default="planar", choices=["planar", "planar-axes", "spatial", "spatial-axes"])
@@ -206,8 +235,13 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=3600)
     ap.add_argument("--runs", type=int, default=3, help="timed solves of ours with --engine both (median)")
     ap.add_argument("--threads", type=int, default=1, help="threads of both engines with --engine both")
+    ap.add_argument(
+        "--fill-up", default="on", choices=["on", "off"], help="the monodromy loops at the target"
+    )
     a = ap.parse_args()
-    for seed in (int(s) for s in a.seeds.split(",")):
+    if a.fill_up == "off":
+        without_fill_up()
+    for seed in seeds_of(a.seeds):
         print(json.dumps(run(a.case, a.bodies, seed, a.engine, a.timeout, a.runs, a.threads)), flush=True)
 
 

@@ -1,22 +1,39 @@
-"""The solutions of a generic member of a family, found once: total degree, then monodromy loops to fill gaps.
+"""Monodromy loops in a family's parameters (Duff, Hill, Jensen, Lee, Leykin, Sommars, "Solving polynomial systems
+via homotopy continuation and monodromy", IMA J. Numer. Anal. 39 (2019)): a loop p -> p_a -> p_b -> p through random
+complex members permutes the solutions at p, and a path from a known solution may end at one not yet known.
 
-Numerical, not certified: these are only start points. What is certified are the ends at the requested member,
-and the count N found here is evidence of the generic root count, stated as such (Sommese-Wampler 2005, ch. 7;
-monodromy as in Duff, Hill, Jensen, Lee, Leykin, Sommars, "Solving polynomial systems via homotopy continuation
-and monodromy", IMA J. Numer. Anal. 39 (2019)): a loop p0 -> p_a -> p_b -> p0 in the parameters permutes the
-solutions at p0, and a path from a known solution may end at one not yet known.
+    generic_solutions(...)   a generic member's solutions, found once: total degree, then loops (numerical starts)
+    fill_up(...)             the solutions a parameter homotopy missed at the target, by loops there (certified)
+
+The generic member's solutions are not certified: they are only start points, and their count N is evidence of the
+generic root count, stated as such (Sommese-Wampler 2005, ch. 7). At the target every end of a loop is certified on
+the exact system (homotopy.certification) before it is added, so the fill-up only adds certified solutions.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property, reduce
 
 import numpy as np
+from scipy.spatial import cKDTree
 
-from homotopy.homotopies import Chart, Homotopy, projective, random_gamma, total_degree
+from groebner.system import System
+from homotopy.certification import ExactQuadratic
+from homotopy.homotopies import Chart, Homotopy, Terms, projective, random_gamma, total_degree
+from homotopy.paths import (
+    Found,
+    Progress,
+    Signs,
+    certified_orbits,
+    equivariant,
+    group_elements,
+    refine,
+    stage,
+)
 from homotopy.quadratic import Quadratic, total_degree_solutions
-from homotopy.solve import refine
 from homotopy.tracker import DONE, track
 
 Segment = Callable[[np.ndarray, np.ndarray], Homotopy]
@@ -105,3 +122,181 @@ def generic_solutions(
         history.append(len(x0))
         quiet = 0 if len(new) else quiet + 1
     return Generic(p0, x0, tuple(history))
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The systems with q's monomials and any complex coefficients, p_k times q's k-th term (p = 1 is q): a
+    coefficient-parameter family (Sommese-Wampler 2005, ch. 7) under every sign symmetry term by term of q."""
+
+    q: Quadratic
+
+    @cached_property
+    def terms(self) -> Terms:
+        return Homotopy((self.q,)).terms
+
+    @property
+    def size(self) -> int:
+        return len(self.terms[0])
+
+    @property
+    def one(self) -> np.ndarray:
+        return np.ones(self.size, complex)
+
+    def at(self, p: np.ndarray) -> Quadratic:
+        """The member p: q's terms c x_a x_b scaled by p."""
+        eq, a, b, coef = self.terms
+        v = coef[:, 0] * p
+        m, n = self.q.shape
+        c, L, H = np.zeros(m, complex), np.zeros((m, n), complex), np.zeros((m, n, n), complex)
+        constant, linear, square = (a < 0), (a >= 0) & (b < 0), (a >= 0) & (a == b)
+        mixed = (a >= 0) & (b >= 0) & (a != b)
+        np.add.at(c, eq[constant], v[constant])
+        np.add.at(L, (eq[linear], a[linear]), v[linear])
+        np.add.at(H, (eq[square], a[square], a[square]), 2 * v[square])
+        np.add.at(H, (eq[mixed], a[mixed], b[mixed]), v[mixed])
+        np.add.at(H, (eq[mixed], b[mixed], a[mixed]), v[mixed])
+        return Quadratic(c, L, H)
+
+    def segment(self, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
+        """F(x; (1 - t) p0 + t p1) = F(x; p0) + t (F(x; p1) - F(x; p0)): linear in t."""
+        start = self.at(p0)
+        return Homotopy((start, self.at(p1).plus(start.scaled(-1.0))))
+
+    def member(self, rng: np.random.Generator) -> np.ndarray:
+        """A random complex member: each term's coefficient times a standard complex normal."""
+        return random_parameters(self.size, rng)
+
+
+Member = Callable[[np.random.Generator], np.ndarray]
+"""A random complex member of the family: a corner of a loop."""
+
+
+def at_end(h: Homotopy) -> Quadratic:
+    """H(x, 1) = sum_k P_k(x): the system a homotopy ends at."""
+    return reduce(Quadratic.plus, h.parts)
+
+
+def orbit_midpoints(found: Found) -> np.ndarray:
+    """One certified midpoint per orbit of the found points (the loops track orbit representatives only)."""
+    first: dict[int, np.ndarray] = {}
+    for p in found.points:
+        first.setdefault(p.orbit, np.array(p.midpoint, complex))
+    return np.array(list(first.values()), complex).reshape(len(first), -1)
+
+
+def unknown(x: np.ndarray, found: Found) -> np.ndarray:
+    """The rows of x not within SAME (relative to 1 + |x|) of a found point's midpoint: the ends worth certifying."""
+    if not len(x) or not found.points:
+        return np.arange(len(x))
+    mids = np.array([p.midpoint for p in found.points], complex)
+    tree = cKDTree(np.hstack([mids.real, mids.imag]))
+    dist, _ = tree.query(np.hstack([x.real, x.imag]), p=np.inf)
+    return np.flatnonzero(dist > SAME * (1 + np.max(np.abs(x), axis=1)))
+
+
+@dataclass(frozen=True)
+class Caps:
+    """The bounds of a fill-up: it stops after `quiet_loops` loops in a row add nothing, after `loops` loops, and
+    starts no loop once `seconds` have passed."""
+
+    quiet_loops: int = 2
+    loops: int = 12
+    seconds: float = 60.0
+
+
+@dataclass(frozen=True)
+class FillUp:
+    """What the loops at the target did: the certified solutions each loop added, and why they stopped."""
+
+    added: tuple[int, ...]
+    stopped: str
+    seconds: float
+
+    @property
+    def summary(self) -> str:
+        """How many loops ran and what they added, in a clause."""
+        if not self.added:
+            return "no monodromy loop at the target ran"
+        loops = f"{len(self.added)} monodromy loop" + ("s" if len(self.added) != 1 else "")
+        return (
+            f"{loops} at the target added {sum(self.added)} certified solutions "
+            f"({', '.join(map(str, self.added))})"
+        )
+
+    @property
+    def evidence(self) -> str:
+        """The summary with how the loops ran and why they stopped."""
+        if not self.added and self.stopped.startswith("all"):
+            return "no monodromy loop at the target was needed"
+        return (
+            f"{self.summary} in {self.seconds:.1f} s (p1 -> pa -> pb -> p1 through random complex members, one path "
+            f"per orbit, every end certified on the exact system); {self.stopped}"
+        )
+
+
+def fill_up(
+    system: System,
+    segment: Segment,
+    p1: np.ndarray,
+    member: Member,
+    found: Found,
+    bound: int,
+    symmetries: Sequence[Signs] = (),
+    seed: int = 0,
+    caps: Caps = Caps(),
+    progress: Progress = None,
+) -> tuple[Found, FillUp]:
+    """Loops p1 -> pa -> pb -> p1 from the certified solutions at p1 (Duff et al. 2019, sec. 2), each new end
+    certified on `system` and added, until `bound` are certified or one of the caps is reached. The homotopies must
+    be equivariant under the symmetries (checked): one path per orbit is tracked, and the images of a certified end
+    are certified with it. Progress is told at each leg, as the share of the cap of loops run."""
+    rng = np.random.default_rng(seed)
+    exact, group = ExactQuadratic.of(system), group_elements(symmetries, system.nvars)
+    began, stopped = time.perf_counter(), ""
+    added: list[int] = []
+    while not stopped:
+        if len(found.points) >= bound:
+            stopped = f"all {bound} certified"
+        elif 0 < caps.quiet_loops <= len(added) and max(added[-caps.quiet_loops :]) <= 0:
+            stopped = f"stopped after {caps.quiet_loops} loops in a row added nothing"
+        elif len(added) >= caps.loops:
+            stopped = f"stopped at the cap of {caps.loops} loops"
+        elif time.perf_counter() - began > caps.seconds:
+            stopped = f"stopped at the cap of {caps.seconds:g} s"
+        else:
+            before = len(found.points)
+            told = stage(progress, len(added) / caps.loops, (len(added) + 1) / caps.loops)
+            found = _loop(system, exact, segment, p1, member, found, group, symmetries, rng, told)
+            added.append(len(found.points) - before)
+    return found, FillUp(tuple(added), stopped, time.perf_counter() - began)
+
+
+def _loop(
+    system: System,
+    exact: ExactQuadratic,
+    segment: Segment,
+    p1: np.ndarray,
+    member: Member,
+    found: Found,
+    group: list[np.ndarray],
+    symmetries: Sequence[Signs],
+    rng: np.random.Generator,
+    progress: Progress,
+) -> Found:
+    """One triangle p1 -> pa -> pb -> p1 from one certified point per orbit; the new ends certified and added."""
+    pa, pb = member(rng), member(rng)
+    x = orbit_midpoints(found)
+    for leg, (a, b) in enumerate(((p1, pa), (pa, pb), (pb, p1))):
+        if progress is not None:
+            progress(leg / 3)
+        h = segment(a, b)
+        if any(not equivariant(h, g) for g in symmetries):
+            raise ValueError("a loop's homotopy is not equivariant under the symmetries")
+        target = Quadratic.of(system) if b is p1 else at_end(h)
+        x = ends(h, x, target, Chart.random(system.nvars, rng))
+        x = x[np.all(np.isfinite(x), axis=1)]
+    rows = unknown(x, found)
+    new, owners = certified_orbits(exact, x[rows], rows, group, found)
+    found.add(exact, new, owners)
+    return found

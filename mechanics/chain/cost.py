@@ -28,10 +28,11 @@ real, 14.3 s on an idle machine; N = 5, 224 real, 21-30 s under load (the real c
 solve: the figure is for the many)."""
 HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
 """The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
-HOMOTOPY_SPATIAL_SECONDS = {2: 3.0, 3: 600.0}
+HOMOTOPY_SPATIAL_SECONDS = {2: 5.0, 3: 1500.0}
 """The homotopy engine from the kept generic start, with the verdicts: two bodies 960 solutions (240 paths), about 1
-s; three bodies 38 912 (9 728 paths), 101 s of solve (bench/chain.py seed 1: 38 196 certified, 2 068 real) and
-the verdicts of some 500 orbits: a job."""
+s, and 3-5 s where monodromy loops at the target fill up lost paths (one or two loops); three bodies 38 912 (9 728
+paths), 101 s of first pass (bench/chain.py seed 1: 38 196 certified, 2 068 real on an idle machine), one loop of
+about three first passes (+856 at load 6-9: 38 800 certified in 979 s) and the verdicts of some 500 orbits: a job."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")

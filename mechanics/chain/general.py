@@ -7,6 +7,9 @@ mechanics.chain.family (mechanics.chain.starts) to the chain's own parameters, t
 end certified by Krawczyk's test on the chain's exact system. The generic count N is evidence (a total-degree run and
 monodromy loops at a random complex member), so a spatial answer is never `complete`: it says how many of N are
 certified, and what would prove N.
+What the paths miss is looked for by monodromy loops at the chain itself (homotopy.monodromy.fill_up: planar chains
+through random members of the coefficient family, spatial ones through random complex members of the chain family),
+every end certified on the exact system; the answer says how many loops ran and what they added.
 Both use the turns by pi about the orbital axes (sign vectors under which every member of the family is equivariant):
 one path per orbit is tracked, its certified end's images are the others.
 """
@@ -21,7 +24,9 @@ from groebner.certify import Completeness
 from groebner.solutions import Solutions
 from groebner.system import System
 from homotopy.homotopies import Chart
-from homotopy.solve import Found, answer, solve_total_degree, track_and_certify
+from homotopy.monodromy import Caps, FillUp, fill_up
+from homotopy.paths import Found, stage, track_and_certify
+from homotopy.solve import answer, solve_total_degree
 from mechanics.chain.family import parameters_of, random_between, segment
 from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system
 from mechanics.chain.starts import start_of
@@ -30,8 +35,12 @@ from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 Progress = Callable[[float], None] | None
 
 SEED = 20261223
-RETRIES = 4
-"""Tries of the paths that gave nothing, after the first: on a new chart, then by detours."""
+
+FILL_UP = {2: Caps(quiet_loops=2, loops=12, seconds=30.0), 3: Caps(quiet_loops=1, loops=1, seconds=600.0)}
+"""The caps of the monodromy fill-up at the target (homotopy.monodromy.fill_up) by the number of bodies. Two
+bodies: a loop is 720 paths, 2-3 s (ten designs: the one or two loops needed certified all that were missing).
+Three: a loop is 29 184 paths, about three first passes (bench/chain.py seed 1: one loop certified 856 more, 38 800
+of 38 912, in 411 s on one loaded core)."""
 
 WHAT_PROVES = (
     "what would prove it: the generic root count N of the family proven (an exact degree over Q of the generic "
@@ -52,31 +61,30 @@ def solve_spatial(model: ChainModel, system: System, progress: Progress = None) 
         segment(model.n, start.p0, p1),
         start.x0,
         Found(),
-        progress=progress,
+        progress=stage(progress, 0.0, 0.8),
         chart=chart,
         symmetries=symmetries,
     )
-    tries = [len(start.x0) // 4]
-    for attempt in range(RETRIES + 1):
-        if not len(again):
-            break
-        # the paths that gave nothing again: on another chart, then by detours through random complex members of
-        # the family (other paths to the same ends; shorter steps do not help where they fail: measured)
-        tries.append(len(again))
-        chart = Chart.random(system.nvars, rng)
-        starts, p_from = start.x0[again], start.p0
-        if attempt > 0:
-            p_from = random_between(start.p0, p1, rng)
-            starts = track_and_certify_to(model, start.p0, p_from, starts, chart)
-        found, again = track_and_certify(
-            system, segment(model.n, p_from, p1), starts, found, chart=chart, symmetries=symmetries
-        )
     N = len(start.x0)
+    tries = [N // 4]
+    if len(again) and len(found.points) < N:
+        # the paths that gave nothing (failed, diverged, or met another path's end: either may have jumped) again,
+        # on another chart; what they still miss the loops at the target look for (homotopy.monodromy.fill_up)
+        tries.append(len(again))
+        found, again = track_and_certify(
+            system,
+            segment(model.n, start.p0, p1),
+            start.x0[again],
+            found,
+            chart=Chart.random(system.nvars, rng),
+            symmetries=symmetries,
+        )
+    found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0))
     count = len(found.points)
     evidence = (
         f"{count} certified distinct solutions (Krawczyk boxes in acb, pairwise disjoint) of the generic count; "
         f"{start.evidence}; paths tracked: {' + '.join(map(str, tries))} (one per orbit of the turns by pi about "
-        "the orbital axes)"
+        f"the orbital axes); {filled.evidence}"
     )
     notes = [
         f"completeness is evidence, not a proof: {count} of the family's N = {N} solutions are certified (by "
@@ -85,24 +93,31 @@ def solve_spatial(model: ChainModel, system: System, progress: Progress = None) 
     ]
     if count < N:
         notes.append(
-            f"{N - count} paths did not end at a certified solution: at this chain some solutions may be singular "
-            "or at infinity, or a path was lost"
+            f"{N - count} paths did not end at a certified solution, and {filled.summary}: at this chain some "
+            "solutions may be singular (multiple), on a positive-dimensional family or at infinity, which neither "
+            "the paths nor the loops certify, or a path was lost"
         )
     return answer(system, found, Completeness("generic-count", N, count, False, evidence), notes, symmetries)
 
 
-def track_and_certify_to(
-    model: ChainModel, p0: np.ndarray, p1: np.ndarray, x0: np.ndarray, chart: Chart
-) -> np.ndarray:
-    """The ends at the complex member p1 of the paths from x0 at p0 (uncertified: only starts for the next leg)."""
-    from homotopy.homotopies import projective
-    from homotopy.solve import refine
-    from homotopy.tracker import DONE, track
-    from mechanics.chain.family import Layout, system_at
-
-    ends = track(projective(segment(model.n, p0, p1), chart), chart.lift(x0))
-    x = Chart.drop(ends.x[ends.status == DONE])
-    return refine(system_at(model.n, Layout(model.n).q(p1)), x)
+def fill_up_chain(
+    model: ChainModel, system: System, found: Found, progress: Progress = None
+) -> tuple[Found, FillUp]:
+    """The solutions the paths from the generic start missed, looked for by monodromy loops at the chain's own
+    parameters through random complex members near the segment from the start (homotopy.monodromy.fill_up)."""
+    start, p1 = start_of(model.n), parameters_of(model)
+    return fill_up(
+        system,
+        lambda a, b: segment(model.n, a, b),
+        p1,
+        lambda rng: random_between(start.p0, p1, rng),
+        found,
+        len(start.x0),
+        orbital_rotations(system.variables),
+        seed=SEED,
+        caps=FILL_UP.get(model.n, Caps()),
+        progress=progress,
+    )
 
 
 def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibria:

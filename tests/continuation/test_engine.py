@@ -18,8 +18,9 @@ from groebner.system import System
 from homotopy.certification import ExactQuadratic, certify_points, krawczyk_batch
 from homotopy.homotopies import Chart, Homotopy, projective, random_gamma, total_degree
 from homotopy.kernel import _evaluate
+from homotopy.paths import equivariant
 from homotopy.quadratic import Quadratic
-from homotopy.solve import equivariant, solve_total_degree
+from homotopy.solve import solve_total_degree
 
 FEW = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

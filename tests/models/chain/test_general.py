@@ -153,8 +153,8 @@ def test_planar_four_is_msolves():
 def test_off_axis_two_bodies_are_critical_points(model):
     """Two bodies with hinge points off the axes and products of inertia: every certified equilibrium is a critical
     point of SPEC.md's V (derived separately), the ends certified and distinct, no more than the family's N, and the
-    answer says completeness is evidence, not a proof (and how many paths gave nothing, when some did: near a body
-    with nearly equal moments some paths are lost, a known limit)."""
+    answer says completeness is evidence, not a proof (and how many paths gave nothing, and what the loops at the
+    target added, when some did)."""
     assert engine_for(model) == "homotopy"
     r = solve_chain(model)
     c = r.completeness
@@ -162,7 +162,7 @@ def test_off_axis_two_bodies_are_critical_points(model):
     assert c.bound == 960 and r.complex_count == c.certified <= 960
     assert_critical(model, [e.matrices for e in r.equilibria])
     if r.complex_count < 960:
-        assert any("did not end at a certified solution" in n for n in r.notes)
+        assert any("did not end at a certified solution" in n and "monodromy loop" in n for n in r.notes)
 
 
 def general_design(seed: int) -> ChainModel:
@@ -189,17 +189,100 @@ def general_design(seed: int) -> ChainModel:
 
 @pytest.mark.slow
 def test_off_axis_two_bodies_in_general_position_reach_960():
-    """Ten designs in general position (general_design, seeds 1-10): most reach all 960 of the family's solutions
-    (measured: 8 of 10; the others lose 4-12 paths, 948 and 956, which the answer says), none loses more than 16,
-    and every real equilibrium is a critical point of V. A regression of the tracker shows here first."""
-    counts = []
+    """Ten designs in general position (general_design, seeds 1-10): all reach the family's 960 (before the
+    monodromy fill-up at the target, issue 27: 7 of 10, the others 948, 956, 956), every real equilibrium a critical
+    point of V, and the answer says when loops were needed. A regression of the tracker or the loops shows here."""
+    counts, filled = [], 0
     for seed in range(1, 11):
         model = general_design(seed)
         r = solve_chain(model)
         assert r.completeness is not None and r.complex_count == r.completeness.certified <= 960
         assert_critical(model, [e.matrices for e in r.equilibria])
         counts.append(r.complex_count)
-    assert sum(c == 960 for c in counts) >= 7 and min(counts) >= 944, counts
+        filled += "at the target added" in r.completeness.evidence
+    assert counts == [960] * 10 and filled >= 3, (counts, filled)
+
+
+def test_fill_up_finds_again_exactly_the_solutions_taken_away():
+    """A design whose paths all arrive (general_design(8): 960 in one pass), with five orbits of its certified
+    solutions taken away (two of them real where it has real ones): the monodromy loops at the chain's own parameters
+    certify exactly those again (each new box meets one taken away, none meets a kept one), and no more."""
+    from homotopy.paths import Found
+    from mechanics.chain.general import fill_up_chain, solve_spatial
+
+    model = general_design(8)
+    system = chain_system(model)
+    full = solve_spatial(model, system)
+    assert len(full.points) == 960
+    orbits = sorted({p.orbit for p in full.points})
+    real = sorted({p.orbit for p in full.points if p.real})
+    assert len(real) >= 2
+    dropped = set(real[:2]) | set(o for o in orbits[7::50] if o not in real[:2])
+    dropped = set(sorted(dropped, key=lambda o: (o not in real, o))[:5])
+    kept = [p for p in full.points if p.orbit not in dropped]
+    gone = [p for p in full.points if p.orbit in dropped]
+    found = Found(points=list(kept), owners=[p.orbit for p in kept], orbits=max(orbits) + 1)
+    found, record = fill_up_chain(model, system, found)
+    new = found.points[len(kept) :]
+    assert found.points[: len(kept)] == kept and len(new) == len(gone) == sum(record.added) >= 5
+    assert record.stopped == "all 960 certified"
+    assert all(sum(_meet(p, q) for q in gone) == 1 and not any(_meet(p, q) for q in kept) for p in new)
+
+
+def _meet(a, b) -> bool:
+    """Two certified boxes of one system meet: each holds one solution, so they hold the same one."""
+    return all(abs(u - v) <= ra + rb for u, v, ra, rb in zip(a.midpoint, b.midpoint, a.radius, b.radius))
+
+
+@pytest.mark.slow
+def test_a_design_that_lost_paths_is_filled_up():
+    """general_design(2) lost 12 of 960 on the paths from the generic start (before issue 27's fill-up: 948 after
+    retries on new charts and detours); the loops at the target certify them (measured: 2 loops, 8 + 4), every real
+    equilibrium a critical point of V, and the answer says how many loops ran and what they added."""
+    model = general_design(2)
+    r = solve_chain(model)
+    c = r.completeness
+    assert c is not None and c.certified == r.complex_count == 960 and not r.complete
+    assert "at the target added" in c.evidence and "all 960 certified" in c.evidence
+    assert not any("did not end at a certified solution" in n for n in r.notes)
+    assert_critical(model, [e.matrices for e in r.equilibria])
+
+
+def planar_design(n: int, seed: int) -> ChainModel:
+    """A planar chain in general position drawn from a seed: general_design's tensors, hinge points in the orbital
+    plane's x, z within 9/5 of the centres."""
+    r = random.Random(seed)
+
+    def tensor():
+        J = [[F(0)] * 3 for _ in range(3)]
+        for a in range(3):
+            J[a][a] = F(r.randint(40, 120), 2)
+            for b in range(a):
+                J[a][b] = J[b][a] = F(r.randint(-3, 3), r.randint(1, 5))
+        return tuple(tuple(row) for row in J)
+
+    def point():
+        return (F(r.randint(-9, 9) or 1, r.randint(1, 5)), F(0), F(r.randint(-9, 9), r.randint(1, 5)))
+
+    return ChainModel(
+        tuple(
+            ChainBody(F(r.randint(1, 20)), tensor(), point() if i else None, point() if i < n - 1 else None)
+            for i in range(n)
+        ),
+        planar=True,
+    )
+
+
+def test_planar_loops_certify_what_the_first_run_missed():
+    """A planar chain of four whose first total-degree run, its paths retried carefully, certifies 252 of 256
+    (planar_design(4, 6), measured): with one run only, the loops through random members of the coefficient family
+    certify the other 4, and Bezout's 256 prove the list complete."""
+    from homotopy.solve import solve_total_degree
+
+    system = chain_system(planar_design(4, 6))
+    r = solve_total_degree(system, runs=1, symmetries=orbital_rotations(system.variables))
+    assert r.complete and len(r.points) == 256 and r.completeness is not None
+    assert "1 monodromy loop at the target added 4 certified solutions" in r.completeness.evidence
 
 
 def test_hinges_at_the_centres_are_two_rigid_bodies():
