@@ -2,22 +2,43 @@
 
 The test is exact (groebner.isolated): a point is a member when it lies on the closure of a family stratum with
 fewer zeros than its own, and isolated when its Jacobian is nonsingular or it is off every such closure.
+
+A point p of the stratum Z is tested against the family stratum S (S inside Z) on V(I_S : x_v^oo) for one v in
+Z - S, x_v(p) = 0 (groebner.isolated.closure with near = (v,)), not on the closure itself (I_S saturated by every
+coordinate off S): that variety is the closure of V(I_S) minus V(x_v), which holds the closure of the stratum S.
+On it, p is a limit of solutions with x_v != 0, other than p: not isolated, a member (CLO 4.4, Theorem 10). Off it,
+p is off the closure of the stratum S. One saturation step instead of one per coordinate off S, and the step is
+shared by every stratum Z with the same v: v is the one of Z - S that most strata could share.
 """
 
 from __future__ import annotations
 
 import random
+from collections import Counter
+from collections.abc import Sequence
 
 import flint
 
 from groebner.exact import ExactPoint
 from groebner.isolated import closure, excluded, located
-from groebner.strata import stratum_system
+from groebner.quotient import F2Vector, invariant_coordinates, quotient
+from groebner.strata import Stratum, renamed_pattern, stratum_system
+from groebner.symmetry import Permutation, permuted
 from groebner.system import Polynomial, System, restricted
 
 
 def isolated_beside_families(
-    system, strata, points, exact, where, orbit, simple, doubt
+    system,
+    strata,
+    points,
+    exact,
+    where,
+    orbit,
+    simple,
+    doubt,
+    pairs=(),
+    group: Sequence[F2Vector] = (),
+    permutations: Sequence[Permutation] = (),
 ) -> tuple[list[int], list[str], bool]:
     """Which listed points are proven isolated when the solution set has families, and what the answer says.
 
@@ -25,16 +46,30 @@ def isolated_beside_families(
     pieces (groebner.isolated.separate) and off the closure of every family stratum with fewer zeros than its
     own (only those closures reach its stratum): then it is isolated; on one of them it is a family member
     (a point of a positive-dimensional set), left out; the rest are left out as undecided, and named.
+    A finite stratum is tested on its orbits under the sign group `group` (respecting `pairs`), in its invariant
+    coordinates (`on_closure`); the closures nearest it (most zeros, the cheapest) first, and none once every
+    point of it is a member. A closure that a permutation symmetry maps one computed before onto is that one
+    renamed.
     """
     names = system.variables
     rng = random.Random(20261215)
     fam = [st for st in strata if st.dimension > 0]
-    closures: dict[tuple[int, ...], tuple[Polynomial, ...]] = {}
+    closures: dict[tuple[tuple[int, ...], tuple[int, ...]], tuple[Polynomial, ...]] = {}
 
-    def closure_of(zero):
-        if zero not in closures:
-            closures[zero] = closure(system, zero)
-        return closures[zero]
+    inverses = [tuple(sorted(range(len(perm)), key=lambda j: perm[j])) for perm in permutations]
+
+    def closure_of(zero, near):
+        """V(I_S : x_near^oo) for the family stratum S = `zero` (isolated.closure), renamed when a permutation
+        symmetry maps one computed before onto it."""
+        if (zero, near) not in closures:
+            for perm, inv in zip(permutations, inverses):
+                source = (renamed_pattern(zero, inv), renamed_pattern(near, inv))
+                if source in closures:
+                    closures[zero, near] = tuple(permuted(f, perm) for f in closures[source])
+                    break
+            else:
+                closures[zero, near] = closure(system, zero, near)
+        return closures[zero, near]
 
     status: dict[int, str] = {}  # index -> "isolated" | "member" | "undecided"
     for i in range(len(points)):
@@ -46,23 +81,36 @@ def isolated_beside_families(
     for i in range(len(points)):
         if i not in status:
             by_stratum.setdefault(where[i][0], []).append(i)
+    decided: dict[int, dict[int, str]] = {}  # stratum -> verdict per point index, the strata tested so far
+    # (family S, v): how many strata may test their points on V(I_S : x_v^oo)
+    shared: Counter[tuple[tuple[int, ...], int]] = Counter()
+    for s in by_stratum:
+        for f in fam:
+            if frozenset(f.zero) < frozenset(strata[s].zero):
+                shared.update((f.zero, v) for v in strata[s].zero if v not in f.zero)
     for s, members in by_stratum.items():
         st = strata[s]
+        mirrored = _mirrored_verdict(s, members, strata, decided, permutations, exact)
+        if mirrored is not None:
+            status.update(mirrored)
+            decided[s] = mirrored
+            continue
         below = [f for f in fam if frozenset(f.zero) < frozenset(st.zero)]
         if not below:
             for i in members:
                 status[i] = "isolated"
             continue
         verdict = {i: "isolated" for i in members}
-        for f in below:
-            C = closure_of(f.zero)
+        for f in sorted(below, key=lambda f: -len(f.zero)):
+            if all(v == "member" for v in verdict.values()):
+                break
+            C = closure_of(f.zero, (max(set(st.zero) - set(f.zero), key=lambda v: (shared[f.zero, v], -v)),))
             if st.dimension > 0:  # its points are not all known: only the balls decide
                 for i in members:
                     if not excluded(exact[i].values, C) and verdict[i] == "isolated":
                         verdict[i] = "undecided"
                 continue
-            base, keep = stratum_system(system, st.zero), [j for j in range(system.nvars) if j not in st.zero]
-            on = located(base, [_in_stratum(p, keep) for p in st.points], _restricted(C, st.zero, keep), rng)
+            on = on_closure(system, st, C, pairs, group, rng)
             for i in members:
                 v = on[where[i][1]]
                 if v is True:
@@ -70,6 +118,7 @@ def isolated_beside_families(
                 elif v is None and verdict[i] == "isolated":
                     verdict[i] = "undecided"
         status.update(verdict)
+        decided[s] = verdict
     keep_ix = [i for i in range(len(points)) if status[i] == "isolated"]
     left = [i for i in range(len(points)) if status[i] == "undecided"]
     n_members = sum(1 for v in status.values() if v == "member")
@@ -100,6 +149,90 @@ def isolated_beside_families(
             "isolated solutions inside it are not separated from its family"
         )
     return keep_ix, notes, not left and not failed
+
+
+def _mirrored_verdict(s, members, strata, decided, permutations, exact) -> dict[int, str] | None:
+    """The verdicts of stratum s's points copied from a stratum tested before that a permutation symmetry maps onto
+    it, point by point (member, isolated and undecided are properties of a point that a symmetry of the system
+    keeps); None unless each point is matched: the renamed balls of exactly one tested point meet its own."""
+    st = strata[s]
+    for perm in permutations:
+        inv = sorted(range(len(perm)), key=lambda k: perm[k])
+        for t, verdict in decided.items():
+            if strata[t].dimension != st.dimension or renamed_pattern(strata[t].zero, perm) != st.zero:
+                continue
+            images = {j: [exact[j].values[k] for k in inv] for j in verdict}
+            copied = {}
+            for i in members:
+                hits = [
+                    j for j, y in images.items() if all(a.overlaps(b) for a, b in zip(exact[i].values, y))
+                ]
+                if len(hits) != 1:
+                    break
+                copied[i] = verdict[hits[0]]
+            else:
+                return copied
+    return None
+
+
+def on_closure(
+    system: System,
+    st: Stratum,
+    C: Sequence[Polynomial],
+    pairs: Sequence[tuple[int, int]],
+    group: Sequence[F2Vector],
+    rng: random.Random,
+) -> list[bool | None]:
+    """Per point of the finite stratum st, whether it lies on V(C) (groebner.isolated.located), one test per orbit.
+
+    C is the reduced basis of a closure, an ideal the sign group maps to itself, so each of its elements is
+    semi-invariant (the ideal is graded by the group's characters, and a reduced basis of a graded ideal is
+    graded), and V(C) is a union of orbits. In the stratum's invariant coordinates (groebner.quotient) each orbit
+    is one point: the exact count of V(J_S + C) runs on a system |H| times smaller. Without a group, or when an
+    element of C is not semi-invariant, the points are tested one by one in the stratum's own coordinates.
+    """
+    by_orbit = _on_closure_by_orbits(system, st, C, pairs, group, rng) if group else None
+    if by_orbit is not None:
+        return by_orbit
+    keep = [j for j in range(system.nvars) if j not in st.zero]
+    base = stratum_system(system, st.zero)
+    return located(base, [_in_stratum(p, keep) for p in st.points], _restricted(C, st.zero, keep), rng)
+
+
+def _on_closure_by_orbits(system, st, C, pairs, group, rng) -> list[bool | None] | None:
+    """on_closure in the quotient; None when C does not fit it or the points' orbits are not told apart.
+
+    Each point's invariant coordinates (a ball holding its quotient point) must meet exactly one representative's,
+    the representatives pairwise apart and len(points) / |H| of them, the number of quotient points: then they are
+    all the quotient points, and each point's orbit is the one it meets."""
+    try:
+        Q = quotient(system, st.zero, pairs, group)
+        QC = quotient(System(system.variables, tuple(C)), st.zero, pairs, group)
+    except ValueError:  # an element of C not semi-invariant under the group
+        return None
+    reps: list[tuple[flint.acb, ...]] = []
+    orbit_of = []
+    for p in st.points:
+        y = invariant_coordinates(Q, p.values)
+        meets = [k for k, r in enumerate(reps) if all(a.overlaps(b) for a, b in zip(y, r))]
+        if len(meets) > 1:
+            return None
+        if not meets:
+            meets = [len(reps)]
+            reps.append(y)
+        orbit_of.append(meets[0])
+    if len(reps) * Q.order != len(st.points):
+        return None
+    points = []
+    for k, r in enumerate(reps):
+        first = st.points[orbit_of.index(k)]
+        prod = flint.acb(1)
+        for v in r:
+            prod *= v
+        points.append(ExactPoint(r + (1 / prod,), first.multiplicity, first.real))
+    other = System(Q.base.variables, QC.base.equations).with_variable("_t")
+    on = located(Q.system, points, other, rng)
+    return [on[k] for k in orbit_of]
 
 
 def _in_stratum(p, keep: list[int]):

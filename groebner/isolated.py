@@ -96,13 +96,22 @@ def pieces(system: System) -> list[Piece]:
     return out
 
 
-def saturate_by_variable(polys: Sequence[IntTerms], n: int, i: int) -> list[IntTerms]:
-    """Generators of <polys> : x_i^oo in n variables, by Bayer's method (module docstring)."""
+def saturate_by_variable(
+    polys: Sequence[IntTerms], n: int, i: int, homogenizer_first: bool = False
+) -> list[IntTerms]:
+    """Generators of <polys> : x_i^oo in n variables, by Bayer's method (module docstring).
+
+    Only x_i smallest in degrevlex matters to the method. The order is x_0 .. x_(n-1), the homogenizer, x_i; with
+    `homogenizer_first`, the homogenizer, x_(n-1) .. x_0, x_i, which halves the time of a closure's step (on the
+    family strata of (2, 1/2, -1/2, -2) saturated by one coordinate: 0.04-0.08 s against 0.09-0.19 s) and makes
+    that of members (the new variable w = g) ten times longer on one stratum there.
+    """
     hom = []
     for d in polys:
         deg = max(sum(m) for m in d)
         hom.append({m + (deg - sum(m),): c for m, c in d.items()})
-    order = [j for j in range(n + 1) if j != i] + [i]  # x_i smallest in degrevlex; the homogenizer is n
+    others = [j for j in range(n + 1) if j != i]  # the homogenizer is n
+    order = ([n] + others[-2::-1] if homogenizer_first else others) + [i]
     ctx = flint_context(tuple(f"_v{j}" for j in order))
     gens = [ctx.from_dict({tuple(m[j] for j in order): c for m, c in d.items()}) for d in hom]
     out = []
@@ -125,11 +134,13 @@ def saturate_by_variable(polys: Sequence[IntTerms], n: int, i: int) -> list[IntT
     return out
 
 
-def saturation(polys: Sequence[IntTerms], n: int, variables: Sequence[int]) -> list[IntTerms]:
-    """<polys> : (prod of the given variables)^oo, one variable at a time."""
+def saturation(
+    polys: Sequence[IntTerms], n: int, variables: Sequence[int], homogenizer_first: bool = False
+) -> list[IntTerms]:
+    """<polys> : (prod of the given variables)^oo, one variable at a time (saturate_by_variable)."""
     out = list(polys)
     for i in variables:
-        out = saturate_by_variable(out, n, i)
+        out = saturate_by_variable(out, n, i, homogenizer_first)
     return out
 
 
@@ -245,18 +256,23 @@ def separate(system: System, rng: random.Random, nonzero: bool = False) -> Separ
     return Separation(tuple(points), tuple(undecided), families, n_members)
 
 
-def closure(system: System, zero: tuple[int, ...]) -> tuple[Polynomial, ...]:
-    """Equations of the Zariski closure of the stratum `zero` of V(system), in all of its variables.
+def closure(
+    system: System, zero: tuple[int, ...], near: tuple[int, ...] | None = None
+) -> tuple[Polynomial, ...]:
+    """Equations of the Zariski closure of the stratum `zero` of V(system), in all of its variables; with `near`,
+    of the closure of V(system, x_S = 0) minus the hyperplanes x_j = 0 for j in `near` only (which holds it).
 
     The stratum is V(system, x_S = 0) minus the hyperplanes x_j = 0 (j not in S): its closure is cut out by
-    x_S and the stratum's equations saturated by every nonzero coordinate (CLO 4.4, Theorem 10).
+    x_S and the stratum's equations saturated by every nonzero coordinate (CLO 4.4, Theorem 10); with `near`,
+    saturated by those coordinates only (groebner.families tests points with x_near = 0 on it).
     """
     n = system.nvars
     zs = set(zero)
     keep = [i for i in range(n) if i not in zs]
+    by = range(len(keep)) if near is None else [keep.index(i) for i in near]
     polys = [_int_terms(g) for g in (restricted(f, zero, keep) for f in system.equations) if not g.is_zero]
     out = []
-    for d in saturation(polys, len(keep), range(len(keep))):
+    for d in saturation(polys, len(keep), by, homogenizer_first=True):
         terms = {}
         for m, c in d.items():
             full = [0] * n

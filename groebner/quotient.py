@@ -271,3 +271,21 @@ def lift(Q: Quotient, point: ExactPoint) -> list[ExactPoint]:
             x = [flint.acb(v.real) for v in x]
         out.append(ExactPoint(tuple(x), point.multiplicity, real))
     return out
+
+
+def invariant_coordinates(Q: Quotient, x: Sequence[flint.acb]) -> tuple[flint.acb, ...]:
+    """(y, z, r) of a point x of the stratum, the inverse of `lift` up to H: y_j = x_b prod_i x_i^W_ji over the
+    pivots, z = (free pivots)^2, r = x_q / x_p."""
+    L = Q.layout
+    piv = [x[p] for p in L.pivots]
+    y = []
+    for j, b in enumerate(L.bound):
+        value = piv[b]
+        for i in L.free:
+            e = L.basis_rows[j][i]
+            if e:
+                value = value * piv[i] ** e
+        y.append(value)
+    z = [piv[i] ** 2 for i in L.free]
+    r = [x[q] / x[p] for q, _, p in sorted(L.partners, key=lambda qrp: qrp[1])]
+    return tuple(y) + tuple(z) + tuple(r)

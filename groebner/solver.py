@@ -28,7 +28,7 @@ from groebner.evaluate import CompiledSystem
 from groebner.parametric import ParameterPoint
 from groebner.solutions import Component, Solutions
 from groebner.stratified import solve_exactly
-from groebner.symmetry import SignGroup, Signs
+from groebner.symmetry import Permutation, SignGroup, Signs, is_permutation_symmetry
 from groebner.system import System
 from groebner.whole import solve_whole
 
@@ -44,6 +44,7 @@ def solve(
     split_seconds: float = 60.0,
     pairs: Sequence[tuple[int, int]] | None = None,
     family: ParameterPoint | None = None,
+    permutations: Sequence[Permutation] = (),
 ) -> Solutions:
     """All solutions of a polynomial system over Q, each certified, with a proof of completeness when it holds.
 
@@ -52,7 +53,9 @@ def solve(
     method. Positive-dimensional solution sets are split by zero pattern (groebner.decompose): the
     finite branches are solved and certified, the others are returned as components. With `family` (the
     system as a parametric family at a point, groebner.parametric) the strata its eliminants prove empty
-    there are not solved.
+    there are not solved. `permutations` are symmetries that rename the coordinates (groebner.symmetry.Permutation;
+    each checked exactly, like the sign symmetries): on the exact route a stratum or closure one maps another onto
+    is the other renamed, not computed again.
 
     >>> import sympy
     >>> x, y = sympy.symbols("x y")
@@ -64,12 +67,17 @@ def solve(
     """
     progress = progress or (lambda f: None)
     group = SignGroup.generated_by(system, list(symmetries))
+    for perm in permutations:
+        if not is_permutation_symmetry(system, tuple(perm)):
+            raise ValueError(f"{tuple(perm)} is not a permutation symmetry of the system")
     square = len(system.equations) == system.nvars
     compiled = CompiledSystem.of(system) if square else None
     rng = random.Random(seed)
     if pairs is not None and compiled is not None:  # 1. exactly, stratum by stratum
         empty = family.empty_strata(system) if family is not None else frozenset()
-        return solve_exactly(system, compiled, group, pairs, rng, progress, empty)
+        return solve_exactly(
+            system, compiled, group, pairs, rng, progress, empty, tuple(map(tuple, permutations))
+        )
     gb = groebner_basis(system)  # 2. by the whole ideal's basis
     progress(0.3)
     if gb.is_unit:

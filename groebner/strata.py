@@ -17,6 +17,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Iterator, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from functools import lru_cache
 from typing import TypeVar
 
@@ -37,6 +38,7 @@ from groebner.linear import (
     substitute_back,
 )
 from groebner.quotient import F2Vector, Quotient, lift, quotient, sign_symmetries
+from groebner.symmetry import Permutation
 from groebner.system import Polynomial, System, restricted, saturated
 
 WORKING_BITS = 256
@@ -213,12 +215,40 @@ def inconsistent(system: System) -> bool:
 
 
 def _plain(Q: Quotient, target: float = 1e-30) -> tuple[list[ExactPoint], int] | int:
-    """The quotient system saturated by all its variables, without elimination; its dimension if not finite."""
+    """The quotient system on the torus (`on_torus`), without elimination; its dimension if not finite."""
     try:
-        sol = solve_zero_dimensional(Q.system, nvars=Q.base.nvars, nonzero=True, target=target)
+        sol = solve_zero_dimensional(on_torus(Q.base), nvars=Q.base.nvars, nonzero=True, target=target)
     except NotZeroDimensional as exc:
         return exc.dimension
     return list(sol.points), sol.degree
+
+
+NONZERO_TRIAL = (60, 30, 300)
+"""Limits of the Buchberger run that proves a coordinate nonzero on V(base) (basis length, polynomial length,
+coefficient bits): on the torus stratum of a mirrored point, (2, 1/2, -1/2, -2), they prove 6 of its 12 quotient
+coordinates nonzero in 3 ms each, as a complete basis does."""
+
+
+@lru_cache(maxsize=256)
+def on_torus(base: System) -> System:
+    """base and t prod x_j = 1 over the coordinates x_j not proven nonzero on V(base): the ideal of saturated(base).
+
+    Where 1 is in base + <x_j>, x_j is a unit modulo base, so base : x_j^oo = base and the coordinate needs no
+    saturation (CLO 4.4): Q[x, t] / this ideal is Q[x] / base localised at the same product. The product's degree
+    drives the basis: on the torus stratum of (2, 1/2, -1/2, -2), a family of dimension 2, 0.35 s against 2.0 s.
+    Each proof is a short Buchberger run (NONZERO_TRIAL): a coordinate it does not prove nonzero is kept, which is
+    sound either way.
+    """
+    n = base.nvars
+    unit = [tuple(int(j == i) for j in range(n)) for i in range(n)]
+    free = [
+        i
+        for i in range(n)
+        if not unit_within(base.add(Polynomial.from_terms({unit[i]: Fraction(1)})), NONZERO_TRIAL)
+    ]
+    product = tuple(int(j in free) for j in range(n)) + (1,)
+    t_sat = Polynomial.from_terms({product: Fraction(1), (0,) * (n + 1): Fraction(-1)})
+    return base.with_variable("_t").add(t_sat)
 
 
 def _bits_of(p: ExactPoint) -> int:
@@ -359,6 +389,8 @@ def forget() -> None:
         _STATES.clear()
         _TRIAL_FAILED.clear()
     representation.cache_clear()
+    groebner_basis.cache_clear()
+    on_torus.cache_clear()
 
 
 def _kept(key: _Key, solve: Callable[[], Found]) -> Found:
@@ -395,7 +427,7 @@ def _lifted(Q: Quotient, qpoints: Sequence[ExactPoint]) -> tuple[ExactPoint, ...
 def _family_stratum(Q: Quotient, zero: tuple[int, ...], dimension: int, rng: random.Random) -> Stratum:
     """A stratum with a family: its isolated candidates separated from the family pieces (groebner.isolated)."""
     try:
-        sep = separate(Q.system, rng, nonzero=True)
+        sep = separate(on_torus(Q.base), rng, nonzero=True)
     except (TooManyPieces, NotZeroDimensional, ArithmeticError):
         return Stratum(zero, (), None, dimension, separated=False)
     n = Q.base.nvars
@@ -410,24 +442,77 @@ def solve_by_strata(
     rng: random.Random | None = None,
     progress: Callable[[float], None] | None = None,
     proven_empty: frozenset[tuple[int, ...]] = frozenset(),
+    permutations: Sequence[Permutation] = (),
 ) -> list[Stratum]:
     """Every nonempty stratum of the system, each solved exactly (or marked not finite); the patterns in
-    `proven_empty` (proven empty by the caller, e.g. groebner.parametric) are passed over.
+    `proven_empty` (proven empty by the caller, e.g. groebner.parametric) are passed over. `permutations` are
+    verified symmetries of the system that rename its coordinates (groebner.symmetry.is_permutation_symmetry): a
+    stratum that one maps an earlier stratum onto is that stratum renamed (`renamed`), not solved again.
 
     >>> import sympy
     >>> x, y = sympy.symbols("x y")
     >>> [(s.zero, len(s.points)) for s in solve_by_strata(System.from_sympy([x * y, x + y - 1], [x, y]))]
+    [((0,), 1), ((1,), 1)]
+    >>> [(s.zero, len(s.points)) for s in solve_by_strata(System.from_sympy([x * y, x + y - 1], [x, y]), permutations=[(1, 0)])]
     [((0,), 1), ((1,), 1)]
     """
     rng = rng or random.Random(20261214)
     progress = progress or (lambda f: None)
     group = sign_symmetries(system, pairs)
     patterns = list(zero_patterns(system))
-    out = []
+    inverses = [tuple(sorted(range(len(perm)), key=lambda j: perm[j])) for perm in permutations]
+    met: dict[tuple[int, ...], Stratum | None] = {}  # every pattern so far: its stratum, None when empty
     for k, zero in enumerate(patterns):
-        if zero not in proven_empty:
+        source = next(
+            (
+                (perm, z)
+                for perm, inv in zip(permutations, inverses)
+                if (z := renamed_pattern(zero, inv)) in met
+            ),
+            None,
+        )
+        if source is not None:
+            perm, z = source
+            before = met[z]
+            met[zero] = None if before is None else renamed(before, perm)
+        elif zero in proven_empty:
+            met[zero] = None
+        else:
             st = solve_stratum(system, zero, rng, pairs, group)
-            if st.dimension > 0 or st.points:
-                out.append(st)
+            met[zero] = st if st.dimension > 0 or st.points else None
         progress((k + 1) / len(patterns))
-    return out
+    return [st for st in met.values() if st is not None]
+
+
+def renamed_pattern(zero: tuple[int, ...], perm: Permutation) -> tuple[int, ...]:
+    """The zero pattern of the renamed points (groebner.symmetry.Permutation)."""
+    return tuple(sorted(perm[j] for j in zero))
+
+
+def renamed(st: Stratum, perm: Permutation) -> Stratum:
+    """The stratum that a permutation symmetry maps st onto: its points and boxes with their coordinates renamed,
+    in the same order (each block of |H| points, one orbit of the sign group, stays one orbit: a permutation
+    symmetry maps the sign group's orbits onto orbits)."""
+
+    def moved(values: Sequence) -> tuple:
+        out = list(values)
+        for j, v in enumerate(values):
+            out[perm[j]] = v
+        return tuple(out)
+
+    points = tuple(ExactPoint(moved(p.values), p.multiplicity, p.real) for p in st.points)
+    zero = renamed_pattern(st.zero, perm)
+    boxes = None
+    if st.boxes is not None:
+        boxes = tuple(
+            CertifiedPoint(
+                moved(b.midpoint),
+                moved(b.radius),
+                b.real,
+                renamed_pattern(b.zeros, perm),
+                b.orbit,
+                b.multiplicity,
+            )
+            for b in st.boxes
+        )
+    return Stratum(zero, points, st.degree, st.dimension, st.undecided, st.separated, boxes)

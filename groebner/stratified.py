@@ -22,7 +22,7 @@ from groebner.multiplicities import basis_multiplicities, local_multiplicities
 from groebner.orbits import orbits
 from groebner.quotient import sign_symmetries
 from groebner.solutions import Component, Solutions, ordered
-from groebner.strata import solve_by_strata, solve_stratum
+from groebner.strata import Stratum, renamed, renamed_pattern, solve_by_strata, solve_stratum
 
 TARGET = 1e-30
 """Relative radius of the exact solutions' balls on the first pass."""
@@ -30,10 +30,18 @@ TIGHTER = 3
 """Passes that square the target (1e-60, 1e-120, 1e-240) for strata whose simple points the Jacobian left undecided."""
 
 
-def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset()) -> Solutions:
-    """The exact stratified method; strata that are not finite are families, described by their equations."""
+def solve_exactly(
+    system, compiled, group, pairs, rng, progress, empty=frozenset(), permutations=()
+) -> Solutions:
+    """The exact stratified method; strata that are not finite are families, described by their equations.
+    `permutations` (verified permutation symmetries) spare the strata and closures they map onto others."""
     strata = solve_by_strata(
-        system, pairs=pairs, rng=rng, progress=lambda f: progress(0.9 * f), proven_empty=empty
+        system,
+        pairs=pairs,
+        rng=rng,
+        progress=lambda f: progress(0.9 * f),
+        proven_empty=empty,
+        permutations=permutations,
     )
     families = _families(system, strata)
     points, exact, doubt, where = _collected(strata)
@@ -51,8 +59,12 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
         target = target * target
         if sign_group is None:
             sign_group = sign_symmetries(system, pairs)
+        tightened: list[int] = []
         for s in sorted(doubtful):
-            strata[s] = solve_stratum(system, strata[s].zero, rng, pairs, sign_group, target=target)
+            strata[s] = _renamed_from(strata, s, tightened, permutations) or solve_stratum(
+                system, strata[s].zero, rng, pairs, sign_group, target=target
+            )
+            tightened.append(s)
         points, exact, doubt, where = _collected(strata)
         orbit = orbits(points, group)
         simple = _simple_orbits(compiled, exact, orbit, target)
@@ -66,8 +78,10 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
         )
     isolated_complete = None
     if families:
+        if sign_group is None:
+            sign_group = sign_symmetries(system, pairs)
         keep, more, isolated_complete = isolated_beside_families(
-            system, strata, points, exact, where, orbit, simple, doubt
+            system, strata, points, exact, where, orbit, simple, doubt, pairs, sign_group, permutations
         )
         points, orbit = [points[i] for i in keep], [orbit[i] for i in keep]
         notes += more
@@ -98,6 +112,15 @@ def solve_exactly(system, compiled, group, pairs, rng, progress, empty=frozenset
     )
     check(result, group)
     return result
+
+
+def _renamed_from(strata, s, sources, permutations) -> Stratum | None:
+    """Stratum s as one of `sources` renamed by a permutation symmetry mapping it onto s, if one does."""
+    for t in sources:
+        for perm in permutations:
+            if renamed_pattern(strata[t].zero, perm) == strata[s].zero:
+                return renamed(strata[t], perm)
+    return None
 
 
 def _families(system, strata) -> list[Component]:

@@ -66,3 +66,35 @@ class SignGroup:
     def orbit(self, x: np.ndarray) -> list[np.ndarray]:
         """The images of x under the group (with repetitions when x has zero coordinates)."""
         return [np.asarray(s) * x for s in self.elements]
+
+
+Permutation = tuple[int, ...]
+"""x -> y with y[perm[j]] = x[j]: coordinate j of a solution becomes coordinate perm[j] of another."""
+
+
+def permuted(f: Polynomial, perm: Permutation) -> Polynomial:
+    """f with x_j renamed x_perm[j]: f(x) = permuted(f)(y) for y[perm[j]] = x[j]."""
+    out = {}
+    for m, c in f.terms:
+        image = [0] * len(m)
+        for j, e in enumerate(m):
+            image[perm[j]] = e
+        out[tuple(image)] = c
+    return Polynomial.from_terms(out)
+
+
+def _normalised(f: Polynomial) -> Polynomial:
+    """f divided by the coefficient of its first term: equal for equations that are multiples of one another."""
+    f = Polynomial.from_terms(dict(f.terms))  # its terms in their sorted order
+    lead = f.terms[0][1]
+    return Polynomial(tuple((m, c / lead) for m, c in f.terms))
+
+
+def is_permutation_symmetry(system: System, perm: Permutation) -> bool:
+    """Exact check that the renaming maps every equation to a nonzero multiple of an equation: the ideal onto
+    itself, hence solutions to solutions (with their multiplicities)."""
+    n = system.nvars
+    if sorted(perm) != list(range(n)):
+        return False
+    equations = {_normalised(f) for f in system.equations if f.terms}
+    return all(_normalised(permuted(f, perm)) in equations for f in system.equations if f.terms)

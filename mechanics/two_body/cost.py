@@ -14,6 +14,8 @@ measured on the 2-core build machine, which was loaded (load average 5-8: wall t
 | K = 0 (576 equilibria) | 0.41 s |
 | D3_i = 0 (axisymmetric, gauge slice) | 0.21 s |
 | m1 m2 = 1 (two family strata, 464 isolated real) | 0.41 s |
+| m1 m2 = 1 or n1 n2 = 1 with m1 = -n2 (three family strata) | 3.5 x generic (issue 29: was 8 x) |
+| m1 m2 = 1, n1 n2 = 1, m1 = -n2 (mirrored bodies, 13-14 family strata) | 6 x generic (issue 29: was 200-800 x) |
 | D1_i = 0 (deg I computed for the multiplicities) | 2.1 s |
 
 The figures below are the model's seconds, a margin of about 4x over the CPU times above; the service turns them into
@@ -52,6 +54,15 @@ FAMILY_SECONDS = 8.0
 FAMILY_CONDITION_SECONDS = 3.0
 """m1 m2 = 1 and the like: two family strata beside the isolated ones, about 1.4 x a generic solve (measured on the
 build machine against the generic point, e.g. m = (2, 1/2), n = (1/3, 5/7): 1.29 s against 0.86-0.99 s)."""
+MIRRORED_FAMILY_SECONDS = 7.0
+"""A family condition with m1 = -n2 or m2 = -n1 (D1_1 = -D2_2 or D2_1 = -D1_2): three family strata, one of them
+reaching many strata with singular points (each tested against its closure, groebner.families), about 3.5 x a
+generic solve (bench/points.py, classes "m1m2=1, m1=-n2" and "n1n2=1, m1=-n2")."""
+MIRROR_DOUBLE_FAMILY_SECONDS = 9.0
+"""m1 m2 = 1 and n1 n2 = 1 with the bodies mirrored (m1 = -n2, so m2 = -n1: the symmetry two_body.system.MIRROR):
+13 or 14 family strata, one of dimension 2 at (2, 1/2, -1/2, -2); the mirror halves the work (strata and closures
+renamed), which still leaves about 6 x a generic solve (bench/points.py, class "both, m1=-n2 (mirror)"); capped
+below the default synchronous budget of 10 s, a margin of about 2.5 x over its CPU time where the generic has 4 x."""
 
 
 def equal_effective_moments(c: TwoBodyCoefficients) -> tuple[int, ...]:
@@ -82,11 +93,22 @@ def family_conditions(c: TwoBodyCoefficients) -> tuple[str, ...]:
     return tuple(found)
 
 
+def mirrored(c: TwoBodyCoefficients) -> tuple[str, ...]:
+    """Which of m1 = -n2 (D1_1 = -D2_2) and m2 = -n1 (D2_1 = -D1_2) hold: one body's D1 against the other's D2."""
+    found = []
+    if c.D1[0] == -c.D2[1]:
+        found.append("m1 = -n2")
+    if c.D2[0] == -c.D1[1]:
+        found.append("m2 = -n1")
+    return tuple(found)
+
+
 def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
     """The expected wall time of solving (2.1)-(2.2) at `c`: the first case that applies decides it.
 
     A body with D1 = 0 or D2 = 0 keeps a family even on the gauge slice; otherwise an axisymmetric
-    body sends the solve to the slice (cheap even at m1 m2 = 1); then the family conditions; then K = 0.
+    body sends the solve to the slice (cheap even at m1 m2 = 1); then the family conditions, dearer with mirrored
+    bodies (`mirrored`); then K = 0.
     """
     stiff = equal_effective_moments(c)
     if stiff:
@@ -97,6 +119,13 @@ def two_body_cost(c: TwoBodyCoefficients) -> SolveCost:
         bodies = " and ".join(f"body {i}" for i in free)
         return SolveCost(AXISYMMETRIC_SECONDS, f"{bodies} axisymmetric (D3 = 0, solved on a gauge slice)")
     families = family_conditions(c)
+    mirror = mirrored(c)
+    if families and mirror:
+        both = {"m1 m2 = 1", "n1 n2 = 1"} <= set(families) and len(mirror) == 2
+        seconds = MIRROR_DOUBLE_FAMILY_SECONDS if both else MIRRORED_FAMILY_SECONDS
+        return SolveCost(
+            seconds, f"{' and '.join(families + mirror)} (families of equilibria, mirrored bodies)"
+        )
     if families:
         return SolveCost(FAMILY_CONDITION_SECONDS, f"{' and '.join(families)} (families of equilibria)")
     if c.K == 0:

@@ -23,6 +23,7 @@ from mechanics.two_body.system import (
     COLUMN_PAIRS,
     SIGN_GENERATORS,
     VARIABLES,
+    permutation_symmetries,
     two_body_system,
 )
 
@@ -109,6 +110,7 @@ def solve_two_body(
         split_seconds=30.0,
         pairs=COLUMN_PAIRS,
         family=family_point(c),
+        permutations=permutation_symmetries(c),
     )
     notes = list(result.notes)
     return TwoBodyEquilibria(

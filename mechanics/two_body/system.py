@@ -29,6 +29,18 @@ COLUMN_PAIRS = ((0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11))
 """(x2n, x3n) for each body and axis: the symmetries negate a column's two entries together (groebner.quotient)."""
 
 
+MIRROR = (6, 8, 7, 9, 11, 10, 0, 2, 1, 3, 5, 4)
+"""The bodies exchanged, columns y and z swapped: a2n -> b2s(n), a3n -> b3s(n), b likewise, s = (x)(y z), as a
+groebner.symmetry.Permutation of VARIABLES. With D1_1 = -D2_2 and D2_1 = -D1_2 (m1 = -n2, m2 = -n1) it maps (2.1):
+body 1's second equation onto minus body 2's third, its third onto minus body 2's second, its first onto
+-D3_1 / D3_2 = -1 times body 2's first (D3_1 = D1_2 + D2_2 = -D3_2), and the rows' orthonormality onto itself."""
+
+
+def permutation_symmetries(c: TwoBodyCoefficients) -> tuple[tuple[int, ...], ...]:
+    """The renamings of the unknowns that map (2.1)-(2.2) at c onto itself: MIRROR when the bodies mirror each other."""
+    return (MIRROR,) if c.D1[0] == -c.D2[1] and c.D2[0] == -c.D1[1] else ()
+
+
 def body_equations(x: list, y21, y31, D1, D2, D3, K) -> list:
     """(2.1) multiplied out for one body, x = (x21..x33), partner (y21, y31); then (2.2)."""
     x21, x22, x23, x31, x32, x33 = x

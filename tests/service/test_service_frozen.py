@@ -1,6 +1,7 @@
-"""A hostile solve cannot freeze the server: a real `orbeq serve`, the slowest two-body request we know.
+"""A hostile solve cannot freeze the server: a real `orbeq serve`, the slowest admitted request we know.
 
-Such a solve holds the GIL inside FLINT for half a minute. Computed in a child process, it leaves the server free:
+Such a solve holds both cores (compiled path tracking, certification in FLINT) for minutes. Computed in a child
+process, it leaves the server free:
 `/healthz` answers within 1 s all along; the synchronous request is killed at its limit (413); as a job it
 survives `kill -9` of the server only as a job row (its child dies with the server), runs again after the
 restart without freezing the new server, and is killed at once when cancelled. A client that disconnects
@@ -22,13 +23,31 @@ from servers import poll_job, running_server, server_env
 BIG = "12345678901234567890123456789012345678901234567890123456"
 
 
-PATH = "/v1/two-body/equilibria"
-HOSTILE = {"dimensionless": {"m1": "2", "m2": "1/2", "n1": "-1/2", "n2": "-2", "coupling_sign": 1}}
-"""m1 m2 = 1 and n1 n2 = 1 at once, with m1 = -n2 (the two bodies mirror each other): 25 s of CPU, 35 s wall here,
-against 0.2-0.5 s for a generic point (issue 29's slow class; its cost model says 3 s, so it is admitted). Until
-this session the hostile input was two seed-001 bodies as a chain with 60-digit rationals, whose whole-ideal basis
-ran for minutes; chains of that geometry now go to the two-body engine and are answered in a second. When this
-class is made fast too, the test needs the next slowest admitted input."""
+PATH = "/v1/chain/equilibria"
+HOSTILE = {
+    "bodies": [
+        {
+            "mass": 7,
+            "inertia_tensor": [[5, "1/2", 0], ["1/2", 6, "1/3"], [0, "1/3", 7]],
+            "next": ["1/2", "1/3", "-1/4"],
+        },
+        {
+            "mass": 3,
+            "inertia_tensor": [[4, 0, "1/5"], [0, 5, "-1/3"], ["1/5", "-1/3", 6]],
+            "prev": ["-1/3", "1/5", "1/2"],
+            "next": ["2/3", "-1/2", "1/7"],
+        },
+        {
+            "mass": 2,
+            "inertia_tensor": [[3, "1/4", 0], ["1/4", 4, 0], [0, 0, "9/2"]],
+            "prev": ["-1/2", "1/4", "1/3"],
+        },
+    ]
+}
+"""A spatial chain of three in general position: 9 728 paths from the kept start and certification in acb, minutes
+of work (mechanics.chain.cost: 1500 s). Until session 14 the hostile input was the two-body mirror class (m1 m2 =
+n1 n2 = 1, m1 = -n2: 35 s), before that two seed-001 bodies with 60-digit rationals; both are answered in about a
+second now. When this one is made fast, the test needs the next slowest admitted input."""
 
 
 def healthz_seconds(url: str) -> float:
