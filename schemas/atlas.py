@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
+from pydantic.json_schema import JsonDict
 
 from schemas.chain import ChainRequest, check_chain_sweep
 from schemas.common import HingedBodyIn, Strict
@@ -13,7 +14,7 @@ from schemas.exact import Exact
 MAX_POINTS = 10_000
 """Largest grid (a 100 x 100 atlas); larger ones are refused with a message."""
 
-EXAMPLE = {
+EXAMPLE: JsonDict = {
     "model": "rigid-body",
     "fixed": {"A": 30, "C": 50},
     "sweep": [{"name": "B", "from": 25, "to": 55, "steps": 7}],
@@ -21,7 +22,7 @@ EXAMPLE = {
 }
 """One body, B swept across A and C: the counts change where two moments are equal (families), about 1 s."""
 
-PHYSICAL_EXAMPLE = {
+PHYSICAL_EXAMPLE: JsonDict = {
     "model": "two-body",
     "base": {
         "body1": {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 1},

@@ -9,9 +9,12 @@ X, Y, Z and columns x, y, z of the body. Seed 001's bodies are `next: [a1, 0, 0]
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
+from pydantic.json_schema import JsonDict
 
 from mechanics.core.parameters import determinant, is_a_body, second_moment
 from schemas.common import (
@@ -37,9 +40,12 @@ from schemas.common import (
 from schemas.exact import Exact
 from schemas.figures import WHICH_DESCRIPTION, DrawingOptions, Which
 
+if TYPE_CHECKING:
+    from mechanics.chain.model import Tensor, Vector
+
 MAX_BODIES = 6
 
-WORKED_EXAMPLE = {
+WORKED_EXAMPLE: JsonDict = {
     "bodies": [
         {"mass": 1, "inertia": {"A": 1, "B": 2, "C": 2}, "next": [1, 0, 0]},
         {"mass": 1, "inertia": {"A": 1, "B": 2, "C": 2}, "prev": [-1, 0, 0]},
@@ -60,6 +66,12 @@ def physical_tensor(J: list[list[Fraction]]) -> str | None:
     if not is_a_body(J):
         return "inertia_tensor is not physical: tr(J)/2 I - J (the second moment of mass) must be positive semidefinite"
     return None
+
+
+def vector(v: Sequence[Fraction]) -> Vector:
+    """Three coordinates (a row of a 3 x 3 tensor, a hinge point) as a vector; the request checked the length."""
+    x, y, z = v
+    return (x, y, z)
 
 
 def has_equivalent_box(J: tuple[tuple[Fraction, ...], ...]) -> bool:
@@ -113,12 +125,23 @@ class ChainBodyIn(Strict):
                 raise ValueError(f"{name} must be a vector [x, y, z]")
         return self
 
-    def tensor(self) -> tuple[tuple[Fraction, ...], ...]:
+    def tensor(self) -> Tensor:
+        """The inertia tensor in body axes: the one given, or the diagonal of the principal moments."""
         if self.inertia_tensor is not None:
-            return tuple(tuple(row) for row in self.inertia_tensor)
+            a, b, c = (vector(row) for row in self.inertia_tensor)
+            return (a, b, c)
         i = self.inertia
+        if i is None:
+            raise ValueError("give exactly one of inertia (principal moments) and inertia_tensor")
         z = Fraction(0)
         return ((i.A, z, z), (z, i.B, z), (z, z, i.C))
+
+    def hinges(self) -> tuple[Vector | None, Vector | None]:
+        """The hinge points prev and next, body axes (None where the chain ends)."""
+        return (
+            None if self.prev is None else vector(self.prev),
+            None if self.next is None else vector(self.next),
+        )
 
 
 class ChainRequest(Strict):
@@ -168,7 +191,7 @@ class ChainRequest(Strict):
             if b.inertia is not None:
                 out.update({f"{p}.inertia.{k}": getattr(b.inertia, k) for k in "ABC"})
             else:
-                J = b.inertia_tensor
+                J = b.tensor()
                 out.update({f"{p}.inertia_tensor[{a}][{c}]": J[a][c] for a in range(3) for c in range(a, 3)})
             for name in ("prev", "next"):
                 v = getattr(b, name)

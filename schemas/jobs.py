@@ -60,5 +60,10 @@ class JobStatus(BaseModel):
         "that have an estimate (two-body, chain, atlas). A request over the job time limit, or out of every "
         "engine's reach, is refused at submit (413) with the reason.",
     )
+    from_store: bool = Field(
+        default=False,
+        description="true when the job is done with the stored answer to the same request (asked before, of the "
+        "same code): nothing was computed for it",
+    )
     created: float = Field(description="Unix time of submission.")
     updated: float = Field(description="Unix time of the last change.")

@@ -6,6 +6,7 @@ from fractions import Fraction
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic.json_schema import JsonDict
 
 from schemas.exact import Exact
 
@@ -27,11 +28,11 @@ ALPHA_DESCRIPTION = (
     "A (= B); 0 < alpha <= 2 (a rigid body has C <= A + B = 2 A); alpha = 1 is a sphere-like body"
 )
 
-EXAMPLE = {"alpha": "6/5", "eccentricity": "0.1"}
+EXAMPLE: JsonDict = {"alpha": "6/5", "eccentricity": "0.1"}
 """C = 1.2 A on an orbit of eccentricity 0.1, beta = -1 (the default): region III of Figure 1, stable in the first
 approximation and for most initial conditions (alpha = 1 itself lies on a resonance line, a boundary)."""
 
-CHART_EXAMPLE = {"e_max": "0.5", "e_points": 20, "alpha_points": 20}
+CHART_EXAMPLE: JsonDict = {"e_max": "0.5", "e_points": 20, "alpha_points": 20}
 """A coarse chart (20 x 20 points, about 3 s): eccentricity 0 to 0.5, alpha 0.8 to 2."""
 
 

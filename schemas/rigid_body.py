@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
+from pydantic.json_schema import JsonDict
 
 from schemas.common import (
     DIRECTION_COSINES,
@@ -20,7 +21,7 @@ from schemas.common import (
     Strict,
 )
 
-EXAMPLE = {"inertia": {"A": 30, "B": 40, "C": 50}}
+EXAMPLE: JsonDict = {"inertia": {"A": 30, "B": 40, "C": 50}}
 """Distinct moments: 24 equilibria, 4 of them energy-stable (SPEC.md)."""
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic.json_schema import JsonDict
 
 from schemas.common import (
     QUATERNION,
@@ -18,8 +19,8 @@ from schemas.common import (
 )
 from schemas.exact import Exact
 
-ROD = {"A": 0, "B": 1, "C": 1}
-EXAMPLE = {
+ROD: JsonDict = {"A": 0, "B": 1, "C": 1}
+EXAMPLE: JsonDict = {
     "body1": {"mass": 1, "inertia": ROD, "hinge": 1},
     "body2": {"mass": 1, "inertia": ROD, "hinge": -1},
     "body3": {"mass": 1, "inertia": ROD, "hinges": [-1, 1]},

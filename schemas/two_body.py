@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, model_validator
+from pydantic.json_schema import JsonDict
 
 from schemas.common import (
     DIRECTION_COSINES,
@@ -27,16 +28,15 @@ from schemas.common import (
 )
 from schemas.exact import Exact
 
-PHYSICAL_EXAMPLE = {
-    "body1": {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 1},
-    "body2": {"mass": 10, "inertia": {"A": 2, "B": 12, "C": 13}, "hinge": -2},
-}
+SATELLITE: JsonDict = {"mass": 100, "inertia": {"A": 30, "B": 40, "C": 50}, "hinge": 1}
+STABILISER: JsonDict = {"mass": 10, "inertia": {"A": 2, "B": 12, "C": 13}, "hinge": -2}
+PHYSICAL_EXAMPLE: JsonDict = {"body1": SATELLITE, "body2": STABILISER}
 """A 100 kg satellite and a 10 kg stabiliser hinged 1 m and 2 m from their centres on their x axes (about 1 s)."""
 
-DESIGNER_EXAMPLE = {
-    "body1": {**PHYSICAL_EXAMPLE["body1"], "shape": {"box": ["1.9", "1.5", "1.1"]}},
+DESIGNER_EXAMPLE: JsonDict = {
+    "body1": {**SATELLITE, "shape": {"box": ["1.9", "1.5", "1.1"]}},
     "body2": {
-        **PHYSICAL_EXAMPLE["body2"],
+        **STABILISER,
         "shape": {"cylinder": {"radius": "0.4", "length": "3.6", "axis": "x"}},
     },
     "select": "stable",
@@ -44,7 +44,7 @@ DESIGNER_EXAMPLE = {
 }
 """The same two bodies with their outer shapes (a box bus, a cylindrical boom): only the stable, feasible equilibria."""
 
-DIMENSIONLESS_EXAMPLE = {
+DIMENSIONLESS_EXAMPLE: JsonDict = {
     "dimensionless": {"m1": "3/10", "m2": "-7/10", "n1": "1/2", "n2": "17/10", "coupling_sign": 1}
 }
 """SPEC.md's point: 480 real equilibria of 960 (verdicts need physical input: the kinetic energy is not fixed)."""
@@ -103,6 +103,12 @@ class TwoBodyRequest(Strict):
     )
     select: Select = Field("all", description=SELECT)
     feasible_only: StrictBool = Field(False, description=FEASIBLE_ONLY)
+
+    def bodies(self) -> tuple[TwoBodyBodyIn, TwoBodyBodyIn] | None:
+        """body1 and body2 of physical input (the validator lets through both or neither), None for dimensionless."""
+        if self.body1 is None or self.body2 is None:
+            return None
+        return self.body1, self.body2
 
     @model_validator(mode="after")
     def _one_form(self):

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import asyncio
-
 from fastapi import FastAPI
+
+from service.jobs.in_process import run_aside
 
 
 def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> tuple[int, list, bytes]:
@@ -25,4 +25,4 @@ def answer_in_child(app: FastAPI, path: str, body: bytes, content_type: str) -> 
         ]
         return response.status_code, headers, response.content
 
-    return asyncio.run(post())
+    return run_aside(post)

@@ -6,6 +6,9 @@ routes.two_body_figure used to share the route module's private helpers).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, SupportsFloat
+
 from mechanics.core.parameters import (
     HingedBody,
     Inertia,
@@ -14,6 +17,9 @@ from mechanics.core.parameters import (
     two_body_coefficients,
 )
 from schemas.two_body import TwoBodyRequest
+
+if TYPE_CHECKING:
+    from mechanics.drawing.spatial import Matrix, Vector
 
 
 def hinged_body(b) -> HingedBody:
@@ -34,3 +40,15 @@ def coefficients_of(req: TwoBodyRequest) -> TwoBodyCoefficients:
         d = req.dimensionless
         return dimensionless_coefficients(d.m1, d.m2, d.n1, d.n2, d.coupling_sign)
     return two_body_coefficients(hinged_body(req.body1), hinged_body(req.body2))
+
+
+def vector3(v: Sequence[SupportsFloat]) -> Vector:
+    """Three numbers of an answer or a request (a hinge point, a row of a matrix) as the drawing's vector."""
+    x, y, z = v
+    return (float(x), float(y), float(z))
+
+
+def matrix3(m: Sequence[Sequence[SupportsFloat]]) -> Matrix:
+    """A 3 x 3 matrix of an answer (a direction-cosine matrix, rows X, Y, Z) as the drawing's matrix."""
+    a, b, c = m
+    return (vector3(a), vector3(b), vector3(c))

@@ -1,9 +1,16 @@
-"""Library results -> response models (the one place that knows both)."""
+"""Library results -> response models (the one place that knows both).
+
+An equilibrium of an answer is validated in one call from plain values (`angles_fields`, `alignment_fields`,
+`matrix`, ...): its parts as models of their own, each validated apart, cost most of building a large answer (issue
+29). One verdict is one `Stability`, shared by the equilibria of its orbit.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 
@@ -16,8 +23,6 @@ from mechanics.core.orientation import Angles
 from mechanics.core.quaternion import quaternion
 from mechanics.core.scope import Scope
 from schemas.common import (
-    AlignmentOut,
-    AnglesOut,
     Certificate,
     CompletenessOut,
     FamilyOut,
@@ -40,8 +45,9 @@ EXACT_METHOD = (
 )
 
 
-def matrix(m: np.ndarray) -> list[list[float]]:
-    return [[float(v) + 0.0 for v in row] for row in m]
+def matrix(m) -> list[list[float]]:
+    """A 3 x 3 matrix as nested lists of floats, -0.0 written 0.0."""
+    return (np.asarray(m, dtype=float) + 0.0).tolist()
 
 
 def quaternion_out(R) -> list[float]:
@@ -49,16 +55,22 @@ def quaternion_out(R) -> list[float]:
     return list(quaternion(R))
 
 
-def angles_out(a: Angles) -> AnglesOut:
-    return AnglesOut(pitch=a.pitch, yaw=a.yaw, roll=a.roll)
+def angles_fields(a: Angles) -> dict[str, float]:
+    """Pitch, yaw and roll, the fields of an `AnglesOut`."""
+    return {"pitch": a.pitch, "yaw": a.yaw, "roll": a.roll}
 
 
-def alignment_out(a: Alignment) -> AlignmentOut:
-    return AlignmentOut(
-        case=a.case,
-        description=a.describe(),
-        axes={f"body{i}": [f"{o}||{b}" for o, b in pairs] for i, pairs in enumerate(a.axes, 1)},
-    )
+@lru_cache(maxsize=1024)
+def _alignment_text(a: Alignment) -> tuple[str, tuple[tuple[str, tuple[str, ...]], ...]]:
+    """An alignment's description and its pairs 'orbital||body' per body (few distinct ones per answer)."""
+    axes = tuple((f"body{i}", tuple(f"{o}||{b}" for o, b in pairs)) for i, pairs in enumerate(a.axes, 1))
+    return a.describe(), axes
+
+
+def alignment_fields(a: Alignment) -> dict[str, object]:
+    """The case, the description and the aligned pairs per body: the fields of an `AlignmentOut`."""
+    description, axes = _alignment_text(a)
+    return {"case": a.case, "description": description, "axes": dict(axes)}
 
 
 NOT_JUDGED = NotJudged("this model does not judge its families yet")
@@ -175,12 +187,18 @@ INTERPENETRATION = (
 )
 
 
+def _box(sides: list[float]) -> F.Box:
+    """The box of these full side lengths along x, y, z."""
+    a, b, c = sides
+    return F.Box((a / 2, b / 2, c / 2))
+
+
 def shape_of(shape, mass, A, B, C, principal_axes=None) -> tuple[F.Shape | None, ShapeOut]:
     """The library shape of a body (its request `shape`, else the equivalent box of its mass and principal moments
     A, B, C about `principal_axes`, the body axes when None), and how the answer reports it."""
     if shape is not None and shape.box is not None:
         sides = [float(v) for v in shape.box]
-        return F.Box(tuple(s / 2 for s in sides)), ShapeOut(kind="box", box=sides)  # type: ignore[arg-type]
+        return _box(sides), ShapeOut(kind="box", box=sides)
     if shape is not None and shape.cylinder is not None:
         c = shape.cylinder
         out = ShapeOut(
@@ -192,11 +210,11 @@ def shape_of(shape, mass, A, B, C, principal_axes=None) -> tuple[F.Shape | None,
         return None, ShapeOut(kind=None, note=NO_BOX)
     sides = [math.sqrt(float(s)) for s in squares]
     note = None if principal_axes is None else "sides along the principal axes of the inertia tensor"
-    return F.Box(tuple(s / 2 for s in sides)), ShapeOut(kind="equivalent box", box=sides, note=note)  # type: ignore[arg-type]
+    return _box(sides), ShapeOut(kind="equivalent box", box=sides, note=note)
 
 
 def feasibility_out(
-    shapes: list[ShapeOut], feasible: list[bool | None], feasible_only: bool
+    shapes: list[ShapeOut], feasible: Sequence[bool | None], feasible_only: bool
 ) -> FeasibilityOut:
     decided = all(s.kind is not None for s in shapes)
     return FeasibilityOut(
@@ -315,6 +333,10 @@ def stability_out(v, scope: Scope) -> Stability:
 
 
 def stabilities(verdicts, scope: Scope) -> list[Stability]:
-    """The response model of each verdict (a model's `verdicts`: one per equilibrium, shared within an orbit)."""
+    """The response model of each verdict (a model's `verdicts`: one per equilibrium, shared within an orbit): one
+    model per distinct verdict, shared as the verdict is."""
     out: dict[int, Stability] = {}
-    return [out.setdefault(id(v), stability_out(v, scope)) for v in verdicts]
+    for v in verdicts:
+        if id(v) not in out:
+            out[id(v)] = stability_out(v, scope)
+    return [out[id(v)] for v in verdicts]

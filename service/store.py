@@ -63,7 +63,8 @@ CREATE TABLE IF NOT EXISTS jobs (
     finished    REAL,
     run         TEXT,
     spent       REAL NOT NULL DEFAULT 0,
-    size        INTEGER NOT NULL DEFAULT 0
+    size        INTEGER NOT NULL DEFAULT 0,
+    from_store  INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state);
 CREATE TABLE IF NOT EXISTS results (
@@ -110,6 +111,8 @@ class Job:
     finished: float | None
     run: str | None = None
     spent: float = 0.0
+    from_store: bool = False
+    """Done with a stored answer to the same request (same code), not computed by this job."""
 
     @property
     def finished_ok(self) -> bool:
@@ -170,6 +173,7 @@ def _job(row: sqlite3.Row) -> Job:
         finished=row["finished"],
         run=row["run"],
         spent=row["spent"] if "spent" in row.keys() else 0.0,
+        from_store=bool(row["from_store"]) if "from_store" in row.keys() else False,
     )
 
 
@@ -210,6 +214,7 @@ _ADDED_COLUMNS = (
     ("run", "TEXT"),
     ("spent", "REAL NOT NULL DEFAULT 0"),
     ("size", "INTEGER NOT NULL DEFAULT 0"),
+    ("from_store", "INTEGER NOT NULL DEFAULT 0"),
 )
 """Columns of `jobs` that files of older versions lack (their `size` reads 0 until the job is written again)."""
 
@@ -304,7 +309,8 @@ class Store:
                         job_id = os.urandom(12).hex()
                         db.execute(
                             "INSERT INTO jobs (id, key, path, request, state, progress, status_code, result,"
-                            " created, updated, finished, size) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                            " created, updated, finished, size, from_store)"
+                            " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                             (
                                 job_id,
                                 key,
@@ -318,6 +324,7 @@ class Store:
                                 now,
                                 finished,
                                 size,
+                                result is not None,
                             ),
                         )
                     else:
@@ -325,8 +332,18 @@ class Store:
                         db.execute(
                             "UPDATE jobs SET state = ?, progress = ?, status_code = ?, result = ?, error = NULL,"
                             " attempts = 0, owner = NULL, lease_until = NULL, started = NULL, finished = ?,"
-                            " run = NULL, spent = 0, updated = ?, size = ? WHERE id = ?",
-                            (state, progress, status_code, result, finished, now, size, job_id),
+                            " run = NULL, spent = 0, updated = ?, size = ?, from_store = ? WHERE id = ?",
+                            (
+                                state,
+                                progress,
+                                status_code,
+                                result,
+                                finished,
+                                now,
+                                size,
+                                result is not None,
+                                job_id,
+                            ),
                         )
                     fresh = result is None
                     self._prune(db, keep=job_id)
@@ -515,8 +532,16 @@ class Store:
                 (percent, self._clock(), job_id, percent, run, run),
             )
 
-    def finish(self, job_id: str, status_code: int | None, body: Any, run: str | None = None) -> Job | None:
-        """Record the answer of the path: done on 2xx (the body is the result), failed otherwise.
+    def finish(
+        self,
+        job_id: str,
+        status_code: int | None,
+        body: Any,
+        run: str | None = None,
+        from_store: bool = False,
+    ) -> Job | None:
+        """Record the answer of the path: done on 2xx (the body is the result), failed otherwise; `from_store`: the
+        answer is a stored one, not computed by this job.
 
         `status_code` None: the run ended without an answer of the path (e.g. its time limit); `body` is the error.
         With `run`, only that run may finish the job; a finished job stays as it is. A result larger than the cap
@@ -535,7 +560,7 @@ class Store:
                 db.execute(
                     "UPDATE jobs SET state = ?, progress = CASE WHEN ? THEN 100 ELSE progress END,"
                     " status_code = ?, result = ?, error = ?, finished = ?, updated = ?, owner = NULL,"
-                    " lease_until = NULL, size = length(CAST(request AS BLOB)) + ?"
+                    " lease_until = NULL, size = length(CAST(request AS BLOB)) + ?, from_store = ?"
                     " WHERE id = ? AND state IN ('queued', 'running') AND (? IS NULL OR run = ?)",
                     (
                         "done" if ok else "failed",
@@ -546,6 +571,7 @@ class Store:
                         now,
                         now,
                         _text_bytes(result, error),
+                        ok and from_store,
                         job_id,
                         run,
                         run,

@@ -144,6 +144,7 @@ def execute_job(
     seconds = job_seconds - job.spent
     stopped: Cancelled | None = None
     status_code: int | None
+    from_store = False
     try:
         from service.atlas_runner import worker_scheduler
 
@@ -151,6 +152,7 @@ def execute_job(
         app = load_app(app_ref)
         key = answer_key(app, job.path, job.request)
         stored = _stored_answer(store, key)
+        from_store = stored is not None
         if stored is not None:
             status_code, body = 200, stored.json()
         else:
@@ -188,7 +190,7 @@ def execute_job(
     elif stopped is not None:
         final = store.get(job_id)  # cancelled or superseded: the store already says what the job is
     else:
-        final = store.finish(job_id, status_code, body, run=job.run)
+        final = store.finish(job_id, status_code, body, run=job.run, from_store=from_store)
     return final.state if final else "missing"
 
 

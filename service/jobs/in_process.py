@@ -5,13 +5,29 @@ from __future__ import annotations
 import asyncio
 import base64
 import json
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import httpx
 from fastapi import FastAPI
 
 from service.store import JSON_MEDIA_TYPE, is_json_media
+
+T = TypeVar("T")
+
+
+def run_aside(main: Callable[[], Awaitable[T]]) -> T:
+    """`asyncio.run(main())`, its result kept out of the main task. In the main thread (a forked child's is)
+    asyncio.run, restoring SIGINT, asks `signal.getsignal`, which formats the handler, the main task and so its
+    result with repr: a whole 2.7 MB answer twice, 0.05 s of CPU per request."""
+    kept: list[T] = []
+
+    async def run() -> None:
+        kept.append(await main())
+
+    asyncio.run(run())
+    return kept[0]
 
 
 @dataclass(frozen=True)
@@ -50,7 +66,7 @@ async def _post(app: FastAPI, path: str, request: Any) -> Answer:
 
 def answer_in_process(app: FastAPI, path: str, request: Any) -> Answer:
     """POST `request` to `path` of `app` without a network; runs in the calling thread's context."""
-    return asyncio.run(_post(app, path, request))
+    return run_aside(lambda: _post(app, path, request))
 
 
 def post_in_process(app: FastAPI, path: str, request: Any) -> tuple[int, Any]:

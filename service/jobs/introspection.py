@@ -8,6 +8,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 from starlette.routing import compile_path
 
 JOBS_PATH = "/v1/jobs"
@@ -17,7 +18,7 @@ def _post_routes(routes, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
     """(full path template, route) of every POST route, through included routers of any FastAPI version."""
     for route in routes:
         if isinstance(route, APIRoute):
-            if "POST" in route.methods:
+            if route.methods and "POST" in route.methods:
                 yield prefix + route.path, route
             continue
         inner = getattr(route, "original_router", None)
@@ -65,7 +66,7 @@ def body_model(route: APIRoute) -> type[BaseModel] | None:
     return None
 
 
-def validation_errors(route: APIRoute, request: Any) -> list[dict] | None:
+def validation_errors(route: APIRoute, request: Any) -> list[ErrorDetails] | None:
     """Field-level errors of `request` for the route's body model, None when it validates (or has none)."""
     model = body_model(route)
     if model is None:

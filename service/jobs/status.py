@@ -25,4 +25,5 @@ def job_status(job: Job, estimate: Estimate | None = None) -> JobStatus:
         created=job.created,
         updated=job.updated,
         estimate_seconds=None if estimate is None else round(estimate.seconds, 3),
+        from_store=job.from_store,
     )

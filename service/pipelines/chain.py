@@ -41,22 +41,17 @@ def model_of(req: ChainRequest) -> ChainModel:
     """The request as the library's exact description."""
     return ChainModel(
         tuple(
-            ChainBody(
-                mass=b.mass,
-                inertia=b.tensor(),
-                prev=tuple(b.prev) if b.prev is not None else None,
-                next=tuple(b.next) if b.next is not None else None,
-            )
+            ChainBody(mass=b.mass, inertia=b.tensor(), prev=b.hinges()[0], next=b.hinges()[1])
             for b in req.bodies
         ),
         planar=req.planar,
     )
 
 
-def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, object, np.ndarray]]:
+def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, ShapeOut, np.ndarray]]:
     """Each body's shape (given, or the equivalent box of its principal moments), how the answer reports it, and
     the frame of the shape's axes in the body's (the identity, or the principal axes of a full inertia tensor)."""
-    out = []
+    out: list[tuple[F.Shape | None, ShapeOut, np.ndarray]] = []
     for b in req.bodies:
         if b.inertia is not None or b.shape is not None:
             i = b.inertia
@@ -66,21 +61,28 @@ def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, object, np.ndarra
         if not has_equivalent_box(b.tensor()):
             out.append((None, ShapeOut(kind=None, note=P.NO_BOX), np.eye(3)))
             continue
-        J = np.array([[float(v) for v in row] for row in b.inertia_tensor], float)
-        moments, axes = np.linalg.eigh(J)
+        J = np.array([[float(v) for v in row] for row in b.tensor()], dtype=np.float64)
+        w, axes = np.linalg.eigh(J)
         if np.linalg.det(axes) < 0:
             axes[:, 2] = -axes[:, 2]
-        out.append((*P.shape_of(None, float(b.mass), *moments, principal_axes=axes), axes))
+        out.append((*P.shape_of(None, float(b.mass), w[0], w[1], w[2], principal_axes=axes), axes))
     return out
 
 
-def feasible_of(req: ChainRequest, shapes, equilibria) -> list[bool | None]:
+def _floats(v) -> list[float] | None:
+    return None if v is None else [float(x) for x in v]
+
+
+def feasible_of(
+    req: ChainRequest, shapes: list[tuple[F.Shape | None, ShapeOut, np.ndarray]], equilibria
+) -> list[bool | None]:
     """`feasible` of each equilibrium: every pair of bodies, placed by the hinge points from the first body on."""
-    if any(s is None for s, _, _ in shapes):
+    shape_list = [s for s, _, _ in shapes if s is not None]
+    if len(shape_list) < len(shapes):
         return [None] * len(equilibria)
-    prev = [b.prev for b in req.bodies]
-    nxt = [b.next for b in req.bodies]
-    shape_list, frames = [s for s, _, _ in shapes], [E for _, _, E in shapes]
+    prev = [_floats(b.prev) for b in req.bodies]
+    nxt = [_floats(b.next) for b in req.bodies]
+    frames = [E for _, _, E in shapes]
     return [F.feasible(F.chain_placed(shape_list, frames, e.matrices, prev, nxt)) for e in equilibria]
 
 
@@ -105,24 +107,28 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
     feasible = feasible_of(req, shapes, eqs)
     names = result.system.variables
     items = [
-        ChainEquilibriumOut(
-            direction_cosines=[P.matrix(R) for R in e.matrices],
-            radius=[P.matrix(r) for r in e.radii],
-            exact_zeros=[names[i] for i in e.point.zeros],
-            quaternion=[P.quaternion_out(R) for R in e.matrices],
-            alignment=P.alignment_out(e.alignment),
-            pitch=[math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
-            stability=v,
-            in_plane_stability=in_plane[k] if in_plane is not None else None,
-            feasible=f,
+        ChainEquilibriumOut.model_validate(
+            {
+                "direction_cosines": [P.matrix(R) for R in e.matrices],
+                "radius": [P.matrix(r) for r in e.radii],
+                "exact_zeros": [names[i] for i in e.point.zeros],
+                "quaternion": [P.quaternion_out(R) for R in e.matrices],
+                "alignment": P.alignment_fields(e.alignment),
+                "pitch": [math.atan2(R[0, 2], R[0, 0]) for R in e.matrices] if model.planar else None,
+                "stability": v,
+                "in_plane_stability": in_plane[k] if in_plane is not None else None,
+                "feasible": f,
+            }
         )
         for k, (e, v, f) in enumerate(zip(eqs, verdicts, feasible))
     ]
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
     fields = P.solution_fields(result, family_scope(model), len(items), len(listed), req.select)
-    judged = chain_family_judgements(result)
-    fields["families"] = [family_of(f, model, j) for f, j in zip(result.families, judged, strict=True)]
+    family_judgements = chain_family_judgements(result)
+    fields["families"] = [
+        family_of(f, model, j) for f, j in zip(result.families, family_judgements, strict=True)
+    ]
     return ChainResponse(
         bodies=model.n,
         planar=model.planar,

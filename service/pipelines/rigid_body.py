@@ -8,7 +8,7 @@ from mechanics.core.parameters import Inertia
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
 from mechanics.rigid_body.families import rigid_body_family_judgements
 from mechanics.rigid_body.verdicts import SCOPE, rigid_body_verdicts
-from schemas.rigid_body import BodyMatrix, RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
+from schemas.rigid_body import RigidBodyEquilibriumOut, RigidBodyRequest, RigidBodyResponse
 from service import presenters as P
 from service.budget import Budget
 from service.progress import current_progress
@@ -24,14 +24,16 @@ def answer(req: RigidBodyRequest, budget: Budget | None = None) -> RigidBodyResp
     result = solve_rigid_body(inertia, progress=current_progress())
     verdicts = P.stabilities(rigid_body_verdicts(inertia, result), SCOPE)
     items = [
-        RigidBodyEquilibriumOut(
-            direction_cosines=BodyMatrix(body1=P.matrix(e.R)),
-            radius=BodyMatrix(body1=P.matrix(e.radius)),
-            exact_zeros=[VARIABLES[i] for i in e.point.zeros],
-            angles={"body1": P.angles_out(e.angles)},
-            quaternion={"body1": P.quaternion_out(e.R)},
-            alignment=P.alignment_out(e.alignment),
-            stability=v,
+        RigidBodyEquilibriumOut.model_validate(
+            {
+                "direction_cosines": {"body1": P.matrix(e.R)},
+                "radius": {"body1": P.matrix(e.radius)},
+                "exact_zeros": [VARIABLES[i] for i in e.point.zeros],
+                "angles": {"body1": P.angles_fields(e.angles)},
+                "quaternion": {"body1": P.quaternion_out(e.R)},
+                "alignment": P.alignment_fields(e.alignment),
+                "stability": v,
+            }
         )
         for e, v in zip(result.equilibria, verdicts)
     ]

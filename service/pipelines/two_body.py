@@ -6,14 +6,15 @@ Free of the web framework, so that the CLI (`orbeq call`) runs it as the route d
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from fractions import Fraction
 
 from mechanics.core import feasibility as F
-from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, solve_two_body
+from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, TwoBodyEquilibrium, solve_two_body
 from mechanics.two_body.family_verdicts import two_body_family_judgements
 from mechanics.two_body.verdicts import SCOPE, two_body_verdicts
+from schemas.common import ShapeOut, Stability
 from schemas.two_body import (
-    DirectionCosines,
     ParametersOut,
     TwoBodyEquilibriumOut,
     TwoBodyRequest,
@@ -38,10 +39,14 @@ HINGE_INSIDE = (
 )
 
 
-def shapes_of(req: TwoBodyRequest):
-    """Each body's shape for feasibility (given, or its equivalent box), and how the answer reports it."""
+def shapes_of(req: TwoBodyRequest) -> list[tuple[F.Shape | None, ShapeOut]] | None:
+    """Each body's shape for feasibility (given, or its equivalent box), and how the answer reports it; None for
+    dimensionless input (it has no geometry)."""
+    bodies = req.bodies()
+    if bodies is None:
+        return None
     out = []
-    for b in (req.body1, req.body2):
+    for b in bodies:
         shape, shown = P.shape_of(b.shape, b.mass, b.inertia.A, b.inertia.B, b.inertia.C)
         if shape is not None and F.inside(shape, (float(b.hinge), 0.0, 0.0)):
             shown = shown.model_copy(update={"note": HINGE_INSIDE})
@@ -49,17 +54,41 @@ def shapes_of(req: TwoBodyRequest):
     return out
 
 
-def feasible_of(req: TwoBodyRequest, shapes, equilibria) -> list[bool | None]:
+def feasible_of(
+    req: TwoBodyRequest, shapes: list[tuple[F.Shape | None, ShapeOut]] | None, equilibria
+) -> Sequence[bool | None]:
     """`feasible` of each equilibrium: the two bodies (shapes) joined at the hinge, body i's at (a_i, 0, 0)."""
-    if shapes is None or any(s is None for s, _ in shapes):
+    bodies = req.bodies()
+    s1, s2 = (None, None) if shapes is None else (shapes[0][0], shapes[1][0])
+    if bodies is None or s1 is None or s2 is None:
         return [None] * len(equilibria)
-    pair = (shapes[0][0], shapes[1][0])
-    hinges = ((float(req.body1.hinge), 0.0, 0.0), (float(req.body2.hinge), 0.0, 0.0))
-    return F.hinged_pairs_feasible(pair, [e.R1 for e in equilibria], [e.R2 for e in equilibria], hinges)
+    b1, b2 = bodies
+    hinges = ((float(b1.hinge), 0.0, 0.0), (float(b2.hinge), 0.0, 0.0))
+    return F.hinged_pairs_feasible((s1, s2), [e.R1 for e in equilibria], [e.R2 for e in equilibria], hinges)
 
 
 def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
     return None if D == 0 else K / D
+
+
+def equilibrium_out(
+    e: TwoBodyEquilibrium, verdict: Stability, feasible: bool | None
+) -> TwoBodyEquilibriumOut:
+    """One equilibrium as answered: plain values, validated in one call (`service.presenters`)."""
+    R1, R2 = P.matrix(e.R1), P.matrix(e.R2)
+    return TwoBodyEquilibriumOut.model_validate(
+        {
+            "direction_cosines": {"body1": R1, "body2": R2},
+            "radius": {"body1": P.matrix(e.radius1), "body2": P.matrix(e.radius2)},
+            "exact_zeros": [VARIABLES[i] for i in e.point.zeros],
+            "multiplicity": e.point.multiplicity,
+            "angles": {"body1": P.angles_fields(e.angles1), "body2": P.angles_fields(e.angles2)},
+            "quaternion": {"body1": P.quaternion_out(R1), "body2": P.quaternion_out(R2)},
+            "alignment": P.alignment_fields(e.alignment),
+            "stability": verdict,
+            "feasible": feasible,
+        }
+    )
 
 
 def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) -> TwoBodyResponse:
@@ -76,22 +105,9 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     bodies = two_bodies(req)
     eqs = result.equilibria
     verdicts = P.stabilities(two_body_verdicts(result, bodies), SCOPE)
-    shapes = shapes_of(req) if req.dimensionless is None else None
+    shapes = shapes_of(req)
     feasible = feasible_of(req, shapes, eqs)
-    items = [
-        TwoBodyEquilibriumOut(
-            direction_cosines=DirectionCosines(body1=P.matrix(e.R1), body2=P.matrix(e.R2)),
-            radius=DirectionCosines(body1=P.matrix(e.radius1), body2=P.matrix(e.radius2)),
-            exact_zeros=[VARIABLES[i] for i in e.point.zeros],
-            multiplicity=e.point.multiplicity,
-            angles={"body1": P.angles_out(e.angles1), "body2": P.angles_out(e.angles2)},
-            quaternion={"body1": P.quaternion_out(e.R1), "body2": P.quaternion_out(e.R2)},
-            alignment=P.alignment_out(e.alignment),
-            stability=v,
-            feasible=f,
-        )
-        for e, v, f in zip(eqs, verdicts, feasible)
-    ]
+    items = [equilibrium_out(e, v, f) for e, v, f in zip(eqs, verdicts, feasible)]
     listed = P.chosen(items, req.select, req.feasible_only)
     return TwoBodyResponse(
         parameters=params,

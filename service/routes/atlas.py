@@ -12,6 +12,7 @@ import csv
 import io
 import time
 from fractions import Fraction
+from typing import Literal
 
 from fastapi import APIRouter, Depends
 from fastapi.responses import Response
@@ -42,9 +43,9 @@ router = APIRouter(prefix="/v1/atlas", tags=["atlas"])
 
 
 def spec_of(req: AtlasRequest) -> AtlasSpec:
-    if req.base is not None or req.chain is not None:  # every field of the base (or chain) not swept is fixed
+    source = req.base if req.base is not None else req.chain
+    if source is not None:  # every field of the base (or chain) not swept is fixed
         swept = {s.name for s in req.sweep}
-        source = req.base if req.base is not None else req.chain
         fixed = {k: v for k, v in source.leaves().items() if k not in swept}
         return AtlasSpec(req.model, fixed, tuple(Sweep(s.name, s.start, s.stop, s.steps) for s in req.sweep))
     fixed = dict(req.fixed)
@@ -149,7 +150,7 @@ def within(budget: Budget, spec: AtlasSpec):
 
 
 def _point_out(spec: AtlasSpec, values, result: PointCount, margins: bool = False) -> dict:
-    d = {name: float(values[name]) for name in (s.name for s in spec.sweeps)}
+    d: dict[str, object] = {name: float(values[name]) for name in (s.name for s in spec.sweeps)}
     d["exact"] = {name: str(values[name]) for name in (s.name for s in spec.sweeps)}
     d.update(result.to_dict())
     d.pop("seconds")
@@ -158,13 +159,18 @@ def _point_out(spec: AtlasSpec, values, result: PointCount, margins: bool = Fals
     return d
 
 
+BOUNDARY_KINDS: dict[str, Literal["change", "point"]] = {"change": "change", "point": "point"}
+"""The library's boundary kinds as the answer names them (the same words)."""
+
+
 def response_of(req: AtlasRequest, atlas: Atlas, counter: PointCounter) -> AtlasResponse:
     spec = atlas.spec
-    boundaries, bifurcations = [], {}
+    boundaries: list[BoundaryOut] = []
+    bifurcations: dict[str, BifurcationOut] = {}
     for b in atlas.boundaries:
         boundaries.append(
             BoundaryOut(
-                kind=b.kind,
+                kind=BOUNDARY_KINDS[b.kind],
                 axis=b.axis,
                 at={k: str(v) for k, v in b.at.items()},
                 interval=[str(b.interval[0]), str(b.interval[1])],
@@ -229,10 +235,11 @@ def atlas(
     return response_of(req, *run(req, store, budget))
 
 
-def _margin_cells(r: PointCount) -> list:
+def _margin_cells(r: PointCount) -> list[float | str]:
     """lo, hi of each margin (empty where the point has none)."""
     m = r.margins or {}
-    return [x for name in MARGINS for x in (m.get(name) or ["", ""])]
+    blank: list[float | str] = ["", ""]
+    return [x for name in MARGINS for x in (m.get(name) or blank)]
 
 
 def csv_text(atlas: Atlas, margins: bool = False) -> str:

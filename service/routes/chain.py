@@ -11,7 +11,14 @@ from fastapi.responses import Response
 
 from mechanics.chain.figure import ChainGeometry, chain_panel, principal_box
 from mechanics.core.orientation import angles
-from mechanics.drawing.spatial import VERDICT_TEXT, angles_text, chosen, member_panels, render_spatial_svg
+from mechanics.drawing.spatial import (
+    VERDICT_TEXT,
+    Vector,
+    angles_text,
+    chosen,
+    member_panels,
+    render_spatial_svg,
+)
 from schemas.chain import (
     ChainEquilibriumOut,
     ChainFigureRequest,
@@ -21,6 +28,7 @@ from schemas.chain import (
 from schemas.figures import equilibria_request
 from service.budget import Budget
 from service.deps import StoredJson, stored_json, sync_budget
+from service.inputs import vector3
 from service.pipelines.chain import answer
 
 router = APIRouter(prefix="/v1/chain", tags=["chain"])
@@ -58,21 +66,21 @@ TENSOR_NOTE = (
 
 def geometry_of(req: ChainRequest) -> ChainGeometry:
     """Each body's mass, hinge points, and box: its given box, else the equivalent box of its inertia."""
-    halves, frames = [], []
+    halves: list[Vector] = []
+    frames = []
     for b in req.bodies:
         if b.shape is not None and b.shape.box is not None:
-            halves.append(tuple(float(v) / 2 for v in b.shape.box))
+            halves.append(vector3([float(v) / 2 for v in b.shape.box]))
             frames.append(np.eye(3))
             continue
         half, frame = principal_box(float(b.mass), [[float(v) for v in row] for row in b.tensor()])
         halves.append(half)
         frames.append(frame)
-    vec = lambda v: None if v is None else tuple(float(x) for x in v)  # noqa: E731
     return ChainGeometry(
         tuple(float(b.mass) for b in req.bodies),
-        tuple(vec(b.prev) for b in req.bodies),
-        tuple(vec(b.next) for b in req.bodies),
-        tuple(halves),  # type: ignore[arg-type]
+        tuple(None if b.prev is None else vector3(b.prev) for b in req.bodies),
+        tuple(None if b.next is None else vector3(b.next) for b in req.bodies),
+        tuple(halves),
         tuple(frames),
     )
 

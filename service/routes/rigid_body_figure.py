@@ -18,6 +18,7 @@ from mechanics.drawing.spatial import (
 )
 from schemas.figures import RigidBodyFigureRequest, equilibria_request
 from schemas.rigid_body import RigidBodyRequest, RigidBodyResponse
+from service.inputs import matrix3
 from service.pipelines.rigid_body import answer as rigid_body_answer
 
 router = APIRouter(prefix="/v1/rigid-body", tags=["rigid body"])
@@ -49,7 +50,7 @@ def equilibrium_panels(answer: RigidBodyResponse, half: Vector, which: str) -> l
         v = e.stability.verdict
         panels.append(
             rigid_body_panel(
-                e.direction_cosines.body1,
+                matrix3(e.direction_cosines.body1),
                 half,
                 f"{VERDICT_TEXT[v]} \u00b7 {axes_text(e.alignment.axes.get('body1', []))}",
                 (angles_text(e.angles["body1"].model_dump()), rule_text(e.stability.rule)),

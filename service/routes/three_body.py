@@ -46,7 +46,7 @@ def chain_of(req: ChainRequest) -> ThreeBodyChain:
     return ThreeBodyChain(
         EndBody(req.body1.mass, inertia(req.body1.inertia), req.body1.hinge),
         EndBody(req.body2.mass, inertia(req.body2.inertia), req.body2.hinge),
-        MiddleBody(req.body3.mass, inertia(req.body3.inertia), tuple(req.body3.hinges)),
+        MiddleBody(req.body3.mass, inertia(req.body3.inertia), req.body3.hinges),
     )
 
 
@@ -159,7 +159,9 @@ def figure_svg(req: FigureRequest) -> str:
     drawn = sol.equilibria
     if req.select != "all":
         verdicts = planar_verdicts(chain, sol)
-        drawn = [e for e, v in zip(sol.equilibria, verdicts) if selected(v.to_dict()["verdict"], req.select)]
+        drawn = tuple(
+            e for e, v in zip(sol.equilibria, verdicts) if selected(v.to_dict()["verdict"], req.select)
+        )
     for e in drawn:
         deg = ", ".join(f"{math.degrees(a):.1f}" for a in e.alpha)
         p, a = chain_panel(chain, e.alpha, f"group ({e.group})", (f"alpha = {deg} deg",))

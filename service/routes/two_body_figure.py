@@ -19,9 +19,10 @@ from mechanics.drawing.spatial import (
     two_body_panel,
 )
 from schemas.figures import TwoBodyFigureRequest, equilibria_request
-from schemas.two_body import TwoBodyRequest, TwoBodyResponse
+from schemas.two_body import TwoBodyBodyIn, TwoBodyRequest, TwoBodyResponse
 from service.budget import Budget
 from service.deps import StoredJson, stored_json, sync_budget
+from service.inputs import matrix3
 from service.pipelines.two_body import answer
 
 router = APIRouter(prefix="/v1/two-body", tags=["two-body"])
@@ -42,6 +43,11 @@ class Geometry:
     notes: tuple[str, ...] = ()
 
 
+def _half(b: TwoBodyBodyIn) -> Vector:
+    """Half sizes of a body's equivalent box (its mass and principal moments)."""
+    return box_half_sizes(float(b.mass), float(b.inertia.A), float(b.inertia.B), float(b.inertia.C))
+
+
 def geometry_of(req: TwoBodyRequest) -> Geometry:
     """Physical input: each body's equivalent box and its hinge; dimensionless input: unit cubes, hinges at 1."""
     if req.dimensionless is not None:
@@ -49,12 +55,13 @@ def geometry_of(req: TwoBodyRequest) -> Geometry:
         return Geometry(
             (cube, cube), (1.0, float(req.dimensionless.coupling_sign)), (1.0, 1.0), (DIMENSIONLESS_NOTE,)
         )
-    bodies = (req.body1, req.body2)
-    halves = tuple(
-        box_half_sizes(float(b.mass), float(b.inertia.A), float(b.inertia.B), float(b.inertia.C))
-        for b in bodies
+    bodies = req.bodies()
+    if bodies is None:
+        raise ValueError("physical input needs both body1 and body2")
+    b1, b2 = bodies
+    return Geometry(
+        (_half(b1), _half(b2)), (float(b1.hinge), float(b2.hinge)), (float(b1.mass), float(b2.mass))
     )
-    return Geometry(halves, tuple(float(b.hinge) for b in bodies), tuple(float(b.mass) for b in bodies))
 
 
 EQUILIBRIA_PATH = "/v1/two-body/equilibria"
@@ -70,7 +77,8 @@ def answer_of(req: TwoBodyRequest, budget: Budget, stored: StoredJson) -> TwoBod
 
 
 def angle_lines(e) -> tuple[str, str]:
-    return tuple(f"{i}: {angles_text(e.angles[f'body{i}'].model_dump())}" for i in (1, 2))  # type: ignore[return-value]
+    first, second = (f"{i}: {angles_text(e.angles[f'body{i}'].model_dump())}" for i in (1, 2))
+    return first, second
 
 
 def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list[SpatialPanel]:
@@ -84,8 +92,8 @@ def equilibrium_panels(answer: TwoBodyResponse, g: Geometry, which: str) -> list
         label = f"case {case}" if case[0].isdigit() else case
         panels.append(
             two_body_panel(
-                e.direction_cosines.body1,
-                e.direction_cosines.body2,
+                matrix3(e.direction_cosines.body1),
+                matrix3(e.direction_cosines.body2),
                 g.halves,
                 g.hinges,
                 g.masses,

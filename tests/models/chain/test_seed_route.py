@@ -290,7 +290,9 @@ def test_readme_example_as_a_chain_is_the_two_body_answer():
     two_json, chain_json = readme_requests()
     req = ChainRequest.model_validate(chain_json)
     emptiness()  # the learned eliminants, read from the machine's cache (README: learned once at install)
-    start = time.process_time()  # CPU time: the machine's other load does not count (its wall time is bench/'s)
+    start = (
+        time.process_time()
+    )  # CPU time: the machine's other load does not count (its wall time is bench/'s)
     answer = solve_seed_chain(model_of(req))
     seconds = time.process_time() - start
     assert answer is not None and seconds < 5.0

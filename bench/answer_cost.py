@@ -1,0 +1,134 @@
+"""Benchmark: what a two-body answer costs beyond its solve (issue 29, item 7).
+
+    python bench/answer_cost.py [--runs R]
+
+The physical two-body example (schemas.two_body.PHYSICAL_EXAMPLE: 576 equilibria with verdicts, feasibility and
+quaternions, about 2.7 MB of JSON). A request is computed in a child forked from the server, which computes nothing
+itself (`service.gate`): so each figure here is measured in a child forked from this process, which computes nothing
+either, and finds what the request's child finds. Prints the median over R runs of
+
+- the solve alone (`solve_two_body`);
+- the steps of the answer after it, in one child: the verdicts (mechanics), the response model (`response_of`,
+  the verdicts included) and its JSON;
+- the whole answer over HTTP (fastapi TestClient): the gate, the child, the store's key, read and write, the bytes;
+  each run under a new answer version, so that none is answered from the store;
+
+as wall time and as CPU time (a busy machine stretches the wall times more than the CPU times), and the ratio of the
+answer to the solve.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from fastapi.testclient import TestClient  # noqa: E402
+
+from mechanics.two_body.equilibria import solve_two_body  # noqa: E402
+from mechanics.two_body.verdicts import two_body_verdicts  # noqa: E402
+from schemas.two_body import PHYSICAL_EXAMPLE, TwoBodyRequest  # noqa: E402
+from service.app import create_app  # noqa: E402
+from service.inputs import coefficients_of, two_bodies  # noqa: E402
+from service.isolation import run_isolated  # noqa: E402
+from service.pipelines.two_body import response_of  # noqa: E402
+from service.settings import Settings  # noqa: E402
+
+PATH = "/v1/two-body/equilibria"
+CHILD_SECONDS = 300.0
+
+Seconds = tuple[float, float]
+"""Wall and CPU seconds."""
+
+
+def cpu_seconds() -> float:
+    """CPU time of this process and of its ended children (a request's child is waited for), in microseconds' steps."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def timed(f: Callable[[], Any]) -> tuple[Seconds, Any]:
+    """Wall and CPU seconds of one call of f, and its result."""
+    w, c = time.perf_counter(), cpu_seconds()
+    out = f()
+    return (time.perf_counter() - w, cpu_seconds() - c), out
+
+
+def solve_in_child() -> Seconds:
+    """Run in a child: the solve of the example."""
+    coefficients = coefficients_of(TwoBodyRequest.model_validate(PHYSICAL_EXAMPLE))
+    seconds, _ = timed(lambda: solve_two_body(coefficients))
+    return seconds
+
+
+def steps_in_child() -> dict[str, Any]:
+    """Run in a child: the solve, then each step of the answer after it, and the answer's size."""
+    req = TwoBodyRequest.model_validate(PHYSICAL_EXAMPLE)
+    result = solve_two_body(coefficients_of(req))
+    verdicts, _ = timed(lambda: two_body_verdicts(result, two_bodies(req)))
+    model, response = timed(lambda: response_of(req, result, 0.0))
+    text, _ = timed(response.model_dump_json)
+    return {"verdicts": verdicts, "model": model, "json": text, "equilibria": len(result.equilibria)}
+
+
+def median(runs: list[Seconds]) -> Seconds:
+    return statistics.median(w for w, _ in runs), statistics.median(c for _, c in runs)
+
+
+def http_answers(client: TestClient, runs: int) -> tuple[list[Seconds], int]:
+    """Wall and CPU seconds of each whole answer over HTTP, and the answer's size in bytes."""
+    state = client.app.state  # type: ignore[attr-defined]
+    version, size, out = state.answer_version, 0, []
+    for n in range(runs):
+        state.answer_version = f"{version}+bench{n}"  # a new key: the store misses, computes and keeps it
+        seconds, r = timed(lambda: client.post(PATH, json=PHYSICAL_EXAMPLE))
+        if r.status_code != 200 or r.headers.get("x-orbeq-stored") != "false":
+            raise SystemExit(f"unexpected answer {r.status_code}: {r.text[:300]}")
+        out.append(seconds)
+        size = len(r.content)
+    return out, size
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", type=int, default=5)
+    args = ap.parse_args()
+    solves, steps, answers = [], [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        settings = replace(Settings.from_env(), calibrate=False, db_path=Path(tmp) / "orbeq.sqlite3")
+        with TestClient(create_app(settings)) as client:
+            http_answers(client, 1)  # the store file, the routes' first call
+            for _ in range(
+                args.runs
+            ):  # interleaved, so that a change of the machine's load touches all three
+                solves.append(run_isolated(solve_in_child, seconds=CHILD_SECONDS, purpose="bench"))
+                steps.append(run_isolated(steps_in_child, seconds=CHILD_SECONDS, purpose="bench"))
+                answer, size = http_answers(client, 1)
+                answers += answer
+    solve, http = median(solves), median(answers)
+    print(f"two-body physical example: {steps[0]['equilibria']} equilibria, {size / 1e6:.2f} MB of JSON")
+    print(f"median of {args.runs} runs      wall s   CPU s")
+    rows = [
+        ("solve", solve),
+        ("  verdicts", median([s["verdicts"] for s in steps])),
+        ("  response model", median([s["model"] for s in steps])),
+        ("  its JSON", median([s["json"] for s in steps])),
+        ("answer over HTTP", http),
+    ]
+    for name, (wall, cpu) in rows:
+        print(f"{name:22s} {wall:7.3f} {cpu:7.3f}")
+    print(f"answer / solve        {http[0] / solve[0]:7.2f}x {http[1] / solve[1]:6.2f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
