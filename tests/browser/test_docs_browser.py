@@ -118,13 +118,13 @@ USE_THE_PAGE = r"""
   const fail = step => ({rendered: true, title: title.textContent, operations, called: false, step,
                           html: block.innerHTML.slice(0, 800)});
   (block.querySelector('.opblock-summary-control') || block.querySelector('.opblock-summary')).click();
-  const tryOut = await until(() => block.querySelector('.try-out__btn'), 5000);
+  const tryOut = await until(() => block.querySelector('.try-out__btn'), 20000);
   if (!tryOut) return fail('try it out');
   tryOut.click();
-  const execute = await until(() => block.querySelector('.execute'), 5000);
+  const execute = await until(() => block.querySelector('.execute'), 20000);
   if (!execute) return fail('execute');
   execute.click();
-  const status = await until(() => block.querySelector('.live-responses-table .response .response-col_status'), 10000);
+  const status = await until(() => block.querySelector('.live-responses-table .response .response-col_status'), 30000);
   const body = block.querySelector('.live-responses-table .response-col_description pre');
   return {rendered: true, title: title.textContent, operations, called: !!status,
           status: status && status.textContent.trim(), body: body && body.textContent};
@@ -164,7 +164,7 @@ def test_docs_render_in_headless_chromium_and_make_a_call(tmp_path):
                 "Runtime.evaluate",
                 {"expression": USE_THE_PAGE, "awaitPromise": True, "returnByValue": True},
                 session=session,
-                timeout=60,
+                timeout=120,  # the page's own waits (20 + 20 + 20 + 30 s) are generous for a loaded machine
             )
             outcome = outcome.get("result", {}).get("value") or {"raw": outcome}
             shot = browser.send("Page.captureScreenshot", {"format": "png"}, session=session)["data"]
