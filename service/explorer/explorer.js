@@ -425,6 +425,16 @@ function marginOf(stability) {
 
 const degrees = r => (r * 180 / Math.PI);
 
+function anglesOf(R) {
+  // pitch alpha, yaw beta, roll gamma (radians) of a direction-cosine matrix (rows X, Y, Z; columns x, y, z): the
+  // inverse of seed 001 (1.1), as mechanics.core.orientation.angles computes it for the two-body and rigid-body
+  // answers (a21 = sin beta; at cos beta = 0, gimbal lock, gamma = 0)
+  const a11 = R[0][0], a21 = R[1][0], a31 = R[2][0];
+  const yaw = Math.asin(Math.max(-1, Math.min(1, a21)));
+  if (Math.hypot(a11, a31) > 1e-12) return {pitch: Math.atan2(-a31, a11), yaw, roll: Math.atan2(-R[1][2], R[1][1])};
+  return {pitch: Math.atan2(R[2][1] * a21, R[2][2]), yaw, roll: 0};
+}
+
 function feasibleText(f) { return f === true ? "yes" : f === false ? "no" : "undecided"; }
 
 function hasFeasibility(model, answer) {
@@ -445,6 +455,13 @@ function rowsOf(model, answer) {
     } else if (model === "chain") {
       row.case = e.alignment ? e.alignment.case : "";
       (e.pitch || []).forEach((a, k) => { row[`pitch${k + 1}`] = degrees(a); });
+      if (!answer.planar) {
+        // spatial chains carry no angles, only each body's matrix: pitch/yaw/roll per body, one column per body
+        (e.direction_cosines || []).forEach((R, k) => {
+          const a = anglesOf(R);
+          row[`angles${k + 1}`] = [degrees(a.pitch), degrees(a.yaw), degrees(a.roll)];
+        });
+      }
     } else {
       row.case = e.alignment ? e.alignment.case : "";
       for (const [name, angles] of Object.entries(e.angles || {})) {
@@ -464,7 +481,9 @@ function columnsOf(model, answer) {
   if (hasFeasibility(model, answer)) head.push(["feasible", "feasible"]);
   if (model === "three-body") return head.concat([1, 2, 3].map(k => [`alpha${k}`, `\u03b1${k} (deg)`]));
   if (model === "chain") {
-    if (!answer.planar) return head;
+    if (!answer.planar) {
+      return head.concat(Array.from({length: answer.bodies}, (_, k) => [`angles${k + 1}`, `body ${k + 1}: pitch/yaw/roll (deg)`]));
+    }
     return head.concat(Array.from({length: answer.bodies}, (_, k) => [`pitch${k + 1}`, `pitch ${k + 1} (deg)`]));
   }
   const bodies = model === "rigid-body" ? [1] : [1, 2];
@@ -479,10 +498,21 @@ function columnsOf(model, answer) {
 
 function format(key, value) {
   if (value === null || value === undefined) return "";
+  if (Array.isArray(value)) return value.map(v => format(key, v)).join(" / ");
   if (typeof value === "number" && key !== "index" && key !== "multiplicity") {
     return Math.abs(value) < 1e-12 ? "0" : Number(value.toPrecision(6)).toString();
   }
   return String(value);
+}
+
+function compare(x, y) {
+  // numbers by value, triples (pitch, yaw, roll) entry by entry, text in natural order
+  if (typeof x === "number" && typeof y === "number") return x - y;
+  if (Array.isArray(x) && Array.isArray(y)) {
+    for (let i = 0; i < Math.min(x.length, y.length); i++) if (x[i] !== y[i]) return compare(x[i], y[i]);
+    return x.length - y.length;
+  }
+  return String(x).localeCompare(String(y), undefined, {numeric: true});
 }
 
 function renderTable() {
@@ -495,6 +525,7 @@ function renderTable() {
     th.dataset.col = key;
     th.textContent = label + (state.sort.key === key ? (state.sort.dir > 0 ? " \u25b2" : " \u25bc") : "");
     if (key === "margin") th.title = Object.entries(MARGIN_UNITS).map(([k, v]) => `${k}: ${v}`).join("\n");
+    if (key.startsWith("angles")) th.title = "pitch / yaw / roll of seed 001 (1.1), degrees, from the body's direction cosines; sorted by pitch, then yaw, then roll";
     th.addEventListener("click", () => {
       state.sort = {key, dir: state.sort.key === key ? -state.sort.dir : 1};
       renderTable();
@@ -517,7 +548,7 @@ function renderTable() {
     if (x === y) return a.index - b.index;
     if (x === null || x === undefined) return 1;
     if (y === null || y === undefined) return -1;
-    return (typeof x === "number" && typeof y === "number" ? x - y : String(x).localeCompare(String(y), undefined, {numeric: true})) * dir;
+    return compare(x, y) * dir || a.index - b.index;
   });
   const tbody = $("#results tbody");
   tbody.innerHTML = "";

@@ -191,6 +191,75 @@ def test_a_chain_handed_off_as_a_job_202_is_followed_to_its_answer(tmp_path, bro
         assert len(outcome["rows"]) == state["result"]["count"] == 576
 
 
+TWO_BODY_SEED001 = {
+    "body1": {"mass": "100", "inertia": {"A": "30", "B": "40", "C": "50"}, "hinge": "1"},
+    "body2": {"mass": "10", "inertia": {"A": "2", "B": "12", "C": "13"}, "hinge": "-2"},
+}
+"""SEED001 as a two-body request: the same equilibria, whose answer carries pitch, yaw and roll per body."""
+
+
+def triples(cell: str) -> list[float]:
+    """A 'body k: pitch/yaw/roll' cell, '12.3 / -4.5 / 0', as its three numbers (degrees)."""
+    return [float(v) for v in cell.split(" / ")]
+
+
+@needs_chromium
+@pytest.mark.timeout(300)
+def test_a_spatial_chain_shows_pitch_yaw_roll_per_body_sortable(tmp_path, browser):
+    from mechanics.core.orientation import angles
+
+    with server(tmp_path) as url:
+        browser.open(url + "/")
+        outcome = preset_solved(browser, "seed001")
+        assert outcome["status"].startswith("answered"), outcome["status"]
+        answer = httpx.post(url + CHAIN, json=SEED001, timeout=120).json()
+        assert not answer["planar"] and all(e["pitch"] is None for e in answer["equilibria"])
+        heads = browser.run(
+            "[...document.querySelectorAll('#results thead th')].map(th => th.dataset.col + '=' + th.textContent)"
+        )
+        assert (
+            "angles1=body 1: pitch/yaw/roll (deg)" in heads
+            and "angles2=body 2: pitch/yaw/roll (deg)" in heads
+        )
+        assert not any(h.startswith("pitch") for h in heads)
+        rows = outcome["rows"]
+        assert len(rows) == answer["count"] == 576
+        shown = []
+        for row, e in zip(rows, answer["equilibria"]):  # row k is equilibrium k: its matrices' angles, (1.1)
+            expected = []
+            for R in e["direction_cosines"]:
+                a = angles(np.array(R))
+                expected += [math.degrees(a.pitch), math.degrees(a.yaw), math.degrees(a.roll)]
+            shown.append(triples(row["angles1"]) + triples(row["angles2"]))
+            assert shown[-1] == pytest.approx(expected, rel=1e-5, abs=1e-9), (row, e["direction_cosines"])
+        # the same angles the two-body answer gives for the same satellite, equilibrium for equilibrium
+        two = httpx.post(url + "/v1/two-body/equilibria", json=TWO_BODY_SEED001, timeout=120).json()
+        given = np.array(
+            [
+                [
+                    math.degrees(e["angles"][b][k])
+                    for b in ("body1", "body2")
+                    for k in ("pitch", "yaw", "roll")
+                ]
+                for e in two["equilibria"]
+            ]
+        )
+        table = np.array(shown)
+        nearest = np.abs(given[:, None, :] - table[None, :, :]).max(axis=2).min(axis=1)
+        assert len(given) == len(table) and nearest.max() < 1e-3, nearest.max()
+
+        # sortable like the other columns: body 2's triples in order (pitch, then yaw, then roll), then reversed
+        up = browser.run(
+            "(async () => { document.querySelector('#results thead th[data-col=angles2]').click(); return table(); })()"
+        )
+        down = browser.run(
+            "(async () => { document.querySelector('#results thead th[data-col=angles2]').click(); return table(); })()"
+        )
+        keys = [tuple(triples(r["angles2"])) for r in up]
+        assert len(keys) == 576 and keys == sorted(keys) and keys[0] != keys[-1]
+        assert [tuple(triples(r["angles2"])) for r in down] == sorted(keys, reverse=True)
+
+
 def canvas_pixels(browser: Browser) -> np.ndarray:
     data = browser.run(
         "(() => { const c = document.querySelector('#view3d');"
