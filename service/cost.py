@@ -58,6 +58,7 @@ if (
     TYPE_CHECKING
 ):  # the atlas's request models load only with an atlas request (`orbeq call` of one solve skips them)
     from schemas.atlas import AtlasRequest
+    from schemas.chain import ChainRequest
 
 __all__ = [
     "BASELINE_BITS",
@@ -331,16 +332,24 @@ CHAIN_PATHS = ("/v1/chain/equilibria", "/v1/chain/figure")
 
 
 def chain_estimate(request: Any, speed: Speed | None = None) -> Estimate:
-    """A chain request's seconds: the cost of the engine its structure calls for (`mechanics.chain.cost`), times the
-    bit factor of its numbers (the two-body engine's own cost has it already); inf where no engine reaches it."""
-    from mechanics.chain.cost import chain_cost
-    from mechanics.chain.engines import engine_for
+    """A chain request's seconds (`chain_request_estimate`) from its JSON (a figure request adds drawing options)."""
     from schemas.chain import ChainRequest
-    from service.pipelines.chain import model_of
 
     fields = ChainRequest.model_fields
-    req = ChainRequest.model_validate({k: v for k, v in request.items() if k in fields})
-    model = model_of(req)
+    return chain_request_estimate(
+        ChainRequest.model_validate({k: v for k, v in request.items() if k in fields}), speed
+    )
+
+
+def chain_request_estimate(req: ChainRequest, speed: Speed | None = None) -> Estimate:
+    """A chain request's seconds on this machine: the cost of the engine its structure calls for
+    (`mechanics.chain.cost`), times the bit factor of its numbers (the two-body engine's own cost has it already),
+    calibrated; inf where no engine reaches it. The gate and the pipeline both judge the budget by it."""
+    from mechanics.chain.cost import chain_cost
+    from mechanics.chain.engines import engine_for
+    from service.inputs import chain_model
+
+    model = chain_model(req)
     cost = chain_cost(model)
     scale = 1.0 if engine_for(model) == "strata" else parameters_factor(list(req.leaves().values()))
     seconds = cost.seconds * scale

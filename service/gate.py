@@ -193,9 +193,9 @@ def refused(route, body: bytes) -> bool:
     return False
 
 
-PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure")
+PRECHECKED = ("/v1/two-body/equilibria", "/v1/two-body/figure", "/v1/chain/equilibria")
 """Paths whose routes check the budget with exactly `service.cost.request_estimate`, before any solve: the gate
-answers their 413 itself."""
+answers their 413 itself (a chain out of any engine's reach, estimate inf, gets its route's own reason)."""
 
 
 @dataclass(frozen=True)
@@ -222,7 +222,7 @@ def screened(route, path: str, body: bytes, budget_seconds: float, speed: Speed 
         estimate = request_estimate(path, json.loads(body), speed)
     except Exception:  # noqa: BLE001 - no estimate: the child computes and the route decides
         return Screened()
-    over = estimate is not None and path in PRECHECKED and estimate.seconds > budget_seconds
+    over = estimate is not None and path in PRECHECKED and budget_seconds < estimate.seconds < float("inf")
     return Screened(estimate=estimate, over_budget=over)
 
 

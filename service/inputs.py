@@ -19,7 +19,22 @@ from mechanics.core.parameters import (
 from schemas.two_body import TwoBodyRequest
 
 if TYPE_CHECKING:
+    from mechanics.chain.model import ChainModel
     from mechanics.drawing.spatial import Matrix, Vector
+    from schemas.chain import ChainRequest
+
+
+def chain_model(req: ChainRequest) -> ChainModel:
+    """A chain request as the library's exact description (the pipeline, the gate's estimate and the figure)."""
+    from mechanics.chain.model import ChainBody, ChainModel  # a two-body request never loads the chain model
+
+    return ChainModel(
+        tuple(
+            ChainBody(mass=b.mass, inertia=b.tensor(), prev=b.hinges()[0], next=b.hinges()[1])
+            for b in req.bodies
+        ),
+        planar=req.planar,
+    )
 
 
 def hinged_body(b) -> HingedBody:

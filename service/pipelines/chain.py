@@ -10,9 +10,8 @@ import time
 
 import numpy as np
 
-from mechanics.chain.cost import chain_cost
 from mechanics.chain.families import chain_family_judgements, family_scope
-from mechanics.chain.model import ChainBody, ChainEquilibria, ChainModel
+from mechanics.chain.model import ChainEquilibria, ChainModel
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import verdict_scope, verdicts_with_in_plane
 from mechanics.core import feasibility as F
@@ -28,6 +27,8 @@ from schemas.chain import (
 from schemas.common import ShapeOut
 from service import presenters as P
 from service.budget import Budget, UseAJob
+from service.cost import chain_request_estimate
+from service.inputs import chain_model
 from service.progress import current_progress
 
 Request = ChainRequest
@@ -37,15 +38,8 @@ ANSWER_OPTIONS = {"select", "feasible_only"}
 """Request fields that choose what the answer lists, not what is solved: not part of `input`."""
 
 
-def model_of(req: ChainRequest) -> ChainModel:
-    """The request as the library's exact description."""
-    return ChainModel(
-        tuple(
-            ChainBody(mass=b.mass, inertia=b.tensor(), prev=b.hinges()[0], next=b.hinges()[1])
-            for b in req.bodies
-        ),
-        planar=req.planar,
-    )
+model_of = chain_model
+"""The request as the library's exact description (service.inputs.chain_model)."""
 
 
 def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, ShapeOut, np.ndarray]]:
@@ -147,16 +141,18 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
 
 
 def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
-    """The answer of /v1/chain/equilibria: the budget checked against the chain's cost, then one solve."""
+    """The answer of /v1/chain/equilibria: the budget checked against the chain's estimate on this machine (the
+    gate's, `service.cost.chain_request_estimate`: the engine's cost, its numbers' size, the calibration), then one
+    solve."""
     model = model_of(req)
-    cost = chain_cost(model)
-    if math.isinf(cost.seconds) and not budget.unlimited:
+    estimate = chain_request_estimate(req)
+    if math.isinf(estimate.seconds) and not budget.unlimited:
         raise UseAJob(
-            f"{cost.case} is out of reach of a synchronous answer (no measured solve of this size has finished)",
+            f"{estimate.what} is out of reach of a synchronous answer (no measured solve of this size has finished)",
             None,
             budget.seconds,
         )
-    budget.require(cost.seconds, cost.case)
+    budget.require(estimate.seconds, estimate.what)
     start = time.perf_counter()
     result = solve_chain(model, progress=current_progress())
     return response_of(req, result, time.perf_counter() - start)

@@ -139,7 +139,52 @@ def test_every_route_computes_in_a_child_whatever_the_speed(tmp_path, solves_her
                 assert answer.status_code == 200, (path, answer.text[:300])
             if factor == HIGH and path.startswith("/v1/two-body/"):
                 assert answer.status_code == 413 and children == 0, (path, children)
+            if answer.status_code == 413 and path in gate.PRECHECKED:
+                assert children == 0, (path, children)
     assert solves_here == [], f"solved in the server process {solves_here}"
+
+
+SPATIAL_THREE = {
+    "bodies": [
+        {
+            "mass": 7,
+            "inertia_tensor": [[5, "1/2", 0], ["1/2", 6, "1/3"], [0, "1/3", 7]],
+            "next": ["1/2", "1/3", "-1/4"],
+        },
+        {
+            "mass": 3,
+            "inertia_tensor": [[4, 0, "1/5"], [0, 5, "-1/3"], ["1/5", "-1/3", 6]],
+            "prev": ["-1/3", "1/5", "1/2"],
+            "next": ["2/3", "-1/2", "1/7"],
+        },
+        {
+            "mass": 2,
+            "inertia_tensor": [[3, "1/4", 0], ["1/4", 4, 0], [0, 0, "9/2"]],
+            "prev": ["-1/2", "1/4", "1/3"],
+        },
+    ]
+}
+"""A spatial chain of three in general position: a job at any speed (mechanics.chain.cost, 1500 s)."""
+
+
+@pytest.mark.parametrize("factor", [HIGH, LOW])
+def test_a_chain_over_the_budget_is_refused_by_the_gate_with_the_routes_estimate(tmp_path, factor):
+    """The gate answers an over-budget chain's 413 itself (no slot, no child: bench/load.py's hostile mix counted
+    a child per refusal), with the estimate the chain pipeline judges the budget by, so that a job's estimate and
+    the refusal's agree."""
+    from schemas.chain import ChainRequest
+    from service.cost import chain_request_estimate
+
+    app = app_at(tmp_path, factor)
+    with TestClient(app, raise_server_exceptions=False) as c:
+        before = STARTED["request"]
+        answer = c.post("/v1/chain/equilibria", json=SPATIAL_THREE)
+        assert STARTED["request"] == before
+    assert answer.status_code == 413, answer.text[:300]
+    body = answer.json()
+    expected = chain_request_estimate(ChainRequest.model_validate(SPATIAL_THREE), app.state.speed)
+    assert body["use"] == "/v1/jobs" and body["estimated_seconds"] == pytest.approx(expected.seconds)
+    assert expected.what in body["detail"]
 
 
 def test_a_route_that_would_solve_in_the_server_is_refused(tmp_path, solves_here, monkeypatch):
