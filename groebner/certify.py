@@ -124,7 +124,7 @@ def krawczyk(compiled: CompiledSystem, x: np.ndarray, radius: float) -> Certifie
 
 
 def certify(
-    compiled: CompiledSystem, x: np.ndarray, radii=(1e-10, 1e-8, 1e-6, 1e-4)
+    compiled: CompiledSystem, x: np.ndarray, radii=(1e-13, 1e-10, 1e-8, 1e-6, 1e-4)
 ) -> CertifiedPoint | None:
     """Certify with the smallest radius that works."""
     scale = 1.0 + float(np.max(np.abs(x)))

@@ -103,18 +103,14 @@ def overlap(u: list[float], v: list[float]) -> bool:
 
 
 def same_stability(a: dict, b: dict) -> None:
-    """The same verdict in the same scope of motion, and margins whose certified enclosures meet.
-
-    Two routes of ball arithmetic may differ in width: where one route's wider boxes leave the certified pencil
-    spectrum undecided ('undetermined'), the other may decide; they never contradict each other."""
+    """The same verdict in the same scope of motion, and margins whose certified enclosures meet (both engines' boxes
+    are certified at radius 1e-13 where Krawczyk's test allows: no route's wider boxes leave undecided what the
+    other decides)."""
     assert a["scope"]["motion"] == b["scope"]["motion"] and a["scope"]["hinges"] == b["scope"]["hinges"]
     assert len(a["scope"]["coordinates"]) + len(a["scope"]["removed"]) == len(
         b["scope"]["coordinates"]
     ) + len(b["scope"]["removed"])
-    if "undetermined" in (a["verdict"], b["verdict"]):
-        assert "stable" not in (a["verdict"], b["verdict"]) or a["verdict"] == b["verdict"]
-        return
-    assert a["verdict"] == b["verdict"]
+    assert a["verdict"] == b["verdict"], (a, b)
     x, y = enclosures(a["margin"]), enclosures(b["margin"])
     if x and y:
         assert len(x) == len(y)
