@@ -18,9 +18,12 @@ to the system's centre of mass is r_i' + e_Y x r_i. So T = T2 + T1 + T0 with
 and V = Pi - T0 is the potential of mechanics.chain.model. With Omega = theta' - theta x theta'/2 + ..., the quadratic
 Lagrangian is 1/2 theta'^T M theta' + theta'^T F theta - 1/2 theta^T H theta with F = B - [b0]x/2, B = db/dtheta, so
 M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.linearization).
-The verdicts take M, G exactly or in ball arithmetic at the equilibrium's boxes (`chain_pencil_certified`: b is a
-polynomial of degree 2 in the matrices, so a central difference gives B exactly); `chain_pencil` is the same route
-in floating point.
+Along R_l -> R_l exp(theta e_k^), dR_j^T = -delta_jl [e_k]x R_j^T and dr_i = P_il e_k, so B in closed form is
+
+    B = P^T diag(m_i [e_Y]x) P + diag_j(J_j [y_j]x + sum_i m_i [c_ij]x [R_j^T w_i]x),   w_i = e_Y x r_i.
+
+The verdicts take M, G exactly (fmpq_mat) or in ball arithmetic (arb_mat) at the equilibrium's boxes
+(`chain_pencil_certified`); `chain_pencil` is the same route at float matrices, rounded at the end.
 Planar equilibria are judged in space (SPEC.md): every body's three angles, spherical hinges, when the data are even
 in the body y axes (no J_xy, J_yz, no hinge point off the x-z plane), so that the reflection Y -> -Y fixes every
 planar configuration and its out-of-plane torques vanish; a body that then turns freely about an axis in space (equal
@@ -32,13 +35,13 @@ only one when the data are not even in y (then a planar equilibrium need not be 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from flint import arb, arb_mat, fmpq
+from flint import arb, arb_mat, ctx, fmpq, fmpq_mat
 
 from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes, q_matrix
 from mechanics.core.families import reduced_verdict
@@ -49,6 +52,9 @@ from mechanics.core.pencil import Pencil
 from mechanics.core.scope import RIGID_BODY, Scope, in_plane, spherical
 from mechanics.core.stability import StabilityVerdict, in_plane_instability, judge
 
+Mat = Any
+"""A matrix in the verdict's number type: arb_mat (balls, FLINT's products in C: the same enclosures) or fmpq_mat."""
+
 
 def _cross_matrix(v: Sequence) -> list[list]:
     """[v]x, with [v]x w = v x w."""
@@ -56,38 +62,78 @@ def _cross_matrix(v: Sequence) -> list[list]:
     return [[z, -v[2], v[1]], [v[2], z, -v[0]], [-v[1], v[0], z]]
 
 
-def _part(Q: list[list], rows: list[list]) -> list[list]:
-    """H(rows) of the module docstring for one family of rows (all y_i or all z_i)."""
-    n = len(rows)
-    zero = rows[0][0] * 0
-    H = [[zero] * (3 * n) for _ in range(3 * n)]
-    X = [_cross_matrix(r) for r in rows]
-    u = [
-        [
-            sum((Q[3 * i + a][3 * j + b] * rows[j][b] for j in range(n) for b in range(3)), zero)
-            for a in range(3)
-        ]
-        for i in range(n)
-    ]
-    for i in range(n):
-        for j in range(n):
-            for a in range(3):
-                for b in range(3):
-                    H[3 * i + a][3 * j + b] += sum(
-                        (
-                            X[i][c][a] * Q[3 * i + c][3 * j + d] * X[j][d][b]
-                            for c in range(3)
-                            for d in range(3)
-                        ),
-                        zero,
-                    )
-        uy = sum((u[i][a] * rows[i][a] for a in range(3)), zero)
-        for a in range(3):
-            for b in range(3):
-                H[3 * i + a][3 * i + b] += (u[i][a] * rows[i][b] + rows[i][a] * u[i][b]) / 2 - (
-                    uy if a == b else zero
-                )
-    return H
+def _to_fmpq(x: Any) -> fmpq:
+    """An int, Fraction or fmpq as fmpq."""
+    if isinstance(x, fmpq):
+        return x
+    q = Fraction(x)
+    return fmpq(q.numerator, q.denominator)
+
+
+def _matrix(rows: Sequence[Sequence[Any]], balls: bool) -> Mat:
+    """Entries (arb, Fraction, int or fmpq) as an arb_mat (balls) or an exact fmpq_mat."""
+    if balls:
+        return arb_mat([[x if isinstance(x, arb) else _to_fmpq(x) for x in row] for row in rows])
+    return fmpq_mat([[_to_fmpq(x) for x in row] for row in rows])
+
+
+def _lift(X: fmpq_mat, balls: bool) -> Mat:
+    """An exact constant in the verdict's number type (balls: rounded outward at the working precision)."""
+    return arb_mat(X) if balls else X
+
+
+def _entries(A: Mat) -> list[list[Any]]:
+    """The entries as lists: arb balls, or Fractions."""
+    rows = [[A[i, j] for j in range(A.ncols())] for i in range(A.nrows())]
+    if isinstance(A, arb_mat):
+        return rows
+    return [[Fraction(int(x.p), int(x.q)) for x in row] for row in rows]
+
+
+def _assemble(blocks: Sequence[Sequence[Mat]], balls: bool) -> Mat:
+    """The block matrix [[B_ij]]."""
+    return _matrix(
+        [[X[a, k] for X in row for k in range(X.ncols())] for row in blocks for a in range(row[0].nrows())],
+        balls,
+    )
+
+
+def _diag(blocks: Sequence[Mat], balls: bool) -> Mat:
+    """diag(B_1, ..., B_n) of 3 x 3 blocks."""
+    zero = _lift(fmpq_mat(3, 3), balls)
+    return _assemble(
+        [[X if i == j else zero for j in range(len(blocks))] for i, X in enumerate(blocks)], balls
+    )
+
+
+def _cross(v: Mat, balls: bool) -> Mat:
+    """[v]x of a 3 x 1 column."""
+    return _matrix(_cross_matrix([v[0, 0], v[1, 0], v[2, 0]]), balls)
+
+
+def _rotations(Rs: Sequence[Sequence[Sequence[Any]]]) -> tuple[list[Mat], bool]:
+    """The rotations as matrices, and whether in balls (any entry an arb) or exactly."""
+    balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
+    return [_matrix(R, balls) for R in Rs], balls
+
+
+@lru_cache(maxsize=64)
+def _q_exact(model: ChainModel) -> fmpq_mat:
+    """Q of mechanics.chain.model.q_matrix as an fmpq_mat (computed once per model)."""
+    return _matrix(q_matrix(model), False)
+
+
+def _part(Q: Mat, ys: Sequence[Mat], balls: bool) -> Mat:
+    """H(rows) of the module docstring, rows y_i (3 x 1): X^T Q X + diag_i((u_i y_i^T + y_i u_i^T)/2 - (u_i . y_i) I),
+    X = diag([y_i]x), u = Q y."""
+    X = _diag([_cross(y, balls) for y in ys], balls)
+    u = Q * _assemble([[y] for y in ys], balls)
+    half, one = fmpq(1, 2), _lift(fmpq_mat([[1, 0, 0], [0, 1, 0], [0, 0, 1]]), balls)
+    own = []
+    for i, y in enumerate(ys):
+        ui = _matrix([[u[3 * i + a, 0]] for a in range(3)], balls)
+        own.append((ui * y.transpose() + y * ui.transpose()) * half - one * (ui.transpose() * y)[0, 0])
+    return X.transpose() * Q * X + _diag(own, balls)
 
 
 def even_in_y(model: ChainModel) -> bool:
@@ -134,25 +180,14 @@ def chain_hessian(
     model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], spatial: bool | None = None
 ) -> list[list]:
     """d^2 V(R_i exp(theta_i^)) / dtheta^2 at theta = 0, entries in the number type of Rs (Fraction or arb), over
-    the coordinates of `planar_indices`."""
-    Q: list[list[Any]] = q_matrix(model)
-    balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
-    if balls:
-        Q = [[arb(fmpq(q.numerator, q.denominator)) for q in row] for row in Q]
-        Rs = [
-            [
-                [
-                    x if isinstance(x, arb) else arb(fmpq(Fraction(x).numerator, Fraction(x).denominator))
-                    for x in row
-                ]
-                for row in R
-            ]
-            for R in Rs
-        ]
-    HY = _part(Q, [list(R[1]) for R in Rs])
-    HZ = _part(Q, [list(R[2]) for R in Rs])
+    the coordinates of `planar_indices`: H = H(Y) - 3 H(Z) of the module docstring."""
+    R, balls = _rotations(Rs)
+    Q = _lift(_q_exact(model), balls)
+    rows = lambda r: [_matrix([[Ri[r, a]] for a in range(3)], balls) for Ri in R]  # noqa: E731
+    H = _part(Q, rows(1), balls) - _part(Q, rows(2), balls) * 3
     idx = planar_indices(model, spatial)
-    return [[HY[a][b] - 3 * HZ[a][b] for b in idx] for a in idx]
+    entries = _entries(H)
+    return [[entries[a][k] for k in idx] for a in idx]
 
 
 @lru_cache(maxsize=64)
@@ -174,114 +209,102 @@ def centre_offsets(model: ChainModel) -> list[list[list[Fraction]]]:
     return [[[Fraction(d[i][j][x]) - mean[j][x] for x in range(3)] for j in range(n)] for i in range(n)]
 
 
-def _mat(A: list[list[Any]], B: list[list[Any]]) -> list[list[Any]]:
-    """A B in the entries' number type (balls through FLINT's arb_mat: the same enclosure, in C)."""
-    if isinstance(A[0][0], arb) and isinstance(B[0][0], arb):
-        C = arb_mat(A) * arb_mat(B)
-        return [[C[i, j] for j in range(C.ncols())] for i in range(C.nrows())]
-    return [
-        [sum((A[i][k] * B[k][j] for k in range(len(B))), A[0][0] * 0) for j in range(len(B[0]))]
-        for i in range(len(A))
-    ]
+@dataclass(frozen=True)
+class _Constants:
+    """A chain's constants in the verdict's number type: [c_ij]x, c_ij (3 x 1), J_j, m_i, and the 3N x 3N
+    diag(J_j), diag(m_i I) and diag(m_i [e_Y]x)."""
+
+    C: list[list[Mat]]
+    c: list[list[Mat]]
+    J: list[Mat]
+    m: list[Any]
+    eY: Mat
+    Jd: Mat
+    Md: Mat
+    E: Mat
 
 
-def _vec(A: list[list[Any]], v: list[Any]) -> list[Any]:
-    return [sum((a * x for a, x in zip(row, v)), v[0] * 0) for row in A]
-
-
-def _kinetic_exact(model: ChainModel, Rs: list[list[list[Any]]], lift) -> tuple[list[list[Any]], list[Any]]:
-    """M(R) and b(R) of the module docstring in the number type of Rs (Fractions or balls; `lift` maps a Fraction)."""
+@lru_cache(maxsize=256)
+def _constants(model: ChainModel, balls: bool, prec: int) -> _Constants:
+    """The constants of `_Constants` (balls: at the working precision `prec`); never mutated."""
     n = model.n
-    c = [[[lift(x) for x in cij] for cij in ci] for ci in centre_offsets(model)]
-    zero = lift(Fraction(0))
-    J = [[[lift(Fraction(x)) for x in row] for row in b.inertia] for b in model.bodies]
-    m = [lift(Fraction(b.mass)) for b in model.bodies]
-    eY = [zero, lift(Fraction(1)), zero]
-    P = [
-        [[[-x for x in row] for row in _mat(Rs[j], _cross_matrix(c[i][j]))] for j in range(n)]
-        for i in range(n)
+    q = lambda rows: _lift(_matrix(rows, False), balls)  # noqa: E731
+    offsets = centre_offsets(model)
+    C = [[q(_cross_matrix(offsets[i][j])) for j in range(n)] for i in range(n)]
+    c = [[q([[x] for x in offsets[i][j]]) for j in range(n)] for i in range(n)]
+    J = [q(b.inertia) for b in model.bodies]
+    masses = [_to_fmpq(b.mass) for b in model.bodies]
+    m = [arb(x) if balls else x for x in masses]
+    eY = q(_cross_matrix([Fraction(0), Fraction(1), Fraction(0)]))
+    eye = [[Fraction(int(a == k)) for k in range(3)] for a in range(3)]
+    Md = _diag([q(eye) * x for x in m], balls)
+    E = _diag([eY * x for x in m], balls)
+    return _Constants(C, c, J, m, eY, _diag(J, balls), Md, E)
+
+
+def _sum(terms: Sequence[Mat]) -> Mat:
+    total = terms[0]
+    for t in terms[1:]:
+        total = total + t
+    return total
+
+
+def _kinetic(model: ChainModel, R: Sequence[Mat], balls: bool) -> tuple[Mat, Mat, Mat]:
+    """M, b and B = db/dtheta of the module docstring, in closed form (one pass, no difference quotient):
+
+    M = diag(J_j) + P^T m P,  b = diag(J_j) y + P^T m w,
+    B = P^T m [e_Y]x P + diag_j(J_j [y_j]x + sum_i m_i [c_ij]x [R_j^T w_i]x),
+
+    with P_ij = -R_j [c_ij]x, y_j = R_j^T e_Y, w_i = e_Y x r_i, r_i = sum_j R_j c_ij, m = diag(m_i I): along
+    R_l -> R_l exp(theta e_k^), dR_j^T = -delta_jl [e_k]x R_j^T and dr_i = P_il e_k."""
+    n, k = model.n, _constants(model, balls, ctx.prec if balls else 0)
+    P = _assemble([[-(R[j] * k.C[i][j]) for j in range(n)] for i in range(n)], balls)
+    w = [k.eY * _sum([R[j] * k.c[i][j] for j in range(n)]) for i in range(n)]
+    y = [_matrix([[R[j][1, a]] for a in range(3)], balls) for j in range(n)]
+    Pt = P.transpose()
+    M = k.Jd + Pt * (k.Md * P)
+    b = k.Jd * _assemble([[v] for v in y], balls) + Pt * (k.Md * _assemble([[v] for v in w], balls))
+    own = [
+        _sum(
+            [k.J[j] * _cross(y[j], balls)]
+            + [k.C[i][j] * _cross(R[j].transpose() * w[i], balls) * k.m[i] for i in range(n)]
+        )
+        for j in range(n)
     ]
-    r = [
-        [sum((v[x] for v in (_vec(Rs[j], c[i][j]) for j in range(n))), zero) for x in range(3)]
-        for i in range(n)
-    ]
-    M = [[zero] * (3 * n) for _ in range(3 * n)]
-    b = [zero] * (3 * n)
-    for j in range(n):
-        Rt = [[Rs[j][a][k] for a in range(3)] for k in range(3)]
-        own = _vec(J[j], _vec(Rt, eY))
-        for a in range(3):
-            b[3 * j + a] += own[a]
-            for k in range(3):
-                M[3 * j + a][3 * j + k] += J[j][a][k]
-    for i in range(n):
-        Pi = [[P[i][j][a][k] for j in range(n) for k in range(3)] for a in range(3)]  # 3 x 3n
-        PiT = [[Pi[a][col] for a in range(3)] for col in range(3 * n)]
-        w = _vec(_cross_matrix(eY), r[i])
-        PtP, Ptw = _mat(PiT, Pi), _vec(PiT, w)
-        for a in range(3 * n):
-            b[a] += m[i] * Ptw[a]
-            for k in range(3 * n):
-                M[a][k] += m[i] * PtP[a][k]
-    return M, b
+    return M, b, Pt * (k.E * P) + _diag(own, balls)
 
 
 def chain_pencil_certified(
     model: ChainModel, Rs: Sequence[Sequence[Sequence[Any]]], H: list[list], spatial: bool | None = None
 ) -> Pencil:
     """M theta'' + G theta' + H theta = 0 at exact rotations or certified balls, exactly or in ball arithmetic,
-    restricted to the planar coordinates if planar.
-
-    b(R) is a polynomial of degree 2 in the matrices, so its derivative along R_l -> R_l exp(theta e_k^), i.e. in the
-    direction D = R_l [e_k]x, is (b(R_l + D) - b(R_l - D)) / 2 exactly: B needs no step size."""
-    balls = any(isinstance(x, arb) for R in Rs for row in R for x in row)
-    lift = (lambda q: arb(fmpq(q.numerator, q.denominator))) if balls else (lambda q: q)  # noqa: E731
-    R = [[[x if isinstance(x, arb) else lift(Fraction(x)) for x in row] for row in Ri] for Ri in Rs]
-    return _pencil(model, R, H, lift, spatial)
+    restricted to the planar coordinates if planar (M, b, B in closed form: `_kinetic`)."""
+    R, balls = _rotations(Rs)
+    M, G = _pencil(model, R, balls, spatial)
+    return Pencil(M=_entries(M), G=_entries(G), K=H)
 
 
 def chain_pencil(
     model: ChainModel, Rs: Sequence[np.ndarray], H: np.ndarray, spatial: bool | None = None
 ) -> Pencil:
-    """The same pencil in floating point at float matrices (numpy arrays): a cross-check of the certified one."""
-    R = [[[float(x) for x in row] for row in np.asarray(Ri, float)] for Ri in Rs]
-    p = _pencil(model, R, [], float, spatial)
+    """The same pencil at float matrices (numpy arrays), computed exactly at their binary values and rounded: a
+    cross-check of the certified one."""
+    R = [_matrix([[Fraction(float(x)) for x in row] for row in np.asarray(Ri, float)], False) for Ri in Rs]
+    M, G = _pencil(model, R, False, spatial)
     Hf = np.asarray(H, float)
-    return Pencil(M=np.array(p.M, float), G=np.array(p.G, float), K=(Hf + Hf.T) / 2)
+    f = lambda X: np.array(_entries(X), float)  # noqa: E731
+    return Pencil(M=f(M), G=f(G), K=(Hf + Hf.T) / 2)
 
 
-def _pencil(model: ChainModel, R: list[list[list[Any]]], H: Any, lift, spatial: bool | None) -> Pencil:
-    """The pencil in the number type of R (`lift` maps a Fraction into it); K = H as given."""
-    n = model.n
-    M, b0 = _kinetic_exact(model, R, lift)
-    B = [[b0[0] * 0] * (3 * n) for _ in range(3 * n)]
-    for l in range(n):
-        for k in range(3):
-            e = [lift(Fraction(int(a == k))) for a in range(3)]
-            D = _mat(R[l], _cross_matrix(e))
-            plus = [
-                Ri if i != l else [[x + y for x, y in zip(u, v)] for u, v in zip(Ri, D)]
-                for i, Ri in enumerate(R)
-            ]
-            minus = [
-                Ri if i != l else [[x - y for x, y in zip(u, v)] for u, v in zip(Ri, D)]
-                for i, Ri in enumerate(R)
-            ]
-            bp, bm = _kinetic_exact(model, plus, lift)[1], _kinetic_exact(model, minus, lift)[1]
-            for a in range(3 * n):
-                B[a][3 * l + k] = (bp[a] - bm[a]) / 2
-    G = [[B[a][k] - B[k][a] for k in range(3 * n)] for a in range(3 * n)]
-    for j in range(n):
-        X = _cross_matrix(b0[3 * j : 3 * j + 3])
-        for a in range(3):
-            for k in range(3):
-                G[3 * j + a][3 * j + k] -= X[a][k]
+def _pencil(model: ChainModel, R: Sequence[Mat], balls: bool, spatial: bool | None) -> tuple[Mat, Mat]:
+    """M (symmetrised) and G = B - B^T - diag([b_j]x) over the coordinates of `planar_indices`."""
+    M, b, B = _kinetic(model, R, balls)
+    bj = [_matrix([[b[3 * j + a, 0]] for a in range(3)], balls) for j in range(model.n)]
+    G = B - B.transpose() - _diag([_cross(v, balls) for v in bj], balls)
     idx = planar_indices(model, spatial)
-    pick = lambda X: [[X[a][k] for k in idx] for a in idx]  # noqa: E731
+    pick = lambda X: _matrix([[X[a, k] for k in idx] for a in idx], balls)  # noqa: E731
     Ms = pick(M)
-    return Pencil(
-        M=[[(Ms[a][k] + Ms[k][a]) / 2 for k in range(len(idx))] for a in range(len(idx))], G=pick(G), K=H
-    )
+    return (Ms + Ms.transpose()) * fmpq(1, 2), pick(G)
 
 
 def _mid(x: Any) -> float:

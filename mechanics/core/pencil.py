@@ -12,12 +12,14 @@ Two ways to enclose it, chosen by the input:
   and negative (arb certifies real roots with an exactly zero imaginary part); otherwise none of its roots is on the
   axis, and of lambda, -lambda one has Re > 0.  The exponent of f in the minimal polynomial is the size of the largest
   Jordan block at each root of f: the Jordan structure is decided exactly.
-* balls (arb entries, e.g. from a certified equilibrium box): acb_mat.eig isolates 2n disjoint enclosures, each
-  holding exactly one eigenvalue, valid for every matrix in the input balls.  An enclosure strictly in Re > 0 is a
-  growing mode.  An enclosure D whose reflection-symmetric hull D' (the box [-a, a] x Im D, a = max |Re D|) meets no
-  other enclosure holds exactly one eigenvalue and is mapped onto itself by lambda -> -conj(lambda): that eigenvalue
-  is its own reflection, purely imaginary.  Repeated eigenvalues cannot be isolated: their Jordan structure is not
-  decided from balls, and the spectrum says so.
+* balls (arb entries, e.g. from a certified equilibrium box): 2n disjoint enclosures, each holding exactly one
+  eigenvalue, valid for every matrix in the input balls: Gershgorin's discs of V^-1 A V, V the eigenvectors of a
+  floating approximation (LAPACK) and V^-1 A V enclosed in ball arithmetic, each disc shrunk by a diagonal scaling
+  (`gershgorin_enclosures`); else acb_mat.eig's (van der Hoeven and Mourrain's method, then Rump's, at 53 then 128
+  bits).  An enclosure strictly in Re > 0 is a growing mode.  An enclosure D whose reflection-symmetric hull D' (the
+  box [-a, a] x Im D, a = max |Re D|) meets no other enclosure holds exactly one eigenvalue and is mapped onto itself
+  by lambda -> -conj(lambda): that eigenvalue is its own reflection, purely imaginary.  Repeated eigenvalues cannot be
+  isolated: their Jordan structure is not decided from balls, and the spectrum says so.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+import numpy as np
 from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
 
 from groebner.exact import precision
@@ -436,27 +439,151 @@ def _clusters(E: Sequence[acb]) -> list[Eigenvalue]:
     return out
 
 
+def _exact_complex(X: np.ndarray) -> acb_mat:
+    """A complex float matrix as an exact acb_mat (each double is its binary value)."""
+    return acb_mat(X.shape[0], X.shape[1], X.ravel().tolist())
+
+
+def _float_eigenvectors(M: Any, G: Any, K: Any) -> tuple[np.ndarray, np.ndarray] | None:
+    """V, the eigenvectors of the companion at the midpoints (LAPACK), and Y ~ V^-1; None if either fails."""
+    n = len(M)
+    f = lambda X: np.array([[float(to_arb(x).mid()) for x in row] for row in _rows(X)])  # noqa: E731
+    try:
+        Mf = f(M)
+        A = np.block(
+            [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(Mf, f(K)), -np.linalg.solve(Mf, f(G))]]
+        )
+        V = np.linalg.eig(A)[1]
+        Y = np.linalg.inv(V)
+    except np.linalg.LinAlgError:
+        return None
+    return (V, Y) if np.isfinite(V).all() and np.isfinite(Y).all() else None
+
+
+def _scales(a: np.ndarray, r: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Row scales t_k for the discs (floats: a choice, not a proof): t r_k + a_ik / t below d_ki - r_i + a_ik."""
+    N = len(r)
+    off = ~np.eye(N, dtype=bool)
+    room = np.where(off, d - r[None, :] + a.T, np.inf)  # room[k, i] = d_ki - r_i + a_ik
+    t = 2 * np.max(np.where(off, a.T / np.where(room > 0, room, 1.0), 0.0), axis=1)
+    t = np.where((room > 0).all(axis=1), np.clip(t, 2.0**-60, 1.0), 1.0)
+    return t
+
+
+def _margins(d: arb_mat, r: Sequence[arb], a_t: arb_mat, t: Sequence[float]) -> list[list[arb]]:
+    """m_ki = d_ki - t_k r_k - r_i - (1/t_k - 1) a_ik in ball arithmetic: disc k (row k scaled by t_k) meets no disc
+    i when m_ki > 0."""
+    N = len(r)
+    ones = arb_mat(N, 1, [1] * N)
+    rows = arb_mat(N, 1, list(r))
+    own = arb_mat(N, 1, [arb(x) * y for x, y in zip(t, r)])
+    scale = arb_mat(N, N)
+    for k, x in enumerate(t):
+        scale[k, k] = 1 / arb(x) - 1
+    m = (d - own * ones.transpose() - ones * rows.transpose() - scale * a_t).entries()
+    return [m[N * k : N * k + N] for k in range(N)]
+
+
+def gershgorin_enclosures(M: Any, G: Any, K: Any) -> list[acb] | None:
+    """Pairwise disjoint boxes, each holding exactly one eigenvalue of the companion A for every matrix in the balls;
+    None when they are not found.
+
+    V from LAPACK, Y ~ V^-1 (exact binary matrices). With S = Y V = I - E and C = Y A V in ball arithmetic,
+    V^-1 A V = S^-1 C = C + F C, ||F||_2 <= e / (1 - e) with e = sum |E_ij| >= ||E||_2, so each entry of V^-1 A V is
+    within g = e / (1 - e) sum |C_ij| of C's: off the diagonal |B_ij| <= a_ij = |C_ij| + g, r_i = sum_j a_ij, and
+    |B_kk - B_ii| >= d_ki = |C_kk - C_ii| - 2 g.  Scaling row k by t and column k by 1/t (a similarity), disc k has
+    radius t r_k and disc i at most r_i + a_ik (1/t - 1); if d_ki exceeds their sum for every i, disc k meets no other
+    and holds exactly one eigenvalue (Gershgorin), inside the box C_kk + (t r_k + g) [-1, 1] (1 + i)."""
+    vy = _float_eigenvectors(M, G, K)
+    return None if vy is None else isolating_boxes(companion_ball(M, G, K), *vy)
+
+
+def isolating_boxes(A: acb_mat, V: np.ndarray, Y: np.ndarray) -> list[acb] | None:
+    """`gershgorin_enclosures` for the ball matrix A from any invertible V and Y ~ V^-1 (complex floats): how good V
+    is changes only how tight the boxes are, and whether they are found."""
+    Vb, Yb = _exact_complex(V), _exact_complex(Y)
+    N = Vb.nrows()
+    eye = acb_mat(N, N)
+    for i in range(N):
+        eye[i, i] = 1
+    with np.errstate(all="ignore"):  # a guess at |E_ij| (proven below); overflow: V too ill-conditioned
+        guess = float(np.abs(np.eye(N) - Y @ V).max() + N * 2.0**-52 * (np.abs(Y) @ np.abs(V)).max())
+    if not np.isfinite(guess):
+        return None
+    eps = arb(4 * guess + 2.0**-1000)
+    if not acb_mat(N, N, [acb(arb(0, eps), arb(0, eps))] * (N * N)).contains(eye - Yb * Vb):
+        return None
+    e = (2 * N * N * eps).upper()  # |E_ij| <= |Re| + |Im| <= 2 eps
+    if not e < 1:
+        return None
+    C = Yb * (A * Vb)
+    size = [abs(z).upper() for z in C.entries()]
+    g = (e / (1 - e) * sum(size, arb(0))).upper()
+    a = [[(size[N * i + j] + g).upper() if i != j else arb(0) for j in range(N)] for i in range(N)]
+    r = [sum(row, arb(0)).upper() for row in a]
+    c = [C[k, k] for k in range(N)]
+    pair = {(i, j): (abs(c[i] - c[j]) - 2 * g).lower() for i in range(N) for j in range(i + 1, N)}
+    d = [[pair[min(i, j), max(i, j)] if i != j else arb(0) for j in range(N)] for i in range(N)]
+    floats = lambda X: np.array([[float(x) for x in row] for row in X])  # noqa: E731
+    t = _scales(floats(a), np.array([float(x) for x in r]), floats(d)).tolist()
+    D, a_t = arb_mat(d), arb_mat(a).transpose()
+    scaled = _margins(D, r, a_t, t)
+    plain: list[list[arb]] = []
+    boxes = []
+    for k in range(N):
+        tk = t[k]
+        if not all(m > 0 for i, m in enumerate(scaled[k]) if i != k):
+            plain = plain or _margins(D, r, a_t, [1.0] * N)
+            if not all(m > 0 for i, m in enumerate(plain[k]) if i != k):
+                return None
+            tk = 1.0
+        h = (arb(tk) * r[k] + g).upper()
+        boxes.append(c[k] + acb(arb(0, h), arb(0, h)))
+    if any(x.overlaps(y) for i, x in enumerate(boxes) for y in boxes[i + 1 :]):
+        return None
+    return boxes
+
+
+EIG_ALGORITHMS: tuple[Literal["vdhoeven_mourrain", "rump"], ...] = ("vdhoeven_mourrain", "rump")
+"""acb_mat.eig's isolating methods, cheaper first: Rump's (about twice the cost) often isolates what van der Hoeven
+and Mourrain's leaves unisolated at the same precision, and does so before any higher precision is tried."""
+
+
 def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
-    """Isolating enclosures by acb_mat.eig; clusters (multiple eigenvalues) when isolation fails."""
+    """Isolating enclosures: Gershgorin's (`gershgorin_enclosures`) when they isolate and locate every eigenvalue,
+    else acb_mat.eig's (each method of EIG_ALGORITHMS at each precision); clusters (multiple eigenvalues) when
+    isolation fails."""
     exact_points = all(
         not isinstance(x, arb) or x.rad() == 0 for X in (M, G, K) for row in _rows(X) for x in row
     )
+    with precision(PRECISIONS[0]):
+        boxes = gershgorin_enclosures(M, G, K)
+        eigs = _classify_simple(boxes) if boxes is not None else []
+        if eigs and all(e.location != "unresolved" for e in eigs):
+            return Spectrum(
+                tuple(eigs),
+                f"ball arithmetic: scaled Gershgorin discs of V^-1 A V (V from LAPACK) isolated 2n simple "
+                f"eigenvalues ({PRECISIONS[0]} bits); imaginary by the reflection lambda -> -conj(lambda) of an "
+                "isolating disc",
+                False,
+            )
     for prec in PRECISIONS if exact_points else PRECISIONS[:2]:
         with precision(prec):
             A = companion_ball(M, G, K)
-            try:
-                E = A.eig()
-            except ValueError:
-                continue
-            eigs = _classify_simple(E)
-            if exact_points and any(e.location == "unresolved" for e in eigs) and prec != PRECISIONS[-1]:
-                continue
-            return Spectrum(
-                tuple(eigs),
-                f"ball arithmetic: acb_mat.eig isolated 2n simple eigenvalues ({prec} bits); "
-                "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc",
-                False,
-            )
+            for algorithm in EIG_ALGORITHMS:
+                try:
+                    E = A.eig(algorithm=algorithm)
+                except ValueError:
+                    continue
+                eigs = _classify_simple(E)
+                if exact_points and any(e.location == "unresolved" for e in eigs) and prec != PRECISIONS[-1]:
+                    continue
+                return Spectrum(
+                    tuple(eigs),
+                    f"ball arithmetic: acb_mat.eig ({algorithm}) isolated 2n simple eigenvalues ({prec} bits); "
+                    "imaginary by the reflection lambda -> -conj(lambda) of an isolating disc",
+                    False,
+                )
     with precision(PRECISIONS[0]):
         A = companion_ball(M, G, K)
         E = A.eig(multiple=True, nonstop=True)
