@@ -140,7 +140,7 @@ def main() -> int:
     if args.msolve_points:
         from msolve_oracle import real_solutions
 
-        from mechanics.core.parameters import dimensionless_coefficients
+        from mechanics.core.geometry.parameters import dimensionless_coefficients
         from mechanics.two_body.equilibria import two_body_system
 
         ours = statistics.median(per_point)

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from groebner import solve  # noqa: E402
 from groebner.certify import TooClose  # noqa: E402
-from mechanics.core.parameters import (  # noqa: E402
+from mechanics.core.geometry.parameters import (  # noqa: E402
     HingedBody,
     Inertia,
     dimensionless_coefficients,

@@ -1,4 +1,4 @@
-"""CPU time of the fourth-order Birkhoff normal form (mechanics.core.birkhoff) per linearly stable equilibrium.
+"""CPU time of the fourth-order Birkhoff normal form (mechanics.core.verdicts.birkhoff) per linearly stable equilibrium.
 
     python bench/normal_form_cost.py [--points N] [--seed S]
 
@@ -19,8 +19,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from mechanics.core import birkhoff  # noqa: E402
-from mechanics.core.parameters import HingedBody, Inertia  # noqa: E402
+from mechanics.core.geometry.parameters import HingedBody, Inertia  # noqa: E402
+from mechanics.core.verdicts import birkhoff  # noqa: E402
 from mechanics.rigid_body.equilibria import solve_rigid_body  # noqa: E402
 from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict, rigid_body_verdicts  # noqa: E402
 from mechanics.two_body.verdicts import physical_verdict, two_body_chain  # noqa: E402

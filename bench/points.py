@@ -24,7 +24,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from mechanics.core.parameters import TwoBodyCoefficients  # noqa: E402
+from mechanics.core.geometry.parameters import TwoBodyCoefficients  # noqa: E402
 from mechanics.two_body import TwoBodyEquilibria, solve_dimensionless, solve_two_body  # noqa: E402
 
 INFINITE = None

@@ -33,7 +33,7 @@ def generic(rng: random.Random):
 
 
 def design(rng: random.Random):
-    from mechanics.core.parameters import HingedBody, Inertia
+    from mechanics.core.geometry.parameters import HingedBody, Inertia
 
     kind = rng.choice(["boom", "boom", "plate", "twins", "light", "heavy"])
     A = F(rng.randint(50, 400))
@@ -64,7 +64,7 @@ def run(case, old: bool = False):
     from interval_check import residual_contains_zero
 
     from groebner import solve
-    from mechanics.core.parameters import dimensionless_coefficients, two_body_coefficients
+    from mechanics.core.geometry.parameters import dimensionless_coefficients, two_body_coefficients
     from mechanics.two_body.equilibria import SIGN_GENERATORS, solve_two_body, two_body_system
 
     kind, vals, sign = case

@@ -22,7 +22,7 @@ sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).res
 from msolve_oracle import real_solutions  # noqa: E402
 
 from groebner.strata import forget  # noqa: E402
-from mechanics.core.parameters import dimensionless_coefficients  # noqa: E402
+from mechanics.core.geometry.parameters import dimensionless_coefficients  # noqa: E402
 from mechanics.two_body.equilibria import solve_two_body, two_body_system  # noqa: E402
 
 SPEC_POINT = (Fraction(3, 10), Fraction(-7, 10), Fraction(1, 2), Fraction(17, 10))

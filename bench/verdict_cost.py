@@ -10,7 +10,7 @@ Each case is solved once (untimed); then the answer's verdicts (mechanics.chain.
 one per orbit, with the in-plane ones beside a planar chain's) are timed `--runs` times and the fastest run
 printed, in CPU seconds of this process (the machine is shared: wall time is printed too), with each phase per
 judged equilibrium: the Hessian (chain_hessian), the pencil (chain_pencil_certified), its certified spectrum
-(mechanics.core.pencil.certified_spectrum). `--cli` runs `orbeq call /v1/chain/equilibria` on the first case's JSON
+(mechanics.core.verdicts.pencil.certified_spectrum). `--cli` runs `orbeq call /v1/chain/equilibria` on the first case's JSON
 in a fresh process, `--runs` times: its CPU and wall time (the answer's total, solve included).
 """
 
@@ -41,9 +41,9 @@ from mechanics.chain.stability import (  # noqa: E402
     orbits_hold_in_space,
     verdicts_with_in_plane,
 )
-from mechanics.core.orbits import one_per_orbit  # noqa: E402
-from mechanics.core.orientation import ball_matrix  # noqa: E402
-from mechanics.core.pencil import certified_spectrum  # noqa: E402
+from mechanics.core.geometry.orientation import ball_matrix  # noqa: E402
+from mechanics.core.verdicts.orbits import one_per_orbit  # noqa: E402
+from mechanics.core.verdicts.pencil import certified_spectrum  # noqa: E402
 
 ISSUE_27 = {
     "bodies": [

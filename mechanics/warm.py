@@ -1,7 +1,7 @@
 """Derive once, at install: the code of V and the linearisation, the two-body family's eliminants, the chains' torque
 equations and the compiled path tracker.
 
-`python -m mechanics.warm` fills the cache of mechanics.core.generated (ORBEQ_CACHE, else ~/.cache/orbeq) so that
+`python -m mechanics.warm` fills the cache of mechanics.core.derivation.generated (ORBEQ_CACHE, else ~/.cache/orbeq) so that
 no request derives anything: without it the first request on a machine pays for it (about half a minute).
 """
 
@@ -13,8 +13,8 @@ import time
 def warm() -> list[tuple[str, float]]:
     """Build (or load) every cached derivation; the seconds each took."""
     from mechanics.chain.model import torque_template
-    from mechanics.core.linearization import certified_blocks
-    from mechanics.core.potential import compiled_potential
+    from mechanics.core.derivation.linearization import certified_blocks
+    from mechanics.core.derivation.potential import compiled_potential
     from mechanics.two_body.family import emptiness
 
     steps = [(f"potential of {k} bodies", lambda k=k: compiled_potential(k)) for k in (1, 2, 3)]

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
 from pydantic.json_schema import JsonDict
 
-from mechanics.core.parameters import determinant, is_a_body, second_moment
+from mechanics.core.geometry.parameters import determinant, is_a_body, second_moment
 from schemas.common import (
     DIRECTION_COSINES,
     FEASIBLE,

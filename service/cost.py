@@ -40,7 +40,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from mechanics.atlas.spec import AtlasSpec, Sweep
-from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.core.geometry.parameters import TwoBodyCoefficients
 from mechanics.two_body.cost import (
     BASELINE_BITS,
     GENERIC_SECONDS,

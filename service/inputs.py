@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, SupportsFloat
 
-from mechanics.core.parameters import (
+from mechanics.core.geometry.parameters import (
     HingedBody,
     Inertia,
     TwoBodyCoefficients,

@@ -15,13 +15,13 @@ from functools import lru_cache
 import numpy as np
 
 from groebner import Component
-from mechanics.core import feasibility as F
-from mechanics.core.alignment import Alignment
-from mechanics.core.families import FamilyJudgement, NotJudged
-from mechanics.core.intervals import mid
-from mechanics.core.orientation import Angles
-from mechanics.core.quaternion import quaternion
-from mechanics.core.scope import Scope
+from mechanics.core.geometry import feasibility as F
+from mechanics.core.geometry.alignment import Alignment
+from mechanics.core.geometry.orientation import Angles
+from mechanics.core.geometry.quaternion import quaternion
+from mechanics.core.numbers.intervals import mid
+from mechanics.core.verdicts.families import FamilyJudgement, NotJudged
+from mechanics.core.verdicts.scope import Scope
 from schemas.common import (
     Certificate,
     CompletenessOut,

@@ -13,9 +13,32 @@ from mechanics.chain.model import (
     ChainModel,
     principal,
 )
-from mechanics.core.parameters import HingedBody, Inertia
+from mechanics.core.geometry.parameters import HingedBody, Inertia
 
 rationals = st.fractions(min_value=-5, max_value=5, max_denominator=9)
+
+SPATIAL_THREE = {
+    "bodies": [
+        {
+            "mass": 7,
+            "inertia_tensor": [[5, "1/2", 0], ["1/2", 6, "1/3"], [0, "1/3", 7]],
+            "next": ["1/2", "1/3", "-1/4"],
+        },
+        {
+            "mass": 3,
+            "inertia_tensor": [[4, 0, "1/5"], [0, 5, "-1/3"], ["1/5", "-1/3", 6]],
+            "prev": ["-1/3", "1/5", "1/2"],
+            "next": ["2/3", "-1/2", "1/7"],
+        },
+        {
+            "mass": 2,
+            "inertia_tensor": [[3, "1/4", 0], ["1/4", 4, 0], [0, 0, "9/2"]],
+            "prev": ["-1/2", "1/4", "1/3"],
+        },
+    ]
+}
+"""A spatial chain of three in general position, as a request: a job at any speed (mechanics.chain.cost: 1500 s),
+minutes of path tracking and certification."""
 
 
 masses = st.fractions(min_value=F(1, 4), max_value=20, max_denominator=7)

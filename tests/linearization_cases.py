@@ -7,8 +7,8 @@ from fractions import Fraction as F
 
 from rotations import signed_permutation_rotations
 
-from mechanics.core.parameters import HingedBody, Inertia
-from mechanics.core.potential import gradient
+from mechanics.core.derivation.potential import gradient
+from mechanics.core.geometry.parameters import HingedBody, Inertia
 
 BODY1 = HingedBody(F(100), Inertia(F(30), F(40), F(50)), F(1))
 

@@ -156,6 +156,53 @@ def test_no_arrow_runs_up_the_layers():
     assert not up, "imports against the layers:\n" + "\n".join(f"{m} -> {t}" for m, t in up)
 
 
+CORE = "mechanics.core"
+CORE_LAYER = {"numbers": 0, "geometry": 1, "derivation": 2, "verdicts": 3}
+"""Inside mechanics.core, by subject: a subpackage may import its own or those below, verdicts ->
+derivation -> geometry -> numbers (each subpackage's docstring says so)."""
+
+
+def _subject(module: str) -> str | None:
+    """The part of mechanics.core a module lies in (None outside the core and for mechanics.core itself)."""
+    return module.split(".")[2] if module.startswith(CORE + ".") else None
+
+
+def up_the_core(edges: dict[str, frozenset[str]]) -> list[tuple[str, str]]:
+    """Imports inside mechanics.core from a subject to one above it."""
+
+    def layer(module: str) -> int:
+        return CORE_LAYER.get(_subject(module) or "", -1)
+
+    return sorted((m, t) for m, targets in edges.items() for t in targets if 0 <= layer(m) < layer(t))
+
+
+def test_every_core_module_has_a_subject():
+    loose = sorted(m for m in modules() if _subject(m) is not None and _subject(m) not in CORE_LAYER)
+    assert not loose, "modules of mechanics.core in none of its subpackages:\n" + "\n".join(loose)
+
+
+def test_no_arrow_runs_up_the_core():
+    up = up_the_core(graph())
+    assert not up, "imports against the core's subjects:\n" + "\n".join(f"{m} -> {t}" for m, t in up)
+
+
+def test_the_core_test_sees_an_arrow_up():
+    edges = {
+        "mechanics.core.numbers.a": frozenset({"mechanics.core.verdicts.b"}),
+        "mechanics.core.verdicts.b": frozenset({"mechanics.core.numbers.a", "groebner"}),
+    }
+    assert up_the_core(edges) == [("mechanics.core.numbers.a", "mechanics.core.verdicts.b")]
+
+
+@pytest.mark.parametrize("subject", CORE_LAYER)
+def test_each_subject_says_what_it_may_import(subject):
+    """One line, naming every subject below it."""
+    doc = ast.get_docstring(ast.parse(modules()[f"{CORE}.{subject}"].read_text()))
+    assert doc and "\n" not in doc and "may import" in doc, doc
+    below = [s for s, layer in CORE_LAYER.items() if layer < CORE_LAYER[subject]]
+    assert all(s in doc.split("may import")[1] for s in below), doc
+
+
 def test_no_import_cycle():
     new = [c for c in strongly_connected(graph()) if not any(c <= k for k in KNOWN_CYCLES)]
     assert not new, "import cycles:\n" + "\n".join(" <-> ".join(sorted(c)) for c in new)

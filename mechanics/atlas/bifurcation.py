@@ -19,7 +19,7 @@ import flint
 import sympy
 
 from mechanics.atlas.spec import AtlasPoint, AtlasSpec, Condition, CountMany, PointCount
-from mechanics.core.rationals import to_fraction, to_sympy
+from mechanics.core.numbers.rationals import to_fraction, to_sympy
 
 
 @dataclass(frozen=True)

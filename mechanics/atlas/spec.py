@@ -144,7 +144,7 @@ def _extreme(intervals: list[list[float]], pick) -> list[float] | None:
 
 
 def point_margins(verdicts: Sequence) -> dict[str, list[float] | None]:
-    """The margins of MARGINS over a point's verdicts (StabilityVerdict, each with its `margin`: mechanics.core.margins)."""
+    """The margins of MARGINS over a point's verdicts (StabilityVerdict, each with its `margin`: mechanics.core.verdicts.margins)."""
     stable = [v.margin["smallest_hessian_eigenvalue"] for v in verdicts if v.verdict == "stable"]
     rates = [v.margin.get("growth_rate") if v.margin else None for v in verdicts if v.verdict == "unstable"]
     gaps = [

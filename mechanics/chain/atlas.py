@@ -25,7 +25,7 @@ from mechanics.chain.cost import chain_cost
 from mechanics.chain.model import MAX_BODIES, ChainBody, ChainModel, Tensor, Vector
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import chain_verdicts
-from mechanics.core.parameters import is_a_body
+from mechanics.core.geometry.parameters import is_a_body
 
 PATH = re.compile(
     r"bodies\[(?P<i>\d)\]\.(?:(?P<mass>mass)|inertia\.(?P<moment>[ABC])|inertia_tensor\[(?P<a>\d)\]\[(?P<b>\d)\]"

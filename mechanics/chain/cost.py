@@ -87,7 +87,7 @@ def chain_cost(model: ChainModel) -> ChainCost:
 def _strata_cost(model: ChainModel) -> ChainCost:
     """The two-body engine's own estimate where the chain is seed 001's geometry as it stands."""
     from mechanics.chain.seed import seed_two_body
-    from mechanics.core.parameters import two_body_coefficients
+    from mechanics.core.geometry.parameters import two_body_coefficients
     from mechanics.two_body.cost import solve_cost
 
     bodies = seed_two_body(model)

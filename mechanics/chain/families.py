@@ -2,7 +2,7 @@
 
 A free body's turn angle is a cyclic coordinate (neither T nor V depends on it: its torque about e_k vanishes
 identically), so each family listed by the gauge slice is judged at its certified member as two bodies' families are
-(mechanics.core.families): the chain's linearisation (mechanics.chain.stability) with the cyclic spins Routh-reduced,
+(mechanics.core.verdicts.families): the chain's linearisation (mechanics.chain.stability) with the cyclic spins Routh-reduced,
 then the verdict rules on the reduced pencil. `stable` is stability modulo the symmetry (Routh), not of one member.
 
 A planar chain's families are judged in space, as its equilibria are (mechanics.chain.stability), when its data are
@@ -26,11 +26,11 @@ from mechanics.chain.stability import (
     spatial_spins,
     verdict_scope,
 )
-from mechanics.core.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
-from mechanics.core.linearization import coordinate_names
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.scope import Scope
-from mechanics.core.stability import StabilityVerdict, in_plane_instability, judge
+from mechanics.core.derivation.linearization import coordinate_names
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
+from mechanics.core.verdicts.scope import Scope
+from mechanics.core.verdicts.stability import StabilityVerdict, in_plane_instability, judge
 
 LISTED_BY_EQUATIONS = (
     "a family the solver lists by its equations, not a free body's turn through a gauge-slice member: no symmetry is "

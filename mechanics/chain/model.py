@@ -13,7 +13,7 @@ Every centre is linear in the columns of the matrices, r_i = sum_j R_j c_ij with
 
 with Y = (y_1, ..., y_N), Z = (z_1, ..., z_N). Q is evaluated in Fractions by the formula sympy derives
 (`q_matrix`, `q_expression`), the torque equations derived once per structure (N, planar) in the symbols of Q and
-kept on disk (`torque_template`, mechanics.core.generated); a request only evaluates them at its exact rationals.
+kept on disk (`torque_template`, mechanics.core.derivation.generated); a request only evaluates them at its exact rationals.
 
 Torque of body i about its axis e_k (R_i -> R_i exp(theta e_k^), so y_i -> y_i + theta y_i x e_k):
 
@@ -37,8 +37,8 @@ import numpy as np
 from groebner import CertifiedPoint, Component, Polynomial, Solutions, System, solve
 from groebner.certify import Completeness
 from mechanics.chain.symmetry import SignSymmetries, sign_symmetries
-from mechanics.core.alignment import Alignment, classify
-from mechanics.core.orientation import complete_rotation, cross_radius, pitch_matrix
+from mechanics.core.geometry.alignment import Alignment, classify
+from mechanics.core.geometry.orientation import complete_rotation, cross_radius, pitch_matrix
 
 if TYPE_CHECKING:
     import sympy as sp
@@ -284,8 +284,8 @@ Template = tuple[tuple[tuple[tuple[int, ...], tuple[tuple[tuple[int, int], int],
 @cache
 def torque_template(n: int, planar: bool) -> Template:
     """The torque equations of the structure as integer linear forms in Q (`derive_torque_template`), kept on disk
-    by mechanics.core.generated so that no request derives them."""
-    from mechanics.core.generated import cached_data
+    by mechanics.core.derivation.generated so that no request derives them."""
+    from mechanics.core.derivation.generated import cached_data
 
     data = cached_data(
         f"chain_torques_{n}_{'planar' if planar else 'spatial'}",

@@ -14,7 +14,7 @@ from fractions import Fraction
 
 from groebner.system import Polynomial, System, integer_primitive
 from mechanics.chain.model import ChainEquilibria, ChainModel, adopted_answer, chain_system
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.parameters import Inertia
 
 RIGID_NOTE = "a chain of one body with principal axes: solved and judged as the rigid body (/v1/rigid-body)"
 

@@ -18,7 +18,7 @@ component, with no change of sign, and a1 = next_1's x component. The squares ar
 M a^2 x21^2 - 3 M a^2 x31^2 = -(-M a^2) x21^2 + 3 (-M a^2) x31^2. With J = diag(A, B, C), x23^2 = 1 - x21^2 - x22^2
 and x33^2 = 1 - x31^2 - x32^2, the inertia part 3 z J z^T - y J y^T is -(A - C) x21^2 + (C - B) x22^2 + 3 (A - C)
 x31^2 - 3 (C - B) x32^2 up to a constant: so 2V(chain) = 2V(seed 001) + const with D1 = A - C - M a^2, D2 = B - A +
-M a^2, D3 = C - B, K = M a1 a2 (`mechanics.core.parameters.two_body_coefficients`). Geometrically the same: seed 001
+M a^2, D3 = C - B, K = M a1 a2 (`mechanics.core.geometry.parameters.two_body_coefficients`). Geometrically the same: seed 001
 puts the hinge at O_1 + R_1 (a1, 0, 0) = O_2 + R_2 (a2, 0, 0), i.e. O_2 - O_1 = R_1 a1 e_x - R_2 a2 e_x, the chain's
 recursion with prev_2 = (a2, 0, 0). Bodies end to end (the hinge between the centres) have a1 a2 < 0, K < 0: README's
 example, hinge 1 and hinge -2, is next_1 = (1, 0, 0), prev_2 = (-2, 0, 0).
@@ -88,8 +88,8 @@ from mechanics.chain.model import (
     free_axes,
 )
 from mechanics.chain.symmetry import sign_symmetries
-from mechanics.core.alignment import classify
-from mechanics.core.parameters import HingedBody, Inertia, TwoBodyCoefficients, two_body_coefficients
+from mechanics.core.geometry.alignment import classify
+from mechanics.core.geometry.parameters import HingedBody, Inertia, TwoBodyCoefficients, two_body_coefficients
 from mechanics.two_body.equilibria import TwoBodyEquilibria, solve_two_body
 from mechanics.two_body.system import VARIABLES, two_body_system
 
@@ -166,7 +166,7 @@ def _verdicts_of(seed: ChainModel, result: TwoBodyEquilibria) -> Callable[[], li
 def _family_judgements_of(seed: ChainModel, result: TwoBodyEquilibria, members: bool) -> Callable[[], list]:
     """The two-body engine's family verdicts, judged when asked (the same families get the same verdicts as from
     /v1/two-body); without `members` (axes relabelled) each member given is the chain's own mapped sample."""
-    from mechanics.core.families import FamilyJudgement
+    from mechanics.core.verdicts.families import FamilyJudgement
     from mechanics.two_body.family_verdicts import two_body_family_judgements
 
     def judged() -> list:

@@ -6,7 +6,7 @@ so for 2V = Y^T Q Y - 3 Z^T Q Z (mechanics.chain.model) the tangent-space Hessia
     H = H(Y) - 3 H(Z),   H(Y)_ij = [y_i]x^T Q_ij [y_j]x + delta_ij ((u_i y_i^T + y_i u_i^T)/2 - (u_i . y_i) I),
 
 u_i = sum_j Q_ij y_j; it is evaluated in the number type of the input (exact rationals or arb balls), so
-mechanics.core.stability.judge counts its inertia rigorously.
+mechanics.core.verdicts.stability.judge counts its inertia rigorously.
 
 Linearisation. In the orbital frame (rate 1 about Y) body i has absolute angular velocity Omega_i + R_i^T e_Y and its
 centre r_i = sum_j R_j c_ij moves with r_i' = sum_j P_ij Omega_j, P_ij = -R_j [c_ij]x; the absolute velocity relative
@@ -17,7 +17,7 @@ to the system's centre of mass is r_i' + e_Y x r_i. So T = T2 + T1 + T0 with
 
 and V = Pi - T0 is the potential of mechanics.chain.model. With Omega = theta' - theta x theta'/2 + ..., the quadratic
 Lagrangian is 1/2 theta'^T M theta' + theta'^T F theta - 1/2 theta^T H theta with F = B - [b0]x/2, B = db/dtheta, so
-M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.linearization).
+M theta'' + G theta' + H theta = 0 with G = F - F^T = B - B^T - [b0]x (the convention of mechanics.core.derivation.linearization).
 Along R_l -> R_l exp(theta e_k^), dR_j^T = -delta_jl [e_k]x R_j^T and dr_i = P_il e_k, so B in closed form is
 
     B = P^T diag(m_i [e_Y]x) P + diag_j(J_j [y_j]x + sum_i m_i [c_ij]x [R_j^T w_i]x),   w_i = e_Y x r_i.
@@ -44,13 +44,12 @@ import numpy as np
 from flint import arb, arb_mat, ctx, fmpq, fmpq_mat
 
 from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes, q_matrix
-from mechanics.core.families import reduced_verdict
-from mechanics.core.linearization import coordinate_names
-from mechanics.core.orbits import one_per_orbit
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.pencil import Pencil
-from mechanics.core.scope import RIGID_BODY, Scope, in_plane, spherical
-from mechanics.core.stability import StabilityVerdict, in_plane_instability, judge
+from mechanics.core.derivation.linearization import Pencil, coordinate_names
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.verdicts.families import reduced_verdict
+from mechanics.core.verdicts.orbits import one_per_orbit
+from mechanics.core.verdicts.scope import RIGID_BODY, Scope, in_plane, spherical
+from mechanics.core.verdicts.stability import StabilityVerdict, in_plane_instability, judge
 
 Mat = Any
 """A matrix in the verdict's number type: arb_mat (balls, FLINT's products in C: the same enclosures) or fmpq_mat."""

@@ -14,7 +14,7 @@ from matplotlib import patheffects
 
 from mechanics.atlas.grid import Atlas
 from mechanics.atlas.spec import MARGINS, PointCount
-from mechanics.core.rationals import to_sympy
+from mechanics.core.numbers.rationals import to_sympy
 from mechanics.models import MODELS
 
 

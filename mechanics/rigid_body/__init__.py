@@ -9,7 +9,7 @@ equilibrium, judged once per orbit of the sign group) and the answer type `Answe
 (6, 24)
 """
 
-from mechanics.core.parameters import Inertia as Parameters
+from mechanics.core.geometry.parameters import Inertia as Parameters
 from mechanics.rigid_body.equilibria import (
     COLUMN_PAIRS,
     SIGN_GENERATORS,

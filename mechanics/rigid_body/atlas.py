@@ -11,7 +11,7 @@ from fractions import Fraction
 import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.parameters import Inertia
 from mechanics.rigid_body.equilibria import solve_rigid_body
 from mechanics.rigid_body.verdicts import rigid_body_verdicts
 

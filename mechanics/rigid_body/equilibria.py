@@ -9,9 +9,9 @@ import flint
 import numpy as np
 
 from groebner import CertifiedPoint, Component, System, solve
-from mechanics.core.alignment import Alignment, classify
-from mechanics.core.orientation import Angles, angles, complete_rotation, cross_radius
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.alignment import Alignment, classify
+from mechanics.core.geometry.orientation import Angles, angles, complete_rotation, cross_radius
+from mechanics.core.geometry.parameters import Inertia
 
 VARIABLES = ("a21", "a22", "a23", "a31", "a32", "a33")
 

@@ -2,8 +2,8 @@
 
 With two equal moments the body turns freely about the third axis (SPEC.md 'Model: one rigid body'; the classical
 circles of equilibria), and the solver lists each family by its equations (groebner.Component).  A member with
-rational entries always exists (mechanics.core.members: signed permutations turned by (cos, sin) = (3/5, 4/5)); it is
-checked exactly against the family's equations and against grad V = 0.  Its verdict is mechanics.core.families.family_verdict: the
+rational entries always exists (mechanics.core.verdicts.members: signed permutations turned by (cos, sin) = (3/5, 4/5)); it is
+checked exactly against the family's equations and against grad V = 0.  Its verdict is mechanics.core.verdicts.families.family_verdict: the
 spin about the symmetry axis Routh-reduced, `stable` meaning stable modulo that spin.
 """
 
@@ -12,20 +12,20 @@ from __future__ import annotations
 from fractions import Fraction
 
 from groebner import Component
-from mechanics.core.families import (
+from mechanics.core.derivation.potential import gradient, rigid_body_coefficients
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.families import (
     NOT_A_SYMMETRY_FAMILY,
     FamilyJudgement,
     NotJudged,
     family_verdict,
     symmetry_axes,
 )
-from mechanics.core.members import rational_member, spin_generated
-from mechanics.core.parameters import Inertia
-from mechanics.core.potential import gradient, rigid_body_coefficients
+from mechanics.core.verdicts.members import rational_member, spin_generated
 from mechanics.rigid_body.equilibria import VARIABLES, RigidBodyEquilibria
 from mechanics.rigid_body.verdicts import rigid_body_chain
 
-NO_MEMBER = "no rational member found among the candidates (mechanics.core.members.candidates)"
+NO_MEMBER = "no rational member found among the candidates (mechanics.core.verdicts.members.candidates)"
 
 
 def family_member(inertia: Inertia, c: Component) -> list[list[Fraction]] | None:

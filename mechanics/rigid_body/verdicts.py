@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from mechanics.core.linearization import HingedChain
-from mechanics.core.orbits import one_per_orbit
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.parameters import Inertia
-from mechanics.core.scope import RIGID_BODY
-from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict
+from mechanics.core.derivation.linearization import HingedChain
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.orbits import one_per_orbit
+from mechanics.core.verdicts.scope import RIGID_BODY
+from mechanics.core.verdicts.stability import StabilityVerdict, hinged_chain_verdict
 from mechanics.rigid_body.equilibria import RigidBodyEquilibria
 
 SCOPE = RIGID_BODY

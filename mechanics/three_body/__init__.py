@@ -5,7 +5,7 @@ The model's vocabulary: `Parameters` (the chain: two end bodies and the middle o
 equilibrium) and `Answer`.
 
 >>> from fractions import Fraction as F
->>> from mechanics.core.parameters import Inertia
+>>> from mechanics.core.geometry.parameters import Inertia
 >>> rod = Inertia(F(0), F(1, 3), F(1, 3))
 >>> chain = Parameters(EndBody(F(1), rod, F(1)), EndBody(F(1), rod, F(-1)), MiddleBody(F(1), rod, (F(-1), F(1))))
 >>> len(system(coefficients(chain))), solve(coefficients(chain)).count

@@ -37,9 +37,9 @@ from itertools import product
 import sympy as sp
 
 from groebner import Component, System, solve
-from mechanics.core.orientation import pitch_matrix
-from mechanics.core.parameters import HingedBody, Inertia
-from mechanics.core.rationals import to_fraction, to_sympy
+from mechanics.core.geometry.orientation import pitch_matrix
+from mechanics.core.geometry.parameters import HingedBody, Inertia
+from mechanics.core.numbers.rationals import to_fraction, to_sympy
 
 GROUPS: dict[str, frozenset[int]] = {
     "11": frozenset({0, 1, 2}),

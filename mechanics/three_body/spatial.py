@@ -21,9 +21,9 @@ from functools import cache
 
 import sympy as sp
 
-from mechanics.core import orientation
-from mechanics.core.rationals import to_sympy
-from mechanics.core.symbolic import hat
+from mechanics.core.derivation.symbolic import hat
+from mechanics.core.geometry import orientation
+from mechanics.core.numbers.rationals import to_sympy
 from mechanics.three_body.planar import ChainCoefficients
 
 
@@ -106,7 +106,7 @@ def paper_final(p: SpatialParameters, R=None) -> sp.Expr:
 
 
 def axis_hat(k: int) -> sp.Matrix:
-    """e_k^ (so that e_k^ v = e_k x v): mechanics.core.symbolic.hat of the k-th unit vector."""
+    """e_k^ (so that e_k^ v = e_k x v): mechanics.core.derivation.symbolic.hat of the k-th unit vector."""
     return hat([int(i == k) for i in range(3)])
 
 
@@ -135,7 +135,7 @@ def parameters_of(chain, c: ChainCoefficients) -> SpatialParameters:
 
 
 def pitch_matrix(s: sp.Expr, c: sp.Expr) -> sp.Matrix:
-    """Seed 001 (1.1) with beta = gamma = 0 (mechanics.core.orientation.pitch_matrix), as an exact sympy matrix."""
+    """Seed 001 (1.1) with beta = gamma = 0 (mechanics.core.geometry.orientation.pitch_matrix), as an exact sympy matrix."""
     return sp.Matrix(orientation.pitch_matrix(s, c))
 
 

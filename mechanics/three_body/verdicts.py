@@ -6,14 +6,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from mechanics.core.families import cyclic_coordinates, family_verdict
-from mechanics.core.intervals import to_arb
-from mechanics.core.linearization import HingedChain, linearize_certified
-from mechanics.core.orientation import pitch_matrix
-from mechanics.core.parameters import Inertia
-from mechanics.core.rationals import quotient
-from mechanics.core.scope import spherical
-from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict, in_plane_instability
+from mechanics.core.derivation.linearization import HingedChain, linearize_certified
+from mechanics.core.geometry.orientation import pitch_matrix
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.numbers.intervals import to_arb
+from mechanics.core.numbers.rationals import quotient
+from mechanics.core.verdicts.families import cyclic_coordinates, family_verdict
+from mechanics.core.verdicts.scope import spherical
+from mechanics.core.verdicts.stability import StabilityVerdict, hinged_chain_verdict, in_plane_instability
 from mechanics.three_body.planar import PlanarEquilibrium, PlanarSolution, ThreeBodyChain
 
 PITCH = (1, 4, 7)
@@ -65,7 +65,7 @@ def planar_verdict(chain: ThreeBodyChain, e: PlanarEquilibrium) -> StabilityVerd
     """The verdict of seed 000's chain at a planar equilibrium (in space: all three bodies free to turn).
 
     A body symmetric about its x axis (B = C, A > 0) spins freely about it in space: the planar equilibrium is then a
-    member of a family of spatial equilibria, judged modulo that spin (mechanics.core.families)."""
+    member of a family of spatial equilibria, judged modulo that spin (mechanics.core.verdicts.families)."""
     hinged, Rs = hinged_chain(chain), pitch_balls(e)
     v = family_verdict(hinged, Rs) if cyclic_coordinates(hinged) else hinged_chain_verdict(hinged, Rs)
     if v.verdict != "undetermined":

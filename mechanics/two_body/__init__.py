@@ -10,8 +10,8 @@ The model's vocabulary: `Parameters` (the coefficients D1, D2, D3, K of V; from 
 (12, 12)
 """
 
-from mechanics.core.parameters import HingedBody, dimensionless_coefficients, two_body_coefficients
-from mechanics.core.parameters import TwoBodyCoefficients as Parameters
+from mechanics.core.geometry.parameters import HingedBody, dimensionless_coefficients, two_body_coefficients
+from mechanics.core.geometry.parameters import TwoBodyCoefficients as Parameters
 from mechanics.two_body.equilibria import (
     COLUMN_PAIRS,
     SIGN_GENERATORS,

@@ -16,7 +16,12 @@ from fractions import Fraction
 import sympy
 
 from mechanics.atlas.spec import Condition, Params, PointCount, excluded, point_count
-from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.core.geometry.parameters import (
+    HingedBody,
+    Inertia,
+    dimensionless_coefficients,
+    two_body_coefficients,
+)
 from mechanics.two_body.cost import EXCLUDED_POINT_SECONDS, point_seconds, solve_cost
 from mechanics.two_body.equilibria import solve_two_body
 from mechanics.two_body.verdicts import two_body_verdicts

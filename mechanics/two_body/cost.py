@@ -35,7 +35,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from mechanics.core.parameters import TwoBodyCoefficients, dimensionless_coefficients
+from mechanics.core.geometry.parameters import TwoBodyCoefficients, dimensionless_coefficients
 
 
 @dataclass(frozen=True)

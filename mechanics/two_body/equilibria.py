@@ -10,9 +10,9 @@ from functools import cache
 import numpy as np
 
 from groebner import CertifiedPoint, Component, solve
-from mechanics.core.alignment import Alignment, classify
-from mechanics.core.orientation import Angles, angles, complete_rotation, cross_radius
-from mechanics.core.parameters import (
+from mechanics.core.geometry.alignment import Alignment, classify
+from mechanics.core.geometry.orientation import Angles, angles, complete_rotation, cross_radius
+from mechanics.core.geometry.parameters import (
     HingedBody,
     TwoBodyCoefficients,
     dimensionless_coefficients,

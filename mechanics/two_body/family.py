@@ -3,10 +3,10 @@
 The zero patterns of the unknowns whose stratum is empty at a generic point are, for the whole family, empty off
 the zero set of their eliminants (groebner.parametric). They are learned once per machine (at the generic
 LEARNING_POINTS, then one lex basis per pattern in the 12 unknowns and the 5 coefficients) and kept on disk with
-the derived code (mechanics.core.generated); each solve then evaluates them exactly at its own coefficients.
+the derived code (mechanics.core.derivation.generated); each solve then evaluates them exactly at its own coefficients.
 
 >>> from fractions import Fraction as F
->>> from mechanics.core.parameters import dimensionless_coefficients
+>>> from mechanics.core.geometry.parameters import dimensionless_coefficients
 >>> c = dimensionless_coefficients(F(3, 10), F(-7, 10), F(1, 2), F(17, 10))
 >>> two_body_family().at(parameter_values(c)) == two_body_system(c)
 True
@@ -24,8 +24,8 @@ from groebner import parametric
 from groebner.parametric import Emptiness, ParameterPoint, ParametricSystem, eliminants
 from groebner.strata import solve_by_strata, zero_patterns
 from groebner.system import System
-from mechanics.core.generated import cached_data
-from mechanics.core.parameters import TwoBodyCoefficients, dimensionless_coefficients
+from mechanics.core.derivation.generated import cached_data
+from mechanics.core.geometry.parameters import TwoBodyCoefficients, dimensionless_coefficients
 from mechanics.two_body.system import COLUMN_PAIRS, VARIABLES, body_equations, two_body_system
 
 PARAMETERS = ("D1_1", "D1_2", "D2_1", "D2_2", "K")

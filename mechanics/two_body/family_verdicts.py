@@ -2,7 +2,7 @@
 
 Such a body turns freely about its x axis, so every equilibrium lies on a family, listed once per meeting with the
 gauge slice x23 = 0 (mechanics.two_body.equilibria); each listing's certified member is judged on the family's
-normal space: physical input by mechanics.core.families.family_verdict (the spins Routh-reduced), dimensionless
+normal space: physical input by mechanics.core.verdicts.families.family_verdict (the spins Routh-reduced), dimensionless
 input by the energy test on the normal space alone (family_energy_verdict: no kinetic energy).  The sign group maps
 families onto families with the same verdict, so one member per orbit is judged.  A spin family the slice does not
 cut (the body's x along Y) is listed by its equations: judged at an exact rational member when one exists and the
@@ -12,16 +12,16 @@ symmetry generates, are NotJudged with the reason.
 
 from __future__ import annotations
 
-from mechanics.core.families import (
+from mechanics.core.derivation.potential import two_body_potential_coefficients
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.geometry.parameters import HingedBody
+from mechanics.core.verdicts.families import (
     FamilyJudgement,
     component_judgement,
     family_energy_verdict,
     family_verdict,
 )
-from mechanics.core.orbits import one_per_orbit
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.parameters import HingedBody
-from mechanics.core.potential import two_body_potential_coefficients
+from mechanics.core.verdicts.orbits import one_per_orbit
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria
 from mechanics.two_body.verdicts import two_body_chain
 

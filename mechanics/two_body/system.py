@@ -5,7 +5,7 @@ from __future__ import annotations
 import flint
 
 from groebner import System
-from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.core.geometry.parameters import TwoBodyCoefficients
 
 VARIABLES = ("a21", "a22", "a23", "a31", "a32", "a33", "b21", "b22", "b23", "b31", "b32", "b33")
 """Rows 2 and 3 of both direction-cosine matrices: the unknowns of (2.1)-(2.2)."""

@@ -5,13 +5,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from mechanics.core.linearization import HingedChain
-from mechanics.core.orbits import one_per_orbit
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.parameters import HingedBody, TwoBodyCoefficients, reduced_mass
-from mechanics.core.potential import two_body_potential_coefficients
-from mechanics.core.scope import spherical
-from mechanics.core.stability import StabilityVerdict, hinged_chain_verdict, potential_verdict
+from mechanics.core.derivation.linearization import HingedChain
+from mechanics.core.derivation.potential import two_body_potential_coefficients
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.geometry.parameters import HingedBody, TwoBodyCoefficients, reduced_mass
+from mechanics.core.verdicts.orbits import one_per_orbit
+from mechanics.core.verdicts.scope import spherical
+from mechanics.core.verdicts.stability import StabilityVerdict, hinged_chain_verdict, potential_verdict
 from mechanics.two_body.equilibria import TwoBodyEquilibria
 
 
@@ -56,7 +56,7 @@ def two_body_verdicts(
 
     >>> from collections import Counter
     >>> from fractions import Fraction as F
-    >>> from mechanics.core.parameters import dimensionless_coefficients
+    >>> from mechanics.core.geometry.parameters import dimensionless_coefficients
     >>> from mechanics.two_body.equilibria import solve_two_body
     >>> answer = solve_two_body(dimensionless_coefficients(F(3, 10), F(-7, 10), F(1, 2), F(17, 10)))
     >>> answer.complete, len(answer.equilibria), answer.complex_count

@@ -14,8 +14,8 @@ from mechanics.chain.families import chain_family_judgements, family_scope
 from mechanics.chain.model import ChainEquilibria, ChainModel
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import verdict_scope, verdicts_with_in_plane
-from mechanics.core import feasibility as F
-from mechanics.core.families import FamilyJudgement
+from mechanics.core.geometry import feasibility as F
+from mechanics.core.verdicts.families import FamilyJudgement
 from schemas.chain import (
     ChainEquilibriumOut,
     ChainFamilyOut,

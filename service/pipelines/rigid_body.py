@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.parameters import Inertia
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
 from mechanics.rigid_body.families import rigid_body_family_judgements
 from mechanics.rigid_body.verdicts import SCOPE, rigid_body_verdicts

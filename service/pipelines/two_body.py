@@ -9,7 +9,7 @@ import time
 from collections.abc import Sequence
 from fractions import Fraction
 
-from mechanics.core import feasibility as F
+from mechanics.core.geometry import feasibility as F
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, TwoBodyEquilibrium, solve_two_body
 from mechanics.two_body.family_verdicts import two_body_family_judgements
 from mechanics.two_body.verdicts import SCOPE, two_body_verdicts

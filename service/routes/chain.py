@@ -10,7 +10,7 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from mechanics.chain.figure import ChainGeometry, chain_panel, principal_box
-from mechanics.core.orientation import angles
+from mechanics.core.geometry.orientation import angles
 from mechanics.drawing.spatial import (
     VERDICT_TEXT,
     Vector,

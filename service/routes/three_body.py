@@ -8,8 +8,8 @@ import time
 from fastapi import APIRouter
 from fastapi.responses import Response
 
-from mechanics.core.families import PLANAR_FAMILY, NotJudged
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.families import PLANAR_FAMILY, NotJudged
 from mechanics.drawing.panels import render_svg
 from mechanics.drawing.three_body import chain_panel
 from mechanics.three_body.planar import (

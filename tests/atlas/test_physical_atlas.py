@@ -14,7 +14,7 @@ import pytest
 import sympy
 from fastapi.testclient import TestClient
 
-from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.geometry.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.two_body.atlas import PHYSICAL_TWO_BODY_ATLAS, TWO_BODY_CONDITIONS, m1, m2, n1, n2
 from schemas.atlas import PHYSICAL_EXAMPLE
 from service.app import create_app

@@ -206,7 +206,7 @@ def triples(cell: str) -> list[float]:
 @needs_chromium
 @pytest.mark.timeout(300)
 def test_a_spatial_chain_shows_pitch_yaw_roll_per_body_sortable(tmp_path, browser):
-    from mechanics.core.orientation import angles
+    from mechanics.core.geometry.orientation import angles
 
     with server(tmp_path) as url:
         browser.open(url + "/")

@@ -23,7 +23,12 @@ from groebner.invariants import TIGHT, InvariantViolated, check
 from groebner.quotient import f2_kernel, f2_rref, quotient, sign_symmetries
 from groebner.strata import quotient_points, solve_by_strata, stratum_system, zero_patterns
 from groebner.symmetry import SignGroup
-from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.core.geometry.parameters import (
+    HingedBody,
+    Inertia,
+    dimensionless_coefficients,
+    two_body_coefficients,
+)
 from mechanics.two_body import COLUMN_PAIRS, SIGN_GENERATORS, solve_two_body, two_body_system
 
 x, y = sympy.symbols("x y")

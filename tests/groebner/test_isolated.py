@@ -157,7 +157,7 @@ def test_two_body_families_members_lie_on_curves(condition, a, n1, n2):
     from groebner.evaluate import CompiledSystem
     from groebner.quotient import sign_symmetries
     from groebner.strata import solve_by_strata
-    from mechanics.core.parameters import dimensionless_coefficients
+    from mechanics.core.geometry.parameters import dimensionless_coefficients
     from mechanics.two_body import COLUMN_PAIRS, solve_dimensionless, two_body_system
 
     if m1 == -n1 or m2 == -n2 or abs(m2) == 1 or abs(n1) == 1:

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 import groebner.strata as strata
 from groebner.quotient import sign_symmetries
 from groebner.strata import solve_stratum, zero_patterns
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.two_body.system import COLUMN_PAIRS, two_body_system
 
 

@@ -38,7 +38,7 @@ def test_dense_quadrics_agree_with_msolve(seed):
 def test_rigid_body_agrees_with_msolve():
     from fractions import Fraction as F
 
-    from mechanics.core.parameters import Inertia
+    from mechanics.core.geometry.parameters import Inertia
     from mechanics.rigid_body import rigid_body_system
 
     system = rigid_body_system(Inertia(F(3), F(5), F(7)))

@@ -19,7 +19,7 @@ from groebner.exact import solve_zero_dimensional
 from groebner.linear import eliminate_rows
 from groebner.quotient import quotient, sign_symmetries
 from groebner.stratified import TARGET
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.two_body import COLUMN_PAIRS, two_body_system
 
 

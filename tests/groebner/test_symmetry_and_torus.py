@@ -17,7 +17,7 @@ from groebner.quotient import invariant_coordinates, lift, quotient, sign_symmet
 from groebner.strata import on_torus, quotient_points, renamed, renamed_pattern, solve_stratum
 from groebner.symmetry import is_permutation_symmetry
 from groebner.system import System, saturated
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.two_body import COLUMN_PAIRS, two_body_system
 from mechanics.two_body.system import MIRROR
 

@@ -20,7 +20,7 @@ def modules() -> list[str]:
         name = f"mechanics.{package}"
         names.append(name)
         path = importlib.import_module(name).__path__
-        names += [f"{name}.{m.name}" for m in pkgutil.iter_modules(path)]
+        names += [m.name for m in pkgutil.walk_packages(path, prefix=f"{name}.")]
     return names
 
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from mechanics.core.alignment import Alignment
-from mechanics.core.families import NotJudged
+from mechanics.core.geometry.alignment import Alignment
+from mechanics.core.verdicts.families import NotJudged
 from mechanics.rigid_body.verdicts import SCOPE
 from schemas.common import AlignmentOut
 from schemas.rigid_body import EXAMPLE, RigidBodyRequest, RigidBodyResponse

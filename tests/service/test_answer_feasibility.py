@@ -2,7 +2,7 @@
 
 The independent check: the bodies rebuilt here from the request and the answer's matrices (centres from the hinge
 points, written out again), and the deepest point common to two boxes found by a linear programme
-(mechanics.core.feasibility.deepest_common_depth), not by the separating-axis test the service uses.
+(mechanics.core.geometry.feasibility.deepest_common_depth), not by the separating-axis test the service uses.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from mechanics.core.feasibility import Box, Placed, deepest_common_depth
+from mechanics.core.geometry.feasibility import Box, Placed, deepest_common_depth
 from schemas.chain import WORKED_EXAMPLE
 from schemas.two_body import DIMENSIONLESS_EXAMPLE, PHYSICAL_EXAMPLE
 from service.app import create_app

@@ -13,7 +13,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from mechanics import chain, precession, rigid_body, three_body, two_body
-from mechanics.core.parameters import HingedBody, Inertia
+from mechanics.core.geometry.parameters import HingedBody, Inertia
 from mechanics.models import count_point
 from service.app import create_app
 from service.settings import Settings

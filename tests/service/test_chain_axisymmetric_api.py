@@ -46,7 +46,7 @@ def test_two_body_preset_with_b_equal_c(client):
         assert np.allclose(np.array(f["direction_cosines"]).ravel(), f["member"])
     assert {f["stability"]["verdict"] for f in mine.values()} == {"stable", "unstable"}
 
-    # two linearisations written apart (mechanics.chain.stability and mechanics.core.linearization), both
+    # two linearisations written apart (mechanics.chain.stability and mechanics.core.derivation.linearization), both
     # Routh-reduced about body 2's axis: the chain's own verdict at each gauge-slice member is the answer's
     from fractions import Fraction as F
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.models import MODELS
 from mechanics.two_body.cost import FAMILY_CONDITION_SECONDS, GENERIC_SECONDS, point_seconds, solve_cost
 from service.cost import Speed, request_estimate, two_body_estimate

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+from chain_strategies import SPATIAL_THREE
 from fastapi import APIRouter
 from fastapi.testclient import TestClient
 
@@ -142,29 +143,6 @@ def test_every_route_computes_in_a_child_whatever_the_speed(tmp_path, solves_her
             if answer.status_code == 413 and path in gate.PRECHECKED:
                 assert children == 0, (path, children)
     assert solves_here == [], f"solved in the server process {solves_here}"
-
-
-SPATIAL_THREE = {
-    "bodies": [
-        {
-            "mass": 7,
-            "inertia_tensor": [[5, "1/2", 0], ["1/2", 6, "1/3"], [0, "1/3", 7]],
-            "next": ["1/2", "1/3", "-1/4"],
-        },
-        {
-            "mass": 3,
-            "inertia_tensor": [[4, 0, "1/5"], [0, 5, "-1/3"], ["1/5", "-1/3", 6]],
-            "prev": ["-1/3", "1/5", "1/2"],
-            "next": ["2/3", "-1/2", "1/7"],
-        },
-        {
-            "mass": 2,
-            "inertia_tensor": [[3, "1/4", 0], ["1/4", 4, 0], [0, 0, "9/2"]],
-            "prev": ["-1/2", "1/4", "1/3"],
-        },
-    ]
-}
-"""A spatial chain of three in general position: a job at any speed (mechanics.chain.cost, 1500 s)."""
 
 
 @pytest.mark.parametrize("factor", [HIGH, LOW])

@@ -18,32 +18,14 @@ import time
 import httpx
 import psutil
 import pytest
+from chain_strategies import SPATIAL_THREE
 from servers import poll_job, running_server, server_env
 
 BIG = "12345678901234567890123456789012345678901234567890123456"
 
 
 PATH = "/v1/chain/equilibria"
-HOSTILE = {
-    "bodies": [
-        {
-            "mass": 7,
-            "inertia_tensor": [[5, "1/2", 0], ["1/2", 6, "1/3"], [0, "1/3", 7]],
-            "next": ["1/2", "1/3", "-1/4"],
-        },
-        {
-            "mass": 3,
-            "inertia_tensor": [[4, 0, "1/5"], [0, 5, "-1/3"], ["1/5", "-1/3", 6]],
-            "prev": ["-1/3", "1/5", "1/2"],
-            "next": ["2/3", "-1/2", "1/7"],
-        },
-        {
-            "mass": 2,
-            "inertia_tensor": [[3, "1/4", 0], ["1/4", 4, 0], [0, 0, "9/2"]],
-            "prev": ["-1/2", "1/4", "1/3"],
-        },
-    ]
-}
+HOSTILE = SPATIAL_THREE
 """A spatial chain of three in general position: 9 728 paths from the kept start and certification in acb, minutes
 of work (mechanics.chain.cost: 1500 s). Until session 14 the hostile input was the two-body mirror class (m1 m2 =
 n1 n2 = 1, m1 = -n2: 35 s), before that two seed-001 bodies with 60-digit rationals; both are answered in about a

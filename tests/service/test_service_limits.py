@@ -189,7 +189,7 @@ def test_work_beyond_the_job_time_limit_is_refused_at_submit(db):
 
 
 def test_the_cost_of_a_two_body_solve_grows_with_the_bit_size():
-    from mechanics.core.parameters import dimensionless_coefficients
+    from mechanics.core.geometry.parameters import dimensionless_coefficients
     from service.cost import two_body_estimate
 
     def cost(q: int) -> float:

@@ -17,7 +17,12 @@ from fastapi.testclient import TestClient
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics.core.parameters import HingedBody, Inertia, dimensionless_coefficients, two_body_coefficients
+from mechanics.core.geometry.parameters import (
+    HingedBody,
+    Inertia,
+    dimensionless_coefficients,
+    two_body_coefficients,
+)
 from mechanics.two_body.cost import two_body_cost
 from service.app import create_app
 from service.settings import Settings

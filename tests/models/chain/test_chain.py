@@ -26,9 +26,9 @@ from mechanics.chain.model import (
 )
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.symmetry import sign_symmetries, verified
-from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.core.potential import two_body_potential_coefficients
-from mechanics.core.symbolic import potential_expr, rotation_symbols
+from mechanics.core.derivation.potential import two_body_potential_coefficients
+from mechanics.core.derivation.symbolic import potential_expr, rotation_symbols
+from mechanics.core.geometry.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.rigid_body.equilibria import rigid_body_system
 from mechanics.three_body import planar as tb
 from mechanics.two_body.equilibria import SIGN_GENERATORS, solve_two_body, two_body_system

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from mechanics.chain.model import ChainBody, ChainModel, Tensor, chain_system, principal
 from mechanics.chain.solve import solve_chain
-from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.geometry.parameters import HingedBody, Inertia, two_body_coefficients
 from mechanics.two_body.equilibria import solve_two_body
 
 P_SWAP = ((0, 1, 0), (-1, 0, 0), (0, 0, 1))

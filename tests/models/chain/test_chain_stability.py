@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from mechanics.chain.model import ChainBody, ChainModel, principal
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.stability import chain_hessian, chain_pencil, chain_pencil_certified, chain_verdict
-from mechanics.core.linearization import linearize, linearize_certified, potential_coefficients
-from mechanics.core.potential import hessian
+from mechanics.core.derivation.linearization import linearize, linearize_certified, potential_coefficients
+from mechanics.core.derivation.potential import hessian
 from mechanics.rigid_body.verdicts import rigid_body_chain
 from mechanics.two_body.verdicts import two_body_chain
 
@@ -31,7 +31,7 @@ SETTINGS = settings(max_examples=10, deadline=None, suppress_health_check=[Healt
 @SETTINGS
 @given(hinged, hinged, rotations, rotations)
 def test_hessian_is_seed_001_hessian(body1, body2, R1, R2):
-    """At any exact rotations (not only equilibria) the Hessian from Q equals mechanics.core.potential's, exactly."""
+    """At any exact rotations (not only equilibria) the Hessian from Q equals mechanics.core.derivation.potential's, exactly."""
     model = preset_two(body1, body2)
     ours = chain_hessian(model, [R1, R2])
     theirs = hessian(potential_coefficients(two_body_chain(body1, body2)), [R1, R2])
@@ -41,7 +41,7 @@ def test_hessian_is_seed_001_hessian(body1, body2, R1, R2):
 @SETTINGS
 @given(hinged, hinged, rotations, rotations)
 def test_pencil_is_seed_001_linearisation(body1, body2, R1, R2):
-    """M and G from the chain's T equal mechanics.core.linearization's (seed 001 (1.2)) at any rotations."""
+    """M and G from the chain's T equal mechanics.core.derivation.linearization's (seed 001 (1.2)) at any rotations."""
     model = preset_two(body1, body2)
     Rs = [np.array(R, float) for R in (R1, R2)]
     theirs = linearize(two_body_chain(body1, body2), Rs)
@@ -54,7 +54,7 @@ def test_pencil_is_seed_001_linearisation(body1, body2, R1, R2):
 @SETTINGS
 @given(hinged, hinged, rotations, rotations)
 def test_certified_pencil_is_seed_001_certified_linearisation(body1, body2, R1, R2):
-    """At exact rotations the chain's certified pencil is mechanics.core.linearization's exactly; at balls around them
+    """At exact rotations the chain's certified pencil is mechanics.core.derivation.linearization's exactly; at balls around them
     it encloses that (the verdicts' pencil: no floats, no step size)."""
     from flint import arb
 

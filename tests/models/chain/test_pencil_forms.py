@@ -5,7 +5,7 @@ entry and B by 3N exact central differences), over random chains (hypothesis).
 At exact rational rotations both are exact: equal. At balls around such rotations the closed form's balls hold the
 exact values (the enclosure is rigorous) and the verdicts at certified equilibria are the reference's.
 
-Then the spectrum's isolating boxes (mechanics.core.pencil.gershgorin_enclosures, the scaled Gershgorin discs of
+Then the spectrum's isolating boxes (mechanics.core.verdicts.pencil.gershgorin_enclosures, the scaled Gershgorin discs of
 V^-1 A V): each holds exactly one eigenvalue of pencils drawn inside the balls, also from spoiled eigenvectors, and
 the scaled discs' margins are those of the scaled matrix itself.
 """
@@ -31,9 +31,10 @@ from mechanics.chain.stability import (
     chain_verdict,
     planar_indices,
 )
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.pencil import Pencil, blocks, companion_ball, gershgorin_enclosures, isolating_boxes
-from mechanics.core.stability import judge
+from mechanics.core.derivation.linearization import Pencil
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.verdicts.pencil import blocks, companion_ball, gershgorin_enclosures, isolating_boxes
+from mechanics.core.verdicts.stability import judge
 
 SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -296,7 +297,7 @@ def test_verdicts_at_certified_equilibria_are_the_reference_verdicts():
         assert (ours.verdict, ours.rule) == (theirs.verdict, theirs.rule)
 
 
-# ---- the spectrum's isolating boxes (mechanics.core.pencil.gershgorin_enclosures)
+# ---- the spectrum's isolating boxes (mechanics.core.verdicts.pencil.gershgorin_enclosures)
 
 
 @st.composite
@@ -399,7 +400,7 @@ def test_spoiled_eigenvectors_give_wider_boxes_that_still_hold_the_eigenvalues()
 def test_margins_are_those_of_the_scaled_discs(rows, data):
     """m_ki > 0 exactly when Gershgorin disc k of the matrix with row k scaled by t and column k by 1/t meets no
     disc i of it (the discs computed from that matrix itself; margins within 1e-9 of zero left out)."""
-    from mechanics.core.pencil import _margins
+    from mechanics.core.verdicts.pencil import _margins
 
     B = np.array([[float(x) for x in row] for row in rows]) + np.diag(np.arange(len(rows)) * 2.0)
     N = len(B)

@@ -44,7 +44,7 @@ from mechanics.chain.seed import (
     solve_seed_chain,
 )
 from mechanics.chain.symmetry import sign_symmetries
-from mechanics.core.parameters import HingedBody, Inertia, TwoBodyCoefficients, two_body_coefficients
+from mechanics.core.geometry.parameters import HingedBody, Inertia, TwoBodyCoefficients, two_body_coefficients
 from mechanics.two_body.equilibria import solve_two_body
 from mechanics.two_body.family import emptiness
 

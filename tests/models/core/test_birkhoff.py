@@ -1,6 +1,6 @@
-"""The fourth-order Birkhoff normal form (mechanics.core.birkhoff) against things we did not write.
+"""The fourth-order Birkhoff normal form (mechanics.core.verdicts.birkhoff) against things we did not write.
 
-* H2 of the Hamiltonian reproduces the pencil lambda^2 M + lambda G + K of mechanics.core.linearization
+* H2 of the Hamiltonian reproduces the pencil lambda^2 M + lambda G + K of mechanics.core.derivation.linearization
   (Legendre transform back: M = S_pp^-1, F = -M S_ptheta, G = F - F^T, K = S_thetatheta - F^T M^-1 F).
 * The planar pitch of one body, B phi'' + 3 (A - C) sin phi cos phi = 0 (body y along the orbit normal): the
   pendulum psi = 2 phi with mass B/4 has the normal form omega I - I^2 / (16 m) (the frequency 1 - I/8 of the
@@ -26,8 +26,10 @@ from hypothesis import strategies as st
 from linearization_cases import _inertia_from_k, coupled_equilibria
 
 from groebner.exact import precision
-from mechanics.core import series
-from mechanics.core.birkhoff import (
+from mechanics.core.derivation.linearization import HingedChain, linearize_certified, potential_coefficients
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.numbers import series
+from mechanics.core.verdicts.birkhoff import (
     NormalFormError,
     chain_hamiltonian,
     chain_normal_form,
@@ -37,8 +39,6 @@ from mechanics.core.birkhoff import (
     quadratic_matrix,
     resonances,
 )
-from mechanics.core.linearization import HingedChain, linearize_certified, potential_coefficients
-from mechanics.core.parameters import Inertia
 from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
 
 I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
@@ -345,7 +345,7 @@ def test_gyroscopic_region_normal_form_and_the_pitch_pendulum(k1, k3):
 
 
 def _agrees_with_margin(nf, margin):
-    """Frequencies and Krein signs as mechanics.core.margins finds them (inertia of K - s^2 M + i s G between the
+    """Frequencies and Krein signs as mechanics.core.verdicts.margins finds them (inertia of K - s^2 M + i s G between the
     frequencies: another method on the pencil, not on the Hamiltonian)."""
     assert len(nf["modes"]) == len(margin["frequencies"])
     for mode, f in zip(nf["modes"], margin["frequencies"]):
@@ -426,18 +426,18 @@ def test_two_decoupled_bodies_are_two_rigid_bodies():
 
 
 # ---------------------------------------------------------------------------------------------------------------
-# The whole Taylor polynomial: H3 and H4 against the Lagrangian of mechanics.core.lagrangian, evaluated exactly
+# The whole Taylor polynomial: H3 and H4 against the Lagrangian of mechanics.core.derivation.lagrangian, evaluated exactly
 
 
 def _exact_hamiltonian(chain, Rs):
-    """(theta, Omega) -> (x = (theta, p - p0), H(x) - H(0)) from the sympy T and U of mechanics.core.lagrangian,
+    """(theta, Omega) -> (x = (theta, p - p0), H(x) - H(0)) from the sympy T and U of mechanics.core.derivation.lagrangian,
     with R = R0 expm(theta^), p = Jr(theta)^T dT/dOmega and H = dT/dOmega . Omega - T - U (Legendre)."""
     import numpy as np
     import sympy as sp
     from scipy.linalg import expm
 
-    from mechanics.core.lagrangian import force_function, kinetic_energy, parameter_symbols
-    from mechanics.core.symbolic import rotation_symbols
+    from mechanics.core.derivation.lagrangian import force_function, kinetic_energy, parameter_symbols
+    from mechanics.core.derivation.symbolic import rotation_symbols
 
     k = chain.k
     Rsym = rotation_symbols(k)
@@ -531,7 +531,7 @@ def test_taylor_polynomial_matches_the_lagrangian_to_fifth_order(chain, Rs):
 
 
 # ---------------------------------------------------------------------------------------------------------------
-# The normal form against the full nonlinear flow (Hamel equations of mechanics.core.lagrangian)
+# The normal form against the full nonlinear flow (Hamel equations of mechanics.core.derivation.lagrangian)
 
 
 @pytest.mark.slow
@@ -547,7 +547,7 @@ def test_frequency_shifts_of_the_nonlinear_flow(actions):
     from scipy.linalg import expm
     from scipy.spatial.transform import Rotation
 
-    from mechanics.core.linearization import equations_of_motion
+    from mechanics.core.derivation.linearization import equations_of_motion
 
     inertia = _inertia_from_k(-0.01, -0.8)
     chain = rigid_body_chain(inertia)
@@ -605,7 +605,7 @@ def test_two_coupled_gyroscopic_bodies():
     """Random pairs of DeBra-Delp bodies on a short hinge, at the identity pair, the first four that are linearly
     stable (about one draw in ten): the normal form is computed (6 degrees of freedom), its frequencies and Krein
     signs are the margin's, and the verdict is decided."""
-    from mechanics.core.parameters import HingedBody
+    from mechanics.core.geometry.parameters import HingedBody
     from mechanics.two_body.verdicts import physical_verdict
 
     rng = random.Random(11)

@@ -31,7 +31,7 @@ def test_an_atlas_point_counts_the_same_verdicts_without_the_normal_form():
     from fractions import Fraction
 
     from mechanics.atlas.spec import point_count
-    from mechanics.core.parameters import Inertia
+    from mechanics.core.geometry.parameters import Inertia
     from mechanics.rigid_body.atlas import count_rigid_body
     from mechanics.rigid_body.equilibria import solve_rigid_body
     from mechanics.rigid_body.verdicts import rigid_body_verdicts

@@ -21,12 +21,12 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics.core.families import NOT_A_SYMMETRY_FAMILY, family_verdict
-from mechanics.core.intervals import to_arb
-from mechanics.core.members import satisfies, turn, values_of
-from mechanics.core.orientation import ball_matrix
-from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.core.potential import gradient, rigid_body_coefficients
+from mechanics.core.derivation.potential import gradient, rigid_body_coefficients
+from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.geometry.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.numbers.intervals import to_arb
+from mechanics.core.verdicts.families import NOT_A_SYMMETRY_FAMILY, family_verdict
+from mechanics.core.verdicts.members import satisfies, turn, values_of
 from mechanics.rigid_body.equilibria import VARIABLES, solve_rigid_body
 from mechanics.rigid_body.families import rigid_body_family_judgements
 from mechanics.two_body.equilibria import solve_dimensionless, solve_two_body
@@ -203,7 +203,7 @@ def test_component_judgement_serves_any_chain_of_hinged_bodies():
     """The generic entry (for models that list families by their equations only, e.g. the chain): on the rigid
     body's components with its one-body chain it gives the rigid body's own family verdicts; without a symmetric body
     it judges nothing."""
-    from mechanics.core.families import component_judgement
+    from mechanics.core.verdicts.families import component_judgement
     from mechanics.rigid_body.verdicts import rigid_body_chain
 
     inertia = Inertia(F(2), F(3), F(3))

@@ -1,4 +1,4 @@
-"""Interpenetration of boxes and cylinders (mechanics.core.feasibility), against constructions and sampled points.
+"""Interpenetration of boxes and cylinders (mechanics.core.geometry.feasibility), against constructions and sampled points.
 
 The independent checks: the deepest common point found by a linear programme (boxes: exact), and points sampled
 in a box around both bodies, whose depth in each body is computed directly from the body's own description.
@@ -15,8 +15,8 @@ import pytest
 from hypothesis import given, settings
 from rotations import quaternion_rotation
 
-import mechanics.core.feasibility as module
-from mechanics.core.feasibility import (
+import mechanics.core.geometry.feasibility as module
+from mechanics.core.geometry.feasibility import (
     Box,
     Cylinder,
     Placed,

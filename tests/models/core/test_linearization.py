@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 from linearization_cases import BODY1, BODY2, _inertia_from_k, coupled_equilibria
 from rotations import quaternion_rotation, signed_permutation_rotations
 
-from mechanics.core.linearization import linearize, potential_coefficients
-from mechanics.core.parameters import HingedBody, Inertia, two_body_coefficients
-from mechanics.core.potential import hessian, two_body_potential_coefficients
-from mechanics.core.stability import RULE_ENERGY, RULE_ODD, pencil_eigenvalues
+from mechanics.core.derivation.linearization import linearize, potential_coefficients
+from mechanics.core.derivation.potential import hessian, two_body_potential_coefficients
+from mechanics.core.geometry.parameters import HingedBody, Inertia, two_body_coefficients
+from mechanics.core.verdicts.stability import RULE_ENERGY, RULE_ODD, pencil_eigenvalues
 from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
 from mechanics.two_body.verdicts import physical_verdict, two_body_chain
 
@@ -127,7 +127,7 @@ def test_debra_delp_point_is_linearly_stable_not_energy_stable():
 def test_a_verdict_derives_nothing_after_the_first():
     """Symbolic derivation cached: after warm-up a two-body verdict at new rotations and new bodies derives nothing
     (no miss in the caches of the sympy derivations; the time it saves is measured in bench/, not here)."""
-    from mechanics.core import lagrangian, linearization, potential
+    from mechanics.core.derivation import lagrangian, linearization, potential
 
     caches = [
         lagrangian._body_symbolic,

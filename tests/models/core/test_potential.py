@@ -10,8 +10,7 @@ from hypothesis import strategies as st
 from rotations import quaternion_rotation, signed_permutation_rotations
 from scipy.linalg import expm
 
-from mechanics.core.parameters import Inertia, TwoBodyCoefficients
-from mechanics.core.potential import (
+from mechanics.core.derivation.potential import (
     PotentialCoefficients,
     gradient,
     hessian,
@@ -19,6 +18,7 @@ from mechanics.core.potential import (
     rigid_body_coefficients,
     two_body_potential_coefficients,
 )
+from mechanics.core.geometry.parameters import Inertia, TwoBodyCoefficients
 
 ints = st.integers(-9, 9)
 quats = st.tuples(ints, ints, ints, ints).filter(lambda q: any(q))

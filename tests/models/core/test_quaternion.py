@@ -10,8 +10,8 @@ import hypothesis.strategies as st
 import numpy as np
 from hypothesis import given, settings
 
-import mechanics.core.quaternion as module
-from mechanics.core.quaternion import quaternion, rotation_of
+import mechanics.core.geometry.quaternion as module
+from mechanics.core.geometry.quaternion import quaternion, rotation_of
 
 
 def _axis_aligned():

@@ -13,16 +13,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rotations import signed_permutation_rotations
 
-from mechanics.core.linearization import potential_coefficients
-from mechanics.core.parameters import Inertia, TwoBodyCoefficients
-from mechanics.core.pencil import Pencil
-from mechanics.core.potential import (
+from mechanics.core.derivation.linearization import Pencil, potential_coefficients
+from mechanics.core.derivation.potential import (
     gradient,
     hessian,
     rigid_body_coefficients,
     two_body_potential_coefficients,
 )
-from mechanics.core.stability import (
+from mechanics.core.geometry.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.verdicts.stability import (
     OUT_OF_REACH_DIMENSIONLESS,
     RULE_ENERGY,
     RULE_NO_KINETIC,
@@ -313,7 +312,7 @@ def test_zero_modes_of_huge_exact_kernels_are_unit_directions(digits, a):
     such H) is a finite unit direction: its integers are scaled before they become doubles."""
     from fractions import Fraction
 
-    from mechanics.core.stability import zero_modes
+    from mechanics.core.verdicts.stability import zero_modes
 
     N = a * 10**digits + 1
     H = [[Fraction(1), Fraction(-N)], [Fraction(-N), Fraction(N * N)]]  # rank 1, kernel (N, 1)

@@ -10,9 +10,9 @@ from linearization_cases import BODY1, BODY2, _inertia_from_k, coupled_equilibri
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from mechanics.core.linearization import equations_of_motion, linearize, potential_coefficients
-from mechanics.core.parameters import Inertia
-from mechanics.core.stability import pencil_eigenvalues
+from mechanics.core.derivation.linearization import equations_of_motion, linearize, potential_coefficients
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.stability import pencil_eigenvalues
 from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
 from mechanics.two_body.verdicts import physical_verdict, two_body_chain
 

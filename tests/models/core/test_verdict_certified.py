@@ -11,10 +11,11 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from rotations import signed_permutation_rotations
 
-from mechanics.core.margins import krein_frequencies
-from mechanics.core.parameters import Inertia
-from mechanics.core.pencil import Pencil, ball_spectrum, exact_spectrum
-from mechanics.core.stability import (
+from mechanics.core.derivation.linearization import Pencil
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.margins import krein_frequencies
+from mechanics.core.verdicts.pencil import ball_spectrum, exact_spectrum
+from mechanics.core.verdicts.stability import (
     RULE_ENERGY,
     RULE_JORDAN,
     RULE_PENCIL_CENTRE,
@@ -216,8 +217,8 @@ def test_energy_stable_rigid_body_margin_names_the_mode():
 
 def test_resonances_up_to_order_four():
     """Enclosures exclude k . omega = 0 unless it holds: omega = (1, 2, 3 + 1/7) has 2 w1 - w2 = 0 only."""
-    from mechanics.core.intervals import Interval
-    from mechanics.core.margins import Frequency, resonances
+    from mechanics.core.numbers.intervals import Interval
+    from mechanics.core.verdicts.margins import Frequency, resonances
 
     def f(x):
         return Frequency(Interval(x - 1e-12, x + 1e-12), 1, 1, 0)

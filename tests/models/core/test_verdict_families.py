@@ -8,11 +8,11 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mechanics.core.families import cyclic_coordinates, family_verdict
-from mechanics.core.linearization import linearize
-from mechanics.core.parameters import Inertia
-from mechanics.core.potential import gradient, rigid_body_coefficients
-from mechanics.core.stability import pencil_eigenvalues
+from mechanics.core.derivation.linearization import linearize
+from mechanics.core.derivation.potential import gradient, rigid_body_coefficients
+from mechanics.core.geometry.parameters import Inertia
+from mechanics.core.verdicts.families import cyclic_coordinates, family_verdict
+from mechanics.core.verdicts.stability import pencil_eigenvalues
 from mechanics.rigid_body.verdicts import rigid_body_chain, rigid_body_verdict
 
 

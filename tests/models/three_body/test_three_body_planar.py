@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from mechanics.core.parameters import Inertia
+from mechanics.core.geometry.parameters import Inertia
 from mechanics.three_body.planar import (
     GROUPS,
     ChainCoefficients,

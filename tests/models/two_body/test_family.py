@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from groebner import solve
 from groebner.parametric import eliminants
 from groebner.strata import sign_symmetries, solve_stratum
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.two_body.family import emptiness, family_point, parameter_values, two_body_family
 from mechanics.two_body.system import COLUMN_PAIRS, SIGN_GENERATORS, two_body_system
 

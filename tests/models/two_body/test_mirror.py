@@ -18,7 +18,7 @@ from msolve_oracle import msolve_binary, real_solutions
 from groebner import solve
 from groebner.quotient import invariant_coordinates, quotient, sign_symmetries
 from groebner.strata import renamed_pattern, solve_by_strata
-from mechanics.core.parameters import dimensionless_coefficients
+from mechanics.core.geometry.parameters import dimensionless_coefficients
 from mechanics.two_body import COLUMN_PAIRS, SIGN_GENERATORS, VARIABLES, solve_two_body, two_body_system
 from mechanics.two_body.family import family_point
 from mechanics.two_body.system import MIRROR, permutation_symmetries

@@ -8,8 +8,8 @@ from fractions import Fraction as F
 
 import pytest
 
-from mechanics.core.parameters import dimensionless_coefficients
-from mechanics.core.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD
+from mechanics.core.geometry.parameters import dimensionless_coefficients
+from mechanics.core.verdicts.stability import OUT_OF_REACH_DIMENSIONLESS, RULE_ENERGY, RULE_ODD
 from mechanics.two_body.verdicts import dimensionless_verdict
 
 

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 from interval_check import residual_contains_zero
 
-from mechanics.core.parameters import TwoBodyCoefficients
+from mechanics.core.geometry.parameters import TwoBodyCoefficients
 from mechanics.two_body.equilibria import (
     SIGN_GENERATORS,
     solve_dimensionless,
@@ -204,7 +204,7 @@ def test_family_at_m1_m2_equal_one_is_reported():
 
 def test_axisymmetric_body_gives_families_not_a_hang():
     """B = C for body 1 (D3 = 0): it turns freely about x; every equilibrium lies on a circle of them."""
-    from mechanics.core.parameters import HingedBody, Inertia
+    from mechanics.core.geometry.parameters import HingedBody, Inertia
     from mechanics.two_body.equilibria import solve_physical
 
     b1 = HingedBody(F(100), Inertia(F(30), F(40), F(40)), F(1))

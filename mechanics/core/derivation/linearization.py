@@ -14,7 +14,7 @@ Two bodies (seed 001): L_i = M a_i^2, N_12 = -M a1 a2.  One body: L = 0, no pair
 
 Small rotations theta_i about body i's own axes, R_i = R_i0 exp(theta_i^), give L_2 = 1/2 q'^T M q' + q'^T F q
 - 1/2 q^T K q; the Euler-Lagrange equations are M q'' + (F - F^T) q' + K q = 0, so G = F - F^T, and K is the
-Hessian of -(T0 + U) = V of mechanics.core.potential (checked in the tests, not assumed).
+Hessian of -(T0 + U) = V of mechanics.core.derivation.potential (checked in the tests, not assumed).
 """
 
 from __future__ import annotations
@@ -28,14 +28,24 @@ from typing import Any
 import numpy as np
 from flint import fmpq
 
-from mechanics.core.generated import cached_code
-from mechanics.core.intervals import is_exact, to_arb, to_fmpq
-from mechanics.core.pencil import Pencil
-from mechanics.core.potential import PotentialCoefficients, body_pairs, hessian
-from mechanics.core.rationals import to_fraction
+from mechanics.core.derivation.generated import cached_code
+from mechanics.core.derivation.potential import PotentialCoefficients, body_pairs, hessian
+from mechanics.core.numbers.intervals import is_exact, to_arb, to_fmpq
+from mechanics.core.numbers.rationals import to_fraction
 
 LAGRANGIAN = str(Path(__file__).with_name("lagrangian.py"))
 """The module that derives the blocks: its text keys their cached code."""
+
+
+@dataclass(frozen=True)
+class Pencil:
+    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
+
+    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
+
+    M: Any
+    G: Any
+    K: Any
 
 
 @dataclass(frozen=True)
@@ -80,7 +90,7 @@ def _parameter_values(chain: HingedChain) -> list[float]:
 
 def _derived_blocks() -> str:
     """The code of the blocks, derived from the sympy Lagrangian (imported only here, when the cache misses)."""
-    from mechanics.core.lagrangian import certified_blocks_code
+    from mechanics.core.derivation.lagrangian import certified_blocks_code
 
     return certified_blocks_code()
 
@@ -88,7 +98,7 @@ def _derived_blocks() -> str:
 @cache
 def certified_blocks() -> tuple[Callable, Callable, Callable, Callable]:
     """M and G = F - F^T of the body terms and of the pair terms, for exact (Fraction) or ball (arb) arguments;
-    derived once and kept on disk (mechanics.core.generated.cached_code)."""
+    derived once and kept on disk (mechanics.core.derivation.generated.cached_code)."""
     ns = cached_code("linearization_blocks", LAGRANGIAN, _derived_blocks)
     return ns["body_M"], ns["body_G"], ns["pair_M"], ns["pair_G"]
 
@@ -109,7 +119,7 @@ def _as_fraction(X: list[list]) -> list[list]:
 def linearize_certified(chain: HingedChain, Rs: Sequence) -> Pencil:
     """M q'' + G q' + K q = 0 at R_1..R_k in exact rationals (int/Fraction input) or balls (any arb or float input).
 
-    Same Lagrangian as linearize(); K is the Hessian of V (mechanics.core.potential.hessian), equal to the pencil's
+    Same Lagrangian as linearize(); K is the Hessian of V (mechanics.core.derivation.potential.hessian), equal to the pencil's
     stiffness (tests/models/core/test_linearization.py).  Entries are nested lists of Fractions or of arb balls."""
     k = chain.k
     n = 3 * k
@@ -183,7 +193,7 @@ def linearize(chain: HingedChain, Rs: Sequence) -> Pencil:
     k = chain.k
     M, F, K = (np.zeros((3 * k, 3 * k)) for _ in range(3))
     flat = [_rot_args([R]) for R in Rs]
-    from mechanics.core.lagrangian import body_block, pair_block
+    from mechanics.core.derivation.lagrangian import body_block, pair_block
 
     body = body_block()
     for i in range(k):
@@ -201,7 +211,7 @@ def linearize(chain: HingedChain, Rs: Sequence) -> Pencil:
 
 def equations_of_motion(chain: HingedChain) -> Callable[[float, np.ndarray], np.ndarray]:
     """f(t, y) for scipy's solve_ivp; y = (R_1 row-major, ..., R_k, Omega_1, ..., Omega_k), Omega relative, body axes."""
-    from mechanics.core.lagrangian import hamel_equations
+    from mechanics.core.derivation.lagrangian import hamel_equations
 
     c = hamel_equations(chain.k)
     pv = _parameter_values(chain)

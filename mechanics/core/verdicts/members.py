@@ -18,7 +18,7 @@ from functools import cache
 import sympy
 
 from groebner import Component
-from mechanics.core.parameters import determinant
+from mechanics.core.geometry.parameters import determinant
 
 Matrix = list[list[Fraction]]
 

@@ -1,19 +1,19 @@
 """Stability verdicts with evidence and margins (SPEC.md, "What a stability verdict means").
 
 Before the tests, tangent coordinates that are not degrees of freedom (a rod's spin about its own axis,
-mechanics.core.linearization.frozen_coordinates) are removed.  Then, in this order:
+mechanics.core.derivation.linearization.frozen_coordinates) are removed.  Then, in this order:
 
-* the energy test: the Hessian of V on the tangent space of SO(3)^k (mechanics.core.potential); positive definite means
+* the energy test: the Hessian of V on the tangent space of SO(3)^k (mechanics.core.derivation.potential); positive definite means
   Lyapunov stability by the Jacobi integral (seed 000, conditions (24); seed 001 section 3).  Eigenvalues enclosed
-  rigorously, inertia counted exactly for exact input (mechanics.core.inertia).
+  rigorously, inertia counted exactly for exact input (mechanics.core.verdicts.inertia).
 * an odd number of negative Hessian eigenvalues proves instability without kinetic data: det K < 0 while
   det(lambda^2 M + lambda G + K) -> +inf as lambda -> +inf (M positive definite), so a real positive root exists.
-* the linearisation M q'' + G q' + K q = 0 (mechanics.core.linearization) with K = the same Hessian: its spectrum is
-  certified (mechanics.core.pencil): an eigenvalue proven off the imaginary axis means instability; all eigenvalues proven
+* the linearisation M q'' + G q' + K q = 0 (mechanics.core.derivation.linearization) with K = the same Hessian: its spectrum is
+  certified (mechanics.core.verdicts.pencil): an eigenvalue proven off the imaginary axis means instability; all eigenvalues proven
   on it and semisimple means stable in the first approximation (linearly_stable); a Jordan block on the axis, or an
   enclosure not decided, leaves the verdict undetermined with the reason.
 
-Each verdict carries a margin (mechanics.core.margins).  An equilibrium given as balls is taken exactly when a simple
+Each verdict carries a margin (mechanics.core.verdicts.margins).  An equilibrium given as balls is taken exactly when a simple
 rational point in its balls satisfies the equilibrium equations exactly (then it is the box's unique solution, the
 boxes of the solver being isolating), so that exact equilibria (signed permutations, ...) get exact verdicts.
 """
@@ -29,19 +29,25 @@ from typing import Any, Literal
 import numpy as np
 from flint import arb, fmpq_mat
 
-from mechanics.core.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia, hessian_evidence  # noqa: F401
-from mechanics.core.intervals import Interval, fraction_of_arb, is_exact, mid, to_fmpq  # noqa: F401
-from mechanics.core.linearization import (
+from mechanics.core.derivation.linearization import (
     HingedChain,
+    Pencil,
     coordinate_names,
     frozen_coordinates,
     linearize_certified,
     potential_coefficients,
 )
-from mechanics.core.margins import energy_margin, growth_margin, krein_margin, labelled
-from mechanics.core.pencil import Pencil, Spectrum, certified_spectrum
-from mechanics.core.potential import PotentialCoefficients, gradient, hessian
-from mechanics.core.rationals import to_fraction
+from mechanics.core.derivation.potential import PotentialCoefficients, gradient, hessian
+from mechanics.core.numbers.intervals import Interval, fraction_of_arb, is_exact, mid, to_fmpq  # noqa: F401
+from mechanics.core.numbers.rationals import to_fraction
+from mechanics.core.verdicts.inertia import (  # noqa: F401
+    HessianEvidence,
+    eigenvalue_enclosures,
+    exact_inertia,
+    hessian_evidence,
+)
+from mechanics.core.verdicts.margins import energy_margin, growth_margin, krein_margin, labelled
+from mechanics.core.verdicts.pencil import Spectrum, certified_spectrum
 
 VerdictName = Literal["stable", "unstable", "linearly_stable", "undetermined"]
 
@@ -89,7 +95,7 @@ class StabilityVerdict:
     coordinates: tuple[str, ...] = ()
     exact_equilibrium: bool = False
     normal_form: dict | None = None
-    """linearly_stable chains of one or two bodies: the fourth-order Birkhoff normal form (mechanics.core.birkhoff)"""
+    """linearly_stable chains of one or two bodies: the fourth-order Birkhoff normal form (mechanics.core.verdicts.birkhoff)"""
 
     def to_dict(self) -> dict:
         """JSON-ready form (complex numbers as [re, im], intervals as [lo, hi])."""
@@ -119,7 +125,7 @@ class StabilityVerdict:
 
 
 # ---------------------------------------------------------------------------------------------------------------
-# Pencil (floating, for plots and comparisons; the verdicts use mechanics.core.pencil)
+# Pencil (floating, for plots and comparisons; the verdicts use mechanics.core.verdicts.pencil)
 
 
 def pencil_eigenvalues(p: Pencil) -> tuple[complex, ...]:
@@ -349,17 +355,17 @@ def _with_exactness(v: StabilityVerdict, exact: bool) -> StabilityVerdict:
 def hinged_chain_verdict(
     chain: HingedChain, Rs: Sequence[Any], beyond_linear: bool = True
 ) -> StabilityVerdict:
-    """Verdict for any chain of hinged bodies (mechanics.core.linearization.HingedChain), e.g. the three-body chain of seed 000.
+    """Verdict for any chain of hinged bodies (mechanics.core.derivation.linearization.HingedChain), e.g. the three-body chain of seed 000.
 
     The pencil is formed in exact or ball arithmetic at the (exact, when possible) equilibrium; a rod's spin about its
-    own axis is removed first (mechanics.core.linearization.frozen_coordinates). With `beyond_linear` a linearly
-    stable one also gets its normal form (mechanics.core.birkhoff; atlases, which only count verdicts, go without)."""
+    own axis is removed first (mechanics.core.derivation.linearization.frozen_coordinates). With `beyond_linear` a linearly
+    stable one also gets its normal form (mechanics.core.verdicts.birkhoff; atlases, which only count verdicts, go without)."""
     coeffs = potential_coefficients(chain)
     Rs, exact = exact_or_given(coeffs, list(Rs))
     pencil = linearize_certified(chain, Rs)
     v = judge(pencil.K, pencil, frozen=frozen_coordinates(chain))
     if beyond_linear and v.verdict == "linearly_stable":
-        from mechanics.core.birkhoff import chain_normal_form
+        from mechanics.core.verdicts.birkhoff import chain_normal_form
 
         v = replace(v, normal_form=chain_normal_form(chain, Rs))
     return _with_exactness(v, exact)

@@ -59,7 +59,7 @@ def _cached_text(name: str, sources: tuple[str, ...], derive: Callable[[], str])
 
 def cached_code(tag: str, source: str, derive: Callable[[], str]) -> dict:
     """Exec the generated module `tag`: from the disk cache (keyed by the text of the deriving file `source`, of
-    this file and mechanics.core.symbolic, and by sympy's version) or derived anew by `derive()` and kept. A
+    this file and mechanics.core.derivation.symbolic, and by sympy's version) or derived anew by `derive()` and kept. A
     restart derives nothing, and nothing imports sympy unless `derive` runs."""
     text = _cached_text(f"{tag}.py", (source, __file__, str(SYMBOLIC)), derive)
     namespace: dict = {}

@@ -2,7 +2,7 @@
 
 A polynomial is a dict {exponent tuple: coefficient}; products drop every monomial above the degree `deg`.  Ball
 arithmetic makes each coefficient an enclosure of the true Taylor coefficient (inclusion isotonicity), which is what
-the Birkhoff normal form (mechanics.core.birkhoff) needs from its Hamiltonian.
+the Birkhoff normal form (mechanics.core.verdicts.birkhoff) needs from its Hamiltonian.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
-"""V, the skew matrix and exp(theta^) as sympy expressions: the symbolic side of mechanics.core.potential.
+"""V, the skew matrix and exp(theta^) as sympy expressions: the symbolic side of mechanics.core.derivation.potential.
 
 Only derivations import this module (sympy is heavy to import): the numeric code runs the polynomial code printed
-here and kept on disk by mechanics.core.generated.
+here and kept on disk by mechanics.core.derivation.generated.
 """
 
 from __future__ import annotations

@@ -29,17 +29,23 @@ from typing import Any
 from flint import arb_mat, fmpq_mat
 
 from groebner import Component
-from mechanics.core.intervals import is_exact, to_arb, to_fmpq
-from mechanics.core.linearization import (
+from mechanics.core.derivation.linearization import (
     HingedChain,
+    Pencil,
     frozen_coordinates,
     linearize_certified,
     potential_coefficients,
 )
-from mechanics.core.pencil import Pencil
-from mechanics.core.potential import PotentialCoefficients, gradient, hessian
-from mechanics.core.rationals import to_fraction
-from mechanics.core.stability import StabilityVerdict, default_names, exact_or_given, judge, keep_coordinates
+from mechanics.core.derivation.potential import PotentialCoefficients, gradient, hessian
+from mechanics.core.numbers.intervals import is_exact, to_arb, to_fmpq
+from mechanics.core.numbers.rationals import to_fraction
+from mechanics.core.verdicts.stability import (
+    StabilityVerdict,
+    default_names,
+    exact_or_given,
+    judge,
+    keep_coordinates,
+)
 
 ROUTH_NOTE = "family verdict: cyclic spin coordinates Routh-reduced (zero momentum perturbation); judged on the normal space"
 
@@ -187,7 +193,7 @@ class FamilyJudgement:
 
 NO_RATIONAL_MEMBER = (
     "a spin family listed by its equations (e.g. an axisymmetric body's x along the orbit normal Y, where the gauge "
-    "slice x23 = 0 does not cut it): no rational member was found (mechanics.core.members), so no certified member "
+    "slice x23 = 0 does not cut it): no rational member was found (mechanics.core.verdicts.members), so no certified member "
     "is at hand and the family is not judged"
 )
 
@@ -199,7 +205,7 @@ def component_judgement(
     exact rational member when one exists and the spins of the chain's symmetric bodies provably generate it
     (family_verdict; without `chain`, i.e. without kinetic energy, family_energy_verdict); else NotJudged, the
     reason named. Any model of hinged bodies with these variables may call it (the two-body model does)."""
-    from mechanics.core.members import rational_member, spin_generated
+    from mechanics.core.verdicts.members import rational_member, spin_generated
 
     cyclic = (
         cyclic_coordinates(chain)

@@ -1,7 +1,7 @@
 """The Lagrangian T + U of a chain of hinged bodies in sympy, its quadratic part and its Hamel equations.
 
-The symbolic side of mechanics.core.linearization (seed 000 T and U; seed 001 (1.2) for two bodies; omega0 = 1):
-only derivations import it, their results are kept as code (mechanics.core.generated) or lambdified once.
+The symbolic side of mechanics.core.derivation.linearization (seed 000 T and U; seed 001 (1.2) for two bodies; omega0 = 1):
+only derivations import it, their results are kept as code (mechanics.core.derivation.generated) or lambdified once.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from functools import cache
 
 import sympy as sp
 
-from mechanics.core.potential import body_pairs
-from mechanics.core.symbolic import exp_second_order, hat, polynomial_code, rotation_symbols
+from mechanics.core.derivation.potential import body_pairs
+from mechanics.core.derivation.symbolic import exp_second_order, hat, polynomial_code, rotation_symbols
 
 E_Y = sp.Matrix([0, 1, 0])
 E_1 = sp.Matrix([1, 0, 0])
@@ -167,7 +167,7 @@ def pair_block() -> tuple[Callable, Callable, Callable]:
 
 
 def _integer_code(name: str, args: list, X: sp.Matrix) -> str:
-    """X as integer-coefficient polynomials (asserted), printed for exact and ball arithmetic (mechanics.core.potential)."""
+    """X as integer-coefficient polynomials (asserted), printed for exact and ball arithmetic (mechanics.core.derivation.potential)."""
     for e in X:
         if e != 0:
             assert all(c.is_integer for c in sp.Poly(e, *e.free_symbols).coeffs()), e

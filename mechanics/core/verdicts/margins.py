@@ -24,9 +24,9 @@ from typing import Any
 import numpy as np
 from flint import arb
 
-from mechanics.core.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia
-from mechanics.core.intervals import Interval, fraction_of_arb, mid, to_arb
-from mechanics.core.pencil import Eigenvalue, Spectrum, blocks, certified_spectrum, sub
+from mechanics.core.numbers.intervals import Interval, fraction_of_arb, mid, to_arb
+from mechanics.core.verdicts.inertia import HessianEvidence, eigenvalue_enclosures, exact_inertia
+from mechanics.core.verdicts.pencil import Eigenvalue, Spectrum, blocks, certified_spectrum, sub
 
 
 @dataclass(frozen=True)

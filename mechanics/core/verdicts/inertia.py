@@ -10,12 +10,12 @@ from typing import Any
 import numpy as np
 from flint import arb, arb_mat, fmpq, fmpq_mat
 
-from mechanics.core.intervals import Interval
-from mechanics.core.intervals import is_exact as _is_exact
-from mechanics.core.intervals import mid as _mid
-from mechanics.core.intervals import outward as _outward
-from mechanics.core.intervals import to_arb as _to_arb
-from mechanics.core.rationals import to_fraction
+from mechanics.core.numbers.intervals import Interval
+from mechanics.core.numbers.intervals import is_exact as _is_exact
+from mechanics.core.numbers.intervals import mid as _mid
+from mechanics.core.numbers.intervals import outward as _outward
+from mechanics.core.numbers.intervals import to_arb as _to_arb
+from mechanics.core.numbers.rationals import to_fraction
 
 
 @dataclass(frozen=True)

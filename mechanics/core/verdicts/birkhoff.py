@@ -1,16 +1,16 @@
 """Beyond linear: the fourth-order Birkhoff normal form at a linearly stable equilibrium of hinged bodies, certified.
 
 1. The Hamiltonian.  With R_i = R_i0 exp(theta_i^) and the body-frame relative rates Omega_i = Jr(theta_i) theta_i'
-   (Jr the right Jacobian of exp, read off E^T dE), the Lagrangian of mechanics.core.linearization is
+   (Jr the right Jacobian of exp, read off E^T dE), the Lagrangian of mechanics.core.derivation.linearization is
    L = 1/2 (Omega + e)^T MM (Omega + e) + U, e_i = R_i^T e_Y, MM = diag(A_i, B_i + L_i, C_i + L_i) plus the pair
    blocks N_ij P_i^T P_j (P_i = -R_i e1^, so that R_i (w_i x e1) = P_i w_i).  The momenta p_i conjugate to theta_i
    are p_i = Jr^T pi_i with pi = MM (Omega + e), and the Legendre transform gives
 
        H(theta, p) = 1/2 pi^T MM^-1 pi - pi . e - U,    pi_i = Jr(theta_i)^-T p_i,                      (H)
 
-   i.e. 1/2 Omega^T MM Omega + V (the Jacobi integral, V of mechanics.core.potential).  At the equilibrium
+   i.e. 1/2 Omega^T MM Omega + V (the Jacobi integral, V of mechanics.core.derivation.potential).  At the equilibrium
    p0 = MM(0) e(0) != 0, so p = p0 + P (a canonical translation) and every factor of (H) is expanded to the full
-   degree 4 in x = (theta, P) with ball coefficients (mechanics.core.series).  Its quadratic part reproduces the
+   degree 4 in x = (theta, P) with ball coefficients (mechanics.core.numbers.series).  Its quadratic part reproduces the
    pencil lambda^2 M + lambda G + K, and the polynomial differs from the Legendre transform of the sympy
    Lagrangian by O(|x|^5) (tests/models/core/test_birkhoff.py).
 2. The linear normal form.  For each eigenvalue i omega_j (omega_j > 0) of J S (H2 = x^T S x / 2, J = [[0, I],
@@ -40,10 +40,10 @@ from typing import Any
 from flint import acb, acb_mat, arb, arb_mat
 
 from groebner.exact import precision
-from mechanics.core import series
-from mechanics.core.intervals import Interval, outward, to_arb
-from mechanics.core.linearization import HingedChain, coordinate_names, frozen_coordinates
-from mechanics.core.series import Poly
+from mechanics.core.derivation.linearization import HingedChain, coordinate_names, frozen_coordinates
+from mechanics.core.numbers import series
+from mechanics.core.numbers.intervals import Interval, outward, to_arb
+from mechanics.core.numbers.series import Poly
 
 PREC = 128
 """Working precision (bits); the input boxes' radii dominate the answer's."""
@@ -168,7 +168,7 @@ def _inverse_mass(chain: HingedChain, R: list, nv: int, deg: int) -> tuple[serie
 
 
 def _force_function(chain: HingedChain, R: list, nv: int, deg: int) -> Poly:
-    """U of seed 000 (mechanics.core.lagrangian.force_function) to degree deg."""
+    """U of seed 000 (mechanics.core.derivation.lagrangian.force_function) to degree deg."""
     terms = []
     for i, Ri in enumerate(R):
         a, b, c = (to_arb(x) for x in (chain.A[i] - chain.L[i], chain.B[i], chain.C[i]))

@@ -25,10 +25,10 @@ from typing import Any
 
 from flint import arb, fmpq
 
-from mechanics.core.generated import cached_code
-from mechanics.core.intervals import to_arb, to_fmpq
-from mechanics.core.parameters import Inertia, TwoBodyCoefficients
-from mechanics.core.rationals import quotient, to_fraction
+from mechanics.core.derivation.generated import cached_code
+from mechanics.core.geometry.parameters import Inertia, TwoBodyCoefficients
+from mechanics.core.numbers.intervals import to_arb, to_fmpq
+from mechanics.core.numbers.rationals import quotient, to_fraction
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,7 @@ def two_body_potential_coefficients(c: TwoBodyCoefficients) -> PotentialCoeffici
 
 def body_pairs(k: int) -> list[tuple[int, int]]:
     """The pairs (i, j), i < j, of k bodies (0-based): the index set of the couplings N_ij, in the order of
-    combinations (that of the N_ij arguments of the derived code, mechanics.core.symbolic)."""
+    combinations (that of the N_ij arguments of the derived code, mechanics.core.derivation.symbolic)."""
     return list(combinations(range(k), 2))
 
 
@@ -84,7 +84,7 @@ def compiled_potential(k: int) -> _Compiled:
 
 def _derive(k: int) -> str:
     """The code of 2V, grad(2V) and 4 Hess(V) for k bodies (sympy imported only here, when the cache misses)."""
-    from mechanics.core.symbolic import potential_code
+    from mechanics.core.derivation.symbolic import potential_code
 
     return potential_code(k)
 

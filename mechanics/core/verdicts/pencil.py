@@ -32,23 +32,12 @@ import numpy as np
 from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
 
 from groebner.exact import precision
-from mechanics.core.inertia import eigenvalue_enclosures
-from mechanics.core.intervals import Interval, is_exact, outward, to_arb, to_fmpq
+from mechanics.core.numbers.intervals import Interval, is_exact, outward, to_arb, to_fmpq
+from mechanics.core.verdicts.inertia import eigenvalue_enclosures
 
 Location = Literal["right", "left", "axis", "zero", "unresolved"]
 
 PRECISIONS = (53, 128, 320, 800)
-
-
-@dataclass(frozen=True)
-class Pencil:
-    """The linearisation M q'' + G q' + K q = 0 in small body-frame rotations (G skew, M and K symmetric).
-
-    Entries are floats (numpy arrays, each float its exact binary value), exact rationals or arb balls."""
-
-    M: Any
-    G: Any
-    K: Any
 
 
 @dataclass(frozen=True)

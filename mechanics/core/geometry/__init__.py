@@ -1,0 +1,1 @@
+"""Bodies and how they lie: parameters, orientations, quaternions, interpenetration; may import numbers."""

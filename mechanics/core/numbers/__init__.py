@@ -1,0 +1,1 @@
+"""Exact rationals, arb balls, certified intervals, truncated series; may import no other subject."""
