@@ -165,18 +165,22 @@ def test_off_axis_two_bodies_are_critical_points(model):
         assert any("did not end at a certified solution" in n and "monodromy loop" in n for n in r.notes)
 
 
+def random_tensor(r: random.Random) -> tuple:
+    """An inertia tensor: moments 20-60 in halves, products of inertia up to 3/5."""
+    J = [[F(0)] * 3 for _ in range(3)]
+    for a in range(3):
+        J[a][a] = F(r.randint(40, 120), 2)
+        for b in range(a):
+            J[a][b] = J[b][a] = F(r.randint(-3, 3), r.randint(1, 5))
+    return tuple(tuple(row) for row in J)
+
+
 def general_design(seed: int) -> ChainModel:
     """Two bodies in general position drawn from a seed: moments 20-60 in halves, products of inertia up to 3/5,
     hinge points anywhere within 9/5 of the centres (bench/chain.py's kind of design)."""
     r = random.Random(seed)
 
-    def tensor():
-        J = [[F(0)] * 3 for _ in range(3)]
-        for a in range(3):
-            J[a][a] = F(r.randint(40, 120), 2)
-            for b in range(a):
-                J[a][b] = J[b][a] = F(r.randint(-3, 3), r.randint(1, 5))
-        return tuple(tuple(row) for row in J)
+    tensor = lambda: random_tensor(r)  # noqa: E731
 
     vector = lambda: tuple(F(r.randint(-9, 9), r.randint(1, 5)) for _ in range(3))  # noqa: E731
     return ChainModel(
@@ -253,13 +257,7 @@ def planar_design(n: int, seed: int) -> ChainModel:
     plane's x, z within 9/5 of the centres."""
     r = random.Random(seed)
 
-    def tensor():
-        J = [[F(0)] * 3 for _ in range(3)]
-        for a in range(3):
-            J[a][a] = F(r.randint(40, 120), 2)
-            for b in range(a):
-                J[a][b] = J[b][a] = F(r.randint(-3, 3), r.randint(1, 5))
-        return tuple(tuple(row) for row in J)
+    tensor = lambda: random_tensor(r)  # noqa: E731
 
     def point():
         return (F(r.randint(-9, 9) or 1, r.randint(1, 5)), F(0), F(r.randint(-9, 9), r.randint(1, 5)))
