@@ -17,7 +17,7 @@ from fractions import Fraction as F
 import numpy as np
 import sympy as sp
 from chain_strategies import cayley, masses
-from flint import arb, arb_mat, fmpq
+from flint import arb, arb_mat, ctx, fmpq
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -215,11 +215,19 @@ def balls_around(Rs, radius: float = 1e-10):
 
 
 def holds(ball_rows, exact_rows) -> bool:
-    return all(
-        x.contains(fmpq(q.numerator, q.denominator))
-        for u, v in zip(ball_rows, exact_rows)
-        for x, q in zip(u, v)
-    )
+    """Each ball holds its exact rational. `contains` rounds a rational to a ball at the working precision and asks
+    for that whole ball: at 53 bits 5/3's own ball is wider than a tight enclosure's slack, so the rationals are
+    made balls at 512 bits (a ball of 2^-500 relative radius inside is the rational inside, up to that)."""
+    saved = ctx.prec
+    ctx.prec = 512
+    try:
+        return all(
+            x.contains(arb(fmpq(q.numerator, q.denominator)))
+            for u, v in zip(ball_rows, exact_rows)
+            for x, q in zip(u, v)
+        )
+    finally:
+        ctx.prec = saved
 
 
 # ---- the tests
