@@ -166,9 +166,9 @@ def test_call_refers_a_refused_body_to_the_service(tmp_path, monkeypatch):
 
 import os  # noqa: E402
 import subprocess  # noqa: E402
-import threading  # noqa: E402
 from pathlib import Path  # noqa: E402
 
+from processes import run_with_stderr  # noqa: E402
 from servers import orbeq_command  # noqa: E402
 
 from service.cli import _parser  # noqa: E402
@@ -194,45 +194,7 @@ def _cli_env(db: Path) -> dict[str, str]:
 
 def _run(args: list[str], env: dict[str, str], stderr: str, tmp: Path) -> tuple[int, str, str]:
     """Run `orbeq ARGS`; (exit status, stdout, stderr) with stderr written to a file or to a terminal (a pty)."""
-    out = tmp / "stdout.txt"
-    if stderr == "file":
-        err = tmp / "stderr.txt"
-        with open(out, "wb") as o, open(err, "wb") as e:
-            rc = subprocess.run(
-                orbeq_command() + args, env=env, cwd=REPO, stdout=o, stderr=e, timeout=300
-            ).returncode
-        return rc, out.read_text(), err.read_text()
-    import fcntl
-    import pty
-    import struct
-    import termios
-
-    master, slave = pty.openpty()
-    # a terminal of 24 x 120, as a real one has a size (tqdm draws nothing on a 0-row one)
-    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 120, 0, 0))
-    chunks: list[bytes] = []
-
-    def drain() -> None:
-        while True:
-            try:
-                data = os.read(master, 4096)
-            except OSError:  # EIO: the terminal's last writer is gone
-                return
-            if not data:
-                return
-            chunks.append(data)
-
-    reader = threading.Thread(target=drain, daemon=True)
-    reader.start()
-    try:
-        with open(out, "wb") as o:
-            proc = subprocess.Popen(orbeq_command() + args, env=env, cwd=REPO, stdout=o, stderr=slave)
-        os.close(slave)
-        rc = proc.wait(timeout=300)
-        reader.join(10)
-    finally:
-        os.close(master)
-    return rc, out.read_text(), b"".join(chunks).decode("utf-8", "replace")
+    return run_with_stderr(orbeq_command() + args, env, stderr, cwd=REPO)
 
 
 def test_call_through_the_application_writes_nothing_on_stderr(tmp_path):

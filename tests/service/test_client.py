@@ -26,6 +26,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 from hypothesis import given
 from hypothesis import strategies as st
+from processes import run_with_stderr
 from servers import free_port, running_server
 
 import orbeq.client as client_module
@@ -464,44 +465,9 @@ print(answer["count"])
 
 def _run_script(url: str, stderr: str, tmp: Path) -> tuple[int, str, str]:
     """Run WAITING_SCRIPT against `url` with progress left to the client (None): stderr to a file or a terminal."""
-    import subprocess
-
     env = {k: v for k, v in os.environ.items() if not k.startswith("ORBEQ_")}
     env["PYTHONPATH"] = str(REPO)
-    command = [sys.executable, "-c", WAITING_SCRIPT, url]
-    if stderr == "file":
-        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
-        return done.returncode, done.stdout, done.stderr
-    import fcntl
-    import pty
-    import struct
-    import termios
-    import threading
-
-    master, slave = pty.openpty()
-    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 120, 0, 0))  # a terminal has a size
-    chunks: list[bytes] = []
-
-    def drain() -> None:
-        while True:
-            try:
-                data = os.read(master, 4096)
-            except OSError:
-                return
-            if not data:
-                return
-            chunks.append(data)
-
-    reader = threading.Thread(target=drain, daemon=True)
-    reader.start()
-    try:
-        proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=slave, text=True)
-        os.close(slave)
-        out, _ = proc.communicate(timeout=300)
-        reader.join(10)
-    finally:
-        os.close(master)
-    return proc.returncode, out, b"".join(chunks).decode("utf-8", "replace")
+    return run_with_stderr([sys.executable, "-c", WAITING_SCRIPT, url], env, stderr)
 
 
 def test_a_waiting_client_shows_the_jobs_progress_on_a_terminal_only(jobs_url, tmp_path):
