@@ -18,10 +18,10 @@ from dataclasses import replace
 
 from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes
 from mechanics.chain.stability import (
-    _in_space,
     chain_hessian,
     chain_pencil_certified,
     even_in_y,
+    planar_in_space,
     planar_indices,
     spatial_spins,
     verdict_scope,
@@ -30,7 +30,7 @@ from mechanics.core.derivation.linearization import coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
 from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
 from mechanics.core.verdicts.scope import Scope
-from mechanics.core.verdicts.stability import StabilityVerdict, in_plane_instability, judge
+from mechanics.core.verdicts.stability import StabilityVerdict, judge
 
 LISTED_BY_EQUATIONS = (
     "a family the solver lists by its equations, not a free body's turn through a gauge-slice member: no symmetry is "
@@ -65,8 +65,7 @@ def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> Stabili
     planar chain's in space when `families_in_space` (an in-plane growing mode is one in space: the plane is
     invariant)."""
     if model.planar and families_in_space(model):
-        v, pencil = _in_space(model, member)
-        return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
+        return planar_in_space(model, member)
     balls = [ball_matrix(R, r) for R, r in zip(member.matrices, member.radii)]
     spatial = not model.planar
     H = chain_hessian(model, balls, spatial)

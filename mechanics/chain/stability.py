@@ -315,12 +315,18 @@ def chain_verdict(model: ChainModel, e: ChainEquilibrium, spatial: bool | None =
     over the coordinates of `planar_indices` (a planar equilibrium judged in space: free spins reduced first)."""
     spatial = judged_in_space(model) if spatial is None else spatial
     if model.planar and spatial:
-        v, pencil = _in_space(model, e)
-        return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
+        return planar_in_space(model, e)
     balls = [ball_matrix(R, r) for R, r in zip(e.matrices, e.radii)]
     H = chain_hessian(model, balls, spatial)
     names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
     return judge(H, chain_pencil_certified(model, balls, H, spatial), names=names)
+
+
+def planar_in_space(model: ChainModel, e: ChainEquilibrium) -> StabilityVerdict:
+    """A planar chain's certified configuration judged in space: its free spins reduced, then the in-plane rule (an
+    in-plane growing mode grows in space: the plane is invariant). Its equilibria's verdict, and its families'."""
+    v, pencil = _in_space(model, e)
+    return in_plane_instability(v, pencil, planar_indices(model, spatial=False))
 
 
 def _in_space(model: ChainModel, e: ChainEquilibrium) -> tuple[StabilityVerdict, Pencil]:

@@ -38,10 +38,6 @@ ANSWER_OPTIONS = {"select", "feasible_only"}
 """Request fields that choose what the answer lists, not what is solved: not part of `input`."""
 
 
-model_of = chain_model
-"""The request as the library's exact description (service.inputs.chain_model)."""
-
-
 def shapes_of(req: ChainRequest) -> list[tuple[F.Shape | None, ShapeOut, np.ndarray]]:
     """Each body's shape (given, or the equivalent box of its principal moments), how the answer reports it, and
     the frame of the shape's axes in the body's (the identity, or the principal axes of a full inertia tensor)."""
@@ -144,7 +140,7 @@ def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
     """The answer of /v1/chain/equilibria: the budget checked against the chain's estimate on this machine (the
     gate's, `service.cost.chain_request_estimate`: the engine's cost, its numbers' size, the calibration), then one
     solve."""
-    model = model_of(req)
+    model = chain_model(req)
     estimate = chain_request_estimate(req)
     if math.isinf(estimate.seconds) and not budget.unlimited:
         raise UseAJob(

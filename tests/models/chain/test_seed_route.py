@@ -284,8 +284,9 @@ def test_readme_example_as_a_chain_is_the_two_body_answer():
     from schemas.chain import ChainRequest
     from schemas.two_body import TwoBodyRequest
     from service.budget import Budget
+    from service.inputs import chain_model
     from service.pipelines import two_body
-    from service.pipelines.chain import model_of, response_of
+    from service.pipelines.chain import response_of
 
     two_json, chain_json = readme_requests()
     req = ChainRequest.model_validate(chain_json)
@@ -293,7 +294,7 @@ def test_readme_example_as_a_chain_is_the_two_body_answer():
     start = (
         time.process_time()
     )  # CPU time: the machine's other load does not count (its wall time is bench/'s)
-    answer = solve_seed_chain(model_of(req))
+    answer = solve_seed_chain(chain_model(req))
     seconds = time.process_time() - start
     assert answer is not None and seconds < 5.0
     ours = response_of(req, answer, seconds)
