@@ -320,9 +320,9 @@ def _gyroscopic(k1: float, k3: float) -> bool:
     return k1 < 0 and k3 < 0 and k1 > k3 and 1 + 3 * k1 + k1 * k3 > 4 * (k1 * k3) ** 0.5 + 1e-3
 
 
-@SETTINGS
+@settings(SETTINGS, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(st.floats(-0.3, -0.01), st.floats(-0.95, -0.05))
-def test_gyroscopic_region_normal_form_and_the_pitch_pendulum(k1, k3):
+def test_gyroscopic_region_normal_form_and_the_pitch_pendulum(k1, k3):  # the region fills ~1/8 of the square
     assume(_gyroscopic(k1, k3))
     inertia = _inertia_from_k(k1, k3)
     v = rigid_body_verdict(inertia, I3)
