@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from functools import cached_property, reduce
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from groebner.system import System
 from homotopy.certification import ExactQuadratic
@@ -189,6 +188,9 @@ def unknown(x: np.ndarray, found: Found) -> np.ndarray:
     """The rows of x not within SAME (relative to 1 + |x|) of a found point's midpoint: the ends worth certifying."""
     if not len(x) or not found.points:
         return np.arange(len(x))
+    # imported here, not at the top: a cold solve that needs no loop does not load scipy
+    from scipy.spatial import cKDTree
+
     mids = np.array([p.midpoint for p in found.points], complex)
     tree = cKDTree(np.hstack([mids.real, mids.imag]))
     dist, _ = tree.query(np.hstack([x.real, x.imag]), p=np.inf)
