@@ -378,7 +378,17 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    """The command line; a reader that closes the pipe early (`orbeq call ... | head`) ends it quietly, exit 141."""
+    try:
+        return _run(_parser().parse_args(argv))
+    except BrokenPipeError:
+        # the rest of the answer has nowhere to go: stdout to /dev/null, so the interpreter's own flush at exit does
+        # not raise again, and the shell's code for SIGPIPE
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+def _run(args: argparse.Namespace) -> int:
     if args.command == "call":
         # one request and the process ends: Python's cycle collector would only walk what the imports and the answer
         # allocate (about 0.1 s of imports and 5 % of a two-body answer), and there is no garbage cycle to reclaim

@@ -270,3 +270,22 @@ def test_job_wait_draws_its_bar_on_a_terminal_only_and_not_with_quiet(server, tm
 )
 def test_quiet_is_read_before_or_after_the_command(argv, quiet):
     assert _parser().parse_args(argv).quiet is quiet
+
+
+def test_call_into_a_pipe_closed_early_ends_quietly(tmp_path):
+    """`orbeq call ... | head -c 100`: the reader leaves after 100 bytes; exit 141 (SIGPIPE's), no traceback."""
+    env = _cli_env(tmp_path / "pipe.sqlite3")
+    request = REPO / "examples" / "two-body-equilibria.json"
+    child = subprocess.Popen(
+        orbeq_command() + ["call", "--quiet", "/v1/two-body/equilibria", str(request)],
+        cwd=REPO,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert child.stdout is not None and child.stderr is not None
+    head = child.stdout.read(100)
+    child.stdout.close()  # the answer (megabytes) is far longer than a pipe's buffer
+    err = child.stderr.read().decode()
+    assert child.wait(timeout=120) == 141, err
+    assert head.startswith(b"{") and "Traceback" not in err and err == ""
