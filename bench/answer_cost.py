@@ -12,9 +12,13 @@ either, and finds what the request's child finds. Prints the median over R runs 
   the verdicts included) and its JSON;
 - the whole answer over HTTP (fastapi TestClient): the gate, the child, the store's key, read and write, the bytes;
   each run under a new answer version, so that none is answered from the store;
+- its floor: the same request with the pipeline's answer made beforehand (in a child), so that the request's child
+  only serializes it: what the answer costs whatever its solve and verdicts (the gate, the fork, the application's
+  first request in the child, the JSON, the store);
 
 as wall time and as CPU time (a busy machine stretches the wall times more than the CPU times), and the ratio of the
-answer to the solve.
+answer to the solve. Each step starts without what an earlier step of its child kept (`fresh`): the response model's
+verdicts are computed again, as in an answer.
 """
 
 from __future__ import annotations
@@ -34,9 +38,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from fastapi.testclient import TestClient  # noqa: E402
 
+import service.routes.two_body as route  # noqa: E402
+from mechanics.core.verdicts.pencil import exact_spectrum_cache_clear  # noqa: E402
 from mechanics.two_body.equilibria import solve_two_body  # noqa: E402
 from mechanics.two_body.verdicts import two_body_verdicts  # noqa: E402
-from schemas.two_body import PHYSICAL_EXAMPLE, TwoBodyRequest  # noqa: E402
+from schemas.two_body import PHYSICAL_EXAMPLE, TwoBodyRequest, TwoBodyResponse  # noqa: E402
 from service.app import create_app  # noqa: E402
 from service.inputs import coefficients_of, two_bodies  # noqa: E402
 from service.isolation import run_isolated  # noqa: E402
@@ -70,14 +76,37 @@ def solve_in_child() -> Seconds:
     return seconds
 
 
+def fresh() -> None:
+    """Forget what the verdicts keep between calls (`mechanics.core.verdicts.pencil`): a step starts as an answer does."""
+    exact_spectrum_cache_clear()
+
+
 def steps_in_child() -> dict[str, Any]:
     """Run in a child: the solve, then each step of the answer after it, and the answer's size."""
     req = TwoBodyRequest.model_validate(PHYSICAL_EXAMPLE)
     result = solve_two_body(coefficients_of(req))
+    fresh()
     verdicts, _ = timed(lambda: two_body_verdicts(result, two_bodies(req)))
+    fresh()
     model, response = timed(lambda: response_of(req, result, 0.0))
     text, _ = timed(response.model_dump_json)
     return {"verdicts": verdicts, "model": model, "json": text, "equilibria": len(result.equilibria)}
+
+
+def answer_in_child() -> TwoBodyResponse:
+    """Run in a child: the pipeline's answer to the example, sent back to be served as made (`floor_answers`)."""
+    req = TwoBodyRequest.model_validate(PHYSICAL_EXAMPLE)
+    return response_of(req, solve_two_body(coefficients_of(req)), 0.0)
+
+
+def floor_answers(client: TestClient, made: TwoBodyResponse, runs: int) -> list[Seconds]:
+    """`http_answers` with the route's pipeline answering `made` at once: what an answer costs beyond its pipeline."""
+    pipeline = route.answer
+    route.answer = lambda req, budget: made
+    try:
+        return http_answers(client, runs)[0]
+    finally:
+        route.answer = pipeline
 
 
 def median(runs: list[Seconds]) -> Seconds:
@@ -102,19 +131,19 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=5)
     args = ap.parse_args()
-    solves, steps, answers = [], [], []
+    solves, steps, answers, floors = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         settings = replace(Settings.from_env(), calibrate=False, db_path=Path(tmp) / "orbeq.sqlite3")
         with TestClient(create_app(settings)) as client:
             http_answers(client, 1)  # the store file, the routes' first call
-            for _ in range(
-                args.runs
-            ):  # interleaved, so that a change of the machine's load touches all three
+            made = run_isolated(answer_in_child, seconds=CHILD_SECONDS, purpose="bench")
+            for _ in range(args.runs):  # interleaved, so that a change of the machine's load touches them all
                 solves.append(run_isolated(solve_in_child, seconds=CHILD_SECONDS, purpose="bench"))
                 steps.append(run_isolated(steps_in_child, seconds=CHILD_SECONDS, purpose="bench"))
                 answer, size = http_answers(client, 1)
                 answers += answer
-    solve, http = median(solves), median(answers)
+                floors += floor_answers(client, made, 1)
+    solve, http, floor = median(solves), median(answers), median(floors)
     print(f"two-body physical example: {steps[0]['equilibria']} equilibria, {size / 1e6:.2f} MB of JSON")
     print(f"median of {args.runs} runs      wall s   CPU s")
     rows = [
@@ -123,10 +152,12 @@ def main() -> int:
         ("  response model", median([s["model"] for s in steps])),
         ("  its JSON", median([s["json"] for s in steps])),
         ("answer over HTTP", http),
+        ("  its floor", floor),
     ]
     for name, (wall, cpu) in rows:
         print(f"{name:22s} {wall:7.3f} {cpu:7.3f}")
     print(f"answer / solve        {http[0] / solve[0]:7.2f}x {http[1] / solve[1]:6.2f}x")
+    print(f"floor / solve         {floor[0] / solve[0]:7.2f}x {floor[1] / solve[1]:6.2f}x")
     return 0
 
 

@@ -50,9 +50,28 @@ def matrix(m) -> list[list[float]]:
     return (np.asarray(m, dtype=float) + 0.0).tolist()
 
 
+def matrices(ms: Sequence) -> list[list[list[float]]]:
+    """`matrix` of each of these 3 x 3 matrices, converted at once (an answer's thousands in one numpy call)."""
+    return (np.asarray(ms, dtype=float).reshape(len(ms), 3, 3) + 0.0).tolist()
+
+
 def quaternion_out(R) -> list[float]:
     """The unit quaternion [w, x, y, z] (w > 0) of a listed direction-cosine matrix R: R(q) = R (v_orbital = q v_body q*)."""
     return list(quaternion(R))
+
+
+def quaternions_out(listed: Sequence[list[list[float]]]) -> list[list[float]]:
+    """`quaternion_out` of each listed matrix (`matrix`: floats, no -0.0), each distinct matrix computed once: the
+    equilibria of an answer share few matrices (a signed permutation is one body's matrix at many of them)."""
+    seen: dict[tuple[float, ...], tuple[float, float, float, float]] = {}
+    out = []
+    for R in listed:
+        key = (*R[0], *R[1], *R[2])  # equal floats are equal matrices: no -0.0 (`matrix`)
+        q = seen.get(key)
+        if q is None:
+            q = seen[key] = quaternion(R)
+        out.append(list(q))
+    return out
 
 
 def angles_fields(a: Angles) -> dict[str, float]:

@@ -65,11 +65,12 @@ def two_body_verdicts(
     [('stable', 16), ('undetermined', 224), ('unstable', 240)]
     """
     eqs = answer.equilibria
+    chain = None if bodies is None else two_body_chain(*bodies)  # one chain for every orbit
 
     def judge(k: int) -> StabilityVerdict:
         R1, R2 = ball_matrix(eqs[k].R1, eqs[k].radius1), ball_matrix(eqs[k].R2, eqs[k].radius2)
-        if bodies is None:
+        if chain is None:
             return dimensionless_verdict(answer.coefficients, R1, R2)
-        return physical_verdict(*bodies, R1, R2, beyond_linear)
+        return hinged_chain_verdict(chain, [R1, R2], beyond_linear)
 
     return one_per_orbit([e.point.orbit for e in eqs], judge)

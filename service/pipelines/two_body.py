@@ -72,23 +72,45 @@ def _ratio(K: Fraction, D: Fraction) -> Fraction | None:
 
 
 def equilibrium_out(
-    e: TwoBodyEquilibrium, verdict: Stability, feasible: bool | None
+    e: TwoBodyEquilibrium,
+    verdict: Stability,
+    feasible: bool | None,
+    listed: Sequence[list[list[float]]] | None = None,
+    quaternions: Sequence[list[float]] | None = None,
 ) -> TwoBodyEquilibriumOut:
-    """One equilibrium as answered: plain values, validated in one call (`service.presenters`)."""
-    R1, R2 = P.matrix(e.R1), P.matrix(e.R2)
+    """One equilibrium as answered: plain values, validated in one call (`service.presenters`). `listed`: its
+    matrices R1, R2, radius1, radius2 as `P.matrix` lists them, and `quaternions` those of R1, R2, when the answer
+    converted them all at once (`equilibria_out`)."""
+    R1, R2, r1, r2 = listed if listed is not None else P.matrices([e.R1, e.R2, e.radius1, e.radius2])
+    q1, q2 = quaternions if quaternions is not None else P.quaternions_out([R1, R2])
     return TwoBodyEquilibriumOut.model_validate(
         {
             "direction_cosines": {"body1": R1, "body2": R2},
-            "radius": {"body1": P.matrix(e.radius1), "body2": P.matrix(e.radius2)},
+            "radius": {"body1": r1, "body2": r2},
             "exact_zeros": [VARIABLES[i] for i in e.point.zeros],
             "multiplicity": e.point.multiplicity,
             "angles": {"body1": P.angles_fields(e.angles1), "body2": P.angles_fields(e.angles2)},
-            "quaternion": {"body1": P.quaternion_out(R1), "body2": P.quaternion_out(R2)},
+            "quaternion": {"body1": q1, "body2": q2},
             "alignment": P.alignment_fields(e.alignment),
             "stability": verdict,
             "feasible": feasible,
         }
     )
+
+
+def equilibria_out(
+    eqs: Sequence[TwoBodyEquilibrium], verdicts: Sequence[Stability], feasible: Sequence[bool | None]
+) -> list[TwoBodyEquilibriumOut]:
+    """`equilibrium_out` of each equilibrium, their matrices converted in one call and each distinct matrix's
+    quaternion computed once (`P.matrices`, `P.quaternions_out`)."""
+    if not eqs:
+        return []
+    mats = P.matrices([m for e in eqs for m in (e.R1, e.R2, e.radius1, e.radius2)])
+    quats = P.quaternions_out([R for k in range(len(eqs)) for R in mats[4 * k : 4 * k + 2]])
+    return [
+        equilibrium_out(e, v, f, mats[4 * k : 4 * k + 4], quats[2 * k : 2 * k + 2])
+        for k, (e, v, f) in enumerate(zip(eqs, verdicts, feasible))
+    ]
 
 
 def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) -> TwoBodyResponse:
@@ -107,7 +129,7 @@ def response_of(req: TwoBodyRequest, result: TwoBodyEquilibria, seconds: float) 
     verdicts = P.stabilities(two_body_verdicts(result, bodies), SCOPE)
     shapes = shapes_of(req)
     feasible = feasible_of(req, shapes, eqs)
-    items = [equilibrium_out(e, v, f) for e, v, f in zip(eqs, verdicts, feasible)]
+    items = equilibria_out(eqs, verdicts, feasible)
     listed = P.chosen(items, req.select, req.feasible_only)
     return TwoBodyResponse(
         parameters=params,

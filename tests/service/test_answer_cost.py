@@ -93,3 +93,61 @@ def test_an_answer_posted_in_process_is_never_formatted():
         return loud
 
     assert run_aside(main) is loud and loud.reprs == 0
+
+
+def test_the_two_body_answer_is_the_plain_one():
+    """Matrices converted in one call and each distinct matrix's quaternion computed once (issue 29, item 7): the
+    answer's equilibria are, byte for byte, those built one by one from the verdict judged at each of them."""
+    from mechanics.core.geometry.orientation import ball_matrix
+    from mechanics.two_body.equilibria import VARIABLES, solve_two_body
+    from mechanics.two_body.verdicts import SCOPE as TWO_BODY_SCOPE
+    from mechanics.two_body.verdicts import physical_verdict
+    from schemas.two_body import PHYSICAL_EXAMPLE, TwoBodyEquilibriumOut, TwoBodyRequest
+    from service.inputs import coefficients_of, two_bodies
+    from service.pipelines.two_body import feasible_of, response_of, shapes_of
+
+    req = TwoBodyRequest.model_validate(PHYSICAL_EXAMPLE)
+    result = solve_two_body(coefficients_of(req))
+    bodies = two_bodies(req)
+    assert bodies is not None
+    got = response_of(req, result, 0.0)
+    first: dict[
+        int, object
+    ] = {}  # one direct verdict per orbit (test_verdict_orbits: they are every member's)
+    for e in result.equilibria:
+        if e.point.orbit not in first:
+            balls = ball_matrix(e.R1, e.radius1), ball_matrix(e.R2, e.radius2)
+            first[e.point.orbit] = P.stability_out(physical_verdict(*bodies, *balls), TWO_BODY_SCOPE)
+    feasible = feasible_of(req, shapes_of(req), result.equilibria)
+    plain = [
+        TwoBodyEquilibriumOut.model_validate(
+            {
+                "direction_cosines": {"body1": P.matrix(e.R1), "body2": P.matrix(e.R2)},
+                "radius": {"body1": P.matrix(e.radius1), "body2": P.matrix(e.radius2)},
+                "exact_zeros": [VARIABLES[i] for i in e.point.zeros],
+                "multiplicity": e.point.multiplicity,
+                "angles": {"body1": P.angles_fields(e.angles1), "body2": P.angles_fields(e.angles2)},
+                "quaternion": {
+                    "body1": P.quaternion_out(P.matrix(e.R1)),
+                    "body2": P.quaternion_out(P.matrix(e.R2)),
+                },
+                "alignment": P.alignment_fields(e.alignment),
+                "stability": first[e.point.orbit],
+                "feasible": f,
+            }
+        )
+        for e, f in zip(result.equilibria, feasible, strict=True)
+    ]
+    assert len(got.equilibria) == len(plain) == 576
+    for a, b in zip(got.equilibria, plain, strict=True):
+        assert a.model_dump_json() == b.model_dump_json()
+
+
+def test_quaternions_of_equal_matrices_are_fresh_lists():
+    R = [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    out = P.quaternions_out([R, [list(row) for row in R], P.matrix(np.eye(3))])
+    assert out[0] == out[1] == P.quaternion_out(R) and out[0] is not out[1]
+    assert out[2] == [1.0, 0.0, 0.0, 0.0]
+    assert P.matrices([np.array([[-0.0, 1, 0], [0, 0, 1], [1, 0, 0]])]) == [
+        P.matrix([[-0.0, 1, 0], [0, 0, 1], [1, 0, 0]])
+    ]

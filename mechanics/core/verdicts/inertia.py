@@ -12,10 +12,8 @@ from flint import arb, arb_mat, fmpq, fmpq_mat
 
 from mechanics.core.numbers.intervals import Interval
 from mechanics.core.numbers.intervals import is_exact as _is_exact
-from mechanics.core.numbers.intervals import mid as _mid
 from mechanics.core.numbers.intervals import outward as _outward
 from mechanics.core.numbers.intervals import to_arb as _to_arb
-from mechanics.core.numbers.rationals import to_fraction
 
 
 @dataclass(frozen=True)
@@ -37,6 +35,22 @@ def _definite_eigh(H: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return lam, Linv.T @ V
 
 
+def _float(x: Any) -> float:
+    """`mid`, quicker for the balls and Fractions a Hessian holds."""
+    if type(x) is arb:
+        return float(x.mid())
+    return (
+        x.numerator / x.denominator if type(x) is Fraction else float(x)
+    )  # Fraction.__float__, without the call
+
+
+def _ball(x: Any) -> arb:
+    """`to_arb`, quicker for the balls and Fractions a Hessian holds."""
+    if type(x) is arb:
+        return x
+    return arb(fmpq(x.numerator, x.denominator)) if type(x) is Fraction else _to_arb(x)
+
+
 def eigenvalue_enclosures(
     H: Sequence[Sequence[Any]], B: Sequence[Sequence[Any]] | None = None
 ) -> tuple[Interval, ...]:
@@ -49,30 +63,35 @@ def eigenvalue_enclosures(
     eigenvectors and F = Q^T B Q - I (Ostrowski for B = L L^T: S = L^T Q, S^T S = Q^T B Q).
     """
     n = len(H)
-    Hf = np.array([[_mid(x) for x in row] for row in H])
+    Hf = np.array([[_float(x) for x in row] for row in H])
     Hf = (Hf + Hf.T) / 2
     if B is None:
         lam, Q = np.linalg.eigh(Hf)
     else:
-        Bf = np.array([[_mid(x) for x in row] for row in B])
+        Bf = np.array([[_float(x) for x in row] for row in B])
         lam, Q = _definite_eigh(Hf, (Bf + Bf.T) / 2)
-    Ha = arb_mat([[_to_arb(x) for x in row] for row in H])
-    Qa = arb_mat([[float(Q[i, j]) for j in range(n)] for i in range(n)])
+    Ha = arb_mat([[_ball(x) for x in row] for row in H])
+    Qa = arb_mat(Q.tolist())
     Hp = Qa.transpose() * Ha * Qa
-    Fp = Qa.transpose() * (Qa if B is None else arb_mat([[_to_arb(x) for x in row] for row in B]) * Qa)
+    Fp = Qa.transpose() * (Qa if B is None else arb_mat([[_ball(x) for x in row] for row in B]) * Qa)
+    hp, fp, lams = Hp.entries(), Fp.entries(), lam.tolist()
     e2 = arb(0)
     f2 = arb(0)
     for i in range(n):
-        for j in range(n):
-            d = Hp[i, j] - (arb(float(lam[i])) if i == j else 0)
+        for j in range(n):  # off the diagonal x - 0 is x: each entry is rounded at this precision already
+            d = hp[n * i + j] - arb(lams[i]) if i == j else hp[n * i + j]
             e2 += d * d
-            g = Fp[i, j] - (1 if i == j else 0)
+            g = fp[n * i + j] - 1 if i == j else fp[n * i + j]
             f2 += g * g
     e, f = e2.upper().sqrt(), f2.upper().sqrt()  # sums of squares: sqrt of their upper bounds
     if not f < 1:
         raise ArithmeticError("eigenvector approximation not orthogonal enough")
     t = 1 + f.union(-f)  # [1 - f, 1 + f]
     return tuple(_outward((arb(float(lam[k])) + e.union(-e)) / t) for k in range(n))
+
+
+def _fraction(x: Any) -> Fraction:
+    return x if type(x) is Fraction else Fraction(x)
 
 
 def exact_inertia(H: Sequence[Sequence[Any]]) -> tuple[int, int, int]:
@@ -82,8 +101,8 @@ def exact_inertia(H: Sequence[Sequence[Any]]) -> tuple[int, int, int]:
     of signs counts its positive roots exactly; zero roots are the lowest vanishing coefficients.
     """
     n = len(H)
-    m = fmpq_mat([[fmpq(Fraction(x).numerator, Fraction(x).denominator) for x in row] for row in H])
-    c = [to_fraction(q) for q in m.charpoly().coeffs()]  # c[0] + c[1] x + ... + x^n
+    m = fmpq_mat([[fmpq(q.numerator, q.denominator) for q in map(_fraction, row)] for row in H])
+    c = m.charpoly().coeffs()  # c[0] + c[1] x + ... + x^n, fmpq
     zero = next(i for i, v in enumerate(c) if v != 0)
     signs = [v > 0 for v in c[zero:] if v != 0]
     positive = sum(1 for a, b in zip(signs, signs[1:]) if a != b)

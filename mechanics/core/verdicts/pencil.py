@@ -26,10 +26,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import lru_cache
 from typing import Any, Literal
 
 import numpy as np
-from flint import acb, acb_mat, arb, arb_mat, fmpq_mat, fmpq_poly, fmpz_poly
+from flint import acb, acb_mat, arb, arb_mat, fmpq, fmpq_mat, fmpq_poly, fmpz_poly
 
 from groebner.exact import precision
 from mechanics.core.numbers.intervals import Interval, is_exact, outward, to_arb, to_fmpq
@@ -118,7 +120,10 @@ class Spectrum:
 # ---------------------------------------------------------------------------------------------------------------
 
 
-def _rows(X: Any) -> list[list[Any]]:
+def _rows(X: Any) -> Sequence[Sequence[Any]]:
+    """The rows of X, to be read (not written): a list (or tuple) of lists (or tuples) is its own rows."""
+    if type(X) in (list, tuple) and all(type(row) in (list, tuple) for row in X):
+        return X
     return [[X[i][j] for j in range(len(X[i]))] for i in range(len(X))]
 
 
@@ -128,7 +133,11 @@ def all_exact(*mats: Any) -> bool:
 
 
 def _exact_zero(x: Any) -> bool:
-    return x == 0 if not isinstance(x, arb) else (x.rad() == 0 and x.mid() == 0)
+    return (
+        x.is_zero()
+        if type(x) is arb
+        else (x == 0 if not isinstance(x, arb) else (x.rad() == 0 and x.mid() == 0))
+    )
 
 
 def blocks(M: Any, G: Any, K: Any) -> list[list[int]]:
@@ -147,8 +156,10 @@ def blocks(M: Any, G: Any, K: Any) -> list[list[int]]:
     for X in (M, G, K):
         rows = _rows(X)
         for i in range(n):
+            row = rows[i]
+            zero = [x.is_zero() if type(x) is arb else _exact_zero(x) for x in row[:n]]
             for j in range(n):
-                if i != j and not _exact_zero(rows[i][j]):
+                if i != j and not zero[j]:
                     parent[root(i)] = root(j)
     classes: dict[int, list[int]] = {}
     for i in range(n):
@@ -224,21 +235,35 @@ def symmetric_spectrum(M: Any, K: Any) -> Spectrum:
 
 def companion_exact(M: Any, G: Any, K: Any) -> fmpq_mat:
     """A = [[0, I], [-M^-1 K, -M^-1 G]] over Q (raises ZeroDivisionError if M is singular)."""
-    n = len(M)
-    q = lambda X: fmpq_mat([[to_fmpq(x) for x in row] for row in _rows(X)])  # noqa: E731
-    Mi = q(M).inv()
-    return _companion(fmpq_mat(2 * n, 2 * n), -(Mi * q(K)), -(Mi * q(G)))
+    q = lambda X: fmpq_mat([[_fmpq(x) for x in row] for row in _rows(X)])  # noqa: E731
+    return _companion_of(q(M), q(G), q(K))
 
 
-def _companion(A, B, C):
-    """Fill the 2n x 2n zero matrix A with [[0, I], [B, C]]: the first-order form of q'' = B q + C q'."""
-    n = A.nrows() // 2
+def _companion_of(M: fmpq_mat, G: fmpq_mat, K: fmpq_mat) -> fmpq_mat:
+    Mi = M.inv()
+    return fmpq_mat(*_companion_entries(-(Mi * K), -(Mi * G)))
+
+
+def _fmpq(x: Any) -> fmpq:
+    """`to_fmpq`, without the detour through Fraction for a Fraction or an int."""
+    if type(x) is Fraction:
+        return fmpq(x.numerator, x.denominator)
+    return fmpq(x) if type(x) is int else to_fmpq(x)
+
+
+def _companion_entries(B: Any, C: Any) -> tuple[int, int, list[Any]]:
+    """(2n, 2n, entries row by row) of [[0, I], [B, C]] for n x n FLINT matrices B, C: the first-order form of
+    q'' = B q + C q', for the constructor of fmpq_mat or acb_mat."""
+    n = B.nrows()
+    b, c = B.entries(), C.entries()
+    top = [[0] * (2 * n) for _ in range(n)]
     for i in range(n):
-        A[i, n + i] = 1
-        for j in range(n):
-            A[n + i, j] = B[i, j]
-            A[n + i, n + j] = C[i, j]
-    return A
+        top[i][n + i] = 1
+    flat = [x for row in top for x in row]
+    for i in range(n):
+        flat += b[n * i : n * i + n]
+        flat += c[n * i : n * i + n]
+    return 2 * n, 2 * n, flat
 
 
 def _multiplicity(f: fmpq_poly, p: fmpq_poly) -> int:
@@ -324,26 +349,57 @@ def _located(z: acb, mult: int, jordan: int | None) -> Eigenvalue | None:
 def _overlapping(eigs: Sequence[Eigenvalue]) -> bool:
     """Two enclosures of distinct roots share a point of the float grid (raise the precision)."""
 
-    def box(e: Eigenvalue):
-        return e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi))
-
+    boxes = [e.imag_ball if e.imag_ball is not None else arb(e.im.lo).union(arb(e.im.hi)) for e in eigs]
     return any(
-        a.re.lo <= b.re.hi and b.re.lo <= a.re.hi and box(a).overlaps(box(b))
+        a.re.lo <= b.re.hi and b.re.lo <= a.re.hi and boxes[i].overlaps(boxes[j])
         for i, a in enumerate(eigs)
-        for b in eigs[i + 1 :]
+        for j, b in enumerate(eigs[i + 1 :], i + 1)
     )
 
 
+Exact = tuple[tuple[tuple[int, int], ...], ...]
+"""An exact matrix as a key: its rows of (numerator, denominator), lowest terms (ints hash quicker than Fractions)."""
+
+
+def _exact_key(X: Any) -> Exact:
+    return tuple(tuple(((q := _fraction(x)).numerator, q.denominator) for x in row) for row in _rows(X))
+
+
+def _fraction(x: Any) -> Fraction:
+    return x if type(x) is Fraction else Fraction(x)
+
+
+def _exact_matrix(X: Exact) -> fmpq_mat:
+    return fmpq_mat([[fmpq(n, d) for n, d in row] for row in X])
+
+
 def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
-    """Exact decision over Q: factors of the characteristic polynomial, Jordan sizes from the minimal polynomial."""
-    A = companion_exact(M, G, K)
-    chi, mu = A.charpoly(), A.minpoly()
+    """Exact decision over Q: factors of the characteristic polynomial, Jordan sizes from the minimal polynomial.
+
+    A function of the exact entries alone (each precision is set here): a block met again (the same block at several
+    equilibria of an answer) is decided once (`_exact_spectrum`)."""
+    return _exact_spectrum(_exact_key(M), _exact_key(G), _exact_key(K))
+
+
+def exact_spectrum_cache_clear() -> None:
+    """Forget the blocks `exact_spectrum` decided (for measurements that start as a fresh process does)."""
+    _exact_spectrum.cache_clear()
+
+
+@lru_cache(maxsize=1024)
+def _exact_spectrum(M: Exact, G: Exact, K: Exact) -> Spectrum:
+    A = _companion_of(_exact_matrix(M), _exact_matrix(G), _exact_matrix(K))
+    chi = A.charpoly()
     _, factors = chi.factor()
+    simple = all(
+        e == 1 for _, e in factors
+    )  # chi squarefree: chi is the minimal polynomial, every block 1 x 1
+    mu = chi if simple else A.minpoly()
     for prec in PRECISIONS:
         with precision(prec):
             eigs: list[Eigenvalue] = []
             for f, e in factors:
-                got = _factor_eigenvalues(f, e, _multiplicity(f, mu))
+                got = _factor_eigenvalues(f, e, 1 if simple else _multiplicity(f, mu))
                 if got is None:
                     break
                 eigs.extend(got)
@@ -364,10 +420,9 @@ def exact_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
 
 def companion_ball(M: Any, G: Any, K: Any) -> acb_mat:
     """A = [[0, I], [-M^-1 K, -M^-1 G]] in ball arithmetic (valid for every M, G, K in the balls)."""
-    n = len(M)
     b = lambda X: arb_mat([[to_arb(x) for x in row] for row in _rows(X)])  # noqa: E731
     Mb = b(M)
-    return _companion(acb_mat(2 * n, 2 * n), -Mb.solve(b(K)), -Mb.solve(b(G)))
+    return acb_mat(*_companion_entries(-Mb.solve(b(K)), -Mb.solve(b(G))))
 
 
 def _symmetric_hull(z: acb) -> acb:
@@ -430,18 +485,25 @@ def _clusters(E: Sequence[acb]) -> list[Eigenvalue]:
 
 def _exact_complex(X: np.ndarray) -> acb_mat:
     """A complex float matrix as an exact acb_mat (each double is its binary value)."""
-    return acb_mat(X.shape[0], X.shape[1], X.ravel().tolist())
+    re, im = X.real.ravel().tolist(), np.imag(X).ravel().tolist()
+    return acb_mat(X.shape[0], X.shape[1], [acb(a, b) for a, b in zip(re, im)])
+
+
+def _mid(x: Any) -> float:
+    """The float of the midpoint of `to_arb(x)` (rounded at the working precision when x is not a ball)."""
+    return float(x.mid()) if type(x) is arb else float(to_arb(x).mid())
 
 
 def _float_eigenvectors(M: Any, G: Any, K: Any) -> tuple[np.ndarray, np.ndarray] | None:
     """V, the eigenvectors of the companion at the midpoints (LAPACK), and Y ~ V^-1; None if either fails."""
     n = len(M)
-    f = lambda X: np.array([[float(to_arb(x).mid()) for x in row] for row in _rows(X)])  # noqa: E731
+    f = lambda X: np.array([[_mid(x) for x in row] for row in _rows(X)])  # noqa: E731
     try:
         Mf = f(M)
-        A = np.block(
-            [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(Mf, f(K)), -np.linalg.solve(Mf, f(G))]]
-        )
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -np.linalg.solve(Mf, f(K))
+        A[n:, n:] = -np.linalg.solve(Mf, f(G))
         V = np.linalg.eig(A)[1]
         Y = np.linalg.inv(V)
     except np.linalg.LinAlgError:
@@ -492,9 +554,7 @@ def isolating_boxes(A: acb_mat, V: np.ndarray, Y: np.ndarray) -> list[acb] | Non
     is changes only how tight the boxes are, and whether they are found."""
     Vb, Yb = _exact_complex(V), _exact_complex(Y)
     N = Vb.nrows()
-    eye = acb_mat(N, N)
-    for i in range(N):
-        eye[i, i] = 1
+    eye = acb_mat(N, N, [int(i == j) for i in range(N) for j in range(N)])
     with np.errstate(all="ignore"):  # a guess at |E_ij| (proven below); overflow: V too ill-conditioned
         guess = float(np.abs(np.eye(N) - Y @ V).max() + N * 2.0**-52 * (np.abs(Y) @ np.abs(V)).max())
     if not np.isfinite(guess):
@@ -511,8 +571,11 @@ def isolating_boxes(A: acb_mat, V: np.ndarray, Y: np.ndarray) -> list[acb] | Non
     a = [[(size[N * i + j] + g).upper() if i != j else arb(0) for j in range(N)] for i in range(N)]
     r = [sum(row, arb(0)).upper() for row in a]
     c = [C[k, k] for k in range(N)]
-    pair = {(i, j): (abs(c[i] - c[j]) - 2 * g).lower() for i in range(N) for j in range(i + 1, N)}
-    d = [[pair[min(i, j), max(i, j)] if i != j else arb(0) for j in range(N)] for i in range(N)]
+    d = [[arb(0)] * N for _ in range(N)]
+    g2 = 2 * g
+    for i in range(N):
+        for j in range(i + 1, N):
+            d[i][j] = d[j][i] = (abs(c[i] - c[j]) - g2).lower()
     floats = lambda X: np.array([[float(x) for x in row] for row in X])  # noqa: E731
     t = _scales(floats(a), np.array([float(x) for x in r]), floats(d)).tolist()
     D, a_t = arb_mat(d), arb_mat(a).transpose()

@@ -146,6 +146,9 @@ def pencil_eigenvalues(p: Pencil) -> tuple[complex, ...]:
 
 
 def _rows(X: Any) -> list[list[Any]]:
+    """The rows of X, to be read (not written): a list of lists is its own rows."""
+    if type(X) is list and all(type(row) is list for row in X):
+        return X
     return [[X[i][j] for j in range(len(X[i]))] for i in range(len(X))]
 
 
@@ -160,8 +163,22 @@ def _exact_or_float(x: Any) -> Any:
 
 def keep_coordinates(X: Any, drop: Sequence[int]) -> list[list[Any]]:
     rows = _rows(X)
+    if not drop and all(len(row) == len(rows) for row in rows):
+        return [list(row) for row in rows]
     keep = [i for i in range(len(rows)) if i not in set(drop)]
     return [[rows[i][j] for j in keep] for i in keep]
+
+
+_KEPT = (arb, Fraction, int)
+"""The entries `_exact_or_float` returns unchanged (a bool is not among them: it becomes a Fraction)."""
+
+
+def _exact_rows(X: Any, drop: Sequence[int]) -> list[list[Any]]:
+    """keep_coordinates of X with each entry made exact or a ball (`_exact_or_float`)."""
+    rows = _rows(X)
+    if all(type(x) in _KEPT for row in rows for x in row):
+        return keep_coordinates(rows, drop)
+    return keep_coordinates([[_exact_or_float(x) for x in row] for row in rows], drop)
 
 
 def default_names(n: int) -> tuple[str, ...]:
@@ -225,12 +242,7 @@ def judge(
     kept = tuple(x for i, x in enumerate(names) if i not in set(frozen))
     H = keep_coordinates(H, frozen)
     if pencil is not None:
-        pencil = Pencil(
-            *(
-                keep_coordinates([[_exact_or_float(x) for x in row] for row in _rows(X)], frozen)
-                for X in (pencil.M, pencil.G, pencil.K)
-            )
-        )
+        pencil = Pencil(*(_exact_rows(X, frozen) for X in (pencil.M, pencil.G, pencil.K)))
     ev = hessian_evidence(H)
     cache: dict[str, Spectrum] = {}
 
@@ -289,12 +301,29 @@ def _exactify(R: Any) -> list[list[Any]]:
 MAX_DENOMINATOR = 10**6
 
 
+NEAR = 2.0**-40
+"""A midpoint whose double is closer than this to an integer n (|n| < 2^20, so the double is within 2^-33 of the
+midpoint) has n as its nearest rational of denominator at most MAX_DENOMINATOR: any other lies 1e-6 - 2^-32 away."""
+
+
+def _near_integer(x: arb) -> Fraction | None:
+    """`limit_denominator(MAX_DENOMINATOR)` of the ball's midpoint when that is an integer close by (the signed
+    permutations' entries), found without the continued fraction; else None."""
+    m = float(x.mid())
+    if not abs(m) < 2.0**20:
+        return None
+    n = round(m)
+    return Fraction(n) if abs(m - n) <= NEAR else None
+
+
 def _simple_rational(x: Any) -> Fraction | None:
     """The exact value of an int / Fraction / float; for a ball, the simplest nearby rational inside it (or None)."""
     if isinstance(x, arb):
         if x.is_exact() and x.is_integer():
             return fraction_of_arb(x)  # an exact integer ball is its own simplest rational
-        q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
+        q = _near_integer(x)
+        if q is None:
+            q = fraction_of_arb(x).limit_denominator(MAX_DENOMINATOR)
         return q if x.contains(arb(to_fmpq(q))) else None
     if isinstance(x, Rational):
         return to_fraction(x)
