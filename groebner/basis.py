@@ -84,6 +84,13 @@ class GroebnerBasis:
         out, scale = self.scaled_normal_form(self.ctx.from_dict({tuple(monomial) + (0,): 1}))
         return {m: Fraction(c, scale) for m, c in out.items()}
 
+    def contains(self, terms: dict[Monomial, int]) -> bool:
+        """True when the polynomial (integer terms in the basis' variables) lies in the ideal: its normal form is 0
+        (CLO 2.6, Corollary 2)."""
+        poly = self.ctx.from_dict({tuple(m) + (0,): c for m, c in terms.items()})
+        vec = flint.fmpz_mpoly_vec(list(self.polys), self.ctx)
+        return poly.reduction_primitive_part(vec).is_zero()  # type: ignore[attr-defined]
+
     def scaled_normal_form(self, poly: flint.fmpz_mpoly) -> tuple[dict[Monomial, int], int]:
         """NF(poly) as integer coefficients over one common denominator (the marker variable keeps the scale)."""
         n = len(self.variables)

@@ -9,22 +9,27 @@ coordinate off S): that variety is the closure of V(I_S) minus V(x_v), which hol
 On it, p is a limit of solutions with x_v != 0, other than p: not isolated, a member (CLO 4.4, Theorem 10). Off it,
 p is off the closure of the stratum S. One saturation step instead of one per coordinate off S, and the step is
 shared by every stratum Z with the same v: v is the one of Z - S that most strata could share.
+
+When the closure's equations lie in the ideal of Z's quotient system (normal forms 0, CLO 2.6) every point of Z is
+on it without counting V(J_Z + C); strata whose points are all members so are found before groebner.stratified
+tightens balls (`proven_members`), since no tightening proves a member simple.
 """
 
 from __future__ import annotations
 
 import random
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 import flint
 
+from groebner.basis import groebner_basis
 from groebner.exact import ExactPoint
 from groebner.isolated import closure, excluded, located
-from groebner.quotient import F2Vector, invariant_coordinates, quotient
+from groebner.quotient import F2Vector, Quotient, invariant_coordinates, quotient
 from groebner.strata import Stratum, renamed_pattern, stratum_system
 from groebner.symmetry import Permutation, permuted
-from groebner.system import Polynomial, System, restricted
+from groebner.system import Polynomial, System, integer_primitive, restricted
 
 
 def isolated_beside_families(
@@ -39,6 +44,8 @@ def isolated_beside_families(
     pairs=(),
     group: Sequence[F2Vector] = (),
     permutations: Sequence[Permutation] = (),
+    members: frozenset[int] = frozenset(),
+    closures: Closures | None = None,
 ) -> tuple[list[int], list[str], bool]:
     """Which listed points are proven isolated when the solution set has families, and what the answer says.
 
@@ -49,27 +56,16 @@ def isolated_beside_families(
     A finite stratum is tested on its orbits under the sign group `group` (respecting `pairs`), in its invariant
     coordinates (`on_closure`); the closures nearest it (most zeros, the cheapest) first, and none once every
     point of it is a member. A closure that a permutation symmetry maps one computed before onto is that one
-    renamed.
+    renamed. The strata in `members` were proven all members before (`proven_members`), and `closures` holds the
+    closures computed then.
     """
     names = system.variables
     rng = random.Random(20261215)
     fam = [st for st in strata if st.dimension > 0]
-    closures: dict[tuple[tuple[int, ...], tuple[int, ...]], tuple[Polynomial, ...]] = {}
-
-    inverses = [tuple(sorted(range(len(perm)), key=lambda j: perm[j])) for perm in permutations]
+    closures = {} if closures is None else closures
 
     def closure_of(zero, near):
-        """V(I_S : x_near^oo) for the family stratum S = `zero` (isolated.closure), renamed when a permutation
-        symmetry maps one computed before onto it."""
-        if (zero, near) not in closures:
-            for perm, inv in zip(permutations, inverses):
-                source = (renamed_pattern(zero, inv), renamed_pattern(near, inv))
-                if source in closures:
-                    closures[zero, near] = tuple(permuted(f, perm) for f in closures[source])
-                    break
-            else:
-                closures[zero, near] = closure(system, zero, near)
-        return closures[zero, near]
+        return _closure_of(system, zero, near, closures, permutations)
 
     status: dict[int, str] = {}  # index -> "isolated" | "member" | "undecided"
     for i in range(len(points)):
@@ -82,36 +78,35 @@ def isolated_beside_families(
         if i not in status:
             by_stratum.setdefault(where[i][0], []).append(i)
     decided: dict[int, dict[int, str]] = {}  # stratum -> verdict per point index, the strata tested so far
-    # (family S, v): how many strata may test their points on V(I_S : x_v^oo)
-    shared: Counter[tuple[tuple[int, ...], int]] = Counter()
-    for s in by_stratum:
-        for f in fam:
-            if frozenset(f.zero) < frozenset(strata[s].zero):
-                shared.update((f.zero, v) for v in strata[s].zero if v not in f.zero)
-    for s, members in by_stratum.items():
+    shared = _shared(strata, fam, by_stratum)
+    for s, indices in by_stratum.items():
         st = strata[s]
-        mirrored = _mirrored_verdict(s, members, strata, decided, permutations, exact)
+        if s in members:
+            decided[s] = {i: "member" for i in indices}
+            status.update(decided[s])
+            continue
+        mirrored = _mirrored_verdict(s, indices, strata, decided, permutations, exact)
         if mirrored is not None:
             status.update(mirrored)
             decided[s] = mirrored
             continue
         below = [f for f in fam if frozenset(f.zero) < frozenset(st.zero)]
         if not below:
-            for i in members:
+            for i in indices:
                 status[i] = "isolated"
             continue
-        verdict = {i: "isolated" for i in members}
+        verdict = {i: "isolated" for i in indices}
         for f in sorted(below, key=lambda f: -len(f.zero)):
             if all(v == "member" for v in verdict.values()):
                 break
-            C = closure_of(f.zero, (max(set(st.zero) - set(f.zero), key=lambda v: (shared[f.zero, v], -v)),))
+            C = closure_of(f.zero, (_near(st, f, shared),))
             if st.dimension > 0:  # its points are not all known: only the balls decide
-                for i in members:
+                for i in indices:
                     if not excluded(exact[i].values, C) and verdict[i] == "isolated":
                         verdict[i] = "undecided"
                 continue
             on = on_closure(system, st, C, pairs, group, rng)
-            for i in members:
+            for i in indices:
                 v = on[where[i][1]]
                 if v is True:
                     verdict[i] = "member"
@@ -149,6 +144,109 @@ def isolated_beside_families(
             "isolated solutions inside it are not separated from its family"
         )
     return keep_ix, notes, not left and not failed
+
+
+Closures = dict[tuple[tuple[int, ...], tuple[int, ...]], tuple[Polynomial, ...]]
+"""Closures computed so far, by (family stratum, near): see `_closure_of`."""
+
+
+def _closure_of(
+    system: System,
+    zero: tuple[int, ...],
+    near: tuple[int, ...],
+    closures: Closures,
+    permutations: Sequence[Permutation],
+) -> tuple[Polynomial, ...]:
+    """V(I_S : x_near^oo) for the family stratum S = `zero` (isolated.closure), kept in `closures`; renamed when a
+    permutation symmetry maps one computed before onto it."""
+    if (zero, near) not in closures:
+        for perm in permutations:
+            inv = tuple(sorted(range(len(perm)), key=lambda j: perm[j]))
+            source = (renamed_pattern(zero, inv), renamed_pattern(near, inv))
+            if source in closures:
+                closures[zero, near] = tuple(permuted(f, perm) for f in closures[source])
+                break
+        else:
+            closures[zero, near] = closure(system, zero, near)
+    return closures[zero, near]
+
+
+def _shared(
+    strata: Sequence[Stratum], fam: Sequence[Stratum], tested: Iterable[int]
+) -> Counter[tuple[tuple[int, ...], int]]:
+    """(family S, v): how many of the `tested` strata may test their points on V(I_S : x_v^oo)."""
+    shared: Counter[tuple[tuple[int, ...], int]] = Counter()
+    for s in tested:
+        for f in fam:
+            if frozenset(f.zero) < frozenset(strata[s].zero):
+                shared.update((f.zero, v) for v in strata[s].zero if v not in f.zero)
+    return shared
+
+
+def _near(st: Stratum, f: Stratum, shared: Counter[tuple[tuple[int, ...], int]]) -> int:
+    """The coordinate v of st - f whose closure V(I_f : x_v^oo) most strata could share (module docstring)."""
+    return max(set(st.zero) - set(f.zero), key=lambda v: (shared[f.zero, v], -v))
+
+
+def proven_members(
+    system: System,
+    strata: Sequence[Stratum],
+    candidates: Iterable[int],
+    pairs: Sequence[tuple[int, int]],
+    group: Sequence[F2Vector],
+    permutations: Sequence[Permutation],
+    closures: Closures,
+) -> frozenset[int]:
+    """The finite strata among `candidates` whose every point is proven a family member: every point on the
+    closure nearest the stratum (the first that isolated_beside_families tests) by ideal containment (`_all_on`),
+    or the image under a permutation symmetry of such a stratum (it maps V(I) onto itself, families onto families).
+
+    A member lies on a positive-dimensional set, so its Jacobian is singular: no tightening of its balls proves it
+    simple (groebner.stratified asks this before tightening). Only proofs are used: a stratum not proven stays out.
+    """
+    fam = [st for st in strata if st.dimension > 0]
+    tested = sorted(candidates)
+    shared = _shared(strata, fam, tested)
+    out: set[int] = set()
+    for s in tested:
+        st = strata[s]
+        if st.dimension > 0 or not st.points:
+            continue
+        if any(renamed_pattern(strata[t].zero, perm) == st.zero for t in out for perm in permutations):
+            out.add(s)
+            continue
+        below = sorted((f for f in fam if frozenset(f.zero) < frozenset(st.zero)), key=lambda f: -len(f.zero))
+        if not below:
+            continue
+        C = _closure_of(system, below[0].zero, (_near(st, below[0], shared),), closures, permutations)
+        if _all_on(system, st, C, pairs, group):
+            out.add(s)
+    return frozenset(out)
+
+
+def _all_on(
+    system: System,
+    st: Stratum,
+    C: Sequence[Polynomial],
+    pairs: Sequence[tuple[int, int]],
+    group: Sequence[F2Vector],
+) -> bool:
+    """True when every point of the finite stratum st is proven to lie on V(C): C in the stratum's invariant
+    coordinates lies in the ideal of its saturated quotient system (`_contained`). False proves nothing."""
+    try:
+        Q = quotient(system, st.zero, pairs, group)
+        QC = quotient(System(system.variables, tuple(C)), st.zero, pairs, group)
+    except ValueError:  # an element of C not semi-invariant under the group
+        return False
+    return _contained(Q, QC)
+
+
+def _contained(Q: Quotient, QC: Quotient) -> bool:
+    """Every equation of QC (a closure in the stratum's invariant coordinates) lies in the ideal of Q.system: then it
+    vanishes at every quotient point, so every orbit, hence every point of the stratum, lies on the closure (each
+    element of the closure is its quotient equation times a monomial that is a unit on the stratum's torus)."""
+    gb = groebner_basis(Q.system)
+    return all(gb.contains({m + (0,): c for m, c in integer_primitive(f).items()}) for f in QC.base.equations)
 
 
 def _mirrored_verdict(s, members, strata, decided, permutations, exact) -> dict[int, str] | None:
@@ -210,6 +308,8 @@ def _on_closure_by_orbits(system, st, C, pairs, group, rng) -> list[bool | None]
         QC = quotient(System(system.variables, tuple(C)), st.zero, pairs, group)
     except ValueError:  # an element of C not semi-invariant under the group
         return None
+    if _contained(Q, QC):  # every quotient point on V(QC): the count below would find them all
+        return [True] * len(st.points)
     reps: list[tuple[flint.acb, ...]] = []
     orbit_of = []
     for p in st.points:

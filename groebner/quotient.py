@@ -184,11 +184,14 @@ def _plan(
     W = [[-v if j in free else v for j, v in enumerate(row)] for row in W01]
     nb = len(bound)
 
+    # the nonzero entries of each free column of W: a closure's basis has thousands of terms to rewrite
+    column = {i: [(j, W[j][i]) for j in range(nb) if W[j][i]] for i in free}
+
     def coords(d: list[int]) -> list[int]:
         c = [d[b] for b in bound]
         rest = []
         for i in free:
-            v = d[i] - sum(cj * W[j][i] for j, cj in enumerate(c))
+            v = d[i] - sum(c[j] * w for j, w in column[i])
             if v % 2:
                 raise ValueError("an equation is not semi-invariant under the sign group")
             rest.append(v // 2)

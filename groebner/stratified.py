@@ -16,7 +16,7 @@ from groebner.certify import CertifiedPoint, from_ball, refuse_if_too_close
 from groebner.decompose import Branch, describe
 from groebner.evaluate import CompiledSystem
 from groebner.exact import precision
-from groebner.families import isolated_beside_families
+from groebner.families import Closures, isolated_beside_families, proven_members
 from groebner.invariants import check
 from groebner.multiplicities import basis_multiplicities, local_multiplicities
 from groebner.orbits import orbits
@@ -49,11 +49,25 @@ def solve_exactly(
     simple = _simple_orbits(compiled, exact, orbit, TARGET)
     target = TARGET
     sign_group = None
+    members: frozenset[int] | None = None  # finite strata proven all family members: never tightened
+    closures: Closures = {}
     for _ in range(TIGHTER):  # simple in its stratum, yet the Jacobian undecided: the balls are too wide
         doubtful = {
             where[i][0] for i in range(len(points)) if not simple[orbit[i]] and exact[i].multiplicity == 1
         }
         doubtful = {s for s in doubtful if strata[s].dimension == 0}
+        if families and doubtful and members is None:
+            sign_group = sign_group or sign_symmetries(system, pairs)
+            members = proven_members(
+                system,
+                strata,
+                _none_simple(doubtful, where, orbit, simple),
+                pairs,
+                sign_group,
+                permutations,
+                closures,
+            )
+        doubtful -= members or frozenset()
         if not doubtful:
             break
         target = target * target
@@ -81,7 +95,19 @@ def solve_exactly(
         if sign_group is None:
             sign_group = sign_symmetries(system, pairs)
         keep, more, isolated_complete = isolated_beside_families(
-            system, strata, points, exact, where, orbit, simple, doubt, pairs, sign_group, permutations
+            system,
+            strata,
+            points,
+            exact,
+            where,
+            orbit,
+            simple,
+            doubt,
+            pairs,
+            sign_group,
+            permutations,
+            members or frozenset(),
+            closures,
         )
         points, orbit = [points[i] for i in keep], [orbit[i] for i in keep]
         notes += more
@@ -112,6 +138,15 @@ def solve_exactly(
     )
     check(result, group)
     return result
+
+
+def _none_simple(strata: set[int], where, orbit, simple) -> set[int]:
+    """The given strata none of whose points is proven simple (only those can be all family members)."""
+    out = set(strata)
+    for i, (s, _) in enumerate(where):
+        if simple[orbit[i]]:
+            out.discard(s)
+    return out
 
 
 def _renamed_from(strata, s, sources, permutations) -> Stratum | None:
