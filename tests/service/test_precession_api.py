@@ -78,7 +78,15 @@ def test_orbeq_call(tmp_path):
     assert call("/v1/cylindrical-precession/stability", str(f), out=out) == 1
 
 
-def test_chart_json_and_png(client):
+def test_chart_json_and_png(monkeypatch):
+    """The chart's content. Its solve is waited for however long a loaded machine takes (ORBEQ_SYNC_SECONDS): past
+    the wait it would go on as a job (202), which another test covers."""
+    monkeypatch.setenv("ORBEQ_SYNC_SECONDS", "600")
+    with TestClient(create_app(), raise_server_exceptions=False) as client:
+        _chart_json_and_png(client)
+
+
+def _chart_json_and_png(client):
     body = {
         "e_max": "0.5",
         "alpha_min": "0.8",
