@@ -14,7 +14,9 @@ either, and finds what the request's child finds. Prints the median over R runs 
   each run under a new answer version, so that none is answered from the store;
 - its floor: the same request with the pipeline's answer made beforehand (in a child), so that the request's child
   only serializes it: what the answer costs whatever its solve and verdicts (the gate, the fork, the application's
-  first request in the child, the JSON, the store);
+  first request in the child, the JSON, the store). The server builds its routes at start-up
+  (`service.app.warm_routes`, in the TestClient's lifespan here), so the child's first request finds them built;
+  the store's file is a new one, with the pages of the default cap (`service.sqlite_file.page_size_for`);
 
 as wall time and as CPU time (a busy machine stretches the wall times more than the CPU times), and the ratio of the
 answer to the solve. Each step starts without what an earlier step of its child kept (`fresh`): the response model's

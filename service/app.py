@@ -7,11 +7,13 @@ import json
 import logging
 import sqlite3
 import threading
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Iterator
 from contextlib import asynccontextmanager
 
+import fastapi.routing
 from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, Response
+from fastapi.routing import APIRoute
 from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -239,8 +241,51 @@ def _install_stop_handlers(app: FastAPI) -> None:
         return JSONResponse(status_code=status, content={"detail": str(exc)})
 
 
+NO_ROUTE_PATH = ""
+"""A path no route matches (every route's pattern starts with "/"): matching it tries every route."""
+
+
+def _api_routes(routes) -> Iterator[APIRoute]:
+    """Every APIRoute of `routes`, through included routers of any FastAPI version."""
+    for route in routes:
+        if isinstance(route, APIRoute):
+            yield route
+        inner = getattr(route, "original_router", None)
+        if inner is not None:
+            yield from _api_routes(inner.routes)
+
+
+def warm_routes(app: FastAPI) -> None:
+    """Build, in this process, what FastAPI builds the first time a request meets a route: the server forks a child
+    per request (`service.gate`) and never itself reaches a model route, so without this every child built them.
+
+    FastAPI (recent versions, 0.168 here) keeps each included router's routes as they are declared and builds each route's effective
+    context (its dependencies, its body and response fields: pydantic adapters) the first time a request is matched
+    against the router: about 0.03 s of CPU, paid by every request's child again (issue 29, item 7). Matching a path
+    no route has tries, and so builds, every route of every router; and FastAPI's record of each endpoint's source
+    (for its error messages; it reads the source file) is filled for every endpoint. Matching computes nothing: no
+    request is made, no middleware, endpoint or dependency runs, the store is not opened. Called at start-up, once
+    every route is added (routes added later are built on their first match, as before), before `gc.freeze`."""
+    scope = {
+        "type": "http",
+        "method": "GET",
+        "path": NO_ROUTE_PATH,
+        "root_path": "",
+        "query_string": b"",
+        "headers": [],
+        "app": app,
+    }
+    for route in app.router.routes:
+        route.matches(dict(scope))
+    source_of = getattr(fastapi.routing, "_extract_endpoint_context", None)  # not in every FastAPI version
+    if callable(source_of):
+        for route in _api_routes(app.router.routes):
+            source_of(route.endpoint)
+
+
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    warm_routes(app)  # before any fork: every request's child finds its route built
     gc.freeze()  # the loaded code and data are permanent: the collector no longer walks them on every full pass
     if app.state.settings.calibrate:  # a fixed small solve, timed in a child process off the event loop
         threading.Thread(

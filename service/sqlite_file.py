@@ -3,6 +3,11 @@
 Short connections (autocommit) make a store safe to use from any thread and from other processes on the same
 machine. A locked file is waited for only `busy_seconds` (default 2 s, `ORBEQ_DB_BUSY`): then `StoreBusy`, which
 the service answers 503 with Retry-After. A file that vanished (deleted under a running server) is made again.
+
+A new file gets the `page_size` its opener asks for (`page_size_for` a store's cap); an existing file keeps its own
+(SQLite changes it only through VACUUM, which is never run on a user's file here). Writing a large answer costs
+mostly system time per page (three writes each: two into the journal, one when the checkpoint copies it into the
+file): 64 KiB pages write a 2.7 MB answer in a sixteenth of the calls of the default 4 KiB (issue 29, item 7).
 """
 
 from __future__ import annotations
@@ -64,6 +69,30 @@ def _counted() -> Iterator[None]:
 
 BUSY_SECONDS = 2.0
 
+DEFAULT_PAGE_SIZE = 4096
+"""SQLite's own page size (since 3.12.0)."""
+
+LARGE_PAGE_SIZE = 65536
+"""The largest page SQLite allows: what a store with room for it gets (`page_size_for`)."""
+
+PAGES_IN_CAP = 1024
+"""A capped store's pages are at most 1/1024 of its cap: the few pages every file has (one per table and index, about
+ten) and the part of a page each stored answer leaves unused then stay within about 1 % of the cap."""
+
+CHECKPOINT_BYTES = 1000 * DEFAULT_PAGE_SIZE
+"""The journal (WAL) is copied into the file once it holds this much (SQLite's default: 1000 pages of 4 KiB),
+whatever the page size: larger pages must not let the journal grow larger (it is beyond the store's cap)."""
+
+
+def page_size_for(cap_bytes: int | None) -> int:
+    """The page size of a new file for a store of `cap_bytes` (None: no cap): the largest power of two from
+    `DEFAULT_PAGE_SIZE` to `LARGE_PAGE_SIZE` that the cap holds `PAGES_IN_CAP` times (the default cap, 512 MiB: 64 KiB;
+    below 8 MiB: 4 KiB, as before)."""
+    size = LARGE_PAGE_SIZE
+    while size > DEFAULT_PAGE_SIZE and cap_bytes is not None and cap_bytes < PAGES_IN_CAP * size:
+        size //= 2
+    return size
+
 
 def is_busy(exc: BaseException) -> bool:
     """A SQLite error saying the file is locked by another connection."""
@@ -73,7 +102,8 @@ def is_busy(exc: BaseException) -> bool:
 
 
 class SqliteFile:
-    """The file at `path`, with the tables of `schema` (then `migrate`, for files of older versions)."""
+    """The file at `path`, with the tables of `schema` (then `migrate`, for files of older versions); a file this
+    makes has pages of `page_size` bytes (None: SQLite's default), one made already keeps its own."""
 
     def __init__(
         self,
@@ -81,9 +111,12 @@ class SqliteFile:
         schema: str,
         migrate: Callable[[sqlite3.Connection], None] | None = None,
         busy_seconds: float | None = None,
+        page_size: int | None = None,
     ):
         self.path, self._schema, self._migrate = Path(path), schema, migrate
         self.busy_seconds = BUSY_SECONDS if busy_seconds is None else busy_seconds
+        self.page_size = page_size
+        self._checkpoint_pages: int | None = None  # `CHECKPOINT_BYTES` in the file's pages, once it is known
         self._ready = False
 
     def _open(self) -> sqlite3.Connection:
@@ -92,6 +125,8 @@ class SqliteFile:
         conn.execute(
             "PRAGMA synchronous = NORMAL"
         )  # WAL: no fsync per commit; a killed process loses nothing
+        if self._checkpoint_pages is not None:
+            conn.execute(f"PRAGMA wal_autocheckpoint = {self._checkpoint_pages}")
         return conn
 
     def _create(self) -> None:
@@ -100,17 +135,23 @@ class SqliteFile:
 
     def _create_now(self) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        if not self.path.exists():  # a journal left by a vanished file belongs to no file now
+        new = not self.path.exists()
+        if new:  # a journal left by a vanished file belongs to no file now
             for suffix in ("-wal", "-shm"):
                 Path(f"{self.path}{suffix}").unlink(missing_ok=True)
         conn = self._open()
         try:
+            # before anything is written (a file another process made meanwhile ignores it)
+            if new and self.page_size is not None:
+                conn.execute(f"PRAGMA page_size = {int(self.page_size)}")
             conn.execute("PRAGMA journal_mode = WAL")
             conn.executescript(self._schema)
             if self._migrate is not None:
                 self._migrate(conn)
+            page_size = conn.execute("PRAGMA page_size").fetchone()[0]
         finally:
             conn.close()
+        self._checkpoint_pages = max(1, CHECKPOINT_BYTES // page_size)
         self._ready = True
 
     @contextmanager

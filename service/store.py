@@ -18,7 +18,9 @@ by `service.jobs.request_key`, so that the same request again is answered from t
 The cap (`cap_bytes`, `ORBEQ_STORE_MB`) bounds what the file keeps, whoever writes it: stored answers and jobs
 (their requests, results and errors, counted in `jobs.size`) together. Every write that adds to them makes room by
 deleting the oldest stored answers and finished jobs first; a job's result larger than the cap fails the job, saying
-so. One stored answer is at most `answer_limit_bytes` (32 MiB by default): a larger one is served, not kept.
+so. One stored answer is at most `answer_limit_bytes` (32 MiB by default): a larger one is served, not kept. The cap
+counts the bytes kept, not the file's pages: a new file's pages are as large as the cap allows
+(`service.sqlite_file.page_size_for`: 64 KiB under the default cap), so that what SQLite adds stays about 1 % of it.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from service.sqlite_file import SqliteFile, is_busy
+from service.sqlite_file import SqliteFile, is_busy, page_size_for
 
 STATES = ("queued", "running", "done", "failed", "cancelled")
 UNFINISHED = ("queued", "running")
@@ -255,7 +257,13 @@ class Store:
         self._clock = clock
         self.cap_bytes = cap_bytes
         self.answer_limit_bytes = answer_limit_bytes
-        self._file = SqliteFile(self.path, _SCHEMA, _add_missing_columns, busy_seconds=busy_seconds)
+        self._file = SqliteFile(
+            self.path,
+            _SCHEMA,
+            _add_missing_columns,
+            busy_seconds=busy_seconds,
+            page_size=page_size_for(cap_bytes),  # a new file's: large pages write large answers cheaply
+        )
 
     def _db(self) -> AbstractContextManager[sqlite3.Connection]:
         return self._file.connect(rows=sqlite3.Row)
