@@ -95,8 +95,11 @@ def test_pairwise_disjoint():
 
 
 def _meet(p: CertifiedPoint, q: CertifiedPoint) -> bool:
+    """Every pair compared, each radius widened by 1e-300 as meeting_pairs widens it (so boxes of radius 0 one
+    subnormal apart, (0, 0) and (5e-324 + 5e-324 i, 0), meet: the conservative side)."""
     return all(
-        abs(a.real - b.real) <= r + s and abs(a.imag - b.imag) <= r + s
+        abs(a.real - b.real) <= (r + 1e-300) + (s + 1e-300)
+        and abs(a.imag - b.imag) <= (r + 1e-300) + (s + 1e-300)
         for a, b, r, s in zip(p.midpoint, q.midpoint, p.radius, q.radius)
     )
 
