@@ -61,10 +61,18 @@ def _both_routes(monkeypatch: pytest.MonkeyPatch, m1: F, m2: F, n1: F, n2: F) ->
 )
 @given(ratios())
 def test_the_double_family_mirror_class_is_answered_as_without_the_shortcuts(monkeypatch, a):
-    """m1 m2 = 1, n1 n2 = 1, m1 = -n2: every finite stratum with a singular Jacobian is all members."""
+    """m1 m2 = 1, n1 n2 = 1, m1 = -n2: every finite stratum with a singular Jacobian is all members. (Some points
+    of the class have no isolated real equilibrium at all, a fresh clone's draw among them: the example below has
+    208, so the comparison is not empty.)"""
     ours, plain = _both_routes(monkeypatch, a, 1 / a, -1 / a, -a)
     assert ours == plain
-    assert ours[0], "the class has isolated real equilibria"
+
+
+def test_the_mirror_point_with_isolated_equilibria_is_answered_as_without_the_shortcuts(monkeypatch):
+    """(2, 1/2, -1/2, -2): 208 isolated real equilibria beside its families, the same by both routes."""
+    ours, plain = _both_routes(monkeypatch, F(2), F(1, 2), F(-1, 2), F(-2))
+    assert ours == plain
+    assert len(ours[0]) == 208
 
 
 @settings(
