@@ -75,14 +75,14 @@ def equilibrium_out(
     e: TwoBodyEquilibrium,
     verdict: Stability,
     feasible: bool | None,
-    listed: Sequence[list[list[float]]] | None = None,
-    quaternions: Sequence[list[float]] | None = None,
+    listed: Sequence[list[list[float]]],
+    quaternions: Sequence[list[float]],
 ) -> TwoBodyEquilibriumOut:
     """One equilibrium as answered: plain values, validated in one call (`service.presenters`). `listed`: its
-    matrices R1, R2, radius1, radius2 as `P.matrix` lists them, and `quaternions` those of R1, R2, when the answer
-    converted them all at once (`equilibria_out`)."""
-    R1, R2, r1, r2 = listed if listed is not None else P.matrices([e.R1, e.R2, e.radius1, e.radius2])
-    q1, q2 = quaternions if quaternions is not None else P.quaternions_out([R1, R2])
+    matrices R1, R2, radius1, radius2 as `P.matrix` lists them, and `quaternions` those of R1, R2, converted for the
+    whole answer at once (`equilibria_out`)."""
+    R1, R2, r1, r2 = listed
+    q1, q2 = quaternions
     return TwoBodyEquilibriumOut.model_validate(
         {
             "direction_cosines": {"body1": R1, "body2": R2},
