@@ -21,8 +21,14 @@ spatial chain of three, which must be a 202 job or a 413, a planar chain of six,
 type, 50 KB of junk, missing fields), while side tasks send bursts of identical concurrent requests, submit distinct
 jobs until the queue is full (ORBEQ_MAX_QUEUED: 429), poll /healthz every 0.2 s and sample the server's child
 processes (psutil, every 20 ms). It prints the cheap requests' p50/p99, /healthz's worst latency, the count of each
-status (5xx must be 0), and the child processes the server started against the requests that were computed (not
-answered from the store, not refused). It exits 1 on any 5xx, failed request or status outside a kind's expected set.
+status (5xx must be 0), and the child processes the server started (orbeq_children_total, by purpose) against the
+computations its answers name: every answer of a request that started a child names it (X-Orbeq-Child, one token for
+the identical requests that shared it), whatever became of it: a 200, a 429 or 413 after it ran (the job queue full at
+the hand-off, a limit), a 202 (" job" when the child goes on as its job's run), plus the runs of jobs (their attempts;
+a handed-off child is its job's one attempt, counted once). An answer's status alone does not tell: a 429 or a 413 may
+come after a child ran for the hand-off's ORBEQ_SYNC_SECONDS (issue 29, item 8: the mirror class's solves, refused
+at the hand-off while the flood kept the queue full, were the children counted against no computation). It exits 1 on
+any 5xx, failed request, status outside a kind's expected set, or children not equal to the computations.
 """
 
 from __future__ import annotations
@@ -284,7 +290,10 @@ RIGID = "/v1/rigid-body/equilibria"
 CHAIN = "/v1/chain/equilibria"
 JOBS = "/v1/jobs"
 REFUSED = (413, 415, 422, 429)
-"""Answers that computed nothing (a 422 may come from a solve, near a bifurcation, but not on these inputs)."""
+"""Answers that may come without any computation; a 413 or 429 may also come after a child ran (at the hand-off, at a
+limit), and a 422 from a solve near a bifurcation: the answer then names its child (X-Orbeq-Child)."""
+CHILD = "x-orbeq-child"
+"""The header naming the child of an answer (`service.gate.CHILD_HEADER`)."""
 SOUND = (200, 202, 413, 429)
 """What a sound server may answer to a request that does run: done, a job now, over the budget, busy."""
 CHEAP = (200, 202, 429)
@@ -451,6 +460,13 @@ class Seen:
     """(path, body) of the synchronous answers computed now (200, not from the store): identical ones count once."""
     computed_answers: int = 0
     """Those answers, each one: identical concurrent requests share one computation, so this is an upper bound."""
+    children: dict[str, Counter] = field(default_factory=dict)
+    """The children the answers name (X-Orbeq-Child): token -> the statuses of the answers that named it."""
+    children_as_jobs: set[str] = field(default_factory=set)
+    """Those of them that went on as their job's run (" job"): that job's attempt is the same child."""
+    computed_by_body: dict[str, set[str]] = field(default_factory=dict)
+    """(path, body) of a 200 computed now -> the children that computed it: more than one is a computation repeated
+    that the store or the sharing of identical requests should have spared."""
     jobs: set[str] = field(default_factory=set)
     health: list[float] = field(default_factory=list)
     health_bad: Counter = field(default_factory=Counter)
@@ -462,13 +478,21 @@ class Seen:
         status = "failed" if response is None else str(response.status_code)
         self.statuses.setdefault(sent.name, Counter())[status] += 1
         if response is not None:
+            what = (
+                sent.path
+                + " "
+                + (json.dumps(sent.body, sort_keys=True) if sent.body is not None else repr(sent.content))
+            )
+            token, _, became = response.headers.get(CHILD, "").partition(" ")
             if response.status_code == 200 and response.headers.get("x-orbeq-stored") == "false":
                 self.computed_answers += 1
-                self.computed_sync.add(
-                    sent.path
-                    + " "
-                    + (json.dumps(sent.body, sort_keys=True) if sent.body is not None else repr(sent.content))
-                )
+                self.computed_sync.add(what)
+                token = token or f"unnamed: {what}"  # a server that names no child: one per distinct answer
+                self.computed_by_body.setdefault(what, set()).add(token)
+            if token:
+                self.children.setdefault(token, Counter())[str(response.status_code)] += 1
+                if became == "job":
+                    self.children_as_jobs.add(token)
             if response.status_code == 202:
                 job = job_of(response)
                 if job:
@@ -535,8 +559,10 @@ async def bursts(
         codes = Counter(r.status_code if r is not None else "failed" for r in answers)
         ids = {job_of(r) for r in answers if r is not None and r.status_code == 202}
         bodies = {r.content for r in answers if r is not None and r.status_code == 200}
+        children = {r.headers[CHILD].split(" ")[0] for r in answers if r is not None and CHILD in r.headers}
         seen.bursts.append(
-            f"{sent.name}: {dict(codes)}, distinct 200 bodies {len(bodies)}, distinct job ids {len(ids)}"
+            f"{sent.name}: {dict(codes)}, distinct 200 bodies {len(bodies)}, distinct job ids {len(ids)}, "
+            f"children named {len(children)}"
         )
         await asyncio.sleep(4 + rng.random() * 2)
 
@@ -695,6 +721,23 @@ async def run_hostile(
     return seen, facts
 
 
+def computations(seen: Seen, job_runs: int) -> dict:
+    """What the answers say was computed: the children they name (each once, however many identical requests shared
+    it, whatever its answer) and the runs of jobs, less those runs that are a handed-off request's child."""
+    named = len(seen.children)
+    outcomes: Counter = Counter()
+    for statuses in seen.children.values():
+        outcomes[",".join(sorted(statuses))] += 1
+    return {
+        "named children": named,
+        "by answer": dict(sorted(outcomes.items())),
+        "job runs": job_runs,
+        "handed-off runs": len(seen.children_as_jobs),
+        "total": named + job_runs - len(seen.children_as_jobs),
+        "computed twice": sorted(what for what, tokens in seen.computed_by_body.items() if len(tokens) > 1),
+    }
+
+
 def report_hostile(seen: Seen, facts: dict, clients: int) -> int:
     cheap = [s for name, values in seen.latencies.items() if name.startswith("cheap") for s in values]
     everything = sum(len(v) for v in seen.latencies.values())
@@ -728,12 +771,22 @@ def report_hostile(seen: Seen, facts: dict, clients: int) -> int:
         for k in facts["children after"]
     }
     delta = {k: int(v) for k, v in delta.items() if v}
-    computed = len(seen.computed_sync) + facts["jobs that ran"]
+    done = computations(seen, facts["jobs that ran"])
     print(
-        f"computed: {computed} = {len(seen.computed_sync)} distinct synchronous answers computed now "
-        f"({seen.computed_answers} such answers) + {facts['jobs that ran']} runs of jobs "
-        f"{facts['job runs']}; {len(seen.jobs)} jobs seen, at the end {facts['job states']}"
+        f"computed: {done['total']} = {done['named children']} children named by the answers, by their statuses "
+        f"{done['by answer']} ({len(seen.computed_sync)} distinct synchronous answers computed now, "
+        f"{seen.computed_answers} such answers) + {facts['jobs that ran']} runs of jobs {facts['job runs']} "
+        f"- {done['handed-off runs']} of them a handed-off request's child; {len(seen.jobs)} jobs seen, "
+        f"at the end {facts['job states']}"
     )
+    started = delta.get("request", 0) + delta.get("job", 0)
+    same = started == done["total"]
+    print(
+        f"children started (request + job) {started} {'=' if same else '!='} {done['total']} computed; "
+        f"answers computed twice: {len(done['computed twice'])}"
+    )
+    for what in done["computed twice"][:3]:
+        print(f"  computed twice: {what[:160]}")
     print(
         f"server's children: {facts['sampled pids']} distinct pids in {facts['samples']} samples "
         f"({facts['alive at start']} alive at the start, at most {facts['most at once']} at once); "
@@ -744,7 +797,7 @@ def report_hostile(seen: Seen, facts: dict, clients: int) -> int:
     print(f"unexpected answers or failed requests: {seen.unexpected}")
     for line in seen.errors:
         print(f"  e.g. {line}")
-    return 1 if server_errors or seen.unexpected else 0
+    return 1 if server_errors or seen.unexpected or not same else 0
 
 
 def report(tally: Tally, elapsed: float, clients: int, before: int | None, after: int | None) -> int:

@@ -16,7 +16,8 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
    server (413), or when the client disconnects. A solve still running after `ORBEQ_SYNC_SECONDS` goes on as a job
    within the jobs' limits (`service.jobs.handoff`). Identical concurrent requests share one child and its answer
-   (`service.shared`). The event loop only moves bytes.
+   (`service.shared`). The event loop only moves bytes. Every answer of a request that started a child names that
+   child (`CHILD_HEADER`), so a client can count the children its requests started.
 
 Nothing computes in the server process: on its side of a request `service.progress.no_computing` holds, so a route
 that would start a solve there is refused (500, a bug) rather than run without a child. The application's measured
@@ -30,6 +31,7 @@ import asyncio
 import concurrent.futures
 import json
 import logging
+import secrets
 import threading
 import time
 from collections.abc import Awaitable, Callable
@@ -47,6 +49,7 @@ from service.child_request import answer_in_child
 from service.cost import serving
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
 from service.jobs import JOBS_PATH, PostRoutes, is_model_path
+from service.jobs.execution import _Supervisor
 from service.jobs.handoff import Flight, Watch, hand_off
 from service.jobs.limits import OverLimit
 from service.media import unsupported_media
@@ -422,6 +425,7 @@ class Isolated:
             )
         limit, wait_for = self.settings.sync_limit, self.settings.hand_off_seconds
         hand_off_at = wait_for if may_hand_off and self.settings.run_jobs and wait_for < limit else None
+        child = new_child_token()  # from here on every answer names the child (CHILD_HEADER)
         flight = Flight(
             answer_in_child,
             (self.api, path, body, content_type),
@@ -434,12 +438,12 @@ class Isolated:
             if not await flight.wait(hand_off_at):
                 try:
                     job = await run_in_threadpool(hand_off, self.api, route, path, body, flight, estimate)
-                except OverLimit as exc:  # a job the limits refuse: its flight is stopped
-                    return refusal(exc)
+                except OverLimit as exc:  # a job the limits refuse: its flight is stopped, after it ran
+                    return naming_child(refusal(exc), child)
                 if job is not None:
-                    return accepted(job, wait_for)
+                    return naming_child(accepted(job, wait_for), child, goes_on_as_job(flight))
                 await flight.wait(None)  # no job to hand it to: the synchronous limit still holds
-            return self._answer(flight, path, limit)
+            return naming_child(self._answer(flight, path, limit), child)
         finally:
             self._slots.release()
 
@@ -468,6 +472,34 @@ class Isolated:
             return json_response(
                 500, {"detail": f"internal error in the computing process ({str(exc)[:200]})"}
             )
+
+
+CHILD_HEADER = "x-orbeq-child"
+"""On every answer of a request that started a child (`Isolated`), whatever became of it (answered, refused at the
+hand-off after running, stopped at a limit, handed off): a token naming that child, the same for every identical
+request that shared it, followed by " job" when the child goes on as its job's run (the job's one attempt is that
+child). Answers from the store, refusals at the gate and busy slots (429) carry none: no child was started for them."""
+
+
+def new_child_token() -> str:
+    """A token naming one child in its answers: random, so it tells nothing of how many requests came before."""
+    return secrets.token_hex(8)
+
+
+def naming_child(
+    answer: tuple[int, list, bytes], token: str, as_job: bool = False
+) -> tuple[int, list, bytes]:
+    """`answer` with `CHILD_HEADER` naming the child that computed (or began computing) it; `as_job`: that child
+    goes on as its job's run."""
+    status, headers, body = answer
+    value = f"{token} job" if as_job else token
+    return status, [*headers, (CHILD_HEADER.encode("latin-1"), value.encode("latin-1"))], body
+
+
+def goes_on_as_job(flight: Flight) -> bool:
+    """True when `hand_off` made the flight's child the run of its job (watched by that job's supervisor); False
+    when the flight was stopped (the request's job is another run, or waits queued)."""
+    return isinstance(flight.watch.job, _Supervisor)
 
 
 def accepted(job, waited: float) -> tuple[int, list, bytes]:
