@@ -2,15 +2,18 @@
 
 An equilibrium of an answer is validated in one call from plain values (`angles_fields`, `alignment_fields`,
 `matrix`, ...): its parts as models of their own, each validated apart, cost most of building a large answer (issue
-29). One verdict is one `Stability`, shared by the equilibria of its orbit.
+29). One verdict is one `Stability`, shared by the equilibria of its orbit, and one alignment one `AlignmentOut`
+(`shared`). The two-body pipeline builds its equilibria from values of their fields' types by construction,
+not validated again (`angles_out`, `schemas.trusted`; issue 29, item 7).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Hashable, Sequence
 from fractions import Fraction
 from functools import lru_cache
+from typing import TypeVar
 
 import numpy as np
 
@@ -23,6 +26,8 @@ from mechanics.core.numbers.intervals import mid
 from mechanics.core.verdicts.families import FamilyJudgement, NotJudged
 from mechanics.core.verdicts.scope import Scope
 from schemas.common import (
+    AlignmentOut,
+    AnglesOut,
     Certificate,
     CompletenessOut,
     FamilyOut,
@@ -33,6 +38,10 @@ from schemas.common import (
     equivalent_sides,
     selected,
 )
+from schemas.trusted import trusted
+
+T = TypeVar("T")
+M = TypeVar("M")
 
 CERTIFICATE_METHOD = (
     "exact reduced Groebner basis over Q (degrevlex, FLINT) -> deg I = dim Q[x]/I; "
@@ -45,14 +54,31 @@ EXACT_METHOD = (
 )
 
 
+def _itself(x: Hashable) -> Hashable:
+    """An item that is its own key (`shared`)."""
+    return x
+
+
 def matrix(m) -> list[list[float]]:
     """A 3 x 3 matrix as nested lists of floats, -0.0 written 0.0."""
     return (np.asarray(m, dtype=float) + 0.0).tolist()
 
 
 def matrices(ms: Sequence) -> list[list[list[float]]]:
-    """`matrix` of each of these 3 x 3 matrices, converted at once (an answer's thousands in one numpy call)."""
-    return (np.asarray(ms, dtype=float).reshape(len(ms), 3, 3) + 0.0).tolist()
+    """`matrix` of each of these 3 x 3 matrices, converted at once (an answer's thousands in one numpy call): each
+    distinct matrix is listed once and its lists are shared by the equal ones (a two-body answer's 2304 matrices
+    hold about 250 distinct ones), as the verdicts' models are (`stabilities`); nothing writes to them."""
+    # + 0.0: no -0.0 left, so equal matrices have equal bytes
+    flat = np.asarray(ms, dtype=float).reshape(len(ms), 3, 3) + 0.0
+    seen: dict[bytes, list[list[float]]] = {}
+    out = []
+    for m in flat:
+        key = m.tobytes()
+        listed = seen.get(key)
+        if listed is None:
+            listed = seen[key] = m.tolist()
+        out.append(listed)
+    return out
 
 
 def quaternion_out(R) -> list[float]:
@@ -62,14 +88,19 @@ def quaternion_out(R) -> list[float]:
 
 def quaternions_out(listed: Sequence[list[list[float]]]) -> list[list[float]]:
     """`quaternion_out` of each listed matrix (`matrix`: floats, no -0.0), each distinct matrix computed once: the
-    equilibria of an answer share few matrices (a signed permutation is one body's matrix at many of them)."""
+    equilibria of an answer share few matrices (a signed permutation is one body's matrix at many of them), and
+    `matrices` lists each once (so a matrix met again is first looked up by its lists' identity)."""
     seen: dict[tuple[float, ...], tuple[float, float, float, float]] = {}
+    by_id: dict[int, tuple[float, float, float, float]] = {}  # ids of lists `listed` holds: alive throughout
     out = []
     for R in listed:
-        key = (*R[0], *R[1], *R[2])  # equal floats are equal matrices: no -0.0 (`matrix`)
-        q = seen.get(key)
+        q = by_id.get(id(R))
         if q is None:
-            q = seen[key] = quaternion(R)
+            key = (*R[0], *R[1], *R[2])  # equal floats are equal matrices: no -0.0 (`matrix`)
+            q = seen.get(key)
+            if q is None:
+                q = seen[key] = quaternion(R)
+            by_id[id(R)] = q
         out.append(list(q))
     return out
 
@@ -77,6 +108,11 @@ def quaternions_out(listed: Sequence[list[list[float]]]) -> list[list[float]]:
 def angles_fields(a: Angles) -> dict[str, float]:
     """Pitch, yaw and roll, the fields of an `AnglesOut`."""
     return {"pitch": a.pitch, "yaw": a.yaw, "roll": a.roll}
+
+
+def angles_out(a: Angles) -> AnglesOut:
+    """`angles_fields` as an `AnglesOut`, not validated again (`schemas.trusted`): three floats made floats here."""
+    return trusted(AnglesOut, {"pitch": float(a.pitch), "yaw": float(a.yaw), "roll": float(a.roll)})
 
 
 @lru_cache(maxsize=1024)
@@ -90,6 +126,26 @@ def alignment_fields(a: Alignment) -> dict[str, object]:
     """The case, the description and the aligned pairs per body: the fields of an `AlignmentOut`."""
     description, axes = _alignment_text(a)
     return {"case": a.case, "description": description, "axes": dict(axes)}
+
+
+def shared(items: Sequence[T], make: Callable[[T], M], key: Callable[[T], Hashable] = _itself) -> list[M]:
+    """make(x) of each item, made once per distinct key(x) and shared by the items with that key: an answer's 576
+    equilibria have a few dozen alignments and radii and a few hundred angles, and their models are only read (as
+    a verdict's `Stability` is, `stabilities`)."""
+    seen: dict[Hashable, M] = {}
+    out = []
+    for x in items:
+        k = key(x)
+        m = seen.get(k)
+        if m is None:
+            m = seen[k] = make(x)
+        out.append(m)
+    return out
+
+
+def alignment_out(a: Alignment) -> AlignmentOut:
+    """`alignment_fields` as an `AlignmentOut`, validated."""
+    return AlignmentOut.model_validate(alignment_fields(a))
 
 
 NOT_JUDGED = NotJudged("this model does not judge its families yet")

@@ -5,16 +5,20 @@ Free of the web framework, so that the CLI (`orbeq call`) runs it as the route d
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from fractions import Fraction
 
 from mechanics.core.geometry import feasibility as F
+from mechanics.core.geometry.orientation import Angles
 from mechanics.two_body.equilibria import VARIABLES, TwoBodyEquilibria, TwoBodyEquilibrium, solve_two_body
 from mechanics.two_body.family_verdicts import two_body_family_judgements
 from mechanics.two_body.verdicts import SCOPE, two_body_verdicts
-from schemas.common import ShapeOut, Stability
+from schemas.common import AlignmentOut, AnglesOut, ShapeOut, Stability
+from schemas.trusted import trusted
 from schemas.two_body import (
+    DirectionCosines,
     ParametersOut,
     TwoBodyEquilibriumOut,
     TwoBodyRequest,
@@ -75,41 +79,79 @@ def equilibrium_out(
     e: TwoBodyEquilibrium,
     verdict: Stability,
     feasible: bool | None,
-    listed: Sequence[list[list[float]]],
+    cosines: DirectionCosines,
+    radius: DirectionCosines,
     quaternions: Sequence[list[float]],
+    angles: Sequence[AnglesOut],
+    alignment: AlignmentOut,
 ) -> TwoBodyEquilibriumOut:
-    """One equilibrium as answered: plain values, validated in one call (`service.presenters`). `listed`: its
-    matrices R1, R2, radius1, radius2 as `P.matrix` lists them, and `quaternions` those of R1, R2, converted for the
-    whole answer at once (`equilibria_out`)."""
-    R1, R2, r1, r2 = listed
+    """One equilibrium as answered, from its parts made for the whole answer at once (`equilibria_out`): its
+    direction cosines and radii, the quaternions of R1, R2, the angles of both bodies and its alignment's model.
+
+    Not validated again (`schemas.trusted`, issue 29 item 7), since every value is of its field's type by
+    construction: the matrices lists of lists of Python floats (`P.matrices`: numpy's `tolist`), the quaternions
+    lists of floats (`P.quaternions_out`), the angles floats (`P.angles_out`), the zeros names from VARIABLES, the
+    multiplicity an int or None, `feasible` a bool or None, and the verdict and alignment models validated when
+    made. The answer is compared byte for byte with the validated one (tests/service/test_answer_cost.py) and read
+    back by its schema (tests/service/test_answer_trusted.py)."""
     q1, q2 = quaternions
-    return TwoBodyEquilibriumOut.model_validate(
+    a1, a2 = angles
+    m = e.point.multiplicity
+    return trusted(
+        TwoBodyEquilibriumOut,
         {
-            "direction_cosines": {"body1": R1, "body2": R2},
-            "radius": {"body1": r1, "body2": r2},
+            "direction_cosines": cosines,
+            "radius": radius,
             "exact_zeros": [VARIABLES[i] for i in e.point.zeros],
-            "multiplicity": e.point.multiplicity,
-            "angles": {"body1": P.angles_fields(e.angles1), "body2": P.angles_fields(e.angles2)},
+            "multiplicity": None if m is None else int(m),
+            "angles": {"body1": a1, "body2": a2},
             "quaternion": {"body1": q1, "body2": q2},
-            "alignment": P.alignment_fields(e.alignment),
+            "alignment": alignment,
             "stability": verdict,
-            "feasible": feasible,
-        }
+            "feasible": None if feasible is None else bool(feasible),
+        },
     )
+
+
+def angles_key(a: Angles) -> tuple[float, ...]:
+    """Angles that are written alike: equal floats with equal signs (0.0 == -0.0, but the JSON tells them apart)."""
+    return (
+        a.pitch,
+        a.yaw,
+        a.roll,
+        math.copysign(1.0, a.pitch),
+        math.copysign(1.0, a.yaw),
+        math.copysign(1.0, a.roll),
+    )
+
+
+def _cosines(listed: Sequence[list[list[float]]]) -> DirectionCosines:
+    """Two listed matrices (`P.matrices`) as the bodies' `DirectionCosines`, not validated again (`schemas.trusted`)."""
+    return trusted(DirectionCosines, {"body1": listed[0], "body2": listed[1]})
 
 
 def equilibria_out(
     eqs: Sequence[TwoBodyEquilibrium], verdicts: Sequence[Stability], feasible: Sequence[bool | None]
 ) -> list[TwoBodyEquilibriumOut]:
-    """`equilibrium_out` of each equilibrium, their matrices converted in one call and each distinct matrix's
-    quaternion computed once (`P.matrices`, `P.quaternions_out`)."""
+    """`equilibrium_out` of each equilibrium, their matrices converted in one call, each distinct matrix's
+    quaternion computed once, and each distinct pair of radii, angle triple and alignment made into a model once
+    (`P.matrices`, `P.quaternions_out`, `P.shared`)."""
     if not eqs:
         return []
+    n = len(eqs)
     mats = P.matrices([m for e in eqs for m in (e.R1, e.R2, e.radius1, e.radius2)])
-    quats = P.quaternions_out([R for k in range(len(eqs)) for R in mats[4 * k : 4 * k + 2]])
+    quats = P.quaternions_out([R for k in range(n) for R in mats[4 * k : 4 * k + 2]])
+    pairs = [mats[4 * k : 4 * k + 2] for k in range(n)]
+    radii = P.shared(  # equal matrices are one list (`P.matrices`): a pair of radii by its lists' identities
+        [mats[4 * k + 2 : 4 * k + 4] for k in range(n)], _cosines, key=lambda r: (id(r[0]), id(r[1]))
+    )
+    angles = P.shared([a for e in eqs for a in (e.angles1, e.angles2)], P.angles_out, key=angles_key)
+    alignments = P.shared([e.alignment for e in eqs], P.alignment_out)
     return [
-        equilibrium_out(e, v, f, mats[4 * k : 4 * k + 4], quats[2 * k : 2 * k + 2])
-        for k, (e, v, f) in enumerate(zip(eqs, verdicts, feasible))
+        equilibrium_out(
+            e, v, f, _cosines(pairs[k]), radii[k], quats[2 * k : 2 * k + 2], angles[2 * k : 2 * k + 2], a
+        )
+        for k, (e, v, f, a) in enumerate(zip(eqs, verdicts, feasible, alignments, strict=True))
     ]
 
 
