@@ -166,11 +166,31 @@ def groebner_basis(system: System) -> GroebnerBasis:
     """
     variables = system.variables
     ctx = flint_context(variables + (_SLACK,))
-    n = len(variables)
     gens = _generators(system, ctx, (0,))
     if not gens:
         return GroebnerBasis(variables, (), ctx)
-    vec = flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive().autoreduction()
+    return _reduced(variables, ctx, flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive())
+
+
+def groebner_basis_within(system: System, limits: tuple[int, int, int]) -> GroebnerBasis | None:
+    """groebner_basis(system) when Buchberger's algorithm finishes within `limits` (basis length, polynomial
+    length, coefficient bits: unit_within), else None. The limits bound the work and depend on the input only."""
+    variables = system.variables
+    ctx = flint_context(variables + (_SLACK,))
+    gens = _generators(system, ctx, (0,))
+    if not gens:
+        return GroebnerBasis(variables, (), ctx)
+    run = flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive(limits=limits)
+    found, done = cast(tuple[flint.fmpz_mpoly_vec, bool], run)  # the stubs do not know the limits
+    return _reduced(variables, ctx, found) if done else None
+
+
+def _reduced(
+    variables: tuple[str, ...], ctx: flint.fmpz_mpoly_ctx, vec: flint.fmpz_mpoly_vec
+) -> GroebnerBasis:
+    """The reduced basis of a Groebner basis `vec` (autoreduction), by leading monomial; 1 when it holds a unit."""
+    n = len(variables)
+    vec = vec.autoreduction()
     polys = sorted((p for p in vec if not p.is_zero()), key=lambda p: p.monoms()[0][::-1])
     if any(all(e == 0 for e in p.monoms()[0][:n]) for p in polys):
         polys = [ctx.from_dict({(0,) * (n + 1): 1})]

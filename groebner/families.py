@@ -125,7 +125,8 @@ def isolated_beside_families(
             f"{n_members} solutions of finite strata lie on the closure of a family: members, not listed"
         )
     failed = [st for st in fam if not st.separated]
-    if not left and not failed:
+    hidden = [st for st in fam if st.separated and st.hidden]
+    if not left and not failed and not hidden:
         notes.append(
             "every isolated solution is listed: family strata split by factoring and their finite pieces' points "
             "separated exactly from the family pieces; points with a singular Jacobian tested exactly against the "
@@ -143,7 +144,18 @@ def isolated_beside_families(
             "the family stratum " + ", ".join(names[j] for j in st.zero) + " = 0 could not be split: "
             "isolated solutions inside it are not separated from its family"
         )
-    return keep_ix, notes, not left and not failed
+    for st in hidden:
+        notes.append(
+            f"the family stratum {_pattern(names, st.zero)} has a family piece that was not "
+            "split within its bounds (groebner.equidimensional): isolated solutions hidden inside that piece, if "
+            "any, are not listed"
+        )
+    return keep_ix, notes, not left and not failed and not hidden
+
+
+def _pattern(names: tuple[str, ...], zero: tuple[int, ...]) -> str:
+    """A zero pattern as the notes write it: 'a22, a32 = 0', or 'with no coordinate 0'."""
+    return ", ".join(names[j] for j in zero) + " = 0" if zero else "with no coordinate 0"
 
 
 Closures = dict[tuple[tuple[int, ...], tuple[int, ...]], tuple[Polynomial, ...]]

@@ -3,14 +3,17 @@
 V(I) is split into closed pieces by factoring: if an element g = f_1^e_1 ... f_k^e_k of the reduced
 basis factors, V(I) = V(I + f_1) u ... u V(I + f_k), and each piece is split again (Becker and
 Weispfenning, Groebner Bases, sec. 8.7, "factorizing Groebner bases"). A piece is finite (its points
-are candidates) or positive-dimensional (a family piece P). A candidate p of a finite piece J0 lies on
+are candidates) or positive-dimensional (a family piece P). A family piece none of whose basis elements
+factors can still hide isolated points (a curve and a point off it): groebner.equidimensional splits off
+a rest that holds them all, split again here, or leaves the piece whole past its limits (then the
+separation says so: `Separation.hidden`). A candidate p of a finite piece J0 lies on
 V(P) or not, decided by `located`: one generator of P excludes 0 on p's balls (not on it), or the exact
 count of V(J0 + P) equals the number of candidates left (all on it). A candidate on no family piece is
 an isolated point of V(I).
 
 A candidate p on a family piece P is a family member when p lies on V(P : g^oo) for some g in J0: that
 variety is the closure of V(P) minus V(g), and g(p) = 0, so p is a limit of other points of V(P) (CLO 4.4,
-Theorem 10). Saturations are computed by Bayer's method: for a homogeneous ideal and degrevlex with w
+Theorem 10). Saturations are computed by Bayer's method (groebner.saturation): for a homogeneous ideal and degrevlex with w
 the smallest variable, dividing each element of the reduced basis by the largest power of w dividing it
 gives a basis of the saturation by w (CLO 8.4; Bayer's thesis, 1982); saturation by a polynomial g goes
 through a new variable w = g, and inhomogeneous ideals through a homogenizing variable (saturation
@@ -28,14 +31,14 @@ from fractions import Fraction
 import flint
 
 from groebner.basis import GroebnerBasis, groebner_basis
+from groebner.equidimensional import NotPure, Split, pure_part, split_top
 from groebner.evaluate import ball_value
 from groebner.exact import ExactPoint, NotZeroDimensional, solve_zero_dimensional
-from groebner.system import Monomial, Polynomial, System, flint_context, integer_primitive, restricted
+from groebner.saturation import IntTerms, saturate_by_variable, saturation
+from groebner.system import Polynomial, System, integer_primitive, restricted
 
 MAX_PIECES = 64
 """Factor splitting stops (and the stratum stays undecided) beyond this many pieces."""
-
-IntTerms = dict[Monomial, int]
 
 
 class TooManyPieces(ArithmeticError):
@@ -44,11 +47,16 @@ class TooManyPieces(ArithmeticError):
 
 @dataclass(frozen=True)
 class Piece:
-    """A closed piece V(system) of the split; `basis` its reduced basis, `dimension` its Krull dimension."""
+    """A closed piece V(system) of the split; `basis` its reduced basis, `dimension` its Krull dimension. A
+    positive-dimensional piece has its `split` (groebner.equidimensional): parts of pure dimension, and a rest
+    split apart as pieces of its own; when the split is `pure`, each point of V(system) lies on a
+    positive-dimensional family. None when the split was not found within its limits: the piece may hide
+    isolated points."""
 
     system: System
     basis: GroebnerBasis
     dimension: int
+    split: Split | None = None
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,7 @@ class Separation:
     `undecided[i]` is True when candidate i lies on a family piece but is not proven to be a member, or when
     `located` could not decide; False when it is proven to lie on no family piece (then it is isolated).
     `members` counts the distinct points of finite pieces proven to be family members (not candidates).
+    The candidates are every isolated point of V(system) unless some family piece was left unsplit (`hidden`).
     """
 
     points: tuple[ExactPoint, ...]
@@ -65,18 +74,25 @@ class Separation:
     families: tuple[Piece, ...]
     members: int
 
+    @property
+    def hidden(self) -> bool:
+        """True when a family piece was not split within its limits (Piece.split None): it may hide isolated
+        points, which are then not among the candidates."""
+        return any(p.split is None for p in self.families)
+
 
 def _polynomial(p: flint.fmpz_mpoly, n: int) -> Polynomial:
     return Polynomial.from_terms({tuple(m[:n]): Fraction(int(c)) for m, c in zip(p.monoms(), p.coeffs())})
 
 
 def pieces(system: System) -> list[Piece]:
-    """Closed pieces whose union is V(system), each finite or with no basis element that factors."""
+    """Closed pieces whose union is V(system), each finite or with no basis element that factors; every isolated
+    point of V(system) lies on a finite piece (a positive-dimensional one gives its rest, groebner.equidimensional)."""
     out: list[Piece] = []
-    todo = [system]
+    todo: list[tuple[System, GroebnerBasis | None]] = [(system, None)]
     while todo:
-        s = todo.pop()
-        gb = groebner_basis(s)
+        s, known = todo.pop()
+        gb = known or groebner_basis(s)
         if gb.is_unit:
             continue
         dim = gb.dimension()
@@ -87,60 +103,22 @@ def pieces(system: System) -> list[Piece]:
                 if len(fac) > 1 or fac[0][1] > 1:
                     factors = [f for f, _ in fac]
                     break
-        if factors is None:
+        if factors is None and dim > 0:
+            # no factor to split by, yet V(s) may hold isolated points: its pure part kept as the family piece,
+            # the rest (which holds every isolated point) split again (groebner.equidimensional)
+            try:
+                split = split_top(s, gb)
+            except NotPure:  # kept whole: isolated points hidden in it are not split off (Separation.hidden)
+                out.append(Piece(s, gb, dim))
+                continue
+            out.append(Piece(s, gb, dim, split))
+            todo += split.rest
+        elif factors is None:
             out.append(Piece(s, gb, dim))
         else:
-            todo += [s.add(_polynomial(f, s.nvars)) for f in factors]
+            todo += [(s.add(_polynomial(f, s.nvars)), None) for f in factors]
         if len(out) + len(todo) > MAX_PIECES:
             raise TooManyPieces(f"factor splitting gave more than {MAX_PIECES} pieces")
-    return out
-
-
-def saturate_by_variable(
-    polys: Sequence[IntTerms], n: int, i: int, homogenizer_first: bool = False
-) -> list[IntTerms]:
-    """Generators of <polys> : x_i^oo in n variables, by Bayer's method (module docstring).
-
-    Only x_i smallest in degrevlex matters to the method. The order is x_0 .. x_(n-1), the homogenizer, x_i; with
-    `homogenizer_first`, the homogenizer, x_(n-1) .. x_0, x_i, which halves the time of a closure's step (on the
-    family strata of (2, 1/2, -1/2, -2) saturated by one coordinate: 0.04-0.08 s against 0.09-0.19 s) and makes
-    that of members (the new variable w = g) ten times longer on one stratum there.
-    """
-    hom = []
-    for d in polys:
-        deg = max(sum(m) for m in d)
-        hom.append({m + (deg - sum(m),): c for m, c in d.items()})
-    others = [j for j in range(n + 1) if j != i]  # the homogenizer is n
-    order = ([n] + others[-2::-1] if homogenizer_first else others) + [i]
-    ctx = flint_context(tuple(f"_v{j}" for j in order))
-    gens = [ctx.from_dict({tuple(m[j] for j in order): c for m, c in d.items()}) for d in hom]
-    out = []
-    for g in flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive().autoreduction():
-        if g.is_zero():
-            continue
-        monoms = g.monoms()
-        low = min(m[-1] for m in monoms)
-        terms: IntTerms = {}
-        for m, c in zip(monoms, g.coeffs()):
-            full = [0] * (n + 1)
-            for pos, j in enumerate(order):
-                full[j] = m[pos]
-            full[i] -= low
-            key = tuple(full[:n])  # the homogenizer set to 1
-            terms[key] = terms.get(key, 0) + int(c)
-        terms = {m: c for m, c in terms.items() if c}
-        if terms:
-            out.append(terms)
-    return out
-
-
-def saturation(
-    polys: Sequence[IntTerms], n: int, variables: Sequence[int], homogenizer_first: bool = False
-) -> list[IntTerms]:
-    """<polys> : (prod of the given variables)^oo, one variable at a time (saturate_by_variable)."""
-    out = list(polys)
-    for i in variables:
-        out = saturate_by_variable(out, n, i, homogenizer_first)
     return out
 
 
@@ -205,6 +183,30 @@ def members(J0: System, points: Sequence[ExactPoint], P: System, rng: random.Ran
     return [v is True for v in on]
 
 
+def on_pure_parts(
+    J0: System,
+    points: Sequence[ExactPoint],
+    P: System,
+    split: Split,
+    on: list[bool | None],
+    proven: list[bool],
+    rng: random.Random,
+) -> tuple[list[bool | None], list[bool]]:
+    """`on` and `proven` (points of V(J0) on V(P), proven members) with the points of V(P) not yet proven members
+    decided by P's parts of pure dimension, V(P : h_U^oo) for each U of the split: a point on one is a member; a
+    point on none lies on V(split.rest) (groebner.equidimensional), whose pieces decide it, so it is taken off
+    V(P) here. A part whose test is undecided leaves its points on V(P), unproven (in doubt)."""
+    on, proven = list(on), list(proven)
+    off = [v is not False and not m for v, m in zip(on, proven)]  # off every part tried so far
+    for factors in split.leading:
+        if not any(o and not m for o, m in zip(off, proven)):
+            break
+        pure = located(J0, points, pure_part(P, factors), rng)
+        proven = [m or (o and u is True) for m, o, u in zip(proven, off, pure)]
+        off = [o and u is False for o, u in zip(off, pure)]
+    return [False if o and not m else v for v, o, m in zip(on, off, proven)], proven
+
+
 def separate(system: System, rng: random.Random, nonzero: bool = False) -> Separation:
     """The candidates of V(system) (all coordinates) and its family pieces; see the module docstring.
 
@@ -239,7 +241,16 @@ def separate(system: System, rng: random.Random, nonzero: bool = False) -> Separ
             on = located(piece.system, found, P.system, rng)  # all of V(piece): the exact count is sound
             if not any(v is not False for v, f in zip(on, fresh) if f):
                 continue
-            proven = members(piece.system, found, P.system, rng)
+            if P.split is not None and P.split.pure:
+                proven = [True] * len(found)  # every point of V(P) lies on a positive-dimensional component
+            elif P.split is not None:
+                # V(P) is its parts of pure dimension and its rest, which is split as pieces of its own
+                none = [False] * len(found)
+                on, proven = on_pure_parts(piece.system, found, P.system, P.split, on, none, rng)
+                if any(v is not False and not m for v, m in zip(on, proven)):  # a part's test undecided
+                    proven = [m or b for m, b in zip(proven, members(piece.system, found, P.system, rng))]
+            else:
+                proven = members(piece.system, found, P.system, rng)
             for i, v in enumerate(on):
                 if v is True and proven[i]:
                     member[i] = True

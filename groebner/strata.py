@@ -117,6 +117,7 @@ class Stratum:
     separated: bool = True
     boxes: tuple[CertifiedPoint, ...] | None = None
     """The points' certified boxes (from_ball), when known: kept with a finite stratum."""
+    hidden: bool = False
 
 
 def quotient_points(
@@ -433,7 +434,7 @@ def _family_stratum(Q: Quotient, zero: tuple[int, ...], dimension: int, rng: ran
     n = Q.base.nvars
     qpoints = [ExactPoint(p.values[:n], p.multiplicity, p.real) for p in sep.points]
     undecided = tuple(u for u in sep.undecided for _ in range(Q.order))
-    return Stratum(zero, _lifted(Q, qpoints), None, dimension, undecided)
+    return Stratum(zero, _lifted(Q, qpoints), None, dimension, undecided, hidden=sep.hidden)
 
 
 def solve_by_strata(
@@ -515,4 +516,4 @@ def renamed(st: Stratum, perm: Permutation) -> Stratum:
             )
             for b in st.boxes
         )
-    return Stratum(zero, points, st.degree, st.dimension, st.undecided, st.separated, boxes)
+    return Stratum(zero, points, st.degree, st.dimension, st.undecided, st.separated, boxes, st.hidden)
