@@ -118,6 +118,7 @@ class SqliteFile:
         self.page_size = page_size
         self._checkpoint_pages: int | None = None  # `CHECKPOINT_BYTES` in the file's pages, once it is known
         self._ready = False
+        self._creating = threading.Lock()  # one thread of this process makes the file at a time (`_create`)
 
     def _open(self) -> sqlite3.Connection:
         conn = sqlite3.connect(self.path, timeout=self.busy_seconds, isolation_level=None)
@@ -130,8 +131,15 @@ class SqliteFile:
         return conn
 
     def _create(self) -> None:
-        with _counted():
-            self._create_now()
+        """Make the file (or check its tables) once: a second thread that found it not ready waits for the first and
+        finds it made. Two threads making a new file at once each thought it new, and the second removed the
+        journal the first had just opened ("database is locked" in a test that submitted a job while the server's
+        own thread made the store)."""
+        with self._creating:
+            if self._ready and self.path.exists():
+                return
+            with _counted():
+                self._create_now()
 
     def _create_now(self) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
