@@ -34,7 +34,7 @@ from typing import cast
 import flint
 
 from groebner.basis import GroebnerBasis, groebner_basis_within, unit_within
-from groebner.saturation import IntTerms, saturate_by_variable
+from groebner.saturation import IntTerms, saturate_through_new_variable
 from groebner.system import Polynomial, System, flint_context, integer_primitive
 
 
@@ -158,12 +158,10 @@ def _leading_coefficient(g: flint.fmpz_mpoly, order: list[int], k: int) -> IntTe
 
 
 def saturated_by(system: System, h: IntTerms) -> System:
-    """I : h^oo in k[X]: (I + (w - h)) : w^oo by Bayer's method (groebner.saturation.saturate_by_variable), then w
+    """I : h^oo in k[X]: (I + (w - h)) : w^oo by Bayer's method (groebner.saturation.saturate_through_new_variable), then w
     replaced by h, which maps it onto I : h^oo (w - h lies in it, and k[X, w] / (w - h) = k[X] sends w to h)."""
     n = system.nvars
-    lifted = [{m + (0,): c for m, c in integer_primitive(f).items()} for f in system.equations]
-    lifted.append({**{m + (0,): -c for m, c in h.items()}, (0,) * n + (1,): 1})
-    K = saturate_by_variable(lifted, n + 1, n)
+    K = saturate_through_new_variable([dict(integer_primitive(f)) for f in system.equations], n, h)
     big = flint_context(tuple(f"_x{i}" for i in range(n + 1)))
     small = flint_context(tuple(f"_x{i}" for i in range(n)))
     xs = small.gens()

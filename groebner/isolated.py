@@ -34,7 +34,7 @@ from groebner.basis import GroebnerBasis, groebner_basis
 from groebner.equidimensional import NotPure, Split, pure_part, split_top
 from groebner.evaluate import ball_value
 from groebner.exact import ExactPoint, NotZeroDimensional, solve_zero_dimensional
-from groebner.saturation import IntTerms, saturate_by_variable, saturation
+from groebner.saturation import IntTerms, saturate_through_new_variable, saturation, with_new_variable
 from groebner.system import Polynomial, System, integer_primitive, restricted
 
 MAX_PIECES = 64
@@ -168,9 +168,8 @@ def members(J0: System, points: Sequence[ExactPoint], P: System, rng: random.Ran
     g = {m: c for m, c in combo.items() if c}
     if not g:
         return [False] * len(points)
-    w_minus_g = {**{m + (0,): -c for m, c in g.items()}, (0,) * n + (1,): 1}
-    lifted = [{m + (0,): c for m, c in _int_terms(f).items()} for f in P.equations] + [w_minus_g]
-    K = saturate_by_variable(lifted, n + 1, n)
+    w_minus_g = with_new_variable(g, n)
+    K = saturate_through_new_variable([_int_terms(f) for f in P.equations], n, g)
     names = J0.variables + ("_w",)
     base = System(names, tuple(Polynomial(tuple((m + (0,), c) for m, c in f.terms)) for f in J0.equations))
     base = base.add(_from_int(w_minus_g))

@@ -63,3 +63,15 @@ def saturation(
     for i in variables:
         out = saturate_by_variable(out, n, i, homogenizer_first)
     return out
+
+
+def with_new_variable(g: IntTerms, n: int) -> IntTerms:
+    """w - g in n + 1 variables, w = x_n: the equation that makes a new variable stand for g."""
+    return {**{m + (0,): -c for m, c in g.items()}, (0,) * n + (1,): 1}
+
+
+def saturate_through_new_variable(polys: Sequence[IntTerms], n: int, g: IntTerms) -> list[IntTerms]:
+    """Generators of (<polys> + (w - g)) : w^oo in n + 1 variables (w = x_n), by Bayer's method: with w replaced by
+    g, the saturation <polys> : g^oo (module docstring)."""
+    lifted = [{m + (0,): c for m, c in f.items()} for f in polys] + [with_new_variable(g, n)]
+    return saturate_by_variable(lifted, n + 1, n)
