@@ -14,7 +14,8 @@ from hypothesis import Phase, example, given, settings
 
 from groebner.basis import groebner_basis
 from groebner.exact import ExactPoint
-from groebner.isolated import closure, located, members, pieces, saturate_by_variable, separate
+from groebner.isolated import closure, located, members, pieces, separate
+from groebner.saturation import saturate_by_variable
 from groebner.system import Polynomial, System
 
 x, y, z = sympy.symbols("x y z")
