@@ -76,6 +76,20 @@ def _die_with_parent() -> None:
         pass
 
 
+def child_name(purpose: str) -> str:
+    """The name a child of `purpose` shows in `ps`, `top` and /proc/PID/comm (at most 15 bytes): "orbeq-job"."""
+    return f"orbeq-{purpose}"[:15]
+
+
+def _name_this_process(name: str) -> None:
+    """Set this process's name (PR_SET_NAME, Linux; elsewhere a no-op): an operator, or a test, tells children apart."""
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(15, name.encode("ascii"), 0, 0, 0)  # PR_SET_NAME
+    except (OSError, AttributeError):
+        pass
+
+
 def _mapped_bytes() -> int:
     """This process's virtual size now (VmSize), 0 when unknown."""
     try:
@@ -85,12 +99,15 @@ def _mapped_bytes() -> int:
         return 0
 
 
-def _child(write_fd: int, parent: int, fn: Callable[..., Any], args: tuple, memory_bytes: int | None) -> None:
+def _child(
+    write_fd: int, parent: int, fn: Callable[..., Any], args: tuple, memory_bytes: int | None, purpose: str
+) -> None:
     global _IN_CHILD
     _IN_CHILD = True
     status = 0
     try:
         _die_with_parent()
+        _name_this_process(child_name(purpose))
         if os.getppid() != parent:  # the parent ended before the request above took effect
             os._exit(1)
         try:
@@ -142,7 +159,7 @@ def run_isolated(
 
     `stop` is called about every `check_every` seconds while the child runs; a reason it returns
     kills the child (`StoppedOnRequest`). Past `seconds` the child is killed (`OverTime`). `purpose` names the
-    child in `STARTED`.
+    child in `STARTED` and in the process table (`child_name`).
     """
     read_fd, write_fd = os.pipe()
     parent = os.getpid()
@@ -150,7 +167,7 @@ def run_isolated(
         pid = os.fork()
     if pid == 0:  # pragma: no cover - the child (coverage does not follow forks)
         os.close(read_fd)
-        _child(write_fd, parent, fn, args, memory_bytes)
+        _child(write_fd, parent, fn, args, memory_bytes, purpose)
     STARTED[purpose] += 1
     os.close(write_fd)
     chunks: list[bytes] = []

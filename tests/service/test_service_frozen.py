@@ -21,6 +21,8 @@ import pytest
 from chain_strategies import SPATIAL_THREE
 from servers import poll_job, running_server, server_env
 
+from service.isolation import child_name
+
 BIG = "12345678901234567890123456789012345678901234567890123456"
 
 
@@ -48,18 +50,39 @@ def worst_healthz(url: str, seconds: float) -> float:
     return worst
 
 
-def children(pid: int) -> list[psutil.Process]:
+def children(pid: int, purpose: str) -> list[psutil.Process]:
+    """The live children of the server `pid` computing for `purpose` (each is named for it: `child_name`). The
+    server's calibration solve is a child too, and on a busy machine it can outlast a cancelled job's."""
     try:
-        return [p for p in psutil.Process(pid).children(recursive=True) if p.status() != psutil.STATUS_ZOMBIE]
+        every = psutil.Process(pid).children(recursive=True)
     except psutil.NoSuchProcess:
         return []
+    found = []
+    for p in every:
+        try:
+            if p.status() != psutil.STATUS_ZOMBIE and p.name() == child_name(purpose):
+                found.append(p)
+        except psutil.NoSuchProcess:
+            pass
+    return found
 
 
-def wait_until(condition, timeout: float, what: str) -> None:
+def every_child(pid: int) -> str:
+    """The server's live children by name, for a failure's message."""
+    try:
+        return (
+            ", ".join(f"{p.pid} {p.name()}" for p in psutil.Process(pid).children(recursive=True)) or "none"
+        )
+    except psutil.NoSuchProcess:
+        return "no server"
+
+
+def wait_until(condition, timeout: float, what: str, pid: int | None = None) -> None:
     deadline = time.monotonic() + timeout
     while not condition():
         if time.monotonic() > deadline:
-            raise AssertionError(f"not within {timeout} s: {what}")
+            seen = f" (the server's children: {every_child(pid)})" if pid is not None else ""
+            raise AssertionError(f"not within {timeout} s: {what}{seen}")
         time.sleep(0.1)
 
 
@@ -78,24 +101,31 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
 
         thread = threading.Thread(target=hostile)
         thread.start()
-        wait_until(lambda: children(proc.pid), 10, "the hostile request computing in a child")
+        wait_until(
+            lambda: children(proc.pid, "request"), 10, "the hostile request computing in a child", proc.pid
+        )
         assert worst_healthz(url, 4.0) < 1.0
         thread.join(30)
         assert answer["status"] == 413 and "synchronous limit of 6 s" in answer["body"]["detail"], answer
         assert answer["seconds"] < 10
-        wait_until(lambda: not children(proc.pid), 5, "the killed child reaped")
+        wait_until(lambda: not children(proc.pid, "request"), 5, "the killed child reaped", proc.pid)
 
         with pytest.raises(
             httpx.ReadTimeout
         ):  # a client that gives up: its solve is killed, not left running
             httpx.post(url + PATH, json=HOSTILE, timeout=1.5)
-        wait_until(lambda: not children(proc.pid), 3, "the child of a disconnected client killed")
+        wait_until(
+            lambda: not children(proc.pid, "request"),
+            3,
+            "the child of a disconnected client killed",
+            proc.pid,
+        )
 
         job = httpx.post(url + "/v1/jobs", json={"path": PATH, "request": HOSTILE}, timeout=10).json()
         poll_job(url, job["id"], lambda b: b["state"] == "running", timeout=30)
-        wait_until(lambda: children(proc.pid), 10, "the job computing in a child")
+        wait_until(lambda: children(proc.pid, "job"), 10, "the job computing in a child", proc.pid)
         assert worst_healthz(url, 3.0) < 1.0
-        orphans = children(proc.pid)
+        orphans = children(proc.pid, "job")
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(10)
         wait_until(
@@ -107,11 +137,11 @@ def test_a_hostile_solve_never_freezes_the_server_nor_survives_it(tmp_path):
     with running_server(env, log) as (proc, url):
         assert healthz_seconds(url) < 1.0
         again = poll_job(url, job["id"], lambda b: b["state"] == "running" and b["attempts"] == 2, timeout=60)
-        wait_until(lambda: children(proc.pid), 10, "the job running again in a child")
+        wait_until(lambda: children(proc.pid, "job"), 10, "the job running again in a child", proc.pid)
         assert worst_healthz(url, 3.0) < 1.0
         cancelled = httpx.post(f"{url}/v1/jobs/{again['id']}/cancel", timeout=10).json()
         assert cancelled["state"] == "cancelled"
-        wait_until(lambda: not children(proc.pid), 3, "the cancelled job's child killed")
+        wait_until(lambda: not children(proc.pid, "job"), 3, "the cancelled job's child killed", proc.pid)
         assert healthz_seconds(url) < 1.0
 
 

@@ -22,7 +22,7 @@ from pydantic import BaseModel, ConfigDict
 
 from schemas.exact import Exact
 from service.gate import exact_numbers
-from service.isolation import ChildFailed, OverMemory, OverTime, StoppedOnRequest, run_isolated
+from service.isolation import ChildFailed, OverMemory, OverTime, StoppedOnRequest, child_name, run_isolated
 from service.settings import Settings
 from service.store import Store
 
@@ -76,6 +76,20 @@ def _allocate(megabytes: int) -> int:
 
 def _fail() -> None:
     raise ValueError("x" * 10_000)
+
+
+def _own_name() -> str:
+    with open("/proc/self/comm", encoding="ascii") as f:
+        return f.read().strip()
+
+
+@pytest.mark.skipif(
+    not os.path.exists("/proc/self/comm"), reason="no /proc: children keep their parent's name"
+)
+def test_a_child_is_named_for_its_purpose():
+    assert run_isolated(_own_name, seconds=10, purpose="job") == child_name("job") == "orbeq-job"
+    assert run_isolated(_own_name, seconds=10, purpose="calibration") == "orbeq-calibrati"  # 15 bytes at most
+    assert _own_name() != "orbeq-job"  # the parent keeps its own
 
 
 def test_a_child_answers_or_is_stopped_saying_why():
