@@ -12,7 +12,8 @@ Two pure ASGI middlewares: `BodyLimit` in front of the application (1, 2), `Isol
 3. A POST to a model path is computed in a forked child process (`service.isolation`), unless it is refused at
    once without computing: its model refuses the body (the route's validation answers 422, the endpoint never
    runs) or a two-body estimate is over the budget (the gate answers the route's 413 itself). At most
-   `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After), killed
+   `ORBEQ_SYNC_WORKERS` at once (the next wait up to `ORBEQ_SYNC_WAIT` s, then 429 with Retry-After; a freed slot
+   goes to the waiter of the earliest arrival plus estimate, `service.slots`: cheap requests first), killed
    after `ORBEQ_SYNC_LIMIT` s (413: submit it as a job), when it maps more than `ORBEQ_MEMORY_MB` beyond the
    server (413), or when the client disconnects. A solve still running after `ORBEQ_SYNC_SECONDS` goes on as a job
    within the jobs' limits (`service.jobs.handoff`). Identical concurrent requests share one child and its answer
@@ -32,8 +33,6 @@ import concurrent.futures
 import json
 import logging
 import secrets
-import threading
-import time
 from collections.abc import Awaitable, Callable
 from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
@@ -48,7 +47,7 @@ from service.budget import Budget
 from service.child_request import answer_in_child
 from service.cost import serving
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
-from service.jobs import JOBS_PATH, PostRoutes, is_model_path
+from service.jobs import JOBS_PATH, PostRoutes, answer_version, is_model_path
 from service.jobs.execution import _Supervisor
 from service.jobs.handoff import Flight, Watch, hand_off
 from service.jobs.limits import OverLimit
@@ -56,6 +55,7 @@ from service.media import unsupported_media
 from service.progress import no_computing
 from service.settings import Settings
 from service.shared import Audience, InFlight, request_fingerprint
+from service.slots import Slots
 
 if TYPE_CHECKING:
     from service.cost import Estimate, Speed
@@ -324,6 +324,11 @@ class BodyLimit:
         await self.app(scope, _replaying(body, receive), send)
 
 
+LINGER_SECONDS = 5.0
+"""How long an answer the store will keep stays shared with identical requests after it is given (`service.shared`):
+long enough for the stored-answer middleware to write it, so that none of them starts a second child meanwhile."""
+
+
 class Isolated:
     """Pure ASGI middleware: a POST to a model path is computed in a killable child process; every request is served
     with the application's speed (`serving`) and, in the server process, with nothing computing (`no_computing`)."""
@@ -331,8 +336,17 @@ class Isolated:
     def __init__(self, app: ASGIApp, api: FastAPI, settings: Settings):
         self.app, self.api, self.settings = app, api, settings
         self._route = PostRoutes(api)
-        self._slots = threading.BoundedSemaphore(settings.sync_workers)
-        self._in_flight: InFlight[tuple[int, list, bytes]] = InFlight()
+        self._slots = Slots(settings.sync_workers)
+        linger = LINGER_SECONDS if settings.store_results else 0.0  # the window exists only with a store
+        self._in_flight: InFlight[tuple[int, list, bytes]] = InFlight(linger, self._to_be_stored)
+
+    def _to_be_stored(self, answer: tuple[int, list, bytes]) -> bool:
+        """True for an answer the stored-answer middleware keeps (a 200 within the store's size per answer)."""
+        store = getattr(self.api.state, "store", None)
+        if answer[0] != 200 or store is None:
+            return False
+        limit = store.answer_limit_bytes
+        return limit is None or len(answer[2]) <= limit
 
     @property
     def _speed(self) -> Speed | None:
@@ -375,15 +389,6 @@ class Isolated:
             *await self._isolated(route, target, body, content_type, receive, screen.estimate, not query),
         )
 
-    async def _take_slot(self, wait: float) -> bool:
-        """A computing slot within `wait` seconds; waiting holds no thread (threads answer /healthz)."""
-        deadline = time.monotonic() + wait
-        while not self._slots.acquire(blocking=False):
-            if time.monotonic() >= deadline:
-                return False
-            await asyncio.sleep(0.05)
-        return True
-
     async def _isolated(
         self,
         route,
@@ -395,7 +400,7 @@ class Isolated:
         may_hand_off: bool = True,
     ) -> tuple[int, list, bytes]:
         """The answer of a model request computed in a child; identical concurrent ones share it (`service.shared`)."""
-        key = request_fingerprint(path, content_type, body)
+        key = request_fingerprint(path, content_type, body, answer_version(self.api))
 
         def compute(audience: Audience) -> Awaitable[tuple[int, list, bytes]]:
             return self._computed(route, path, body, content_type, audience, estimate, may_hand_off)
@@ -414,7 +419,7 @@ class Isolated:
     ) -> tuple[int, list, bytes]:
         """A slot, a child, and its answer (or the job it became); stopped once every waiting client has gone."""
         wait = self.settings.sync_wait_seconds
-        if not await self._take_slot(wait):
+        if not await self._slots.acquire(estimate.seconds if estimate is not None else None, wait):
             return json_response(
                 429,
                 {
