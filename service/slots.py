@@ -32,6 +32,7 @@ import heapq
 import itertools
 import threading
 import time
+from collections.abc import Callable
 
 UNKNOWN_SECONDS = 1.0
 """The estimate of a request on a path without one (a rigid body, a precession chart): a second."""
@@ -41,8 +42,8 @@ class Slots:
     """`count` slots; `acquire` waits for one in the order of expected start (module docstring). Thread-safe: a
     waiter is woken on its own event loop (a test client may run each request on a loop of its own)."""
 
-    def __init__(self, count: int):
-        self._free = count
+    def __init__(self, count: int, clock: Callable[[], float] = time.monotonic):
+        self._free, self._clock = count, clock
         self._waiting: list[tuple[float, int, asyncio.Future[None]]] = []
         self._order = itertools.count()
         self._lock = threading.Lock()
@@ -64,7 +65,7 @@ class Slots:
             if self._free > 0 and not self._pending():
                 self._free -= 1
                 return True
-            heapq.heappush(self._waiting, (time.monotonic() + seconds, next(self._order), future))
+            heapq.heappush(self._waiting, (self._clock() + seconds, next(self._order), future))
         try:
             await asyncio.wait_for(asyncio.shield(future), wait)
         except TimeoutError:

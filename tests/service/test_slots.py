@@ -20,9 +20,20 @@ def test_the_module_example():
     assert result.attempted and not result.failed
 
 
+class Clock:
+    """A clock the test moves: arrivals at exactly the times it says, whatever the machine's load."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
 async def _served_order(estimates: list[float | None], gap: float) -> list[int]:
     """Waiters arriving `gap` s apart with `estimates` behind one busy slot; the order the slot serves them in."""
-    slots, served = Slots(1), []
+    clock = Clock()
+    slots, served = Slots(1, clock), []
     assert await slots.acquire(None, wait=1)
 
     async def waiter(k: int, estimate: float | None) -> None:
@@ -32,8 +43,9 @@ async def _served_order(estimates: list[float | None], gap: float) -> list[int]:
 
     tasks = []
     for k, estimate in enumerate(estimates):
+        clock.now = k * gap
         tasks.append(asyncio.create_task(waiter(k, estimate)))
-        await asyncio.sleep(gap)
+        await asyncio.sleep(0)  # the waiter arrives now
     assert slots.waiting == len(estimates)
     slots.release()
     await asyncio.gather(*tasks)
@@ -44,20 +56,17 @@ async def _served_order(estimates: list[float | None], gap: float) -> list[int]:
 @hsettings(max_examples=30, deadline=None)
 @given(st.lists(st.one_of(st.none(), st.floats(0, 30)), min_size=1, max_size=8))
 def test_waiters_are_served_by_arrival_plus_estimate(estimates):
-    gap = 0.002
+    gap = 0.25
     served = asyncio.run(_served_order(estimates, gap))
-    assert sorted(served) == list(range(len(estimates)))  # every waiter served once
-    keys = [k * gap + (UNKNOWN_SECONDS if e is None else e) for k, e in enumerate(estimates)]
-    for first, then in zip(served, served[1:]):
-        # arrivals are at least `gap` apart (the loop may make them later, never earlier): a waiter served before
-        # another has a key at most the other's plus the lateness the loop can add
-        assert keys[first] <= keys[then] + 0.5, (served, keys)
+    keys = [(k * gap + (UNKNOWN_SECONDS if e is None else e), k) for k, e in enumerate(estimates)]
+    assert served == [k for _, k in sorted(keys)]  # every waiter once, by arrival + estimate, ties by arrival
 
 
 def test_a_long_request_is_passed_over_only_by_those_arriving_within_its_estimate():
     # "slow" (5 s) arrived 0.3 s before "cheap" (0.1 s): cheap first; "old" (1 s) arrived long before both
     async def run() -> list[str]:
-        slots, served = Slots(1), []
+        clock = Clock()
+        slots, served = Slots(1, clock), []
         assert await slots.acquire(None, wait=1)
 
         async def waiter(name: str, estimate: float) -> None:
@@ -66,11 +75,13 @@ def test_a_long_request_is_passed_over_only_by_those_arriving_within_its_estimat
             slots.release()
 
         old = asyncio.create_task(waiter("old", 1.0))
-        await asyncio.sleep(1.2)
+        await asyncio.sleep(0)
+        clock.now = 1.2
         slow = asyncio.create_task(waiter("slow", 5.0))
-        await asyncio.sleep(0.3)
+        await asyncio.sleep(0)
+        clock.now = 1.5
         cheap = asyncio.create_task(waiter("cheap", 0.1))
-        await asyncio.sleep(0.01)
+        await asyncio.sleep(0)
         slots.release()
         await asyncio.gather(old, slow, cheap)
         return served
@@ -114,19 +125,19 @@ def test_waiters_on_other_event_loops_are_woken_on_their_own():
     slots, got = Slots(1), []
     assert asyncio.run(slots.acquire(None, wait=1))
 
-    def waiter() -> None:
-        got.append(asyncio.run(slots.acquire(None, wait=10)))
+    def waiter() -> None:  # waits long: a test run beside busy threads may stall this process for seconds
+        got.append(asyncio.run(slots.acquire(None, wait=300)))
 
     threads = [threading.Thread(target=waiter) for _ in range(3)]
     for t in threads:
         t.start()
-    for _ in range(3):
-        deadline = asyncio.run(_until(lambda: slots.waiting + len(got) == 3, 5))
-        assert deadline
+    for served in range(3):
+        assert asyncio.run(_until(lambda: slots.waiting + len(got) == 3, 120))
+        assert len(got) == served  # nobody is woken without a release
         slots.release()
-        asyncio.run(_until(lambda n=len(got): len(got) > n, 5))
+        assert asyncio.run(_until(lambda n=served: len(got) > n, 120))
     for t in threads:
-        t.join(10)
+        t.join(120)
     assert got == [True, True, True]
 
 
