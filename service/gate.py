@@ -48,7 +48,6 @@ from service.child_request import answer_in_child
 from service.cost import serving
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, in_child, run_isolated
 from service.jobs import JOBS_PATH, PostRoutes, answer_version, is_model_path
-from service.jobs.execution import _Supervisor
 from service.jobs.handoff import Flight, Watch, hand_off
 from service.jobs.limits import OverLimit
 from service.media import unsupported_media
@@ -504,7 +503,7 @@ def naming_child(
 def goes_on_as_job(flight: Flight) -> bool:
     """True when `hand_off` made the flight's child the run of its job (watched by that job's supervisor); False
     when the flight was stopped (the request's job is another run, or waits queued)."""
-    return isinstance(flight.watch.job, _Supervisor)
+    return flight.adopted
 
 
 def accepted(job, waited: float) -> tuple[int, list, bytes]:

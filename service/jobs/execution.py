@@ -62,7 +62,7 @@ def _leave_thread_pool() -> None:
         pass
 
 
-class _Supervisor:
+class JobSupervisor:
     """`stop` of a job's child: the reason to kill it (cancelled, superseded, gone), and a heartbeat meanwhile."""
 
     def __init__(
@@ -161,7 +161,7 @@ def execute_job(
                 (app, db_path, job_id, job.run, seconds, job.path, job.request, scheduler),
                 seconds=seconds,
                 memory_bytes=memory_bytes,
-                stop=_Supervisor(store, job_id, job.run),
+                stop=JobSupervisor(store, job_id, job.run),
                 purpose="job",
             )
             if kind == "stopped":

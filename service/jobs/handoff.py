@@ -29,7 +29,7 @@ from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
 from service.isolation import OverMemory, OverTime, Stopped, StoppedOnRequest, run_isolated
-from service.jobs.execution import _Supervisor
+from service.jobs.execution import JobSupervisor
 from service.jobs.identity import answer_key, answer_version, canonical_request, request_key
 from service.jobs.in_process import Answer
 from service.jobs.limits import OverLimit, check_estimate
@@ -70,6 +70,7 @@ class Flight:
         self, fn: Callable[..., Any], args: tuple, *, seconds: float, memory_bytes: int | None, watch: Watch
     ):
         self.watch = watch
+        self.adopted = False  # made the run of its request's job by `hand_off` (its child goes on as that job)
         self.future: concurrent.futures.Future = concurrent.futures.Future()
         self.started = time.monotonic()
         self.seconds: float | None = None
@@ -151,7 +152,8 @@ def hand_off(
     if run is None:  # the request's job is another run: done, running or waiting for a place
         flight.stop(f"the request's job {job.id} ({job.state}) computes it")
         return job
-    flight.watch.job = _Supervisor(store, job.id, run)
+    flight.watch.job = JobSupervisor(store, job.id, run)
+    flight.adopted = True
     finished = _Finisher(app, job.id, run, path, stored, settings.job_seconds)
     flight.future.add_done_callback(lambda future: finished(future, flight))
     log.info("POST %s ran past the budget: handed over to job %s", path, job.id)
