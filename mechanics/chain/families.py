@@ -29,6 +29,7 @@ from mechanics.chain.stability import (
 from mechanics.core.derivation.linearization import coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
 from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
+from mechanics.core.verdicts.inertia import HessianEvidence
 from mechanics.core.verdicts.scope import Scope
 from mechanics.core.verdicts.stability import StabilityVerdict, judge
 
@@ -71,10 +72,27 @@ def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> Stabili
     H = chain_hessian(model, balls, spatial)
     cyclic = cyclic_indices(model)
     names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
+    if len(cyclic) == len(names):
+        return nothing_normal(tuple(f"{n} (cyclic, Routh-reduced)" for n in names))
     reduced = routh_reduce(chain_pencil_certified(model, balls, H, spatial), cyclic)
     v = judge(reduced.K, reduced, names=[n for j, n in enumerate(names) if j not in set(cyclic)])
     removed = tuple(f"{names[j]} (cyclic, Routh-reduced)" for j in cyclic)
     return replace(v, removed=removed, out_of_reach=(ROUTH_NOTE,))
+
+
+NOTHING_NORMAL = (
+    "energy on the normal space, which is empty: every coordinate is cyclic (each body turns freely about its "
+    "hinges), so the family is every configuration and no perturbation leaves it"
+)
+
+
+def nothing_normal(removed: tuple[str, ...]) -> StabilityVerdict:
+    """The verdict of a family that fills the configuration space (no coordinate left after Routh's reduction): the
+    reduced energy on a space of dimension 0 is positive definite, vacuously; stable relative to the family."""
+    empty = HessianEvidence(
+        eigenvalues=(), negative=0, zero=0, positive=0, method="none: no coordinate is left"
+    )
+    return StabilityVerdict("stable", NOTHING_NORMAL, empty, removed=removed, out_of_reach=(ROUTH_NOTE,))
 
 
 def chain_family_judgements(answer: ChainEquilibria) -> list[FamilyJudgement]:
