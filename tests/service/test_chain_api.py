@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import collections
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
+from hypothesis import HealthCheck, given
+from hypothesis import settings as hsettings
+from hypothesis import strategies as st
 
 from schemas.chain import WORKED_EXAMPLE
 from service.app import create_app
@@ -170,3 +174,59 @@ def test_two_body_preset_is_the_two_body_endpoint(client):
         for e in theirs["equilibria"]
     }
     assert mine == seed
+
+
+@st.composite
+def planar_even_in_y(draw, n: int = 4) -> dict:
+    """A planar chain of `n` in general position whose data are even in y (distinct moments, a product of inertia in
+    x-z, hinge points off the axes in the x-z plane): judged in space."""
+    nonzero = st.builds(
+        lambda p, q, sign: str(sign * Fraction(p, q)),
+        st.integers(1, 9),
+        st.integers(1, 5),
+        st.sampled_from([-1, 1]),
+    )
+    bodies = []
+    for i in range(n):
+        diagonal = [str(d) for d in draw(st.lists(st.integers(40, 60), min_size=3, max_size=3, unique=True))]
+        xz = draw(nonzero)
+        J = [[diagonal[0], "0", xz], ["0", diagonal[1], "0"], [xz, "0", diagonal[2]]]
+        body: dict = {"mass": str(draw(st.integers(1, 20))), "inertia_tensor": J}
+        for end in ("prev", "next") if 0 < i < n - 1 else (("next",) if i == 0 else ("prev",)):
+            body[end] = [draw(nonzero), "0", draw(nonzero)]
+        bodies.append(body)
+    return {"bodies": bodies, "planar": True}
+
+
+@hsettings(max_examples=3, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(planar_even_in_y())
+def test_a_planar_chain_of_four_judged_in_space_is_answered_at_once(client, body):
+    """Under the default budget (10 s): until session 17 the cost model said 20 s for it (measured before the verdicts
+    were made faster) and it was refused, 413, though answered in 1-3 s."""
+    from service.cost import request_estimate
+
+    estimate = request_estimate(PATH, body)
+    assert estimate is not None and estimate.seconds < Settings.from_env({}).sync_budget_seconds, estimate
+    r = client.post(PATH, json=body)
+    assert r.status_code == 200, (r.text[:500], body)
+    answer = r.json()
+    assert answer["complete"] and answer["equilibria"], answer.get("notes")
+    assert all(e["stability"]["scope"]["motion"] == "spatial" for e in answer["equilibria"])
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_spherical_bodies_hinged_at_their_centres_are_answered(client, n):
+    """Every body turns freely in the plane: one family fills the configuration space, and Routh's reduction leaves
+    no coordinate to judge. Before session 17 the family verdict divided by that empty block: 500."""
+    sphere = [["40", "0", "0"], ["0", "40", "0"], ["0", "0", "40"]]
+    bodies = [{"mass": str(k + 1), "inertia_tensor": sphere} for k in range(n)]
+    for k in range(n - 1):
+        bodies[k]["next"], bodies[k + 1]["prev"] = ["0", "0", "0"], ["0", "0", "0"]
+    r = client.post(PATH, json={"bodies": bodies, "planar": True})
+    assert r.status_code == 200, r.text[:500]
+    answer = r.json()
+    assert not answer["equilibria"] and answer["families"] and not answer["complete"]
+    for family in answer["families"]:
+        assert family["dimension"] == n and family["stability"]["verdict"] == "stable"
+        assert family["stability"]["scope"]["coordinates"] == []
+        assert "normal space, which is empty" in family["stability"]["rule"]
