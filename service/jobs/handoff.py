@@ -70,7 +70,8 @@ class Flight:
         self, fn: Callable[..., Any], args: tuple, *, seconds: float, memory_bytes: int | None, watch: Watch
     ):
         self.watch = watch
-        self.adopted = False  # made the run of its request's job by `hand_off` (its child goes on as that job)
+        # made the run of its request's job by `hand_off`: its child goes on as that job
+        self.adopted = False
         self.future: concurrent.futures.Future = concurrent.futures.Future()
         self.started = time.monotonic()
         self.seconds: float | None = None
