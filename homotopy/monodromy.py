@@ -260,6 +260,8 @@ def fill_up(
     while not stopped:
         if len(found.points) >= bound:
             stopped = f"all {bound} certified"
+        elif not found.points:
+            stopped = "no certified solution at the target to start a loop from"
         elif 0 < caps.quiet_loops <= len(added) and max(added[-caps.quiet_loops :]) <= 0:
             stopped = f"stopped after {caps.quiet_loops} loops in a row added nothing"
         elif len(added) >= caps.loops:
