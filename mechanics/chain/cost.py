@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mechanics.chain.model import ChainModel
+from mechanics.chain.model import ChainModel, turns_off_its_axes
 
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 5.0}
 """The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space;
@@ -82,6 +82,15 @@ def chain_cost(model: ChainModel) -> ChainCost:
         return ChainCost(
             PLANAR_AXES_SECONDS.get(n, OUT_OF_REACH_SECONDS),
             f"a planar chain of {n} bodies with seed 000's geometry ({2 * n} unknowns)",
+        )
+    if engine == "none" and (free := turns_off_its_axes(model)):
+        which = ", ".join(f"body {i + 1}" for i in free)
+        return ChainCost(
+            OUT_OF_REACH_SECONDS,
+            f"a chain of {n} bodies in space where {which} turns freely about an axis that is not one of its frame's, "
+            "or about several: its families of equilibria are not described. Where one axis is free, give that "
+            "body's frame with it as x (a sphere: x through its hinge point; hinged at its centre, a sphere turns "
+            "about every axis)",
         )
     if engine == "none":
         return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies in space ({6 * n} unknowns)")

@@ -8,13 +8,14 @@
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | spatial chains of other sizes | 'none': no engine answers in reach |
+| a spatial body that turns freely about an axis other than one of its frame's, or about several | 'none' |
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-from mechanics.chain.model import ChainModel, free_axes
+from mechanics.chain.model import ChainModel, free_axes, turns_off_its_axes
 from mechanics.chain.starts import has_start
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "none"]
@@ -50,7 +51,11 @@ def engine_for(model: ChainModel) -> Engine:
         return "strata"
     if model.n == 1 and not model.planar and on_principal_axes(model):
         return "rigid"
-    if model.n == 1 or any(k is not None for k in free_axes(model)):
+    if model.n == 1:
+        return "basis"
+    if turns_off_its_axes(model):
+        return "none"
+    if any(k is not None for k in free_axes(model)):
         return "basis"
     if model.planar and on_x_axes(model):
         return "basis"

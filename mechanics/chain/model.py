@@ -394,6 +394,33 @@ def free_axes(model: ChainModel) -> tuple[int | None, ...]:
     return tuple(out)
 
 
+def free_turn_dimensions(model: ChainModel) -> tuple[int, ...]:
+    """Per body of a spatial chain, the dimension of the axes u (in its frame) it turns freely about: the u with
+    u_x tau_x + u_y tau_y + u_z tau_z identically zero, tau_k its torque polynomials (`free_axes` takes only the
+    frame's own axes, alone). A sphere hinged off its centre turns freely about the line through the hinge: 1, and
+    about a frame axis only when the hinge lies on one."""
+    import sympy
+
+    torques = torque_polynomials(model)
+    out = []
+    for i in range(model.n):
+        rows = [dict(torques[3 * i + k].terms) for k in range(3)]
+        monomials = sorted(set().union(*rows))
+        matrix = sympy.Matrix([[sympy.Rational(row.get(m, 0)) for m in monomials] for row in rows])
+        out.append(3 - (matrix.rank() if monomials else 0))
+    return tuple(out)
+
+
+def turns_off_its_axes(model: ChainModel) -> tuple[int, ...]:
+    """The bodies of a spatial chain that turn freely otherwise than about one axis of their frame (`free_axes`):
+    about another axis, or about more than one. Their families are not described (no gauge slice fits them)."""
+    if model.planar:
+        return ()
+    axes = free_axes(model)
+    dimensions = free_turn_dimensions(model)
+    return tuple(i for i, d in enumerate(dimensions) if d > 1 or (d == 1 and axes[i] is None))
+
+
 SLICE_COLUMN = {0: 2, 1: 0, 2: 1}
 """Body axis k free: the gauge slice sets R[Y][SLICE_COLUMN[k]] = 0 (k = x: x23 = 0, as for seed 001's B = C)."""
 

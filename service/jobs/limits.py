@@ -34,17 +34,22 @@ class OverLimit(Exception):
 def check_estimate(estimate: Estimate | None, settings: Settings) -> None:
     """`OverLimit` (413) when the estimate passes the job time limit, or is infinite (no engine reaches it)."""
     if estimate is not None and math.isinf(estimate.seconds):
-        raise OverLimit(
-            413,
-            f"{estimate.what} is out of reach of every engine (no measured solve of this size has finished): "
-            f"it is not run, as a job either",
-        )
+        raise out_of_reach(estimate)
     if estimate is not None and estimate.seconds > settings.job_seconds:
         raise OverLimit(
             413,
             f"{estimate.what} would take about {estimate.seconds:.3g} s, more than the job time limit of "
             f"{settings.job_seconds:g} s (ORBEQ_JOB_SECONDS): split it into smaller requests",
         )
+
+
+def out_of_reach(estimate: Estimate) -> OverLimit:
+    """The 413 of a request no engine reaches (an infinite estimate), synchronous or as a job: no job is suggested."""
+    return OverLimit(
+        413,
+        f"{estimate.what} is out of reach of every engine (no measured solve of such a chain has finished): "
+        f"it is not run, as a job either",
+    )
 
 
 def queue_full(settings: Settings) -> OverLimit:

@@ -26,9 +26,10 @@ from schemas.chain import (
 )
 from schemas.common import ShapeOut
 from service import presenters as P
-from service.budget import Budget, UseAJob
+from service.budget import Budget
 from service.cost import chain_request_estimate
 from service.inputs import chain_model
+from service.jobs.limits import out_of_reach
 from service.progress import current_progress
 
 Request = ChainRequest
@@ -143,11 +144,7 @@ def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
     model = chain_model(req)
     estimate = chain_request_estimate(req)
     if math.isinf(estimate.seconds) and not budget.unlimited:
-        raise UseAJob(
-            f"{estimate.what} is out of reach of a synchronous answer (no measured solve of this size has finished)",
-            None,
-            budget.seconds,
-        )
+        raise out_of_reach(estimate)  # 413 without a job to submit: a job would be refused the same way
     budget.require(estimate.seconds, estimate.what)
     start = time.perf_counter()
     result = solve_chain(model, progress=current_progress())

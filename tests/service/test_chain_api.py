@@ -230,3 +230,21 @@ def test_spherical_bodies_hinged_at_their_centres_are_answered(client, n):
         assert family["dimension"] == n and family["stability"]["verdict"] == "stable"
         assert family["stability"]["scope"]["coordinates"] == []
         assert "normal space, which is empty" in family["stability"]["rule"]
+
+
+def test_a_sphere_turning_about_an_axis_off_its_frame_is_refused_saying_how(client):
+    """A sphere hinged at (-3, -4, 0) of its frame turns freely about that line: its families are not described, so
+    413 without a job to submit (a job is refused the same way); hinged at (-5, 0, 0), the same satellite in a frame
+    with the free axis as x, it is answered: seed 001's geometry, families listed. Until session 17: 500."""
+    sphere = {"mass": "1", "inertia_tensor": [["41", "0", "0"], ["0", "41", "0"], ["0", "0", "41"]]}
+    box = {"mass": "10", "inertia": {"A": "30", "B": "40", "C": "50"}, "next": ["1", "0", "0"]}
+    off = {"bodies": [box, {**sphere, "prev": ["-3", "-4", "0"]}], "planar": False}
+    r = client.post(PATH, json=off)
+    assert r.status_code == 413, r.text[:300]
+    assert "body 2 turns freely about an axis that is not one of its frame's" in r.json()["detail"]
+    assert "use" not in r.json() and "not run, as a job either" in r.json()["detail"]
+    job = client.post("/v1/jobs", json={"path": PATH, "request": off})
+    assert job.status_code == 413 and "body 2 turns freely" in job.json()["detail"]
+    on_x = client.post(PATH, json={"bodies": [box, {**sphere, "prev": ["-5", "0", "0"]}], "planar": False})
+    assert on_x.status_code == 200, on_x.text[:300]
+    assert on_x.json()["families"] and not on_x.json()["complete"]
