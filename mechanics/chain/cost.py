@@ -6,7 +6,7 @@ Measured on the 2-core build machine under other work (load average 2-3), warm p
 |---|---|---|---|---|
 | one body | whole ideal | 6 | 24 | 0.05 s |
 | planar, N = 2 / 3 / 4, seed 000 geometry | whole ideal | 4 / 6 / 8 | 16 / 64 / 256 | 0.1 / 0.3-0.5 / 1-5 s |
-| planar, N = 4 / 5 / 6, general position | total degree | 8 / 10 / 12 | 4^N, proven | 0.25 / 1.2 / 8 s |
+| planar, N = 4 / 5 / 6, general position | total degree | 8 / 10 / 12 | 4^N, proven | 0.8-1.1 / 2-5 / 9-19 s |
 | the same, data even in y, judged in space | total degree | 8 / 10 / 12 | 4^N, proven | 1-3 / 3-7 / 13-25 s |
 | two bodies, seed 001 geometry (axes relabelled or not) | two-body strata | 12 | 960 | 0.1-1 s |
 | two bodies, general position | parameter homotopy | 12 | 960 of N = 960 | 1-2.5 s |
@@ -33,8 +33,10 @@ and 3.0 s at 160 real; N = 5, 3.3-7.0 s (seeds 1-8, 176-412 real); N = 6, 12.6 a
 real). The real count is not known before the solve; the figure is for the many, and a request that runs past the
 budget goes on as a job (the hand-off). Until session 17 these were 3, 20, 60 and 300 s, measured before the
 verdicts were made 3-5x faster (session 15): a planar chain of 4 or 5 was refused (413) though answered in seconds."""
-HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 0.6, 5: 2.5, 6: 12.0}
-"""The homotopy engine, planar chains in general position: 4^N paths, tracked and certified, and the verdicts."""
+HOMOTOPY_PLANAR_SECONDS = {1: 0.1, 2: 0.2, 3: 0.3, 4: 1.0, 5: 4.0, 6: 15.0}
+"""The homotopy engine, planar chains in general position judged in the plane (data not even in y): 4^N paths,
+tracked and certified, and the verdicts; the whole answer over HTTP as below, bench/load.py's designs with a J_xy of
+1/3 in body 1: N = 4, 0.77-1.1 s; N = 5, 2.0-4.9 s; N = 6, 8.5-19 s (2 designs each, 88-756 real)."""
 HOMOTOPY_SPATIAL_SECONDS = {2: 5.0, 3: 1500.0}
 """The homotopy engine from the kept generic start, with the verdicts: two bodies 960 solutions (240 paths), about 1
 s, and 3-5 s where monodromy loops at the target fill up lost paths (one or two loops); three bodies 38 912 (9 728
