@@ -340,12 +340,9 @@ class Isolated:
         self._in_flight: InFlight[tuple[int, list, bytes]] = InFlight(linger, self._to_be_stored)
 
     def _to_be_stored(self, answer: tuple[int, list, bytes]) -> bool:
-        """True for an answer the stored-answer middleware keeps (a 200 within the store's size per answer)."""
+        """True for an answer the stored-answer middleware keeps (a 200 the store keeps: `Store.keeps`)."""
         store = getattr(self.api.state, "store", None)
-        if answer[0] != 200 or store is None:
-            return False
-        limit = store.answer_limit_bytes
-        return limit is None or len(answer[2]) <= limit
+        return answer[0] == 200 and store is not None and store.keeps(len(answer[2]))
 
     @property
     def _speed(self) -> Speed | None:

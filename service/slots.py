@@ -60,11 +60,11 @@ class Slots:
     async def acquire(self, estimate: float | None, wait: float) -> bool:
         """A slot within `wait` seconds (True), else False; `estimate` (seconds, None: unknown) orders the waiters."""
         seconds = UNKNOWN_SECONDS if estimate is None else max(0.0, estimate)
-        future: asyncio.Future[None] = asyncio.get_running_loop().create_future()
         with self._lock:
             if self._free > 0 and not self._pending():
                 self._free -= 1
                 return True
+            future: asyncio.Future[None] = asyncio.get_running_loop().create_future()
             heapq.heappush(self._waiting, (self._clock() + seconds, next(self._order), future))
         try:
             await asyncio.wait_for(asyncio.shield(future), wait)

@@ -594,11 +594,15 @@ class Store:
 
     # --- stored answers -----------------------------------------------------------------
 
+    def keeps(self, size: int) -> bool:
+        """True when an answer of `size` bytes is small enough to keep (within `answer_limit_bytes` and the cap)."""
+        limit = self.answer_limit_bytes
+        return (limit is None or size <= limit) and not self._over_cap(size)
+
     def save_answer(self, key: str, path: str, media_type: str, body: bytes) -> bool:
         """Keep a 200 answer for `key` (the first one stays: answers to one key are the same); False when it is too
         large to keep (over `answer_limit_bytes` or the cap). Room is made by pruning the oldest (`prune`)."""
-        limit = self.answer_limit_bytes
-        if (limit is not None and len(body) > limit) or self._over_cap(len(body)):
+        if not self.keeps(len(body)):
             return False
         with self._db() as db:
             db.execute("BEGIN IMMEDIATE")

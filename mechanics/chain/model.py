@@ -29,7 +29,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
-from functools import cache
+from functools import cache, lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -347,8 +347,10 @@ def _unit(n: int, planar: bool) -> list[list[Polynomial]]:
     return out
 
 
-def torque_polynomials(model: ChainModel) -> list[Polynomial]:
-    """The torque equations of the chain with its exact Q (one per body and axis)."""
+@lru_cache(maxsize=64)
+def torque_polynomials(model: ChainModel) -> tuple[Polynomial, ...]:
+    """The torque equations of the chain with its exact Q (one per body and axis); kept for the last models, as
+    the engine's routing, the cost, the gauge slice and the verdicts' spins all read them."""
     Q = q_matrix(model)
     out = []
     for eq in torque_template(model.n, model.planar):
@@ -358,7 +360,7 @@ def torque_polynomials(model: ChainModel) -> list[Polynomial]:
             if c:
                 terms[mono] = terms.get(mono, Fraction(0)) + c
         out.append(Polynomial.from_terms(terms))
-    return out
+    return tuple(out)
 
 
 def symmetry_axis(body: ChainBody) -> int | None:
@@ -438,7 +440,7 @@ def chain_system(model: ChainModel, gauge: bool = False) -> System:
     circle of equilibria meets the slice (twice, a turn by pi apart), or lies in it when row 2 is along e_k.
     """
     check_model(model)
-    torques = torque_polynomials(model)
+    torques = list(torque_polynomials(model))  # the gauge replaces some: a copy of the kept tuple
     per = 1 if model.planar else 3
     nv = len(variables(model.n, model.planar))
     if gauge:
