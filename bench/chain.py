@@ -6,10 +6,13 @@
     python bench/chain.py --case spatial --bodies 2 --seeds 1 --engine modp --primes 1000000007,998244353
     python bench/chain.py --case spatial --bodies 2 --seeds 1,2 --engine both    # ours (median of --runs) vs msolve
     python bench/chain.py --case spatial --bodies 2 --seeds 1-10 --fill-up off   # ours without the loops at the target
+    python bench/chain.py --case spatial-free --bodies 2 --seeds 1-6 --engine both  # a boom on a bus, vs msolve
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
-`spatial-axes` (seed 001's geometry). Descriptions are drawn from a seeded generator, printed with the figures.
+`spatial-axes` (seed 001's geometry), `spatial-free` (general position but for one body, symmetric about a frame axis
+with its hinge points on it: it turns freely, and every system here is the chain's gauge slice, every real solution
+the member of a family). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -63,12 +66,30 @@ def _axis(r: random.Random):
     return (F(r.choice([-1, 1]) * r.randint(1, 9), r.randint(1, 5)), F(0), F(0))
 
 
+def _symmetric(r: random.Random, k: int):
+    """A body symmetric about its axis k: moment a about it, b about every axis normal to it (a <= 2 b)."""
+    b = r.randint(10, 60)
+    a = F(r.randint(1, 2 * b * 4), 4)
+    return principal(*(a if i == k else F(b) for i in range(3)))
+
+
+def _on(r: random.Random, k: int):
+    return tuple(
+        F(r.choice([-1, 1]) * r.randint(1, 9), r.randint(1, 5)) if i == k else F(0) for i in range(3)
+    )
+
+
 def random_chain(case: str, n: int, seed: int) -> ChainModel:
     r = random.Random(seed)
     on_axes = case.endswith("-axes")
+    free = (r.randrange(n), r.randrange(3)) if case == "spatial-free" else None
     bodies = []
     for i in range(n):
-        if on_axes:
+        if free is not None and i == free[0]:
+            k = free[1]
+            J = _symmetric(r, k)
+            prev, nxt = (_on(r, k) if i else None), (_on(r, k) if i < n - 1 else None)
+        elif on_axes:
             J = principal(*(r.randint(10, 60) for _ in range(3)))
             prev, nxt = (_axis(r) if i else None), (_axis(r) if i < n - 1 else None)
         else:
@@ -76,6 +97,11 @@ def random_chain(case: str, n: int, seed: int) -> ChainModel:
             prev, nxt = (_vector(r) if i else None), (_vector(r) if i < n - 1 else None)
         bodies.append(ChainBody(F(r.randint(1, 20)), J, prev, nxt))
     return ChainModel(tuple(bodies), planar=case.startswith("planar"))
+
+
+def members(res) -> tuple:
+    """The real solutions the answer lists: its isolated equilibria, or, on a gauge slice, its families' members."""
+    return res.equilibria or res.family_members
 
 
 def run(
@@ -89,7 +115,7 @@ def run(
     primes: tuple[int, ...] = (PRIME,),
 ) -> dict:
     model = random_chain(case, n, seed)
-    system = chain_system(model)
+    system = chain_system(model, gauge=case == "spatial-free")
     out = {
         "case": case,
         "bodies": n,
@@ -103,7 +129,7 @@ def run(
         res = solve_chain(model)
         c = res.completeness
         out.update(
-            real=len(res.equilibria),
+            real=len(members(res)),
             complex=res.complex_count,
             degree=res.degree,
             complete=res.complete,
@@ -150,14 +176,14 @@ def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1)
         times.append(time.perf_counter() - start)
     ours = float(np.median(times))
     boxes, theirs = real_solutions(system, threads=threads, timeout=timeout)
-    points = np.array([e.point.values for e in res.equilibria]).reshape(-1, system.nvars)
+    points = np.array([e.point.values for e in members(res)]).reshape(-1, system.nvars)
     matched = sum(
         int(np.sum(np.max(np.abs(points - [(lo + hi) / 2 for lo, hi in box]), axis=1) < 1e-6) == 1)
         for box in boxes
     )
     c = res.completeness
     return dict(
-        real=len(res.equilibria),
+        real=len(members(res)),
         msolve_real=len(boxes),
         msolve_roots_matched=matched,
         complex=res.complex_count,
@@ -192,7 +218,11 @@ def seeds_of(text: str) -> list[int]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--case", default="planar", choices=["planar", "planar-axes", "spatial", "spatial-axes"])
+    ap.add_argument(
+        "--case",
+        default="planar",
+        choices=["planar", "planar-axes", "spatial", "spatial-axes", "spatial-free"],
+    )
     ap.add_argument("--bodies", type=int, default=4)
     ap.add_argument("--seeds", default="1")
     ap.add_argument("--engine", default="ours", choices=["ours", "msolve", "modp", "both"])

@@ -71,11 +71,16 @@ def ends(h: Homotopy, start: np.ndarray, target: Quadratic, chart: Chart) -> np.
     return out
 
 
-def total_degree_roots(q: Quadratic, rng: np.random.Generator) -> np.ndarray:
-    """The distinct solutions of q that a total-degree homotopy reaches."""
+def within(x: np.ndarray, finite: float) -> np.ndarray:
+    """The rows of x that are finite and below `finite` in every coordinate."""
+    return x[np.all(np.isfinite(x), axis=1) & (np.max(np.abs(x), axis=1) < finite)]
+
+
+def total_degree_roots(q: Quadratic, rng: np.random.Generator, finite: float = np.inf) -> np.ndarray:
+    """The distinct solutions of q that a total-degree homotopy reaches (below `finite`: `generic_solutions`)."""
     h = total_degree(q, random_gamma(rng))
     x = ends(h, total_degree_solutions(q.shape[1]), q, Chart.random(q.shape[1], rng))
-    return distinct(x[np.all(np.isfinite(x), axis=1)])
+    return distinct(within(x, finite))
 
 
 @dataclass(frozen=True)
@@ -99,13 +104,16 @@ def generic_solutions(
     seed: int = 0,
     quiet_loops: int = 3,
     max_loops: int = 30,
+    finite: float = np.inf,
 ) -> Generic:
     """Solve a random complex member by total degree, then add monodromy loops until `quiet_loops` in a row find
-    nothing new (or `max_loops` are run)."""
+    nothing new (or `max_loops` are run). Ends at or above `finite` in some coordinate are dropped: where a family
+    has solutions at infinity at every member (a gauge slice's), paths to them end at huge points whose residual
+    relative to (1 + |x|)^2 is small, and the loops would carry them on as if they were solutions."""
     rng = np.random.default_rng(seed)
     p0 = random_parameters(size, rng)
     q0 = system_at(p0)
-    x0 = total_degree_roots(q0, rng)
+    x0 = total_degree_roots(q0, rng, finite)
     history = [len(x0)]
     quiet = 0
     for _ in range(max_loops):
@@ -114,8 +122,7 @@ def generic_solutions(
         pa, pb = random_parameters(size, rng), random_parameters(size, rng)
         x = x0
         for a, b in ((p0, pa), (pa, pb), (pb, p0)):
-            x = ends(segment(a, b), x, system_at(b), Chart.random(x.shape[1], rng))
-            x = x[np.all(np.isfinite(x), axis=1)]
+            x = within(ends(segment(a, b), x, system_at(b), Chart.random(x.shape[1], rng)), finite)
         new = distinct(x, x0)
         x0 = np.vstack([x0, new]) if len(new) else x0
         history.append(len(x0))

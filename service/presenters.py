@@ -183,6 +183,7 @@ def certificate(
     degree: int | None,
     method: str = "basis",
     completeness=None,
+    members: int = 0,
 ) -> Certificate:
     if method == "homotopy" and completeness is not None:
         record = CompletenessOut(
@@ -199,10 +200,13 @@ def certificate(
                 f"{count} boxes are real"
             )
         else:
+            on_slice = (
+                f"; {members} real on the gauge slice, each the member of a family listed" if members else ""
+            )
             statement = (
-                f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution ({count} real): "
-                f"every listed equilibrium is certified; completeness is not proven ({completeness.certified} of "
-                f"N = {completeness.bound}, N by {completeness.method})"
+                f"{complex_count} pairwise disjoint boxes each provably hold exactly one solution ({count} real"
+                f"{on_slice}): every listed equilibrium is certified; completeness is not proven "
+                f"({completeness.certified} of N = {completeness.bound}, N by {completeness.method})"
             )
         return Certificate(method=HOMOTOPY_METHOD, statement=statement, completeness=record)
     if method == "strata" and complete:
@@ -335,6 +339,7 @@ def solution_fields(
             degree,
             getattr(result, "method", "basis"),
             completeness,
+            len(getattr(result, "family_members", ())),
         ),
         families=[
             family_out(f, scope, j)

@@ -10,6 +10,7 @@ Measured on the 2-core build machine under other work (load average 2-3), warm p
 | the same, data even in y, judged in space | total degree | 8 / 10 / 12 | 4^N, proven | 1.0-1.1 / 2.8-3.8 / 11-15 s |
 | two bodies, seed 001 geometry (axes relabelled or not) | two-body strata | 12 | 960 | 0.1-1 s |
 | two bodies, general position | parameter homotopy | 12 | 960 of N = 960 | 1-2.5 s |
+| two bodies, general position but one symmetric body hinged on its axis | parameter homotopy, gauge slice | 11 | 352 of N = 352 | 1.3 s |
 | three spatial bodies, general position | parameter homotopy | 18 | 38 912 of N = 38 912 | 145-210 s + verdicts: a job |
 """
 
@@ -17,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mechanics.chain.model import ChainModel, turns_off_its_axes
+from mechanics.chain.model import ChainModel, free_axes, turns_off_its_axes
 
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 5.0}
 """The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space;
@@ -44,6 +45,10 @@ s, and 3-5 s where monodromy loops at the target fill up lost paths (one or two 
 paths), about 60 s of first pass, up to four loops of about 45 s each at the target (bench/chain.py seed 1: three
 loops, all 38 912 certified, 2 072 real, 192 s; a bus with two appendages two loops, 145-210 s) and the verdicts of
 some 500-2 400 orbits: a job. 1500 s leaves room for a loaded machine (at load 6-9 one loop took 979 s)."""
+HOMOTOPY_FREE_SECONDS = {2: 3.0}
+"""Two bodies in general position but for one, symmetric about a frame axis with its hinge points on it: 352
+solutions of the gauge slice (88 paths), 0.12-0.3 s (bench/chain.py --case spatial-free, seeds 1-30), and the
+verdicts of the families' members: the whole answer over HTTP 1.3 s for a boom on a bus (288 families)."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")
@@ -74,6 +79,12 @@ def chain_cost(model: ChainModel) -> ChainCost:
             table.get(n, OUT_OF_REACH_SECONDS),
             f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)"
             + (", judged in space" if judged_in_space(model) else ""),
+        )
+    if engine == "homotopy" and any(k is not None for k in free_axes(model)):
+        return ChainCost(
+            HOMOTOPY_FREE_SECONDS.get(n, OUT_OF_REACH_SECONDS),
+            f"a chain of {n} bodies in space with a body that turns freely about a frame axis ({6 * n - 1} unknowns on "
+            "the gauge slice, by continuation from its family's generic member)",
         )
     if engine == "homotopy":
         return ChainCost(

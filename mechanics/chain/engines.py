@@ -7,6 +7,7 @@
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
+| two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
 | spatial chains of other sizes | 'none': no engine answers in reach |
 | a spatial body that turns freely about an axis other than one of its frame's, or about several | 'none' |
 """
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from mechanics.chain.model import ChainModel, free_axes, turns_off_its_axes
+from mechanics.chain.model import ChainModel, free_axes, symmetry_axis, turns_off_its_axes
 from mechanics.chain.starts import has_start
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "none"]
@@ -45,6 +46,19 @@ def on_principal_axes(model: ChainModel) -> bool:
     return True
 
 
+def free_in_reach(model: ChainModel) -> bool:
+    """A spatial chain with one body symmetric about a frame axis, its hinge points on it, where the homotopy engine
+    keeps the generic start of that family on its gauge slice (mechanics.chain.starts: two bodies, one free)."""
+    axes = free_axes(model)
+    free = [j for j, k in enumerate(axes) if k is not None]
+    return (
+        not model.planar
+        and len(free) == 1
+        and all(symmetry_axis(model.bodies[j]) == axes[j] for j in free)
+        and has_start(model.n, axes)
+    )
+
+
 def engine_for(model: ChainModel) -> Engine:
     """The engine of the table above."""
     if model.n == 2 and not model.planar and on_principal_axes(model):
@@ -56,7 +70,7 @@ def engine_for(model: ChainModel) -> Engine:
     if turns_off_its_axes(model):
         return "none"
     if any(k is not None for k in free_axes(model)):
-        return "basis"
+        return "homotopy" if free_in_reach(model) else "basis"
     if model.planar and on_x_axes(model):
         return "basis"
     if model.planar:

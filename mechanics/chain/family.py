@@ -22,19 +22,31 @@ from functools import cache
 
 import numpy as np
 
-from groebner.system import System
+from groebner.certify import CertifiedPoint
+from groebner.system import Polynomial, System
 from homotopy.homotopies import Homotopy
 from homotopy.quadratic import Quadratic
-from mechanics.chain.model import ChainModel, _unit, q_matrix, torque_template, variables
+from mechanics.chain.model import SLICE_COLUMN, ChainModel, _unit, q_matrix, torque_template, variables
 
 SYMMETRIC = [(a, c) for a in range(3) for c in range(a, 3)]
 
 
 @dataclass(frozen=True)
 class Layout:
-    """Where each parameter sits in p: N bodies, body j's hinge columns k_j (1 at the ends, 2 between)."""
+    """Where each parameter sits in p: N bodies, body j's hinge columns k_j (1 at the ends, 2 between), and the
+    bodies symmetric about a frame axis with their hinge points on it (`free`).
+
+    A body symmetric about e_k with its hinge points on it (mechanics.chain.model.symmetry_axis) has J'_j =
+    a e_k e_k^T + b (I - e_k e_k^T) and V_j = e_k c^T: two and k_j parameters instead of six and 3 k_j. Every member
+    of that family is unchanged by turns of the body about e_k, its torque about e_k vanishes identically, and the
+    gauge slice (`Slice`) makes its equilibria isolated."""
 
     n: int
+    free: tuple[int | None, ...] = ()
+    """Per body, the axis e_k it is symmetric about (None: any tensor, hinge points anywhere); (): none is."""
+
+    def axis(self, j: int) -> int | None:
+        return self.free[j] if self.free else None
 
     @property
     def columns(self) -> tuple[int, ...]:
@@ -47,7 +59,10 @@ class Layout:
     @property
     def size(self) -> int:
         k = self.columns
-        return 6 * self.n + 3 * sum(k) * (self.n > 1) + sum(k[j] * k[l] for j, l in self.pairs)
+        free = [self.axis(j) is not None for j in range(self.n)]
+        inertia = sum(2 if f else 6 for f in free)
+        hinges = sum((1 if f else 3) * kj for f, kj in zip(free, k)) if self.n > 1 else 0
+        return inertia + hinges + sum(k[j] * k[l] for j, l in self.pairs)
 
     def split(
         self, p: np.ndarray
@@ -55,16 +70,29 @@ class Layout:
         """p -> (J'_j symmetric 3 x 3, V_j 3 x k_j, W_jk k_j x k_k)."""
         at = 0
         Js = []
-        for _ in range(self.n):
+        for j in range(self.n):
             J = np.zeros((3, 3), p.dtype)
-            for (a, c), v in zip(SYMMETRIC, p[at : at + 6]):
-                J[a, c] = J[c, a] = v
+            k = self.axis(j)
+            if k is None:
+                for (a, c), v in zip(SYMMETRIC, p[at : at + 6]):
+                    J[a, c] = J[c, a] = v
+                at += 6
+            else:
+                J[np.diag_indices(3)] = p[at + 1]
+                J[k, k] = p[at]
+                at += 2
             Js.append(J)
-            at += 6
         Vs = []
-        for k in self.columns if self.n > 1 else ():
-            Vs.append(p[at : at + 3 * k].reshape(3, k))
-            at += 3 * k
+        for j, kj in enumerate(self.columns if self.n > 1 else ()):
+            k = self.axis(j)
+            if k is None:
+                Vs.append(p[at : at + 3 * kj].reshape(3, kj))
+                at += 3 * kj
+            else:
+                V = np.zeros((3, kj), p.dtype)
+                V[k] = p[at : at + kj]
+                Vs.append(V)
+                at += kj
         Ws = {}
         for j, l in self.pairs:
             kj, kl = self.columns[j], self.columns[l]
@@ -94,13 +122,30 @@ def hinge_columns(model: ChainModel) -> list[np.ndarray]:
     return out
 
 
-def parameters_of(model: ChainModel) -> np.ndarray:
-    """The chain's point p1 of the family: J'_j = -Q_jj, V_j its hinge points, W_jk = V_j^+ Q_jk V_k^+T."""
-    lay = Layout(model.n)
+def parameters_of(model: ChainModel, free: tuple[int | None, ...] = ()) -> np.ndarray:
+    """The chain's point p1 of the family (`Layout(n, free)`): J'_j = -Q_jj, V_j its hinge points, W_jk = V_j^+ Q_jk
+    V_k^+T; a body symmetric about e_k as its two moments and its hinge points' k-th coordinates."""
+    lay = Layout(model.n, free)
     Q = np.array([[float(v) for v in row] for row in q_matrix(model)])
-    parts = [np.array([-Q[3 * j + a, 3 * j + c] for a, c in SYMMETRIC]) for j in range(model.n)]
     Vs = hinge_columns(model) if model.n > 1 else []
-    parts += [V.ravel() for V in Vs]
+    parts = []
+    for j in range(model.n):
+        block = -Q[3 * j : 3 * j + 3, 3 * j : 3 * j + 3]
+        k = lay.axis(j)
+        if k is None:
+            parts.append(np.array([block[a, c] for a, c in SYMMETRIC]))
+            continue
+        expected = np.full(3, block[(k + 1) % 3, (k + 1) % 3])
+        expected[k] = block[k, k]
+        off_axis = bool(Vs) and bool(np.delete(Vs[j], k, axis=0).any())
+        if off_axis or not np.array_equal(block, np.diag(expected)):
+            raise ArithmeticError(
+                f"body {j + 1} is not symmetric about its {'xyz'[k]} axis with its hinges on it"
+            )
+        parts.append(expected[[k, (k + 1) % 3]])
+    for j, V in enumerate(Vs):
+        k = lay.axis(j)
+        parts.append(V.ravel() if k is None else V[k])
     for j, l in lay.pairs:
         block = Q[3 * j : 3 * j + 3, 3 * l : 3 * l + 3]
         W = np.linalg.pinv(Vs[j]) @ block @ np.linalg.pinv(Vs[l]).T
@@ -165,14 +210,83 @@ def system_at(n: int, Q: np.ndarray, with_unit: bool = True) -> Quadratic:
     return Quadratic(c, L, H)
 
 
-def segment(n: int, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
+def segment(n: int, p0: np.ndarray, p1: np.ndarray, free: tuple[int | None, ...] = ()) -> Homotopy:
     """H(x, t) = F(x; p((1 - t) p0 + t p1)) as sum_k t^k P_k: Q(t) is a cubic in t, interpolated at 4 nodes."""
-    lay = Layout(n)
+    lay = Layout(n, free)
     nodes = np.array([0.0, 1 / 3, 2 / 3, 1.0])
     Qs = np.array([lay.q((1 - s) * p0 + s * p1) for s in nodes])
     coeffs = np.linalg.solve(np.vander(nodes, 4, increasing=True), Qs.reshape(4, -1)).reshape(Qs.shape)
     parts = [system_at(n, coeffs[k], with_unit=(k == 0)) for k in range(4)]
     return Homotopy(tuple(parts))
+
+
+@dataclass(frozen=True)
+class Slice:
+    """The gauge slice of the free bodies with its unknowns eliminated: per body j symmetric about e_k (`Layout`), its
+    torque about e_k (identically zero) dropped and its slice unknown (mechanics.chain.model.slice_variable) set to
+    0. Every circle of the body's turns about e_k meets the slice twice, a turn by pi apart
+    (mechanics.chain.model.chain_system with gauge=True): there its equilibria are isolated."""
+
+    layout: Layout
+
+    @property
+    def dropped(self) -> tuple[tuple[int, int], ...]:
+        """(torque row, slice unknown) of each free body, in chain_system's order (6 per body)."""
+        lay = self.layout
+        return tuple(
+            (6 * j + k, 6 * j + SLICE_COLUMN[k]) for j in range(lay.n) if (k := lay.axis(j)) is not None
+        )
+
+    @property
+    def rows(self) -> np.ndarray:
+        gone = {r for r, _ in self.dropped}
+        return np.array([e for e in range(6 * self.layout.n) if e not in gone])
+
+    @property
+    def columns(self) -> np.ndarray:
+        gone = {v for _, v in self.dropped}
+        return np.array([v for v in range(6 * self.layout.n) if v not in gone])
+
+    def quadratic(self, q: Quadratic) -> Quadratic:
+        """A member's 6N quadrics (system_at's order) on the slice."""
+        r, c = self.rows, self.columns
+        return Quadratic(q.c[r], q.L[np.ix_(r, c)], q.H[np.ix_(r, c, c)])
+
+    def homotopy(self, h: Homotopy) -> Homotopy:
+        return Homotopy(tuple(self.quadratic(P) for P in h.parts))
+
+    def system(self, sliced: System) -> System:
+        """chain_system(model, gauge=True) without the slice's equations x_v = 0 and unknowns x_v (set to 0)."""
+        gone = {v for _, v in self.dropped}
+        keep = self.columns.tolist()
+        eqs = []
+        for f in sliced.equations:
+            (mono, _), *rest = f.terms
+            if not rest and sum(mono) == 1 and any(mono[v] for v in gone):
+                continue
+            terms = {tuple(m[j] for j in keep): c for m, c in f.terms if not any(m[v] for v in gone)}
+            eqs.append(Polynomial.from_terms(terms))
+        return System(tuple(sliced.variables[j] for j in keep), tuple(eqs))
+
+    def lift(self, p: CertifiedPoint) -> CertifiedPoint:
+        """A certified point of the sliced system as one of chain_system(model, gauge=True): x_v = 0 exactly."""
+        n = 6 * self.layout.n
+        mid, rad = [0j] * n, [0.0] * n
+        for i, j in enumerate(self.columns.tolist()):
+            mid[j], rad[j] = p.midpoint[i], p.radius[i]
+        cols = self.columns.tolist()
+        zeros = tuple(sorted([cols[i] for i in p.zeros] + [v for _, v in self.dropped]))
+        return CertifiedPoint(tuple(mid), tuple(rad), p.real, zeros, p.orbit, p.multiplicity)
+
+
+def member_at(lay: Layout, p: np.ndarray) -> Quadratic:
+    """The member p's equations (system_at of Q(p)) on the free bodies' slice."""
+    return Slice(lay).quadratic(system_at(lay.n, lay.q(p)))
+
+
+def member_segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
+    """`segment` on the free bodies' slice."""
+    return Slice(lay).homotopy(segment(lay.n, p0, p1, lay.free))
 
 
 def exact_q_equal(model: ChainModel, p: np.ndarray) -> float:

@@ -17,6 +17,7 @@ one path per orbit is tracked, its certified end's images are the others.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -26,10 +27,10 @@ from groebner.system import System
 from homotopy.homotopies import Chart
 from homotopy.monodromy import Caps, FillUp, fill_up
 from homotopy.paths import Found, stage, track_and_certify
-from homotopy.solve import answer, solve_total_degree
+from homotopy.solve import answer, checked, solve_total_degree
 from homotopy.tracker import STRICT
-from mechanics.chain.family import parameters_of, random_between, segment
-from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system
+from mechanics.chain.family import Layout, Slice, member_segment, parameters_of, random_between
+from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system, free_answer, free_axes
 from mechanics.chain.starts import start_of
 from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 
@@ -52,17 +53,22 @@ WHAT_PROVES = (
 )
 
 
-def solve_spatial(model: ChainModel, system: System, progress: Progress = None) -> Solutions:
+def solve_spatial(
+    model: ChainModel, system: System, progress: Progress = None, free: tuple[int | None, ...] = ()
+) -> Solutions:
     """Every isolated equilibrium of the chain's system the parameter homotopy from the generic start reaches,
-    certified; the paths with the strict corrector (homotopy.tracker.STRICT)."""
-    start = start_of(model.n)
+    certified; the paths with the strict corrector (homotopy.tracker.STRICT). With `free` (a body symmetric about a
+    frame axis, its hinge points on it), the family is mechanics.chain.family.Layout(n, free) and `system` the chain's
+    on its gauge slice (mechanics.chain.family.Slice)."""
+    start = start_of(model.n, free)
+    lay = Layout(model.n, free)
     rng = np.random.default_rng(SEED)
-    p1 = parameters_of(model)
+    p1 = parameters_of(model, free)
     symmetries = orbital_rotations(system.variables)
     chart = Chart.random(system.nvars, rng)
     found, again = track_and_certify(
         system,
-        segment(model.n, start.p0, p1),
+        member_segment(lay, start.p0, p1),
         start.x0,
         Found(),
         STRICT,
@@ -78,14 +84,14 @@ def solve_spatial(model: ChainModel, system: System, progress: Progress = None) 
         tries.append(len(again))
         found, again = track_and_certify(
             system,
-            segment(model.n, start.p0, p1),
+            member_segment(lay, start.p0, p1),
             start.x0[again],
             found,
             STRICT,
             chart=Chart.random(system.nvars, rng),
             symmetries=symmetries,
         )
-    found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0))
+    found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0), free)
     count = len(found.points)
     evidence = (
         f"{count} certified distinct solutions (Krawczyk boxes in acb, pairwise disjoint) of the generic count; "
@@ -107,14 +113,18 @@ def solve_spatial(model: ChainModel, system: System, progress: Progress = None) 
 
 
 def fill_up_chain(
-    model: ChainModel, system: System, found: Found, progress: Progress = None
+    model: ChainModel,
+    system: System,
+    found: Found,
+    progress: Progress = None,
+    free: tuple[int | None, ...] = (),
 ) -> tuple[Found, FillUp]:
     """The solutions the paths from the generic start missed, looked for by monodromy loops at the chain's own
     parameters through random complex members near the segment from the start (homotopy.monodromy.fill_up)."""
-    start, p1 = start_of(model.n), parameters_of(model)
+    start, p1, lay = start_of(model.n, free), parameters_of(model, free), Layout(model.n, free)
     return fill_up(
         system,
-        lambda a, b: segment(model.n, a, b),
+        lambda a, b: member_segment(lay, a, b),
         p1,
         lambda rng: random_between(start.p0, p1, rng),
         found,
@@ -126,8 +136,28 @@ def fill_up_chain(
     )
 
 
+def solve_free(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
+    """A spatial chain with a body symmetric about a frame axis, its hinge points on it, otherwise in general
+    position: every real solution of its gauge slice (mechanics.chain.family.Slice), each a member of a circle of
+    equilibria, by the parameter homotopy from the kept generic member of that family; the slice's unknowns are
+    eliminated for the paths and restored (exactly 0) in the answer (mechanics.chain.model.free_answer)."""
+    free = free_axes(model)
+    sliced = chain_system(model, gauge=True)
+    cut = Slice(Layout(model.n, free))
+    result = solve_spatial(model, cut.system(sliced), progress, free)
+    symmetries = orbital_rotations(sliced.variables)
+    lifted = checked(
+        replace(result, variables=sliced.variables, points=tuple(cut.lift(p) for p in result.points)),
+        sliced,
+        symmetries,
+    )
+    return free_answer(model, sliced, sign_symmetries(sliced), lifted)
+
+
 def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
     """The chain's equilibria by the homotopy engine, in the chain's answer."""
+    if any(k is not None for k in free_axes(model)):
+        return solve_free(model, progress)
     system = chain_system(model)
     sym = sign_symmetries(system)
     if model.planar:

@@ -537,7 +537,16 @@ AXIS_NAMES = "xyz"
 
 
 def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
-    """Bodies that turn freely about an axis: solve the gauge slice; each real solution is a member of a family.
+    """Bodies that turn freely about an axis: the gauge slice by the whole ideal over Q (`free_answer`)."""
+    system = chain_system(model, gauge=True)
+    sym = sign_symmetries(system)
+    result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
+    return free_answer(model, system, sym, result)
+
+
+def free_answer(model: ChainModel, system: System, sym: SignSymmetries, result: Solutions) -> ChainEquilibria:
+    """An engine's solutions of the gauge slice (chain_system with gauge=True) as the chain's answer: each real
+    solution is a member of a family.
 
     Every equilibrium then lies on a torus of turns of the free bodies (none is isolated: the isolated ones are
     complete, and empty); each family is listed once per meeting with the slice (2^k times for k free bodies, the
@@ -545,9 +554,6 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     """
     axes = free_axes(model)
     free = [(i, k) for i, k in enumerate(axes) if k is not None]
-    system = chain_system(model, gauge=True)
-    sym = sign_symmetries(system)
-    result = solve(system, symmetries=list(sym.generators), progress=progress, split_seconds=30.0)
     names = " and ".join(f"body {i + 1} about its {AXIS_NAMES[k]} axis" for i, k in free)
     why = [
         f"body {i + 1} is symmetric about its {AXIS_NAMES[k]} axis with its hinge points on it"
@@ -590,6 +596,8 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
         symmetries=sym,
         notes=tuple(notes),
         isolated_complete=True,
+        method="homotopy" if result.method == "homotopy" else "basis",
+        completeness=result.completeness,
     )
 
 

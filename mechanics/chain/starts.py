@@ -3,7 +3,9 @@
 `python -m mechanics.chain.starts N` solves a random complex member p0 of mechanics.chain.family's parameter space
 for N bodies (a total-degree homotopy in projective space, then monodromy loops until two in a row find nothing
 new; homotopy.monodromy) and writes `starts/spatial-N.npz`: p0, the solutions x0, and how many were known after each
-stage. A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
+stage. `N:AXES` (e.g. `2:-x`) does the same for the family whose bodies marked x, y or z are symmetric about that
+axis with their hinge points on it (mechanics.chain.family.Layout), on the gauge slice that makes their
+equilibria isolated (mechanics.chain.family.Slice): `starts/spatial-2-free--x.npz`. A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
 evidence of the generic root count N (homotopy.monodromy), not a proof.
 """
 
@@ -22,14 +24,35 @@ HERE = Path(__file__).with_name("starts")
 RESIDUAL = 1e-8
 """A kept start solution must solve its system to this (relative): else the file does not match the family."""
 
-MODULAR = {
-    2: "the degree of the ideal at six random rational designs in general position modulo each of the primes "
+FREE_MODULAR = (
+    "the degree of the gauge slice's ideal at twelve random rational designs with one body symmetric about a frame "
+    "axis, its hinge points on it (each of the six such patterns of two bodies among them), modulo each of the "
+    "primes 1073741827, 1000000007 and 998244353: 352 every time (msolve's leading ideal: bench/chain.py --case "
+    "spatial-free --bodies 2 --seeds 1-12 --engine modp --primes 1073741827,1000000007,998244353)"
+)
+
+MODULAR: dict[tuple[int, tuple[int | None, ...]], str] = {
+    (
+        2,
+        (),
+    ): "the degree of the ideal at six random rational designs in general position modulo each of the primes "
     "1073741827, 1000000007 and 998244353: 960 every time (msolve's leading ideal: bench/chain.py --case spatial "
     "--bodies 2 --seeds 1-6 --engine modp --primes 1073741827,1000000007,998244353)",
+    **{
+        (2, free): FREE_MODULAR for free in ((None, 0), (None, 1), (None, 2), (0, None), (1, None), (2, None))
+    },
 }
 """Further evidence of N where it was measured: degrees modulo primes (equal to the degree over Q for all but finitely
 many primes, and to N at a design off a proper subvariety: evidence, not a proof). Three bodies: msolve's F4 modulo a
 prime did not finish in 29 minutes."""
+
+
+FINITE = 1e5
+"""Start solutions of a family with free bodies are below this in every coordinate: on the gauge slice every member
+has solutions at infinity (the turns' complex circles through isotropic rows), and the paths to them end at
+|x| of 1e6 and more. Two bodies with one free, at a random complex member: the genuine ones below 1e3, the others
+above 1e6. Not a proof of anything: N is checked against the degree modulo primes at rational designs
+(`MODULAR`)."""
 
 
 @dataclass(frozen=True)
@@ -37,6 +60,7 @@ class Start:
     """p0, the solutions x0 at p0 (rows), and the known count after the total-degree run and each loop."""
 
     n: int
+    free: tuple[int | None, ...]
     p0: np.ndarray
     x0: np.ndarray
     history: tuple[int, ...]
@@ -44,55 +68,88 @@ class Start:
     @property
     def evidence(self) -> str:
         loops = len(self.history) - 1
-        modular = f"; {MODULAR[self.n]}" if self.n in MODULAR else ""
+        key = (self.n, self.free)
+        modular = f"; {MODULAR[key]}" if key in MODULAR else ""
         return (
-            f"N = {len(self.x0)}: a total-degree homotopy at a random complex member of the family found "
+            f"N = {len(self.x0)}: a total-degree homotopy at a random complex member of the family{pattern(self.free)} "
+            "found "
             f"{self.history[0]}, then {loops} monodromy loops ({', '.join(map(str, self.history[1:]))}) found "
             f"no more{modular}"
         )
 
 
-def path(n: int) -> Path:
-    return HERE / f"spatial-{n}.npz"
+def pattern(free: tuple[int | None, ...]) -> str:
+    """How an answer names the family: '' for chains in general position, else which bodies are symmetric."""
+    named = [f"body {j + 1} symmetric about its {'xyz'[k]} axis" for j, k in enumerate(free) if k is not None]
+    return f" with {' and '.join(named)} (on the gauge slice)" if named else ""
 
 
-def has_start(n: int) -> bool:
-    return path(n).exists()
+def tag(free: tuple[int | None, ...]) -> str:
+    """'' or '-free-' and one letter per body, x, y, z for its symmetry axis and - for none."""
+    return (
+        "-free-" + "".join("-" if k is None else "xyz"[k] for k in free)
+        if any(k is not None for k in free)
+        else ""
+    )
+
+
+def path(n: int, free: tuple[int | None, ...] = ()) -> Path:
+    return HERE / f"spatial-{n}{tag(free)}.npz"
+
+
+def has_start(n: int, free: tuple[int | None, ...] = ()) -> bool:
+    return path(n, free).exists()
 
 
 @cache
-def start_of(n: int) -> Start:
-    """The kept start of N bodies, checked against the family's system at p0."""
-    from mechanics.chain.family import Layout, system_at
+def start_of(n: int, free: tuple[int | None, ...] = ()) -> Start:
+    """The kept start of N bodies (with the free bodies of `free`), checked against the family's system at p0."""
+    from mechanics.chain.family import Layout, member_at
 
-    with np.load(path(n)) as data:
-        s = Start(n, data["p0"], data["x0"], tuple(int(k) for k in data["history"]))
-    f = system_at(n, Layout(n).q(s.p0)).value(s.x0)
+    with np.load(path(n, free)) as data:
+        s = Start(n, free, data["p0"], data["x0"], tuple(int(k) for k in data["history"]))
+    f = member_at(Layout(n, free), s.p0).value(s.x0)
     scale = (1 + np.max(np.abs(s.x0), axis=1)) ** 2
     if not np.all(np.max(np.abs(f), axis=1) <= RESIDUAL * scale):
-        raise ArithmeticError(f"{path(n).name} does not solve the family's system at its p0: derive it again")
+        raise ArithmeticError(
+            f"{path(n, free).name} does not solve the family's system at its p0: derive it again"
+        )
     return s
 
 
-def derive(n: int, seed: int = 0) -> Start:
+def derive(n: int, free: tuple[int | None, ...] = (), seed: int = 0) -> Start:
     """Solve a random complex member of the family of N bodies (homotopy.monodromy.generic_solutions)."""
     from homotopy.monodromy import generic_solutions
-    from mechanics.chain.family import Layout, segment, system_at
+    from mechanics.chain.family import Layout, member_at, member_segment
 
-    lay = Layout(n)
+    lay = Layout(n, free)
     g = generic_solutions(
-        lambda p: system_at(n, lay.q(p)), lambda a, b: segment(n, a, b), lay.size, seed=seed, quiet_loops=2
+        lambda p: member_at(lay, p),
+        lambda a, b: member_segment(lay, a, b),
+        lay.size,
+        seed=seed,
+        quiet_loops=2,
+        finite=FINITE if lay.free else np.inf,
     )
-    return Start(n, g.p0, g.x0, g.history)
+    return Start(n, free, g.p0, g.x0, g.history)
+
+
+def parse(arg: str) -> tuple[int, tuple[int | None, ...]]:
+    """'2' -> (2, ()); '2:-x' -> (2, (None, 0))."""
+    n, _, axes = arg.partition(":")
+    return int(n), tuple(None if a == "-" else "xyz".index(a) for a in axes)
 
 
 def main(argv: list[str]) -> None:
-    for n in map(int, argv):
+    for n, free in map(parse, argv):
         began = time.perf_counter()
-        s = derive(n)
+        s = derive(n, free)
         HERE.mkdir(exist_ok=True)
-        np.savez_compressed(path(n), p0=s.p0, x0=s.x0, history=np.array(s.history))
-        print(f"{n} bodies: {len(s.x0)} solutions, history {s.history}, {time.perf_counter() - began:.1f} s")
+        np.savez_compressed(path(n, free), p0=s.p0, x0=s.x0, history=np.array(s.history))
+        print(
+            f"{n} bodies{pattern(free)}: {len(s.x0)} solutions, history {s.history}, "
+            f"{time.perf_counter() - began:.1f} s"
+        )
 
 
 if __name__ == "__main__":

@@ -411,4 +411,4 @@ def test_the_two_body_count_modulo_primes_is_the_kept_start_s(seed):
     system = chain_system(general_design(seed))
     degrees = [degree_mod_p(system, 120, p)[0] for p in (1000000007, 998244353)]
     assert degrees == [len(start_of(2).x0)] * 2 == [960, 960]
-    assert MODULAR[2] in start_of(2).evidence
+    assert MODULAR[(2, ())] in start_of(2).evidence

@@ -1,0 +1,59 @@
+"""A boom on a bus as a chain over HTTP: a bus with products of inertia and an off-axis hinge, a boom symmetric about
+its x axis hinged on it (issue 27: hinges anywhere, and families where a body spins freely)."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+import pytest
+from fastapi.testclient import TestClient
+
+from service.app import create_app
+from service.settings import Settings
+
+BUS = {
+    "mass": 2000,
+    "inertia_tensor": [[1500, "3/2", -2], ["3/2", 1700, 1], [-2, 1, 2100]],
+    "next": [1, "1/2", "-1/3"],
+}
+BOOM = {"mass": 5, "inertia": {"A": "1/100", "B": 30, "C": 30}, "prev": [-3, 0, 0]}
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    db = tmp_path_factory.mktemp("chain-free") / "orbeq.sqlite3"
+    settings = Settings.from_env().with_(db_path=db, store_results=False)
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
+        yield c
+
+
+def test_a_boom_on_a_bus_answers_its_families(client):
+    """Synchronous under the default budget (it was 413 before): no isolated equilibrium (proven: the boom turns
+    freely), every real solution of the gauge slice a family with its verdict, the boom's slice entry 0 in every
+    member, and a certificate that says how many of the slice's N are certified and that N is evidence."""
+    r = client.post("/v1/chain/equilibria", json={"bodies": [BUS, BOOM]})
+    assert r.status_code == 200, r.text
+    a = r.json()
+    assert a["count"] == 0 and a["equilibria"] == [] and a["isolated_complete"] and not a["complete"]
+    assert a["complex_count"] == 352 and len(a["families"]) == 288
+    c = a["certificate"]["completeness"]
+    assert c == {**c, "method": "generic-count", "bound": 352, "certified": 352, "proven": False}
+    assert "288 real on the gauge slice" in a["certificate"]["statement"]
+    verdicts = Counter(f["stability"]["verdict"] for f in a["families"])
+    assert (
+        set(verdicts) <= {"stable", "linearly_stable", "unstable", "undecided"} and verdicts["unstable"] > 0
+    )
+    for f in a["families"]:
+        boom = np.array(f["member_direction_cosines"]["body2"])
+        assert boom[1, 2] == 0.0 and np.allclose(boom @ boom.T, np.eye(3), atol=1e-9)
+        assert f["stability"]["scope"]["removed"] == ["body2 about x (cyclic, Routh-reduced)"]
+    assert any("turns freely" in n for n in a["notes"])
+
+
+def test_a_sphere_hinged_off_its_frame_axes_is_refused_with_the_way_out(client):
+    """A sphere hinged at a point off its frame's axes turns freely about the line through that point: its families
+    are not described, and the 413 says how to reframe it."""
+    sphere = {"mass": 20, "inertia": {"A": 7, "B": 7, "C": 7}, "prev": [-2, 1, "1/2"]}
+    r = client.post("/v1/chain/equilibria", json={"bodies": [BUS, sphere]})
+    assert r.status_code == 413 and "x through its hinge point" in r.text
