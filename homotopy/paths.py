@@ -40,25 +40,51 @@ class Found:
         return self.orbits - 1
 
     def add(self, q: ExactQuadratic, new: list[CertifiedPoint], owners: list[int]) -> set[int]:
-        """Add the new points that are not already found. Returns the start rows to track again: those whose point
-        was a duplicate, and those whose point it duplicated, since either path may be the one that jumped."""
+        """Add the new points that are not already found, a whole orbit at a time. Returns the start rows to track
+        again: those whose point was a duplicate, and those whose point it duplicated, since either path may be the
+        one that jumped.
+
+        An orbit's boxes are exact images of one another (`orbit_of`): when a box of orbit B holds the same solution
+        as a box of an orbit A found before, B is A's orbit and is dropped whole; when two boxes meet and are not
+        proven to hold one solution, both orbits are dropped. So no orbit is ever left in part (three paths that
+        reached one large, ill-conditioned orbit of a chain of three, some of its meetings not proven in doubles,
+        left one orbit under three numbers: groebner.invariants caught it)."""
         suspects: set[int] = set()
         merged, owner = self.points + new, self.owners + owners
+        key = [
+            p.orbit if p.orbit >= 0 else -1 - k for k, p in enumerate(merged)
+        ]  # no orbit: a point on its own
+        first: dict[int, int] = {}
+        for k, o in enumerate(key):
+            first.setdefault(o, k)
+        gone: set[int] = set()
         drop: set[int] = set()
         for i, j in meeting_pairs(merged):
-            if i in drop or j in drop:
+            oi, oj = key[i], key[j]
+            if oi in gone or oj in gone or i in drop or j in drop:
                 continue
-            keep, other = (i, j) if i < j else (j, i)
+            if (
+                oi == oj
+            ):  # two images of one box meeting: the same solution, or the orbit is not to be trusted
+                if _same_solution(q, merged[i], merged[j]):
+                    drop.add(max(i, j))
+                else:
+                    gone.add(oi)
+                    suspects.add(owner[i])
+                    self.clashes += 1
+                continue
+            keep, other = (i, j) if first[oi] < first[oj] else (j, i)
             if _same_solution(q, merged[keep], merged[other]):
-                drop.add(other)
-                if owner[keep] != owner[other]:  # one path's own orbit images meeting is not a jump
+                gone.add(key[other])
+                if owner[keep] != owner[other]:
                     suspects.update((owner[keep], owner[other]))
             else:
-                drop.update((keep, other))
+                gone.update((oi, oj))
                 suspects.update((owner[keep], owner[other]))
                 self.clashes += 1
-        self.points = [p for k, p in enumerate(merged) if k not in drop]
-        self.owners = [o for k, o in enumerate(owner) if k not in drop]
+        kept = [k for k in range(len(merged)) if key[k] not in gone and k not in drop]
+        self.points = [merged[k] for k in kept]
+        self.owners = [owner[k] for k in kept]
         return suspects
 
 
