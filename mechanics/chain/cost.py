@@ -111,7 +111,10 @@ def chain_cost(model: ChainModel) -> ChainCost:
         return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies in space ({6 * n} unknowns)")
     unknowns = 2 * n if model.planar else 6 * n
     return ChainCost(
-        OUT_OF_REACH_SECONDS, f"a chain of {n} bodies with a body that turns freely ({unknowns} unknowns)"
+        OUT_OF_REACH_SECONDS,
+        f"a chain of {n} bodies with a body that turns freely ({unknowns} unknowns): its equilibria are families, "
+        "solved on a gauge slice; the whole ideal over Q is out of reach here, and continuation keeps the slice's "
+        "generic start only for two spatial bodies of which one turns freely",
     )
 
 
