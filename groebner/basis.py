@@ -118,19 +118,21 @@ def largest_free_set(supports: frozenset[frozenset[int]], variables: frozenset[i
     >>> largest_free_set(frozenset({frozenset({0}), frozenset({1, 2})}), frozenset(range(3)))
     1
     """
-    known: dict[frozenset[int], int] = {}
+    return _best(variables, list(supports), {})
 
-    def best(left: frozenset[int], candidates: list[frozenset[int]]) -> int:
-        if left not in known:
-            inside = [s for s in candidates if s <= left]
-            if not inside:
-                known[left] = len(left)
-            else:
-                smallest = min(inside, key=len)
-                known[left] = max(best(left - {v}, inside) for v in smallest)
-        return known[left]
 
-    return best(variables, list(supports))
+def _best(left: frozenset[int], candidates: list[frozenset[int]], known: dict[frozenset[int], int]) -> int:
+    """`largest_free_set` for the variables `left`, each set answered once in `known`. A module function, not a
+    closure: a closure that calls itself is a reference cycle, garbage for the collector that a count pauses
+    (mechanics.models.collector_paused) at every point whose dimension is asked (m1 = -m2 = n1, two-body)."""
+    if left not in known:
+        inside = [s for s in candidates if s <= left]
+        if not inside:
+            known[left] = len(left)
+        else:
+            smallest = min(inside, key=len)
+            known[left] = max(_best(left - {v}, inside, known) for v in smallest)
+    return known[left]
 
 
 def _leading_by_exponent(lms: tuple[Monomial, ...]) -> dict[tuple[int, int], list[Monomial]]:

@@ -11,7 +11,7 @@ from fractions import Fraction
 import pytest
 import sympy
 from fastapi.testclient import TestClient
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from nap_app import wait_for
 
@@ -385,6 +385,9 @@ print(json.dumps(out))
         max_size=3,
     )
 )
+@example(
+    [("two-body", 7, -7), ("rigid-body", 1, 2)]
+)  # m1 = -m2 = n1: the dimension's search made cycles (CI)
 def test_a_count_makes_no_reference_cycles_and_leaves_the_collector_as_it_was(points):
     """The collector is paused while a point is counted (mechanics.models.collector_paused): it costs nothing only if
     a count at a generic point leaves no cyclic garbage behind (a point the model excludes, m1 = 0, raises inside
