@@ -210,9 +210,9 @@ def system_at(n: int, Q: np.ndarray, with_unit: bool = True) -> Quadratic:
     return Quadratic(c, L, H)
 
 
-def segment(n: int, p0: np.ndarray, p1: np.ndarray, free: tuple[int | None, ...] = ()) -> Homotopy:
+def segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
     """H(x, t) = F(x; p((1 - t) p0 + t p1)) as sum_k t^k P_k: Q(t) is a cubic in t, interpolated at 4 nodes."""
-    lay = Layout(n, free)
+    n = lay.n
     nodes = np.array([0.0, 1 / 3, 2 / 3, 1.0])
     Qs = np.array([lay.q((1 - s) * p0 + s * p1) for s in nodes])
     coeffs = np.linalg.solve(np.vander(nodes, 4, increasing=True), Qs.reshape(4, -1)).reshape(Qs.shape)
@@ -272,9 +272,9 @@ class Slice:
         """A certified point of the sliced system as one of chain_system(model, gauge=True): x_v = 0 exactly."""
         n = 6 * self.layout.n
         mid, rad = [0j] * n, [0.0] * n
-        for i, j in enumerate(self.columns.tolist()):
-            mid[j], rad[j] = p.midpoint[i], p.radius[i]
         cols = self.columns.tolist()
+        for i, j in enumerate(cols):
+            mid[j], rad[j] = p.midpoint[i], p.radius[i]
         zeros = tuple(sorted([cols[i] for i in p.zeros] + [v for _, v in self.dropped]))
         return CertifiedPoint(tuple(mid), tuple(rad), p.real, zeros, p.orbit, p.multiplicity)
 
@@ -286,7 +286,7 @@ def member_at(lay: Layout, p: np.ndarray) -> Quadratic:
 
 def member_segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
     """`segment` on the free bodies' slice."""
-    return Slice(lay).homotopy(segment(lay.n, p0, p1, lay.free))
+    return Slice(lay).homotopy(segment(lay, p0, p1))
 
 
 def exact_q_equal(model: ChainModel, p: np.ndarray) -> float:

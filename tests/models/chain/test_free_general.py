@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from msolve_oracle import msolve_binary, real_solutions
-from test_general import assert_critical, tensors, vectors
+from test_general import assert_closed_under, assert_critical, tensors, vectors
 
 from mechanics.chain.engines import engine_for
 from mechanics.chain.family import Layout, Slice, member_at, parameters_of, system_at
@@ -152,9 +152,7 @@ def test_kept_starts_of_one_free_body(free):
     variables = [
         v for i, v in enumerate(chain_system(_design(free)).variables) if i in Slice(Layout(2, free)).columns
     ]
-    for g in orbital_rotations(tuple(variables)):
-        images = x * np.array(g)
-        assert np.all(np.min(np.max(np.abs(images[:, None, :] - x[None, :, :]), axis=2), axis=1) < 1e-7)
+    assert_closed_under(x, orbital_rotations(tuple(variables)))
     assert "symmetric about its" in s.evidence and MODULAR[(2, free)] in s.evidence
 
 

@@ -361,7 +361,12 @@ def test_kept_start_is_the_generic_members_solution_set():
     assert len(x) == 960
     d = np.max(np.abs(x[:, None, :] - x[None, :, :]), axis=2) + np.eye(len(x))
     assert d.min() > 1e-6
-    for g in orbital_rotations(chain_system(_any_two()).variables):
+    assert_closed_under(x, orbital_rotations(chain_system(_any_two()).variables))
+
+
+def assert_closed_under(x: np.ndarray, signs) -> None:
+    """Every row's image under each sign vector is a row of x (to 1e-7): the start is whole orbits."""
+    for g in signs:
         images = x * np.array(g)
         assert np.all(np.min(np.max(np.abs(images[:, None, :] - x[None, :, :]), axis=2), axis=1) < 1e-7)
 
