@@ -68,12 +68,41 @@ class ExactQuadratic:
         )
 
 
+def _double_inverse(J: np.ndarray) -> flint.acb_mat | None:
+    """J^-1 in doubles as an exact acb_mat; None when J is singular in doubles."""
+    try:
+        Y = np.linalg.inv(J)
+    except np.linalg.LinAlgError:
+        return None
+    return flint.acb_mat([[complex(v) for v in row] for row in Y]) if np.all(np.isfinite(Y)) else None
+
+
+def _precise_inverse(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat | None:
+    """The midpoint of J(m)^-1, J(m) evaluated and inverted in ball arithmetic at the working precision; None when
+    the inverse is not found there. At a large solution of a near-symmetric boom (|x| 9e4, cond J 2e13) J in doubles
+    loses most of its digits to cancellation and I - Y J(m) has entries of 0.36, so no box contracts; this Y leaves
+    about cond J 2^-prec."""
+    n = len(m)
+    row = (flint.acb_mat([[flint.acb(1)] + list(m)]) * q.A).tolist()[0]
+    J = flint.acb_mat([[row[e * n + j] for j in range(n)] for e in range(len(q.system.equations))])
+    try:
+        inv = J.inv()
+    except (ZeroDivisionError, ValueError):
+        return None
+    return flint.acb_mat([[inv[i, j].mid() for j in range(n)] for i in range(n)])
+
+
 def _acb(z: complex, r: float = 0.0) -> flint.acb:
     return flint.acb(flint.arb(z.real, r), flint.arb(z.imag, r))
 
 
-def krawczyk_batch(q: ExactQuadratic, mids: np.ndarray, radii: np.ndarray) -> np.ndarray:
-    """For each row m of mids (B, n) and radius r: True when K(X) lies inside X = m + [-r, r]^n (re and im)."""
+def krawczyk_batch(
+    q: ExactQuadratic, mids: np.ndarray, radii: np.ndarray, precise_inverse: bool = False
+) -> np.ndarray:
+    """For each row m of mids (B, n) and radius r: True when K(X) lies inside X = m + [-r, r]^n (re and im).
+
+    Y is the inverse of J(m) in doubles, or with `precise_inverse` the midpoint of J(m)^-1 in ball arithmetic at
+    FLINT's working precision (`_precise_inverse`)."""
     B, n = mids.shape
     if B == 0:
         return np.zeros(0, bool)
@@ -89,13 +118,9 @@ def krawczyk_batch(q: ExactQuadratic, mids: np.ndarray, radii: np.ndarray) -> np
     ok = np.zeros(B, bool)
     ident = flint.acb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
     for b in range(B):
-        try:
-            Yf = np.linalg.inv(Jm[b])
-        except np.linalg.LinAlgError:
+        Y = _precise_inverse(M[b], q) if precise_inverse else _double_inverse(Jm[b])
+        if Y is None:
             continue
-        if not np.all(np.isfinite(Yf)):
-            continue
-        Y = flint.acb_mat([[complex(v) for v in row] for row in Yf])
         Fb = flint.acb_mat([[F[b][e]] for e in range(m_eq)])
         Jb = flint.acb_mat([[JX[b][e * n + j] for j in range(n)] for e in range(m_eq)])
         r = float(radii[b])
@@ -128,10 +153,11 @@ def certify_points(q: ExactQuadratic, x: np.ndarray) -> list[CertifiedPoint | No
 
 
 def _certified(
-    q: ExactQuadratic, x: np.ndarray, radii: tuple[float, ...] = RADII
+    q: ExactQuadratic, x: np.ndarray, radii: tuple[float, ...] = RADII, precise_inverse: bool = False
 ) -> list[CertifiedPoint | None]:
     """`certify_points` at the precision of q and FLINT's working precision: each row tried at each of `radii`
-    (relative to 1 + |x|), a row with small imaginary parts as a real box first."""
+    (relative to 1 + |x|), a row with small imaginary parts as a real box first (`krawczyk_batch`'s
+    `precise_inverse` as given)."""
     B, n = x.shape
     out: list[CertifiedPoint | None] = [None] * B
     scale = 1.0 + np.max(np.abs(x), axis=1) if B else np.zeros(0)
@@ -143,7 +169,7 @@ def _certified(
                 continue
             mids = x[todo].real.astype(complex) if real_first else x[todo]
             boxes = rel * scale[todo]
-            for b, good, mid, r in zip(todo, krawczyk_batch(q, mids, boxes), mids, boxes):
+            for b, good, mid, r in zip(todo, krawczyk_batch(q, mids, boxes, precise_inverse), mids, boxes):
                 if good:
                     out[b] = CertifiedPoint(
                         midpoint=tuple(complex(v) for v in mid), radius=(float(r),) * n, real=real_first
@@ -173,14 +199,15 @@ def certified_precisely(system: System, x: np.ndarray) -> list[CertifiedPoint | 
     residual of 1e-7 and a 53-bit ball of F(m) is wider than any box that J contracts). Each row is refined by
     Newton's method with its residual F(x) evaluated at PRECISE_BITS from the exact coefficients and the correction
     solved in doubles (iterative refinement: it converges while cond J eps < 1), rounded to doubles, kept only if it
-    moved less than PRECISE_REACH, and tested by Krawczyk at PRECISE_BITS: the box still has a double midpoint, and
+    moved less than PRECISE_REACH, and tested by Krawczyk at PRECISE_BITS with Y = J(m)^-1 at that precision (a Y
+    from doubles leaves I - Y J(m) far from 0 where J's entries cancel): the box still has a double midpoint, and
     its radius (PRECISE_RADII) covers the rounding."""
     with precision(PRECISE_BITS):
         q = _precise(system)
         y = refined_precisely(q, x)
         near = np.max(np.abs(y - x), axis=1) <= PRECISE_REACH * (1 + np.max(np.abs(x), axis=1))
         out: list[CertifiedPoint | None] = [None] * len(x)
-        for b, p in zip(np.flatnonzero(near), _certified(q, y[near], PRECISE_RADII)):
+        for b, p in zip(np.flatnonzero(near), _certified(q, y[near], PRECISE_RADII, precise_inverse=True)):
             out[b] = p
         return out
 

@@ -44,11 +44,13 @@ class Found:
         again: those whose point was a duplicate, and those whose point it duplicated, since either path may be the
         one that jumped.
 
-        An orbit's boxes are exact images of one another (`orbit_of`): when a box of orbit B holds the same solution
-        as a box of an orbit A found before, B is A's orbit and is dropped whole; when two boxes meet and are not
-        proven to hold one solution, both orbits are dropped. So no orbit is ever left in part (three paths that
-        reached one large, ill-conditioned orbit of a chain of three, some of its meetings not proven in doubles,
-        left one orbit under three numbers: groebner.invariants caught it)."""
+        An orbit's boxes are exact images of one another (`orbit_of`): when a box of orbit B meets a box of an orbit
+        A found before, B is dropped whole, whether or not the meeting is proven to hold one solution. A's boxes are
+        certified and disjoint from every other kept box, so A stays: dropping it too (as this did before) let a
+        monodromy loop take back 16 certified solutions of a bus with a near-symmetric boom, whose ill-conditioned
+        new boxes met the old ones unproven. So no orbit is ever left in part (three paths that reached one large,
+        ill-conditioned orbit of a chain of three, some of its meetings not proven in doubles, left one orbit under
+        three numbers: groebner.invariants caught it), and no certified orbit is lost to a later one."""
         suspects: set[int] = set()
         merged, owner = self.points + new, self.owners + owners
         key = [
@@ -74,12 +76,11 @@ class Found:
                     self.clashes += 1
                 continue
             keep, other = (i, j) if first[oi] < first[oj] else (j, i)
+            gone.add(key[other])
             if _same_solution(q, merged[keep], merged[other]):
-                gone.add(key[other])
                 if owner[keep] != owner[other]:
                     suspects.update((owner[keep], owner[other]))
             else:
-                gone.update((oi, oj))
                 suspects.update((owner[keep], owner[other]))
                 self.clashes += 1
         kept = [k for k in range(len(merged)) if key[k] not in gone and k not in drop]

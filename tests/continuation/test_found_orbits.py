@@ -1,6 +1,7 @@
-"""homotopy.paths.Found keeps orbits whole: a path that reaches an orbit found before adds nothing, and two boxes that
-meet without being proven one solution take both their orbits out, never part of one (a spatial chain of three with
-a free body left one orbit under three numbers before: groebner.invariants caught it)."""
+"""homotopy.paths.Found keeps orbits whole: a path that reaches an orbit found before adds nothing, and a box that meets
+one found before, proven one solution or not, takes its own orbit out, never part of one and never the one found
+before (a spatial chain of three with a free body left one orbit under three numbers; a monodromy loop at a bus with a
+near-symmetric boom took 16 certified solutions back, when a meeting not proven dropped both orbits)."""
 
 from __future__ import annotations
 
@@ -37,17 +38,31 @@ def test_an_orbit_reached_again_adds_nothing():
 @pytest.mark.parametrize("first_proven", [True, False])
 def test_meetings_not_proven_never_leave_part_of_an_orbit(monkeypatch, first_proven):
     """Two copies of one orbit, only some of their meetings proven to hold one solution (doubles fail on large
-    ill-conditioned boxes): a meeting proven drops the later copy whole (its images are exact images, so it is the
-    same orbit), a meeting not proven drops both; either way no orbit stays in part, and both paths are suspects."""
+    ill-conditioned boxes): the later copy is dropped whole at its first meeting, proven or not, and the orbit found
+    before stays whole (its boxes are certified and disjoint from every other); both paths are suspects, and a
+    meeting not proven is counted as a clash."""
     q = ExactQuadratic.of(SYSTEM)
     found = Found()
     found.add(q, *_orbit(found, [1, 2], 0))
     calls = iter([first_proven, False, True, False])
     monkeypatch.setattr(paths, "_same_solution", lambda q, a, b: next(calls, False))
     suspects = found.add(q, *_orbit(found, [1, -2], 1))
-    sizes = Counter(p.orbit for p in found.points)
-    assert suspects == {0, 1} and set(sizes.values()) <= {4}
-    assert (sizes == {0: 4}) if first_proven else (found.points == [] and found.clashes == 1)
+    assert suspects == {0, 1} and Counter(p.orbit for p in found.points) == {0: 4}
+    assert found.clashes == (0 if first_proven else 1)
+
+
+def test_a_box_met_without_proof_keeps_the_orbit_found_before(monkeypatch):
+    """A later orbit whose box meets a certified one without a proof that they hold one solution is dropped; the
+    certified orbit is never taken back (a monodromy loop's ill-conditioned new ends at a near-symmetric boom did
+    that to 16 certified solutions when both were dropped)."""
+    q = ExactQuadratic.of(SYSTEM)
+    found = Found()
+    found.add(q, *_orbit(found, [1, 2], 0))
+    before = list(found.points)
+    monkeypatch.setattr(paths, "_same_solution", lambda q, a, b: False)
+    new, owners = _orbit(found, [-1, 2], 5)
+    suspects = found.add(q, new, owners)
+    assert found.points == before and suspects == {0, 5} and found.clashes == 1
 
 
 @pytest.mark.parametrize("x", [[1, 2], [-1, -2]])

@@ -94,9 +94,9 @@ def test_each_row_is_tried_once_per_radius_and_kind_of_box(monkeypatch):
     calls = []
     real = C.krawczyk_batch
 
-    def counted(q, mids, radii):
+    def counted(q, mids, radii, precise_inverse=False):
         calls.append(len(mids))
-        return real(q, mids, radii)
+        return real(q, mids, radii, precise_inverse)
 
     monkeypatch.setattr(C, "krawczyk_batch", counted)
     system, star = ill_conditioned(11, 5, 1e3, 1e6)

@@ -237,6 +237,35 @@ def test_fill_up_finds_again_exactly_the_solutions_taken_away():
     assert all(sum(_meet(p, q) for q in gone) == 1 and not any(_meet(p, q) for q in kept) for p in new)
 
 
+def near_symmetric_boom_on_a_bus(c: F = F(801, 2)) -> ChainModel:
+    """A bus with products of inertia and an off-axis hinge, and a boom nearly symmetric about its x axis (moments
+    1/2, 400, c), hinged on that axis: nearly free to turn about it, so its solutions come near the circles of the
+    symmetric boom, and some complex ones are large (|x| 6e4-9e4 at c = 400.5, cond J 1e13)."""
+    bus = ((F(1200), F(-20), F(15)), (F(-20), F(1500), F(8)), (F(15), F(8), F(1800)))
+    return ChainModel(
+        (
+            ChainBody(F(500), bus, None, (F(1, 2), F(3, 10), F(-1, 5))),
+            ChainBody(F(10), principal(F(1, 2), F(400), c), (F(-2), F(0), F(0)), None),
+        ),
+        planar=False,
+    )
+
+
+@pytest.mark.slow
+def test_a_near_symmetric_boom_on_a_bus_reaches_960():
+    """The boom a user brings in general position (near_symmetric_boom_on_a_bus): all 960 certified, no loop takes
+    back what was certified, every real equilibrium a critical point of V. Before: 848 of 960, two loops "added -16"
+    (homotopy.paths.Found dropped a certified orbit whose box a new one met unproven), and 60 large ends never
+    certified: J(m) in doubles lost its digits to cancellation, so I - Y J(m) had entries of 0.36
+    (homotopy.certification.certified_precisely now inverts J(m) at 128 bits)."""
+    model = near_symmetric_boom_on_a_bus()
+    r = solve_chain(model)
+    c = r.completeness
+    assert c is not None and r.complex_count == c.certified == 960, c
+    assert "added -" not in c.evidence
+    assert_critical(model, [e.matrices for e in r.equilibria])
+
+
 def _meet(a, b) -> bool:
     """Two certified boxes of one system meet: each holds one solution, so they hold the same one."""
     return all(abs(u - v) <= ra + rb for u, v, ra, rb in zip(a.midpoint, b.midpoint, a.radius, b.radius))
