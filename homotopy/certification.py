@@ -187,6 +187,19 @@ PRECISE_REACH = 1e-6
 """How far (relative to 1 + |x|) the second try may move an end: it certifies the solution an end approximates, not
 one Newton's method finds from afar (the ends of a bus with two appendages moved at most 1e-9)."""
 
+LARGE_REACH = 1e-9
+"""Beyond |x| = PRECISE_REACH / LARGE_REACH the reach (relative) is LARGE_REACH |x|: paths end on a projective chart
+(homotopy.homotopies.projective) at the tracker's tolerance (1e-8), so an end of affine size |x| is accurate to
+about that tolerance times |x| relative. A 0.1 kg appendage on a 5000 kg bus has complex solutions of |x| 4e5-1.2e6
+whose ends were 5e-7 to 1e-4 (relative) from the solutions they approximate: 59 of 61 were out of a reach of 1e-6."""
+
+
+def reach(x: np.ndarray) -> np.ndarray:
+    """How far (absolute) the second try may move each row of x (PRECISE_REACH, LARGE_REACH)."""
+    size = np.max(np.abs(x), axis=1)
+    return np.maximum(PRECISE_REACH, LARGE_REACH * size) * (1 + size)
+
+
 PRECISE_RADII = (1e-13, 1e-12) + RADII
 """The second try's radii: its midpoints are accurate to about 1e-16 before rounding, so boxes smaller than the
 first try's can hold the solution, and an ill-conditioned J contracts only a small box (cond 1e10, |x| 5e3: not
@@ -199,13 +212,13 @@ def certified_precisely(system: System, x: np.ndarray) -> list[CertifiedPoint | 
     residual of 1e-7 and a 53-bit ball of F(m) is wider than any box that J contracts). Each row is refined by
     Newton's method with its residual F(x) evaluated at PRECISE_BITS from the exact coefficients and the correction
     solved in doubles (iterative refinement: it converges while cond J eps < 1), rounded to doubles, kept only if it
-    moved less than PRECISE_REACH, and tested by Krawczyk at PRECISE_BITS with Y = J(m)^-1 at that precision (a Y
+    moved less than its `reach`, and tested by Krawczyk at PRECISE_BITS with Y = J(m)^-1 at that precision (a Y
     from doubles leaves I - Y J(m) far from 0 where J's entries cancel): the box still has a double midpoint, and
     its radius (PRECISE_RADII) covers the rounding."""
     with precision(PRECISE_BITS):
         q = _precise(system)
         y = refined_precisely(q, x)
-        near = np.max(np.abs(y - x), axis=1) <= PRECISE_REACH * (1 + np.max(np.abs(x), axis=1))
+        near = np.max(np.abs(y - x), axis=1) <= reach(x)
         out: list[CertifiedPoint | None] = [None] * len(x)
         for b, p in zip(np.flatnonzero(near), _certified(q, y[near], PRECISE_RADII, precise_inverse=True)):
             out[b] = p

@@ -105,3 +105,17 @@ def test_each_row_is_tried_once_per_radius_and_kind_of_box(monkeypatch):
     x = np.vstack([far * (1 + 1e-3 * k) for k in range(20)])
     assert C.certify_points(C.ExactQuadratic.of(system), x) == [None] * 20
     assert 0 < len(calls) <= 2 * (len(C.RADII) + len(C.PRECISE_RADII))
+
+
+def test_a_large_end_is_certified_within_a_reach_that_grows_with_its_size():
+    """An end of affine size |x| on a projective chart is accurate to about the tracker's tolerance times |x|
+    (relative): a 0.1 kg appendage on a 5000 kg bus had ends of |x| 1e6 up to 1e-4 from their solutions. At |x| 1e6 an
+    end 1e-5 (relative) from x* is certified, holding x*; at |x| 1e2 the same offset is still out of reach (the test
+    above), and at |x| 1e6 an offset of 1e-2 too."""
+    system, star = ill_conditioned(13, 5, 1e6, 1e4)
+    x = np.array([float(s) for s in star], complex)
+    offset = np.random.default_rng(1).normal(size=len(x))
+    q = ExactQuadratic.of(system)
+    [box] = certify_points(q, (x * (1 + 1e-5 * offset))[None, :])
+    assert box is not None and _holds(box, star)
+    assert certify_points(q, (x * (1 + 1e-2 * offset))[None, :]) == [None]
