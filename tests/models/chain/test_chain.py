@@ -38,11 +38,27 @@ FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthChe
 
 @st.composite
 def tensors(draw):
-    """A physical inertia tensor: a rotation of principal moments plus small products of inertia."""
+    """A physical inertia tensor: a rotation of principal moments plus small products of inertia, its principal
+    moments distinct (products can make two equal: [[12, 0, 0], [0, 7, 1], [0, 1, 59/5]] has 12 twice, a body that
+    turns freely about an axis, whose equilibria are families)."""
     i = draw(moments())
     off = [draw(st.fractions(min_value=-1, max_value=1, max_denominator=4)) for _ in range(3)]
     J = [[i.A + 6, off[0], off[1]], [off[0], i.B + 6, off[2]], [off[1], off[2], i.C + 6]]
-    return tuple(tuple(F(x) for x in row) for row in J)
+    J = [[F(x) for x in row] for row in J]
+    assume(_discriminant(J) != 0)
+    return tuple(tuple(row) for row in J)
+
+
+def _discriminant(J) -> F:
+    """The discriminant of det(x I - J): zero exactly when two principal moments are equal."""
+    a = -(J[0][0] + J[1][1] + J[2][2])
+    b = sum(J[i][i] * J[k][k] - J[i][k] ** 2 for i, k in ((0, 1), (0, 2), (1, 2)))
+    c = -(
+        J[0][0] * (J[1][1] * J[2][2] - J[1][2] ** 2)
+        - J[0][1] * (J[0][1] * J[2][2] - J[1][2] * J[0][2])
+        + J[0][2] * (J[0][1] * J[1][2] - J[1][1] * J[0][2])
+    )
+    return 18 * a * b * c - 4 * a**3 * c + a**2 * b**2 - 4 * b**3 - 27 * c**2
 
 
 vectors = st.tuples(rationals, rationals, rationals)
