@@ -40,6 +40,16 @@ def _value(system: System, x: np.ndarray) -> np.ndarray:
     return Quadratic.of(system).value(np.asarray(x, complex)[None, :])[0]
 
 
+def _term_sizes(system: System, x: np.ndarray) -> np.ndarray:
+    """Per equation, the sum of |c x^a| over its terms at x (the scale its value is rounded at)."""
+    return np.array(
+        [
+            sum(abs(float(c)) * np.prod(np.abs(x) ** np.array(mono)) for mono, c in f.terms)
+            for f in system.equations
+        ]
+    )
+
+
 @FEW
 @given(st.integers(min_value=1, max_value=4).flatmap(quadrics), st.integers(0, 2**31))
 def test_compiled_evaluation_is_numpy_reference(system, seed):
@@ -68,7 +78,10 @@ def test_total_degree_reaches_bezout_on_random_quadrics(system):
     assert len(r.points) == 2**n == r.completeness.bound == r.degree
     assert pairwise_disjoint(list(r.points))
     for p in r.points:
-        assert np.max(np.abs(_value(system, np.array(p.midpoint)))) < 1e-6
+        # relative to the size of the terms at the point: a solution of |x| 4e4 with coefficients of 1e3 has
+        # terms of 1e12, and its double midpoint a residual of 1e-4 (the box itself is proven by Krawczyk's test)
+        m = np.array(p.midpoint)
+        assert np.all(np.abs(_value(system, m)) <= 1e-9 * _term_sizes(system, m))
         if p.real:
             assert all(v.imag == 0 for v in p.midpoint)
 
