@@ -7,12 +7,14 @@
     python bench/chain.py --case spatial --bodies 2 --seeds 1,2 --engine both    # ours (median of --runs) vs msolve
     python bench/chain.py --case spatial --bodies 2 --seeds 1-10 --fill-up off   # ours without the loops at the target
     python bench/chain.py --case spatial-free --bodies 2 --seeds 1-6 --engine both  # a boom on a bus, vs msolve
+    python bench/chain.py --case spatial-tilted --bodies 2 --seeds 1-3 --engine both  # a sphere off its axes, vs msolve
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
 `spatial-axes` (seed 001's geometry), `spatial-free` (general position but for one body, symmetric about a frame axis
 with its hinge points on it: it turns freely, and every system here is the chain's gauge slice, every real solution
-the member of a family). Descriptions are drawn from a seeded generator, printed with the figures.
+the member of a family), `spatial-tilted` (the same with the body symmetric about a tilted axis: a sphere hinged
+off its axes, or a boom in a frame turned by a random rational rotation). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -79,12 +81,42 @@ def _on(r: random.Random, k: int):
     )
 
 
+def _cayley(a: tuple[F, F, F]) -> list[list[F]]:
+    """The rational rotation (I - S)^-1 (I + S) = ((1 - |a|^2) I + 2 a a^T + 2 S) / (1 + |a|^2), S = [a]x."""
+    aa = sum(c * c for c in a)
+    S = [[F(0), -a[2], a[1]], [a[2], F(0), -a[0]], [-a[1], a[0], F(0)]]
+    return [
+        [((1 - aa) * (i == j) + 2 * a[i] * a[j] + 2 * S[i][j]) / (1 + aa) for j in range(3)] for i in range(3)
+    ]
+
+
+def _tilted(r: random.Random, at_start: bool, at_end: bool) -> ChainBody:
+    """A body symmetric about a tilted axis with its hinge points on it: a sphere hinged at a point off its axes, or
+    a body symmetric about x hinged on it, described in a frame turned by a random rational rotation."""
+    mass = F(r.randint(1, 20))
+    if r.random() < 0.5:
+        J = principal(*[F(r.randint(10, 60))] * 3)
+        hinge = tuple(F(r.choice([-1, 1]) * r.randint(1, 9), r.randint(1, 5)) for _ in range(3))
+        return ChainBody(mass, J, hinge if at_start else None, hinge if at_end else None)
+    R = _cayley(tuple(F(r.randint(-5, 5), r.randint(1, 5)) for _ in range(3)))
+    J0, h = _symmetric(r, 0), _on(r, 0)
+    J = tuple(
+        tuple(sum(R[a][k] * J0[k][m] * R[b][m] for k in range(3) for m in range(3)) for b in range(3))
+        for a in range(3)
+    )
+    v = tuple(sum(R[a][k] * h[k] for k in range(3)) for a in range(3))
+    return ChainBody(mass, J, v if at_start else None, tuple(-c for c in v) if at_end else None)
+
+
 def random_chain(case: str, n: int, seed: int) -> ChainModel:
     r = random.Random(seed)
     on_axes = case.endswith("-axes")
-    free = (r.randrange(n), r.randrange(3)) if case == "spatial-free" else None
+    free = (r.randrange(n), r.randrange(3)) if case in ("spatial-free", "spatial-tilted") else None
     bodies = []
     for i in range(n):
+        if case == "spatial-tilted" and free is not None and i == free[0]:
+            bodies.append(_tilted(r, i > 0, i < n - 1))
+            continue
         if free is not None and i == free[0]:
             k = free[1]
             J = _symmetric(r, k)
@@ -115,7 +147,7 @@ def run(
     primes: tuple[int, ...] = (PRIME,),
 ) -> dict:
     model = random_chain(case, n, seed)
-    system = chain_system(model, gauge=case == "spatial-free")
+    system = chain_system(model, gauge=case in ("spatial-free", "spatial-tilted"))
     out = {
         "case": case,
         "bodies": n,
@@ -221,7 +253,7 @@ def main() -> None:
     ap.add_argument(
         "--case",
         default="planar",
-        choices=["planar", "planar-axes", "spatial", "spatial-axes", "spatial-free"],
+        choices=["planar", "planar-axes", "spatial", "spatial-axes", "spatial-free", "spatial-tilted"],
     )
     ap.add_argument("--bodies", type=int, default=4)
     ap.add_argument("--seeds", default="1")

@@ -339,7 +339,7 @@ def solution_fields(
             degree,
             getattr(result, "method", "basis"),
             completeness,
-            len(getattr(result, "family_members", ())),
+            len(getattr(result, "family_members", ())) - getattr(result, "in_slice", 0),
         ),
         families=[
             family_out(f, scope, j)

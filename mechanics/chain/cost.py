@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mechanics.chain.model import ChainModel, free_axes, turns_off_its_axes
+from mechanics.chain.model import ChainModel, turns_freely, turns_off_its_axes
 
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 5.0}
 """The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space;
@@ -80,10 +80,10 @@ def chain_cost(model: ChainModel) -> ChainCost:
             f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)"
             + (", judged in space" if judged_in_space(model) else ""),
         )
-    if engine == "homotopy" and any(k is not None for k in free_axes(model)):
+    if engine == "homotopy" and turns_freely(model):
         return ChainCost(
             HOMOTOPY_FREE_SECONDS.get(n, OUT_OF_REACH_SECONDS),
-            f"a chain of {n} bodies in space with a body that turns freely about a frame axis ({6 * n - 1} unknowns on "
+            f"a chain of {n} bodies in space with a body that turns freely about an axis ({6 * n - 1} unknowns on "
             "the gauge slice, by continuation from its family's generic member)",
         )
     if engine == "homotopy":
@@ -102,10 +102,9 @@ def chain_cost(model: ChainModel) -> ChainCost:
         which = ", ".join(f"body {i + 1}" for i in free)
         return ChainCost(
             OUT_OF_REACH_SECONDS,
-            f"a chain of {n} bodies in space where {which} turns freely about an axis that is not one of its frame's, "
-            "or about several: its families of equilibria are not described. Where one axis is free, give that "
-            "body's frame with it as x (a sphere: x through its hinge point; hinged at its centre, a sphere turns "
-            "about every axis)",
+            f"a chain of {n} bodies in space where {which} turns freely about several axes (a sphere hinged at its "
+            "centre turns about every axis), or about a line that is no axis of symmetry of its own (the chain's "
+            "moments making a torque vanish): its families of equilibria are not described",
         )
     if engine == "none":
         return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies in space ({6 * n} unknowns)")

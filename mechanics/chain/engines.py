@@ -8,15 +8,23 @@
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
+| two spatial bodies, one symmetric about a tilted axis with its hinge points on it (a sphere hinged off its axes) | 'homotopy': parameters, on the gauge slice, turned onto x |
 | spatial chains of other sizes | 'none': no engine answers in reach |
-| a spatial body that turns freely about an axis other than one of its frame's, or about several | 'none' |
+| a spatial body that turns freely about several axes, or about a line that is no axis of symmetry of its own | 'none' |
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-from mechanics.chain.model import ChainModel, free_axes, symmetry_axis, turns_off_its_axes
+from mechanics.chain.model import (
+    ChainModel,
+    free_axes,
+    symmetry_axis,
+    tilted_axes,
+    turns_freely,
+    turns_off_its_axes,
+)
 from mechanics.chain.starts import has_start
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "none"]
@@ -47,16 +55,19 @@ def on_principal_axes(model: ChainModel) -> bool:
 
 
 def free_in_reach(model: ChainModel) -> bool:
-    """A spatial chain with one body symmetric about a frame axis, its hinge points on it, where the homotopy engine
-    keeps the generic start of that family on its gauge slice (mechanics.chain.starts: two bodies, one free)."""
-    axes = free_axes(model)
+    """A spatial chain with one body symmetric about a frame axis, or about its tilted axis, its hinge points on it,
+    where the homotopy engine keeps the generic start of that family on its gauge slice (mechanics.chain.starts:
+    two bodies, one free; a tilted body is turned onto x in the paths, mechanics.chain.family.Turn)."""
+    if model.planar:
+        return False
+    axes, tilted = free_axes(model), tilted_axes(model)
     free = [j for j, k in enumerate(axes) if k is not None]
-    return (
-        not model.planar
-        and len(free) == 1
-        and all(symmetry_axis(model.bodies[j]) == axes[j] for j in free)
-        and has_start(model.n, axes)
-    )
+    turned = [j for j, u in enumerate(tilted) if u is not None]
+    if len(free) + len(turned) != 1:
+        return False
+    if turned:
+        return has_start(model.n, tuple(0 if j == turned[0] else None for j in range(model.n)))
+    return all(symmetry_axis(model.bodies[j]) == axes[j] for j in free) and has_start(model.n, axes)
 
 
 def engine_for(model: ChainModel) -> Engine:
@@ -69,7 +80,7 @@ def engine_for(model: ChainModel) -> Engine:
         return "basis"
     if turns_off_its_axes(model):
         return "none"
-    if any(k is not None for k in free_axes(model)):
+    if turns_freely(model):
         return "homotopy" if free_in_reach(model) else "basis"
     if model.planar and on_x_axes(model):
         return "basis"

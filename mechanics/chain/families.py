@@ -1,4 +1,6 @@
-"""Verdicts of a chain's families: bodies that turn freely about an axis e_k (mechanics.chain.model.free_axes).
+"""Verdicts of a chain's families: bodies that turn freely about an axis e_k (mechanics.chain.model.free_axes), or
+about their tilted axis u (mechanics.chain.model.tilted_axes: the pencil in rotation coordinates about u and its
+slice normals, `turned_pencil`).
 
 A free body's turn angle is a cyclic coordinate (neither T nor V depends on it: its torque about e_k vanishes
 identically), so each family listed by the gauge slice is judged at its certified member as two bodies' families are
@@ -14,9 +16,20 @@ such a family is judged in the plane, and its scope says so.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
+from fractions import Fraction
 
-from mechanics.chain.model import ChainEquilibria, ChainEquilibrium, ChainModel, free_axes
+from flint import arb, arb_mat
+
+from mechanics.chain.model import (
+    ChainEquilibria,
+    ChainEquilibrium,
+    ChainModel,
+    free_axes,
+    slice_normals,
+    tilted_axes,
+)
 from mechanics.chain.stability import (
     chain_hessian,
     chain_pencil_certified,
@@ -26,8 +39,9 @@ from mechanics.chain.stability import (
     spatial_spins,
     verdict_scope,
 )
-from mechanics.core.derivation.linearization import coordinate_names
+from mechanics.core.derivation.linearization import Pencil, coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
+from mechanics.core.numbers.intervals import to_arb
 from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
 from mechanics.core.verdicts.inertia import HessianEvidence
 from mechanics.core.verdicts.scope import Scope
@@ -56,9 +70,62 @@ def family_scope(model: ChainModel) -> Scope:
 
 
 def cyclic_indices(model: ChainModel) -> list[int]:
-    """Indices, among the chain's tangent coordinates (planar: the pitches), of the free bodies' turn angles."""
+    """Indices, among the chain's tangent coordinates (planar: the pitches), of the free bodies' turn angles: 3i + k
+    for a body free about e_k; 3i for a body free about its tilted axis, in the coordinates of `turned_pencil`."""
     idx = planar_indices(model, spatial=not model.planar)
-    return [idx.index(3 * i + k) for i, k in enumerate(free_axes(model)) if k is not None]
+    frame = [idx.index(3 * i + k) for i, k in enumerate(free_axes(model)) if k is not None]
+    return sorted(frame + [3 * i for i, u in enumerate(tilted_axes(model)) if u is not None])
+
+
+def tilted_basis(model: ChainModel) -> list[list[Fraction]] | None:
+    """B with theta = B phi: for each body free about its tilted axis u, its rotation coordinates about u, w1 and w2
+    (mechanics.chain.model.slice_normals: an orthogonal basis of rational vectors), each scaled by a rational near
+    1 / |v|, so that phi_3i is its turn angle (up to that scale); the identity elsewhere. Any invertible B keeps the
+    pencil's eigenvalues and the energy's signs; None when no body is tilted (spatial chains only)."""
+    tilted = tilted_axes(model)
+    if all(u is None for u in tilted):
+        return None
+    N = 3 * model.n
+    B = [[Fraction(int(a == b)) for b in range(N)] for a in range(N)]
+    for i, u in enumerate(tilted):
+        if u is None:
+            continue
+        for c, v in enumerate((u, *slice_normals(u))):
+            scale = _near_inverse_length(v)
+            for a in range(3):
+                B[3 * i + a][3 * i + c] = v[a] * scale
+    return B
+
+
+def _near_inverse_length(v) -> Fraction:
+    """A rational near 1 / |v|: B's columns are then of length about 1, and B about orthogonal, so the congruence
+    keeps the balls' widths in scale with the entries (with the integer vectors themselves, |w2| about |u|^2, the
+    Hessian's enclosures of a boom's family spread over 1e5 around eigenvalues of that size)."""
+    return Fraction(1 / math.sqrt(sum(float(c) ** 2 for c in v))).limit_denominator(2**20)
+
+
+def turned_pencil(model: ChainModel, pencil: Pencil, names: list[str]) -> tuple[Pencil, list[str]]:
+    """The pencil in the coordinates phi of `tilted_basis` (B^T M B, B^T G B, B^T K B: a congruence, so stability and
+    the signs of the energy are the pencil's) and their names; unchanged when no body is tilted."""
+    B = tilted_basis(model)
+    if B is None:
+        return pencil, names
+    Bm = arb_mat([[to_arb(x) for x in row] for row in B])
+    turn = lambda X: _entries_of(Bm.transpose() * arb_mat([[to_arb(x) for x in row] for row in X]) * Bm)  # noqa: E731
+    out = list(names)
+    for i, u in enumerate(tilted_axes(model)):
+        if u is not None:
+            w1, w2 = slice_normals(u)
+            out[3 * i : 3 * i + 3] = [f"body{i + 1} about {_text(v)}" for v in (u, w1, w2)]
+    return Pencil(turn(pencil.M), turn(pencil.G), turn(pencil.K)), out
+
+
+def _entries_of(A: arb_mat) -> list[list[arb]]:
+    return [[A[i, j] for j in range(A.ncols())] for i in range(A.nrows())]
+
+
+def _text(v) -> str:
+    return "(" + ", ".join(str(c) for c in v) + ")"
 
 
 def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> StabilityVerdict:
@@ -71,10 +138,14 @@ def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> Stabili
     spatial = not model.planar
     H = chain_hessian(model, balls, spatial)
     cyclic = cyclic_indices(model)
-    names = [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)]
+    pencil, names = turned_pencil(
+        model,
+        chain_pencil_certified(model, balls, H, spatial),
+        [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)],
+    )
     if len(cyclic) == len(names):
         return nothing_normal(tuple(f"{n} (cyclic, Routh-reduced)" for n in names))
-    reduced = routh_reduce(chain_pencil_certified(model, balls, H, spatial), cyclic)
+    reduced = routh_reduce(pencil, cyclic)
     v = judge(reduced.K, reduced, names=[n for j, n in enumerate(names) if j not in set(cyclic)])
     removed = tuple(f"{names[j]} (cyclic, Routh-reduced)" for j in cyclic)
     return replace(v, removed=removed, out_of_reach=(ROUTH_NOTE,))

@@ -18,7 +18,8 @@ solution at any member is still the end of a path from the generic member's solu
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+from fractions import Fraction
+from functools import cache, cached_property
 
 import numpy as np
 
@@ -26,7 +27,15 @@ from groebner.certify import CertifiedPoint
 from groebner.system import Polynomial, System
 from homotopy.homotopies import Homotopy
 from homotopy.quadratic import Quadratic
-from mechanics.chain.model import SLICE_COLUMN, ChainModel, _unit, q_matrix, torque_template, variables
+from mechanics.chain.model import (
+    SLICE_COLUMN,
+    ChainModel,
+    _unit,
+    q_matrix,
+    slice_normals,
+    torque_template,
+    variables,
+)
 
 SYMMETRIC = [(a, c) for a in range(3) for c in range(a, 3)]
 
@@ -125,11 +134,23 @@ def hinge_columns(model: ChainModel) -> list[np.ndarray]:
 def parameters_of(model: ChainModel, free: tuple[int | None, ...] = ()) -> np.ndarray:
     """The chain's point p1 of the family (`Layout(n, free)`): J'_j = -Q_jj, V_j its hinge points, W_jk = V_j^+ Q_jk
     V_k^+T; a body symmetric about e_k as its two moments and its hinge points' k-th coordinates."""
-    lay = Layout(model.n, free)
     Q = np.array([[float(v) for v in row] for row in q_matrix(model)])
-    Vs = hinge_columns(model) if model.n > 1 else []
+    return _parameters(Layout(model.n, free), Q, hinge_columns(model) if model.n > 1 else [])
+
+
+def _parameters(lay: Layout, Q: np.ndarray, Vs: list[np.ndarray], exact: bool = True) -> np.ndarray:
+    """`parameters_of` from Q and the hinge columns V_j as doubles: a free body's block and hinge points checked to
+    be symmetric about its axis exactly, or (`exact` False: a body turned onto it, `Turn`) to rounding."""
+
+    def same(a: np.ndarray, b: np.ndarray) -> bool:
+        return (
+            np.array_equal(a, b)
+            if exact
+            else np.allclose(a, b, rtol=1e-12, atol=1e-12 * (1 + np.abs(Q).max()))
+        )
+
     parts = []
-    for j in range(model.n):
+    for j in range(lay.n):
         block = -Q[3 * j : 3 * j + 3, 3 * j : 3 * j + 3]
         k = lay.axis(j)
         if k is None:
@@ -137,8 +158,8 @@ def parameters_of(model: ChainModel, free: tuple[int | None, ...] = ()) -> np.nd
             continue
         expected = np.full(3, block[(k + 1) % 3, (k + 1) % 3])
         expected[k] = block[k, k]
-        off_axis = bool(Vs) and bool(np.delete(Vs[j], k, axis=0).any())
-        if off_axis or not np.array_equal(block, np.diag(expected)):
+        off_axis = bool(Vs) and not same(np.delete(Vs[j], k, axis=0), np.zeros((2, Vs[j].shape[1])))
+        if off_axis or not same(block, np.diag(expected)):
             raise ArithmeticError(
                 f"body {j + 1} is not symmetric about its {'xyz'[k]} axis with its hinges on it"
             )
@@ -300,3 +321,98 @@ def random_between(p0: np.ndarray, p1: np.ndarray, rng: np.random.Generator) -> 
     mid = 0.5 * (p0 + p1)
     scale = np.abs(p1 - p0) + 1e-3
     return mid + scale * (rng.normal(size=len(p0)) + 1j * rng.normal(size=len(p0))) * 0.5
+
+
+def gauge_segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
+    """`segment` in all 6N unknowns with each free body's torque about e_k (identically zero) replaced by its slice
+    x_v = 0 (`Slice.dropped`): chain_system(model, gauge=True)'s form, where `member_segment` eliminates x_v."""
+    parts = []
+    for d, P in enumerate(segment(lay, p0, p1).parts):
+        c, L, H = P.c.copy(), P.L.copy(), P.H.copy()
+        for row, column in Slice(lay).dropped:
+            c[row], L[row], H[row] = 0, 0, 0
+            if d == 0:
+                L[row, column] = 1
+        parts.append(Quadratic(c, L, H))
+    return Homotopy(tuple(parts))
+
+
+@dataclass(frozen=True)
+class Turn:
+    """A body of the chain symmetric about its tilted axis u with its hinge points on it (mechanics.chain.model.
+    tilted_axis), turned onto the frame axis e_k of the family Layout(n, free) by the rotation O: y'' = O y and
+    z'' = O z for that body's rows, so that Q'' = T Q T^T (T = O on its block) is a member of that family.
+
+    O's rows are u / |u| (row k), w1 / |w1| (row s = SLICE_COLUMN[k]) and w2 / |w2| (the third, its sign making
+    det O = 1), with w1, w2 the body's slice normals (mechanics.chain.model.slice_normals): the family's slice
+    y''_s = 0 is the chain's y . w1 = 0, and its two torques kept are tau . w1 and tau . w2 up to scale. O is
+    irrational (|u| need not be rational), so it lives only in the paths, in doubles: the chain's own gauge system
+    over Q (chain_system with gauge=True) is the one every end is certified on."""
+
+    n: int
+    body: int
+    u: tuple[Fraction, Fraction, Fraction]
+    k: int = 0
+
+    @property
+    def free(self) -> tuple[int | None, ...]:
+        return tuple(self.k if j == self.body else None for j in range(self.n))
+
+    @property
+    def layout(self) -> Layout:
+        return Layout(self.n, self.free)
+
+    @cached_property
+    def rotation(self) -> np.ndarray:
+        """O (the class docstring)."""
+        w1, w2 = slice_normals(self.u)
+        s = SLICE_COLUMN[self.k]
+        t = 3 - self.k - s
+        O = np.zeros((3, 3))
+        for row, v in ((self.k, self.u), (s, w1), (t, w2)):
+            f = np.array([float(c) for c in v])
+            O[row] = f / np.linalg.norm(f)
+        if np.linalg.det(O) < 0:
+            O[t] = -O[t]
+        return O
+
+    @cached_property
+    def T(self) -> np.ndarray:  # noqa: N802 - the change of unknowns' name in the docstring
+        """The change of unknowns x'' = T x: O on the body's rows 2 and 3, the identity elsewhere (6N x 6N)."""
+        T = np.eye(6 * self.n)
+        for r in (6 * self.body, 6 * self.body + 3):
+            T[r : r + 3, r : r + 3] = self.rotation
+        return T
+
+    def parameters(self, model: ChainModel) -> np.ndarray:
+        """The turned chain's point p1'' of the family: Q'' = T Q T^T, the body's hinge points O V."""
+        Tq = np.eye(3 * self.n)
+        Tq[3 * self.body : 3 * self.body + 3, 3 * self.body : 3 * self.body + 3] = self.rotation
+        Q = np.array([[float(v) for v in row] for row in q_matrix(model)])
+        Vs = hinge_columns(model)
+        Vs[self.body] = self.rotation @ Vs[self.body]
+        return _parameters(self.layout, Tq @ Q @ Tq.T, Vs, exact=False)
+
+    def homotopy(self, h: Homotopy) -> Homotopy:
+        """h(T x): a homotopy in the turned unknowns x'' as one in the chain's own (entries below 1e-15 of the
+        largest are rounding of exact zeros, and dropped: the sign symmetries are checked term by term)."""
+        T = self.T
+        parts = []
+        for P in h.parts:
+            L, H = P.L @ T, np.einsum("ja,ejk,kb->eab", T, P.H, T)
+            tiny = 1e-15 * max(np.abs(L).max(initial=0), np.abs(H).max(initial=0), np.abs(P.c).max(initial=0))
+            L[np.abs(L) < tiny], H[np.abs(H) < tiny] = 0, 0
+            parts.append(Quadratic(P.c.copy(), L, H))
+        return Homotopy(tuple(parts))
+
+    def segment(self, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
+        """The family's gauge homotopy from p0 to p1 (`gauge_segment`) in the chain's own unknowns."""
+        return self.homotopy(gauge_segment(self.layout, p0, p1))
+
+    def starts(self, x0: np.ndarray) -> np.ndarray:
+        """The kept start solutions (on the family's slice, its unknown x_v eliminated) in the chain's unknowns:
+        x_v = 0 put back, then x = T^T x''."""
+        cut = Slice(self.layout)
+        full = np.zeros((len(x0), 6 * self.n), complex)
+        full[:, cut.columns] = x0
+        return full @ self.T

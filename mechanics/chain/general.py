@@ -17,21 +17,31 @@ one path per orbit is tracked, its certified end's images are the others.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from groebner.certify import Completeness
 from groebner.solutions import Solutions
 from groebner.system import System
-from homotopy.homotopies import Chart
+from homotopy.homotopies import Chart, Homotopy
 from homotopy.monodromy import Caps, FillUp, fill_up
 from homotopy.paths import Found, stage, track_and_certify
 from homotopy.solve import answer, checked, solve_total_degree
 from homotopy.tracker import STRICT
-from mechanics.chain.family import Layout, Slice, member_segment, parameters_of, random_between
-from mechanics.chain.model import ChainEquilibria, ChainModel, answer_of, chain_system, free_answer, free_axes
-from mechanics.chain.starts import start_of
+from mechanics.chain.axial import axial_members, free_axis_of
+from mechanics.chain.family import Layout, Slice, Turn, member_segment, parameters_of, random_between
+from mechanics.chain.model import (
+    ChainEquilibria,
+    ChainModel,
+    InSlice,
+    answer_of,
+    chain_system,
+    free_answer,
+    free_axes,
+    tilted_axes,
+)
+from mechanics.chain.starts import Start, start_of
 from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 
 Progress = Callable[[float], None] | None
@@ -53,23 +63,49 @@ WHAT_PROVES = (
 )
 
 
+@dataclass(frozen=True)
+class Reach:
+    """How the paths reach a chain from its family's kept start: the start, the chain's point p1 of the family, the
+    homotopy between two members in the unknowns of the system solved, and the start solutions in those unknowns."""
+
+    start: Start
+    p1: np.ndarray
+    segment: Callable[[np.ndarray, np.ndarray], Homotopy]
+    x0: np.ndarray
+
+
+def reach_of(model: ChainModel, free: tuple[int | None, ...] = (), turn: Turn | None = None) -> Reach:
+    """The chain in general position (free = ()), with a body free about a frame axis (`free`: the sliced unknowns
+    of mechanics.chain.family.Slice), or with one free about its tilted axis (`turn`: the gauge system's unknowns,
+    the family's through mechanics.chain.family.Turn)."""
+    if turn is not None:
+        start = start_of(model.n, turn.free)
+        return Reach(start, turn.parameters(model), turn.segment, turn.starts(start.x0))
+    lay, start = Layout(model.n, free), start_of(model.n, free)
+    return Reach(start, parameters_of(model, free), lambda a, b: member_segment(lay, a, b), start.x0)
+
+
 def solve_spatial(
-    model: ChainModel, system: System, progress: Progress = None, free: tuple[int | None, ...] = ()
+    model: ChainModel,
+    system: System,
+    progress: Progress = None,
+    free: tuple[int | None, ...] = (),
+    turn: Turn | None = None,
 ) -> Solutions:
     """Every isolated equilibrium of the chain's system the parameter homotopy from the generic start reaches,
     certified; the paths with the strict corrector (homotopy.tracker.STRICT). With `free` (a body symmetric about a
     frame axis, its hinge points on it), the family is mechanics.chain.family.Layout(n, free) and `system` the chain's
-    on its gauge slice (mechanics.chain.family.Slice)."""
-    start = start_of(model.n, free)
-    lay = Layout(model.n, free)
+    on its gauge slice (mechanics.chain.family.Slice); with `turn`, a body symmetric about its tilted axis is turned
+    onto a frame axis in the paths (mechanics.chain.family.Turn) and `system` is chain_system(model, gauge=True)."""
+    reach = reach_of(model, free, turn)
+    start, p1 = reach.start, reach.p1
     rng = np.random.default_rng(SEED)
-    p1 = parameters_of(model, free)
     symmetries = orbital_rotations(system.variables)
     chart = Chart.random(system.nvars, rng)
     found, again = track_and_certify(
         system,
-        member_segment(lay, start.p0, p1),
-        start.x0,
+        reach.segment(start.p0, p1),
+        reach.x0,
         Found(),
         STRICT,
         progress=stage(progress, 0.0, 0.8),
@@ -84,14 +120,14 @@ def solve_spatial(
         tries.append(len(again))
         found, again = track_and_certify(
             system,
-            member_segment(lay, start.p0, p1),
-            start.x0[again],
+            reach.segment(start.p0, p1),
+            reach.x0[again],
             found,
             STRICT,
             chart=Chart.random(system.nvars, rng),
             symmetries=symmetries,
         )
-    found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0), free)
+    found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0), free, turn)
     count = len(found.points)
     evidence = (
         f"{count} certified distinct solutions (Krawczyk boxes in acb, pairwise disjoint) of the generic count; "
@@ -118,13 +154,15 @@ def fill_up_chain(
     found: Found,
     progress: Progress = None,
     free: tuple[int | None, ...] = (),
+    turn: Turn | None = None,
 ) -> tuple[Found, FillUp]:
     """The solutions the paths from the generic start missed, looked for by monodromy loops at the chain's own
     parameters through random complex members near the segment from the start (homotopy.monodromy.fill_up)."""
-    start, p1, lay = start_of(model.n, free), parameters_of(model, free), Layout(model.n, free)
+    reach = reach_of(model, free, turn)
+    start, p1 = reach.start, reach.p1
     return fill_up(
         system,
-        lambda a, b: member_segment(lay, a, b),
+        reach.segment,
         p1,
         lambda rng: random_between(start.p0, p1, rng),
         found,
@@ -151,11 +189,38 @@ def solve_free(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
         sliced,
         symmetries,
     )
-    return free_answer(model, sliced, sign_symmetries(sliced), lifted)
+    return free_answer(model, sliced, sign_symmetries(sliced), lifted, in_slice(model))
+
+
+def the_turn(model: ChainModel) -> Turn:
+    """The Turn of the chain's one body free about its tilted axis (mechanics.chain.model.tilted_axes)."""
+    [(body, u)] = [(j, u) for j, u in enumerate(tilted_axes(model)) if u is not None]
+    return Turn(model.n, body, u)
+
+
+def solve_tilted(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
+    """A spatial chain with one body symmetric about its tilted axis u, its hinge points on it (a sphere hinged off
+    its axes, a boom with products of inertia hinged on its axis): every real solution of its gauge slice
+    (chain_system with gauge=True: y . w1 = 0), each a member of a circle of equilibria, by the parameter homotopy
+    from the kept start of the family where that body is free about x, the body turned onto x in the paths
+    (mechanics.chain.family.Turn) and every end certified on the chain's own gauge system over Q."""
+    sliced = chain_system(model, gauge=True)
+    result = solve_spatial(model, sliced, progress, turn=the_turn(model))
+    return free_answer(model, sliced, sign_symmetries(sliced), result, in_slice(model))
+
+
+def in_slice(model: ChainModel) -> InSlice:
+    """The families that lie in the free body's gauge slice, found exactly (mechanics.chain.axial)."""
+    axis = free_axis_of(model)
+    assert axis is not None  # the routes that call this have one free body
+    found = axial_members(model, axis)
+    return InSlice(found.members, found.proven)
 
 
 def solve_general(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
     """The chain's equilibria by the homotopy engine, in the chain's answer."""
+    if any(u is not None for u in tilted_axes(model)):
+        return solve_tilted(model, progress)
     if any(k is not None for k in free_axes(model)):
         return solve_free(model, progress)
     system = chain_system(model)

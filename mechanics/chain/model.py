@@ -380,6 +380,66 @@ def symmetry_axis(body: ChainBody) -> int | None:
     return found[0] if len(found) == 1 else None
 
 
+def _dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
+    return sum((x * y for x, y in zip(a, b)), Fraction(0))
+
+
+def _cross(a: Sequence[Fraction], b: Sequence[Fraction]) -> Vector:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _primitive(v: Sequence[Fraction]) -> Vector:
+    """The integer multiple of v with coprime entries and its first nonzero entry positive."""
+    from math import gcd, lcm
+
+    den = lcm(*(Fraction(c).denominator for c in v))
+    ints = [int(Fraction(c) * den) for c in v]
+    g = gcd(*ints)
+    sign = 1 if next(c for c in ints if c) > 0 else -1
+    return tuple(Fraction(sign * c // g) for c in ints)  # type: ignore[return-value]
+
+
+def tilted_axis(body: ChainBody) -> Vector | None:
+    """u (integers, coprime) when the body is symmetric about the line along u with its hinge points on it, u along
+    none of the body's frame axes (those are `symmetry_axis`'s): every hinge point a multiple of u and
+    J = mu I + (lambda - mu) u u^T / |u|^2. The body then turns freely about u, its torque u . tau vanishing
+    identically: a sphere hinged off its axes, or a boom described in a frame that is not its own (products of
+    inertia, hinged on its tilted axis). None otherwise."""
+    hinges = [v for v in (body.prev, body.next) if v is not None and any(v)]
+    if not hinges or any(any(_cross(hinges[0], v)) for v in hinges[1:]):
+        return None
+    u = _primitive(hinges[0])
+    if sum(1 for c in u if c) < 2:
+        return None
+    w, _ = slice_normals(u)
+    J = body.inertia
+    Ju = [_dot(row, u) for row in J]
+    Jw = [_dot(row, w) for row in J]
+    lam, mu = _dot(u, Ju) / _dot(u, u), _dot(w, Jw) / _dot(w, w)
+    uu = _dot(u, u)
+    symmetric = all(
+        J[a][c] == (mu if a == c else 0) + (lam - mu) * u[a] * u[c] / uu for a in range(3) for c in range(3)
+    )
+    return u if symmetric else None
+
+
+def slice_normals(u: Vector) -> tuple[Vector, Vector]:
+    """w1 = e_m x u (m the axis of u's smallest entry in size, the first of equals) and w2 = u x w1: with u, an
+    orthogonal basis of rational vectors. The gauge slice of a body free about u is y . w1 = 0, and its torques
+    kept are tau . w1 and tau . w2 (`chain_system`)."""
+    m = min(range(3), key=lambda a: (abs(u[a]), a))
+    e = tuple(Fraction(int(a == m)) for a in range(3))
+    w1 = _cross(e, u)
+    return w1, _cross(u, w1)
+
+
+def tilted_axes(model: ChainModel) -> tuple[Vector | None, ...]:
+    """Each body's `tilted_axis` in a spatial chain (planar chains: none)."""
+    if model.planar:
+        return (None,) * model.n
+    return tuple(tilted_axis(b) for b in model.bodies)
+
+
 def free_axes(model: ChainModel) -> tuple[int | None, ...]:
     """Each body's free axis: k when its torque about e_k, and about no other axis, vanishes identically.
 
@@ -417,13 +477,16 @@ def free_turn_dimensions(model: ChainModel) -> tuple[int, ...]:
 
 
 def turns_off_its_axes(model: ChainModel) -> tuple[int, ...]:
-    """The bodies of a spatial chain that turn freely otherwise than about one axis of their frame (`free_axes`):
-    about another axis, or about more than one. Their families are not described (no gauge slice fits them)."""
+    """The bodies of a spatial chain that turn freely otherwise than about one axis of their frame (`free_axes`) or
+    about their tilted axis of symmetry (`tilted_axis`): about more than one axis, or because the chain's moments
+    make a torque vanish about a line that is neither. Their families are not described (no gauge slice fits them)."""
     if model.planar:
         return ()
-    axes = free_axes(model)
+    axes, tilted = free_axes(model), tilted_axes(model)
     dimensions = free_turn_dimensions(model)
-    return tuple(i for i, d in enumerate(dimensions) if d > 1 or (d == 1 and axes[i] is None))
+    return tuple(
+        i for i, d in enumerate(dimensions) if d > 1 or (d == 1 and axes[i] is None and tilted[i] is None)
+    )
 
 
 SLICE_COLUMN = {0: 2, 1: 0, 2: 1}
@@ -435,12 +498,34 @@ def slice_variable(model: ChainModel, i: int, k: int) -> int:
     return 2 * i if model.planar else 6 * i + SLICE_COLUMN[k]
 
 
+def _combination(polys: Sequence[Polynomial], w: Vector) -> Polynomial:
+    terms: dict = {}
+    for f, c in zip(polys, w):
+        for m, v in f.terms:
+            terms[m] = terms.get(m, Fraction(0)) + c * v
+    return Polynomial.from_terms(terms)
+
+
+def _tilted_gauge(torques: Sequence[Polynomial], u: Vector, row2: int, nv: int) -> list[Polynomial]:
+    """A body free about its tilted axis u (`tilted_axis`): its three torques replaced by tau . w1, tau . w2 and the
+    slice y . w1 = 0 (`slice_normals`; y its row 2, unknowns row2 .. row2 + 2). tau . u vanishes identically, so
+    tau = 0 exactly when the two kept vanish; the turn about u moves y on a circle about u, which meets the plane
+    y . w1 = 0 twice (a turn by pi apart), or lies in it when y is along u."""
+    if not _combination(torques, u).is_zero:
+        raise ArithmeticError("the torque about the body's tilted axis is not identically zero")
+    w1, w2 = slice_normals(u)
+    slice_terms = {tuple(int(j == row2 + a) for j in range(nv)): w1[a] for a in range(3)}
+    return [_combination(torques, w1), _combination(torques, w2), Polynomial.from_terms(slice_terms)]
+
+
 def chain_system(model: ChainModel, gauge: bool = False) -> System:
     """The 6N (spatial) or 2N (planar) equations: per body its torques, then its orthonormality (seed 001 order).
 
     With gauge=True, each body that turns freely about e_k (`free_axes`) has its torque about e_k, identically zero,
     replaced by the slice x = 0 of `slice_variable`: the turn moves R_i's row 2 in the plane normal to e_k, so every
-    circle of equilibria meets the slice (twice, a turn by pi apart), or lies in it when row 2 is along e_k.
+    circle of equilibria meets the slice (twice, a turn by pi apart), or lies in it when row 2 is along e_k. A body
+    free about its tilted axis u (`tilted_axis`) has its torques replaced by two combinations and the slice
+    y . w1 = 0 (`_tilted_gauge`).
     """
     check_model(model)
     torques = list(torque_polynomials(model))  # the gauge replaces some: a copy of the kept tuple
@@ -456,6 +541,9 @@ def chain_system(model: ChainModel, gauge: bool = False) -> System:
             e = [0] * nv
             e[slice_variable(model, i, k)] = 1
             torques[t] = Polynomial.from_terms({tuple(e): ONE})
+        for i, u in enumerate(tilted_axes(model)):
+            if u is not None:
+                torques[3 * i : 3 * i + 3] = _tilted_gauge(torques[3 * i : 3 * i + 3], u, 6 * i, nv)
     unit = _unit(model.n, model.planar)
     eqs: list[Polynomial] = []
     for i in range(model.n):
@@ -505,6 +593,9 @@ class ChainEquilibria:
     judged: Callable[[], list] | None = field(default=None, repr=False, compare=False)
     """The verdicts of `equilibria` from the engine that solved it, when it has its own (the two-body engine's for
     seed 001's geometry: one satellite, one answer); None: mechanics.chain.stability judges them."""
+    in_slice: int = 0
+    """How many of the last family_members are members of families that lie in the gauge slice (`InSlice`): not
+    among the slice's isolated solutions that complex_count counts."""
     judged_families: Callable[[], list] | None = field(default=None, repr=False, compare=False)
     """The FamilyJudgement of each family from the engine that solved it, when it has its own (the rigid body's for
     a chain of one body); None: mechanics.chain.families judges them."""
@@ -544,25 +635,62 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     return free_answer(model, system, sym, result)
 
 
-def free_answer(model: ChainModel, system: System, sym: SignSymmetries, result: Solutions) -> ChainEquilibria:
+def _vector_text(v: Sequence[Fraction]) -> str:
+    return "(" + ", ".join(str(c) for c in v) + ")"
+
+
+def free_turns(model: ChainModel, system: System) -> tuple[list[int], list[str], list[str], list[str]]:
+    """The bodies that turn freely (`free_axes`, `tilted_axes`) with, for the answer's notes, each one's turn, why it
+    is free, and its gauge slice in the unknowns of `system` (chain_system with gauge=True)."""
+    bodies, names, why, slices = [], [], [], []
+    for i, (k, u) in enumerate(zip(free_axes(model), tilted_axes(model))):
+        if k is not None:
+            bodies.append(i)
+            names.append(f"body {i + 1} about its {AXIS_NAMES[k]} axis")
+            why.append(
+                f"body {i + 1} is symmetric about its {AXIS_NAMES[k]} axis with its hinge points on it"
+                if symmetry_axis(model.bodies[i]) == k
+                else f"body {i + 1}'s torque about its {AXIS_NAMES[k]} axis vanishes identically (the chain's "
+                "moments about it are equal)"
+            )
+            slices.append(f"{system.variables[slice_variable(model, i, k)]} = 0")
+        elif u is not None:
+            w1, _ = slice_normals(u)
+            bodies.append(i)
+            names.append(f"body {i + 1} about its axis {_vector_text(u)}")
+            why.append(
+                f"body {i + 1} is symmetric about the line along {_vector_text(u)} with its hinge points on it"
+            )
+            row = system.variables[6 * i : 6 * i + 3]
+            slices.append(" + ".join(f"{c}*{v}" for c, v in zip(w1, row) if c).replace("+ -", "- ") + " = 0")
+    return bodies, names, why, slices
+
+
+@dataclass(frozen=True)
+class InSlice:
+    """Families that lie in the gauge slice (a free body's row 2 along its free axis: mechanics.chain.axial), found
+    exactly apart from an engine that finds isolated points only: their members (points of the gauge system, two
+    per family: its row 3 and its negative), and whether every such family is among them."""
+
+    members: tuple[CertifiedPoint, ...]
+    proven: bool
+
+
+def free_answer(
+    model: ChainModel, system: System, sym: SignSymmetries, result: Solutions, in_slice: InSlice | None = None
+) -> ChainEquilibria:
     """An engine's solutions of the gauge slice (chain_system with gauge=True) as the chain's answer: each real
     solution is a member of a family.
 
     Every equilibrium then lies on a torus of turns of the free bodies (none is isolated: the isolated ones are
     complete, and empty); each family is listed once per meeting with the slice (2^k times for k free bodies, the
-    members differing by turns by pi), its member as every body's direction-cosine matrix.
+    members differing by turns by pi), its member as every body's direction-cosine matrix. With `in_slice` (the
+    homotopy engine's answers) the families that lie in the slice follow, each listed twice (its member and the turn
+    by pi of it).
     """
-    axes = free_axes(model)
-    free = [(i, k) for i, k in enumerate(axes) if k is not None]
-    names = " and ".join(f"body {i + 1} about its {AXIS_NAMES[k]} axis" for i, k in free)
-    why = [
-        f"body {i + 1} is symmetric about its {AXIS_NAMES[k]} axis with its hinge points on it"
-        if symmetry_axis(model.bodies[i]) == k
-        else f"body {i + 1}'s torque about its {AXIS_NAMES[k]} axis vanishes identically (the chain's moments about "
-        "it are equal)"
-        for i, k in free
-    ]
-    sliced = ", ".join(f"{system.variables[slice_variable(model, i, k)]} = 0" for i, k in free)
+    free, turned, why, slices = free_turns(model, system)
+    names = " and ".join(turned)
+    sliced = ", ".join(slices)
     families, members = [], []
     for p in result.real:
         e = equilibrium_of(model, p)
@@ -575,6 +703,18 @@ def free_answer(model: ChainModel, system: System, sym: SignSymmetries, result: 
                 real_sample=tuple(float(v) for R in e.matrices for v in np.asarray(R).ravel()),
             )
         )
+    axial = in_slice.members if in_slice is not None else ()
+    for p in axial:
+        e = equilibrium_of(model, p)
+        members.append(e)
+        families.append(
+            Component(
+                dimension=len(free),
+                equations=(f"turns of {names} through the member given, its row 2 along that axis",),
+                zero_variables=(),
+                real_sample=tuple(float(v) for R in e.matrices for v in np.asarray(R).ravel()),
+            )
+        )
     notes = [
         f"{'; '.join(why)}: {names} turns freely, so every equilibrium "
         f"lies on a {len(free)}-parameter family (none is isolated); each family is listed once per meeting with "
@@ -582,6 +722,15 @@ def free_answer(model: ChainModel, system: System, sym: SignSymmetries, result: 
         *result.notes,
         sym.describe(),
     ]
+    if in_slice is not None:
+        notes.append(
+            f"{len(axial) // 2} families lie in the slice, the free body's row 2 along its axis (the turn moves only "
+            f"its row 3), listed after the others, each twice: found exactly (mechanics.chain.axial), as continuation "
+            "finds only isolated points"
+            if in_slice.proven
+            else "families that lie in the slice (the free body's row 2 along its axis) are not described here: "
+            "some families may be missing"
+        )
     if not result.complete:
         notes.append("the slice's solutions are not proven complete: some families may be missing")
     return ChainEquilibria(
@@ -598,6 +747,7 @@ def free_answer(model: ChainModel, system: System, sym: SignSymmetries, result: 
         isolated_complete=True,
         method="homotopy" if result.method == "homotopy" else "basis",
         completeness=result.completeness,
+        in_slice=len(axial),
     )
 
 
@@ -630,9 +780,15 @@ def adopted_answer(
     )
 
 
+def turns_freely(model: ChainModel) -> bool:
+    """Some body turns freely about one axis of its frame (`free_axes`) or about its tilted axis (`tilted_axes`):
+    the chain's equilibria are families, solved on the gauge slice (chain_system with gauge=True)."""
+    return any(k is not None for k in free_axes(model)) or any(u is not None for u in tilted_axes(model))
+
+
 def solve_by_basis(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
     """The whole-ideal route (groebner.solve): free bodies on their gauge slice, else the chain's system."""
-    if any(k is not None for k in free_axes(model)):
+    if turns_freely(model):
         return _solve_free(model, progress)
     system = chain_system(model)
     sym = sign_symmetries(system)

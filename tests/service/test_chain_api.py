@@ -232,19 +232,36 @@ def test_spherical_bodies_hinged_at_their_centres_are_answered(client, n):
         assert "normal space, which is empty" in family["stability"]["rule"]
 
 
-def test_a_sphere_turning_about_an_axis_off_its_frame_is_refused_saying_how(client):
-    """A sphere hinged at (-3, -4, 0) of its frame turns freely about that line: its families are not described, so
-    413 without a job to submit (a job is refused the same way); hinged at (-5, 0, 0), the same satellite in a frame
-    with the free axis as x, it is answered: seed 001's geometry, families listed. Until session 17: 500."""
+def test_a_sphere_turning_about_an_axis_off_its_frame_is_the_same_satellite_in_its_own_frame(client):
+    """A sphere hinged at (-3, -4, 0) of its frame turns freely about that line: answered on its gauge slice by the
+    homotopy engine (413 from session 17 to 19, a 500 before). Hinged at (-5, 0, 0), the same satellite in a frame
+    with the free axis as x, it is seed 001's geometry (the exact engine): the same number of families through a
+    certified member of the slice, as many stable, the same complex count, and families lying in the slice in both. Hinged at its centre, it turns about every axis:
+    413 without a job to submit (a job is refused the same way)."""
     sphere = {"mass": "1", "inertia_tensor": [["41", "0", "0"], ["0", "41", "0"], ["0", "0", "41"]]}
     box = {"mass": "10", "inertia": {"A": "30", "B": "40", "C": "50"}, "next": ["1", "0", "0"]}
-    off = {"bodies": [box, {**sphere, "prev": ["-3", "-4", "0"]}], "planar": False}
-    r = client.post(PATH, json=off)
+    answers = {}
+    for name, prev in (("off", ["-3", "-4", "0"]), ("on_x", ["-5", "0", "0"])):
+        r = client.post(PATH, json={"bodies": [box, {**sphere, "prev": prev}], "planar": False})
+        assert r.status_code == 200, r.text[:300]
+        answers[name] = r.json()
+    off, on_x = answers["off"], answers["on_x"]
+    turns = lambda a, text: [f for f in a["families"] if f["equations"][0].startswith(text)]  # noqa: E731
+    regular = turns(off, "turns of body 2 about its axis (3, 4, 0) through the member given")
+    in_slice = [f for f in regular if "row 2 along" in f["equations"][0]]
+    regular = [f for f in regular if f not in in_slice]
+    exact = turns(on_x, "rotations of body 2 about their x-axes")
+    assert len(regular) == len(exact) > 0 and not off["complete"] and not on_x["complete"]
+    stable = lambda fs: sum(f["stability"]["verdict"] == "stable" for f in fs)  # noqa: E731
+    assert stable(regular) == stable(exact) and off["complex_count"] == on_x["complex_count"]
+    # the families whose row 2 is along the free axis lie in the slice: the exact engine lists them as components,
+    # the homotopy engine's answer by mechanics.chain.axial, each with its member
+    assert len(on_x["families"]) > len(exact) and in_slice
+    assert all(f["member_direction_cosines"] for f in in_slice)
+    centre = {"bodies": [box, {**sphere, "prev": ["0", "0", "0"]}], "planar": False}
+    r = client.post(PATH, json=centre)
     assert r.status_code == 413, r.text[:300]
-    assert "body 2 turns freely about an axis that is not one of its frame's" in r.json()["detail"]
+    assert "body 2 turns freely about several axes" in r.json()["detail"]
     assert "use" not in r.json() and "not run, as a job either" in r.json()["detail"]
-    job = client.post("/v1/jobs", json={"path": PATH, "request": off})
+    job = client.post("/v1/jobs", json={"path": PATH, "request": centre})
     assert job.status_code == 413 and "body 2 turns freely" in job.json()["detail"]
-    on_x = client.post(PATH, json={"bodies": [box, {**sphere, "prev": ["-5", "0", "0"]}], "planar": False})
-    assert on_x.status_code == 200, on_x.text[:300]
-    assert on_x.json()["families"] and not on_x.json()["complete"]

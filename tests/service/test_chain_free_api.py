@@ -51,9 +51,20 @@ def test_a_boom_on_a_bus_answers_its_families(client):
     assert any("turns freely" in n for n in a["notes"])
 
 
-def test_a_sphere_hinged_off_its_frame_axes_is_refused_with_the_way_out(client):
-    """A sphere hinged at a point off its frame's axes turns freely about the line through that point: its families
-    are not described, and the 413 says how to reframe it."""
+def test_a_sphere_hinged_off_its_frame_axes_answers_its_families(client):
+    """A sphere hinged at a point off its frame's axes turns freely about the line through that point (413 until
+    session 19): every real solution of its gauge slice y . w1 = 0 a family, all N certified, the sphere's slice
+    held in every member, the turn about that line removed from each verdict."""
     sphere = {"mass": 20, "inertia": {"A": 7, "B": 7, "C": 7}, "prev": [-2, 1, "1/2"]}
     r = client.post("/v1/chain/equilibria", json={"bodies": [BUS, sphere]})
-    assert r.status_code == 413 and "x through its hinge point" in r.text
+    assert r.status_code == 200, r.text[:500]
+    a = r.json()
+    assert a["count"] == 0 and a["isolated_complete"] and not a["complete"] and a["families"]
+    c = a["certificate"]["completeness"]
+    assert c == {**c, "method": "generic-count", "bound": 352, "certified": 352, "proven": False}
+    w1 = np.array([2, 4, 0])  # slice_normals((4, -2, -1))[0] = e_z x u
+    for f in a["families"]:
+        y = np.array(f["member_direction_cosines"]["body2"])[1]
+        assert abs(y @ w1) < 1e-9
+        assert f["stability"]["scope"]["removed"] == ["body2 about (4, -2, -1) (cyclic, Routh-reduced)"]
+    assert any("symmetric about the line along (4, -2, -1)" in n for n in a["notes"])

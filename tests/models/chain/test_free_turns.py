@@ -1,7 +1,9 @@
 """Bodies that turn freely about an axis other than one of their frame's (mechanics.chain.model.free_turn_dimensions):
 a sphere hinged off its centre turns about the line through its hinge, whatever its frame. Until session 17 such a
 spatial chain went to the homotopy engine, whose paths all end on families: no certified start for the monodromy
-loops, and a 500."""
+loops, and a 500; from session 17 it was refused (413); since session 20 it is solved on its gauge slice
+(mechanics.chain.model.tilted_axis; tests/models/chain/test_tilted.py). Hinged at its centre it turns about every
+axis, and is still refused."""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ from mechanics.chain.model import (
     free_axes,
     free_turn_dimensions,
     principal,
+    tilted_axes,
     turns_off_its_axes,
 )
 
@@ -36,12 +39,15 @@ def pair(point: tuple[F, F, F], inertia=SPHERE) -> ChainModel:
 @settings(max_examples=25, deadline=None)
 @given(st.tuples(coordinate, coordinate, coordinate).filter(lambda p: any(p)))
 def test_a_sphere_hinged_off_its_centre_turns_about_one_axis_the_line_through_its_hinge(point):
+    """About a frame axis (free_axes: seed 001's geometry, the exact engine) or about its tilted axis (tilted_axes:
+    the homotopy engine on its gauge slice); never refused as a turn not described (issue 27, session 20)."""
     model = pair(point)
     assert free_turn_dimensions(model)[1] == 1
     on_a_frame_axis = sum(1 for c in point if c != 0) == 1
     assert (free_axes(model)[1] is not None) == on_a_frame_axis
-    assert (1 in turns_off_its_axes(model)) == (not on_a_frame_axis)
-    assert (engine_for(model) == "none") == (not on_a_frame_axis)
+    assert (tilted_axes(model)[1] is not None) == (not on_a_frame_axis)
+    assert turns_off_its_axes(model) == ()
+    assert engine_for(model) == ("strata" if on_a_frame_axis else "homotopy")
 
 
 def test_a_sphere_hinged_at_its_centre_turns_about_every_axis():
