@@ -692,26 +692,18 @@ def free_answer(
     names = " and ".join(turned)
     sliced = ", ".join(slices)
     families, members = [], []
-    for p in result.real:
-        e = equilibrium_of(model, p)
-        members.append(e)
-        families.append(
-            Component(
-                dimension=len(free),
-                equations=(f"turns of {names} through the member given",),
-                zero_variables=tuple(system.variables[i] for i in p.zeros),
-                real_sample=tuple(float(v) for R in e.matrices for v in np.asarray(R).ravel()),
-            )
-        )
     axial = in_slice.members if in_slice is not None else ()
-    for p in axial:
+    for p, along in [(p, False) for p in result.real] + [(p, True) for p in axial]:
         e = equilibrium_of(model, p)
         members.append(e)
         families.append(
             Component(
                 dimension=len(free),
-                equations=(f"turns of {names} through the member given, its row 2 along that axis",),
-                zero_variables=(),
+                equations=(
+                    f"turns of {names} through the member given"
+                    + (", its row 2 along that axis" if along else ""),
+                ),
+                zero_variables=() if along else tuple(system.variables[i] for i in p.zeros),
                 real_sample=tuple(float(v) for R in e.matrices for v in np.asarray(R).ravel()),
             )
         )

@@ -66,6 +66,19 @@ def turned(R: np.ndarray, k: int, angle: float) -> np.ndarray:
     return R @ E
 
 
+def solved_on_the_slice(model: ChainModel):
+    """solve_chain's answer to a chain with one free body, checked as the homotopy engine's on the gauge slice: all N
+    solutions certified, N evidence, no isolated equilibrium (proven), a member for every family listed."""
+    assert engine_for(model) == "homotopy"
+    r = solve_chain(model)
+    c = r.completeness
+    assert r.method == "homotopy" and c is not None and c.bound == N and not c.proven
+    assert r.complex_count == c.certified == N, r.notes
+    assert r.equilibria == () and r.isolated_complete and not r.complete
+    assert len(r.families) == len(r.family_members) > 0
+    return r
+
+
 @FEW
 @given(free_chains())
 def test_every_real_solution_of_the_slice_is_a_family_of_equilibria(model):
@@ -76,13 +89,7 @@ def test_every_real_solution_of_the_slice_is_a_family_of_equilibria(model):
     axes = free_axes(model)
     (j,) = [i for i, k in enumerate(axes) if k is not None]
     k = axes[j]
-    assert engine_for(model) == "homotopy"
-    r = solve_chain(model)
-    c = r.completeness
-    assert r.method == "homotopy" and c is not None and c.bound == N and not c.proven
-    assert r.complex_count == c.certified == N, r.notes
-    assert r.equilibria == () and r.isolated_complete and not r.complete
-    assert len(r.families) == len(r.family_members) > 0
+    r = solved_on_the_slice(model)
     slice_entry = (
         1,
         {0: 2, 1: 0, 2: 1}[k],

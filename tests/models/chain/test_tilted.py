@@ -16,9 +16,9 @@ import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from msolve_oracle import msolve_binary, real_solutions
+from test_free_general import N, solved_on_the_slice
 from test_general import assert_critical, tensors, vectors
 
-from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements
 from mechanics.chain.model import (
     ChainBody,
@@ -34,9 +34,6 @@ from mechanics.chain.model import (
 from mechanics.chain.solve import solve_chain
 
 FEW = settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-
-N = 352
-"""The kept start's count of the family with one free body of two (mechanics.chain.starts)."""
 
 BUS = ((F(1200), F(-20), F(15)), (F(-20), F(1500), F(8)), (F(15), F(8), F(1800)))
 
@@ -106,13 +103,7 @@ def test_every_real_solution_of_the_slice_is_a_family_of_equilibria(bus, hinge, 
     )
     u = tilted_axes(model)[1]
     assert u is not None and free_axes(model) == (None, None) and not turns_off_its_axes(model)
-    assert engine_for(model) == "homotopy"
-    r = solve_chain(model)
-    c = r.completeness
-    assert r.method == "homotopy" and c is not None and c.bound == N and not c.proven
-    assert r.complex_count == c.certified == N, r.notes
-    assert r.equilibria == () and r.isolated_complete and not r.complete
-    assert len(r.families) == len(r.family_members) > 0
+    r = solved_on_the_slice(model)
     w1 = np.array(slice_normals(u)[0], float)
     members = [e.matrices for e in r.family_members]
     assert all(abs(np.asarray(R[1])[1] @ w1) < 1e-9 for R in members)
