@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 from fractions import Fraction
+from functools import lru_cache
 
 from flint import arb, arb_mat
 
@@ -77,7 +78,8 @@ def cyclic_indices(model: ChainModel) -> list[int]:
     return sorted(frame + [3 * i for i, u in enumerate(tilted_axes(model)) if u is not None])
 
 
-def tilted_basis(model: ChainModel) -> list[list[Fraction]] | None:
+@lru_cache(maxsize=64)
+def tilted_basis(model: ChainModel) -> tuple[tuple[Fraction, ...], ...] | None:
     """B with theta = B phi: for each body free about its tilted axis u, its rotation coordinates about u, w1 and w2
     (mechanics.chain.model.slice_normals: an orthogonal basis of rational vectors), each scaled by a rational near
     1 / |v|, so that phi_3i is its turn angle (up to that scale); the identity elsewhere. Any invertible B keeps the
@@ -94,7 +96,7 @@ def tilted_basis(model: ChainModel) -> list[list[Fraction]] | None:
             scale = _near_inverse_length(v)
             for a in range(3):
                 B[3 * i + a][3 * i + c] = v[a] * scale
-    return B
+    return tuple(tuple(row) for row in B)
 
 
 def _near_inverse_length(v) -> Fraction:

@@ -433,6 +433,7 @@ def slice_normals(u: Vector) -> tuple[Vector, Vector]:
     return w1, _cross(u, w1)
 
 
+@lru_cache(maxsize=64)
 def tilted_axes(model: ChainModel) -> tuple[Vector | None, ...]:
     """Each body's `tilted_axis` in a spatial chain (planar chains: none)."""
     if model.planar:
