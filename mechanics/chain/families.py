@@ -17,7 +17,6 @@ such a family is judged in the plane, and its scope says so.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from fractions import Fraction
 from functools import lru_cache
 
@@ -43,10 +42,10 @@ from mechanics.chain.stability import (
 from mechanics.core.derivation.linearization import Pencil, coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
 from mechanics.core.numbers.intervals import to_arb
-from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, routh_reduce
+from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, reduced_verdict
 from mechanics.core.verdicts.inertia import HessianEvidence
 from mechanics.core.verdicts.scope import Scope
-from mechanics.core.verdicts.stability import StabilityVerdict, judge
+from mechanics.core.verdicts.stability import StabilityVerdict
 
 LISTED_BY_EQUATIONS = (
     "a family the solver lists by its equations, not a free body's turn through a gauge-slice member: no symmetry is "
@@ -139,18 +138,33 @@ def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> Stabili
     balls = [ball_matrix(R, r) for R, r in zip(member.matrices, member.radii)]
     spatial = not model.planar
     H = chain_hessian(model, balls, spatial)
-    cyclic = cyclic_indices(model)
+    frozen = frozen_indices(model)
+    cyclic = [j for j in cyclic_indices(model) if j not in frozen]
     pencil, names = turned_pencil(
         model,
         chain_pencil_certified(model, balls, H, spatial),
         [coordinate_names(model.n)[j] for j in planar_indices(model, spatial)],
     )
-    if len(cyclic) == len(names):
+    if len(cyclic) + len(frozen) == len(names):
         return nothing_normal(tuple(f"{n} (cyclic, Routh-reduced)" for n in names))
-    reduced = routh_reduce(pencil, cyclic)
-    v = judge(reduced.K, reduced, names=[n for j, n in enumerate(names) if j not in set(cyclic)])
-    removed = tuple(f"{names[j]} (cyclic, Routh-reduced)" for j in cyclic)
-    return replace(v, removed=removed, out_of_reach=(ROUTH_NOTE,))
+    return reduced_verdict(pencil, names, frozen, cyclic)
+
+
+def frozen_indices(model: ChainModel) -> list[int]:
+    """Among a spatial chain's `cyclic_indices`, the turns of bodies with no moment about their free axis (a rod
+    hinged on its axis: J_kk = 0, or u^T J u = 0 for a tilted axis). That spin has no kinetic energy (the row of M
+    is 0, as are G's and K's), so it is removed, not Routh-reduced: Routh's reduction divides by that moment, and a
+    rod on a bus in general position raised ZeroDivisionError there (a 500)."""
+    if model.planar:
+        return []
+    out = []
+    for i, (k, u) in enumerate(zip(free_axes(model), tilted_axes(model))):
+        J = model.bodies[i].inertia
+        if k is not None and J[k][k] == 0:
+            out.append(3 * i + k)
+        elif u is not None and sum(u[a] * J[a][b] * u[b] for a in range(3) for b in range(3)) == 0:
+            out.append(3 * i)
+    return out
 
 
 NOTHING_NORMAL = (

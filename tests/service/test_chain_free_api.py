@@ -68,3 +68,17 @@ def test_a_sphere_hinged_off_its_frame_axes_answers_its_families(client):
         assert abs(y @ w1) < 1e-9
         assert f["stability"]["scope"]["removed"] == ["body2 about (4, -2, -1) (cyclic, Routh-reduced)"]
     assert any("symmetric about the line along (4, -2, -1)" in n for n in a["notes"])
+
+
+def test_a_rod_hinged_on_its_axis_is_judged_with_its_spin_removed(client):
+    """A rod (no moment about its axis, A = 0) hinged on that axis, on the bus: its spin has no kinetic energy, so
+    the families' verdicts remove it rather than Routh-reduce it (Routh's reduction divides by that moment: a 500
+    until session 20). The verdicts agree in number with a boom of A = 1/1000 on the same bus."""
+    rod = {**BOOM, "inertia": {"A": 0, "B": 30, "C": 30}}
+    thin = {**BOOM, "inertia": {"A": "1/1000", "B": 30, "C": 30}}
+    answers = [client.post("/v1/chain/equilibria", json={"bodies": [BUS, b]}) for b in (rod, thin)]
+    assert [r.status_code for r in answers] == [200, 200], answers[0].text[:300]
+    rod_a, thin_a = (r.json() for r in answers)
+    assert all(f["stability"]["scope"]["removed"] == ["body2 about x"] for f in rod_a["families"])
+    count = lambda a: Counter(f["stability"]["verdict"] for f in a["families"])  # noqa: E731
+    assert count(rod_a) == count(thin_a) and rod_a["families"]
