@@ -31,6 +31,7 @@ from mechanics.chain.model import (
     SLICE_COLUMN,
     ChainModel,
     Vector,
+    _cross,
     _unit,
     free_axes,
     slice_normals,
@@ -38,6 +39,7 @@ from mechanics.chain.model import (
     torque_polynomials,
     variables,
 )
+from mechanics.core.numbers.intervals import to_arb
 
 Monomial = tuple[int, ...]
 
@@ -66,10 +68,6 @@ def free_axis_of(model: ChainModel) -> FreeAxis | None:
         elif u is not None:
             found.append(FreeAxis(j, u, *slice_normals(u)))
     return found[0] if len(found) == 1 else None
-
-
-def _cross(a: Sequence[Fraction], b: Sequence[Fraction]) -> Vector:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def axial_system(model: ChainModel, axis: FreeAxis) -> System:
@@ -135,16 +133,12 @@ def axial_members(model: ChainModel, axis: FreeAxis) -> Axial:
                 continue
             balls = [v.real for v in p.values]
             s, r = balls[-2], balls[-1]
-            free = [_arb(c) / s for c in axis.u] + [_arb(c) / (s * r) for c in axis.w2]
+            free = [to_arb(c) / s for c in axis.u] + [to_arb(c) / (s * r) for c in axis.w2]
             rest = iter(balls[:-2])
             values = [free[v - 6 * j] if 6 * j <= v < 6 * j + 6 else next(rest) for v in range(6 * n)]
             mids = tuple(complex(float(b.mid())) for b in values)
             out.append(CertifiedPoint(mids, _outward(values, mids), True, multiplicity=p.multiplicity))
     return Axial(tuple(out), True, found.degree)
-
-
-def _arb(c: Fraction) -> flint.arb:
-    return flint.arb(flint.fmpq(c.numerator, c.denominator))
 
 
 def _outward(balls: Sequence[flint.arb], mids: Sequence[complex]) -> tuple[float, ...]:

@@ -20,8 +20,6 @@ import math
 from fractions import Fraction
 from functools import lru_cache
 
-from flint import arb, arb_mat
-
 from mechanics.chain.model import (
     ChainEquilibria,
     ChainEquilibrium,
@@ -29,8 +27,11 @@ from mechanics.chain.model import (
     free_axes,
     slice_normals,
     tilted_axes,
+    vector_text,
 )
 from mechanics.chain.stability import (
+    _entries,
+    _matrix,
     chain_hessian,
     chain_pencil_certified,
     even_in_y,
@@ -41,7 +42,6 @@ from mechanics.chain.stability import (
 )
 from mechanics.core.derivation.linearization import Pencil, coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
-from mechanics.core.numbers.intervals import to_arb
 from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, reduced_verdict
 from mechanics.core.verdicts.inertia import HessianEvidence
 from mechanics.core.verdicts.scope import Scope
@@ -111,22 +111,14 @@ def turned_pencil(model: ChainModel, pencil: Pencil, names: list[str]) -> tuple[
     B = tilted_basis(model)
     if B is None:
         return pencil, names
-    Bm = arb_mat([[to_arb(x) for x in row] for row in B])
-    turn = lambda X: _entries_of(Bm.transpose() * arb_mat([[to_arb(x) for x in row] for row in X]) * Bm)  # noqa: E731
+    Bm = _matrix(B, True)
+    turn = lambda X: _entries(Bm.transpose() * _matrix(X, True) * Bm)  # noqa: E731
     out = list(names)
     for i, u in enumerate(tilted_axes(model)):
         if u is not None:
             w1, w2 = slice_normals(u)
-            out[3 * i : 3 * i + 3] = [f"body{i + 1} about {_text(v)}" for v in (u, w1, w2)]
+            out[3 * i : 3 * i + 3] = [f"body{i + 1} about {vector_text(v)}" for v in (u, w1, w2)]
     return Pencil(turn(pencil.M), turn(pencil.G), turn(pencil.K)), out
-
-
-def _entries_of(A: arb_mat) -> list[list[arb]]:
-    return [[A[i, j] for j in range(A.ncols())] for i in range(A.nrows())]
-
-
-def _text(v) -> str:
-    return "(" + ", ".join(str(c) for c in v) + ")"
 
 
 def chain_family_verdict(model: ChainModel, member: ChainEquilibrium) -> StabilityVerdict:
@@ -157,14 +149,12 @@ def frozen_indices(model: ChainModel) -> list[int]:
     rod on a bus in general position raised ZeroDivisionError there (a 500)."""
     if model.planar:
         return []
-    out = []
-    for i, (k, u) in enumerate(zip(free_axes(model), tilted_axes(model))):
+    out = list(spatial_spins(model)[0])  # the frame axes' (J_kk = 0)
+    for i, u in enumerate(tilted_axes(model)):
         J = model.bodies[i].inertia
-        if k is not None and J[k][k] == 0:
-            out.append(3 * i + k)
-        elif u is not None and sum(u[a] * J[a][b] * u[b] for a in range(3) for b in range(3)) == 0:
+        if u is not None and sum(u[a] * J[a][b] * u[b] for a in range(3) for b in range(3)) == 0:
             out.append(3 * i)
-    return out
+    return sorted(out)
 
 
 NOTHING_NORMAL = (

@@ -636,7 +636,7 @@ def _solve_free(model: ChainModel, progress) -> ChainEquilibria:
     return free_answer(model, system, sym, result)
 
 
-def _vector_text(v: Sequence[Fraction]) -> str:
+def vector_text(v: Sequence[Fraction]) -> str:
     return "(" + ", ".join(str(c) for c in v) + ")"
 
 
@@ -658,9 +658,9 @@ def free_turns(model: ChainModel, system: System) -> tuple[list[int], list[str],
         elif u is not None:
             w1, _ = slice_normals(u)
             bodies.append(i)
-            names.append(f"body {i + 1} about its axis {_vector_text(u)}")
+            names.append(f"body {i + 1} about its axis {vector_text(u)}")
             why.append(
-                f"body {i + 1} is symmetric about the line along {_vector_text(u)} with its hinge points on it"
+                f"body {i + 1} is symmetric about the line along {vector_text(u)} with its hinge points on it"
             )
             row = system.variables[6 * i : 6 * i + 3]
             slices.append(" + ".join(f"{c}*{v}" for c, v in zip(w1, row) if c).replace("+ -", "- ") + " = 0")
