@@ -116,10 +116,12 @@ class StoredAnswers:
         await self.app(scope, receive, self._keeping(send, key, path, fault))
 
     def _keeping(self, send: Send, key: str, path: str, fault: str | None) -> Send:
-        """`send`, holding a 200 answer until it is complete, storing it, then sending it with what became of it.
+        """`send`, holding a 200 answer until it is complete, sending it, then storing it: the client has its answer
+        before the store's write (tens of milliseconds for a large one) begins.
 
-        Headers: `X-Orbeq-Stored: false`; `X-Orbeq-Store: <state>` when the store could not be read or written
-        (the answer is sent all the same).
+        Headers: `X-Orbeq-Stored: false`; `X-Orbeq-Store: <state>` when the store could not be read (the answer is
+        computed all the same). When it cannot be written, the answer is already sent: that is logged, and the
+        next identical request computes it again (`/healthz` tells the store's state).
         """
         kept: dict = {"start": None, "chunks": [], "size": 0}
 
@@ -141,23 +143,18 @@ class StoredAnswers:
             content = b"".join(kept["chunks"])
             headers = {k.lower(): v for k, v in start.get("headers", [])}
             media_type = headers.get(b"content-type", b"application/json").decode("latin-1")
-            problem = fault
-            if problem is None:
-                try:
-                    await run_in_threadpool(self.store.save_answer, key, path, media_type, content)
-                except Exception as exc:  # noqa: BLE001 - the answer is sent; not keeping it costs a recomputation
-                    problem = store_fault(exc)
-                    log.warning("could not store the answer to POST %s: %s", path, problem)
             extra = [(STORED_HEADER.encode(), b"false")]
-            if problem is not None:
+            if fault is not None:
                 extra.append(
-                    (
-                        STORE_STATE_HEADER.encode(),
-                        f"unavailable: {problem}"[:200].encode("latin-1", "replace"),
-                    )
+                    (STORE_STATE_HEADER.encode(), f"unavailable: {fault}"[:200].encode("latin-1", "replace"))
                 )
             await send({**start, "headers": [*start.get("headers", []), *extra]})
             await send({"type": "http.response.body", "body": content, "more_body": False})
+            if fault is None:
+                try:
+                    await run_in_threadpool(self.store.save_answer, key, path, media_type, content)
+                except Exception as exc:  # noqa: BLE001 - the answer is sent; not keeping it costs a recomputation
+                    log.warning("could not store the answer to POST %s: %s", path, store_fault(exc))
 
         return send_and_keep
 

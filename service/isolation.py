@@ -13,11 +13,14 @@ plus `memory_bytes` (RLIMIT_AS): past that, allocations fail and the child ends.
 from __future__ import annotations
 
 import ctypes
+import fcntl
+import gc
 import os
 import pickle
 import resource
 import select
 import signal
+import threading
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -103,6 +106,7 @@ def _child(
     write_fd: int, parent: int, fn: Callable[..., Any], args: tuple, memory_bytes: int | None, purpose: str
 ) -> None:
     global _IN_CHILD
+    gc.freeze()  # the collector leaves the server's objects alone: scanning them would copy their pages
     _IN_CHILD = True
     status = 0
     try:
@@ -132,6 +136,7 @@ def _child(
         view = memoryview(data)
         while view:
             view = view[os.write(write_fd, view) :]
+        os.close(write_fd)  # the parent reads its end to the end now, not after this process's teardown
     except BaseException:  # noqa: BLE001
         status = 1
     finally:
@@ -162,6 +167,7 @@ def run_isolated(
     child in `STARTED` and in the process table (`child_name`).
     """
     read_fd, write_fd = os.pipe()
+    _widen(write_fd)
     parent = os.getpid()
     with no_open_connections():
         pid = os.fork()
@@ -171,7 +177,6 @@ def run_isolated(
     STARTED[purpose] += 1
     os.close(write_fd)
     chunks: list[bytes] = []
-    status: int | None = None
     deadline = time.monotonic() + seconds
     try:
         while True:
@@ -195,8 +200,30 @@ def run_isolated(
         raise
     finally:
         os.close(read_fd)
-        status = _reap(pid)
-    return _outcome(b"".join(chunks), memory_bytes, status)
+    data = b"".join(chunks)
+    if not data:  # killed, or ended without an answer: its wait status says how
+        return _outcome(data, memory_bytes, _reap(pid))
+    _reap_aside(pid)
+    return _outcome(data, memory_bytes)
+
+
+PIPE_BYTES = 1 << 20
+"""The pipe's capacity asked for (F_SETPIPE_SZ, at most /proc/sys/fs/pipe-max-size, 1 MiB by default): a 2.7 MB
+answer crosses in three writes instead of forty-odd 64 KiB ones, each waiting for the parent to read."""
+
+
+def _widen(fd: int) -> None:
+    """Ask for a pipe of PIPE_BYTES (Linux); the default capacity stays where that is refused."""
+    try:
+        fcntl.fcntl(fd, getattr(fcntl, "F_SETPIPE_SZ", 1031), PIPE_BYTES)
+    except OSError:
+        pass
+
+
+def _reap_aside(pid: int) -> None:
+    """Wait for a child that has sent its whole answer in a thread of its own: its teardown (about 10 ms for a copy
+    of the server) is off the request's path, and it is never left a zombie."""
+    threading.Thread(target=_reap, args=(pid,), name=f"reap-{pid}", daemon=True).start()
 
 
 def _reap(pid: int) -> int | None:

@@ -9,14 +9,10 @@ from __future__ import annotations
 
 import asyncio
 import socket
-import threading
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 import pytest
-import uvicorn
-from servers import free_port
+from servers import in_thread
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
 from service.gate import BodyLimit
@@ -32,23 +28,9 @@ async def hello(scope, receive, send) -> None:
     await send({"type": "http.response.body", "body": b"hello"})
 
 
-@contextmanager
-def serving(http: type) -> Iterator[int]:
-    """A uvicorn server of `hello` with the protocol `http`, on a free loopback port, in a thread."""
-    port = free_port()
-    server = uvicorn.Server(
-        uvicorn.Config(hello, host="127.0.0.1", port=port, http=http, log_level="warning")
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 10
-    while not server.started and time.monotonic() < deadline:
-        time.sleep(0.02)
-    try:
-        yield port
-    finally:
-        server.should_exit = True
-        thread.join(10)
+def serving(http: type):
+    """A uvicorn server of `hello` with the protocol `http`, on a free loopback port, in a thread: its port."""
+    return in_thread(hello, http=http)
 
 
 def trickle(

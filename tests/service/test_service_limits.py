@@ -369,12 +369,27 @@ def test_a_locked_store_is_answered_fast_and_computations_go_on(db):
             health = c.get("/healthz")
             assert health.status_code == 503 and health.json()["db"] == "locked"
             computed = c.post("/v1/test/echo", json={"q": "2/3"})
-            assert computed.status_code == 200 and computed.headers["x-orbeq-store"].startswith("unavailable")
+            assert computed.status_code == 200 and computed.headers["x-orbeq-stored"] == "false"
             assert time.monotonic() - start < 8
         finally:
             holder.execute("ROLLBACK")
             holder.close()
         assert c.get("/healthz").json()["db"] == "ok"
+        # the answer went out before the store's write, which the lock refused: it was not kept, so it is computed
+        # again, and kept this time
+        assert c.post("/v1/test/echo", json={"q": "2/3"}).headers["x-orbeq-stored"] == "false"
+        assert c.post("/v1/test/echo", json={"q": "2/3"}).headers["x-orbeq-stored"] == "true"
+
+
+def test_a_store_that_cannot_be_read_is_named_in_the_answer(db, monkeypatch):
+    def unreadable(self, key):
+        raise sqlite3.OperationalError("disk I/O error")
+
+    with TestClient(build_app(settings_for(db, run_jobs=False)), raise_server_exceptions=False) as c:
+        monkeypatch.setattr(Store, "answer", unreadable)
+        computed = c.post("/v1/test/echo", json={"q": "4/9"})
+    assert computed.status_code == 200 and computed.json()["q"] == "4/9"
+    assert computed.headers["x-orbeq-store"].startswith("unavailable")
 
 
 def test_a_vanished_store_is_made_again(db):
