@@ -180,8 +180,13 @@ def _certified(
 PRECISE_BITS = 128
 """The working precision of the second try (`certified_precisely`)."""
 
-PRECISE_STEPS = 3
-"""Newton steps of the second try: each gains about -log10(cond(J) eps) digits (six at cond 1e10)."""
+PRECISE_STEPS = 10
+"""At most this many Newton steps in the second try: each gains about -log10(cond(J) eps) digits (six at cond 1e10,
+one or two at cond 5e13, where three left a relative error of 1e-13 and ten reach the rounding of doubles); a row
+stops once its correction is below SETTLED."""
+
+SETTLED = 1e-18
+"""A correction (relative to 1 + |x|) below which a row's Newton steps stop: far below the rounding of doubles."""
 
 PRECISE_REACH = 1e-6
 """How far (relative to 1 + |x|) the second try may move an end: it certifies the solution an end approximates, not
@@ -200,10 +205,12 @@ def reach(x: np.ndarray) -> np.ndarray:
     return np.maximum(PRECISE_REACH, LARGE_REACH * size) * (1 + size)
 
 
-PRECISE_RADII = (1e-13, 1e-12) + RADII
+PRECISE_RADII = (1e-15, 1e-14, 1e-13, 1e-12) + RADII
 """The second try's radii: its midpoints are accurate to about 1e-16 before rounding, so boxes smaller than the
 first try's can hold the solution, and an ill-conditioned J contracts only a small box (cond 1e10, |x| 5e3: not
-one of 1e-11 relative)."""
+one of 1e-11 relative). I - Y J(X) grows with cond J times the radius (relative), Y F(m) only with the rounding of
+m: a 5 kg plate and a 5 kg boom on a 2 t bus have 128 large solutions (|x| 1.1e6, cond J 8e13, on the chart of the
+largest coordinate too: they are nearly singular) that no box of 1e-13 holds and every box of 1e-15 does."""
 
 
 def certified_precisely(system: System, x: np.ndarray) -> list[CertifiedPoint | None]:
@@ -237,20 +244,31 @@ def refined_precisely(q: ExactQuadratic, x: np.ndarray, steps: int = PRECISE_STE
     B, n = x.shape
     m_eq = len(q.system.equations)
     X = [[_acb(complex(v)) for v in row] for row in x]
+    scale = 1 + np.max(np.abs(x), axis=1) if B else np.zeros(0)
+    moving = list(range(B))
     for _ in range(steps):
+        if not moving:
+            break
         mu = flint.acb_mat(
-            [[flint.acb(1)] + row + [row[i] * row[j] for i in range(n) for j in range(i, n)] for row in X]
+            [
+                [flint.acb(1)] + X[b] + [X[b][i] * X[b][j] for i in range(n) for j in range(i, n)]
+                for b in moving
+            ]
         )
         F = (mu * q.C).tolist()
-        J = _float_jacobian(q, _doubles(X))
-        for b in range(B):
-            f = np.array([complex(F[b][e].mid()) for e in range(m_eq)])
+        J = _float_jacobian(q, _doubles([X[b] for b in moving]))
+        still = []
+        for row, b in enumerate(moving):
+            f = np.array([complex(F[row][e].mid()) for e in range(m_eq)])
             try:
-                delta = np.linalg.solve(J[b], f)
+                delta = np.linalg.solve(J[row], f)
             except np.linalg.LinAlgError:
                 continue
             if np.all(np.isfinite(delta)):
                 X[b] = [xi - _acb(complex(d)) for xi, d in zip(X[b], delta)]
+                if np.max(np.abs(delta)) > SETTLED * scale[b]:
+                    still.append(b)
+        moving = still
     return _doubles(X)
 
 

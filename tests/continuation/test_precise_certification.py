@@ -119,3 +119,33 @@ def test_a_large_end_is_certified_within_a_reach_that_grows_with_its_size():
     [box] = certify_points(q, (x * (1 + 1e-5 * offset))[None, :])
     assert box is not None and _holds(box, star)
     assert certify_points(q, (x * (1 + 1e-2 * offset))[None, :]) == [None]
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.integers(0, 2**32 - 1),
+    st.integers(3, 8),
+    st.sampled_from([1e4, 1e6]),
+    st.sampled_from([1e12, 1e13, 5e13]),
+)
+def test_a_nearly_singular_large_solution_is_certified_in_a_box_near_the_rounding(seed, n, size, condition):
+    """Up to cond 5e13, as at the large solutions of a 5 kg plate and a 5 kg boom on a 2 t bus (|x| 1e6, cond 8e13):
+    a box of 1e-15 (relative) holds a solution whatever the rounding of its midpoint (1e-16), and I - Y J(X) is
+    still below 1 there. So near-singular, x* has a second solution within about |x| / cond of it (the quadratic
+    terms' second root): the box holds x* or that one, each proven alone in its box, within 1e-9 of x*."""
+    system, star = ill_conditioned(seed, n, size, condition)
+    [box] = certify_points(ExactQuadratic.of(system), _near(star, np.random.default_rng(seed)))
+    assert box is not None and box.real
+    assert max(abs(complex(m) - float(v)) for m, v in zip(box.midpoint, star)) < 1e-9 * (1 + size)
+
+
+def test_no_box_of_1e_13_holds_such_a_solution(monkeypatch):
+    """What the smallest radii are for: with the precise pass's boxes starting at 1e-13 (as before), the same kind of
+    solution at cond 5e13 is not certified."""
+    import homotopy.certification as C
+
+    system, star = ill_conditioned(17, 6, 1e6, 5e13)
+    x = _near(star, np.random.default_rng(17))
+    assert certify_points(ExactQuadratic.of(system), x)[0] is not None
+    monkeypatch.setattr(C, "PRECISE_RADII", (1e-13, 1e-12) + C.RADII)
+    assert certify_points(ExactQuadratic.of(system), x) == [None]
