@@ -8,15 +8,15 @@
     python bench/chain.py --case spatial --bodies 2 --seeds 1-10 --fill-up off   # ours without the loops at the target
     python bench/chain.py --case spatial-free --bodies 2 --seeds 1-6 --engine both  # a boom on a bus, vs msolve
     python bench/chain.py --case spatial-tilted --bodies 2 --seeds 1-3 --engine both  # a sphere off its axes, vs msolve
-    python bench/chain.py --case spatial-free --bodies 3 --seeds 1-3 --engine ours   # a boom first or last on two bodies
+    python bench/chain.py --case spatial-free --bodies 3 --seeds 1-3 --engine ours   # a boom on a chain of three
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
 `spatial-axes` (seed 001's geometry), `spatial-free` (general position but for one body, symmetric about a frame axis
 with its hinge points on it: it turns freely, and every system here is the chain's gauge slice, every real solution
 the member of a family), `spatial-tilted` (the same with the body symmetric about a tilted axis: a sphere hinged
-off its axes, or a boom in a frame turned by a random rational rotation); with three bodies the free one is first or
-last, the families with kept starts. Descriptions are drawn from a seeded generator, printed with the figures.
+off its axes, or a boom in a frame turned by a random rational rotation); with three bodies the free one is first,
+between the others or last (kept starts for each). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -114,8 +114,6 @@ def random_chain(case: str, n: int, seed: int) -> ChainModel:
     r = random.Random(seed)
     on_axes = case.endswith("-axes")
     free = (r.randrange(n), r.randrange(3)) if case in ("spatial-free", "spatial-tilted") else None
-    if free is not None and n > 2:  # kept starts for three: an end body (frame axis or tilted)
-        free = (r.choice((0, n - 1)), r.randrange(3))
     bodies = []
     for i in range(n):
         if case == "spatial-tilted" and free is not None and i == free[0]:

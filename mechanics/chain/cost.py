@@ -120,8 +120,8 @@ def chain_cost(model: ChainModel) -> ChainCost:
         OUT_OF_REACH_SECONDS,
         f"a chain of {n} bodies with a body that turns freely ({unknowns} unknowns): its equilibria are families, "
         "solved on a gauge slice; the whole ideal over Q is out of reach here, and continuation keeps the slice's "
-        "generic start only for two spatial bodies of which one turns freely, and for three of which the first or the "
-        "last turns freely, or the middle one about its x axis (or a tilted one)",
+        "generic start only for two spatial bodies of which one turns freely, and for three of which one turns "
+        "freely",
     )
 
 

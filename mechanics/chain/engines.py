@@ -58,7 +58,7 @@ def free_in_reach(model: ChainModel) -> bool:
     """A spatial chain with one body symmetric about a frame axis, or about its tilted axis, its hinge points on it,
     where the homotopy engine keeps the generic start of that family on its gauge slice (mechanics.chain.starts:
     two bodies, one free; three, the first or the last free, one start read from either end
-    (mechanics.chain.family.Reversal), or the middle one free about x; a tilted body is turned onto x in the paths,
+    (mechanics.chain.family.Reversal), or the middle one free; a tilted body is turned onto x in the paths,
     mechanics.chain.family.Turn)."""
     if model.planar:
         return False

@@ -6,9 +6,9 @@ new; homotopy.monodromy) and writes `starts/spatial-N.npz`: p0, the solutions x0
 stage. `N:AXES` (e.g. `2:-x`) does the same for the family whose bodies marked x, y or z are symmetric about that
 axis with their hinge points on it (mechanics.chain.family.Layout), on the gauge slice that makes their
 equilibria isolated (mechanics.chain.family.Slice): `starts/spatial-2-free--x.npz`. Kept: `2`, `3`, the six
-patterns of two bodies with one free, and `3:--x`, `3:--y`, `3:--z`, `3:-x-` (three bodies, the last free, or the
-middle one about x: 13 568 solutions each, 10-13 minutes each here; the first free is the same family read from the
-other end, mechanics.chain.family.Reversal). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
+patterns of two bodies with one free, and `3:--x`, `3:--y`, `3:--z`, `3:-x-`, `3:-y-`, `3:-z-` (three bodies,
+the last or the middle one free: 13 568 solutions each, 10-13 minutes each here on an idle machine, 27 beside other
+work; the first free is the same family read from the other end, mechanics.chain.family.Reversal). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
 evidence of the generic root count N (homotopy.monodromy), not a proof.
 """
 

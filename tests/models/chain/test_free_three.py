@@ -1,7 +1,8 @@
-"""Three spatial bodies of which one, at an end, is symmetric about an axis with its hinge point on it (a boom at
-the end of a bus with a panel): the gauge slice's kept starts (mechanics.chain.starts, `3:--x`, `3:--y`, `3:--z`), the
-same start read from the chain's other end (mechanics.chain.family.Reversal), and the answer's members checked against a potential
-derived separately (SPEC.md's V, tests/models/chain/test_general.py)."""
+"""Three spatial bodies of which one is symmetric about an axis with its hinge points on it (a boom at the end of a
+bus with a panel, or between them): the gauge slice's kept starts (mechanics.chain.starts, `3:--x`, `3:--y`, `3:--z`,
+and the middle body free `3:-x-`, `3:-y-`, `3:-z-`), the same start read from the chain's other end
+(mechanics.chain.family.Reversal), and the answer's members checked against a potential derived separately (SPEC.md's
+V, tests/models/chain/test_general.py)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from mechanics.chain.cost import chain_cost
 from mechanics.chain.engines import engine_for
 from mechanics.chain.family import Layout, Reversal, Slice, member_at, reversed_chain, system_at
 from mechanics.chain.model import (
+    SLICE_COLUMN,
     ChainBody,
     ChainModel,
     chain_system,
@@ -54,22 +56,23 @@ def satellite(boom_axis: int = 0, at: int = 2) -> ChainModel:
     return reversed_chain(model) if at == 0 else model
 
 
+@pytest.mark.parametrize("at", [2, 1])
 @pytest.mark.parametrize("k", [0, 1, 2])
-def test_kept_start_of_three_bodies_the_last_free(k):
-    """For each axis: N distinct solutions of the family's member p0 on the slice, all below FINITE, closed under the
-    turns by pi about the orbital axes; the evidence names the pattern."""
-    free = (None, None, k)
+def test_kept_start_of_three_bodies_one_free(k, at):
+    """For each axis, the last body free or the middle one: N distinct solutions of the family's member p0 on the
+    slice, all below FINITE, closed under the turns by pi about the orbital axes; the evidence names the pattern."""
+    free = tuple(k if j == at else None for j in range(3))
     s = start_of(3, free)
     x = s.x0
     assert len(x) == N and np.max(np.abs(x)) < FINITE
     assert np.max(np.abs(member_at(Layout(3, free), s.p0).value(x))) < 1e-8 * (1 + np.abs(x).max()) ** 2
     tree = cKDTree(np.hstack([x.real, x.imag]))
     assert tree.query(np.hstack([x.real, x.imag]), k=2, p=np.inf)[0][:, 1].min() > 1e-6
-    names = chain_system(satellite(k)).variables
+    names = chain_system(satellite(k, at)).variables
     for g in orbital_rotations(tuple(names[i] for i in Slice(Layout(3, free)).columns)):
         images = x * np.array(g)
         assert tree.query(np.hstack([images.real, images.imag]), p=np.inf)[0].max() < 1e-7
-    assert f"body 3 symmetric about its {'xyz'[k]} axis" in s.evidence
+    assert f"body {at + 1} symmetric about its {'xyz'[k]} axis" in s.evidence
 
 
 def test_the_reversed_chain_is_the_same_system_reordered():
@@ -94,23 +97,16 @@ def test_the_reversed_chain_is_the_same_system_reordered():
     )
 
 
-def test_routes_of_three_bodies_with_a_free_one():
-    """A boom first or last on any of its axes, or between the other two on its x axis: the homotopy engine, as a job
-    (the estimate over the default budget of 10 s); between them on its y axis: no kept start, out of reach with the
-    reason."""
-    for at in (0, 2):
-        for k in range(3):
-            model = satellite(k, at)
-            assert engine_for(model) == "homotopy"
-            cost = chain_cost(model)
-            assert 10 < cost.seconds < float("inf") and "gauge slice" in cost.case
-    assert engine_for(satellite(at=1)) == "homotopy" and 10 < chain_cost(satellite(at=1)).seconds < float(
-        "inf"
-    )
-    model = satellite(1, at=1)
-    assert free_axes(model) == (None, 1, None) and engine_for(model) == "basis"
+@pytest.mark.parametrize("at", [0, 1, 2])
+@pytest.mark.parametrize("k", [0, 1, 2])
+def test_routes_of_three_bodies_with_a_free_one(k, at):
+    """A boom first, between the other two or last, on any of its axes: the homotopy engine on the gauge slice, as a
+    job (the estimate over the default budget of 10 s)."""
+    model = satellite(k, at)
+    assert free_axes(model) == tuple(k if j == at else None for j in range(3))
+    assert engine_for(model) == "homotopy"
     cost = chain_cost(model)
-    assert cost.seconds == float("inf") and "the middle one about its x axis" in cost.case
+    assert 10 < cost.seconds < float("inf") and "gauge slice" in cost.case
 
 
 @pytest.mark.slow
@@ -134,16 +130,18 @@ def test_a_boom_first_on_a_bus_with_a_panel_answers_its_families():
 
 
 @pytest.mark.slow
-def test_a_boom_between_a_panel_and_a_bus_answers_its_families():
-    """The boom between the other two, hinged at both ends on its x axis (a boom carrying a tip body): the start
-    `3:-x-`. All its N certified, no isolated equilibrium, every member critical for V with the boom's slice entry
-    0, and still critical when the boom is turned about its axis."""
-    model = satellite(at=1)
+@pytest.mark.parametrize("k", [0, 1])
+def test_a_boom_between_a_panel_and_a_bus_answers_its_families(k):
+    """The boom between the other two, hinged at both ends on its x or y axis (a boom carrying a tip body): the
+    starts `3:-x-`, `3:-y-`. All its N certified, no isolated equilibrium, every member critical for V with the
+    boom's slice entry 0, and still critical when the boom is turned about its axis."""
+    model = satellite(k, at=1)
+    free = (None, k, None)
     r = solve_chain(model)
     c = r.completeness
-    assert c is not None and c.bound == c.certified == r.complex_count == len(start_of(3, (None, 0, None)).x0)
+    assert c is not None and c.bound == c.certified == r.complex_count == len(start_of(3, free).x0)
     assert r.equilibria == () and r.isolated_complete and r.family_members, r.notes
     members = [e.matrices for e in r.family_members]
-    assert all(R[1][1][2] == 0 for R in members)
+    assert all(R[1][1][SLICE_COLUMN[k]] == 0 for R in members)
     assert_critical(model, members)
-    assert_critical_turned(model, members, 1, 0, seed=1)
+    assert_critical_turned(model, members, 1, k, seed=1)
