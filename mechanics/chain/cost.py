@@ -78,6 +78,17 @@ def chain_cost(model: ChainModel) -> ChainCost:
     engine = engine_for(model)
     if engine == "strata":
         return _strata_cost(model)
+    if engine == "sphere":
+        from mechanics.chain.sphere import centre_sphere, without_sphere
+
+        j = centre_sphere(model)
+        assert j is not None
+        rest = chain_cost(without_sphere(model, j))
+        return ChainCost(
+            rest.seconds,
+            f"a chain of {n} bodies in space with body {j + 1} a sphere hinged at its centre, solved as {rest.case} "
+            "(the sphere's mass a point at its hinge)",
+        )
     if engine == "homotopy" and model.planar:
         from mechanics.chain.stability import judged_in_space
 
@@ -109,9 +120,9 @@ def chain_cost(model: ChainModel) -> ChainCost:
         which = ", ".join(f"body {i + 1}" for i in free)
         return ChainCost(
             OUT_OF_REACH_SECONDS,
-            f"a chain of {n} bodies in space where {which} turns freely about several axes (a sphere hinged at its "
-            "centre turns about every axis), or about a line that is no axis of symmetry of its own (the chain's "
-            "moments making a torque vanish): its families of equilibria are not described",
+            f"a chain of {n} bodies in space where {which} turns freely about several axes (other than a sphere "
+            "hinged at its centre), or about a line that is no axis of symmetry of its own (the chain's moments making "
+            "a torque vanish): its families of equilibria are not described",
         )
     if engine == "none":
         return ChainCost(OUT_OF_REACH_SECONDS, f"a chain of {n} bodies in space ({6 * n} unknowns)")

@@ -9,8 +9,9 @@
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
 | two spatial bodies, one symmetric about a tilted axis with its hinge points on it (a sphere hinged off its axes) | 'homotopy': parameters, on the gauge slice, turned onto x |
+| a spatial chain with a sphere hinged at its centre (it turns freely about every axis) | 'sphere': the chain without it, its mass a point at its hinge, by its own engine |
 | spatial chains of other sizes | 'none': no engine answers in reach |
-| a spatial body that turns freely about several axes, or about a line that is no axis of symmetry of its own | 'none' |
+| a spatial body that turns freely about several axes otherwise, or about a line that is no axis of symmetry of its own | 'none' |
 """
 
 from __future__ import annotations
@@ -25,9 +26,10 @@ from mechanics.chain.model import (
     turns_freely,
     turns_off_its_axes,
 )
+from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-Engine = Literal["strata", "rigid", "basis", "homotopy", "none"]
+Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "none"]
 
 
 def on_x_axes(model: ChainModel) -> bool:
@@ -82,6 +84,8 @@ def engine_for(model: ChainModel) -> Engine:
         return "rigid"
     if model.n == 1:
         return "basis"
+    if centre_sphere(model) is not None:
+        return "sphere"
     if turns_off_its_axes(model):
         return "none"
     if turns_freely(model):

@@ -30,6 +30,10 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
         from mechanics.chain.general import solve_general
 
         return solve_general(model, progress)
+    if engine == "sphere":
+        from mechanics.chain.sphere import solve_with_sphere
+
+        return solve_with_sphere(model, solve_chain, progress)
     if engine == "none":
         raise ValueError(
             f"no engine here reaches a spatial chain of {model.n} bodies: the homotopy engine keeps generic starts "

@@ -237,7 +237,8 @@ def test_a_sphere_turning_about_an_axis_off_its_frame_is_the_same_satellite_in_i
     homotopy engine (413 from session 17 to 19, a 500 before). Hinged at (-5, 0, 0), the same satellite in a frame
     with the free axis as x, it is seed 001's geometry (the exact engine): the same number of families through a
     certified member of the slice, as many stable, the same complex count, and families lying in the slice in both. Hinged at its centre, it turns about every axis:
-    413 without a job to submit (a job is refused the same way)."""
+    the box with the sphere's mass at its hinge is one rigid body (mechanics.chain.sphere), 24 families of the
+    sphere's orientations, 4 stable (413 before this session, without a job to submit)."""
     sphere = {"mass": "1", "inertia_tensor": [["41", "0", "0"], ["0", "41", "0"], ["0", "0", "41"]]}
     box = {"mass": "10", "inertia": {"A": "30", "B": "40", "C": "50"}, "next": ["1", "0", "0"]}
     answers = {}
@@ -260,8 +261,10 @@ def test_a_sphere_turning_about_an_axis_off_its_frame_is_the_same_satellite_in_i
     assert all(f["member_direction_cosines"] for f in in_slice)
     centre = {"bodies": [box, {**sphere, "prev": ["0", "0", "0"]}], "planar": False}
     r = client.post(PATH, json=centre)
-    assert r.status_code == 413, r.text[:300]
-    assert "body 2 turns freely about several axes" in r.json()["detail"]
-    assert "use" not in r.json() and "not run, as a job either" in r.json()["detail"]
+    assert r.status_code == 200, r.text[:300]
+    a = r.json()
+    assert len(a["families"]) == 24 and all(f["dimension"] == 3 for f in a["families"])
+    assert sum(f["stability"]["verdict"] == "stable" for f in a["families"]) == 4
+    assert "body 2 is a sphere hinged at its centre" in a["notes"][0]
     job = client.post("/v1/jobs", json={"path": PATH, "request": centre})
-    assert job.status_code == 413 and "body 2 turns freely" in job.json()["detail"]
+    assert job.status_code in (200, 202), job.text[:300]  # a job too (done at once when the answer is stored)

@@ -82,3 +82,18 @@ def test_a_rod_hinged_on_its_axis_is_judged_with_its_spin_removed(client):
     assert all(f["stability"]["scope"]["removed"] == ["body2 about x"] for f in rod_a["families"])
     count = lambda a: Counter(f["stability"]["verdict"] for f in a["families"])  # noqa: E731
     assert count(rod_a) == count(thin_a) and rod_a["families"]
+
+
+def test_a_sphere_hinged_at_its_centre_on_the_bus_answers_the_rigid_bodys_families(client):
+    """A 10 kg sphere hinged at its centre at the bus's hinge (413 before: it turns about every axis): synchronous,
+    the bus with the sphere's mass at its hinge as one rigid body, 24 families of the sphere's orientations, 4
+    stable, each member the sphere's axes along the orbital frame's."""
+    ball = {"mass": 10, "inertia": {"A": 2, "B": 2, "C": 2}, "prev": [0, 0, 0]}
+    r = client.post("/v1/chain/equilibria", json={"bodies": [BUS, ball]})
+    assert r.status_code == 200, r.text
+    a = r.json()
+    assert a["equilibria"] == [] and a["isolated_complete"] and not a["complete"]
+    assert len(a["families"]) == 24 and all(f["dimension"] == 3 for f in a["families"])
+    assert Counter(f["stability"]["verdict"] for f in a["families"])["stable"] == 4
+    assert all(np.allclose(f["direction_cosines"][1], np.eye(3)) for f in a["families"])
+    assert "sphere hinged at its centre" in a["notes"][0]
