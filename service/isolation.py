@@ -197,6 +197,7 @@ def run_isolated(
                 raise StoppedOnRequest(reason)
     except BaseException:
         _kill(pid)
+        _reap(pid)  # stopped (its limit, a request, an error here): waited for at once, never left a zombie
         raise
     finally:
         os.close(read_fd)

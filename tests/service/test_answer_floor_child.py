@@ -19,9 +19,10 @@ import time
 import httpx
 import nap_app
 import psutil
+import pytest
 from servers import in_thread
 
-from service.isolation import run_isolated
+from service.isolation import OverTime, StoppedOnRequest, run_isolated
 from service.settings import Settings
 from service.store import Store
 
@@ -56,6 +57,22 @@ def test_a_child_that_answered_is_reaped_aside_and_leaves_no_zombie():
     pids = [run_isolated(_pid, seconds=30) for _ in range(5)]
     assert len(set(pids)) == 5 and os.getpid() not in pids
     assert all(gone(pid, timeout=10) for pid in pids)
+
+
+def _nap() -> None:
+    time.sleep(30)
+
+
+def test_a_child_stopped_at_its_limit_or_on_request_leaves_no_zombie():
+    """The reaping aside is for children that answered: one killed (past its time, or stopped) is waited for before
+    the call returns, whatever became of the answer."""
+    before = {c.pid for c in psutil.Process().children()}
+    with pytest.raises(OverTime):
+        run_isolated(_nap, seconds=0.3)
+    with pytest.raises(StoppedOnRequest):
+        run_isolated(_nap, seconds=30, stop=lambda: "enough", check_every=0.05)
+    left = [c for c in psutil.Process().children() if c.pid not in before]
+    assert not [c for c in left if c.status() == psutil.STATUS_ZOMBIE]
 
 
 def test_the_child_freezes_what_it_inherited_and_the_server_does_not():
