@@ -49,8 +49,8 @@ Solver = Callable[[ChainModel, Callable[[float], None] | None], ChainEquilibria]
 
 ZERO: Vector = (Fraction(0), Fraction(0), Fraction(0))
 
-SPHERE_ROWS = (0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
-"""Rows 2 and 3 (Y and Z) of the sphere's member: its axes along the orbital frame's."""
+EYE = tuple(float(v) for v in np.eye(3).ravel())
+"""The sphere's member: its axes along the orbital frame's (rows X, Y, Z; its unknowns are rows 2 and 3, EYE[3:])."""
 
 
 def is_centre_sphere(body: ChainBody) -> bool:
@@ -83,7 +83,7 @@ def carrying(body: ChainBody, h: Vector, m: Fraction) -> tuple[ChainBody, Vector
     from c) and c (module docstring)."""
     M = body.mass + m
     c: Vector = (m * h[0] / M, m * h[1] / M, m * h[2] / M)
-    back, ahead = _huygens(_minus(ZERO, c)), _huygens(_minus(h, c))
+    back, ahead = _huygens(c), _huygens(_minus(h, c))  # P(-c) = P(c)
     J = cast(
         Tensor,
         tuple(
@@ -122,7 +122,7 @@ def _with_sphere(values: tuple, j: int, rows: tuple) -> tuple:
 def _point(p: CertifiedPoint, j: int) -> CertifiedPoint:
     """A certified point of the shorter chain as one of the chain's: the sphere's rows exact (radius 0)."""
     return CertifiedPoint(
-        midpoint=_with_sphere(tuple(p.midpoint), j, tuple(complex(v) for v in SPHERE_ROWS)),
+        midpoint=_with_sphere(tuple(p.midpoint), j, tuple(complex(v) for v in EYE[3:])),
         radius=_with_sphere(tuple(p.radius), j, (0.0,) * 6),
         real=p.real,
     )
@@ -130,10 +130,7 @@ def _point(p: CertifiedPoint, j: int) -> CertifiedPoint:
 
 def _member(sample: tuple[float, ...] | None, j: int) -> tuple[float, ...] | None:
     """A family's member (nine numbers per body) with the sphere's identity inserted at body j."""
-    if sample is None:
-        return None
-    eye = tuple(float(v) for v in np.eye(3).ravel())
-    return sample[: 9 * j] + eye + sample[9 * j :]
+    return None if sample is None else sample[: 9 * j] + EYE + sample[9 * j :]
 
 
 def sphere_note(j: int, n: int) -> str:

@@ -20,6 +20,7 @@ from test_general import FEW, assert_critical, tensors, vectors
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements
+from mechanics.chain.family import reversed_chain
 from mechanics.chain.model import ChainBody, ChainModel, principal
 from mechanics.chain.solve import solve_chain
 from mechanics.chain.sphere import carrying, centre_sphere, without_sphere
@@ -113,11 +114,7 @@ def test_a_sphere_last_first_or_between_on_spatial_bodies():
     sphere's orientations, every member critical for the whole chain's V."""
     tip = sphere(F(2), F(1, 3), True, False)
     last = ChainModel((_panel(), _bus(nxt=True), tip))
-    first_tip = sphere(F(2), F(1, 3), False, True)
-    first = ChainModel((first_tip, ChainBody(F(9), _bus().inertia, _bus().next, _bus().prev), _panel()))
-    first = ChainModel(
-        (first.bodies[0], first.bodies[1], ChainBody(F(3), _panel().inertia, _panel().next, None))
-    )
+    first = reversed_chain(last)  # the sphere first: the same satellite read from its other end
     between = ChainModel(
         (_panel(), sphere(F(2), F(1, 3), True, True), ChainBody(F(9), _bus().inertia, _bus().prev, None))
     )
