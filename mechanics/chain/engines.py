@@ -2,14 +2,14 @@
 
 | structure | engine |
 |---|---|
-| two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis) | 'strata': the two-body engine, exact (else 'basis') |
+| a spatial chain with a sphere hinged at its centre (it turns freely about every axis) | 'sphere': the chain without it, its mass a point at its hinge, by its own engine |
+| two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis or at the centre) | 'strata': the two-body engine, exact (else 'basis') |
 | one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
 | two spatial bodies, one symmetric about a tilted axis with its hinge points on it (a sphere hinged off its axes) | 'homotopy': parameters, on the gauge slice, turned onto x |
-| a spatial chain with a sphere hinged at its centre (it turns freely about every axis) | 'sphere': the chain without it, its mass a point at its hinge, by its own engine |
 | spatial chains of other sizes | 'none': no engine answers in reach |
 | a spatial body that turns freely about several axes otherwise, or about a line that is no axis of symmetry of its own | 'none' |
 """
@@ -45,13 +45,14 @@ def on_x_axes(model: ChainModel) -> bool:
 
 
 def on_principal_axes(model: ChainModel) -> bool:
-    """Seed 001's geometry up to relabelling each body's axes: diagonal tensors, each hinge point on one axis."""
+    """Seed 001's geometry up to relabelling each body's axes: diagonal tensors, each hinge point on one axis or at
+    the body's centre (on all of them: seed 001's a_i = 0)."""
     for b in model.bodies:
         J = b.inertia
         if any(J[a][c] != 0 for a in range(3) for c in range(3) if a != c):
             return False
         for v in (b.prev, b.next):
-            if v is not None and sum(1 for c in v if c != 0) != 1:
+            if v is not None and sum(1 for c in v if c != 0) > 1:
                 return False
     return True
 
@@ -78,14 +79,14 @@ def free_in_reach(model: ChainModel) -> bool:
 
 def engine_for(model: ChainModel) -> Engine:
     """The engine of the table above."""
+    if centre_sphere(model) is not None:
+        return "sphere"
     if model.n == 2 and not model.planar and on_principal_axes(model):
         return "strata"
     if model.n == 1 and not model.planar and on_principal_axes(model):
         return "rigid"
     if model.n == 1:
         return "basis"
-    if centre_sphere(model) is not None:
-        return "sphere"
     if turns_off_its_axes(model):
         return "none"
     if turns_freely(model):

@@ -41,6 +41,12 @@ chain's own (a free body, B = C about its hinge axis, is free about that axis). 
 relabelled chain and maps every point (midpoint, radius, zeros), matrix, radius and family sample back, on the
 chain's own system, each mapped point checked against it (`verify`).
 
+A hinge at the body's centre of mass, (0, 0, 0), lies on every axis of the body: it is seed 001's a_i = 0, so K = 0
+and the bodies are uncoupled (each a rigid body about its own centre: 24 x 24 orientations in general). Its axis
+of symmetry, if it has one, is put on x (`centre_axis`), so that a body that turns freely about it is seed 001's
+free body (B = C about x, on the same gauge slice). A sphere hinged at its centre turns about every axis: it goes to
+mechanics.chain.sphere instead.
+
 The example satellite of README.md as a chain:
 
 >>> from fractions import Fraction as F
@@ -108,8 +114,9 @@ def diagonal_moments(J: Tensor) -> Inertia | None:
 
 
 def x_offset(v: Vector | None) -> Fraction | None:
-    """a of a hinge point v = (a, 0, 0) on the body's x axis with a != 0 (seed 001's (a_i, 0, 0)), else None."""
-    if v is None or v[1] != 0 or v[2] != 0 or v[0] == 0:
+    """a of a hinge point v = (a, 0, 0) on the body's x axis (seed 001's (a_i, 0, 0); a = 0 is the hinge at the
+    body's centre of mass, K = M a1 a2 = 0: the bodies uncoupled), else None."""
+    if v is None or v[1] != 0 or v[2] != 0:
         return None
     return Fraction(v[0])
 
@@ -222,11 +229,27 @@ def axis_relabelling(k: int) -> Relabelling:
     return (row(0), row(1), row(2))
 
 
+def at_centre(v: Vector | None) -> bool:
+    """The hinge point is the body's centre of mass (0, 0, 0): it lies on every axis of the body."""
+    return v is not None and all(c == 0 for c in v)
+
+
+def centre_axis(moments: Inertia) -> int:
+    """The axis seed 001's x is put on for a body hinged at its centre: its axis of symmetry e_k (the other two
+    moments equal: it turns freely about e_k, as seed 001's body with B = C does about x) when it has one, else x.
+    A sphere (three equal moments) is not met here: mechanics.chain.sphere takes it first."""
+    J = (moments.A, moments.B, moments.C)
+    axes = [k for k in range(3) if J[(k + 1) % 3] == J[(k + 2) % 3]]
+    return axes[0] if len(axes) == 1 else 0
+
+
 def body_relabelling(body: ChainBody, hinge: Vector | None) -> Relabelling | None:
-    """P of a body with a diagonal tensor and its hinge point on one of its axes (`axis_relabelling`), else None."""
-    if diagonal_moments(body.inertia) is None:
+    """P of a body with a diagonal tensor and its hinge point on one of its axes, or at its centre
+    (`axis_relabelling` of `centre_axis`), else None."""
+    moments = diagonal_moments(body.inertia)
+    if moments is None:
         return None
-    k = hinge_axis(hinge)
+    k = centre_axis(moments) if at_centre(hinge) else hinge_axis(hinge)
     return None if k is None else axis_relabelling(k)
 
 
@@ -242,6 +265,12 @@ def seed_relabelling(model: ChainModel) -> tuple[Relabelling, Relabelling] | Non
     if P1 is None or P2 is None:
         return None
     return P1, P2
+
+
+def centred(model: ChainModel) -> tuple[bool, ...]:
+    """Per body of a two-body chain, whether its hinge point (next_1, prev_2) is its centre of mass (`at_centre`)."""
+    pair = hinge_pair(model)
+    return () if pair is None else (at_centre(pair[1]), at_centre(pair[3]))
 
 
 def seed_bodies(model: ChainModel) -> tuple[HingedBody, HingedBody] | None:
@@ -436,10 +465,19 @@ def _seed_solution(
     return system, gauge, solve_two_body(c, progress)
 
 
-def relabelling_note(Ps: tuple[Relabelling, ...]) -> str:
-    """What was relabelled, in words."""
+def relabelling_note(Ps: tuple[Relabelling, ...], centred: tuple[bool, ...] = ()) -> str:
+    """What was relabelled, in words; `centred`: which bodies are hinged at their centres (their axis of symmetry
+    is put on seed 001's x, `centre_axis`)."""
+
+    def why(i: int, P: Relabelling) -> str:
+        axis = AXIS_NAMES[column_of(P, 0)[0]]
+        if centred and centred[i]:
+            return f"body {i + 1} is hinged at its centre and symmetric about its {axis} axis"
+        return f"body {i + 1}'s hinge is on its {axis} axis"
+
     moved = [
-        f"body {i + 1}'s hinge is on its {AXIS_NAMES[column_of(P, 0)[0]]} axis: seed 001's axes x, y, z are its "
+        why(i, P)
+        + ": seed 001's axes x, y, z are its "
         + ", ".join(("-" if s < 0 else "") + AXIS_NAMES[c] for c, s in (column_of(P, d) for d in range(3)))
         for i, P in enumerate(Ps)
         if P != IDENTITY
@@ -487,7 +525,7 @@ def relabelled_answer(
         degree=result.degree,
         families=tuple(families),
         symmetries=sym,
-        notes=(*result.notes, SEED_NOTE, relabelling_note(Ps), sym.describe()),
+        notes=(*result.notes, SEED_NOTE, relabelling_note(Ps, centred(model)), sym.describe()),
         isolated_complete=result.isolated_complete,
         family_members=members,
         method=result.method,

@@ -18,6 +18,7 @@ import sympy as sp
 from chain_strategies import hinged, masses, moments, nonzero, preset_two
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from groebner import System, solve
 from mechanics.chain import seed as seed_module
@@ -340,7 +341,6 @@ def with_body(model: ChainModel, i: int, **changes) -> ChainModel:
         pytest.param(with_body(SEED, 0, next=(F(1), F(1, 2), F(0))), id="next off the axis"),
         pytest.param(with_body(SEED, 1, prev=(F(-1), F(0), F(1, 3))), id="prev off the axis"),
         pytest.param(with_body(SEED, 1, prev=(F(0), F(-1), F(1, 2))), id="prev on no single axis"),
-        pytest.param(with_body(SEED, 0, next=(F(0), F(0), F(0))), id="hinge at the centre"),
         pytest.param(
             with_body(SEED, 0, inertia=((F(3), F(1, 4), F(0)), (F(1, 4), F(4), F(0)), (F(0), F(0), F(5)))),
             id="a product of inertia",
@@ -577,3 +577,86 @@ def test_relabelled_readme_example_has_seed_001s_verdicts():
     }
     assert verdicts == seed_verdicts
     assert sorted(set(verdicts.values())) == ["stable", "unstable"]
+
+
+# ------------------------------------------------------------------------------------------- a hinge at the centre
+
+CENTRE = (F(0), F(0), F(0))
+
+
+def at_centre(model: ChainModel, which: tuple[bool, bool]) -> ChainModel:
+    """The chain with next_1 (which[0]) and prev_2 (which[1]) moved to their bodies' centres of mass."""
+    first, second = model.bodies
+    return ChainModel(
+        (
+            replace(first, next=CENTRE) if which[0] else first,
+            replace(second, prev=CENTRE) if which[1] else second,
+        )
+    )
+
+
+@FAST
+@given(hinged, hinged, st.sampled_from([(True, False), (False, True), (True, True)]), st.integers(0, 2))
+def test_a_hinge_at_the_centre_is_seed_001_with_the_bodies_uncoupled(body1, body2, which, axis):
+    """A hinge point at a body's centre of mass lies on all its axes: seed 001's a_i = 0, K = 0, so the chain goes to
+    the two-body engine (exact, complete), its other hinge on any axis (relabelled). The bodies are then uncoupled:
+    each is one rigid body about its own centre (the other's mass a point at its hinge), so where each has three
+    distinct moments there (D1, D2, D3 nonzero) the equilibria are the pairs of each body's 24, every one a critical
+    point of spec_potential, and 4 x 4 of them energy-stable (the classical count for one rigid body)."""
+    from mechanics.chain.engines import engine_for
+    from mechanics.chain.solve import solve_chain
+    from mechanics.chain.stability import chain_verdicts
+
+    model = at_centre(preset_two(body1, body2), which)
+    if not which[1]:  # body 2's hinge on its y or z axis: its axes relabelled
+        moved = [Q for Q in PROPER if Q[0][0] == 0]
+        model = relabel(model, (np.eye(3, dtype=int), np.array(moved[5 * axis])))
+    c = two_body_coefficients(*seed_bodies(model))
+    assert c.K == 0 and engine_for(model) == "strata"
+    answer = solve_chain(model)
+    assert answer.method == "strata" and answer.isolated_complete
+    check_equilibria(model, answer.system, list(answer.equilibria) + list(answer.family_members))
+    if any(d == 0 for d in c.D1 + c.D2 + c.D3):
+        event("a body with two equal moments about its centre: families")
+        return
+    event("both bodies with distinct moments")
+    assert answer.complete and len(answer.equilibria) == 24 * 24 == answer.degree
+    assert sum(v.verdict == "stable" for v in chain_verdicts(answer)) == 4 * 4
+
+
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_an_axisymmetric_body_hinged_at_its_centre_turns_about_its_own_axis(axis):
+    """Body 2 symmetric about its axis e_k and hinged at its centre turns freely about e_k: e_k is put on seed 001's x
+    (mechanics.chain.seed.centre_axis), so the two-body engine sees its B = C and solves on the gauge slice. Every
+    equilibrium is then one of 24 x 6 circles (body 1's 24 orientations, body 2's axis along one of the six orbital
+    half-axes, turned about it): each listed member is a critical point of spec_potential, turned about e_k it stays
+    one, and its axis e_k is an orbital axis."""
+    from mechanics.chain.engines import engine_for
+    from mechanics.chain.solve import solve_chain
+
+    moments = [F(12)] * 3
+    moments[axis] = F(2)
+    body1 = ChainBody(F(100), principal(30, 40, 50), None, (F(1), F(0), F(0)))
+    model = ChainModel((body1, ChainBody(F(10), principal(*moments), CENTRE, None)))
+    assert free_axes(model) == (None, axis) and engine_for(model) == "strata"
+    answer = solve_chain(model)
+    assert answer.method == "strata" and answer.isolated_complete and not answer.equilibria
+    if axis:
+        assert any(
+            f"body 2 is hinged at its centre and symmetric about its {'xyz'[axis]} axis" in n
+            for n in answer.notes
+        )
+    members = list(answer.family_members)
+    assert members
+    check_equilibria(model, answer.system, members)
+    turn = Rotation.from_rotvec(0.7 * np.eye(3)[axis]).as_matrix()
+    turned_members = [
+        replace(e, matrices=(np.asarray(e.matrices[0]), np.asarray(e.matrices[1]) @ turn)) for e in members
+    ]
+    R1, R2 = (np.array([np.asarray(e.matrices[i], float) for e in turned_members]) for i in (0, 1))
+    assert np.all(np.abs(torques(model, R1, R2)) < 1e-9 * 100)
+    u = np.array(
+        [np.asarray(e.matrices[1], float)[:, axis] for e in members]
+    )  # body 2's axis in orbital axes
+    assert np.allclose(np.sort(np.abs(u), axis=1), [0, 0, 1], atol=TOL)
+    assert len({tuple(np.round(e.matrices[0], 9).ravel()) for e in members}) == 24
