@@ -28,6 +28,7 @@ __all__ = [
     "DIVERGED",
     "DONE",
     "FAILED",
+    "LOOSE",
     "STRICT",
     "STRICT_CAREFUL",
     "Settings",
@@ -66,6 +67,12 @@ that three corrections, each a quarter of the one before, bring to the tolerance
   had to find), 960 of 960 either way; three bodies (bench/chain.py seed 1) 157 s against 192 s, all 38 912 either
   way (196 paths tracked again, three loops adding 712).
 The monodromy loops keep DEFAULT (not measured)."""
+LOOSE = Settings(tol=1e-6, max_step=0.01)
+"""The second try of a parameter homotopy's path (mechanics.chain.general.solve_spatial): CAREFUL's steps with a
+corrector tolerance of 1e-6. Where a path passes large ill-conditioned points (|x| 1e6-1e7 on the way, as paths to a
+0.1 kg appendage on a 5 t bus do), Newton's corrections stop short of 1e-8 there and the step falls below MIN_STEP;
+at 1e-6 such paths go through. A looser corrector may let a path jump: its end is then a duplicate, which the
+certified merge (homotopy.paths.Found) drops and counts against nothing."""
 STRICT_CAREFUL = Settings(max_step=0.01, newton=3, contraction=0.25)
 """The second try of a total-degree path: STRICT with CAREFUL's steps."""
 

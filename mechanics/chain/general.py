@@ -28,7 +28,7 @@ from homotopy.homotopies import Chart, Homotopy
 from homotopy.monodromy import Caps, FillUp, fill_up
 from homotopy.paths import Found, stage, track_and_certify
 from homotopy.solve import answer, checked, solve_total_degree
-from homotopy.tracker import STRICT
+from homotopy.tracker import LOOSE, STRICT
 from mechanics.chain.axial import axial_members, free_axis_of
 from mechanics.chain.family import (
     Layout,
@@ -179,7 +179,7 @@ def solve_spatial(
             reach.segment(start.p0, p1),
             reach.x0[again],
             found,
-            STRICT,
+            LOOSE,
             chart=Chart.random(system.nvars, rng),
             symmetries=symmetries,
         )

@@ -266,6 +266,32 @@ def test_a_near_symmetric_boom_on_a_bus_reaches_960():
     assert_critical(model, [e.matrices for e in r.equilibria])
 
 
+def light_appendage_on_a_bus() -> ChainModel:
+    """A 0.1 kg appendage on a 5 t bus, both with products of inertia and hinge points off their axes (mass ratio
+    2e-5): its paths pass |x| of 1e6-1e7 on the way, and 80 of its complex solutions have |x| of 1e4-1e5."""
+    bus = ((F(3000), F(10), F(-5)), (F(10), F(4000), F(3)), (F(-5), F(3), F(5000)))
+    boom = ((F(1, 50), F(0), F(1, 1000)), (F(0), F(1, 40), F(0)), (F(1, 1000), F(0), F(1, 30)))
+    return ChainModel(
+        (
+            ChainBody(F(5000), bus, None, (F(1), F(1, 2), F(-1))),
+            ChainBody(F(1, 10), boom, (F(-1, 2), F(1, 5), F(1, 10)), None),
+        ),
+        planar=False,
+    )
+
+
+def test_a_light_appendage_keeps_the_paths_the_strict_corrector_loses():
+    """At light_appendage_on_a_bus, 26 of the 240 paths (one per orbit) fail with the strict corrector: Newton's
+    corrections stop short of 1e-8 at the large ill-conditioned points the paths pass. Tracked again with the loose
+    corrector (homotopy.tracker.LOOSE: 1e-6, short steps) 24 of them end at certified solutions: 956 of 960 in all,
+    where the strict corrector's second try left 880. Every real equilibrium is a critical point of V."""
+    model = light_appendage_on_a_bus()
+    r = solve_chain(model)
+    c = r.completeness
+    assert c is not None and c.certified == r.complex_count >= 950 and c.bound == 960, c
+    assert_critical(model, [e.matrices for e in r.equilibria])
+
+
 def _meet(a, b) -> bool:
     """Two certified boxes of one system meet: each holds one solution, so they hold the same one."""
     return all(abs(u - v) <= ra + rb for u, v, ra, rb in zip(a.midpoint, b.midpoint, a.radius, b.radius))
