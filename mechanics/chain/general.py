@@ -28,7 +28,7 @@ from homotopy.homotopies import Chart, Homotopy
 from homotopy.monodromy import Caps, FillUp, fill_up
 from homotopy.paths import Found, stage, track_and_certify
 from homotopy.solve import answer, checked, solve_total_degree
-from homotopy.tracker import LOOSE, STRICT
+from homotopy.tracker import LOOSE, LOOSER, STRICT, Settings
 from mechanics.chain.axial import axial_members, free_axis_of
 from mechanics.chain.family import (
     Layout,
@@ -68,13 +68,25 @@ of 38 912 after the paths, and two loops certified all 38 912 (136 and 20 more),
 adds nothing ends them."""
 
 
-FILL_UP_FREE = {3: Caps(quiet_loops=1, loops=30, seconds=300.0)}
+FILL_UP_FREE = {3: Caps(quiet_loops=3, loops=30, seconds=300.0)}
 """The same for a chain with a free body (its gauge slice), where they differ. Three bodies, one free at an end: a
 loop is about 10 000 paths, 5-8 s here. After the paths 1 320 of 13 568 were missing at a bus with a panel and a boom
 (five loops: 500, 584, 176, 56, 4). At a design with the first body free about x (its paths fail at any step size)
 1 680 were missing, which fifteen loops found, irregularly (140, 100, 48, 96, 172, 140, 8, 304, 288, 176, 72, 80,
 32, 20, 4; 118 s): twelve left 56 missing. bench/chain.py --case spatial-free --bodies 3 seeds 1-4: 0, 0, 14 and 6
-loops, all 13 568."""
+loops, all 13 568. Three quiet loops, not one (session 23): once the second and third tries (RETRIES) leave only
+a few orbits missing, a loop often adds none of them, and the next one does (a bus with a panel and a boom, two
+designs: 4 and 12 missing after the tries, one quiet loop stopped there; three found them all, 33-34 s in all).
+"""
+
+
+RETRIES: tuple[Settings, ...] = (LOOSE, LOOSER)
+"""The correctors of the second and third tries of the paths that gave nothing, each on a new chart
+(homotopy.tracker): a light appendage on a heavy bus sends its paths through large ill-conditioned points where the
+strict corrector's steps fall below their floor. Eight random designs with products of inertia and hinges off the
+axes, mass ratios 3e-5 to 2e-4: with the strict corrector's second try six lost solutions (832-952 of 960); with
+LOOSE only, 920-956; with both, seven certify all 960 and one 932. At 1e-5: 628 -> 648 and 832 -> 948 (large ends
+that doubles do not certify)."""
 
 
 WHAT_PROVES = (
@@ -170,19 +182,23 @@ def solve_spatial(
     )
     N = len(start.x0)
     tries = [N // 4]
-    if len(again) and len(found.points) < N:
+    rows = again  # start rows whose paths gave nothing yet
+    for settings in RETRIES:
+        if not len(rows) or len(found.points) >= N:
+            break
         # the paths that gave nothing (failed, diverged, or met another path's end: either may have jumped) again,
         # on another chart; what they still miss the loops at the target look for (homotopy.monodromy.fill_up)
-        tries.append(len(again))
-        found, again = track_and_certify(
+        tries.append(len(rows))
+        found, back = track_and_certify(
             system,
             reach.segment(start.p0, p1),
-            reach.x0[again],
+            reach.x0[rows],
             found,
-            LOOSE,
+            settings,
             chart=Chart.random(system.nvars, rng),
             symmetries=symmetries,
         )
+        rows = rows[back]
     found, filled = fill_up_chain(model, system, found, stage(progress, 0.8, 1.0), free, turn)
     count = len(found.points)
     evidence = (

@@ -282,13 +282,15 @@ def light_appendage_on_a_bus() -> ChainModel:
 
 def test_a_light_appendage_keeps_the_paths_the_strict_corrector_loses():
     """At light_appendage_on_a_bus, 26 of the 240 paths (one per orbit) fail with the strict corrector: Newton's
-    corrections stop short of 1e-8 at the large ill-conditioned points the paths pass. Tracked again with the loose
-    corrector (homotopy.tracker.LOOSE: 1e-6, short steps) 24 of them end at certified solutions: 956 of 960 in all,
-    where the strict corrector's second try left 880. Every real equilibrium is a critical point of V."""
+    corrections stop short of 1e-8 at the large ill-conditioned points the paths pass. Tracked again with looser
+    correctors (mechanics.chain.general.RETRIES: homotopy.tracker.LOOSE, then LOOSER) they end at certified
+    solutions: all 960, where the strict corrector's second try left 880 (and LOOSE alone 956). Every real
+    equilibrium is a critical point of V (160 of them: msolve's real roots one to one, measured once: 2 087 s)."""
     model = light_appendage_on_a_bus()
     r = solve_chain(model)
     c = r.completeness
-    assert c is not None and c.certified == r.complex_count >= 950 and c.bound == 960, c
+    assert c is not None and c.certified == r.complex_count == c.bound == 960, c
+    assert len(r.equilibria) == 160
     assert_critical(model, [e.matrices for e in r.equilibria])
 
 
