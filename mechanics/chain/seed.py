@@ -465,13 +465,13 @@ def _seed_solution(
     return system, gauge, solve_two_body(c, progress)
 
 
-def relabelling_note(Ps: tuple[Relabelling, ...], centred: tuple[bool, ...] = ()) -> str:
-    """What was relabelled, in words; `centred`: which bodies are hinged at their centres (their axis of symmetry
-    is put on seed 001's x, `centre_axis`)."""
+def relabelling_note(Ps: tuple[Relabelling, ...], hinged_at_centre: tuple[bool, ...] = ()) -> str:
+    """What was relabelled, in words; `hinged_at_centre`: per body, whether it is hinged at its centre (its axis of
+    symmetry is then put on seed 001's x, `centre_axis`), as `centred` tells."""
 
     def why(i: int, P: Relabelling) -> str:
         axis = AXIS_NAMES[column_of(P, 0)[0]]
-        if centred and centred[i]:
+        if hinged_at_centre and hinged_at_centre[i]:
             return f"body {i + 1} is hinged at its centre and symmetric about its {axis} axis"
         return f"body {i + 1}'s hinge is on its {axis} axis"
 
