@@ -29,6 +29,14 @@ def poll_job(url: str, job_id: str, until, timeout: float) -> dict:
     raise AssertionError(f"job {job_id} never reached the expected state: {body}")
 
 
+CANCELLED_POINTS = 40
+"""Points of the cancelled atlas job: a point here is a two-body solve of 0.1-0.2 s and the atlas sees a cancel within
+a second, so with 5 points (as before) the whole job was often done before its cancel took effect (on an idle
+machine 3 of 5 runs kept all 5 points: "assert 5 < 5"); with 40 the cancel lands mid-job."""
+KILLED_POINTS = 4
+"""Points of the job whose server is killed: it is killed once one more point is stored."""
+
+
 def atlas_job(m1_from: str, m1_to: str, steps: int) -> dict:
     return {
         "path": "/v1/atlas",
@@ -58,8 +66,8 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
     env = server_env(db)
     log = tmp_path / "server.log"
     store = PointStore(db, "any")
-    cancelled = atlas_job("1/5", "2/5", 5)
-    killed = atlas_job("-2/5", "-1/5", 4)
+    cancelled = atlas_job("1/5", "2/5", CANCELLED_POINTS)
+    killed = atlas_job("-2/5", "-1/5", KILLED_POINTS)
 
     with running_server(env, log) as (proc, url):
         job = httpx.post(url + "/v1/jobs", json=cancelled, timeout=30).json()
@@ -69,7 +77,7 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
         time.sleep(3)  # the atlas sees the cancel within a second and cancels its points in flight
         kept = store.count()
         time.sleep(10)
-        assert store.count() == kept < 5
+        assert store.count() == kept < CANCELLED_POINTS
 
         job = httpx.post(url + "/v1/jobs", json=killed, timeout=30).json()
         wait_points(store, kept + 1, 120)
@@ -81,9 +89,11 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
         final = poll_job(url, job["id"], lambda j: j["state"] in ("done", "failed", "cancelled"), 240)
         assert final["state"] == "done", final
         result = final["result"]
-        assert len(result["points"]) == 4
+        assert len(result["points"]) == KILLED_POINTS
         assert before_restart >= 1, before_restart
-        assert result["cached"] >= before_restart and result["computed"] + result["cached"] == 4, (
+        assert (
+            result["cached"] >= before_restart and result["computed"] + result["cached"] == KILLED_POINTS
+        ), (
             result["cached"],
             result["computed"],
             final["attempts"],
@@ -93,5 +103,6 @@ def test_an_atlas_job_cancelled_or_killed_keeps_its_finished_points(tmp_path):
         final = poll_job(url, again["id"], lambda j: j["state"] in ("done", "failed", "cancelled"), 240)
         assert final["state"] == "done", final
         assert (
-            final["result"]["cached"] >= kept and final["result"]["computed"] == 5 - final["result"]["cached"]
+            final["result"]["cached"] >= kept
+            and final["result"]["computed"] == CANCELLED_POINTS - final["result"]["cached"]
         )
