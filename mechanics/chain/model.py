@@ -365,6 +365,12 @@ def torque_polynomials(model: ChainModel) -> tuple[Polynomial, ...]:
     return tuple(out)
 
 
+def at_centre(v: Vector | None) -> bool:
+    """A hinge point at its body's centre of mass, (0, 0, 0): it lies on every axis of the body (seed 001's a_i = 0,
+    mechanics.chain.seed; a sphere hinged there turns about every axis, mechanics.chain.sphere)."""
+    return v is not None and all(c == 0 for c in v)
+
+
 def symmetry_axis(body: ChainBody) -> int | None:
     """k when the body is symmetric about its axis e_k with its hinge points on it: J e_k = lambda e_k, J a multiple
     of the identity on the plane normal to e_k, prev and next along e_k. V is then unchanged by R -> R exp(theta e_k^)

@@ -88,6 +88,7 @@ from mechanics.chain.model import (
     Tensor,
     Vector,
     adopted_answer,
+    at_centre,
     chain_system,
     check_model,
     equilibrium_of,
@@ -227,11 +228,6 @@ def axis_relabelling(k: int) -> Relabelling:
         return (int(c == k), int(c == (k + 1) % 3), int(c == (k + 2) % 3))
 
     return (row(0), row(1), row(2))
-
-
-def at_centre(v: Vector | None) -> bool:
-    """The hinge point is the body's centre of mass (0, 0, 0): it lies on every axis of the body."""
-    return v is not None and all(c == 0 for c in v)
 
 
 def centre_axis(moments: Inertia) -> int:

@@ -38,6 +38,7 @@ from mechanics.chain.model import (
     ChainModel,
     Tensor,
     Vector,
+    at_centre,
     chain_system,
     equilibrium_of,
 )
@@ -47,7 +48,6 @@ from mechanics.core.verdicts.families import FamilyJudgement
 
 Solver = Callable[[ChainModel, Callable[[float], None] | None], ChainEquilibria]
 
-ZERO: Vector = (Fraction(0), Fraction(0), Fraction(0))
 
 EYE = tuple(float(v) for v in np.eye(3).ravel())
 """The sphere's member: its axes along the orbital frame's (rows X, Y, Z; its unknowns are rows 2 and 3, EYE[3:])."""
@@ -58,7 +58,7 @@ def is_centre_sphere(body: ChainBody) -> bool:
     J = body.inertia
     isotropic = all(J[a][b] == (J[0][0] if a == b else 0) for a in range(3) for b in range(3))
     hinges = [h for h in (body.prev, body.next) if h is not None]
-    return isotropic and bool(hinges) and all(tuple(h) == ZERO for h in hinges)
+    return isotropic and bool(hinges) and all(at_centre(h) for h in hinges)
 
 
 def centre_sphere(model: ChainModel) -> int | None:
