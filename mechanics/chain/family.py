@@ -27,6 +27,7 @@ from groebner.certify import CertifiedPoint
 from groebner.system import Polynomial, System
 from homotopy.homotopies import Homotopy
 from homotopy.quadratic import Quadratic
+from homotopy.trace import Line
 from mechanics.chain.model import (
     SLICE_COLUMN,
     ChainBody,
@@ -109,6 +110,15 @@ class Layout:
             Ws[(j, l)] = p[at : at + kj * kl].reshape(kj, kl)
             at += kj * kl
         return Js, Vs, Ws
+
+    def linear(self) -> np.ndarray:
+        """The coordinates of p that Q(p) is linear in: J'_j and W_jk (not the hinge columns V_j, which W meets in
+        V_j W_jk V_k^T)."""
+        _, Vs, _ = self.split(np.arange(1, self.size + 1, dtype=float))  # index + 1: 0 is no parameter
+        mask = np.ones(self.size, bool)
+        for V in Vs:
+            mask[V[V > 0].astype(int) - 1] = False
+        return mask
 
     def q(self, p: np.ndarray) -> np.ndarray:
         """Q(p), 3N x 3N."""
@@ -365,6 +375,23 @@ class Reversal:
 def member_at(lay: Layout, p: np.ndarray) -> Quadratic:
     """The member p's equations (system_at of Q(p)) on the free bodies' slice."""
     return Slice(lay).quadratic(system_at(lay.n, lay.q(p)))
+
+
+def linear_direction(lay: Layout, rng: np.random.Generator) -> np.ndarray:
+    """A random complex direction v in the coordinates Q is linear in (`Layout.linear`), 0 in the others."""
+    v = np.zeros(lay.size, complex)
+    mask = lay.linear()
+    v[mask] = rng.normal(size=int(mask.sum())) + 1j * rng.normal(size=int(mask.sum()))
+    return v
+
+
+def line_through(lay: Layout, p0: np.ndarray, rng: np.random.Generator) -> Line:
+    """A random complex line of the family through its member p0 along `linear_direction`: the members p0 + lambda v
+    are F0 + lambda Fv (homotopy.trace.Line), each a member of the family, generic with p0 for all but finitely many
+    lambda."""
+    v = linear_direction(lay, rng)
+    F0 = member_at(lay, p0)
+    return Line(F0, member_at(lay, p0 + v).plus(F0.scaled(-1.0)))
 
 
 def member_segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:

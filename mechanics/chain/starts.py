@@ -10,17 +10,24 @@ patterns of two bodies with one free, and `3:--x`, `3:--y`, `3:--z`, `3:-x-`, `3
 the last or the middle one free: 13 568 solutions each, 10-13 minutes each here on an idle machine, 27 beside other
 work; the first free is the same family read from the other end, mechanics.chain.family.Reversal). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
 evidence of the generic root count N (homotopy.monodromy), not a proof.
+
+`python -m mechanics.chain.starts --trace N[:AXES] ...` runs the trace test (homotopy.trace) on a kept start, over a
+random line of the family through p0 (mechanics.chain.family.line_through), and writes its outcome into the same
+file beside p0 and x0 (`Start.trace`): further evidence that x0 is every solution at p0, stated in the answers.
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+from homotopy.trace import TraceTest
 
 HERE = Path(__file__).with_name("starts")
 
@@ -67,18 +74,50 @@ class Start:
     p0: np.ndarray
     x0: np.ndarray
     history: tuple[int, ...]
+    trace: TraceTest | None = None
+    """The trace test's outcome at p0 (`--trace`), when it was run."""
 
     @property
     def evidence(self) -> str:
         loops = len(self.history) - 1
         key = (self.n, self.free)
         modular = f"; {MODULAR[key]}" if key in MODULAR else ""
+        trace = f"; {self.trace.evidence} ({TRACE_COMMAND} {arg(self.n, self.free)})" if self.trace else ""
         return (
             f"N = {len(self.x0)}: a total-degree homotopy at a random complex member of the family{pattern(self.free)} "
             "found "
             f"{self.history[0]}, then {loops} monodromy loops ({', '.join(map(str, self.history[1:]))}) found "
-            f"no more{modular}"
+            f"no more{modular}{trace}"
         )
+
+
+TRACE_COMMAND = "python -m mechanics.chain.starts --trace"
+
+
+def trace_arrays(t: TraceTest) -> dict[str, np.ndarray]:
+    """A trace test's outcome as the arrays a start file keeps."""
+    return {
+        "trace_counts": np.array([t.solutions, t.witnesses]),
+        "trace_values": np.array([t.residual, t.weakest, t.seconds]),
+        "trace_history": np.array(t.history),
+        "trace_residuals": np.array(t.residuals),
+    }
+
+
+def trace_of(data: Any) -> TraceTest | None:
+    """The trace test's outcome a start file keeps (`trace_arrays`), or None."""
+    if "trace_counts" not in data:
+        return None
+    (solutions, witnesses), (residual, weakest, seconds) = data["trace_counts"], data["trace_values"]
+    return TraceTest(
+        int(solutions),
+        int(witnesses),
+        float(residual),
+        float(weakest),
+        tuple(int(k) for k in data["trace_history"]),
+        tuple(float(r) for r in data["trace_residuals"]),
+        float(seconds),
+    )
 
 
 def pattern(free: tuple[int | None, ...]) -> str:
@@ -110,7 +149,7 @@ def start_of(n: int, free: tuple[int | None, ...] = ()) -> Start:
     from mechanics.chain.family import Layout, member_at
 
     with np.load(path(n, free)) as data:
-        s = Start(n, free, data["p0"], data["x0"], tuple(int(k) for k in data["history"]))
+        s = Start(n, free, data["p0"], data["x0"], tuple(int(k) for k in data["history"]), trace_of(data))
     f = member_at(Layout(n, free), s.p0).value(s.x0)
     scale = (1 + np.max(np.abs(s.x0), axis=1)) ** 2
     if not np.all(np.max(np.abs(f), axis=1) <= RESIDUAL * scale):
@@ -137,6 +176,37 @@ def derive(n: int, free: tuple[int | None, ...] = (), seed: int = 0) -> Start:
     return Start(n, free, g.p0, g.x0, g.history)
 
 
+def tested(n: int, free: tuple[int | None, ...] = (), seed: int = 0) -> TraceTest:
+    """The trace test at the kept start of N bodies (homotopy.trace.trace_test over mechanics.chain.family's line
+    through p0), each round told on standard error."""
+    from homotopy.trace import trace_test
+    from mechanics.chain.family import Layout, line_through
+
+    s = start_of(n, free)
+    rng = np.random.default_rng(seed)
+    began = time.perf_counter()
+
+    def told(witnesses: int, defect: float) -> None:
+        print(
+            f"  |W1| {witnesses}, defect {defect:.1e}, {time.perf_counter() - began:.0f} s", file=sys.stderr
+        )
+
+    return trace_test(line_through(Layout(n, free), s.p0, rng), s.x0, rng, each_round=told)
+
+
+def write(s: Start) -> None:
+    """Keep s in its file (p0, x0, history, and the trace test's outcome when it has one)."""
+    HERE.mkdir(exist_ok=True)
+    arrays = {"p0": s.p0, "x0": s.x0, "history": np.array(s.history)}
+    arrays.update(trace_arrays(s.trace) if s.trace is not None else {})
+    np.savez_compressed(path(s.n, s.free), allow_pickle=False, **arrays)
+
+
+def arg(n: int, free: tuple[int | None, ...]) -> str:
+    """The command line's name of a family: '2', '2:-x' (`parse`)."""
+    return f"{n}:" + "".join("-" if k is None else "xyz"[k] for k in free) if free else str(n)
+
+
 def parse(arg: str) -> tuple[int, tuple[int | None, ...]]:
     """'2' -> (2, ()); '2:-x' -> (2, (None, 0))."""
     n, _, axes = arg.partition(":")
@@ -144,11 +214,20 @@ def parse(arg: str) -> tuple[int, tuple[int | None, ...]]:
 
 
 def main(argv: list[str]) -> None:
-    for n, free in map(parse, argv):
+    trace = argv[:1] == ["--trace"]
+    for n, free in map(parse, argv[1:] if trace else argv):
         began = time.perf_counter()
+        if trace:
+            t = tested(n, free)
+            write(replace(start_of(n, free), trace=t))
+            start_of.cache_clear()
+            print(
+                f"{n} bodies{pattern(free)}: passed {t.passed}; {t.evidence}; |W1| {t.history}, defects "
+                f"{', '.join(f'{r:.1e}' for r in t.residuals)}, {t.seconds:.1f} s"
+            )
+            continue
         s = derive(n, free)
-        HERE.mkdir(exist_ok=True)
-        np.savez_compressed(path(n, free), p0=s.p0, x0=s.x0, history=np.array(s.history))
+        write(s)
         print(
             f"{n} bodies{pattern(free)}: {len(s.x0)} solutions, history {s.history}, "
             f"{time.perf_counter() - began:.1f} s"
