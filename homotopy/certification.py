@@ -83,13 +83,26 @@ def _precise_inverse(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat | N
     loses most of its digits to cancellation and I - Y J(m) has entries of 0.36, so no box contracts; this Y leaves
     about cond J 2^-prec."""
     n = len(m)
-    row = (flint.acb_mat([[flint.acb(1)] + list(m)]) * q.A).tolist()[0]
-    J = flint.acb_mat([[row[e * n + j] for j in range(n)] for e in range(len(q.system.equations))])
+    J = _jacobian_ball(m, q)
     try:
         inv = J.inv()
     except (ZeroDivisionError, ValueError):
         return None
     return flint.acb_mat([[inv[i, j].mid() for j in range(n)] for i in range(n)])
+
+
+def _jacobian_ball(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat:
+    """J(m) in ball arithmetic at the working precision."""
+    n = len(m)
+    row = (flint.acb_mat([[flint.acb(1)] + list(m)]) * q.A).tolist()[0]
+    return flint.acb_mat([[row[e * n + j] for j in range(n)] for e in range(len(q.system.equations))])
+
+
+def _value_ball(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat:
+    """F(m) as a column, in ball arithmetic at the working precision."""
+    n = len(m)
+    mu = flint.acb_mat([[flint.acb(1)] + list(m) + [m[i] * m[j] for i in range(n) for j in range(i, n)]])
+    return (mu * q.C).transpose()
 
 
 def _acb(z: complex, r: float = 0.0) -> flint.acb:
@@ -143,12 +156,14 @@ def _float_jacobian(q: ExactQuadratic, x: np.ndarray) -> np.ndarray:
 def certify_points(q: ExactQuadratic, x: np.ndarray) -> list[CertifiedPoint | None]:
     """Certified boxes for the rows of x (approximate solutions of q.system), real ones proven real, or None.
 
-    Rows that doubles do not certify are tried again at PRECISE_BITS (`certified_precisely`)."""
+    Rows that doubles do not certify are tried again at PRECISE_BITS (`certified_precisely`), then at HIGH_BITS
+    (`certified_highly`)."""
     out = _certified(q, x)
-    again = [b for b, p in enumerate(out) if p is None and np.all(np.isfinite(x[b]))]
-    if again:
-        for b, p in zip(again, certified_precisely(q.system, x[again])):
-            out[b] = p
+    for second in (certified_precisely, certified_highly):
+        again = [b for b, p in enumerate(out) if p is None and np.all(np.isfinite(x[b]))]
+        if again:
+            for b, p in zip(again, second(q.system, x[again])):
+                out[b] = p
     return out
 
 
@@ -223,7 +238,7 @@ def certified_precisely(system: System, x: np.ndarray) -> list[CertifiedPoint | 
     from doubles leaves I - Y J(m) far from 0 where J's entries cancel): the box still has a double midpoint, and
     its radius (PRECISE_RADII) covers the rounding."""
     with precision(PRECISE_BITS):
-        q = _precise(system)
+        q = at_bits(system, PRECISE_BITS)
         y = refined_precisely(q, x)
         near = np.max(np.abs(y - x), axis=1) <= reach(x)
         out: list[CertifiedPoint | None] = [None] * len(x)
@@ -233,9 +248,70 @@ def certified_precisely(system: System, x: np.ndarray) -> list[CertifiedPoint | 
 
 
 @lru_cache(maxsize=8)
-def _precise(system: System) -> ExactQuadratic:
-    """ExactQuadratic.of(system), its coefficients as balls at the working precision (PRECISE_BITS)."""
-    return ExactQuadratic.of(system)
+def at_bits(system: System, bits: int) -> ExactQuadratic:
+    """ExactQuadratic.of(system), its coefficients as balls at `bits` (the working precision while it is called)."""
+    with precision(bits):
+        return ExactQuadratic.of(system)
+
+
+HIGH_BITS = 256
+"""The working precision of the third try (`certified_highly`)."""
+
+HIGH_STEPS = 16
+"""At most this many Newton steps in the third try, each solved in ball arithmetic at HIGH_BITS (quadratic
+convergence from the end: 4-5 steps from a relative error of 1e-4 at cond J 1e30)."""
+
+HIGH_RADII = (2e-16, 5e-16) + PRECISE_RADII
+"""The third try's radii: a double midpoint is within 1.1e-16 (relative) of the solution it rounds, and at cond J
+about 1e30 hardly a box larger than that contracts: a 50 g appendage on a 4.95 t bus, 36 of its 125 uncertified ends
+at 256 bits, every one at 2e-16 (tests/models/chain/test_general.py, lighter_appendage_on_a_bus); the other 89
+ends are not within their reach of a solution."""
+
+
+def certified_highly(system: System, x: np.ndarray) -> list[CertifiedPoint | None]:
+    """`certify_points` for ends neither doubles nor PRECISE_BITS certify: nearly singular ones, whose Jacobian has a
+    condition number past 1e16 (a very light appendage on a heavy bus: mass ratio 1e-5, complex solutions of |x|
+    1e6-1e7, cond J about 1e30, where I - Y J(m) at 128 bits has entries of 1e-6). Newton's method in ball
+    arithmetic at HIGH_BITS, its correction solved there too (the second try's correction in doubles diverges once
+    cond J eps > 1), rounded to doubles, kept only within its `reach`, then Krawczyk at HIGH_BITS with Y = J(m)^-1
+    at that precision and the radii of HIGH_RADII: the box has a double midpoint, and its radius covers the
+    rounding."""
+    with precision(HIGH_BITS):
+        q = at_bits(system, HIGH_BITS)
+        y = newton_in_balls(q, x, reach(x))
+        near = np.all(np.isfinite(y), axis=1) & (np.max(np.abs(y - x), axis=1) <= reach(x))
+        out: list[CertifiedPoint | None] = [None] * len(x)
+        for b, p in zip(np.flatnonzero(near), _certified(q, y[near], HIGH_RADII, precise_inverse=True)):
+            out[b] = p
+        return out
+
+
+def newton_in_balls(
+    q: ExactQuadratic, x: np.ndarray, reach: np.ndarray, steps: int = HIGH_STEPS
+) -> np.ndarray:
+    """Newton's method from each row of x with F(m) and J(m) in ball arithmetic at the working precision and the
+    correction J(m)^-1 F(m) solved there; each iterate's midpoint kept. Rounded to complex doubles; NaN rows where
+    J(m) could not be solved or an iterate left the row's `reach` (it would not be kept)."""
+    out = np.full_like(x, np.nan)
+    tiny = 2.0 ** -(flint.ctx.prec - 32)
+    for b, row in enumerate(x):
+        m = [_acb(complex(v)) for v in row]
+        for _ in range(steps):
+            try:
+                d = _jacobian_ball(m, q).solve(_value_ball(m, q))
+            except (ZeroDivisionError, ValueError):
+                m = []
+                break
+            m = [(mi - d[i, 0]).mid() for i, mi in enumerate(m)]
+            now = np.array([complex(v.mid()) for v in m])
+            if np.max(np.abs(now - row)) > reach[b]:
+                m = []
+                break
+            if max(abs(complex(d[i, 0].mid())) for i in range(len(m))) <= tiny * (1 + np.max(np.abs(now))):
+                break
+        if m:
+            out[b] = [complex(v.mid()) for v in m]
+    return out
 
 
 def refined_precisely(q: ExactQuadratic, x: np.ndarray, steps: int = PRECISE_STEPS) -> np.ndarray:

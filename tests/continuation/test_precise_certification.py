@@ -140,12 +140,13 @@ def test_a_nearly_singular_large_solution_is_certified_in_a_box_near_the_roundin
 
 
 def test_no_box_of_1e_13_holds_such_a_solution(monkeypatch):
-    """What the smallest radii are for: with the precise pass's boxes starting at 1e-13 (as before), the same kind of
-    solution at cond 5e13 is not certified."""
+    """What the smallest radii are for: with the precise passes' boxes starting at 1e-13 (as before; the third pass,
+    homotopy.certification.certified_highly, too), the same kind of solution at cond 5e13 is not certified."""
     import homotopy.certification as C
 
     system, star = ill_conditioned(17, 6, 1e6, 5e13)
     x = _near(star, np.random.default_rng(17))
     assert certify_points(ExactQuadratic.of(system), x)[0] is not None
     monkeypatch.setattr(C, "PRECISE_RADII", (1e-13, 1e-12) + C.RADII)
+    monkeypatch.setattr(C, "HIGH_RADII", (1e-13, 1e-12) + C.RADII)
     assert certify_points(ExactQuadratic.of(system), x) == [None]

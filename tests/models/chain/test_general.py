@@ -294,6 +294,46 @@ def test_a_light_appendage_keeps_the_paths_the_strict_corrector_loses():
     assert_critical(model, [e.matrices for e in r.equilibria])
 
 
+def lighter_appendage_on_a_bus() -> ChainModel:
+    """A 50 g appendage on a 4.95 t bus (mass ratio 1e-5), both with products of inertia and hinge points off their
+    axes: about a third of its complex solutions have |x| of 1e6-1e7 with cond J near 1e30."""
+    bus = (
+        (F(262509, 20), F(0), F(-4953, 100)),
+        (F(0), F(94107, 20), F(-4953, 50)),
+        (F(-4953, 100), F(-4953, 50), F(133731, 10)),
+    )
+    tip = (
+        (F(133731, 5000000), F(0), F(-4953, 25000000)),
+        (F(0), F(34671, 1000000), F(-4953, 25000000)),
+        (F(-4953, 25000000), F(-4953, 25000000), F(64389, 2500000)),
+    )
+    return ChainModel(
+        (
+            ChainBody(F(4953), bus, None, (F(0), F(2, 5), F(1, 10))),
+            ChainBody(F(4953, 100000), tip, (F(1, 20), F(0), F(-3, 20)), None),
+        ),
+        planar=False,
+    )
+
+
+def test_a_lighter_appendage_has_its_nearly_singular_solutions_certified_at_256_bits(monkeypatch):
+    """At lighter_appendage_on_a_bus the ends that neither doubles nor 128 bits certify (iterative refinement with a
+    double J^-1 diverges at cond J 1e30) are certified by the third try, Newton and Krawczyk in ball arithmetic at
+    homotopy.certification.HIGH_BITS: 764 of 960 (measured), against 648 without it; the 480 real ones, each a
+    critical point of V, need no third try."""
+    import homotopy.certification as certification
+
+    model = lighter_appendage_on_a_bus()
+    r = solve_chain(model)
+    c = r.completeness
+    assert c is not None and c.certified == r.complex_count >= 760, c
+    assert_critical(model, [e.matrices for e in r.equilibria])
+    monkeypatch.setattr(certification, "certified_highly", lambda system, x: [None] * len(x))
+    without = solve_chain(model)
+    assert without.completeness is not None and without.completeness.certified <= 700 < c.certified
+    assert len(without.equilibria) == len(r.equilibria)  # the real ones are well conditioned
+
+
 def _meet(a, b) -> bool:
     """Two certified boxes of one system meet: each holds one solution, so they hold the same one."""
     return all(abs(u - v) <= ra + rb for u, v, ra, rb in zip(a.midpoint, b.midpoint, a.radius, b.radius))
