@@ -31,10 +31,11 @@ from homotopy.homotopies import Chart, Homotopy
 from homotopy.monodromy import distinct, ends
 from homotopy.quadratic import Quadratic
 
-TOLERANCE = 1e-8
+TOLERANCE = 1e-9
 """A trace whose defect of linearity (relative to its slope) is at most this is linear. Two bodies in space at the
-kept generic member (N = 960): 2.6e-10 once W1 was complete (3 456 points), 2e-7 while 3-5 of them were missing,
-6e-4 with one solution of W0 left out."""
+kept generic member (N = 960): 5e-11 and 1e-10 once W1 was complete (3 456 points), 2e-7 while 3-5 of them were
+missing, 6e-4 with one solution of W0 left out; one body free about y: 1.2e-9 and 8e-9 with 1 119 of its 1 120
+points of W1 (seed 0; seed 1 found all 1 120: 1.6e-12), so not less strict than this."""
 
 SEPARATION = 10.0
 """The test passes only when leaving out any one solution would leave a defect at least this times TOLERANCE: then

@@ -11,8 +11,8 @@ the last or the middle one free: 13 568 solutions each, 10-13 minutes each here 
 work; the first free is the same family read from the other end, mechanics.chain.family.Reversal). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
 evidence of the generic root count N (homotopy.monodromy), not a proof.
 
-`python -m mechanics.chain.starts --trace N[:AXES] ...` runs the trace test (homotopy.trace) on a kept start, over a
-random line of the family through p0 (mechanics.chain.family.line_through), and writes its outcome into the same
+`python -m mechanics.chain.starts --trace N[:AXES] ... [--seed=S]` runs the trace test (homotopy.trace) on a kept
+start, over a random line of the family through p0 (its randomness from seed S, 0 by default) (mechanics.chain.family.line_through), and writes its outcome into the same
 file beside p0 and x0 (`Start.trace`): further evidence that x0 is every solution at p0, stated in the answers.
 """
 
@@ -76,13 +76,18 @@ class Start:
     history: tuple[int, ...]
     trace: TraceTest | None = None
     """The trace test's outcome at p0 (`--trace`), when it was run."""
+    trace_seed: int = 0
+    """The seed of that run's randomness (its line, pencil and loops)."""
 
     @property
     def evidence(self) -> str:
         loops = len(self.history) - 1
         key = (self.n, self.free)
         modular = f"; {MODULAR[key]}" if key in MODULAR else ""
-        trace = f"; {self.trace.evidence} ({TRACE_COMMAND} {arg(self.n, self.free)})" if self.trace else ""
+        seed = f" --seed={self.trace_seed}" if self.trace_seed else ""
+        trace = (
+            f"; {self.trace.evidence} ({TRACE_COMMAND} {arg(self.n, self.free)}{seed})" if self.trace else ""
+        )
         return (
             f"N = {len(self.x0)}: a total-degree homotopy at a random complex member of the family{pattern(self.free)} "
             "found "
@@ -149,7 +154,10 @@ def start_of(n: int, free: tuple[int | None, ...] = ()) -> Start:
     from mechanics.chain.family import Layout, member_at
 
     with np.load(path(n, free)) as data:
-        s = Start(n, free, data["p0"], data["x0"], tuple(int(k) for k in data["history"]), trace_of(data))
+        seed = int(data["trace_seed"]) if "trace_seed" in data else 0
+        s = Start(
+            n, free, data["p0"], data["x0"], tuple(int(k) for k in data["history"]), trace_of(data), seed
+        )
     f = member_at(Layout(n, free), s.p0).value(s.x0)
     scale = (1 + np.max(np.abs(s.x0), axis=1)) ** 2
     if not np.all(np.max(np.abs(f), axis=1) <= RESIDUAL * scale):
@@ -199,6 +207,7 @@ def write(s: Start) -> None:
     HERE.mkdir(exist_ok=True)
     arrays = {"p0": s.p0, "x0": s.x0, "history": np.array(s.history)}
     arrays.update(trace_arrays(s.trace) if s.trace is not None else {})
+    arrays.update({"trace_seed": np.array(s.trace_seed)} if s.trace is not None else {})
     np.savez_compressed(path(s.n, s.free), allow_pickle=False, **arrays)
 
 
@@ -215,11 +224,14 @@ def parse(arg: str) -> tuple[int, tuple[int | None, ...]]:
 
 def main(argv: list[str]) -> None:
     trace = argv[:1] == ["--trace"]
-    for n, free in map(parse, argv[1:] if trace else argv):
+    seeds = [int(a.removeprefix("--seed=")) for a in argv if a.startswith("--seed=")]
+    names = [a for a in (argv[1:] if trace else argv) if not a.startswith("--seed=")]
+    for n, free in map(parse, names):
         began = time.perf_counter()
         if trace:
-            t = tested(n, free)
-            write(replace(start_of(n, free), trace=t))
+            seed = seeds[0] if seeds else 0
+            t = tested(n, free, seed)
+            write(replace(start_of(n, free), trace=t, trace_seed=seed))
             start_of.cache_clear()
             print(
                 f"{n} bodies{pattern(free)}: passed {t.passed}; {t.evidence}; |W1| {t.history}, defects "

@@ -10,7 +10,7 @@ import pytest
 from homotopy.monodromy import random_parameters, total_degree_roots
 from homotopy.trace import trace_test
 from mechanics.chain.family import Layout, line_through, linear_direction, member_at
-from mechanics.chain.starts import TRACE_COMMAND, start_of
+from mechanics.chain.starts import TRACE_COMMAND, arg, start_of
 
 
 def _second_difference(lay: Layout, p0: np.ndarray, v: np.ndarray) -> float:
@@ -54,9 +54,25 @@ def test_one_body_has_its_24_and_no_more(seed):
     assert not trace_test(line, x0[1:], np.random.default_rng(seed + 10)).passed
 
 
-def test_the_kept_start_of_two_bodies_passed_and_its_answers_say_so():
-    """spatial-2.npz keeps the outcome of `python -m mechanics.chain.starts --trace 2`: 960 solutions, a linear trace,
+TWO_BODIES = [(), (None, 0), (None, 1), (None, 2), (0, None), (1, None), (2, None)]
+"""The kept starts of two bodies: in general position, and each pattern with one body free about a frame axis."""
+
+
+@pytest.mark.parametrize("free", TWO_BODIES)
+def test_the_kept_starts_of_two_bodies_passed_and_their_answers_say_so(free):
+    """Each file keeps the outcome of `python -m mechanics.chain.starts --trace 2[:AXES]`: all of x0, a linear trace,
     each solution visible on its own; the answers' evidence of N quotes it with the command."""
+    s = start_of(2, free)
+    assert s.trace is not None and s.trace.passed and s.trace.solutions == len(s.x0) == (352 if free else 960)
+    seed = f" --seed={s.trace_seed}" if s.trace_seed else ""
+    assert s.trace.evidence in s.evidence and f"({TRACE_COMMAND} {arg(2, free)}{seed})" in s.evidence
+
+
+def test_an_outcome_not_shown_linear_is_said_so():
+    """The evidence never says more than the run measured: a trace above the tolerance reads "not shown linear"."""
+    from dataclasses import replace
+
     s = start_of(2)
-    assert s.trace is not None and s.trace.passed and s.trace.solutions == len(s.x0) == 960
-    assert s.trace.evidence in s.evidence and f"{TRACE_COMMAND} 2" in s.evidence
+    assert s.trace is not None
+    worse = replace(s, trace=replace(s.trace, residual=1e-6))
+    assert "not shown linear" in worse.evidence and "not shown linear" not in s.evidence
