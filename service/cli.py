@@ -61,7 +61,15 @@ def call(path: str, source: str, out: TextIO | None = None, *, quiet: bool = Fal
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         _print_json({"detail": f"cannot read request body: {exc}"}, out)
         return 1
-    text = _pipeline_answer(path, body, quiet=quiet)
+    from service.errors import TooClose, refusal_body
+    from service.jobs.limits import OverLimit
+
+    try:
+        text = _pipeline_answer(path, body, quiet=quiet)
+    except (OverLimit, TooClose) as exc:
+        # the pipeline's refusal, worded as the service words it (its 413 or 422)
+        _print_json(refusal_body(exc), out)
+        return 1
     if text is not None:
         _print_json_text(text, out)
         return 0

@@ -79,6 +79,14 @@ def use_a_job_body(path: str, exc: UseAJob) -> dict[str, Any]:
     )
 
 
+def refusal_body(exc: OverLimit | TooClose) -> dict[str, Any]:
+    """The body of a refusal a pipeline raises (over a limit, out of reach, too close to a bifurcation): the same
+    for the service's answer and `orbeq call`'s."""
+    if isinstance(exc, OverLimit):
+        return {"detail": exc.detail}
+    return {"detail": f"no answer at these parameters: {exc}"}
+
+
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -90,11 +98,11 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(OverLimit)
     async def _over_limit(request: Request, exc: OverLimit) -> JSONResponse:
-        return JSONResponse(status_code=exc.status_code, content={"detail": exc.detail}, headers=exc.headers)
+        return JSONResponse(status_code=exc.status_code, content=refusal_body(exc), headers=exc.headers)
 
     @app.exception_handler(TooClose)
     async def _too_close(request: Request, exc: TooClose) -> JSONResponse:
-        return JSONResponse(status_code=422, content={"detail": f"no answer at these parameters: {exc}"})
+        return JSONResponse(status_code=422, content=refusal_body(exc))
 
     @app.exception_handler(Exception)
     async def _bug(request: Request, exc: Exception) -> JSONResponse:

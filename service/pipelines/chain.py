@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 
+from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements, family_scope
 from mechanics.chain.model import ChainEquilibria, ChainModel
 from mechanics.chain.solve import solve_chain
@@ -140,10 +141,10 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
 def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
     """The answer of /v1/chain/equilibria: the budget checked against the chain's estimate on this machine (the
     gate's, `service.cost.chain_request_estimate`: the engine's cost, its numbers' size, the calibration), then one
-    solve."""
+    solve. A chain no engine reaches is refused even without a budget (`orbeq call`): there is nothing to run."""
     model = chain_model(req)
     estimate = chain_request_estimate(req)
-    if math.isinf(estimate.seconds) and not budget.unlimited:
+    if math.isinf(estimate.seconds) and (not budget.unlimited or engine_for(model) == "none"):
         raise out_of_reach(estimate)  # 413 without a job to submit: a job would be refused the same way
     budget.require(estimate.seconds, estimate.what)
     start = time.perf_counter()

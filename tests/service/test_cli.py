@@ -40,6 +40,32 @@ def test_call_rejects_unreadable_json(tmp_path):
     assert call("/v1/two-body/equilibria", str(f), out=out) == 1
 
 
+NO_ENGINE = {
+    "bodies": [
+        # symmetric about the tilted axis (1, 1, 0) / sqrt 2 (moments 2 about it, 5 across), hinged at its centre
+        {
+            "mass": 40,
+            "inertia_tensor": [["7/2", "-3/2", 0], ["-3/2", "7/2", 0], [0, 0, 5]],
+            "next": [0, 0, 0],
+        },
+        {"mass": 100, "inertia_tensor": [[30, 1, 0], [1, 40, 2], [0, 2, 50]], "prev": [1, "1/2", "-1/3"]},
+    ],
+    "planar": False,
+}
+"""A chain no engine reaches (mechanics.chain.engines.engine_for: 'none'): the service answers 413."""
+
+
+def test_call_words_a_chain_no_engine_reaches_as_the_service_does(tmp_path, capsys):
+    """`orbeq call` has no budget, but a chain no engine reaches is refused all the same, with the service's 413
+    detail and exit 1: no traceback (it raised ValueError from the solver before)."""
+    f = tmp_path / "chain.json"
+    f.write_text(json.dumps(NO_ENGINE))
+    out = io.StringIO()
+    assert call("/v1/chain/equilibria", str(f), out=out) == 1
+    assert "out of reach of every engine" in json.loads(out.getvalue())["detail"]
+    assert "Traceback" not in capsys.readouterr().err
+
+
 # --- `orbeq call` and `orbeq job` against the same code and a real server ------------------
 
 import pytest  # noqa: E402
