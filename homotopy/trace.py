@@ -8,10 +8,10 @@ C = {(x, lambda)}. With y = lambda x, C is the curve C' of 2n quadrics in z = (x
 hyperplanes a . y - lambda + t = 0 of a pencil meet it in deg C' points each. At t = 0 the hyperplane is
 lambda (a . x - 1) = 0 on C': the solutions W0 of F0 (lambda = 0, y = 0) and the points W1 where a . x = 1. The sum of
 the points of C' on the t-th hyperplane (their trace) is an affine-linear function of t when all of them are summed
-(LRS18, sec. 2: the trace of a complete witness set of a curve along a general pencil of parallel hyperplanes), and
-a missing point's own path is not linear in t: so W0 + W1 tracked to two more values of t, and the defect of
-linearity of their trace, tell whether W0 holds every solution of F0 (`trace_test`). W1 is found from W0 (paths
-from a fiber of lambda to the hyperplane, `seeds`, from a new fiber each round) and by monodromy loops in a
+(Leykin-Rodriguez-Sottile: the trace of a complete witness set of a curve along a general pencil of parallel
+hyperplanes), and a missing point's own path is not linear in t: so W0 + W1 tracked to two more values of t, and the
+defect of linearity of their trace, tell whether W0 holds every solution of F0 (`trace_test`). W1 is found from W0
+(paths from a fiber of lambda to the hyperplane, `seeds`, from a new fiber each round) and by monodromy loops in a
 (`loop`), until the trace is linear.
 
 Numerical evidence, not a proof: every step tracks paths in doubles, and "linear" is a relative defect below
