@@ -98,11 +98,15 @@ def _jacobian_ball(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat:
     return flint.acb_mat([[row[e * n + j] for j in range(n)] for e in range(len(q.system.equations))])
 
 
+def _monomials(m: list[flint.acb]) -> list[flint.acb]:
+    """1, m_i, m_i m_j (i <= j): ExactQuadratic's monomials at m, the row that times C is F(m)."""
+    n = len(m)
+    return [flint.acb(1)] + list(m) + [m[i] * m[j] for i in range(n) for j in range(i, n)]
+
+
 def _value_ball(m: list[flint.acb], q: ExactQuadratic) -> flint.acb_mat:
     """F(m) as a column, in ball arithmetic at the working precision."""
-    n = len(m)
-    mu = flint.acb_mat([[flint.acb(1)] + list(m) + [m[i] * m[j] for i in range(n) for j in range(i, n)]])
-    return (mu * q.C).transpose()
+    return (flint.acb_mat([_monomials(m)]) * q.C).transpose()
 
 
 def _acb(z: complex, r: float = 0.0) -> flint.acb:
@@ -121,9 +125,7 @@ def krawczyk_batch(
         return np.zeros(0, bool)
     m_eq = len(q.system.equations)
     M = [[_acb(complex(v)) for v in row] for row in mids]
-    mu = flint.acb_mat(
-        [[flint.acb(1)] + row + [row[i] * row[j] for i in range(n) for j in range(i, n)] for row in M]
-    )
+    mu = flint.acb_mat([_monomials(row) for row in M])
     F = (mu * q.C).tolist()
     X = [[_acb(complex(v), float(r)) for v in row] for row, r in zip(mids, radii)]
     JX = (flint.acb_mat([[flint.acb(1)] + row for row in X]) * q.A).tolist()
@@ -325,12 +327,7 @@ def refined_precisely(q: ExactQuadratic, x: np.ndarray, steps: int = PRECISE_STE
     for _ in range(steps):
         if not moving:
             break
-        mu = flint.acb_mat(
-            [
-                [flint.acb(1)] + X[b] + [X[b][i] * X[b][j] for i in range(n) for j in range(i, n)]
-                for b in moving
-            ]
-        )
+        mu = flint.acb_mat([_monomials(X[b]) for b in moving])
         F = (mu * q.C).tolist()
         J = _float_jacobian(q, _doubles([X[b] for b in moving]))
         still = []

@@ -70,10 +70,14 @@ class Homotopy:
         return H, Hx, (np.zeros_like(H) if Ht is None else Ht)
 
 
+def between(P: Quadratic, Q: Quadratic) -> Homotopy:
+    """(1 - t) P + t Q = P + t (Q - P): the straight line from the system P to the system Q."""
+    return Homotopy((P, Q.plus(P.scaled(-1.0))))
+
+
 def total_degree(target: Quadratic, gamma: complex) -> Homotopy:
-    """(1 - t) gamma G + t F = gamma G + t (F - gamma G), G the x_i^2 - 1 start system."""
-    G = total_degree_start(target.shape[1]).scaled(gamma)
-    return Homotopy((G, target.plus(G.scaled(-1.0))))
+    """(1 - t) gamma G + t F, G the x_i^2 - 1 start system."""
+    return between(total_degree_start(target.shape[1]).scaled(gamma), target)
 
 
 def random_gamma(rng: np.random.Generator) -> complex:

@@ -21,7 +21,7 @@ import numpy as np
 
 from groebner.system import System
 from homotopy.certification import ExactQuadratic
-from homotopy.homotopies import Chart, Homotopy, Terms, projective, random_gamma, total_degree
+from homotopy.homotopies import Chart, Homotopy, Terms, between, projective, random_gamma, total_degree
 from homotopy.paths import (
     Found,
     Progress,
@@ -166,8 +166,7 @@ class Coefficients:
 
     def segment(self, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
         """F(x; (1 - t) p0 + t p1) = F(x; p0) + t (F(x; p1) - F(x; p0)): linear in t."""
-        start = self.at(p0)
-        return Homotopy((start, self.at(p1).plus(start.scaled(-1.0))))
+        return between(self.at(p0), self.at(p1))
 
     def member(self, rng: np.random.Generator) -> np.ndarray:
         """A random complex member: each term's coefficient times a standard complex normal."""

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from homotopy.homotopies import Chart, Homotopy
-from homotopy.monodromy import distinct, ends
+from homotopy.homotopies import Chart, between
+from homotopy.monodromy import distinct, ends, random_parameters
 from homotopy.quadratic import Quadratic
 
 TOLERANCE = 1e-9
@@ -142,11 +142,6 @@ def lifted(x: np.ndarray, lam: complex) -> np.ndarray:
     return np.hstack([x, lam * x, np.full((len(x), 1), lam, complex)])
 
 
-def _between(P: Quadratic, Q: Quadratic) -> Homotopy:
-    """(1 - t) P + t Q."""
-    return Homotopy((P, Q.plus(P.scaled(-1.0))))
-
-
 def _good(z: np.ndarray) -> np.ndarray:
     return z[np.all(np.isfinite(z), axis=1)]
 
@@ -160,14 +155,14 @@ def seeds(line: Line, x0: np.ndarray, a: np.ndarray, rng: np.random.Generator) -
     gamma (lambda - lambda1) = 0 moved to a . y = lambda (gamma random, the gamma trick); the ends off lambda = 0."""
     n = line.n
     lam1 = np.exp(2j * np.pi * rng.random())
-    x1 = _good(ends(_between(line.F0, line.at(lam1)), x0, line.at(lam1), Chart.random(n, rng)))
+    x1 = _good(ends(between(line.F0, line.at(lam1)), x0, line.at(lam1), Chart.random(n, rng)))
     if not len(x1):
         return np.zeros((0, 2 * n + 1), complex)
     gamma = np.exp(2j * np.pi * rng.random())
     row = np.zeros(2 * n + 1, complex)
     row[2 * n] = gamma
     fiber, target = with_row(line, -gamma * lam1, row), pencil(line, a)
-    z = _good(ends(_between(fiber, target), lifted(x1, lam1), target, Chart.random(2 * n + 1, rng)))
+    z = _good(ends(between(fiber, target), lifted(x1, lam1), target, Chart.random(2 * n + 1, rng)))
     return distinct(_off_fiber(z))
 
 
@@ -175,20 +170,14 @@ def loop(line: Line, W1: np.ndarray, a: np.ndarray, rng: np.random.Generator) ->
     """W1 carried around a -> a1 -> a2 -> a (random complex a1, a2): a permutation of W1 (Duff et al. 2019), whose
     ends not yet in W1 are new points of it. W0 stays put: it lies on every hyperplane of the loop."""
     n = line.n
-    corners = [a, _random(n, rng), _random(n, rng), a]
+    corners = [a, random_parameters(n, rng), random_parameters(n, rng), a]
     z = W1
     for u, v in zip(corners, corners[1:]):
         if not len(z):
             break
         target = pencil(line, v)
-        z = _off_fiber(
-            _good(ends(_between(pencil(line, u), target), z, target, Chart.random(2 * n + 1, rng)))
-        )
+        z = _off_fiber(_good(ends(between(pencil(line, u), target), z, target, Chart.random(2 * n + 1, rng))))
     return distinct(z, W1)
-
-
-def _random(n: int, rng: np.random.Generator) -> np.ndarray:
-    return rng.normal(size=n) + 1j * rng.normal(size=n)
 
 
 PENCIL = 0.5
@@ -208,7 +197,7 @@ def moved(line: Line, W: np.ndarray, a: np.ndarray, t: complex, rng: np.random.G
     for _ in range(1 + RETRIES):
         if not len(todo):
             break
-        z[todo] = ends(_between(start, target), W[todo], target, Chart.random(2 * line.n + 1, rng))
+        z[todo] = ends(between(start, target), W[todo], target, Chart.random(2 * line.n + 1, rng))
         todo = np.flatnonzero(~np.all(np.isfinite(z), axis=1))
     return z
 
@@ -240,7 +229,7 @@ def trace_test(
     W1 seeded from x0, then rounds of a loop and new seeds until the trace is linear, QUIET_LOOPS rounds in a row
     find nothing, `max_loops` rounds have run or `seconds` have passed."""
     began = time.perf_counter()
-    a = _random(line.n, rng)
+    a = random_parameters(line.n, rng)
     W0 = lifted(x0, 0.0)
     W1 = seeds(line, x0, a, rng)
     history, residuals, quiet = [len(W1)], [], 0
