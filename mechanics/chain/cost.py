@@ -72,6 +72,7 @@ class ChainCost:
 def chain_cost(model: ChainModel) -> ChainCost:
     """The estimate the synchronous budget (413 rule) is checked against, by the engine the chain is routed to
     (mechanics.chain.engines); inf where no engine answers in reach."""
+    from mechanics.chain.centred import without_body
     from mechanics.chain.engines import engine_for, on_x_axes
 
     n = model.n
@@ -79,15 +80,26 @@ def chain_cost(model: ChainModel) -> ChainCost:
     if engine == "strata":
         return _strata_cost(model)
     if engine == "sphere":
-        from mechanics.chain.sphere import centre_sphere, without_sphere
+        from mechanics.chain.sphere import centre_sphere
 
         j = centre_sphere(model)
         assert j is not None
-        rest = chain_cost(without_sphere(model, j))
+        rest = chain_cost(without_body(model, j))
         return ChainCost(
             rest.seconds,
             f"a chain of {n} bodies in space with body {j + 1} a sphere hinged at its centre, solved as {rest.case} "
             "(the sphere's mass a point at its hinge)",
+        )
+    if engine == "split":
+        from mechanics.chain.centred import alone, centred_body
+
+        j = centred_body(model)
+        assert j is not None
+        rest, own = chain_cost(without_body(model, j)), chain_cost(alone(model.bodies[j]))
+        return ChainCost(
+            rest.seconds + own.seconds,
+            f"a chain of {n} bodies in space with body {j + 1} hinged at its centre of mass, solved as body {j + 1} "
+            f"alone ({own.case}) and, without it, {rest.case}",
         )
     if engine == "homotopy" and model.planar:
         from mechanics.chain.stability import judged_in_space

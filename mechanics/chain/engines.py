@@ -5,6 +5,7 @@
 | a spatial chain with a sphere hinged at its centre (it turns freely about every axis) | 'sphere': the chain without it, its mass a point at its hinge, by its own engine |
 | two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis or at the centre) | 'strata': the two-body engine, exact (else 'basis') |
 | one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
+| a spatial chain with a body hinged at its centre of mass (its equations its own: a rigid body) otherwise | 'split': the body alone and the chain without it, by their own engines, paired (else the engine below) |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+from mechanics.chain.centred import centred_body
 from mechanics.chain.model import (
     ChainModel,
     free_axes,
@@ -29,7 +31,7 @@ from mechanics.chain.model import (
 from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "none"]
+Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "none"]
 
 
 def on_x_axes(model: ChainModel) -> bool:
@@ -87,6 +89,14 @@ def engine_for(model: ChainModel) -> Engine:
         return "rigid"
     if model.n == 1:
         return "basis"
+    if centred_body(model) is not None:
+        return "split"
+    return unsplit_engine(model)
+
+
+def unsplit_engine(model: ChainModel) -> Engine:
+    """The engine of the table's rows after 'split' (a chain of two or more, no sphere hinged at its centre, not
+    seed 001's geometry): where 'split' declines, the chain as a whole."""
     if turns_off_its_axes(model):
         return "none"
     if turns_freely(model):

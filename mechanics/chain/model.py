@@ -33,7 +33,7 @@ from functools import cache, lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from flint import fmpq_mat
+from flint import fmpq, fmpq_mat, fmpq_poly
 
 from groebner import CertifiedPoint, Component, Polynomial, Solutions, System, solve
 from groebner.certify import Completeness
@@ -410,11 +410,15 @@ def tilted_axis(body: ChainBody) -> Vector | None:
     none of the body's frame axes (those are `symmetry_axis`'s): every hinge point a multiple of u and
     J = mu I + (lambda - mu) u u^T / |u|^2. The body then turns freely about u, its torque u . tau vanishing
     identically: a sphere hinged off its axes, or a boom described in a frame that is not its own (products of
-    inertia, hinged on its tilted axis). None otherwise."""
+    inertia, hinged on its tilted axis). A body with no hinge point off its centre (one alone, or hinged at its centre:
+    mechanics.chain.centred) takes u from its tensor (`tensor_axis`). None otherwise."""
     hinges = [v for v in (body.prev, body.next) if v is not None and any(v)]
-    if not hinges or any(any(_cross(hinges[0], v)) for v in hinges[1:]):
+    if hinges and any(any(_cross(hinges[0], v)) for v in hinges[1:]):
         return None
-    u = _primitive(hinges[0])
+    axis = tensor_axis(body.inertia) if not hinges else hinges[0]
+    if axis is None:
+        return None
+    u = _primitive(axis)
     if sum(1 for c in u if c) < 2:
         return None
     w, _ = slice_normals(u)
@@ -427,6 +431,25 @@ def tilted_axis(body: ChainBody) -> Vector | None:
         J[a][c] == (mu if a == c else 0) + (lam - mu) * u[a] * u[c] / uu for a in range(3) for c in range(3)
     )
     return u if symmetric else None
+
+
+def tensor_axis(J: Tensor) -> Vector | None:
+    """The axis of a tensor with exactly two equal eigenvalues mu (a rational vector: J - mu I has rank one, and mu,
+    a double root of the characteristic polynomial p, is the root of gcd(p, p') over Q); None otherwise."""
+    tr = J[0][0] + J[1][1] + J[2][2]
+    minors = sum(J[a][a] * J[b][b] - J[a][b] * J[b][a] for a, b in ((0, 1), (0, 2), (1, 2)))
+    det = fmpq_mat([[to_fmpq(x) for x in row] for row in J]).det()
+    p = fmpq_poly([-det, to_fmpq(minors), -to_fmpq(tr), 1])
+    g = p.gcd(p.derivative())
+    if g.degree() != 1:
+        return None
+    root = fmpq(-g[0] / g[1])
+    mu = Fraction(int(root.p), int(root.q))
+    rows: list[Vector] = [
+        (J[a][0] - (mu if a == 0 else 0), J[a][1] - (mu if a == 1 else 0), J[a][2] - (mu if a == 2 else 0))
+        for a in range(3)
+    ]
+    return next((r for r in rows if any(r)), None)
 
 
 def slice_normals(u: Vector) -> tuple[Vector, Vector]:

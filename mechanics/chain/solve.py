@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from mechanics.chain.engines import engine_for
+from mechanics.chain.engines import engine_for, unsplit_engine
 from mechanics.chain.model import ChainEquilibria, ChainModel, check_model, solve_by_basis
 
 
@@ -26,6 +26,13 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
         rigid = solve_one_body(model, progress)
         if rigid is not None:
             return rigid
+    if engine == "split":
+        from mechanics.chain.centred import solve_split
+
+        split = solve_split(model, solve_chain, progress)
+        if split is not None:
+            return split
+        engine = unsplit_engine(model)
     if engine == "homotopy":
         from mechanics.chain.general import solve_general
 

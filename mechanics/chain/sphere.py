@@ -6,13 +6,8 @@ and every hinge force passes through its centre, so no torque acts on it: it tur
 orientation enters neither the others' equations nor V (SPEC.md's V: the body's term is tr(R J R^T) in it). Its
 mass acts only through its centre, which is the hinge point of its neighbour k (body j - 1, or body 2 when the sphere
 is first): the rest of the chain moves as the chain without body j in which body k carries a point mass m_j at that
-hinge point h. Body k then has
-
-    mass m_k + m_j,   centre c = m_j h / (m_k + m_j)   (in its frame, from its own centre),
-    inertia J_k + m_k P(-c) + m_j P(h - c),   P(v) = |v|^2 I - v v^T (Huygens-Steiner),
-
-its hinge points moved by -c; a sphere between two bodies joins them at the point it sat on (the next body keeps its
-hinge point there). The sphere's own A I is not added: it turns apart from body k.
+hinge point h (mechanics.chain.centred.without_body, which does the same for any body hinged at its centre). The
+sphere's own A I is not added: it turns apart from body k.
 
 So every equilibrium of the chain is an equilibrium of the shorter chain with the sphere in any orientation: a
 family of dimension 3 (more with the shorter chain's own families), listed by one member, the sphere's axes along
@@ -25,19 +20,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import replace
-from fractions import Fraction
-from typing import cast
 
 import numpy as np
 
 from groebner import CertifiedPoint, Component
+from mechanics.chain.centred import without_body
 from mechanics.chain.families import chain_family_judgements
 from mechanics.chain.model import (
     ChainBody,
     ChainEquilibria,
     ChainModel,
-    Tensor,
-    Vector,
     at_centre,
     chain_system,
     equilibrium_of,
@@ -66,52 +58,6 @@ def centre_sphere(model: ChainModel) -> int | None:
     if model.planar or model.n < 2:
         return None
     return next((j for j, b in enumerate(model.bodies) if is_centre_sphere(b)), None)
-
-
-def _huygens(v: Vector) -> list[list[Fraction]]:
-    """P(v) = |v|^2 I - v v^T: a unit point mass's inertia about a point at -v from it."""
-    s = sum(x * x for x in v)
-    return [[(s if a == b else Fraction(0)) - v[a] * v[b] for b in range(3)] for a in range(3)]
-
-
-def _minus(p: Vector, c: Vector) -> Vector:
-    return (p[0] - c[0], p[1] - c[1], p[2] - c[2])
-
-
-def carrying(body: ChainBody, h: Vector, m: Fraction) -> tuple[ChainBody, Vector]:
-    """Body k with a point mass m at its point h: the body (centre moved to c, its inertia about c, its hinge points
-    from c) and c (module docstring)."""
-    M = body.mass + m
-    c: Vector = (m * h[0] / M, m * h[1] / M, m * h[2] / M)
-    back, ahead = _huygens(c), _huygens(_minus(h, c))  # P(-c) = P(c)
-    J = cast(
-        Tensor,
-        tuple(
-            tuple(body.inertia[a][b] + body.mass * back[a][b] + m * ahead[a][b] for b in range(3))
-            for a in range(3)
-        ),
-    )
-    prev = None if body.prev is None else _minus(body.prev, c)
-    nxt = None if body.next is None else _minus(body.next, c)
-    return ChainBody(M, J, prev, nxt), c
-
-
-def without_sphere(model: ChainModel, j: int) -> ChainModel:
-    """The chain without its sphere j, the sphere's mass a point at the hinge it sat on (module docstring)."""
-    bodies = list(model.bodies)
-    sphere = bodies[j]
-    k = j - 1 if j > 0 else j + 1
-    neighbour = bodies[k]
-    h = neighbour.next if k < j else neighbour.prev
-    assert h is not None
-    carried, _ = carrying(neighbour, h, sphere.mass)
-    if j == model.n - 1:  # the sphere was last: body k is now
-        carried = replace(carried, next=None)
-    elif j == 0:  # first: body 2 is now
-        carried = replace(carried, prev=None)
-    bodies[k] = carried
-    del bodies[j]
-    return ChainModel(tuple(bodies), model.planar)
 
 
 def _with_sphere(values: tuple, j: int, rows: tuple) -> tuple:
@@ -157,7 +103,7 @@ def solve_with_sphere(
     mechanics.chain.solve.solve_chain) applied to the chain without it (module docstring)."""
     j = centre_sphere(model)
     assert j is not None
-    rest = solve(without_sphere(model, j), progress)
+    rest = solve(without_body(model, j), progress)
     system = chain_system(model)
     free = f"every orientation of body {j + 1} (a sphere hinged at its centre)"
     members = [equilibrium_of(model, _point(e.point, j)) for e in rest.equilibria]

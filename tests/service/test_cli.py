@@ -41,14 +41,21 @@ def test_call_rejects_unreadable_json(tmp_path):
 
 
 NO_ENGINE = {
-    "bodies": [
-        # symmetric about the tilted axis (1, 1, 0) / sqrt 2 (moments 2 about it, 5 across), hinged at its centre
+    "bodies": [  # four spatial bodies in general position: no kept start for four (mechanics/chain/starts)
+        {"mass": 100, "inertia_tensor": [[30, 1, 0], [1, 40, 2], [0, 2, 50]], "next": [1, "1/2", "-1/3"]},
         {
-            "mass": 40,
-            "inertia_tensor": [["7/2", "-3/2", 0], ["-3/2", "7/2", 0], [0, 0, 5]],
-            "next": [0, 0, 0],
+            "mass": 10,
+            "inertia_tensor": [[2, 0, 1], [0, 12, 0], [1, 0, 13]],
+            "prev": [-1, 1, 0],
+            "next": [1, 0, 1],
         },
-        {"mass": 100, "inertia_tensor": [[30, 1, 0], [1, 40, 2], [0, 2, 50]], "prev": [1, "1/2", "-1/3"]},
+        {
+            "mass": 5,
+            "inertia_tensor": [[3, 1, 0], [1, 4, 0], [0, 0, 6]],
+            "prev": [0, -1, 1],
+            "next": [1, 1, 0],
+        },
+        {"mass": 2, "inertia_tensor": [[2, 0, 0], [0, 3, "1/2"], [0, "1/2", 4]], "prev": [-1, 0, 1]},
     ],
     "planar": False,
 }

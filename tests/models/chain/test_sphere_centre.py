@@ -17,13 +17,14 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 from test_general import FEW, assert_critical, tensors, vectors
 
+from mechanics.chain.centred import carrying, without_body
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements
 from mechanics.chain.family import reversed_chain
 from mechanics.chain.model import ChainBody, ChainModel, principal
 from mechanics.chain.solve import solve_chain
-from mechanics.chain.sphere import carrying, centre_sphere, without_sphere
+from mechanics.chain.sphere import centre_sphere
 
 O = (F(0), F(0), F(0))
 
@@ -58,7 +59,7 @@ def test_a_sphere_on_one_body_gives_the_rigid_bodys_24_families_4_stable(m1, J1,
     the hinge: the body with a point mass there is one rigid body, 24 equilibria of which 4 stable, each now a family
     of the sphere's orientations; every member critical for the whole chain's V, whatever the sphere's orientation."""
     model = ChainModel((ChainBody(m1, J1, None, hinge), sphere(m2, a, True, False)))
-    assume(distinct_moments(without_sphere(model, 1).bodies[0].inertia))  # else the rigid body's own families
+    assume(distinct_moments(without_body(model, 1).bodies[0].inertia))  # else the rigid body's own families
     assert centre_sphere(model) == 1 and engine_for(model) == "sphere"
     assert chain_cost(model).seconds < 10 and "sphere hinged at its centre" in chain_cost(model).case
     r = solve_chain(model)
@@ -120,7 +121,7 @@ def test_a_sphere_last_first_or_between_on_spatial_bodies():
     )
     for model, j in ((last, 2), (first, 0), (between, 1)):
         assert centre_sphere(model) == j and engine_for(model) == "sphere"
-        assert without_sphere(model, j).n == 2
+        assert without_body(model, j).n == 2
         r = solve_chain(model)
         assert r.method == "homotopy" and r.equilibria == () and r.families
         assert r.completeness is not None and r.completeness.certified == r.completeness.bound == 960, r.notes
