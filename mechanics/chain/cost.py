@@ -9,6 +9,7 @@ Measured on the 2-core build machine under other work (load average 2-3), warm p
 | planar, N = 4 / 5 / 6, general position | total degree | 8 / 10 / 12 | 4^N, proven | 0.8-0.9 / 1.7-1.9 / 7.5-9.4 s |
 | the same, data even in y, judged in space | total degree | 8 / 10 / 12 | 4^N, proven | 1.0-1.1 / 2.8-3.8 / 11-15 s |
 | two bodies, seed 001 geometry (axes relabelled or not) | two-body strata | 12 | 960 | 0.1-1 s |
+| a body hinged at its centre of mass, spatial | the body alone and the chain without it, paired | 6 + the rest's | 24 x the rest's | the two costs added: 0.1 s on a bus; 9 s over HTTP between two general bodies |
 | two bodies, general position | parameter homotopy | 12 | 960 of N = 960 | 1-2.5 s |
 | two bodies, general position but one symmetric body hinged on its axis | parameter homotopy, gauge slice | 11 | 352 of N = 352 | 1.3 s |
 | three spatial bodies, general position | parameter homotopy | 18 | 38 912 of N = 38 912 | 145-210 s + verdicts: a job |
@@ -56,6 +57,12 @@ spatial-free --bodies 3, seeds 1-4: 17, 12, 135 and 60 s, the third with 14 loop
 20 and 17 s; a bus with a panel and a boom, first or last, or a sphere hinged off its axes: 31-38 s), and the verdicts of its 2 880-4 656 members: the whole job
 48-56 s on an idle machine, 108 s loaded (31 MB of JSON; the same 32 stable and 4 624 unstable families from either
 end). 300 s leaves room for a loaded machine: a job."""
+SPLIT_SCALE = 1.6
+"""A chain split at a body hinged at its centre of mass (mechanics.chain.centred): the shorter chain's cost times
+this, plus the body's own. The pairs are 24 times the shorter chain's equilibria, judged once per orbit of a larger
+group: on a bus, 0.2 s for the whole answer against 0.1 + 0.1 s; between two bodies in general position (the
+shorter chain's estimate 5 s, its solve 1-2 s), solve 2.0-2.2 s, verdicts 3.4-4.4 s (13 824 real, 864 orbits), the
+whole answer over HTTP 9 s (a request past the budget goes on as a job: the hand-off)."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")
@@ -97,7 +104,7 @@ def chain_cost(model: ChainModel) -> ChainCost:
         assert j is not None
         rest, own = chain_cost(without_body(model, j)), chain_cost(alone(model.bodies[j]))
         return ChainCost(
-            rest.seconds + own.seconds,
+            SPLIT_SCALE * rest.seconds + own.seconds,
             f"a chain of {n} bodies in space with body {j + 1} hinged at its centre of mass, solved as body {j + 1} "
             f"alone ({own.case}) and, without it, {rest.case}",
         )

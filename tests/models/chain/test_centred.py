@@ -163,6 +163,23 @@ def test_a_tilted_symmetric_body_hinged_at_its_centre_turns_on_families():
     assert_critical(model, [(R1, R2 @ turn.T) for R1, R2 in members])  # R -> R exp(theta u^): V unchanged
     judged = Counter(getattr(f.verdict, "verdict", "not judged") for f in chain_family_judgements(r))
     assert judged["stable"] >= 1 and judged["unstable"] >= 1
+    # decoupled, the pencil is block diagonal: unstable when either factor is, stable (energy) when both are
+    rest = solve_chain(without_body(model, 1))
+    bus_verdicts = [(e.matrices[0], v.verdict) for e, v in zip(rest.equilibria, chain_verdicts(rest))]
+    own_verdicts = [
+        (e.matrices[0], f.verdict) for e, f in zip(own.family_members, chain_family_judgements(own))
+    ]
+    checked = 0
+    for e, f in zip(r.family_members, chain_family_judgements(r)):
+        (v1,) = [v for R, v in bus_verdicts if np.allclose(R, e.matrices[0], atol=1e-9)]
+        (v2,) = [v.verdict for R, v in own_verdicts if np.allclose(R, e.matrices[1], atol=1e-9)]
+        if "unstable" in (v1, v2):
+            assert f.verdict.verdict == "unstable"
+            checked += 1
+        elif v1 == v2 == "stable":
+            assert f.verdict.verdict == "stable"
+            checked += 1
+    assert checked == len(r.family_members)
 
 
 def test_a_box_at_its_centre_with_a_sphere_off_its_centre():
