@@ -6,6 +6,7 @@
 | two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis or at the centre) | 'strata': the two-body engine, exact (else 'basis') |
 | one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
 | a spatial chain with a body hinged at its centre of mass (its equations its own: a rigid body) otherwise | 'split': the body alone and the chain without it, by their own engines, paired (else the engine below) |
+| a spatial chain of two or three bodies each symmetric about its own axis (frame or tilted) with its hinge points on it, not seed 001's geometry (two cubes hinged at an edge, a cube bus with a boom) | 'directions': the critical points of V in the axes' directions, by the whole ideal over Q |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
@@ -20,6 +21,7 @@ from __future__ import annotations
 from typing import Literal
 
 from mechanics.chain.centred import centred_body
+from mechanics.chain.directions import axes_of
 from mechanics.chain.model import (
     ChainModel,
     free_axes,
@@ -31,7 +33,11 @@ from mechanics.chain.model import (
 from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "none"]
+DIRECTIONS_BODIES = 3
+"""The longest chain of bodies that all turn freely about their own axes solved by its axes' directions (4n
+unknowns by the whole ideal over Q: 8 for two bodies, 0.1-0.3 s; 12 for three)."""
+
+Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "directions", "none"]
 
 
 def on_x_axes(model: ChainModel) -> bool:
@@ -99,6 +105,8 @@ def unsplit_engine(model: ChainModel) -> Engine:
     seed 001's geometry): where 'split' declines, the chain as a whole."""
     if turns_off_its_axes(model):
         return "none"
+    if model.n <= DIRECTIONS_BODIES and axes_of(model) is not None:
+        return "directions"
     if turns_freely(model):
         return "homotopy" if free_in_reach(model) else "basis"
     if model.planar and on_x_axes(model):

@@ -33,6 +33,10 @@ def solve_chain(model: ChainModel, progress: Callable[[float], None] | None = No
         if split is not None:
             return split
         engine = unsplit_engine(model)
+    if engine == "directions":
+        from mechanics.chain.directions import solve_directions
+
+        return solve_directions(model, progress)
     if engine == "homotopy":
         from mechanics.chain.general import solve_general
 

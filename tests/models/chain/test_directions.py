@@ -1,0 +1,222 @@
+"""Chains whose every body turns freely about its own axis (mechanics.chain.directions): the equilibria are the
+critical points of V in the axes' directions e_i = R_i u_i. Checked against what we did not write: msolve's real
+roots of the chain's own torques on an oblique slice (built here, not by the engine), the exact two-body engine in
+seed 001's geometry, and SPEC.md's V derived separately with sympy (every member a critical point of the whole
+chain's V, and every turn of it about each axis too).
+
+Before (session 24): two such bodies hinged off their frames' axes (two cubes hinged at an edge, a cube bus with a
+boom on its axis) were refused, 413."""
+
+from __future__ import annotations
+
+from collections import Counter
+from fractions import Fraction as F
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from msolve_oracle import msolve_binary, real_solutions
+from scipy.spatial.transform import Rotation
+from test_general import FEW, assert_critical
+
+from groebner.system import Polynomial, System
+from mechanics.chain.cost import chain_cost
+from mechanics.chain.directions import axes_of, solve_directions
+from mechanics.chain.engines import engine_for
+from mechanics.chain.families import chain_family_judgements
+from mechanics.chain.model import (
+    ChainBody,
+    ChainModel,
+    principal,
+    slice_normals,
+    torque_polynomials,
+    variables,
+)
+from mechanics.chain.solve import solve_chain
+
+CUBE = principal(F(400), F(400), F(400))
+
+
+def symmetric_about(u, lam, mu):
+    """mu I + (lam - mu) u u^T / |u|^2: moment lam about u, mu across."""
+    uu = sum(F(x) ** 2 for x in u)
+    return tuple(
+        tuple(F(mu) * (a == b) + (F(lam) - F(mu)) * F(u[a]) * F(u[b]) / uu for b in range(3))
+        for a in range(3)
+    )
+
+
+def cube_and_boom() -> ChainModel:
+    """A cube bus (isotropic) hinged off its centre, a boom hinged at its end on its axis."""
+    return ChainModel(
+        (
+            ChainBody(F(1000), CUBE, None, (F(1, 2), F(1, 3), F(1, 2))),
+            ChainBody(F(10), principal(F(1, 2), F(40), F(40)), (F(-2), F(0), F(0)), None),
+        )
+    )
+
+
+def axis_directions(model: ChainModel, members) -> set[tuple]:
+    axes = [np.array(u, float) for u in axes_of(model)]
+    return {tuple(np.round(np.concatenate([R[i] @ axes[i] for i in range(model.n)]), 6)) for R in members}
+
+
+def assert_families_critical(model: ChainModel, answer) -> None:
+    """Each member, and each member turned about every body's axis, is a critical point of SPEC.md's V."""
+    members = [e.matrices for e in answer.family_members]
+    assert_critical(model, members)
+    turns = [
+        Rotation.from_rotvec(0.9 * np.array(u, float) / np.linalg.norm(np.array(u, float))).as_matrix()
+        for u in axes_of(model)
+    ]
+    assert_critical(model, [tuple(R @ T.T for R, T in zip(Rs, turns)) for Rs in members])
+
+
+def oblique_slice(model: ChainModel) -> System:
+    """The chain's torques about w1_i and w2_i (normal to each axis u_i; about u_i it vanishes identically), the
+    slice (y_i + z_i) . w1_i = 0 and the unit rows: written here from torque_polynomials, not by the engine. A
+    family meets the slice at isolated points unless y_i + z_i lies along u_i."""
+    T = torque_polynomials(model)
+    nv = 6 * model.n
+
+    def mono(*idx: int) -> tuple[int, ...]:
+        e = [0] * nv
+        for k in idx:
+            e[k] += 1
+        return tuple(e)
+
+    def along(polys, w) -> Polynomial:
+        terms: dict = {}
+        for f, c in zip(polys, w):
+            for m, a in f.terms:
+                terms[m] = terms.get(m, F(0)) + F(c) * a
+        return Polynomial.from_terms(terms)
+
+    eqs = []
+    for i, u in enumerate(axes_of(model)):
+        w1, w2 = slice_normals(u)
+        eqs += [along(T[3 * i : 3 * i + 3], w1), along(T[3 * i : 3 * i + 3], w2)]
+        y, z = range(6 * i, 6 * i + 3), range(6 * i + 3, 6 * i + 6)
+        eqs.append(
+            Polynomial.from_terms(
+                {mono(k): F(w1[c]) for c, k in enumerate(y)} | {mono(k): F(w1[c]) for c, k in enumerate(z)}
+            )
+        )
+        eqs += [
+            Polynomial.from_terms({**{mono(k, k): F(1) for k in y}, mono(): F(-1)}),
+            Polynomial.from_terms({**{mono(k, k): F(1) for k in z}, mono(): F(-1)}),
+            Polynomial.from_terms({mono(a, b): F(1) for a, b in zip(y, z)}),
+        ]
+    return System(variables(model.n, False), tuple(eqs))
+
+
+@pytest.mark.skipif(msolve_binary() is None, reason="msolve not installed")
+def test_a_cube_bus_with_a_boom_is_msolves():
+    """msolve's real roots of the oblique slice (96, four meetings per family) give the same 24 axis directions as
+    the engine's 24 families; each member and its turns are critical points of V."""
+    model = cube_and_boom()
+    assert engine_for(model) == "directions" and chain_cost(model).seconds <= 1
+    r = solve_chain(model)
+    assert len(r.families) == len(r.family_members) == 24 and not r.equilibria and r.isolated_complete
+    boxes, _ = real_solutions(oblique_slice(model))
+    mids = [np.array([(lo + hi) / 2 for lo, hi in b]) for b in boxes]
+    theirs = [
+        [
+            np.vstack(
+                [
+                    np.cross(v[6 * i : 6 * i + 3], v[6 * i + 3 : 6 * i + 6]),
+                    v[6 * i : 6 * i + 3],
+                    v[6 * i + 3 : 6 * i + 6],
+                ]
+            )
+            for i in range(2)
+        ]
+        for v in mids
+    ]
+    assert axis_directions(model, [e.matrices for e in r.family_members]) == axis_directions(model, theirs)
+    assert_families_critical(model, r)
+
+
+def test_in_seed_geometry_the_exact_two_body_engine_agrees():
+    """A cube hinged at a face's centre and a boom on its axis: seed 001's geometry, both bodies free. The exact
+    two-body engine's members lie on the engine's families (it lists the families that lie in its slice by their
+    equations, the engine lists every family by a member), with the same verdicts."""
+    model = ChainModel(
+        (
+            ChainBody(F(1000), CUBE, None, (F(1, 2), F(0), F(0))),
+            ChainBody(F(10), principal(F(1, 2), F(40), F(40)), (F(-2), F(0), F(0)), None),
+        )
+    )
+    assert engine_for(model) == "strata"
+    ours, theirs = solve_directions(model), solve_chain(model)
+    key = lambda e: next(iter(axis_directions(model, [e.matrices])))  # noqa: E731
+    mine = {key(e): j.verdict.verdict for e, j in zip(ours.family_members, chain_family_judgements(ours))}
+    seed = {key(e): j.verdict.verdict for e, j in zip(theirs.family_members, chain_family_judgements(theirs))}
+    assert set(seed) <= set(mine) and len(mine) == len(ours.family_members) == 20
+    assert all(mine[k] == v for k, v in seed.items())
+
+
+def free_body(draw, first: bool, last: bool) -> ChainBody:
+    """A cube (isotropic, hinged anywhere off its centre) or a body symmetric about a random rational axis u with
+    its hinge points on u."""
+    mass = draw(st.fractions(min_value=1, max_value=500, max_denominator=3))
+    u = draw(st.tuples(*[st.integers(-3, 3)] * 3).filter(lambda v: sum(1 for c in v if c) >= 2))
+    t = [draw(st.fractions(min_value=F(1, 4), max_value=3, max_denominator=4)) for _ in range(2)]
+    prev = None if first else tuple(-t[0] * c for c in u)
+    nxt = None if last else tuple(t[1] * c for c in u)
+    if draw(st.booleans()):
+        A = draw(st.fractions(min_value=1, max_value=50, max_denominator=3))
+        return ChainBody(mass, principal(A, A, A), prev, nxt)  # type: ignore[arg-type]
+    lam, mu = (draw(st.fractions(min_value=F(1, 3), max_value=50, max_denominator=3)) for _ in range(2))
+    return ChainBody(mass, symmetric_about(u, lam, mu), prev, nxt)  # type: ignore[arg-type]
+
+
+@st.composite
+def free_pairs(draw) -> ChainModel:
+    return ChainModel((free_body(draw, True, False), free_body(draw, False, True)))
+
+
+@FEW
+@given(free_pairs())
+def test_two_free_bodies_anywhere(model):
+    """Random cubes and symmetric bodies on random tilted axes: every family's member and its turns are critical
+    points of V; families are real critical points of V(e), never more than the complex count."""
+    assert engine_for(model) == "directions"  # tilted axes: not seed 001's geometry
+    r = solve_chain(model)
+    assert not r.equilibria and len(r.family_members) <= r.complex_count
+    assert all(f.dimension >= 2 for f in r.families)
+    assert_families_critical(model, r)
+
+
+def test_three_free_bodies():
+    """A boom, a cube bus hinged at two opposite points, a tilted boom: every body free; 120 families."""
+    model = ChainModel(
+        (
+            ChainBody(F(10), principal(F(1, 2), F(40), F(40)), None, (F(2), F(0), F(0))),
+            ChainBody(F(1000), CUBE, (F(1, 2), F(1, 3), F(1, 2)), (F(-1, 2), F(-1, 3), F(-1, 2))),
+            ChainBody(F(5), symmetric_about((1, 2, 2), F(1, 4), 20), (F(-1), F(-2), F(-2)), None),
+        )
+    )
+    assert engine_for(model) == "directions"
+    r = solve_chain(model)
+    assert len(r.family_members) == 120 and r.complex_count == r.degree == 216 and r.isolated_complete
+    assert_families_critical(model, r)
+    verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
+    assert verdicts["stable"] >= 1 and verdicts["unstable"] >= 1
+
+
+def test_two_cubes_hinged_at_an_edge_are_a_dumbbell():
+    """Two equal cubes: V depends only on the line between their centres, so besides isolated critical points the
+    directions form curves (the pair turning about that line): families of dimension 3, listed by their equations."""
+    cube = principal(F(1, 6), F(1, 6), F(1, 6))
+    model = ChainModel(
+        (
+            ChainBody(F(1), cube, None, (F(1, 2), F(1, 2), F(0))),
+            ChainBody(F(1), cube, (F(-1, 2), F(1, 2), F(0)), None),
+        )
+    )
+    assert engine_for(model) == "directions"
+    r = solve_chain(model)
+    assert r.family_members and any(f.dimension == 3 for f in r.families) and not r.complete
+    assert_families_critical(model, r)
