@@ -6,7 +6,7 @@
 | two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis or at the centre) | 'strata': the two-body engine, exact (else 'basis') |
 | one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
 | a spatial chain with a body hinged at its centre of mass (its equations its own: a rigid body) otherwise | 'split': the body alone and the chain without it, by their own engines, paired (else the engine below) |
-| a spatial chain of two or three bodies each symmetric about its own axis (frame or tilted) with its hinge points on it, not seed 001's geometry (two cubes hinged at an edge, a cube bus with a boom) | 'directions': the critical points of V in the axes' directions, by the whole ideal over Q |
+| two spatial bodies each symmetric about its own axis (frame or tilted) with its hinge points on it, not seed 001's geometry (two cubes hinged at an edge, a cube bus with a boom) | 'directions': the critical points of V in the axes' directions, by the whole ideal over Q |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
@@ -33,9 +33,10 @@ from mechanics.chain.model import (
 from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-DIRECTIONS_BODIES = 3
+DIRECTIONS_BODIES = 2
 """The longest chain of bodies that all turn freely about their own axes solved by its axes' directions (4n
-unknowns by the whole ideal over Q: 8 for two bodies, 0.1-0.3 s; 12 for three)."""
+unknowns by the whole ideal over Q): two bodies, 8 unknowns, 0.1-0.3 s. Three (12 unknowns): 0.7 s at one design,
+but FLINT's Buchberger ran out of 2 GiB in 2-3 s at six of six random ones, so they stay out of reach."""
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "directions", "none"]
 

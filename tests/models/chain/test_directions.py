@@ -189,8 +189,10 @@ def test_two_free_bodies_anywhere(model):
     assert_families_critical(model, r)
 
 
-def test_three_free_bodies():
-    """A boom, a cube bus hinged at two opposite points, a tilted boom: every body free; 120 families."""
+def test_three_free_bodies_are_solved_at_one_design_and_routed_out_of_reach():
+    """A boom, a cube bus hinged at two opposite points, a tilted boom: every body free. solve_directions answers this
+    one (120 families, every member and turn critical), but at random designs of three the whole ideal ran out of
+    memory: the chain is routed out of reach (413), not to an engine that may not finish."""
     model = ChainModel(
         (
             ChainBody(F(10), principal(F(1, 2), F(40), F(40)), None, (F(2), F(0), F(0))),
@@ -198,8 +200,8 @@ def test_three_free_bodies():
             ChainBody(F(5), symmetric_about((1, 2, 2), F(1, 4), 20), (F(-1), F(-2), F(-2)), None),
         )
     )
-    assert engine_for(model) == "directions"
-    r = solve_chain(model)
+    assert engine_for(model) != "directions" and chain_cost(model).seconds == float("inf")
+    r = solve_directions(model)
     assert len(r.family_members) == 120 and r.complex_count == r.degree == 216 and r.isolated_complete
     assert_families_critical(model, r)
     verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
