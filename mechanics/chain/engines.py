@@ -6,7 +6,7 @@
 | two bodies in seed 001's geometry, axes relabelled or not (principal axes, each hinge on one axis or at the centre) | 'strata': the two-body engine, exact (else 'basis') |
 | one body with principal axes | 'rigid': the rigid body's engine and verdicts (else 'basis') |
 | a spatial chain with a body hinged at its centre of mass (its equations its own: a rigid body) otherwise | 'split': the body alone and the chain without it, by their own engines, paired (else the engine below) |
-| two spatial bodies each symmetric about its own axis (frame or tilted) with its hinge points on it, not seed 001's geometry (two cubes hinged at an edge, a cube bus with a boom) | 'directions': the critical points of V in the axes' directions, by the whole ideal over Q |
+| one or two spatial bodies each symmetric about its own axis (frame or tilted) with its hinge points on it, not seed 001's geometry (two cubes hinged at an edge, a cube bus with a boom) | 'directions': the critical points of V in the axes' directions, by the whole ideal over Q |
 | one body, a body that turns freely, a planar chain in seed 000's geometry | 'basis': the whole ideal over Q |
 | planar chains otherwise (hinges off the axes, products of inertia) | 'homotopy': total degree, Bezout's 4^N |
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
@@ -94,6 +94,8 @@ def engine_for(model: ChainModel) -> Engine:
         return "strata"
     if model.n == 1 and not model.planar and on_principal_axes(model):
         return "rigid"
+    if model.n == 1 and axes_of(model) is not None:
+        return "directions"
     if model.n == 1:
         return "basis"
     if centred_body(model) is not None:

@@ -222,3 +222,19 @@ def test_two_cubes_hinged_at_an_edge_are_a_dumbbell():
     r = solve_chain(model)
     assert r.family_members and any(f.dimension == 3 for f in r.families) and not r.complete
     assert_families_critical(model, r)
+
+
+def test_one_body_on_a_tilted_axis_is_the_rigid_body_in_its_own_frame():
+    """A body symmetric about (1, 2, 2) alone: its axis along +-X, +-Y, +-Z, six circles, each with a member and
+    judged; the rigid body's engine (mechanics.rigid_body) on the same moments in the body's own frame lists them as
+    three (its axis along an orbital axis, either way: one zero pattern) with the same verdicts."""
+    lam, mu = F(8), F(20)
+    tilted = ChainModel((ChainBody(F(3), symmetric_about((1, 2, 2), lam, mu)),))
+    own = ChainModel((ChainBody(F(3), principal(lam, mu, mu)),))
+    assert engine_for(tilted) == "directions" and engine_for(own) == "rigid"
+    r, rigid = solve_chain(tilted), solve_chain(own)
+    assert len(r.families) == len(r.family_members) == 6 and not r.equilibria
+    assert_families_critical(tilted, r)
+    ours = Counter(j.verdict.verdict for j in chain_family_judgements(r))
+    theirs = Counter(j.verdict.verdict for j in chain_family_judgements(rigid))
+    assert len(rigid.families) == 3 and ours == Counter({v: 2 * k for v, k in theirs.items()})
