@@ -9,6 +9,7 @@
     python bench/chain.py --case spatial-free --bodies 2 --seeds 1-6 --engine both  # a boom on a bus, vs msolve
     python bench/chain.py --case spatial-tilted --bodies 2 --seeds 1-3 --engine both  # a sphere off its axes, vs msolve
     python bench/chain.py --case spatial-free --bodies 3 --seeds 1-3 --engine ours   # a boom on a chain of three
+    python bench/chain.py --case spatial-centred --bodies 2 --seeds 1,2 --engine both  # a body hinged at its centre
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
@@ -16,7 +17,8 @@ Cases: `planar` (hinge points and products of inertia in general position, y axe
 with its hinge points on it: it turns freely, and every system here is the chain's gauge slice, every real solution
 the member of a family), `spatial-tilted` (the same with the body symmetric about a tilted axis: a sphere hinged
 off its axes, or a boom in a frame turned by a random rational rotation); with three bodies the free one is first,
-between the others or last (kept starts for each). Descriptions are drawn from a seeded generator, printed with the figures.
+between the others or last (kept starts for each); `spatial-centred` (general position but for one body, every
+hinge point of which is at its centre of mass: mechanics.chain.centred splits it off). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -114,6 +116,7 @@ def random_chain(case: str, n: int, seed: int) -> ChainModel:
     r = random.Random(seed)
     on_axes = case.endswith("-axes")
     free = (r.randrange(n), r.randrange(3)) if case in ("spatial-free", "spatial-tilted") else None
+    centred = r.randrange(n) if case == "spatial-centred" else None
     bodies = []
     for i in range(n):
         if case == "spatial-tilted" and free is not None and i == free[0]:
@@ -129,6 +132,9 @@ def random_chain(case: str, n: int, seed: int) -> ChainModel:
         else:
             J = _tensor(r)
             prev, nxt = (_vector(r) if i else None), (_vector(r) if i < n - 1 else None)
+            if i == centred:
+                zero = (F(0), F(0), F(0))
+                prev, nxt = (zero if i else None), (zero if i < n - 1 else None)
         bodies.append(ChainBody(F(r.randint(1, 20)), J, prev, nxt))
     return ChainModel(tuple(bodies), planar=case.startswith("planar"))
 
@@ -255,7 +261,15 @@ def main() -> None:
     ap.add_argument(
         "--case",
         default="planar",
-        choices=["planar", "planar-axes", "spatial", "spatial-axes", "spatial-free", "spatial-tilted"],
+        choices=[
+            "planar",
+            "planar-axes",
+            "spatial",
+            "spatial-axes",
+            "spatial-free",
+            "spatial-tilted",
+            "spatial-centred",
+        ],
     )
     ap.add_argument("--bodies", type=int, default=4)
     ap.add_argument("--seeds", default="1")
