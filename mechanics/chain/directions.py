@@ -221,6 +221,17 @@ def direction_note(axes: list[Vector]) -> str:
     )
 
 
+def proof_note(result) -> tuple[str, ...]:
+    """What the critical points' count proves: every family listed when their system's solutions are complete."""
+    if not result.complete:
+        return ()
+    return (
+        f"every family is listed (proven): the critical points' system has degree {result.degree} and all "
+        f"{result.complex_count} of its solutions are certified, each real one a family here; `complete` stays false "
+        "only because the equilibria are not finitely many",
+    )
+
+
 def solve_directions(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
     """Every equilibrium of a chain whose bodies all turn freely about their axes, as families through the critical
     points of V(e) (module docstring)."""
@@ -265,7 +276,7 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
         degree=result.degree,
         families=tuple(families),
         symmetries=sym,
-        notes=(direction_note(axes), *result.notes, sym.describe()),
+        notes=(direction_note(axes), *proof_note(result), *result.notes, sym.describe()),
         isolated_complete=result.every_isolated_listed,
         family_members=tuple(members),
         method="basis",

@@ -203,6 +203,7 @@ def test_three_free_bodies_are_solved_at_one_design_and_routed_out_of_reach():
     assert engine_for(model) != "directions" and chain_cost(model).seconds == float("inf")
     r = solve_directions(model)
     assert len(r.family_members) == 120 and r.complex_count == r.degree == 216 and r.isolated_complete
+    assert any(n.startswith("every family is listed (proven)") for n in r.notes)
     assert_families_critical(model, r)
     verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
     assert verdicts["stable"] >= 1 and verdicts["unstable"] >= 1
@@ -221,6 +222,7 @@ def test_two_cubes_hinged_at_an_edge_are_a_dumbbell():
     assert engine_for(model) == "directions"
     r = solve_chain(model)
     assert r.family_members and any(f.dimension == 3 for f in r.families) and not r.complete
+    assert not any(n.startswith("every family is listed") for n in r.notes)
     assert_families_critical(model, r)
 
 
