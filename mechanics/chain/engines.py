@@ -70,15 +70,18 @@ def free_in_reach(model: ChainModel) -> bool:
     """A spatial chain with one body symmetric about a frame axis, or about its tilted axis, its hinge points on it,
     where the homotopy engine keeps the generic start of that family on its gauge slice (mechanics.chain.starts:
     two bodies, one free; three, the first or the last free, one start read from either end
-    (mechanics.chain.family.Reversal), or the middle one free; a tilted body is turned onto x in the paths,
+    (mechanics.chain.family.Reversal), or the middle one free, or the first and the last both free about x (a bus
+    with two booms hinged on their axes); a tilted body, alone, is turned onto x in the paths,
     mechanics.chain.family.Turn)."""
     if model.planar:
         return False
     axes, tilted = free_axes(model), tilted_axes(model)
     free = [j for j, k in enumerate(axes) if k is not None]
     turned = [j for j, u in enumerate(tilted) if u is not None]
-    if len(free) + len(turned) != 1:
-        return False
+    if not free and not turned or turned and len(free) + len(turned) != 1:
+        return (
+            False  # a tilted body only alone; bodies free about frame axes where a start keeps their pattern
+        )
     if turned:
         pattern = tuple(0 if j == turned[0] else None for j in range(model.n))
         return has_start(model.n, pattern) or has_start(model.n, pattern[::-1])

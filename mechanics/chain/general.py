@@ -296,10 +296,10 @@ degrees of freedom, so in general position there is no such family), and its exa
 def in_slice(model: ChainModel) -> InSlice:
     """The families that lie in the free body's gauge slice, found exactly (mechanics.chain.axial); for more than
     AXIAL_BODIES bodies none are looked for (InSlice not proven: the answer says some families may be missing)."""
-    axis = free_axis_of(model)
-    assert axis is not None  # the routes that call this have one free body
     if model.n > AXIAL_BODIES:
         return InSlice((), False)
+    axis = free_axis_of(model)
+    assert axis is not None  # the routes of two bodies that call this have one free body
     found = axial_members(model, axis)
     return InSlice(found.members, found.proven)
 

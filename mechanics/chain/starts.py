@@ -8,7 +8,9 @@ axis with their hinge points on it (mechanics.chain.family.Layout), on the gauge
 equilibria isolated (mechanics.chain.family.Slice): `starts/spatial-2-free--x.npz`. Kept: `2`, `3`, the six
 patterns of two bodies with one free, and `3:--x`, `3:--y`, `3:--z`, `3:-x-`, `3:-y-`, `3:-z-` (three bodies,
 the last or the middle one free: 13 568 solutions each, 10-13 minutes each here on an idle machine, 27 beside other
-work; the first free is the same family read from the other end, mechanics.chain.family.Reversal). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
+work; the first free is the same family read from the other end, mechanics.chain.family.Reversal), and `3:x-x`,
+`3:y-y`, `3:z-z`, `3:x-y`, `3:x-z`, `3:y-z` (the first and the last free: a bus between two booms; 4 736 solutions
+for x, x, 5 minutes beside other work; the other orders are these read from the other end). A request's chain is then reached from p0 by one coefficient-parameter homotopy. The count len(x0) is the
 evidence of the generic root count N (homotopy.monodromy), not a proof.
 
 `python -m mechanics.chain.starts --trace N[:AXES] ... [--seed=S]` runs the trace test (homotopy.trace) on a kept

@@ -145,3 +145,68 @@ def test_a_boom_between_a_panel_and_a_bus_answers_its_families(k):
     assert all(R[1][1][SLICE_COLUMN[k]] == 0 for R in members)
     assert_critical(model, members)
     assert_critical_turned(model, members, 1, k, seed=1)
+
+
+def boom_on(k: int) -> tuple:
+    """A boom symmetric about its axis k, and its hinge point on that axis."""
+    return principal(*(F(1, 2) if i == k else F(7) for i in range(3))), tuple(
+        F(2) if i == k else F(0) for i in range(3)
+    )
+
+
+def two_booms(first: int = 0, last: int = 0) -> ChainModel:
+    """A bus with products of inertia and hinges off its axes between two booms, each symmetric about its axis
+    (`first`, `last`) and hinged on it: the commonest satellite with two appendages, both turning freely."""
+    (J1, h1), (J3, h3) = boom_on(first), boom_on(last)
+    return ChainModel(
+        (
+            ChainBody(F(2), J1, None, h1),  # type: ignore[arg-type]
+            ChainBody(F(9), BUS, (F(-1), F(1, 3), F(1, 2)), (F(1), F(1, 2), F(-1))),
+            ChainBody(F(3), J3, tuple(-c for c in h3), None),  # type: ignore[arg-type]
+        )
+    )
+
+
+PAIRS = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+"""The kept starts of the first and the last free (`3:x-x` ... `3:y-z`); (1, 0) and the like are these read from the
+chain's other end."""
+
+
+@pytest.mark.parametrize("first, last", PAIRS)
+def test_kept_start_of_a_bus_between_two_booms(first, last):
+    """`3:x-x` ... `3:y-z`: distinct finite solutions of the family's member p0 (each a member of a torus of both
+    booms' turns); the route of a bus between two such booms, either way round, is the homotopy engine on the slice."""
+    s = start_of(3, (first, None, last))
+    x = s.x0
+    assert len(x) > 0 and np.all(np.isfinite(x)) and np.max(np.abs(x)) < FINITE
+    tree = cKDTree(np.concatenate([x.real, x.imag], axis=1))
+    assert not tree.query_pairs(1e-6)
+    for a, b in ((first, last), (last, first)):
+        model = two_booms(a, b)
+        assert free_axes(model) == (a, None, b) and engine_for(model) == "homotopy"
+        assert 10 < chain_cost(model).seconds < float("inf")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("first, last", [(0, 0), (1, 0)])
+def test_a_bus_between_two_booms_answers_its_families(first, last):
+    """Every real solution of the slice a family of both booms' turns (dimension 2), all N certified (the start of
+    (0, 1) read from the other end for (1, 0)): every member a critical point of V derived separately, and still
+    critical when either boom is turned about its axis."""
+    model = two_booms(first, last)
+    r = solve_chain(model)
+    c = r.completeness
+    kept = start_of(
+        3,
+        (first, None, last)
+        if (first, None, last) in [(a, None, b) for a, b in PAIRS]
+        else (last, None, first),
+    )
+    assert r.method == "homotopy" and c is not None and c.bound == c.certified == len(kept.x0), r.notes
+    assert r.equilibria == () and r.isolated_complete and not r.complete and r.family_members
+    assert all(f.dimension == 2 for f in r.families[: len(r.family_members)])
+    members = [e.matrices for e in r.family_members]
+    assert all(R[0][1][SLICE_COLUMN[first]] == 0 and R[2][1][SLICE_COLUMN[last]] == 0 for R in members)
+    assert_critical(model, members)
+    assert_critical_turned(model, members, 0, first, seed=2)
+    assert_critical_turned(model, members, 2, last, seed=3)
