@@ -101,3 +101,15 @@ def poll_job(url: str, job_id: str, until, timeout: float) -> dict:
             return body
         time.sleep(0.1)
     raise AssertionError(f"job {job_id} never reached the expected state: {body}")
+
+
+def ended_job(client, job_id: str, timeout: float = 180.0) -> dict:
+    """A job's state once it has ended (done, failed or cancelled), polled through a TestClient; AssertionError
+    past the timeout."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        state = client.get(f"/v1/jobs/{job_id}").json()
+        if state["state"] in ("done", "failed", "cancelled"):
+            return state
+        time.sleep(0.2)
+    raise AssertionError(f"job {job_id} did not end in {timeout} s: {state}")

@@ -4,12 +4,12 @@ a grid that does not fit the synchronous budget is 413 (and runs as a job); fiel
 from __future__ import annotations
 
 import copy
-import time
 from collections import Counter
 from fractions import Fraction
 
 import pytest
 from fastapi.testclient import TestClient
+from servers import ended_job
 
 from mechanics.chain.atlas import chain_model
 from schemas.chain import WORKED_EXAMPLE, ChainRequest
@@ -147,12 +147,7 @@ def test_a_grid_over_the_budget_is_413_then_a_job(client):
     small = {**ATLAS, "sweep": [ATLAS["sweep"][0]]}
     job = client.post("/v1/jobs", json={"path": "/v1/atlas", "request": small})
     assert job.status_code == 202, job.text
-    deadline = time.monotonic() + 180
-    while time.monotonic() < deadline:
-        state = client.get(f"/v1/jobs/{job.json()['id']}").json()
-        if state["state"] in ("done", "failed", "cancelled"):
-            break
-        time.sleep(0.2)
+    state = ended_job(client, job.json()["id"], 180)
     assert state["state"] == "done", state
     direct = client.post("/v1/atlas", json=small).json()
     assert [p["count"] for p in state["result"]["points"]] == [p["count"] for p in direct["points"]]

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from fastapi.testclient import TestClient
+from servers import ended_job
 
 from service.app import create_app
 from service.settings import Settings
@@ -35,12 +34,7 @@ def test_over_the_budget_it_runs_as_a_job(client):
     assert refused.status_code == 413 and refused.json()["use"] == "/v1/jobs"
     job = client.post("/v1/jobs", json={"path": PATH, "request": SEED_000_GEOMETRY})
     assert job.status_code == 202, job.text
-    deadline = time.monotonic() + 180
-    while time.monotonic() < deadline:
-        state = client.get(f"/v1/jobs/{job.json()['id']}").json()
-        if state["state"] in ("done", "failed", "cancelled"):
-            break
-        time.sleep(0.2)
+    state = ended_job(client, job.json()["id"], 180)
     assert state["state"] == "done", state
     result = state["result"]
     assert (

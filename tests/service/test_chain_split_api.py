@@ -4,13 +4,13 @@ with a boom on its axis. Both were 413 or incomplete before session 25. The answ
 
 from __future__ import annotations
 
-import time
 import xml.etree.ElementTree as ET
 from collections import Counter
 
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
+from servers import ended_job
 
 from service.app import create_app
 from service.settings import Settings
@@ -67,11 +67,6 @@ def test_a_cube_bus_with_a_boom_answers_every_family(client):
     assert figure.status_code == 200 and ET.fromstring(figure.text).tag.endswith("svg")
     job = client.post("/v1/jobs", json={"path": "/v1/chain/equilibria", "request": chain})
     assert job.status_code == 202, job.text
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        state = client.get(f"/v1/jobs/{job.json()['id']}").json()
-        if state["state"] in ("done", "failed", "cancelled"):
-            break
-        time.sleep(0.2)
+    state = ended_job(client, job.json()["id"], 120)
     assert state["state"] == "done", state
     assert [f["member"] for f in state["result"]["families"]] == [f["member"] for f in a["families"]]
