@@ -31,8 +31,8 @@ from mechanics.chain.model import (
     SLICE_COLUMN,
     ChainModel,
     Vector,
-    _cross,
     _unit,
+    cross,
     free_axes,
     slice_normals,
     tilted_axes,
@@ -64,7 +64,7 @@ def free_axis_of(model: ChainModel) -> FreeAxis | None:
         if k is not None:
             e = tuple(Fraction(int(a == k)) for a in range(3))
             w1 = tuple(Fraction(int(a == SLICE_COLUMN[k])) for a in range(3))
-            found.append(FreeAxis(j, e, w1, _cross(e, w1)))  # type: ignore[arg-type]
+            found.append(FreeAxis(j, e, w1, cross(e, w1)))  # type: ignore[arg-type]
         elif u is not None:
             found.append(FreeAxis(j, u, *slice_normals(u)))
     return found[0] if len(found) == 1 else None

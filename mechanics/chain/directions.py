@@ -40,13 +40,16 @@ from mechanics.chain.model import (
     ChainEquilibrium,
     ChainModel,
     Vector,
+    axis_moments,
     chain_system,
+    dot,
     equilibrium_of,
     free_axes,
     slice_normals,
     symmetry_axis,
     tilted_axes,
     vector_text,
+    verify,
 )
 from mechanics.chain.symmetry import sign_symmetries
 
@@ -74,13 +77,9 @@ def axes_of(model: ChainModel) -> list[Vector] | None:
     return out
 
 
-def _dot(a, b) -> Fraction:
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b)), Fraction(0))
-
-
 def along(v: Vector | None, u: Vector) -> Fraction:
     """t with v = t u (a hinge point on the axis; 0 for none)."""
-    return Fraction(0) if v is None else _dot(v, u) / _dot(u, u)
+    return Fraction(0) if v is None else dot(v, u) / dot(u, u)
 
 
 def direction_potential(model: ChainModel, axes: list[Vector], e: list[sp.Matrix]) -> sp.Expr:
@@ -95,11 +94,8 @@ def direction_potential(model: ChainModel, axes: list[Vector], e: list[sp.Matrix
     mean = sum((m * q for m, q in zip(masses, p)), sp.zeros(3, 1)) / sum(masses)
     V = sp.Integer(0)
     for i, (body, u) in enumerate(zip(model.bodies, axes)):
-        w = slice_normals(u)[0]
-        J = body.inertia
-        lam = _dot(u, [_dot(row, u) for row in J]) / _dot(u, u)
-        mu = _dot(w, [_dot(row, w) for row in J]) / _dot(w, w)
-        V += sp.Rational((lam - mu) / _dot(u, u)) * (3 * e[i][2] ** 2 - e[i][1] ** 2)
+        lam, mu = axis_moments(body.inertia, u)
+        V += sp.Rational((lam - mu) / dot(u, u)) * (3 * e[i][2] ** 2 - e[i][1] ** 2)
         r = p[i] - mean
         V += masses[i] * (r[1] ** 2 - 3 * r[2] ** 2)
     return sp.expand(V)
@@ -121,7 +117,7 @@ def direction_system(model: ChainModel, axes: list[Vector]) -> System:
     eqs = []
     for i in range(n):
         eqs += [sp.diff(V, x) - 2 * nu[i] * x for x in e[i]]
-        eqs.append((e[i].T * e[i])[0] - sp.Rational(_dot(axes[i], axes[i])))
+        eqs.append((e[i].T * e[i])[0] - sp.Rational(dot(axes[i], axes[i])))
     return System.from_sympy(eqs, syms)
 
 
@@ -130,12 +126,13 @@ def _frame(u: Vector) -> list[list[arb]]:
     cols = [u, *slice_normals(u)]
     out = []
     for v in cols:
-        s = arb(_dot(v, v).numerator) / arb(_dot(v, v).denominator)
+        s = arb(dot(v, v).numerator) / arb(dot(v, v).denominator)
         out.append([arb(Fraction(c).numerator) / arb(Fraction(c).denominator) / s.sqrt() for c in v])
     return out
 
 
-def _cross(a, b):
+def ball_cross(a: list[arb], b: list[arb]) -> list[arb]:
+    """a x b for balls (model.cross is over Q)."""
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
@@ -146,10 +143,10 @@ def member_rotation(e: list[arb], u: Vector) -> list[list[arb]]:
     eh = [x / size for x in e]
     k = min(range(3), key=lambda i: abs(float(eh[i].mid())))
     a = [arb(int(i == k)) for i in range(3)]
-    f = _cross(eh, a)
+    f = ball_cross(eh, a)
     fs = sum((x * x for x in f), arb(0)).sqrt()
     f = [x / fs for x in f]
-    E = [eh, f, _cross(eh, f)]  # columns
+    E = [eh, f, ball_cross(eh, f)]  # columns
     U = _frame(u)
     return [[sum((E[c][r] * U[c][s] for c in range(3)), arb(0)) for s in range(3)] for r in range(3)]
 
@@ -182,7 +179,7 @@ def _value(f, x: list[Fraction]) -> Fraction:
 
 
 def exact_member(
-    model: ChainModel, point: CertifiedPoint, e: CertifiedPoint, axes: list[Vector]
+    system: System, point: CertifiedPoint, e: CertifiedPoint, axes: list[Vector]
 ) -> CertifiedPoint:
     """The member with radius 0 when a dyadic rational point in its balls (the signed permutations) satisfies the
     chain's equations exactly and its axes R_i u_i lie in the critical point's box (so it is on that family: the box
@@ -192,13 +189,13 @@ def exact_member(
     if any(q is None for q in snapped):
         return point
     x = [q for q in snapped if q is not None]
-    if any(_value(f, x) != 0 for f in chain_system(model).equations):
+    if any(_value(f, x) != 0 for f in system.equations):
         return point
     for i, u in enumerate(axes):
         y, z = x[6 * i : 6 * i + 3], x[6 * i + 3 : 6 * i + 6]
         rows = [[y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0]], y, z]
         for k, row in enumerate(rows):
-            if not abs(float(_dot(row, u)) - e.midpoint[3 * i + k].real) <= e.radius[3 * i + k]:
+            if not abs(float(dot(row, u)) - e.midpoint[3 * i + k].real) <= e.radius[3 * i + k]:
                 return point
     return CertifiedPoint(tuple(complex(float(q)) for q in x), (0.0,) * len(x), True)
 
@@ -235,20 +232,19 @@ def proof_note(result) -> tuple[str, ...]:
 def solve_directions(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
     """Every equilibrium of a chain whose bodies all turn freely about their axes, as families through the critical
     points of V(e) (module docstring)."""
-    from mechanics.chain.seed import verify
-
     axes = axes_of(model)
     if axes is None:
         raise ValueError("not every body of the chain turns freely about an axis of its own")
     reduced = direction_system(model, axes)
     result = solve(reduced, symmetries=list(sign_symmetries(reduced).generators), progress=progress)
     n = model.n
+    own = chain_system(model)  # the chain's own equations: the members are checked on them
     members: list[ChainEquilibrium] = []
     with ctx.workprec(128):
         for p in result.real:
             es = [[arb(p.midpoint[3 * i + c].real, p.radius[3 * i + c]) for c in range(3)] for i in range(n)]
-            members.append(equilibrium_of(model, exact_member(model, member_point(es, axes), p, axes)))
-    verify(chain_system(model), members)
+            members.append(equilibrium_of(model, exact_member(own, member_point(es, axes), p, axes)))
+    verify(own, members)
     turns = turns_text(axes)
     families = [
         Component(

@@ -386,11 +386,11 @@ def symmetry_axis(body: ChainBody) -> int | None:
     return found[0] if len(found) == 1 else None
 
 
-def _dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
+def dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
     return sum((x * y for x, y in zip(a, b)), Fraction(0))
 
 
-def _cross(a: Sequence[Fraction], b: Sequence[Fraction]) -> Vector:
+def cross(a: Sequence[Fraction], b: Sequence[Fraction]) -> Vector:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
@@ -413,7 +413,7 @@ def tilted_axis(body: ChainBody) -> Vector | None:
     inertia, hinged on its tilted axis). A body with no hinge point off its centre (one alone, or hinged at its centre:
     mechanics.chain.centred) takes u from its tensor (`tensor_axis`). None otherwise."""
     hinges = [v for v in (body.prev, body.next) if v is not None and any(v)]
-    if hinges and any(any(_cross(hinges[0], v)) for v in hinges[1:]):
+    if hinges and any(any(cross(hinges[0], v)) for v in hinges[1:]):
         return None
     axis = tensor_axis(body.inertia) if not hinges else hinges[0]
     if axis is None:
@@ -421,16 +421,23 @@ def tilted_axis(body: ChainBody) -> Vector | None:
     u = _primitive(axis)
     if sum(1 for c in u if c) < 2:
         return None
-    w, _ = slice_normals(u)
     J = body.inertia
-    Ju = [_dot(row, u) for row in J]
-    Jw = [_dot(row, w) for row in J]
-    lam, mu = _dot(u, Ju) / _dot(u, u), _dot(w, Jw) / _dot(w, w)
-    uu = _dot(u, u)
+    lam, mu = axis_moments(J, u)
+    uu = dot(u, u)
     symmetric = all(
         J[a][c] == (mu if a == c else 0) + (lam - mu) * u[a] * u[c] / uu for a in range(3) for c in range(3)
     )
     return u if symmetric else None
+
+
+def axis_moments(J: Tensor, u: Vector) -> tuple[Fraction, Fraction]:
+    """(lambda, mu): J's moment about u and about w1 normal to it (`slice_normals`); J = mu I + (lambda - mu) u u^T /
+    |u|^2 when J is symmetric about u."""
+    w, _ = slice_normals(u)
+    return (
+        dot(u, [dot(row, u) for row in J]) / dot(u, u),
+        dot(w, [dot(row, w) for row in J]) / dot(w, w),
+    )
 
 
 def tensor_axis(J: Tensor) -> Vector | None:
@@ -458,8 +465,8 @@ def slice_normals(u: Vector) -> tuple[Vector, Vector]:
     kept are tau . w1 and tau . w2 (`chain_system`)."""
     m = min(range(3), key=lambda a: (abs(u[a]), a))
     e = tuple(Fraction(int(a == m)) for a in range(3))
-    w1 = _cross(e, u)
-    return w1, _cross(u, w1)
+    w1 = cross(e, u)
+    return w1, cross(u, w1)
 
 
 @lru_cache(maxsize=64)
@@ -652,6 +659,30 @@ def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:
         rads.append(np.vstack([cross_radius(row2, row3, r2, r3), r2, r3]))
         zeros.append({(1 + (k - 6 * i) // 3, (k - 6 * i) % 3) for k in p.zeros if 6 * i <= k < 6 * i + 6})
     return ChainEquilibrium(tuple(mats), tuple(rads), classify(zeros), p)
+
+
+ANSWER_RESIDUAL = 1e-9
+"""A point an engine gives back without certifying it on the chain's own system (mapped from another system, or
+built from another solution) satisfies every equation to this, relative to the equation's largest coefficient
+(`verify`)."""
+
+
+def verify(system: System, eqs: Sequence[ChainEquilibrium]) -> None:
+    """Every point's midpoint, and rows 2, 3 of its matrices, satisfy `system` to ANSWER_RESIDUAL (relative to each
+    equation's largest coefficient); ArithmeticError otherwise (a mapping or a built member gone wrong is never returned)."""
+    if not eqs:
+        return
+    mids = np.array([e.point.values for e in eqs])
+    rows = np.array([np.concatenate([np.asarray(R)[1:].ravel() for R in e.matrices]) for e in eqs])
+    for X in (mids, rows):
+        for k, f in enumerate(system.equations):
+            scale = max(abs(float(c)) for _, c in f.terms)
+            value = sum(float(c) * np.prod(X ** np.array(m), axis=1) for m, c in f.terms)
+            worst = float(np.max(np.abs(value))) / scale
+            if not worst <= ANSWER_RESIDUAL:
+                raise ArithmeticError(
+                    f"an equilibrium misses equation {k + 1} of the chain's system by {worst:.3g}"
+                )
 
 
 AXIS_NAMES = "xyz"

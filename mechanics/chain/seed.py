@@ -72,7 +72,7 @@ from __future__ import annotations
 
 import re
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import replace
 from fractions import Fraction
 
@@ -93,6 +93,7 @@ from mechanics.chain.model import (
     check_model,
     equilibrium_of,
     free_axes,
+    verify,
 )
 from mechanics.chain.symmetry import sign_symmetries
 from mechanics.core.geometry.alignment import classify
@@ -204,10 +205,6 @@ Relabelling = tuple[tuple[int, int, int], tuple[int, int, int], tuple[int, int, 
 R = R' P^T (R' = R P: column d of R' is s times column c of R when P e_d = s e_c)."""
 
 IDENTITY: Relabelling = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
-
-RESIDUAL = 1e-9
-"""A mapped point's midpoint satisfies every equation of the chain's system to this, relative to the equation's
-largest coefficient (`verify`)."""
 
 
 def hinge_axis(v: Vector | None) -> int | None:
@@ -422,24 +419,6 @@ def mapped_family(
         zero_variables=tuple(ours[j] for j in zero),
         real_sample=mapped_sample(f.real_sample, Ps),
     )
-
-
-def verify(system: System, eqs: Sequence[ChainEquilibrium]) -> None:
-    """Every point's midpoint, and rows 2, 3 of its matrices, satisfy `system` to RESIDUAL (relative to each
-    equation's largest coefficient); ArithmeticError otherwise (a mapping gone wrong is never returned)."""
-    if not eqs:
-        return
-    mids = np.array([e.point.values for e in eqs])
-    rows = np.array([np.concatenate([np.asarray(R)[1:].ravel() for R in e.matrices]) for e in eqs])
-    for X in (mids, rows):
-        for k, f in enumerate(system.equations):
-            scale = max(abs(float(c)) for _, c in f.terms)
-            value = sum(float(c) * np.prod(X ** np.array(m), axis=1) for m, c in f.terms)
-            worst = float(np.max(np.abs(value))) / scale
-            if not worst <= RESIDUAL:
-                raise ArithmeticError(
-                    f"a mapped equilibrium misses equation {k + 1} of the chain's system by {worst:.3g}"
-                )
 
 
 def _seed_solution(
