@@ -199,6 +199,32 @@ def _reduced(
     return GroebnerBasis(variables, tuple(polys), ctx)
 
 
+def in_ideal_within(system: System, terms: dict[Monomial, int], limits: tuple[int, int, int]) -> bool:
+    """True when the polynomial (integer terms) is proven to lie in the ideal: its remainder on the generators that
+    Buchberger's algorithm has found within `limits` is 0. Every generator found lies in the ideal, so a remainder 0
+    writes c f as a combination of them (c a nonzero integer, the division's scale); when the run has finished they
+    are a Groebner basis and the test decides (CLO 2.6, Corollary 2). False proves nothing. On the 13-variable
+    surface of (7, 1/7, -1/7, -7) the first equation's remainder on the 26 generators found within
+    (100, 1000, 1000) is 0 in 5 ms, where the finished basis takes 0.2-0.4 s.
+
+    >>> import sympy
+    >>> x, y = sympy.symbols("x y")
+    >>> s = System.from_sympy([x * y - 1, y**2 - 2], [x, y])
+    >>> in_ideal_within(s, {(1, 0): 2, (0, 1): -1}, (10, 10, 64)), in_ideal_within(s, {(1, 0): 1}, (10, 10, 64))
+    (True, False)
+    """
+    ctx = flint_context(system.variables)
+    gens = _generators(system, ctx)
+    poly = ctx.from_dict({tuple(m): c for m, c in terms.items()})
+    if poly.is_zero():
+        return True
+    if not gens:
+        return False
+    run = flint.fmpz_mpoly_vec(gens, ctx).buchberger_naive(limits=limits)
+    found, _ = cast(tuple[flint.fmpz_mpoly_vec, bool], run)  # the stubs do not know the limits
+    return bool(poly.reduction_primitive_part(found).is_zero())  # type: ignore[attr-defined]
+
+
 def unit_within(system: System, limits: tuple[int, int, int]) -> bool:
     """True when Buchberger's algorithm, stopped at `limits` (basis length, polynomial length, coefficient bits),
     has put a nonzero constant among the generators: then 1 is in the ideal and the system has no solution.
