@@ -13,8 +13,8 @@ e = (e_1, ..., e_n) with rational coefficients (`direction_potential`):
 (R_1, ..., R_n) is an equilibrium iff e is a critical point of V on the product of the spheres |e_i|^2 = c_i: each
 body's torque about u_i vanishes identically, its other two components are V's derivatives along its sphere. So
 the equilibria are the critical points of V(e), grad_i V = 2 nu_i e_i, |e_i|^2 = c_i: 4n equations in e and the
-multipliers nu (`direction_system`), solved by the whole ideal over Q (groebner.solve: certified, complete by the
-degree). Each real critical point is a family of dimension n, every body turning about its axis: listed by one
+multipliers nu (`direction_system`), solved branch by branch at the orbital velocity, each branch by the whole ideal
+over Q (mechanics.chain.velocity_split: certified, complete by the degrees). Each real critical point is a family of dimension n, every body turning about its axis: listed by one
 member, R_i = E_i U_i^T, U_i the frame (u_i, w1_i, w2_i) normalised (mechanics.chain.model.slice_normals) and E_i an
 orthonormal frame whose first column is e_i / |e_i|, both in ball arithmetic; judged there with every turn
 Routh-reduced (mechanics.chain.families). Every member is checked against the chain's own equations before the
@@ -34,7 +34,6 @@ import sympy as sp
 from flint import arb, ctx
 
 from groebner import CertifiedPoint, Component, System
-from groebner.solver import solve
 from mechanics.chain.model import (
     ChainEquilibria,
     ChainEquilibrium,
@@ -52,6 +51,7 @@ from mechanics.chain.model import (
     verify,
 )
 from mechanics.chain.symmetry import sign_symmetries
+from mechanics.chain.velocity_split import solve_by_velocity, velocity_rows
 
 AXIS = (
     (Fraction(1), Fraction(0), Fraction(0)),
@@ -222,10 +222,11 @@ def proof_note(result) -> tuple[str, ...]:
     """What the critical points' count proves: every family listed when their system's solutions are complete."""
     if not result.complete:
         return ()
+    degree = "" if result.degree is None else f"has degree {result.degree} and "
     return (
-        f"every family is listed (proven): the critical points' system has degree {result.degree} and all "
-        f"{result.complex_count} of its solutions are certified, each real one a family here; `complete` stays false "
-        "only because the equilibria are not finitely many",
+        f"every family is listed (proven): the critical points' system {degree}all {result.complex_count} of its "
+        "solutions are certified, each real one a family here; `complete` stays false only because the equilibria "
+        "are not finitely many",
     )
 
 
@@ -236,7 +237,9 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
     if axes is None:
         raise ValueError("not every body of the chain turns freely about an axis of its own")
     reduced = direction_system(model, axes)
-    result = solve(reduced, symmetries=list(sign_symmetries(reduced).generators), progress=progress)
+    if not velocity_rows(reduced, model.n):
+        raise ArithmeticError("V depends on an axis' component along the orbital velocity: not SPEC.md's V")
+    result = solve_by_velocity(reduced, model.n, progress)
     n = model.n
     own = chain_system(model)  # the chain's own equations: the members are checked on them
     members: list[ChainEquilibrium] = []

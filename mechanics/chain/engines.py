@@ -33,10 +33,12 @@ from mechanics.chain.model import (
 from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-DIRECTIONS_BODIES = 2
+DIRECTIONS_BODIES = 3
 """The longest chain of bodies that all turn freely about their own axes solved by its axes' directions (4n
-unknowns by the whole ideal over Q): two bodies, 8 unknowns, 0.1-0.3 s. Three (12 unknowns): 0.7 s at one design,
-but FLINT's Buchberger ran out of 2 GiB in 2-3 s at six of six random ones, so they stay out of reach."""
+unknowns, 2^n branches at the orbital velocity, mechanics.chain.velocity_split): two bodies 0.1-0.3 s; three 0.3-1.1 s
+(216 critical points in general position; the whole ideal in 12 unknowns ran FLINT's Buchberger out of 2 GiB at six
+of six random designs before the branches). Four: the branch with every axis across the velocity (12 unknowns) did
+not finish in 10 minutes at a random design, so they stay out of reach."""
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "directions", "none"]
 

@@ -22,7 +22,7 @@ from test_general import FEW, assert_critical
 
 from groebner.system import Polynomial, System
 from mechanics.chain.cost import chain_cost
-from mechanics.chain.directions import axes_of, solve_directions
+from mechanics.chain.directions import axes_of, direction_system, solve_directions
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements
 from mechanics.chain.model import (
@@ -34,6 +34,7 @@ from mechanics.chain.model import (
     variables,
 )
 from mechanics.chain.solve import solve_chain
+from mechanics.chain.velocity_split import solve_by_velocity
 
 CUBE = principal(F(400), F(400), F(400))
 
@@ -189,24 +190,68 @@ def test_two_free_bodies_anywhere(model):
     assert_families_critical(model, r)
 
 
-def test_three_free_bodies_are_solved_at_one_design_and_routed_out_of_reach():
-    """A boom, a cube bus hinged at two opposite points, a tilted boom: every body free. solve_directions answers this
-    one (120 families, every member and turn critical), but at random designs of three the whole ideal ran out of
-    memory: the chain is routed out of reach (413), not to an engine that may not finish."""
-    model = ChainModel(
+def three_free() -> ChainModel:
+    """A boom, a cube bus hinged at two opposite points, a tilted boom: every body free about its own axis."""
+    return ChainModel(
         (
             ChainBody(F(10), principal(F(1, 2), F(40), F(40)), None, (F(2), F(0), F(0))),
             ChainBody(F(1000), CUBE, (F(1, 2), F(1, 3), F(1, 2)), (F(-1, 2), F(-1, 3), F(-1, 2))),
             ChainBody(F(5), symmetric_about((1, 2, 2), F(1, 4), 20), (F(-1), F(-2), F(-2)), None),
         )
     )
-    assert engine_for(model) != "directions" and chain_cost(model).seconds == float("inf")
-    r = solve_directions(model)
+
+
+def test_three_free_bodies_are_solved_branch_by_branch():
+    """Three free bodies go to the directions engine (before session 26: the whole ideal ran out of memory at random
+    designs, 413): 216 critical points over 8 branches at the orbital velocity, 120 families, every member and turn
+    critical, both verdicts present."""
+    model = three_free()
+    assert engine_for(model) == "directions" and chain_cost(model).seconds <= 10
+    r = solve_chain(model)
     assert len(r.family_members) == 120 and r.complex_count == r.degree == 216 and r.isolated_complete
     assert any(n.startswith("every family is listed (proven)") for n in r.notes)
+    assert any("8 branches" in n for n in r.notes)
     assert_families_critical(model, r)
     verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
     assert verdicts["stable"] >= 1 and verdicts["unstable"] >= 1
+
+
+def real_critical_points(model: ChainModel, points) -> set[tuple]:
+    return {tuple(np.round(np.asarray(p, float), 6)) for p in points}
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(msolve_binary() is None, reason="msolve not installed")
+def test_three_free_bodies_are_msolves():
+    """msolve's real roots of the whole critical points' system (12 unknowns, 10-15 s) are the engine's real points
+    one to one: the branches lose none and add none."""
+    model = three_free()
+    system = direction_system(model, axes_of(model))
+    boxes, _ = real_solutions(system)
+    theirs = real_critical_points(model, [[(lo + hi) / 2 for lo, hi in b] for b in boxes])
+    ours = real_critical_points(model, [p.values for p in solve_by_velocity(system, model.n).real])
+    assert len(boxes) == len(theirs) == 120 and ours == theirs
+
+
+@st.composite
+def free_triples(draw) -> ChainModel:
+    return ChainModel(
+        (free_body(draw, True, False), free_body(draw, False, False), free_body(draw, False, True))
+    )
+
+
+@FEW
+@given(free_triples())
+def test_three_free_bodies_anywhere(model):
+    """Random cubes and symmetric bodies on random tilted axes, three in a chain: every member and its turns are
+    critical points of V, never more families than critical points, and where no branch has a curve of critical
+    points every family is proven listed."""
+    assert engine_for(model) == "directions"
+    r = solve_chain(model)
+    assert not r.equilibria and len(r.family_members) <= r.complex_count
+    if all(f.dimension == 3 for f in r.families):  # only the members' families: no curve of critical points
+        assert r.isolated_complete and any(n.startswith("every family is listed (proven)") for n in r.notes)
+    assert_families_critical(model, r)
 
 
 def test_two_cubes_hinged_at_an_edge_are_a_dumbbell():
