@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from collections import Counter
+from fractions import Fraction as F
 
 import numpy as np
 import pytest
@@ -23,6 +24,8 @@ BUS = {
 ARM = {"mass": 10, "inertia_tensor": [[20, 3, 1], [3, 31, -2], [1, -2, 44]], "prev": [0, 0, 0]}
 """Products of inertia, hinged at its centre of mass."""
 CUBE_BUS = {"mass": 1000, "inertia": {"A": 400, "B": 400, "C": 400}, "next": ["1/2", "1/3", "1/2"]}
+U = (1, 2, 2)
+"""The tilted boom's axis (|U|^2 = 9): moment 1/4 about it, 20 across."""
 BOOM = {"mass": 10, "inertia": {"A": "1/2", "B": 40, "C": 40}, "prev": [-2, 0, 0]}
 
 
@@ -70,3 +73,25 @@ def test_a_cube_bus_with_a_boom_answers_every_family(client):
     state = ended_job(client, job.json()["id"], 120)
     assert state["state"] == "done", state
     assert [f["member"] for f in state["result"]["families"]] == [f["member"] for f in a["families"]]
+
+
+def test_a_cube_bus_between_two_booms_answers_synchronously(client):
+    """Three bodies that all turn freely (413 before session 26): a boom, a cube bus hinged at two opposite points,
+    a tilted boom. 120 families, proven listed, each with a member and a verdict, synchronously."""
+    boom = {"mass": 10, "inertia": {"A": "1/2", "B": 40, "C": 40}, "next": [2, 0, 0]}
+    bus = {**CUBE_BUS, "prev": ["1/2", "1/3", "1/2"], "next": ["-1/2", "-1/3", "-1/2"]}
+    tilted = {
+        "mass": 5,
+        "inertia_tensor": [
+            [str(20 * (a == b) + (F(1, 4) - 20) * U[a] * U[b] / 9) for b in range(3)] for a in range(3)
+        ],
+        "prev": [-1, -2, -2],
+    }
+    chain = {"bodies": [boom, bus, tilted]}
+    r = client.post("/v1/chain/equilibria", json=chain)
+    assert r.status_code == 200, r.text[:300]
+    a = r.json()
+    assert a["count"] == 0 and len(a["families"]) == 120 and a["isolated_complete"]
+    assert any("8 branches" in n for n in a["notes"])
+    stable = [f for f in a["families"] if f["stability"]["verdict"] == "stable"]
+    assert stable and all(f["member_direction_cosines"] is not None for f in a["families"])
