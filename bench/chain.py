@@ -10,6 +10,7 @@
     python bench/chain.py --case spatial-tilted --bodies 2 --seeds 1-3 --engine both  # a sphere off its axes, vs msolve
     python bench/chain.py --case spatial-free --bodies 3 --seeds 1-3 --engine ours   # a boom on a chain of three
     python bench/chain.py --case spatial-centred --bodies 2 --seeds 1,2 --engine both  # a body hinged at its centre
+    python bench/chain.py --case spatial-all-free --bodies 3 --seeds 1-3 --engine both  # every body free, vs msolve
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
@@ -18,7 +19,10 @@ with its hinge points on it: it turns freely, and every system here is the chain
 the member of a family), `spatial-tilted` (the same with the body symmetric about a tilted axis: a sphere hinged
 off its axes, or a boom in a frame turned by a random rational rotation); with three bodies the free one is first,
 between the others or last (kept starts for each); `spatial-centred` (general position but for one body, every
-hinge point of which is at its centre of mass: mechanics.chain.centred splits it off). Descriptions are drawn from a seeded generator, printed with the figures.
+hinge point of which is at its centre of mass: mechanics.chain.centred splits it off), `spatial-all-free` (every body
+a cube hinged off its centre or symmetric about a random rational axis with its hinge points on it: each turns
+freely, mechanics.chain.directions; msolve gets the critical points' system of the axes' directions, 4n unknowns,
+the smallest exact formulation we know, and the real roots are matched by the axes' directions). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -48,6 +52,7 @@ sys.path[:0] = [str(Path(__file__).resolve().parents[1]), str(Path(__file__).res
 import numpy as np  # noqa: E402
 from msolve_oracle import PRIME, degree_mod_p  # noqa: E402
 
+from mechanics.chain.directions import axes_of, direction_system  # noqa: E402
 from mechanics.chain.model import ChainBody, ChainModel, chain_system, principal  # noqa: E402
 from mechanics.chain.solve import solve_chain  # noqa: E402
 from mechanics.chain.symmetry import sign_symmetries  # noqa: E402
@@ -112,8 +117,26 @@ def _tilted(r: random.Random, at_start: bool, at_end: bool) -> ChainBody:
     return ChainBody(mass, J, v if at_start else None, tuple(-c for c in v) if at_end else None)
 
 
+def _free(r: random.Random, first: bool, last: bool) -> ChainBody:
+    """A cube hinged off its centre, or a body symmetric about a random rational axis u hinged on it."""
+    u = (0, 0, 0)
+    while sum(1 for c in u if c) < 2:
+        u = tuple(r.randint(-3, 3) for _ in range(3))
+    t = [F(r.randint(1, 12), 4) for _ in range(2)]
+    prev = None if first else tuple(-t[0] * c for c in u)
+    nxt = None if last else tuple(t[1] * c for c in u)
+    mass = F(r.randint(1, 1500), r.randint(1, 3))
+    if r.random() < 0.5:
+        return ChainBody(mass, principal(*[F(r.randint(1, 150), 3)] * 3), prev, nxt)
+    lam, mu, uu = F(r.randint(1, 150), 3), F(r.randint(1, 150), 3), sum(c * c for c in u)
+    J = tuple(tuple(mu * (a == b) + (lam - mu) * u[a] * u[b] / uu for b in range(3)) for a in range(3))
+    return ChainBody(mass, J, prev, nxt)  # type: ignore[arg-type]
+
+
 def random_chain(case: str, n: int, seed: int) -> ChainModel:
     r = random.Random(seed)
+    if case == "spatial-all-free":
+        return ChainModel(tuple(_free(r, i == 0, i == n - 1) for i in range(n)))
     on_axes = case.endswith("-axes")
     free = (r.randrange(n), r.randrange(3)) if case in ("spatial-free", "spatial-tilted") else None
     centred = r.randrange(n) if case == "spatial-centred" else None
@@ -155,7 +178,10 @@ def run(
     primes: tuple[int, ...] = (PRIME,),
 ) -> dict:
     model = random_chain(case, n, seed)
-    system = chain_system(model, gauge=case in ("spatial-free", "spatial-tilted"))
+    if case == "spatial-all-free":
+        system = direction_system(model, axes_of(model))
+    else:
+        system = chain_system(model, gauge=case in ("spatial-free", "spatial-tilted"))
     out = {
         "case": case,
         "bodies": n,
@@ -188,7 +214,7 @@ def run(
         deg, s2 = degree_mod_p(system, timeout)
         out.update(degree_mod_p=deg, seconds_mod_p=round(s2, 2))
     elif engine == "both":
-        out.update(both(model, system, runs, timeout, threads))
+        out.update(both(model, system, runs, timeout, threads, by_axes=case == "spatial-all-free"))
     else:
         found = [degree_mod_p(system, timeout, p) for p in primes]
         out.update(
@@ -199,7 +225,9 @@ def run(
     return out
 
 
-def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1) -> dict:
+def both(
+    model: ChainModel, system, runs: int, timeout: float, threads: int = 1, by_axes: bool = False
+) -> dict:
     """Ours (median wall time of `runs` solves in this process, after one untimed warm-up) and msolve's real
     roots on the same system in the same run, both on `threads` threads: the ratio, and whether every real root
     msolve isolates is one of ours (one to one)."""
@@ -216,9 +244,13 @@ def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1)
         times.append(time.perf_counter() - start)
     ours = float(np.median(times))
     boxes, theirs = real_solutions(system, threads=threads, timeout=timeout)
-    points = np.array([e.point.values for e in members(res)]).reshape(-1, system.nvars)
+    points, width = np.array([e.point.values for e in members(res)]), system.nvars
+    if by_axes:  # every body free: the members matched by their axes' directions e_i
+        axes = axes_of(model)
+        points, width = np.array([axis_directions(e.matrices, axes) for e in members(res)]), 3 * model.n
+    points = points.reshape(-1, width)
     matched = sum(
-        int(np.sum(np.max(np.abs(points - [(lo + hi) / 2 for lo, hi in box]), axis=1) < 1e-6) == 1)
+        int(np.sum(np.max(np.abs(points - [(lo + hi) / 2 for lo, hi in box[:width]]), axis=1) < 1e-6) == 1)
         for box in boxes
     )
     c = res.completeness
@@ -235,6 +267,11 @@ def both(model: ChainModel, system, runs: int, timeout: float, threads: int = 1)
         ratio=round(theirs / ours, 1),
         threads=threads,
     )
+
+
+def axis_directions(matrices, axes) -> np.ndarray:
+    """e_i = R_i u_i of every body (mechanics.chain.directions), one row."""
+    return np.concatenate([np.asarray(R, float) @ np.array(u, float) for R, u in zip(matrices, axes)])
 
 
 def without_fill_up() -> None:
@@ -269,6 +306,7 @@ def main() -> None:
             "spatial-free",
             "spatial-tilted",
             "spatial-centred",
+            "spatial-all-free",
         ],
     )
     ap.add_argument("--bodies", type=int, default=4)
