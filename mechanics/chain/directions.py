@@ -121,6 +121,13 @@ def direction_system(model: ChainModel, axes: list[Vector]) -> System:
     return System.from_sympy(eqs, syms)
 
 
+def critical_balls(p: CertifiedPoint) -> list[arb]:
+    """The critical point's coordinates as balls: its certified box, exactly 0 where the point is proven to have a
+    zero coordinate (a sign symmetry negating it maps the box, hence its one solution, to itself). Three free bodies:
+    16 of 92 families undetermined, 20 from the boxes alone."""
+    return [arb(0) if j in p.zeros else arb(z.real, r) for j, (z, r) in enumerate(zip(p.midpoint, p.radius))]
+
+
 def _frame(u: Vector) -> list[list[arb]]:
     """(u, w1, w2) normalised, as columns (slice_normals: an orthogonal right-handed triple)."""
     cols = [u, *slice_normals(u)]
@@ -245,7 +252,8 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
     members: list[ChainEquilibrium] = []
     with ctx.workprec(128):
         for p in result.real:
-            es = [[arb(p.midpoint[3 * i + c].real, p.radius[3 * i + c]) for c in range(3)] for i in range(n)]
+            balls = critical_balls(p)
+            es = [balls[3 * i : 3 * i + 3] for i in range(n)]
             members.append(equilibrium_of(model, exact_member(own, member_point(es, axes), p, axes)))
     verify(own, members)
     turns = turns_text(axes)
