@@ -23,8 +23,11 @@ def _old_sequence(count: int, partial: E.Partial) -> list[int]:
     return list(range(count - 1, -1, -1))
 
 
-def _both_sequences(monkeypatch: pytest.MonkeyPatch, point: tuple[F, F, F, F]) -> tuple[tuple, tuple, bool]:
-    """The answer with the new sequence and with the old one, and whether the new one reordered any piece."""
+def _both_sequences(
+    monkeypatch: pytest.MonkeyPatch, point: tuple[F, F, F, F], krull: bool = True
+) -> tuple[tuple, tuple, bool]:
+    """The answer with the new sequence and with the old one, and whether the new one reordered any piece; without
+    `krull`, no piece is settled by Krull's certificate (fewer_generators), so every one is split by the orders."""
     reordered = []
     new = E.tried_first
 
@@ -36,10 +39,14 @@ def _both_sequences(monkeypatch: pytest.MonkeyPatch, point: tuple[F, F, F, F]) -
     c = dimensionless_coefficients(*point)
     with monkeypatch.context() as patch:
         patch.setattr(E, "tried_first", spy)
+        if not krull:
+            patch.setattr(E, "fewer_generators", lambda system, second=True: False)
         forget()
         ours = solve_two_body(c)
     with monkeypatch.context() as patch:
         patch.setattr(E, "tried_first", _old_sequence)
+        if not krull:
+            patch.setattr(E, "fewer_generators", lambda system, second=True: False)
         forget()
         old = solve_two_body(c)
     return answer_of(ours), answer_of(old), any(reordered)
@@ -53,8 +60,9 @@ def test_the_closest_orders_go_first_once_a_limit_was_met_by_none():
 
 def test_the_mirror_class_with_one_family_is_reordered_and_answered_as_before(monkeypatch):
     """m1 = -n2 and n1 n2 = 1 at (3, 5/7, -1/3, -3): its 11-variable family pieces meet no first limit, and the
-    reordered second limits find the same split-off points."""
-    ours, old, reordered = _both_sequences(monkeypatch, (F(3), F(5, 7), F(-1, 3), F(-3)))
+    reordered second limits find the same split-off points (Krull's certificate, which now settles those pieces
+    first, left out: the orders are what is tested)."""
+    ours, old, reordered = _both_sequences(monkeypatch, (F(3), F(5, 7), F(-1, 3), F(-3)), krull=False)
     assert reordered
     assert ours == old
     assert len(ours[0]) == 288
@@ -75,3 +83,23 @@ def test_degenerate_classes_are_answered_as_with_the_old_sequence(monkeypatch, a
     }[kind]
     ours, old, _ = _both_sequences(monkeypatch, point)
     assert ours == old
+
+
+@settings(
+    max_examples=3,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+@given(ratios(), ratios(), st.sampled_from(["n1n2=1, m1=-n2", "m1m2=1, m1=-n2"]))
+def test_krulls_certificate_gives_the_answer_the_splits_give(monkeypatch, a, b, kind):
+    """Where a curve's pieces are settled by Krull's certificate (a generator dropped on a stopped run's remainder,
+    tried first since session 26), the answer is the one the product orders' splits give without it."""
+    point = {"n1n2=1, m1=-n2": (a, b, -1 / a, -a), "m1m2=1, m1=-n2": (a, 1 / a, b, -a)}[kind]
+    c = dimensionless_coefficients(*point)
+    forget()
+    ours = answer_of(solve_two_body(c))
+    with monkeypatch.context() as patch:
+        patch.setattr(E, "fewer_generators", lambda system, second=True: False)
+        forget()
+        split = answer_of(solve_two_body(c))
+    assert ours == split
