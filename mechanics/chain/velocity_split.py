@@ -92,10 +92,7 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     branches = list(product((False, True), repeat=n))
     for b, across in enumerate(branches):
         part = branch_system(system, n, across)
-        r = solve(
-            part,
-            symmetries=list(sign_symmetries(part).generators),
-        )
+        r = solve(part, symmetries=list(sign_symmetries(part).generators))
         for p in r.points:
             on_smaller = [_zero(p, _nu(i, n)) for i in range(n) if across[i]]
             if any(z is True for z in on_smaller):
@@ -116,9 +113,8 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
         notes.append(
             f"{doubt} points may lie on two branches (a multiplier's box meets 0): the listing is not claimed complete"
         )
-    group = (
-        None  # beside families the points are not orbits' full lists (groebner.branches): not checked as such
-    )
+    # beside families the points are not whole orbits (groebner.branches), so their orbits are not checked then
+    group = None
     if not components:
         group = SignGroup.generated_by(system, list(sign_symmetries(system).generators))
         points = [replace(p, orbit=k) for p, k in zip(points, orbits(points, group) if points else [])]
