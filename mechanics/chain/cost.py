@@ -57,11 +57,11 @@ spatial-free --bodies 3, seeds 1-4: 17, 12, 135 and 60 s, the third with 14 loop
 20 and 17 s; a bus with a panel and a boom, first or last, or a sphere hinged off its axes: 31-38 s), and the verdicts of its 2 880-4 656 members: the whole job
 48-56 s on an idle machine, 108 s loaded (31 MB of JSON; the same 32 stable and 4 624 unstable families from either
 end). 300 s leaves room for a loaded machine: a job."""
-DIRECTIONS_SECONDS = {1: 0.1, 2: 1.0, 3: 4.0}
+DIRECTIONS_SECONDS = {1: 0.1, 2: 1.0, 3: 4.0, 4: 40.0}
 """Every body turning freely about its own axis (mechanics.chain.directions): two bodies 0.1-0.3 s for the solve and
 the families' verdicts (a cube bus with a boom, two cubes hinged at an edge or at their faces' centres); three
 0.3-1.1 s for the solve and 0.4-0.7 s for the verdicts of 52-120 families (random cubes and symmetric bodies on
-tilted axes)."""
+tilted axes); four 3.4-4.1 s for the solve and 3.7-11.3 s for the verdicts of 216-296 families: a job."""
 SPLIT_SCALE = 1.6
 """A chain split at a body hinged at its centre of mass (mechanics.chain.centred): the shorter chain's cost times
 this, plus the body's own. The pairs are 24 times the shorter chain's equilibria, judged once per orbit of a larger

@@ -33,12 +33,13 @@ from mechanics.chain.model import (
 from mechanics.chain.sphere import centre_sphere
 from mechanics.chain.starts import has_start
 
-DIRECTIONS_BODIES = 3
+DIRECTIONS_BODIES = 4
 """The longest chain of bodies that all turn freely about their own axes solved by its axes' directions (4n
 unknowns, 2^n branches at the orbital velocity, mechanics.chain.velocity_split): two bodies 0.1-0.3 s; three 0.3-1.1 s
 (216 critical points in general position; the whole ideal in 12 unknowns ran FLINT's Buchberger out of 2 GiB at six
-of six random designs before the branches). Four: the branch with every axis across the velocity (12 unknowns) did
-not finish in 10 minutes at a random design, so they stay out of reach."""
+of six random designs before the branches); four 3.4-4.1 s (1 296 critical points, the branch with every axis across
+the velocity by a total-degree homotopy, 256 paths). Five (7 776 points, a 1 024-path branch and 2^5 exact ones): not
+tried."""
 
 Engine = Literal["strata", "rigid", "basis", "homotopy", "sphere", "split", "directions", "none"]
 

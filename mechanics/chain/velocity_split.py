@@ -10,7 +10,10 @@ i in S: it is listed on the branch without i (nu_i = 0 there by its equation), a
 whether nu_i is 0 the listing is not claimed complete.
 
 Three bodies in general position: branches of degree 8 to 64, 216 points in all, 0.3-0.5 s, where the whole ideal
-in 12 unknowns ran FLINT's Buchberger out of 2 GiB at every random design tried (session 25).
+in 12 unknowns ran FLINT's Buchberger out of 2 GiB at every random design tried (session 25). Four: 6^4 = 1 296
+points, 3.4-4.1 s; the branch with every axis across the velocity, out of the bases' reach, is 2n quadrics in the
+axes' Y and Z components once nu is eliminated (`across_quadrics`), solved by a total-degree homotopy (4^n paths:
+Bezout's count, so 4^n certified points are all of them) and lifted back (`solve_across`).
 """
 
 from __future__ import annotations
@@ -20,14 +23,18 @@ from dataclasses import replace
 from fractions import Fraction
 from itertools import product
 
+import numpy as np
+
 from groebner import Component, System
-from groebner.certify import CertifiedPoint
+from groebner.certify import CertifiedPoint, krawczyk
+from groebner.evaluate import CompiledSystem, newton
 from groebner.invariants import check
 from groebner.orbits import orbits
 from groebner.solutions import Solutions, ordered
 from groebner.solver import solve
 from groebner.symmetry import SignGroup
 from groebner.system import Polynomial
+from homotopy.solve import solve_total_degree
 from mechanics.chain.symmetry import sign_symmetries
 
 Branch = tuple[bool, ...]
@@ -65,6 +72,112 @@ def branch_system(system: System, n: int, across: Branch) -> System:
     return System(system.variables, tuple(equations))
 
 
+HOMOTOPY_FROM = 4
+"""From this many bodies the branch with every axis across the velocity is solved as `across_quadrics` by a
+total-degree homotopy: for four, its whole ideal did not finish in 10 minutes (nor with nu eliminated), its 256 paths
+take 0.5 s; for three the exact branch (64 points, 0.1-0.3 s) stays."""
+KRAWCZYK_RADII = (1e-12, 1e-10, 1e-8)
+"""The radii tried, times 1 + |x|, to certify a lifted point of `across_quadrics` on its branch's square system."""
+
+Terms = dict[tuple[int, ...], Fraction]
+
+
+def _shifted(f: Terms, j: int) -> Terms:
+    """x_j f."""
+    return {tuple(e + (v == j) for v, e in enumerate(m)): c for m, c in f.items()}
+
+
+def _minus(f: Terms, g: Terms) -> Terms:
+    out = dict(f)
+    for m, c in g.items():
+        out[m] = out.get(m, Fraction(0)) - c
+    return {m: c for m, c in out.items() if c}
+
+
+def across_quadrics(system: System, n: int) -> tuple[System, list[Terms], list[Fraction]]:
+    """The branch with every axis across the velocity in y_i = e_iY and z_i = e_iZ alone: y_i G_iZ - z_i G_iY = 0
+    and y_i^2 + z_i^2 = c_i, G_i = grad_i V (direction_system's Y and Z rows without their -2 nu_i terms: V sees no X
+    and no nu). 2n quadrics, so at most 4^n solutions (Bezout), one to one with the branch's: e_iX = 0 and
+    nu_i = (y_i G_iY + z_i G_iZ) / (2 c_i) solve its rows. Also the G's (in all the unknowns) and the c's, for the lift."""
+    k = system.nvars
+    grads: list[Terms] = []
+    radii, equations = [], []
+    keep = [j for i in range(n) for j in (_x(i) + 1, _x(i) + 2)]
+    for i in range(n):
+        gy, gz = ({m: c for m, c in system.equations[4 * i + r].terms if not m[_nu(i, n)]} for r in (1, 2))
+        sphere = {
+            m: c for m, c in system.equations[4 * i + 3].terms if not m[_x(i)]
+        }  # e_iX = 0 on the branch
+        grads += [gy, gz]
+        radii.append(-sphere.get((0,) * k, Fraction(0)))
+        for f in (_minus(_shifted(gz, _x(i) + 1), _shifted(gy, _x(i) + 2)), sphere):
+            if any(e and v not in keep for m in f for v, e in enumerate(m)):
+                raise ArithmeticError("a gradient of V with an X or nu term: not SPEC.md's V")
+            equations.append(Polynomial.from_terms({tuple(m[v] for v in keep): c for m, c in f.items()}))
+    names = tuple(system.variables[j] for j in keep)
+    return System(names, tuple(equations)), grads, radii
+
+
+def _value(f: Terms, x: np.ndarray) -> complex:
+    return complex(sum(float(c) * np.prod([x[v] ** e for v, e in enumerate(m) if e]) for m, c in f.items()))
+
+
+ZERO_TOLERANCE = 1e-9
+"""A lifted point whose coordinates negated by a sign symmetry are all within this (times 1 + |x|) of 0 is certified
+with them at 0 (`_fixed`)."""
+
+
+def _fixed(x: np.ndarray, group: SignGroup, tolerance: float) -> tuple[int, ...]:
+    """The coordinates a sign symmetry that nearly fixes x negates: set to 0, Krawczyk's box about x is mapped onto
+    itself by that symmetry, so the one solution in it is fixed, and those coordinates are exactly 0."""
+    out: set[int] = set()
+    for g in group.elements:
+        negated = [j for j, v in enumerate(g) if v < 0]
+        if negated and max(abs(x[j]) for j in negated) <= tolerance:
+            out.update(negated)
+    return tuple(sorted(out))
+
+
+def _lifted(p: CertifiedPoint, n: int, grads: list[Terms], radii: list[Fraction], k: int) -> np.ndarray:
+    """A solution of `across_quadrics` in the branch's unknowns: e_iX = 0, nu_i = (y_i G_iY + z_i G_iZ) / (2 c_i)."""
+    x = np.zeros(k, dtype=complex)
+    for i in range(n):
+        x[_x(i) + 1], x[_x(i) + 2] = p.midpoint[2 * i], p.midpoint[2 * i + 1]
+    for i in range(n):
+        y, z = x[_x(i) + 1], x[_x(i) + 2]
+        x[_nu(i, n)] = (y * _value(grads[2 * i], x) + z * _value(grads[2 * i + 1], x)) / (2 * float(radii[i]))
+    return x
+
+
+def solve_across(system: System, n: int) -> Solutions:
+    """The branch with every axis across the velocity by `across_quadrics` and homotopy.solve_total_degree (complete
+    when all 4^n are certified), each solution lifted to the branch's unknowns, refined there by Newton's method and
+    certified by Krawczyk, with the coordinates a sign symmetry fixes at 0 (`_fixed`)."""
+    part = branch_system(system, n, (True,) * n)
+    reduced, grads, radii = across_quadrics(system, n)
+    r = solve_total_degree(reduced)
+    compiled = CompiledSystem.of(part)
+    group = SignGroup.generated_by(part, list(sign_symmetries(part).generators))
+    points: list[CertifiedPoint] = []
+    for p in r.points:
+        x = newton(compiled, _lifted(p, n, grads, radii, system.nvars))
+        scale = 1 + float(np.max(np.abs(x)))
+        zeros = _fixed(x, group, ZERO_TOLERANCE * scale)
+        x[list(zeros)] = 0
+        start = x.real if p.real else x
+        cert = next(
+            (c for rad in KRAWCZYK_RADII if (c := krawczyk(compiled, start, rad * scale)) is not None), None
+        )
+        if cert is not None:
+            points.append(replace(cert, zeros=zeros))
+    complete = r.complete and len(points) == len(r.points)
+    notes = (
+        f"every axis across the velocity: {len(points)} of Bezout's {4**n} solutions of {2 * n} quadrics in the axes' "
+        "Y and Z components certified, then certified again on the branch's own system",
+    )
+    return Solutions(part.variables, tuple(points), 4**n if complete else None, complete, notes=notes)
+
+
 def _zero(p: CertifiedPoint, j: int) -> bool | None:
     """Whether coordinate j of the point is 0: proven so, proven not, or None (its box meets 0 undecided)."""
     if j in p.zeros or (p.midpoint[j] == 0 and p.radius[j] == 0):
@@ -89,10 +202,15 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     components: list[Component] = []
     degree: int | None = 0
     complete, listed, doubt = True, True, 0
+    said: tuple[str, ...] = ()  # the homotopy branch's account of its count
     branches = list(product((False, True), repeat=n))
     for b, across in enumerate(branches):
-        part = branch_system(system, n, across)
-        r = solve(part, symmetries=list(sign_symmetries(part).generators))
+        if n >= HOMOTOPY_FROM and all(across):
+            r = solve_across(system, n)
+            said += r.notes
+        else:
+            part = branch_system(system, n, across)
+            r = solve(part, symmetries=list(sign_symmetries(part).generators))
         for p in r.points:
             on_smaller = [_zero(p, _nu(i, n)) for i in range(n) if across[i]]
             if any(z is True for z in on_smaller):
@@ -108,6 +226,8 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     notes = [
         f"the critical points by the axes across the orbital velocity: {len(branches)} branches (each body's axis "
         "across it, or its multiplier 0), each solved by the whole ideal"
+        + (" but the one with every axis across it (below)" if said else ""),
+        *said,
     ]
     if doubt:
         notes.append(

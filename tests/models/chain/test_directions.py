@@ -216,6 +216,27 @@ def test_three_free_bodies_are_solved_branch_by_branch():
     assert verdicts["stable"] >= 1 and verdicts["unstable"] >= 1
 
 
+def four_free() -> ChainModel:
+    """three_free with a third body between the bus and the tilted boom, symmetric about (0, 1, 1) and hinged on it."""
+    boom, bus, tilted = three_free().bodies
+    middle = ChainBody(F(40), symmetric_about((0, 1, 1), 3, 30), (F(0), F(-1), F(-1)), (F(0), F(2), F(2)))
+    return ChainModel((boom, bus, middle, tilted))
+
+
+@pytest.mark.slow
+def test_four_free_bodies_are_all_listed():
+    """Four free bodies: 1 296 = 6^4 critical points over 16 branches, the one with every axis across the velocity
+    (4^4 = 256) by a total-degree homotopy (Bezout's count reached: proven), the others exactly; every family's member
+    and its turns critical; routed to the directions engine as a job (its estimate over the synchronous budget)."""
+    model = four_free()
+    assert engine_for(model) == "directions" and 10 < chain_cost(model).seconds < float("inf")
+    r = solve_directions(model)
+    assert r.complex_count == r.degree == 1296 and r.isolated_complete
+    assert any(n.startswith("every family is listed (proven)") for n in r.notes)
+    assert any("256 of Bezout's 256" in n for n in r.notes)
+    assert_families_critical(model, r)
+
+
 def real_critical_points(model: ChainModel, points) -> set[tuple]:
     return {tuple(np.round(np.asarray(p, float), 6)) for p in points}
 
