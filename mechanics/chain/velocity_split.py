@@ -185,6 +185,14 @@ def _zero(p: CertifiedPoint, j: int) -> bool | None:
     return None if abs(p.midpoint[j]) <= p.radius[j] else False
 
 
+def _meet(p: CertifiedPoint, q: CertifiedPoint) -> bool:
+    """Whether two certified boxes meet (each coordinate's real and imaginary intervals overlap)."""
+    return all(
+        abs(a.real - b.real) <= r + s and abs(a.imag - b.imag) <= r + s
+        for a, b, r, s in zip(p.midpoint, q.midpoint, p.radius, q.radius)
+    )
+
+
 def _with_zeros(p: CertifiedPoint, forced: list[int]) -> CertifiedPoint:
     """The point with the coordinates its branch's equations make 0 exactly 0 (midpoint and radius): the box still
     holds the solution, and the sign symmetries that negate them fix it (its stabilizer, groebner.invariants)."""
@@ -202,7 +210,7 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     components: list[Component] = []
     degree: int | None = 0
     complete, listed, doubt = True, True, 0
-    said: tuple[str, ...] = ()  # the homotopy branch's account of its count
+    said: tuple[str, ...] = ()  # the homotopy branch's account of its count, and why a branch is not complete
     branches = list(product((False, True), repeat=n))
     for b, across in enumerate(branches):
         if n >= HOMOTOPY_FROM and all(across):
@@ -211,14 +219,27 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
         else:
             part = branch_system(system, n, across)
             r = solve(part, symmetries=list(sign_symmetries(part).generators))
+        earlier = len(points)  # the branches with fewer bodies across come first (False < True)
         for p in r.points:
             on_smaller = [_zero(p, _nu(i, n)) for i in range(n) if across[i]]
             if any(z is True for z in on_smaller):
                 degree = None  # on a branch with fewer bodies across: listed there
                 continue
-            doubt += any(z is None for z in on_smaller)
-            points.append(_with_zeros(p, [_x(i) if a else _nu(i, n) for i, a in enumerate(across)]))
+            q = _with_zeros(p, [_x(i) if a else _nu(i, n) for i, a in enumerate(across)])
+            if any(z is None for z in on_smaller):
+                # maybe on a branch with fewer bodies across: if so, in a box listed there (those branches hold all
+                # their solutions when complete), so a box that meets none is a point of this branch only
+                if any(_meet(q, o) for o in points[:earlier]):
+                    degree, doubt = None, doubt + 1  # listed once, from there; not proven the same point
+                    continue
+                doubt += not complete  # an earlier branch incomplete: not excluded
+            points.append(q)
         components += r.components
+        if not r.every_isolated_listed:
+            across_bodies = ", ".join(str(i + 1) for i, a in enumerate(across) if a) or "none"
+            said += (
+                f"the branch with bodies {across_bodies} across the velocity is not complete: {'; '.join(r.notes)}",
+            )
         complete = complete and r.complete
         listed = listed and r.every_isolated_listed
         degree = None if degree is None or r.degree is None else degree + r.degree
@@ -226,12 +247,13 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     notes = [
         f"the critical points by the axes across the orbital velocity: {len(branches)} branches (each body's axis "
         "across it, or its multiplier 0), each solved by the whole ideal"
-        + (" but the one with every axis across it (below)" if said else ""),
+        + (" but the one with every axis across it (below)" if n >= HOMOTOPY_FROM else ""),
         *said,
     ]
     if doubt:
         notes.append(
-            f"{doubt} points may lie on two branches (a multiplier's box meets 0): the listing is not claimed complete"
+            f"{doubt} points may lie on two branches (a multiplier's box meets 0 and the point's box one listed on "
+            "the other): each listed once, and the listing is not claimed complete"
         )
     # beside families the points are not whole orbits (groebner.branches), so their orbits are not checked then
     group = None

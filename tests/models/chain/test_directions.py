@@ -265,13 +265,18 @@ def free_triples(draw) -> ChainModel:
 @given(free_triples())
 def test_three_free_bodies_anywhere(model):
     """Random cubes and symmetric bodies on random tilted axes, three in a chain: every member and its turns are
-    critical points of V, never more families than critical points, and where no branch has a curve of critical
-    points every family is proven listed."""
+    critical points of V, never more families than critical points, and every family proven listed unless a branch
+    has a curve of critical points or the answer says why not (a branch not complete, or a point that may lie on two
+    branches: degenerate designs; hypothesis found one with unit masses and moments, e_iX = nu_i = 0 at points)."""
     assert engine_for(model) == "directions"
     r = solve_chain(model)
     assert not r.equilibria and len(r.family_members) <= r.complex_count
-    if all(f.dimension == 3 for f in r.families):  # only the members' families: no curve of critical points
-        assert r.isolated_complete and any(n.startswith("every family is listed (proven)") for n in r.notes)
+    if r.isolated_complete:
+        assert any(n.startswith("every family is listed (proven)") for n in r.notes)
+    elif all(
+        f.dimension == 3 for f in r.families
+    ):  # no curve of critical points: a point on two branches says so
+        assert any("not claimed complete" in n or "is not complete" in n for n in r.notes)
     assert_families_critical(model, r)
 
 
