@@ -71,7 +71,7 @@ def _approximate(gb: GroebnerBasis, std: list, rng: random.Random) -> np.ndarray
     return np.array(coords).T
 
 
-def _stabilizer_zeros(x: np.ndarray, group: SignGroup, tol: float = 1e-9) -> tuple[int, ...]:
+def stabilizer_zeros(x: np.ndarray, group: SignGroup, tol: float = 1e-9) -> tuple[int, ...]:
     """Coordinates negated by a group element that fixes x (to tol): candidates for exact zeros."""
     scale = 1 + float(np.max(np.abs(x)))
     zeros: set[int] = set()
@@ -92,7 +92,7 @@ def _certify_one(compiled: CompiledSystem, x: np.ndarray, group: SignGroup) -> C
     candidates = [x.real, x] if real_like else [x]
     for start in candidates:
         y = newton(compiled, start)
-        zeros = _stabilizer_zeros(y, group)
+        zeros = stabilizer_zeros(y, group)
         y = np.array(y)
         y[list(zeros)] = 0
         cp = certify(compiled, y)

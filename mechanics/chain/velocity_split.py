@@ -29,6 +29,7 @@ from groebner import Component, System
 from groebner.certify import CertifiedPoint, krawczyk
 from groebner.evaluate import CompiledSystem, newton
 from groebner.invariants import check
+from groebner.numeric import stabilizer_zeros
 from groebner.orbits import orbits
 from groebner.solutions import Solutions, ordered
 from groebner.solver import solve
@@ -122,22 +123,6 @@ def _value(f: Terms, x: np.ndarray) -> complex:
     return complex(sum(float(c) * np.prod([x[v] ** e for v, e in enumerate(m) if e]) for m, c in f.items()))
 
 
-ZERO_TOLERANCE = 1e-9
-"""A lifted point whose coordinates negated by a sign symmetry are all within this (times 1 + |x|) of 0 is certified
-with them at 0 (`_fixed`)."""
-
-
-def _fixed(x: np.ndarray, group: SignGroup, tolerance: float) -> tuple[int, ...]:
-    """The coordinates a sign symmetry that nearly fixes x negates: set to 0, Krawczyk's box about x is mapped onto
-    itself by that symmetry, so the one solution in it is fixed, and those coordinates are exactly 0."""
-    out: set[int] = set()
-    for g in group.elements:
-        negated = [j for j, v in enumerate(g) if v < 0]
-        if negated and max(abs(x[j]) for j in negated) <= tolerance:
-            out.update(negated)
-    return tuple(sorted(out))
-
-
 def _lifted(p: CertifiedPoint, n: int, grads: list[Terms], radii: list[Fraction], k: int) -> np.ndarray:
     """A solution of `across_quadrics` in the branch's unknowns: e_iX = 0, nu_i = (y_i G_iY + z_i G_iZ) / (2 c_i)."""
     x = np.zeros(k, dtype=complex)
@@ -152,7 +137,7 @@ def _lifted(p: CertifiedPoint, n: int, grads: list[Terms], radii: list[Fraction]
 def solve_across(system: System, n: int) -> Solutions:
     """The branch with every axis across the velocity by `across_quadrics` and homotopy.solve_total_degree (complete
     when all 4^n are certified), each solution lifted to the branch's unknowns, refined there by Newton's method and
-    certified by Krawczyk, with the coordinates a sign symmetry fixes at 0 (`_fixed`)."""
+    certified by Krawczyk, with the coordinates a sign symmetry nearly fixes at 0 (groebner.numeric.stabilizer_zeros)."""
     part = branch_system(system, n, (True,) * n)
     reduced, grads, radii = across_quadrics(system, n)
     r = solve_total_degree(reduced)
@@ -162,7 +147,7 @@ def solve_across(system: System, n: int) -> Solutions:
     for p in r.points:
         x = newton(compiled, _lifted(p, n, grads, radii, system.nvars))
         scale = 1 + float(np.max(np.abs(x)))
-        zeros = _fixed(x, group, ZERO_TOLERANCE * scale)
+        zeros = stabilizer_zeros(x, group)  # at 0 the box is that symmetry's own: proven 0
         x[list(zeros)] = 0
         start = x.real if p.real else x
         cert = next(
