@@ -103,6 +103,17 @@ class Speed:
     MAX_CLASSES = 64
     """Classes remembered; the one measured longest ago is forgotten first."""
 
+    BUILD_MACHINE = 0.5
+    """The calibration's factor (`CALIBRATION`, a two-body solve) on the build machine under the load the other
+    models' costs were measured at (load average 2-3, mechanics.chain.cost): 0.56-0.63 with two busy processes
+    beside it, 0.15-0.22 idle (session 27, `calibrate` run 5 and 6 times). The two-body model's seconds carry a
+    margin of about 5x over that machine's idle time (mechanics.two_body.cost); the other models' costs are that
+    machine's seconds (the chain's, the rigid body's atlas point). So a model with no calibration of its own takes
+    the calibration's factor over this: idle here 0.4, and a chain's estimate then meets its time over HTTP (four free
+    bodies 16 s against 11-17 s, three 1.6 s against 1.2-1.7 s, two off the axes 2 s against 1-2.5 s). Before, it
+    took the calibration's factor itself, 2-3 times short: four free bodies were estimated at 7.9 s, so a request
+    ran synchronously for 10 s before it was handed off as a job instead of being told at once to use one."""
+
     def __init__(self, window: int = WINDOW, clock: Callable[[], float] = time.monotonic):
         self.window, self._clock = window, clock
         self._machine: dict[str, deque[float]] = {}
@@ -134,10 +145,13 @@ class Speed:
         return machine if case is None else class_factor(machine, recent, self.PRIOR, self.CLASS_RANGE)
 
     def _machine_factor(self, model: str) -> float:
-        """The median of the model's calibrations, else of every model's, else 1 (under the lock)."""
+        """The median of the model's calibrations, else of every model's over `BUILD_MACHINE`, else 1 (under the
+        lock)."""
         own = list(self._machine.get(model, ()))
+        if own:
+            return statistics.median(own)
         every = [r for ratios in self._machine.values() for r in ratios]
-        return statistics.median(own or every) if own or every else 1.0
+        return statistics.median(every) / self.BUILD_MACHINE if every else 1.0
 
     def _recent(self, model: str, case: str) -> list[float]:
         """The class's ratios younger than `MAX_AGE` (under the lock)."""

@@ -57,7 +57,8 @@ def test_the_factor_is_the_median_of_the_recent_ratios(ratios):
     n = len(recent)
     median = recent[n // 2] if n % 2 else (recent[n // 2 - 1] + recent[n // 2]) / 2
     assert speed.factor("two-body") == pytest.approx(median)
-    assert speed.factor("rigid-body") == pytest.approx(median)  # not measured: the machine's factor
+    # not measured: the machine's factor, relative to the build machine's (the rigid body's costs are its seconds)
+    assert speed.factor("rigid-body") == pytest.approx(median / Speed.BUILD_MACHINE)
     assert Speed().factor("two-body") == 1.0  # nothing measured: the model's seconds
 
 

@@ -204,7 +204,7 @@ def test_no_computing_refuses_a_solve_and_only_inside():
             current_progress()
     current_progress()(0.5)
     with serving(forced(3.0)):
-        assert current_speed().factor("rigid-body") == pytest.approx(3.0)
+        assert current_speed().factor("two-body") == pytest.approx(3.0)
 
 
 def test_a_screened_refusal_is_only_validation(tmp_path, solves_here):

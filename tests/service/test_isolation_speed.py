@@ -73,7 +73,7 @@ def test_slow_requests_do_not_move_the_machines_factor(slow_requests):
     for _ in range(slow_requests):
         answered(speed, MIRROR, MIRROR_SECONDS)
     assert speed.factor("two-body") == pytest.approx(CALIBRATION_RATIO)  # before: 25.7 after two
-    assert speed.factor("rigid-body") == pytest.approx(CALIBRATION_RATIO)
+    assert speed.factor("rigid-body") == pytest.approx(CALIBRATION_RATIO / Speed.BUILD_MACHINE)
     assert atlas_seconds(speed) == pytest.approx(atlas) and atlas < BUDGET  # atlas.json is still answered
     assert generic_seconds(speed) == pytest.approx(generic)
 
@@ -109,7 +109,25 @@ def test_the_calibration_sets_the_machine():
     speed = Speed()
     assert speed.factor("two-body") == 1.0  # nothing calibrated: the model's seconds
     speed.record("two-body", 2.0, 1.0)
-    assert speed.factor("two-body") == speed.factor("atlas-anything") == pytest.approx(0.5)
+    assert speed.factor("two-body") == pytest.approx(0.5)
+    # a model timed in the build machine's own seconds: the calibration relative to that machine's
+    assert speed.factor("atlas-anything") == speed.factor("chain") == pytest.approx(0.5 / Speed.BUILD_MACHINE)
+
+
+@given(st.lists(st.floats(0.02, 50), min_size=1, max_size=15))
+def test_a_chains_factor_is_the_calibration_relative_to_the_build_machine(ratios):
+    """Session 27: the chain's costs are the build machine's seconds, the two-body model's carry a margin; the chain
+    took the calibration's factor itself, and its estimates were 2-3 times short on the build machine. Now a
+    calibration at the build machine's factor leaves the chain's costs as they are, and the chain's factor moves
+    with the calibration's, in proportion."""
+    speed = Speed()
+    for r in ratios:
+        speed.record("two-body", 1.0, r)
+    two_body = speed.factor("two-body")
+    assert speed.factor("chain") == pytest.approx(two_body / Speed.BUILD_MACHINE)
+    at_build = Speed()
+    at_build.record("two-body", 1.0, Speed.BUILD_MACHINE)
+    assert at_build.factor("chain") == pytest.approx(1.0)
 
 
 CASES = st.sampled_from(["generic parameters", "m1 m2 = 1 (families of equilibria)", "K = 0", "x"])
