@@ -17,6 +17,7 @@ such a family is judged in the plane, and its scope says so.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from fractions import Fraction
 from functools import lru_cache
 
@@ -44,6 +45,7 @@ from mechanics.core.derivation.linearization import Pencil, coordinate_names
 from mechanics.core.geometry.orientation import ball_matrix
 from mechanics.core.verdicts.families import ROUTH_NOTE, FamilyJudgement, NotJudged, reduced_verdict
 from mechanics.core.verdicts.inertia import HessianEvidence
+from mechanics.core.verdicts.orbits import one_per_orbit
 from mechanics.core.verdicts.scope import Scope
 from mechanics.core.verdicts.stability import StabilityVerdict
 
@@ -172,15 +174,20 @@ def nothing_normal(removed: tuple[str, ...]) -> StabilityVerdict:
     return StabilityVerdict("stable", NOTHING_NORMAL, empty, removed=removed, out_of_reach=(ROUTH_NOTE,))
 
 
-def chain_family_judgements(answer: ChainEquilibria) -> list[FamilyJudgement]:
-    """One FamilyJudgement per family of `answer`, in its order: each gauge-slice member judged;
-    the families the solver lists by their equations are not judged (no symmetry is known to generate them)."""
+def chain_family_judgements(
+    answer: ChainEquilibria, progress: Callable[[float], None] | None = None
+) -> list[FamilyJudgement]:
+    """One FamilyJudgement per family of `answer`, in its order: each gauge-slice member judged (`progress` told the
+    fraction judged); the families the solver lists by their equations are not judged (no symmetry is known to
+    generate them)."""
     if answer.judged_families is not None:
         return answer.judged_families()
     members = answer.family_members
     # each member judged: the gauge system's sign symmetries need not be the chain's (its slice x = 0 replaces a
     # torque), so an orbit of it may join families of different verdicts (2 stable instead of 8 in the B = C preset)
-    verdicts = [chain_family_verdict(answer.model, e) for e in members]
+    verdicts = one_per_orbit(
+        [-1] * len(members), lambda k: chain_family_verdict(answer.model, members[k]), progress
+    )
     out = [FamilyJudgement(tuple(e.matrices), v) for e, v in zip(members, verdicts)]
     return out + [
         FamilyJudgement(None, NotJudged(LISTED_BY_EQUATIONS)) for _ in answer.families[len(members) :]

@@ -34,7 +34,7 @@ only one when the data are not even in y (then a planar equilibrium need not be 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from functools import lru_cache
@@ -360,7 +360,9 @@ def orbits_hold_in_space(answer: ChainEquilibria) -> bool:
     return not answer.model.planar or sym.rank == len(sym.orbital)
 
 
-def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
+def chain_verdicts(
+    answer: ChainEquilibria, progress: Callable[[float], None] | None = None
+) -> list[StabilityVerdict]:
     """One verdict per equilibrium of `answer`, judged once per orbit of the chain's sign symmetries.
 
     The worked example of docs/models.md, two equal rods hinged end to end in the orbital plane: 16 equilibria, 4 stable.
@@ -381,22 +383,22 @@ def chain_verdicts(answer: ChainEquilibria) -> list[StabilityVerdict]:
     if answer.judged is not None:
         return answer.judged()
     eqs, model = answer.equilibria, answer.model
+    orbits = [e.orbit for e in eqs]
     if model.planar and judged_in_space(model) and not orbits_hold_in_space(answer):
-        return [chain_verdict(model, e) for e in eqs]
-    return one_per_orbit([e.orbit for e in eqs], lambda k: chain_verdict(model, eqs[k]))
+        orbits = [-1] * len(eqs)  # each judged on its own
+    return one_per_orbit(orbits, lambda k: chain_verdict(model, eqs[k]), progress)
 
 
 def verdicts_with_in_plane(
-    answer: ChainEquilibria,
+    answer: ChainEquilibria, progress: Callable[[float], None] | None = None
 ) -> tuple[list[StabilityVerdict], list[StabilityVerdict] | None]:
     """The verdicts of `chain_verdicts` and, for a planar chain judged in space, its in-plane verdicts beside them
-    (the pitch angles only, labelled as such; None otherwise), both from one pencil per equilibrium."""
+    (the pitch angles only, labelled as such; None otherwise), both from one pencil per equilibrium. `progress` is
+    told the fraction judged."""
     model = answer.model
     if answer.judged is not None or not (model.planar and judged_in_space(model)):
-        return chain_verdicts(answer), None
+        return chain_verdicts(answer, progress), None
     eqs = answer.equilibria
-    if orbits_hold_in_space(answer):
-        pairs = one_per_orbit([e.orbit for e in eqs], lambda k: in_space_and_in_plane(model, eqs[k]))
-    else:
-        pairs = [in_space_and_in_plane(model, e) for e in eqs]
+    orbits = [e.orbit for e in eqs] if orbits_hold_in_space(answer) else [-1] * len(eqs)
+    pairs = one_per_orbit(orbits, lambda k: in_space_and_in_plane(model, eqs[k]), progress)
     return [p[0] for p in pairs], [p[1] for p in pairs]

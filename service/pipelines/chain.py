@@ -31,7 +31,7 @@ from service.budget import Budget
 from service.cost import chain_request_estimate
 from service.inputs import chain_model
 from service.jobs.limits import out_of_reach
-from service.progress import current_progress
+from service.progress import Progress, current_progress
 
 Request = ChainRequest
 """The request this pipeline answers."""
@@ -89,10 +89,29 @@ def family_of(c, model: ChainModel, judgement: FamilyJudgement | None = None) ->
     return ChainFamilyOut(**out.model_dump(), direction_cosines=mats)
 
 
-def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> ChainResponse:
+SOLVE_SHARE = 0.5
+"""The part of a chain answer's progress that is its solve; the judging is the rest (a third to two thirds of the
+answer's time: four free bodies 4.5 s of solve and 12 s of verdicts, a spatial chain of three 2 s and 4 s, a
+two-body chain 0.2 s and 0.1 s). Before session 27 the judging reported nothing: a job stood at 99 % for 12 s."""
+
+
+def _part(progress: Progress | None, start: float, end: float) -> Progress | None:
+    """`progress` told start + (end - start) f for each fraction f of a part of the work."""
+    if progress is None:
+        return None
+    return lambda f: progress(start + (end - start) * f)
+
+
+def response_of(
+    req: ChainRequest, result: ChainEquilibria, seconds: float, progress: Progress | None = None
+) -> ChainResponse:
+    """The answer to `req`: every equilibrium and family judged (`progress` told the fraction judged, the equilibria's
+    orbits and the families' members in proportion), presented."""
     model = result.model
     eqs = result.equilibria
-    judged, beside = verdicts_with_in_plane(result)
+    orbits = len({e.orbit for e in eqs if e.orbit >= 0}) + sum(1 for e in eqs if e.orbit < 0)
+    share = orbits / max(1, orbits + len(result.family_members))
+    judged, beside = verdicts_with_in_plane(result, _part(progress, 0.0, share))
     verdicts = P.stabilities(judged, verdict_scope(model))
     in_plane = P.stabilities(beside, verdict_scope(model, spatial=False)) if beside is not None else None
     shapes = shapes_of(req)
@@ -117,7 +136,7 @@ def response_of(req: ChainRequest, result: ChainEquilibria, seconds: float) -> C
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
     fields = P.solution_fields(result, family_scope(model), len(items), len(listed), req.select)
-    family_judgements = chain_family_judgements(result)
+    family_judgements = chain_family_judgements(result, _part(progress, share, 1.0))
     fields["families"] = [
         family_of(f, model, j) for f, j in zip(result.families, family_judgements, strict=True)
     ]
@@ -147,6 +166,7 @@ def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
     if math.isinf(estimate.seconds) and (not budget.unlimited or engine_for(model) == "none"):
         raise out_of_reach(estimate)  # 413 without a job to submit: a job would be refused the same way
     budget.require(estimate.seconds, estimate.what)
+    progress = current_progress()
     start = time.perf_counter()
-    result = solve_chain(model, progress=current_progress())
-    return response_of(req, result, time.perf_counter() - start)
+    result = solve_chain(model, progress=_part(progress, 0.0, SOLVE_SHARE))
+    return response_of(req, result, time.perf_counter() - start, _part(progress, SOLVE_SHARE, 1.0))
