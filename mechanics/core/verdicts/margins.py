@@ -85,6 +85,14 @@ def growth_margin(spectrum: Spectrum | None) -> dict:
         }
     lo = max(e.re.lo for e in spectrum.eigenvalues)
     hi = max(e.re.hi for e in spectrum.eigenvalues)
+    if not spectrum.complete:  # some eigenvalues not enclosed: the rate is only bounded below
+        return {
+            "kind": "growth",
+            "growth_rate": None,
+            "at_least": max(lo, 0.0),
+            "meaning": "perturbations grow at least like exp(at_least * tau), tau = omega0 t (not every eigenvalue "
+            "is enclosed, so the largest rate is not bounded above)",
+        }
     return {
         "kind": "growth",
         "growth_rate": [max(lo, 0.0), hi],

@@ -19,7 +19,9 @@ Two ways to enclose it, chosen by the input:
   bits).  An enclosure strictly in Re > 0 is a growing mode.  An enclosure D whose reflection-symmetric hull D' (the
   box [-a, a] x Im D, a = max |Re D|) meets no other enclosure holds exactly one eigenvalue and is mapped onto itself
   by lambda -> -conj(lambda): that eigenvalue is its own reflection, purely imaginary.  Repeated eigenvalues cannot be
-  isolated: their Jordan structure is not decided from balls, and the spectrum says so.
+  isolated: their Jordan structure is not decided from balls, and the spectrum says so.  When no method encloses the
+  whole spectrum, the simple eigenvalues off the axis are still proven one by one (Krawczyk's test on the eigenpair,
+  `eigenpair_enclosure`): a partial spectrum (`complete` false) that proves a growing mode.
 """
 
 from __future__ import annotations
@@ -75,7 +77,8 @@ class Eigenvalue:
 
 @dataclass(frozen=True)
 class Spectrum:
-    """All 2n eigenvalues of the pencil, certified, with how they were enclosed."""
+    """All 2n eigenvalues of the pencil, certified, with how they were enclosed; when not `complete`, those enclosed
+    (possibly none) and the `reason`."""
 
     eigenvalues: tuple[Eigenvalue, ...]
     method: str
@@ -596,6 +599,88 @@ def isolating_boxes(A: acb_mat, V: np.ndarray, Y: np.ndarray) -> list[acb] | Non
     return boxes
 
 
+OFF_AXIS = 1e-6
+"""An eigenvalue of the midpoints' companion whose real part is at least this (relative to 1 + |lambda|) is tried by
+`eigenpair_enclosure`: nearer the axis a certified box would not exclude it."""
+
+
+def _midpoints(A: acb_mat) -> np.ndarray:
+    N = A.nrows()
+    return np.array(
+        [[complex(float(A[i, j].real.mid()), float(A[i, j].imag.mid())) for j in range(N)] for i in range(N)]
+    )
+
+
+def off_axis_eigenvalues(A: acb_mat) -> list[Eigenvalue]:
+    """Eigenvalues of every matrix in the ball A proven off the imaginary axis, each by `eigenpair_enclosure` from
+    LAPACK's eigenpairs at the midpoints, pairwise disjoint: a partial spectrum where the whole is not isolated (a
+    repeated eigenvalue on the axis beside a growing mode), enough to prove a growing mode (SPEC.md's linearisation
+    rule)."""
+    try:
+        lam, V = np.linalg.eig(_midpoints(A))
+    except np.linalg.LinAlgError:
+        return []
+    boxes: list[acb] = []
+    for j in np.argsort(-np.abs(lam.real)):
+        if abs(lam[j].real) < OFF_AXIS * (1 + abs(lam[j])):
+            break
+        box = eigenpair_enclosure(A, complex(lam[j]), V[:, j])
+        if box is not None and (box.real > 0 or box.real < 0) and not any(box.overlaps(b) for b in boxes):
+            boxes.append(box)
+    return [
+        Eigenvalue(outward(z.real), outward(z.imag), 1, "right" if z.real > 0 else "left", 1) for z in boxes
+    ]
+
+
+def eigenpair_enclosure(A: acb_mat, lam: complex, v: np.ndarray, tries: int = 4) -> acb | None:
+    """A box holding an eigenvalue of every matrix in the ball A near the approximate eigenpair (lam, v), or None.
+
+    Krawczyk's test on F(v, lambda) = ((A - lambda I) v, v_k - 1), k the largest entry of v (Rump, "Computational
+    error bounds for multiple or nearly multiple eigenvalues", Linear Algebra Appl. 324 (2001), its simple case):
+    with Y ~ J(x0)^-1 and J(X) = [[A - Lambda I, -V], [e_k^T, 0]] over the box X = x0 + [-r, r](1 + i), if
+    x0 - Y F(x0) + (I - Y J(X))(X - x0) lies inside X then F has exactly one zero in X, for every matrix in A: an
+    eigenvector with v_k = 1, its eigenvalue in X's last entry. r starts at twice |Y F(x0)| and is inflated."""
+    N = A.nrows()
+    k = int(np.argmax(np.abs(v)))
+    v = v / v[k]
+    J0 = np.zeros((N + 1, N + 1), dtype=complex)
+    J0[:N, :N] = _midpoints(A) - lam * np.eye(N)
+    J0[:N, N], J0[N, k] = -v, 1
+    try:
+        Yf = np.linalg.inv(J0)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(Yf)):
+        return None
+    Y = _exact_complex(Yf)
+    x0 = [acb(float(z.real), float(z.imag)) for z in v] + [acb(lam.real, lam.imag)]
+    x0[k] = acb(1)
+    F0 = acb_mat(
+        N + 1, 1, [sum((A[i, j] * x0[j] for j in range(N)), acb(0)) - x0[N] * x0[i] for i in range(N)] + [0]
+    )
+    step = Y * F0
+    eye = acb_mat(N + 1, N + 1, [int(i == j) for i in range(N + 1) for j in range(N + 1)])
+    r = 2 * max(float(abs(step[i, 0]).upper()) for i in range(N + 1)) + 1e-15 * (1 + abs(lam))
+    for _ in range(tries):
+        X = [z + acb(arb(0, r), arb(0, r)) for z in x0]
+        JX = acb_mat(N + 1, N + 1)
+        for i in range(N):
+            for j in range(N):
+                JX[i, j] = A[i, j] - X[N] if i == j else A[i, j]
+            JX[i, N] = -X[i]
+        JX[N, k] = acb(1)
+        Kx = (eye - Y * JX) * acb_mat(N + 1, 1, [X[i] - x0[i] for i in range(N + 1)])
+        image = [x0[i] - step[i, 0] + Kx[i, 0] for i in range(N + 1)]
+        offsets = [(z.real - c.real, z.imag - c.imag) for z, c in zip(image, x0)]
+        if all(abs(a) < r and abs(b) < r for a, b in offsets):
+            return image[N]
+        reach = max(max(float(abs(a).upper()), float(abs(b).upper())) for a, b in offsets)
+        if not np.isfinite(reach):
+            return None
+        r = 2 * max(r, reach)
+    return None
+
+
 EIG_ALGORITHMS: tuple[Literal["vdhoeven_mourrain", "rump"], ...] = ("vdhoeven_mourrain", "rump")
 """acb_mat.eig's isolating methods, cheaper first: Rump's (about twice the cost) often isolates what van der Hoeven
 and Mourrain's leaves unisolated at the same precision, and does so before any higher precision is tried."""
@@ -640,11 +725,14 @@ def ball_spectrum(M: Any, G: Any, K: Any) -> Spectrum:
         A = companion_ball(M, G, K)
         E = A.eig(multiple=True, nonstop=True)
         if any(not z.is_finite() for z in E):
+            growing = off_axis_eigenvalues(A)
             return Spectrum(
-                (),
-                "ball arithmetic: acb_mat.eig",
+                tuple(growing),
+                "ball arithmetic: acb_mat.eig"
+                + (", and Krawczyk's test on single eigenpairs off the imaginary axis" if growing else ""),
                 False,
-                "eigenvalues not enclosed at this precision (repeated or too close for the input balls)",
+                "eigenvalues not enclosed at this precision (repeated or too close for the input balls)"
+                + (f"; {len(growing)} proven off the imaginary axis one by one" if growing else ""),
                 False,
             )
         return Spectrum(

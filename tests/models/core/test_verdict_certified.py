@@ -227,3 +227,44 @@ def test_resonances_up_to_order_four():
     assert resonances([f(1.0), f(2**0.5)]) == []
     v = rigid_body_verdict(inertia_from_k(F(-1, 20), F(-3, 5)), IDENTITY)  # a DeBra-Delp point
     assert v.verdict == "linearly_stable" and isinstance(v.margin["resonances_to_order_4"], list)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    st.fractions(min_value=F(1, 9), max_value=40, max_denominator=9),
+    st.fractions(min_value=F(1, 9), max_value=40, max_denominator=9),
+    st.lists(st.integers(-3, 3), min_size=16, max_size=16),
+    st.sampled_from([0.0, 1e-12]),
+)
+def test_a_growing_mode_beside_a_jordan_block_is_proven_alone(c1, c2, t, radius):
+    """Session 27: four free bodies left 48 families undetermined, three 8: the pencil had +-i twice (not isolable
+    from balls) beside real eigenvalues +-1.68, and acb_mat.eig gave up on the whole. Here the Jordan block of
+    `test_a_known_jordan_block` beside two unstable modes (K = -c1, -c2: +-sqrt(c)), coupled by a random congruence
+    T^T (.) T (the same eigenvalues, no decoupled blocks), K in balls: the growing modes are proven one by one, each
+    enclosure holds sqrt(c1) or sqrt(c2), and the verdict is unstable (K has 4 negative eigenvalues: the energy test
+    alone decides nothing). A double real eigenvalue (c1 = c2) cannot be proven alone: then undetermined, never
+    wrong."""
+    T = np.array(t, dtype=object).reshape(4, 4)
+    assume(abs(np.linalg.det(T.astype(float))) > 0.5)
+    M, G, K = np.eye(4, dtype=int).astype(object), np.zeros((4, 4), dtype=int).astype(object), None
+    G[0, 1], G[1, 0] = 2, -2
+    K = np.diag([F(-1), F(-1), -c1, -c2]).astype(object)
+    Mt, Gt, Kt = (T.T.dot(X).dot(T) for X in (M, G, K))
+    exact = lambda X: [[arb(int(F(x).numerator)) / int(F(x).denominator) for x in row] for row in X]  # noqa: E731
+    Kb = [[x + arb(0, radius) for x in row] for row in exact(Kt)]
+    v = judge(Kb, Pencil(exact(Mt), exact(Gt), Kb))
+    roots = [arb(int(c.numerator)).sqrt() / arb(int(c.denominator)).sqrt() for c in (c1, c2)]
+    s = v.spectrum
+    assert s is not None
+    for e in s.eigenvalues:
+        if e.location in ("right", "left"):
+            sign = 1 if e.location == "right" else -1
+            box = arb(e.re.lo).union(arb(e.re.hi))
+            assert any(box.overlaps(sign * r) for r in roots), (e, roots)
+            assert e.im.lo <= 0 <= e.im.hi
+    if c1 != c2:
+        assert v.verdict == "unstable"
+        if not s.complete:  # the other eigenvalues not enclosed: the growth rate is only bounded below
+            assert v.margin["growth_rate"] is None and v.margin["at_least"] > 0
+    else:
+        assert v.verdict in ("unstable", "undetermined")
