@@ -237,6 +237,35 @@ def proof_note(result) -> tuple[str, ...]:
     )
 
 
+ORBITAL_TURNS = ((-1, -1, 1), (-1, 1, -1), (1, -1, -1))
+"""The rotations by pi about the orbital Z, Y and X axes, as the signs they put on an axis' X, Y, Z components."""
+
+
+def orbital_orbits(axes: list[list[list[arb]]]) -> tuple[int, ...]:
+    """The orbit of each critical point's axes (balls e_1..e_n) under ORBITAL_TURNS, for a complete list of the
+    critical points of V(e). V is a polynomial in the products e_iY e_jY and e_iZ e_jZ and has no X term, so each turn
+    maps a critical point onto one, which is listed: its box meets the turned box. A point whose turned box meets
+    exactly one listed box is joined to it; otherwise it is left in its own orbit (never a wrong join)."""
+    parent = list(range(len(axes)))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    for k, es in enumerate(axes):
+        for signs in ORBITAL_TURNS:
+            turned = [[s * x for s, x in zip(signs, e)] for e in es]
+            hits = [
+                j
+                for j, other in enumerate(axes)
+                if all(a.overlaps(b) for e, f in zip(turned, other) for a, b in zip(e, f))
+            ]
+            if len(hits) == 1:
+                parent[root(hits[0])] = root(k)
+    return tuple(root(k) for k in range(len(axes)))
+
+
 def solve_directions(model: ChainModel, progress: Callable[[float], None] | None = None) -> ChainEquilibria:
     """Every equilibrium of a chain whose bodies all turn freely about their axes, as families through the critical
     points of V(e) (module docstring)."""
@@ -250,10 +279,12 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
     n = model.n
     own = chain_system(model)  # the chain's own equations: the members are checked on them
     members: list[ChainEquilibrium] = []
+    directions: list[list[list[arb]]] = []
     with ctx.workprec(128):
         for p in result.real:
             balls = critical_balls(p)
             es = [balls[3 * i : 3 * i + 3] for i in range(n)]
+            directions.append(es)
             members.append(equilibrium_of(model, exact_member(own, member_point(es, axes), p, axes)))
     verify(own, members)
     turns = turns_text(axes)
@@ -287,4 +318,5 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
         isolated_complete=result.every_isolated_listed,
         family_members=tuple(members),
         method="basis",
+        member_orbits=orbital_orbits(directions) if result.every_isolated_listed else (),
     )

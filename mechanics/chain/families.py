@@ -177,17 +177,17 @@ def nothing_normal(removed: tuple[str, ...]) -> StabilityVerdict:
 def chain_family_judgements(
     answer: ChainEquilibria, progress: Callable[[float], None] | None = None
 ) -> list[FamilyJudgement]:
-    """One FamilyJudgement per family of `answer`, in its order: each gauge-slice member judged (`progress` told the
-    fraction judged); the families the solver lists by their equations are not judged (no symmetry is known to
-    generate them)."""
+    """One FamilyJudgement per family of `answer`, in its order: each gauge-slice member judged, once per orbit of
+    the turns by pi about the orbital axes where the engine has them (`member_orbits`; `progress` told the fraction
+    judged); the families the solver lists by their equations are not judged (no symmetry is known to generate
+    them)."""
     if answer.judged_families is not None:
         return answer.judged_families()
     members = answer.family_members
     # each member judged: the gauge system's sign symmetries need not be the chain's (its slice x = 0 replaces a
     # torque), so an orbit of it may join families of different verdicts (2 stable instead of 8 in the B = C preset)
-    verdicts = one_per_orbit(
-        [-1] * len(members), lambda k: chain_family_verdict(answer.model, members[k]), progress
-    )
+    orbits = answer.member_orbits or (-1,) * len(members)
+    verdicts = one_per_orbit(orbits, lambda k: chain_family_verdict(answer.model, members[k]), progress)
     out = [FamilyJudgement(tuple(e.matrices), v) for e, v in zip(members, verdicts)]
     return out + [
         FamilyJudgement(None, NotJudged(LISTED_BY_EQUATIONS)) for _ in answer.families[len(members) :]

@@ -636,6 +636,10 @@ class ChainEquilibria:
     judged_families: Callable[[], list] | None = field(default=None, repr=False, compare=False)
     """The FamilyJudgement of each family from the engine that solved it, when it has its own (the rigid body's for
     a chain of one body); None: mechanics.chain.families judges them."""
+    member_orbits: tuple[int, ...] = ()
+    """The orbit of each of `family_members` under the rotations by pi about the orbital axes, when the engine has
+    proven which member each turn maps to (-1: its own); () none known. A turn of the whole satellite maps a family
+    onto a family and keeps its verdict (chain_family_judgements judges one member per orbit)."""
 
 
 def equilibrium_of(model: ChainModel, p: CertifiedPoint) -> ChainEquilibrium:

@@ -32,7 +32,7 @@ def test_the_judging_reports_its_progress(body):
         out = answer(ChainRequest.model_validate(body), Budget(float("inf")))
     assert told == sorted(told) and 0 <= told[0] and told[-1] == pytest.approx(1.0)
     judging = [f for f in told if f > SOLVE_SHARE]
-    if out.families:  # one report per family judged at its member
-        assert len(out.families) == 24 and len(judging) >= 24
+    if out.families:  # one report per orbit of families judged at a member (at most 4 in an orbit)
+        assert len(out.families) == 24 and len(judging) >= 24 / 4
     else:  # one per orbit: 16 equilibria, at least 2 orbits
         assert len(out.equilibria) == 16 and len(judging) >= 2

@@ -24,7 +24,7 @@ from groebner.system import Polynomial, System
 from mechanics.chain.cost import chain_cost
 from mechanics.chain.directions import axes_of, direction_system, solve_directions
 from mechanics.chain.engines import engine_for
-from mechanics.chain.families import chain_family_judgements
+from mechanics.chain.families import chain_family_judgements, chain_family_verdict
 from mechanics.chain.model import (
     ChainBody,
     ChainModel,
@@ -311,3 +311,28 @@ def test_one_body_on_a_tilted_axis_is_the_rigid_body_in_its_own_frame():
     ours = Counter(j.verdict.verdict for j in chain_family_judgements(r))
     theirs = Counter(j.verdict.verdict for j in chain_family_judgements(rigid))
     assert len(rigid.families) == 3 and ours == Counter({v: 2 * k for v, k in theirs.items()})
+
+
+def judged_one_by_one(r) -> list[str]:
+    """Every family judged at its own member, no orbit shared (what chain_family_judgements did before session 27)."""
+    return [chain_family_verdict(r.model, e).verdict for e in r.family_members]
+
+
+@FEW
+@given(free_triples())
+def test_a_turn_of_the_satellite_keeps_a_familys_verdict(model):
+    """The families are judged once per orbit of the turns by pi about the orbital axes (`member_orbits`): at random
+    triples, each family's shared verdict is the one its own member gets, the orbits have at most 4 members, and a
+    proven list has them (four free bodies: 648 verdicts in 1.8 s, 13.5 s one by one)."""
+    r = solve_chain(model)
+    shared = [j.verdict.verdict for j in chain_family_judgements(r)][: len(r.family_members)]
+    assert shared == judged_one_by_one(r)
+    if r.isolated_complete:
+        sizes = Counter(r.member_orbits)
+        assert len(r.member_orbits) == len(r.family_members) and max(sizes.values()) <= 4
+
+
+def test_the_test_designs_orbits_share_verdicts():
+    r = solve_chain(three_free())
+    assert len(set(r.member_orbits)) < len(r.family_members) / 2  # most families share a verdict with others
+    assert [j.verdict.verdict for j in chain_family_judgements(r)][:120] == judged_one_by_one(r)
