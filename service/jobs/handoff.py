@@ -102,6 +102,9 @@ class Flight:
         try:
             await asyncio.wait_for(asyncio.shield(waited), timeout)
         except TimeoutError:
+            # the outcome is read from `future`: this wrapper's copy of an exception (a flight stopped after its
+            # hand-off) is marked read, so that asyncio does not log it as never retrieved
+            waited.add_done_callback(lambda f: f.cancelled() or f.exception())
             return False
         except Exception:  # noqa: BLE001 - it ended, with an exception the caller reads from `future`
             return True
