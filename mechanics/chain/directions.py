@@ -34,6 +34,7 @@ import sympy as sp
 from flint import arb, ctx
 
 from groebner import CertifiedPoint, Component, System
+from groebner.symmetry import is_symmetry
 from mechanics.chain.model import (
     ChainEquilibria,
     ChainEquilibrium,
@@ -241,11 +242,18 @@ ORBITAL_TURNS = ((-1, -1, 1), (-1, 1, -1), (1, -1, -1))
 """The rotations by pi about the orbital Z, Y and X axes, as the signs they put on an axis' X, Y, Z components."""
 
 
+def turns_are_symmetries(reduced: System, n: int) -> bool:
+    """Each of ORBITAL_TURNS (on every axis' components, the multipliers kept) maps direction_system's equations to
+    plus or minus themselves: checked exactly (SPEC's V is a polynomial in the products e_iY e_jY and e_iZ e_jZ with
+    no X term, so it holds, but the orbits rest on it)."""
+    return all(is_symmetry(reduced, tuple(signs) * n + (1,) * n) for signs in ORBITAL_TURNS)
+
+
 def orbital_orbits(axes: list[list[list[arb]]]) -> tuple[int, ...]:
     """The orbit of each critical point's axes (balls e_1..e_n) under ORBITAL_TURNS, for a complete list of the
-    critical points of V(e). V is a polynomial in the products e_iY e_jY and e_iZ e_jZ and has no X term, so each turn
-    maps a critical point onto one, which is listed: its box meets the turned box. A point whose turned box meets
-    exactly one listed box is joined to it; otherwise it is left in its own orbit (never a wrong join)."""
+    critical points of V(e) whose turns are its symmetries (`turns_are_symmetries`): each turn maps a critical point
+    onto one, which is listed, so its box meets the turned box. A point whose turned box meets exactly one listed box
+    is joined to it; otherwise it is left in its own orbit (never a wrong join)."""
     parent = list(range(len(axes)))
 
     def root(k: int) -> int:
@@ -318,5 +326,7 @@ def solve_directions(model: ChainModel, progress: Callable[[float], None] | None
         isolated_complete=result.every_isolated_listed,
         family_members=tuple(members),
         method="basis",
-        member_orbits=orbital_orbits(directions) if result.every_isolated_listed else (),
+        member_orbits=orbital_orbits(directions)
+        if result.every_isolated_listed and turns_are_symmetries(reduced, n)
+        else (),
     )

@@ -22,7 +22,7 @@ from test_general import FEW, assert_critical
 
 from groebner.system import Polynomial, System
 from mechanics.chain.cost import chain_cost
-from mechanics.chain.directions import axes_of, direction_system, solve_directions
+from mechanics.chain.directions import axes_of, direction_system, solve_directions, turns_are_symmetries
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements, chain_family_verdict
 from mechanics.chain.model import (
@@ -333,6 +333,13 @@ def test_a_turn_of_the_satellite_keeps_a_familys_verdict(model):
 
 
 def test_the_test_designs_orbits_share_verdicts():
-    r = solve_chain(three_free())
+    model = three_free()
+    reduced = direction_system(model, axes_of(model))
+    assert turns_are_symmetries(reduced, 3)
+    e1Y, e1Z = (reduced.variables.index(v) for v in ("e1Y", "e1Z"))
+    yz = tuple(int(j in (e1Y, e1Z)) for j in range(reduced.nvars))
+    cross = Polynomial.from_terms({yz: F(1), (0,) * reduced.nvars: F(-1)})  # e1Y e1Z - 1
+    assert not turns_are_symmetries(reduced.add(cross), 3)  # a Y Z term: the turns about Z and Y are none
+    r = solve_chain(model)
     assert len(set(r.member_orbits)) < len(r.family_members) / 2  # most families share a verdict with others
     assert [j.verdict.verdict for j in chain_family_judgements(r)][:120] == judged_one_by_one(r)
