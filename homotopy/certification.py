@@ -10,6 +10,7 @@ Each box is tried at the radii of `RADII` (relative to 1 + |m|) until one holds.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -348,3 +349,43 @@ def refined_precisely(q: ExactQuadratic, x: np.ndarray, steps: int = PRECISE_STE
 def _doubles(X: list[list[flint.acb]]) -> np.ndarray:
     """Ball midpoints as complex doubles."""
     return np.array([[complex(v.mid()) for v in row] for row in X], complex).reshape(len(X), -1)
+
+
+WIDE = 10 * PRECISE_RADII[0]
+"""A box wider than this (relative to 1 + |x|) is one the second try may shrink tenfold or more (`tightened`)."""
+
+
+def tightened(system: System, listed: Sequence[CertifiedPoint]) -> list[CertifiedPoint]:
+    """Every solution of the square quadratic `system`, listed in `listed` (each box proven to hold one, and every
+    solution in some box), with each box wider than WIDE shrunk by the second try: Newton's residual at
+    PRECISE_BITS, the coordinates p proves 0 kept exactly 0 (their proof needs the box symmetric), Krawczyk there at
+    PRECISE_RADII. A box's radius is relative to its largest coordinate: where that is a large multiplier (four
+    free bodies: 4e3), the axes' components of order 1 had boxes of 5e-8, and their members' verdicts stayed
+    undetermined.
+
+    The new box q holds one solution, which lies in some listed box (the list is complete); q is kept only when it
+    meets p's box and no other, so that solution is p's (p's box holds one). Else p is kept as it is."""
+    if not listed:
+        return []
+    mids = np.array([p.midpoint for p in listed], dtype=complex)
+    rads = np.array([p.radius for p in listed], dtype=float)
+    scale = 1 + np.max(np.abs(mids), axis=1)
+    wide = [k for k in range(len(listed)) if float(np.max(rads[k])) > WIDE * scale[k]]
+    out = list(listed)
+    if not wide:
+        return out
+    with precision(PRECISE_BITS):
+        q = at_bits(system, PRECISE_BITS)
+        y = refined_precisely(q, mids[wide])
+        for row, k in zip(y, wide):
+            row[list(listed[k].zeros)] = 0
+        near = np.max(np.abs(y - mids[wide]), axis=1) <= reach(mids[wide])
+        rows = [k for k, ok in zip(wide, near) if ok]
+        for k, box in zip(rows, _certified(q, y[near], PRECISE_RADII, precise_inverse=True)):
+            p = listed[k]
+            if box is None or box.real != p.real:
+                continue
+            gap = np.abs(mids - np.array(box.midpoint)) - (rads + np.array(box.radius)) * (1 + 1e-12)
+            if list(np.flatnonzero(np.all(gap <= 0, axis=1))) == [k]:
+                out[k] = CertifiedPoint(box.midpoint, box.radius, p.real, p.zeros, p.orbit, p.multiplicity)
+    return out

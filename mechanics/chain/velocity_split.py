@@ -35,6 +35,7 @@ from groebner.solutions import Solutions, ordered
 from groebner.solver import solve
 from groebner.symmetry import SignGroup
 from groebner.system import Polynomial
+from homotopy.certification import tightened
 from homotopy.solve import solve_total_degree
 from mechanics.chain.symmetry import sign_symmetries
 
@@ -156,6 +157,10 @@ def solve_across(system: System, n: int) -> Solutions:
         if cert is not None:
             points.append(replace(cert, zeros=zeros))
     complete = r.complete and len(points) == len(r.points)
+    if complete:  # boxes doubles certified only wide (ill-conditioned points; members judged from them stay
+        points = tightened(
+            part, points
+        )  # undetermined): shrunk at 128 bits, homotopy.certification.tightened
     notes = (
         f"every axis across the velocity: {len(points)} of Bezout's {4**n} solutions of {2 * n} quadrics in the axes' "
         "Y and Z components certified, then certified again on the branch's own system",

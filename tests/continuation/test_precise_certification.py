@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from groebner.system import System
-from homotopy.certification import ExactQuadratic, _certified, certify_points
+from homotopy.certification import ExactQuadratic, _certified, certify_points, tightened
 
 
 def ill_conditioned(seed: int, n: int, size: float, condition: float) -> tuple[System, list[F]]:
@@ -152,3 +152,22 @@ def test_no_box_of_1e_13_holds_such_a_solution(monkeypatch):
     monkeypatch.setattr(C, "PRECISE_RADII", (1e-13, 1e-12) + C.RADII)
     monkeypatch.setattr(C, "HIGH_RADII", (1e-13, 1e-12) + C.RADII)
     assert certify_points(ExactQuadratic.of(system), x) == [None]
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1), st.integers(3, 6), st.sampled_from([1e1, 1e3]), st.sampled_from([1e2, 1e6]))
+def test_a_wide_box_is_tightened_around_its_own_solution(seed, n, size, condition):
+    """homotopy.certification.tightened (session 27: four free bodies' boxes were 5e-8 wide in the axes'
+    components, their radius set by multipliers of 4e3, and 66 of 316 families' verdicts stayed undetermined): a box
+    certified at 1e-7 (relative) shrinks to the second try's 1e-15 to 1e-12 and still holds x*, whose exact value
+    we know; a box already narrow is left as it is."""
+    system, star = ill_conditioned(seed, n, size, condition)
+    q = ExactQuadratic.of(system)
+    x = _near(star, np.random.default_rng(seed))
+    wide = next(b for r in (1e-7, 1e-8, 1e-9) if (b := _certified(q, x, (r,))[0]) is not None)
+    [narrow] = certify_points(q, x)
+    assert narrow is not None and _holds(wide, star)
+    [tight] = tightened(system, [wide])  # each listed box holds one solution, no two the same
+    assert _holds(tight, star) and max(tight.radius) <= 1e-12 * (1 + size * 2) < max(wide.radius)
+    [kept] = tightened(system, [narrow])
+    assert kept == narrow or max(narrow.radius) > 1e-14 * (1 + size * 2)

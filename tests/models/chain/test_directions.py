@@ -343,3 +343,32 @@ def test_the_test_designs_orbits_share_verdicts():
     r = solve_chain(model)
     assert len(set(r.member_orbits)) < len(r.family_members) / 2  # most families share a verdict with others
     assert [j.verdict.verdict for j in chain_family_judgements(r)][:120] == judged_one_by_one(r)
+
+
+WIDE_BOXES = {  # a random four-free design (session 27) whose all-across branch had boxes of 5e-8
+    "masses": (F(406, 3), F(409, 2), F(236), F(53, 2)),
+    "tensors": (
+        principal(F(25, 3), F(25, 3), F(25, 3)),
+        ((F(16), F(0), F(0)), (F(0), F(47, 3), F(1, 3)), (F(0), F(1, 3), F(47, 3))),
+        principal(F(29, 3), F(16), F(16)),
+        ((F(47, 3), F(-1), F(-1)), (F(-1), F(47, 3), F(-1)), (F(-1), F(-1), F(47, 3))),
+    ),
+    "prev": (None, (F(0), F(-3, 2), F(3, 2)), (F(5), F(0), F(0)), (F(9), F(9), F(9))),
+    "next": ((F(6, 5), F(3, 10), F(3, 10)), (F(0), F(21, 4), F(-21, 4)), (F(-5), F(0), F(0)), None),
+}
+
+
+@pytest.mark.slow
+def test_four_free_bodies_with_ill_conditioned_points_are_all_judged():
+    """The all-across branch's boxes took their radius from multipliers of about 4e3, so the axes' components had
+    boxes of 5e-8 and 66 of 316 families stayed undetermined (each with growing modes LAPACK sees: Re up to 24);
+    tightened at 128 bits (homotopy.certification.tightened) every family is judged, and every member is still a
+    critical point of SPEC's V."""
+    d = WIDE_BOXES
+    model = ChainModel(tuple(ChainBody(*b) for b in zip(d["masses"], d["tensors"], d["prev"], d["next"])))
+    assert engine_for(model) == "directions"
+    r = solve_directions(model)
+    assert r.complex_count == r.degree == 1296 and r.isolated_complete and len(r.family_members) == 316
+    verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
+    assert verdicts["undetermined"] == 0 and verdicts["stable"] >= 1, verdicts
+    assert_families_critical(model, r)
