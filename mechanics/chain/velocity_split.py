@@ -209,6 +209,8 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
         else:
             part = branch_system(system, n, across)
             r = solve(part, symmetries=list(sign_symmetries(part).generators))
+            if r.every_isolated_listed:  # wide boxes shrunk (homotopy.certification.tightened)
+                r = replace(r, points=tuple(tightened(part, r.points)))
         earlier = len(points)  # the branches with fewer bodies across come first (False < True)
         for p in r.points:
             on_smaller = [_zero(p, _nu(i, n)) for i in range(n) if across[i]]

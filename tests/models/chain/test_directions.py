@@ -358,17 +358,48 @@ WIDE_BOXES = {  # a random four-free design (session 27) whose all-across branch
 }
 
 
+EXACT_WIDE_BOXES = {  # another (session 27): boxes of 1e-8 on exact branches, 8 of 232 families undetermined
+    "masses": (F(212), F(396), F(497, 3), F(355)),
+    "tensors": (
+        (
+            (F(155, 9), F(-25, 9), F(-25, 9)),
+            (F(-25, 9), F(155, 9), F(-25, 9)),
+            (F(-25, 9), F(-25, 9), F(155, 9)),
+        ),
+        (
+            (F(755, 42), F(-29, 14), F(-29, 21)),
+            (F(-29, 14), F(523, 42), F(-29, 7)),
+            (F(-29, 21), F(-29, 7), F(334, 21)),
+        ),
+        (
+            (F(356, 21), F(-20, 7), F(-10, 7)),
+            (F(-20, 7), F(102, 7), F(20, 21)),
+            (F(-10, 7), F(20, 21), F(92, 7)),
+        ),
+        principal(F(4, 3), F(4, 3), F(4, 3)),
+    ),
+    "prev": (
+        None,
+        (F(-9, 4), F(-27, 4), F(-9, 2)),
+        (F(15, 4), F(-5, 2), F(-5, 4)),
+        (F(19, 10), F(-8, 5), F(13, 10)),
+    ),
+    "next": ((F(-3, 4), F(-3, 4), F(-3, 4)), (F(9, 4), F(27, 4), F(9, 2)), (F(-9, 2), F(3), F(3, 2)), None),
+}
+
+
 @pytest.mark.slow
-def test_four_free_bodies_with_ill_conditioned_points_are_all_judged():
+@pytest.mark.parametrize("d, families", [(WIDE_BOXES, 316), (EXACT_WIDE_BOXES, 232)], ids=["across", "exact"])
+def test_four_free_bodies_with_ill_conditioned_points_are_all_judged(d, families):
     """The all-across branch's boxes took their radius from multipliers of about 4e3, so the axes' components had
-    boxes of 5e-8 and 66 of 316 families stayed undetermined (each with growing modes LAPACK sees: Re up to 24);
-    tightened at 128 bits (homotopy.certification.tightened) every family is judged, and every member is still a
-    critical point of SPEC's V."""
-    d = WIDE_BOXES
+    boxes of 5e-8 and 66 of 316 families stayed undetermined (each with growing modes LAPACK sees: Re up to 24); at
+    the second design exact branches' boxes of 1e-8 left 8 of 232. Tightened at 128 bits
+    (homotopy.certification.tightened), every family is judged, and every member is still a critical point of
+    SPEC's V."""
     model = ChainModel(tuple(ChainBody(*b) for b in zip(d["masses"], d["tensors"], d["prev"], d["next"])))
     assert engine_for(model) == "directions"
     r = solve_directions(model)
-    assert r.complex_count == r.degree == 1296 and r.isolated_complete and len(r.family_members) == 316
+    assert r.complex_count == r.degree == 1296 and r.isolated_complete and len(r.family_members) == families
     verdicts = Counter(j.verdict.verdict for j in chain_family_judgements(r))
     assert verdicts["undetermined"] == 0 and verdicts["stable"] >= 1, verdicts
     assert_families_critical(model, r)
