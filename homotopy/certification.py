@@ -351,13 +351,15 @@ def _doubles(X: list[list[flint.acb]]) -> np.ndarray:
     return np.array([[complex(v.mid()) for v in row] for row in X], complex).reshape(len(X), -1)
 
 
-WIDE = 10 * PRECISE_RADII[0]
-"""A box wider than this (relative to 1 + |x|) is one the second try may shrink tenfold or more (`tightened`)."""
+WIDE = 100 * PRECISE_RADII[0]
+"""A box wider than this (relative to 1 + |x|) is one the second try may shrink a hundredfold or more (`tightened`).
+At 10 times PRECISE_RADII[0] it refined more boxes for nothing: four free bodies' solve took 4.8-5.5 s against
+3.2-3.9 s at this and 2.8-3.7 s untightened; at three random designs every family was judged at both."""
 
 
 def tightened(system: System, listed: Sequence[CertifiedPoint]) -> list[CertifiedPoint]:
     """Every solution of the square quadratic `system`, listed in `listed` (each box proven to hold one, and every
-    solution in some box), with each box wider than WIDE shrunk by the second try: Newton's residual at
+    solution in some box), with each box wider than WIDE (1e-13) shrunk by the second try: Newton's residual at
     PRECISE_BITS, the coordinates p proves 0 kept exactly 0 (their proof needs the box symmetric), Krawczyk there at
     PRECISE_RADII. A box's radius is relative to its largest coordinate: where that is a large multiplier (four
     free bodies: 4e3), the axes' components of order 1 had boxes of 5e-8, and their members' verdicts stayed
