@@ -157,10 +157,6 @@ def solve_across(system: System, n: int) -> Solutions:
         if cert is not None:
             points.append(replace(cert, zeros=zeros))
     complete = r.complete and len(points) == len(r.points)
-    if complete:  # boxes doubles certified only wide (ill-conditioned points; members judged from them stay
-        points = tightened(
-            part, points
-        )  # undetermined): shrunk at 128 bits, homotopy.certification.tightened
     notes = (
         f"every axis across the velocity: {len(points)} of Bezout's {4**n} solutions of {2 * n} quadrics in the axes' "
         "Y and Z components certified, then certified again on the branch's own system",
@@ -203,14 +199,17 @@ def solve_by_velocity(system: System, n: int, progress: Callable[[float], None] 
     said: tuple[str, ...] = ()  # the homotopy branch's account of its count, and why a branch is not complete
     branches = list(product((False, True), repeat=n))
     for b, across in enumerate(branches):
+        part = branch_system(system, n, across)
         if n >= HOMOTOPY_FROM and all(across):
             r = solve_across(system, n)
             said += r.notes
         else:
-            part = branch_system(system, n, across)
             r = solve(part, symmetries=list(sign_symmetries(part).generators))
-            if r.every_isolated_listed:  # wide boxes shrunk (homotopy.certification.tightened)
-                r = replace(r, points=tuple(tightened(part, r.points)))
+        if (
+            r.every_isolated_listed
+        ):  # boxes doubles certified only wide (ill-conditioned points: their members'
+            # verdicts stayed undetermined) shrunk at 128 bits on the branch's own system
+            r = replace(r, points=tuple(tightened(part, r.points)))
         earlier = len(points)  # the branches with fewer bodies across come first (False < True)
         for p in r.points:
             on_smaller = [_zero(p, _nu(i, n)) for i in range(n) if across[i]]

@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 
+from homotopy.paths import stage
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_judgements, family_scope
 from mechanics.chain.model import ChainEquilibria, ChainModel
@@ -95,13 +96,6 @@ answer's time: four free bodies 4.5 s of solve and 12 s of verdicts, a spatial c
 two-body chain 0.2 s and 0.1 s). Before session 27 the judging reported nothing: a job stood at 99 % for 12 s."""
 
 
-def _part(progress: Progress | None, start: float, end: float) -> Progress | None:
-    """`progress` told start + (end - start) f for each fraction f of a part of the work."""
-    if progress is None:
-        return None
-    return lambda f: progress(start + (end - start) * f)
-
-
 def response_of(
     req: ChainRequest, result: ChainEquilibria, seconds: float, progress: Progress | None = None
 ) -> ChainResponse:
@@ -111,7 +105,7 @@ def response_of(
     eqs = result.equilibria
     orbits = len({e.orbit for e in eqs if e.orbit >= 0}) + sum(1 for e in eqs if e.orbit < 0)
     share = orbits / max(1, orbits + len(result.family_members))
-    judged, beside = verdicts_with_in_plane(result, _part(progress, 0.0, share))
+    judged, beside = verdicts_with_in_plane(result, stage(progress, 0.0, share))
     verdicts = P.stabilities(judged, verdict_scope(model))
     in_plane = P.stabilities(beside, verdict_scope(model, spatial=False)) if beside is not None else None
     shapes = shapes_of(req)
@@ -136,7 +130,7 @@ def response_of(
     listed = P.chosen(items, req.select, req.feasible_only)
     sym = result.symmetries
     fields = P.solution_fields(result, family_scope(model), len(items), len(listed), req.select)
-    family_judgements = chain_family_judgements(result, _part(progress, share, 1.0))
+    family_judgements = chain_family_judgements(result, stage(progress, share, 1.0))
     fields["families"] = [
         family_of(f, model, j) for f, j in zip(result.families, family_judgements, strict=True)
     ]
@@ -168,5 +162,5 @@ def answer(req: ChainRequest, budget: Budget) -> ChainResponse:
     budget.require(estimate.seconds, estimate.what)
     progress = current_progress()
     start = time.perf_counter()
-    result = solve_chain(model, progress=_part(progress, 0.0, SOLVE_SHARE))
-    return response_of(req, result, time.perf_counter() - start, _part(progress, SOLVE_SHARE, 1.0))
+    result = solve_chain(model, progress=stage(progress, 0.0, SOLVE_SHARE))
+    return response_of(req, result, time.perf_counter() - start, stage(progress, SOLVE_SHARE, 1.0))
