@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mechanics.chain.model import ChainModel, free_axes, turns_freely, turns_off_its_axes
+from mechanics.chain.model import ChainModel, free_axes, tilted_axes, turns_freely, turns_off_its_axes
 
 PLANAR_AXES_SECONDS = {1: 0.1, 2: 0.5, 3: 1.5, 4: 5.0}
 """The whole-ideal route on seed 000's geometry (hinges on the x axes, principal axes), and the verdicts in space;
@@ -69,10 +69,11 @@ group: on a bus, 0.2 s for the whole answer against 0.1 + 0.1 s; between two bod
 shorter chain's estimate 5 s, its solve 1-2 s), solve 2.0-2.2 s, verdicts 3.4-4.4 s (13 824 real, 864 orbits), the
 whole answer over HTTP 9 s (a request past the budget goes on as a job: the hand-off)."""
 HOMOTOPY_FREE_PAIR_SECONDS = {3: 30.0}
-"""Three bodies, the first and the last symmetric about a frame axis and hinged on it (a bus between two booms):
-4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0 s, the verdicts of 3 040 members 7 s: 9 s at a
-bus between two booms on their x axes, idle (tests/models/chain/test_free_three.py). 30 s leaves room for a loaded
-machine: a job."""
+"""Three bodies, the first and the last symmetric about an axis (a frame axis or a tilted one) and hinged on it (a
+bus between two booms): 4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0 s, the verdicts of 3 040
+members 7 s: 9 s at a bus between two booms on their x axes, idle (tests/models/chain/test_free_three.py); the same
+satellite with one or both booms described in turned frames (products of inertia), 3.4-5.1 s for the solve. 30 s
+leaves room for a loaded machine: a job."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")
@@ -133,10 +134,11 @@ def chain_cost(model: ChainModel) -> ChainCost:
             f"a planar chain of {n} bodies in general position ({2 * n} unknowns, {4**n} paths)"
             + (", judged in space" if judged_in_space(model) else ""),
         )
-    if engine == "homotopy" and sum(k is not None for k in free_axes(model)) > 1:
+    turning = sum(k is not None or u is not None for k, u in zip(free_axes(model), tilted_axes(model)))
+    if engine == "homotopy" and turning > 1:
         return ChainCost(
             HOMOTOPY_FREE_PAIR_SECONDS.get(n, OUT_OF_REACH_SECONDS),
-            f"a chain of {n} bodies in space with two bodies that turn freely about frame axes ({6 * n - 2} unknowns "
+            f"a chain of {n} bodies in space with two bodies that turn freely about their axes ({6 * n - 2} unknowns "
             "on the gauge slice, by continuation from its family's generic member)",
         )
     if engine == "homotopy" and turns_freely(model):

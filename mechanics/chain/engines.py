@@ -12,6 +12,7 @@
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
 | two spatial bodies, one symmetric about a tilted axis with its hinge points on it (a sphere hinged off its axes) | 'homotopy': parameters, on the gauge slice, turned onto x |
+| three spatial bodies, those symmetric about a frame or a tilted axis with their hinge points on it in a pattern with a kept start (`free_in_reach`: a bus between two booms, either or both described with products of inertia) | 'homotopy': parameters, on the gauge slice, each tilted body turned onto a frame axis |
 | spatial chains of other sizes | 'none': no engine answers in reach |
 | a spatial body that turns freely about several axes otherwise, or about a line that is no axis of symmetry of its own | 'none' |
 """
@@ -70,26 +71,24 @@ def on_principal_axes(model: ChainModel) -> bool:
 
 
 def free_in_reach(model: ChainModel) -> bool:
-    """A spatial chain with one body symmetric about a frame axis, or about its tilted axis, its hinge points on it,
+    """A spatial chain with bodies symmetric about frame axes, or about their tilted axes, their hinge points on them,
     where the homotopy engine keeps the generic start of that family on its gauge slice (mechanics.chain.starts:
     two bodies, one free; three, the first or the last free, one start read from either end
-    (mechanics.chain.family.Reversal), or the middle one free, or the first and the last both free about x (a bus
-    with two booms hinged on their axes); a tilted body, alone, is turned onto x in the paths,
-    mechanics.chain.family.Turn)."""
+    (mechanics.chain.family.Reversal), or the middle one free, or the first and the last both free about frame axes
+    (a bus with two booms hinged on their axes)); a tilted body is turned onto a frame axis in the paths
+    (mechanics.chain.family.Turn, mechanics.chain.general.the_turn), so a pattern with tilted bodies is in reach when
+    some choice of their axes is kept."""
+    from mechanics.chain.general import the_turn
+
     if model.planar:
         return False
     axes, tilted = free_axes(model), tilted_axes(model)
     free = [j for j, k in enumerate(axes) if k is not None]
-    turned = [j for j, u in enumerate(tilted) if u is not None]
-    if not free and not turned or turned and len(free) + len(turned) != 1:
-        return (
-            False  # a tilted body only alone; bodies free about frame axes where a start keeps their pattern
-        )
-    if turned:
-        pattern = tuple(0 if j == turned[0] else None for j in range(model.n))
-        return has_start(model.n, pattern) or has_start(model.n, pattern[::-1])
-    kept = has_start(model.n, axes) or has_start(model.n, axes[::-1])  # either end: family.Reversal
-    return all(symmetry_axis(model.bodies[j]) == axes[j] for j in free) and kept
+    if not all(symmetry_axis(model.bodies[j]) == axes[j] for j in free):
+        return False  # free by the chain's moments, not by its own symmetry: no family of starts describes it
+    if any(u is not None for u in tilted):
+        return the_turn(model) is not None
+    return bool(free) and (has_start(model.n, axes) or has_start(model.n, axes[::-1]))  # either end: Reversal
 
 
 def engine_for(model: ChainModel) -> Engine:

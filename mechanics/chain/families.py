@@ -101,10 +101,13 @@ def tilted_basis(model: ChainModel) -> tuple[tuple[Fraction, ...], ...] | None:
 
 
 def _near_inverse_length(v) -> Fraction:
-    """A rational near 1 / |v|: B's columns are then of length about 1, and B about orthogonal, so the congruence
-    keeps the balls' widths in scale with the entries (with the integer vectors themselves, |w2| about |u|^2, the
-    Hessian's enclosures of a boom's family spread over 1e5 around eigenvalues of that size)."""
-    return Fraction(1 / math.sqrt(sum(float(c) ** 2 for c in v))).limit_denominator(2**20)
+    """A power of two within a factor sqrt(2) of 1 / |v|: B's columns are then of length about 1, and B about
+    orthogonal, so the congruence keeps the balls' widths in scale with the entries (with the integer vectors
+    themselves, |w2| about |u|^2, the Hessian's enclosures of a boom's family spread over 1e5 around eigenvalues of
+    that size). Never 0: a rational of bounded denominator near 1 / |w2| was 0 for |w2| above about 2e6 (a boom
+    in a frame turned by a rotation with denominators in the tens), so B was singular and every family of such a
+    chain undetermined."""
+    return Fraction(2) ** -round(math.log2(math.sqrt(sum(float(c) ** 2 for c in v))))
 
 
 def turned_pencil(model: ChainModel, pencil: Pencil, names: list[str]) -> tuple[Pencil, list[str]]:

@@ -426,60 +426,77 @@ def gauge_segment(lay: Layout, p0: np.ndarray, p1: np.ndarray) -> Homotopy:
     return Homotopy(tuple(parts))
 
 
+def turn_rotation(u: tuple[Fraction, Fraction, Fraction], k: int) -> np.ndarray:
+    """O turning a body's axis u onto e_k: rows u / |u| (row k), w1 / |w1| (row s = SLICE_COLUMN[k]) and w2 / |w2|
+    (the third, its sign making det O = 1), with w1, w2 the body's slice normals (mechanics.chain.model.slice_normals):
+    the family's slice y''_s = 0 is the chain's y . w1 = 0, and its two torques kept are tau . w1 and tau . w2 up to
+    scale."""
+    w1, w2 = slice_normals(u)
+    s = SLICE_COLUMN[k]
+    t = 3 - k - s
+    O = np.zeros((3, 3))
+    for row, v in ((k, u), (s, w1), (t, w2)):
+        f = np.array([float(c) for c in v])
+        O[row] = f / np.linalg.norm(f)
+    if np.linalg.det(O) < 0:
+        O[t] = -O[t]
+    return O
+
+
 @dataclass(frozen=True)
 class Turn:
-    """A body of the chain symmetric about its tilted axis u with its hinge points on it (mechanics.chain.model.
-    tilted_axis), turned onto the frame axis e_k of the family Layout(n, free) by the rotation O: y'' = O y and
-    z'' = O z for that body's rows, so that Q'' = T Q T^T (T = O on its block) is a member of that family.
+    """The bodies of the chain symmetric about their tilted axes u with their hinge points on them
+    (mechanics.chain.model.tilted_axis), each turned onto a frame axis e_k of the family Layout(n, free) by the
+    rotation O of `turn_rotation`: y'' = O y and z'' = O z for that body's rows, so that Q'' = T Q T^T (T = O on its
+    block) is a member of that family; the bodies free about frame axes (`frame`) keep their frames.
 
-    O's rows are u / |u| (row k), w1 / |w1| (row s = SLICE_COLUMN[k]) and w2 / |w2| (the third, its sign making
-    det O = 1), with w1, w2 the body's slice normals (mechanics.chain.model.slice_normals): the family's slice
-    y''_s = 0 is the chain's y . w1 = 0, and its two torques kept are tau . w1 and tau . w2 up to scale. O is
-    irrational (|u| need not be rational), so it lives only in the paths, in doubles: the chain's own gauge system
-    over Q (chain_system with gauge=True) is the one every end is certified on."""
+    O is irrational (|u| need not be rational), so it lives only in the paths, in doubles: the chain's own gauge
+    system over Q (chain_system with gauge=True) is the one every end is certified on."""
 
     n: int
-    body: int
-    u: tuple[Fraction, Fraction, Fraction]
-    k: int = 0
+    tilted: tuple[tuple[int, tuple[Fraction, Fraction, Fraction], int], ...]
+    """(body, its axis u, the frame axis k it is turned onto), one per tilted body."""
+    frame: tuple[int | None, ...] = ()
+    """Per body, the frame axis it is free about (mechanics.chain.model.free_axes); (): none is."""
 
     @property
     def free(self) -> tuple[int | None, ...]:
-        return tuple(self.k if j == self.body else None for j in range(self.n))
+        out = list(self.frame or (None,) * self.n)
+        for j, _, k in self.tilted:
+            out[j] = k
+        return tuple(out)
 
     @property
     def layout(self) -> Layout:
         return Layout(self.n, self.free)
 
+    def reversed(self) -> Turn:
+        """The same turns of the chain read from its other end (mechanics.chain.family.reversed_chain)."""
+        last = self.n - 1
+        return Turn(self.n, tuple((last - j, u, k) for j, u, k in self.tilted), tuple(reversed(self.frame)))
+
     @cached_property
-    def rotation(self) -> np.ndarray:
-        """O (the class docstring)."""
-        w1, w2 = slice_normals(self.u)
-        s = SLICE_COLUMN[self.k]
-        t = 3 - self.k - s
-        O = np.zeros((3, 3))
-        for row, v in ((self.k, self.u), (s, w1), (t, w2)):
-            f = np.array([float(c) for c in v])
-            O[row] = f / np.linalg.norm(f)
-        if np.linalg.det(O) < 0:
-            O[t] = -O[t]
-        return O
+    def rotations(self) -> dict[int, np.ndarray]:
+        """O (`turn_rotation`) of each tilted body."""
+        return {j: turn_rotation(u, k) for j, u, k in self.tilted}
 
     @cached_property
     def T(self) -> np.ndarray:  # noqa: N802 - the change of unknowns' name in the docstring
-        """The change of unknowns x'' = T x: O on the body's rows 2 and 3, the identity elsewhere (6N x 6N)."""
+        """The change of unknowns x'' = T x: O on each tilted body's rows 2 and 3, the identity elsewhere (6N x 6N)."""
         T = np.eye(6 * self.n)
-        for r in (6 * self.body, 6 * self.body + 3):
-            T[r : r + 3, r : r + 3] = self.rotation
+        for j, O in self.rotations.items():
+            for r in (6 * j, 6 * j + 3):
+                T[r : r + 3, r : r + 3] = O
         return T
 
     def parameters(self, model: ChainModel) -> np.ndarray:
-        """The turned chain's point p1'' of the family: Q'' = T Q T^T, the body's hinge points O V."""
+        """The turned chain's point p1'' of the family: Q'' = T Q T^T, each tilted body's hinge points O V."""
         Tq = np.eye(3 * self.n)
-        Tq[3 * self.body : 3 * self.body + 3, 3 * self.body : 3 * self.body + 3] = self.rotation
-        Q = np.array([[float(v) for v in row] for row in q_matrix(model)])
         Vs = hinge_columns(model)
-        Vs[self.body] = self.rotation @ Vs[self.body]
+        for j, O in self.rotations.items():
+            Tq[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] = O
+            Vs[j] = O @ Vs[j]
+        Q = np.array([[float(v) for v in row] for row in q_matrix(model)])
         return _parameters(self.layout, Tq @ Q @ Tq.T, Vs, exact=False)
 
     def homotopy(self, h: Homotopy) -> Homotopy:

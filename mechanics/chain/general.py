@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from itertools import product
 
 import numpy as np
 
@@ -126,7 +127,7 @@ def reach_of(model: ChainModel, free: tuple[int | None, ...] = (), turn: Turn | 
     # a body kept free only at the other end (a tilted one, or one free about a frame axis): the chain read backwards
     if turn is not None and not has_start(model.n, turn.free):
         other, back = reversed_chain(model), body_reversed(model.n)
-        far = Turn(model.n, model.n - 1 - turn.body, turn.u, turn.k)
+        far = turn.reversed()
         start = start_of(model.n, far.free)
         return Reach(
             start,
@@ -269,20 +270,31 @@ def solve_free(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
     return free_answer(model, sliced, sign_symmetries(sliced), lifted, in_slice(model))
 
 
-def the_turn(model: ChainModel) -> Turn:
-    """The Turn of the chain's one body free about its tilted axis (mechanics.chain.model.tilted_axes)."""
-    [(body, u)] = [(j, u) for j, u in enumerate(tilted_axes(model)) if u is not None]
-    return Turn(model.n, body, u)
+def the_turn(model: ChainModel) -> Turn | None:
+    """The Turn of the chain's bodies free about their tilted axes (mechanics.chain.model.tilted_axes), each onto the
+    frame axis (x first) that makes the chain's pattern of free bodies one with a kept start, read from either end
+    (mechanics.chain.starts); the bodies free about frame axes keep theirs. None when no such pattern is kept."""
+    tilted = [(j, u) for j, u in enumerate(tilted_axes(model)) if u is not None]
+    frame = free_axes(model)
+    for ks in product(range(3), repeat=len(tilted)):
+        turn = Turn(model.n, tuple((j, u, k) for (j, u), k in zip(tilted, ks)), frame)
+        if has_start(model.n, turn.free) or has_start(model.n, turn.free[::-1]):
+            return turn
+    return None
 
 
 def solve_tilted(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
-    """A spatial chain with one body symmetric about its tilted axis u, its hinge points on it (a sphere hinged off
-    its axes, a boom with products of inertia hinged on its axis): every real solution of its gauge slice
-    (chain_system with gauge=True: y . w1 = 0), each a member of a circle of equilibria, by the parameter homotopy
-    from the kept start of the family where that body is free about x, the body turned onto x in the paths
-    (mechanics.chain.family.Turn) and every end certified on the chain's own gauge system over Q."""
+    """A spatial chain with bodies symmetric about their tilted axes u, their hinge points on them (a sphere hinged
+    off its axes, a boom with products of inertia hinged on its axis), and perhaps bodies free about frame axes: every
+    real solution of its gauge slice (chain_system with gauge=True: y . w1 = 0 for each tilted body), each a member of
+    a family of equilibria, by the parameter homotopy from the kept start of the family where each tilted body is
+    free about a frame axis (`the_turn`), the bodies turned onto those axes in the paths (mechanics.chain.family.Turn)
+    and every end certified on the chain's own gauge system over Q."""
     sliced = chain_system(model, gauge=True)
-    result = solve_spatial(model, sliced, progress, turn=the_turn(model))
+    turn = the_turn(model)
+    if turn is None:
+        raise ValueError("no kept start serves this chain's pattern of free bodies (mechanics.chain.engines)")
+    result = solve_spatial(model, sliced, progress, turn=turn)
     return free_answer(model, sliced, sign_symmetries(sliced), result, in_slice(model))
 
 
