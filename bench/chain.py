@@ -11,6 +11,7 @@
     python bench/chain.py --case spatial-free --bodies 3 --seeds 1-3 --engine ours   # a boom on a chain of three
     python bench/chain.py --case spatial-centred --bodies 2 --seeds 1,2 --engine both  # a body hinged at its centre
     python bench/chain.py --case spatial-all-free --bodies 3 --seeds 1-3 --engine both  # every body free, vs msolve
+    python bench/chain.py --case spatial-two-free --bodies 3 --seeds 1-4 --engine ours   # two of three free, any axes
 
 Cases: `planar` (hinge points and products of inertia in general position, y axes on the orbit normal),
 `planar-axes` (seed 000's geometry: principal axes, hinges on the x axes), `spatial` (general position),
@@ -22,7 +23,9 @@ between the others or last (kept starts for each); `spatial-centred` (general po
 hinge point of which is at its centre of mass: mechanics.chain.centred splits it off), `spatial-all-free` (every body
 a cube hinged off its centre or symmetric about a random rational axis with its hinge points on it: each turns
 freely, mechanics.chain.directions; msolve gets the critical points' system of the axes' directions, 4n unknowns,
-the smallest exact formulation we know, and the real roots are matched by the axes' directions). Descriptions are drawn from a seeded generator, printed with the figures.
+the smallest exact formulation we know, and the real roots are matched by the axes' directions), `spatial-two-free`
+(three bodies, two of them, neighbours or the ends, each symmetric about a random frame axis or a tilted one with its
+hinge points on it: a boom and its tip mass on a bus, a bus between two booms; the gauge slice). Descriptions are drawn from a seeded generator, printed with the figures.
 
 Engines: `ours` is the product (solve_chain: the engine the structure calls for, mechanics.chain.engines: the exact
 two-body engine, the whole ideal over Q, or certified homotopy continuation; Krawczyk certificates); `both` runs
@@ -140,8 +143,17 @@ def random_chain(case: str, n: int, seed: int) -> ChainModel:
     on_axes = case.endswith("-axes")
     free = (r.randrange(n), r.randrange(3)) if case in ("spatial-free", "spatial-tilted") else None
     centred = r.randrange(n) if case == "spatial-centred" else None
+    two = r.sample(range(n), 2) if case == "spatial-two-free" else []
     bodies = []
     for i in range(n):
+        if i in two:  # free about a random frame axis, or about a tilted one
+            if r.random() < 0.5:
+                bodies.append(_tilted(r, i > 0, i < n - 1))
+                continue
+            k = r.randrange(3)
+            prev, nxt = (_on(r, k) if i else None), (_on(r, k) if i < n - 1 else None)
+            bodies.append(ChainBody(F(r.randint(1, 20)), _symmetric(r, k), prev, nxt))
+            continue
         if case == "spatial-tilted" and free is not None and i == free[0]:
             bodies.append(_tilted(r, i > 0, i < n - 1))
             continue
@@ -181,7 +193,7 @@ def run(
     if case == "spatial-all-free":
         system = direction_system(model, axes_of(model))
     else:
-        system = chain_system(model, gauge=case in ("spatial-free", "spatial-tilted"))
+        system = chain_system(model, gauge=case in ("spatial-free", "spatial-tilted", "spatial-two-free"))
     out = {
         "case": case,
         "bodies": n,
@@ -307,6 +319,7 @@ def main() -> None:
             "spatial-tilted",
             "spatial-centred",
             "spatial-all-free",
+            "spatial-two-free",
         ],
     )
     ap.add_argument("--bodies", type=int, default=4)

@@ -69,8 +69,8 @@ group: on a bus, 0.2 s for the whole answer against 0.1 + 0.1 s; between two bod
 shorter chain's estimate 5 s, its solve 1-2 s), solve 2.0-2.2 s, verdicts 3.4-4.4 s (13 824 real, 864 orbits), the
 whole answer over HTTP 9 s (a request past the budget goes on as a job: the hand-off)."""
 HOMOTOPY_FREE_PAIR_SECONDS = {3: 30.0}
-"""Three bodies, the first and the last symmetric about an axis (a frame axis or a tilted one) and hinged on it (a
-bus between two booms): 4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0 s, the verdicts of 3 040
+"""Three bodies, two of them symmetric about an axis (a frame axis or a tilted one) and hinged on it (a bus between
+two booms, or a boom and its tip mass): 4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0 s, the verdicts of 3 040
 members 7 s: 9 s at a bus between two booms on their x axes, idle (tests/models/chain/test_free_three.py); the same
 satellite with one or both booms described in turned frames (products of inertia), 3.4-5.1 s for the solve. 30 s
 leaves room for a loaded machine: a job."""
@@ -174,8 +174,8 @@ def chain_cost(model: ChainModel) -> ChainCost:
         OUT_OF_REACH_SECONDS,
         f"a chain of {n} bodies with a body that turns freely ({unknowns} unknowns): its equilibria are families, "
         "solved on a gauge slice; the whole ideal over Q is out of reach here, and continuation keeps the slice's "
-        "generic start only for two spatial bodies of which one turns freely, and for three of which one turns "
-        "freely or the first and the last turn about frame axes",
+        "generic start only for two spatial bodies of which one turns freely, and for three of which one or two "
+        "turn freely",
     )
 
 

@@ -12,7 +12,7 @@
 | spatial chains otherwise, of the sizes with a generic start (mechanics.chain.starts) | 'homotopy': parameters |
 | two spatial bodies, one symmetric about a frame axis with its hinge points on it, not in seed 001's geometry | 'homotopy': parameters, on the gauge slice |
 | two spatial bodies, one symmetric about a tilted axis with its hinge points on it (a sphere hinged off its axes) | 'homotopy': parameters, on the gauge slice, turned onto x |
-| three spatial bodies, those symmetric about a frame or a tilted axis with their hinge points on it in a pattern with a kept start (`free_in_reach`: a bus between two booms, either or both described with products of inertia) | 'homotopy': parameters, on the gauge slice, each tilted body turned onto a frame axis |
+| three spatial bodies, those symmetric about a frame or a tilted axis with their hinge points on it in a pattern with a kept start (`free_in_reach`: a bus between two booms, or a boom and its tip mass, either or both described with products of inertia) | 'homotopy': parameters, on the gauge slice, each tilted body turned onto a frame axis |
 | spatial chains of other sizes | 'none': no engine answers in reach |
 | a spatial body that turns freely about several axes otherwise, or about a line that is no axis of symmetry of its own | 'none' |
 """
@@ -75,7 +75,7 @@ def free_in_reach(model: ChainModel) -> bool:
     where the homotopy engine keeps the generic start of that family on its gauge slice (mechanics.chain.starts:
     two bodies, one free; three, the first or the last free, one start read from either end
     (mechanics.chain.family.Reversal), or the middle one free, or the first and the last both free about frame axes
-    (a bus with two booms hinged on their axes)); a tilted body is turned onto a frame axis in the paths
+    (a bus with two booms hinged on their axes), or two neighbours (a boom and its tip mass)); a tilted body is turned onto a frame axis in the paths
     (mechanics.chain.family.Turn, mechanics.chain.general.the_turn), so a pattern with tilted bodies is in reach when
     some choice of their axes is kept."""
     from mechanics.chain.general import the_turn
