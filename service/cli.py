@@ -61,12 +61,14 @@ def call(path: str, source: str, out: TextIO | None = None, *, quiet: bool = Fal
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         _print_json({"detail": f"cannot read request body: {exc}"}, out)
         return 1
-    from service.errors import TooClose, refusal_body
+    from groebner.certify import TooClose
     from service.jobs.limits import OverLimit
 
     try:
         text = _pipeline_answer(path, body, quiet=quiet)
     except (OverLimit, TooClose) as exc:
+        from service.errors import refusal_body  # the web stack (FastAPI, 0.5 s to import) only for a refusal
+
         # the pipeline's refusal, worded as the service words it (its 413 or 422)
         _print_json(refusal_body(exc), out)
         return 1

@@ -28,9 +28,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy as sp
 from flint import arb, ctx
 
 from groebner import CertifiedPoint, Component, System
@@ -53,6 +53,9 @@ from mechanics.chain.model import (
 )
 from mechanics.chain.symmetry import sign_symmetries
 from mechanics.chain.velocity_split import solve_by_velocity, velocity_rows
+
+if TYPE_CHECKING:  # sympy only where the exact system is derived: 0.2 s of a cold `orbeq call`
+    import sympy as sp
 
 AXIS = (
     (Fraction(1), Fraction(0), Fraction(0)),
@@ -85,6 +88,8 @@ def along(v: Vector | None, u: Vector) -> Fraction:
 
 def direction_potential(model: ChainModel, axes: list[Vector], e: list[sp.Matrix]) -> sp.Expr:
     """V(e) of the module docstring, up to a constant (e_i: 3 x 1 in orbital X, Y, Z)."""
+    import sympy as sp
+
     n = model.n
     p = [sp.zeros(3, 1)]
     for i in range(n - 1):
@@ -109,6 +114,8 @@ def direction_names(n: int) -> list[str]:
 
 def direction_system(model: ChainModel, axes: list[Vector]) -> System:
     """grad_i V = 2 nu_i e_i and |e_i|^2 = c_i (module docstring): 4n equations in 4n unknowns over Q."""
+    import sympy as sp
+
     n = model.n
     names = direction_names(n)
     syms = sp.symbols(names)

@@ -1,5 +1,6 @@
 import io
 import json
+import sys
 
 from service.cli import call
 
@@ -322,3 +323,33 @@ def test_call_into_a_pipe_closed_early_ends_quietly(tmp_path):
     err = child.stderr.read().decode()
     assert child.wait(timeout=120) == 141, err
     assert head.startswith(b"{") and "Traceback" not in err and err == ""
+
+
+def test_a_pipeline_call_loads_neither_the_web_stack_nor_sympy(tmp_path):
+    """Issue 27's cold `orbeq call` of an off-axis two-body chain within 2 s: the pipeline's answer needs neither
+    FastAPI (0.5 s to import; only a refusal is worded by service.errors) nor sympy (0.2 s; the exact derivations
+    import it where they run). Measured here: 2.3-2.7 s before, 1.7-1.95 s after (session 28)."""
+    request = tmp_path / "chain.json"
+    bus = [[1200, -20, 15], [-20, 1500, 8], [15, 8, 1800]]
+    part = [[4, "1/7", 0], ["1/7", 5, "-1/3"], [0, "-1/3", 6]]
+    request.write_text(
+        json.dumps(
+            {
+                "bodies": [
+                    {"mass": 500, "inertia_tensor": bus, "next": ["1/2", "3/10", "-1/5"]},
+                    {"mass": 10, "inertia_tensor": part, "prev": [-1, "1/3", "1/2"]},
+                ]
+            }
+        )
+    )
+    script = (
+        "import sys, io\n"
+        "from service.cli import call\n"
+        f"assert call('/v1/chain/equilibria', {str(request)!r}, out=io.StringIO(), quiet=True) == 0\n"
+        "print(sorted(m for m in ('fastapi', 'starlette', 'sympy') if m in sys.modules))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
