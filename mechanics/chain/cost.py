@@ -70,10 +70,11 @@ shorter chain's estimate 5 s, its solve 1-2 s), solve 2.0-2.2 s, verdicts 3.4-4.
 whole answer over HTTP 9 s (a request past the budget goes on as a job: the hand-off)."""
 HOMOTOPY_FREE_PAIR_SECONDS = {3: 30.0}
 """Three bodies, two of them symmetric about an axis (a frame axis or a tilted one) and hinged on it (a bus between
-two booms, or a boom and its tip mass): 4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0 s, the verdicts of 3 040
-members 7 s: 9 s at a bus between two booms on their x axes, idle (tests/models/chain/test_free_three.py); the same
-satellite with one or both booms described in turned frames (products of inertia), 3.4-5.1 s for the solve. 30 s
-leaves room for a loaded machine: a job."""
+two booms, or a boom and its tip mass): 4 736 solutions of the slice (x, x; 1 184 paths), the solve 2.0-5.1 s (the
+booms in turned frames the longer; 12.6 s at a design whose paths needed loops, bench/chain.py --case
+spatial-two-free seed 3), the verdicts of its 3 040 members about 1 s since they are judged once per orbit of 16
+(mechanics.chain.slice_orbits; 7-18 s before); the whole job over HTTP 5.7-10.1 s, idle. 30 s leaves room for a
+loaded machine and for the loops: a job."""
 STRATA_TWO_SECONDS = 2.0
 """A two-body chain in seed 001's geometry with its axes relabelled (the two-body engine's cost otherwise)."""
 OUT_OF_REACH_SECONDS = float("inf")

@@ -53,6 +53,7 @@ from mechanics.chain.model import (
     free_axes,
     tilted_axes,
 )
+from mechanics.chain.slice_orbits import slice_orbits
 from mechanics.chain.starts import Start, has_start, start_of
 from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 
@@ -267,7 +268,19 @@ def solve_free(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
         sliced,
         symmetries,
     )
-    return free_answer(model, sliced, sign_symmetries(sliced), lifted, in_slice(model))
+    return with_orbits(free_answer(model, sliced, sign_symmetries(sliced), lifted, in_slice(model)))
+
+
+def with_orbits(answer: ChainEquilibria) -> ChainEquilibria:
+    """The answer with its members' orbits under the turns by pi (mechanics.chain.slice_orbits), when every one of
+    the family's N solutions of the slice is certified (the list of real ones is then complete as far as N is
+    right, which the turns' joins need); the members of families lying in the slice stay in orbits of their own."""
+    c = answer.completeness
+    if c is None or c.certified != c.bound:
+        return answer
+    kept = len(answer.family_members) - answer.in_slice
+    orbits = slice_orbits(answer.model, answer.family_members[:kept])
+    return replace(answer, member_orbits=orbits + (-1,) * answer.in_slice)  # -1: judged alone
 
 
 def the_turn(model: ChainModel) -> Turn | None:
@@ -295,7 +308,7 @@ def solve_tilted(model: ChainModel, progress: Progress = None) -> ChainEquilibri
     if turn is None:
         raise ValueError("no kept start serves this chain's pattern of free bodies (mechanics.chain.engines)")
     result = solve_spatial(model, sliced, progress, turn=turn)
-    return free_answer(model, sliced, sign_symmetries(sliced), result, in_slice(model))
+    return with_orbits(free_answer(model, sliced, sign_symmetries(sliced), result, in_slice(model)))
 
 
 AXIAL_BODIES = 2
