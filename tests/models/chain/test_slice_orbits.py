@@ -28,8 +28,14 @@ def assert_orbits_keep_verdicts(model: ChainModel, size: int) -> None:
     """Every orbit of `size` members (2^k members of a family times the four orbital turns), and the verdicts of the
     answer's judgements those of every member judged alone."""
     r = solve_chain(model)
-    assert r.member_orbits and len(r.member_orbits) == len(r.family_members) > 0
-    sizes = Counter(Counter(r.member_orbits).values())
+    c = r.completeness
+    assert c is not None and r.family_members
+    if c.certified < c.bound:  # the turns' joins need every solution of the slice listed: none made
+        assert r.member_orbits == ()
+        return
+    assert len(r.member_orbits) == len(r.family_members)
+    orbits = [o for o in r.member_orbits if o >= 0]  # -1: a member of a family in the slice, judged alone
+    sizes = Counter(Counter(orbits).values())
     assert set(sizes) == {size}, sizes
     shared = chain_family_judgements(r)
     alone = chain_family_judgements(replace(r, member_orbits=()))
