@@ -30,6 +30,10 @@ from mechanics.chain.model import ChainEquilibrium, ChainModel, free_axes, tilte
 ROUNDING = 1e-13
 """Relative allowance for the doubles' rounding of a turned midpoint (a 3-term product, well above 3 ulp)."""
 
+WIDE = 1e-8
+"""A member's box wider than this is compared with every turned box directly, not through the tree, whose reach is
+then that of the narrow boxes (about 1e-10 here): one wide box would otherwise make every query meet every member."""
+
 
 def half_turn(u: Sequence[Fraction]) -> np.ndarray:
     """P = 2 u u^T / |u|^2 - I: the turn by pi about u (exact in rationals, here in doubles: entries of at most 1)."""
@@ -81,22 +85,26 @@ def slice_orbits(model: ChainModel, members: Sequence[ChainEquilibrium]) -> tupl
     if not members:
         return ()
     mids, rads = _boxes(members)
-    flat = mids.reshape(len(members), -1)
-    tree = cKDTree(flat)
+    flat, radii = mids.reshape(len(members), -1), rads.reshape(len(members), -1)
+    width = radii.max(axis=1)
+    wide = np.flatnonzero(
+        width > WIDE
+    )  # met by every query directly: the tree's reach stays that of the narrow
+    narrow = np.flatnonzero(width <= WIDE)
+    tree = cKDTree(flat[narrow]) if len(narrow) else None
     turns: list[tuple[int | None, np.ndarray]] = [(None, np.diag(np.array(s, float))) for s in ORBITAL_TURNS]
     turns += [(i, P) for i, P in free_half_turns(model)]
-    widest = float(rads.max())
     for body, P in turns:
         tm, tr = turned_boxes(mids, rads, body, P)
         tflat, trflat = tm.reshape(len(members), -1), tr.reshape(len(members), -1)
-        reach = float(trflat.max()) + widest + ROUNDING
-        for k, near in enumerate(tree.query_ball_point(tflat, reach, p=np.inf)):
+        reach = trflat.max(axis=1) + WIDE + ROUNDING * (1 + np.abs(tflat).max(axis=1))
+        found = tree.query_ball_point(tflat, reach, p=np.inf) if tree is not None else [[]] * len(members)
+        for k, near in enumerate(found):
             hits = [
-                j
-                for j in near
+                int(j)
+                for j in [*narrow[near], *wide]
                 if np.all(
-                    np.abs(tflat[k] - flat[j])
-                    <= trflat[k] + rads[j].ravel() + ROUNDING * (1 + np.abs(flat[j]))
+                    np.abs(tflat[k] - flat[j]) <= trflat[k] + radii[j] + ROUNDING * (1 + np.abs(flat[j]))
                 )
             ]
             if len(hits) == 1:
