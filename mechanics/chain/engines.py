@@ -32,7 +32,7 @@ from mechanics.chain.model import (
     turns_off_its_axes,
 )
 from mechanics.chain.sphere import centre_sphere
-from mechanics.chain.starts import has_start
+from mechanics.chain.starts import has_start, kept_turn
 
 DIRECTIONS_BODIES = 4
 """The longest chain of bodies that all turn freely about their own axes solved by its axes' directions (4n
@@ -76,19 +76,15 @@ def free_in_reach(model: ChainModel) -> bool:
     two bodies, one free; three, the first or the last free, one start read from either end
     (mechanics.chain.family.Reversal), or the middle one free, or the first and the last both free about frame axes
     (a bus with two booms hinged on their axes), or two neighbours (a boom and its tip mass)); a tilted body is turned onto a frame axis in the paths
-    (mechanics.chain.family.Turn, mechanics.chain.general.the_turn), so a pattern with tilted bodies is in reach when
+    (mechanics.chain.family.Turn, mechanics.chain.starts.kept_turn), so a pattern with tilted bodies is in reach when
     some choice of their axes is kept."""
-    from mechanics.chain.general import the_turn
-
     if model.planar:
         return False
     axes, tilted = free_axes(model), tilted_axes(model)
     free = [j for j, k in enumerate(axes) if k is not None]
     if not all(symmetry_axis(model.bodies[j]) == axes[j] for j in free):
         return False  # free by the chain's moments, not by its own symmetry: no family of starts describes it
-    if any(u is not None for u in tilted):
-        return the_turn(model) is not None
-    return bool(free) and (has_start(model.n, axes) or has_start(model.n, axes[::-1]))  # either end: Reversal
+    return bool(free or any(u is not None for u in tilted)) and kept_turn(model) is not None
 
 
 def engine_for(model: ChainModel) -> Engine:

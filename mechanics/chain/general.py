@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from itertools import product
 
 import numpy as np
 
@@ -54,7 +53,7 @@ from mechanics.chain.model import (
     tilted_axes,
 )
 from mechanics.chain.slice_orbits import slice_orbits
-from mechanics.chain.starts import Start, has_start, start_of
+from mechanics.chain.starts import Start, has_start, kept_turn, start_of
 from mechanics.chain.symmetry import orbital_rotations, sign_symmetries
 
 Progress = Callable[[float], None] | None
@@ -283,28 +282,15 @@ def with_orbits(answer: ChainEquilibria) -> ChainEquilibria:
     return replace(answer, member_orbits=orbits + (-1,) * answer.in_slice)  # -1: judged alone
 
 
-def the_turn(model: ChainModel) -> Turn | None:
-    """The Turn of the chain's bodies free about their tilted axes (mechanics.chain.model.tilted_axes), each onto the
-    frame axis (x first) that makes the chain's pattern of free bodies one with a kept start, read from either end
-    (mechanics.chain.starts); the bodies free about frame axes keep theirs. None when no such pattern is kept."""
-    tilted = [(j, u) for j, u in enumerate(tilted_axes(model)) if u is not None]
-    frame = free_axes(model)
-    for ks in product(range(3), repeat=len(tilted)):
-        turn = Turn(model.n, tuple((j, u, k) for (j, u), k in zip(tilted, ks)), frame)
-        if has_start(model.n, turn.free) or has_start(model.n, turn.free[::-1]):
-            return turn
-    return None
-
-
 def solve_tilted(model: ChainModel, progress: Progress = None) -> ChainEquilibria:
     """A spatial chain with bodies symmetric about their tilted axes u, their hinge points on them (a sphere hinged
     off its axes, a boom with products of inertia hinged on its axis), and perhaps bodies free about frame axes: every
     real solution of its gauge slice (chain_system with gauge=True: y . w1 = 0 for each tilted body), each a member of
     a family of equilibria, by the parameter homotopy from the kept start of the family where each tilted body is
-    free about a frame axis (`the_turn`), the bodies turned onto those axes in the paths (mechanics.chain.family.Turn)
+    free about a frame axis (mechanics.chain.starts.kept_turn), the bodies turned onto those axes in the paths (mechanics.chain.family.Turn)
     and every end certified on the chain's own gauge system over Q."""
     sliced = chain_system(model, gauge=True)
-    turn = the_turn(model)
+    turn = kept_turn(model)
     if turn is None:
         raise ValueError("no kept start serves this chain's pattern of free bodies (mechanics.chain.engines)")
     result = solve_spatial(model, sliced, progress, turn=turn)

@@ -87,9 +87,8 @@ def slice_orbits(model: ChainModel, members: Sequence[ChainEquilibrium]) -> tupl
     mids, rads = _boxes(members)
     flat, radii = mids.reshape(len(members), -1), rads.reshape(len(members), -1)
     width = radii.max(axis=1)
-    wide = np.flatnonzero(
-        width > WIDE
-    )  # met by every query directly: the tree's reach stays that of the narrow
+    # a wide box is met by every query directly: the tree's reach stays that of the narrow ones
+    wide = np.flatnonzero(width > WIDE)
     narrow = np.flatnonzero(width <= WIDE)
     tree = cKDTree(flat[narrow]) if len(narrow) else None
     turns: list[tuple[int | None, np.ndarray]] = [(None, np.diag(np.array(s, float))) for s in ORBITAL_TURNS]

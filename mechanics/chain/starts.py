@@ -24,12 +24,17 @@ import sys
 import time
 from dataclasses import dataclass, replace
 from functools import cache
+from itertools import product
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from homotopy.trace import TraceTest
+
+if TYPE_CHECKING:
+    from mechanics.chain.family import Turn
+    from mechanics.chain.model import ChainModel
 
 HERE = Path(__file__).with_name("starts")
 
@@ -148,6 +153,22 @@ def path(n: int, free: tuple[int | None, ...] = ()) -> Path:
 
 def has_start(n: int, free: tuple[int | None, ...] = ()) -> bool:
     return path(n, free).exists()
+
+
+def kept_turn(model: ChainModel) -> Turn | None:
+    """The chain's free bodies as a family with a kept start, read from either end: each body free about its tilted
+    axis (mechanics.chain.model.tilted_axes) turned onto the frame axis (x first) that makes the pattern kept, the
+    bodies free about frame axes keeping theirs (mechanics.chain.family.Turn); None when no such pattern is kept."""
+    from mechanics.chain.family import Turn
+    from mechanics.chain.model import free_axes, tilted_axes
+
+    tilted = [(j, u) for j, u in enumerate(tilted_axes(model)) if u is not None]
+    frame = free_axes(model)
+    for ks in product(range(3), repeat=len(tilted)):
+        turn = Turn(model.n, tuple((j, u, k) for (j, u), k in zip(tilted, ks)), frame)
+        if has_start(model.n, turn.free) or has_start(model.n, turn.free[::-1]):
+            return turn
+    return None
 
 
 @cache

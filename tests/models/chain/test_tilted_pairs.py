@@ -1,6 +1,6 @@
 """A bus between two booms where one or both booms are described in frames that are not their own (products of
 inertia, the axis tilted in its frame): each tilted boom is turned onto a frame axis in the paths of the kept start
-of the bus between two booms on frame axes (mechanics.chain.family.Turn, mechanics.chain.general.the_turn), the
+of the bus between two booms on frame axes (mechanics.chain.family.Turn, mechanics.chain.starts.kept_turn), the
 chain read from its other end where that start is kept only so. Until session 28 such chains were routed to the
 whole ideal over Q (out of reach: 413). Checked against the same satellite described in the booms' own frames (a
 second route and slice), a potential derived separately, and the turns that make each member a family."""
@@ -23,10 +23,9 @@ from mechanics.chain.cost import HOMOTOPY_FREE_PAIR_SECONDS, chain_cost
 from mechanics.chain.engines import engine_for
 from mechanics.chain.families import chain_family_verdict, tilted_basis
 from mechanics.chain.family import Layout
-from mechanics.chain.general import the_turn
 from mechanics.chain.model import ChainModel, free_axes, q_matrix, tilted_axes
 from mechanics.chain.solve import solve_chain
-from mechanics.chain.starts import has_start
+from mechanics.chain.starts import has_start, kept_turn
 
 FEW = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -60,7 +59,7 @@ def test_tilted_booms_are_routed_to_a_kept_start(pair, flip, which, a, b):
     assert all(free_axes(model)[j] is None for j in which)
     assert engine_for(model) == "homotopy"
     assert chain_cost(model).seconds == HOMOTOPY_FREE_PAIR_SECONDS[3]
-    turn = the_turn(model)
+    turn = kept_turn(model)
     assert turn is not None
     assert has_start(3, turn.free) or has_start(3, turn.free[::-1])
     assert {j for j, _, _ in turn.tilted} == set(which)
